@@ -1,0 +1,37 @@
+# The DEM library, split by area so each can be built and tested on its own:
+#   fiberdem_contact   dem/src/contact/   geometry, classification, contact laws
+#   fiberdem_neighbor  dem/src/neighbor/  cell grid + Verlet candidate lists
+#   fiberdem_core      everything else in dem/src/ (model, engine, io, verify)
+# Sources are picked up by glob (one concept per header/source pair).
+function(fiberdem_area_library name dir)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${dir}/*.cpp)
+  if(NOT srcs)
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(${name} INTERFACE Eigen3::Eigen)
+    return()
+  endif()
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE fiberdem_warnings)
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+fiberdem_area_library(fiberdem_contact contact)
+fiberdem_area_library(fiberdem_neighbor neighbor)
+
+file(GLOB_RECURSE FIBERDEM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM FIBERDEM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp)
+list(FILTER FIBERDEM_CORE_SOURCES EXCLUDE REGEX "/src/(contact|neighbor)/")
+add_library(fiberdem_core STATIC ${FIBERDEM_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp)
+target_include_directories(fiberdem_core
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(fiberdem_core
+  PUBLIC fiberdem_contact fiberdem_neighbor Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE fiberdem_warnings fiberdem_tomlpp nlohmann_json::nlohmann_json)
+target_compile_definitions(fiberdem_core PUBLIC
+  FIBERDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FIBERDEM_PYTHON="${FIBERDEM_PYTHON}")
+set_target_properties(fiberdem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,7 @@
+#pragma once
+#include <string_view>
+namespace fiberdem {
+std::string_view version();
+// Checkpoint format version; bump when the binary layout changes.
+inline constexpr int checkpoint_format_version = 1;
+}  // namespace fiberdem

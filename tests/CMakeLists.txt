@@ -1,0 +1,12 @@
+# Each area keeps its tests in its own folder with its own CMakeLists.txt.
+foreach(area dem contact neighbor calibration fem cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    if(area STREQUAL "calibration" AND NOT FIBERDEM_BUILD_CALIBRATION)
+      continue()
+    endif()
+    if(area STREQUAL "fem" AND NOT FIBERDEM_BUILD_FEM)
+      continue()
+    endif()
+    add_subdirectory(${area})
+  endif()
+endforeach()
