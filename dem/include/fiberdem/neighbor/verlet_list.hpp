@@ -1,0 +1,96 @@
+#pragma once
+// Verlet candidate list of fiber-element pairs (issue 4, section 1).
+//
+// A pair (i, j), i < j, is a candidate when the distance between the two
+// element axes (segment-segment) is below r_i + r_j + skin and the elements
+// share no node. As long as no node has moved more than skin/2 since the last
+// build, every point of every axis has moved at most skin/2 (an axis point is
+// a convex combination of its two nodes), so any two axes that are now closer
+// than r_i + r_j were closer than r_i + r_j + skin at the build: every actual
+// contact is in the list. needs_rebuild() tests exactly that condition. Radii
+// and the element set are assumed fixed between builds.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fiberdem/neighbor/cell_grid.hpp"
+
+namespace fiberdem::neighbor {
+
+struct Element {
+  std::uint32_t node0, node1;  // node indices into positions
+};
+
+struct Options {
+  double skin = 0.0;  // Verlet skin (m), >= 0
+  // Empty when valid, otherwise a message naming the key, value and rule.
+  std::string validate() const;
+};
+
+using Pair = std::pair<std::uint32_t, std::uint32_t>;
+
+// The candidate criterion itself: the axes [p0, p1] and [q0, q1] are closer
+// than `cutoff` (= r_i + r_j + skin). Shared by build() and by brute-force
+// references, so both decide boundary cases identically.
+bool axes_within(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                 const Eigen::Vector3d& q1, double cutoff);
+
+class VerletList {
+ public:
+  // Builds the cell grid over the element bounding boxes inflated by
+  // radius + skin/2 and fills the candidate pairs, sorted by (i, j);
+  // the output does not depend on the number of OpenMP threads.
+  // Preconditions (asserted): radius.size() == elements.size(), node indices
+  // < positions.size(), radius >= 0, opt.validate() empty.
+  void build(std::span<const Eigen::Vector3d> positions, std::span<const Element> elements,
+             std::span<const double> radius, const Options& opt);
+  // Structure-of-arrays overload: node k is (x[k], y[k], z[k]).
+  void build(std::span<const double> x, std::span<const double> y, std::span<const double> z,
+             std::span<const Element> elements, std::span<const double> radius,
+             const Options& opt);
+
+  // True when some node moved more than skin/2 since the last build (or the
+  // node count changed, or there was no build yet).
+  bool needs_rebuild(std::span<const Eigen::Vector3d> positions) const;
+  bool needs_rebuild(std::span<const double> x, std::span<const double> y,
+                     std::span<const double> z) const;
+
+  std::span<const Pair> pairs() const { return pairs_; }
+  std::size_t builds() const { return builds_; }
+
+  // Statistics of the last build.
+  double cell_size() const { return grid_.cell_size(); }
+  std::size_t num_cells() const { return grid_.num_cells(); }
+  // Pairs that passed the box test and were given to the segment distance.
+  std::size_t distance_tests() const { return distance_tests_; }
+
+ private:
+  // Lower/upper box corners in cell order, so the inner loop reads memory
+  // sequentially.
+  struct PackedBox {
+    double lo[3];
+    double hi[3];
+    std::uint32_t element;
+  };
+
+  void build_impl(std::span<const Element> elements, std::span<const double> radius,
+                  const Options& opt);
+
+  std::vector<Eigen::Vector3d> ref_positions_;  // node positions at the last build
+  double skin_ = 0.0;
+  std::size_t builds_ = 0;
+  std::size_t distance_tests_ = 0;
+  CellGrid grid_;
+  std::vector<Box> boxes_;
+  std::vector<PackedBox> packed_;
+  std::vector<std::vector<Pair>> thread_pairs_;
+  std::vector<std::size_t> thread_tests_;
+  std::vector<Pair> pairs_;
+};
+
+}  // namespace fiberdem::neighbor

@@ -1,0 +1,144 @@
+#include "fiberdem/neighbor/cell_grid.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+namespace fiberdem::neighbor {
+
+namespace {
+constexpr std::uint64_t kEmptyKey = ~std::uint64_t{0};  // bit 63 is never set by pack()
+constexpr int kBitsPerAxis = 21;                        // 3 x 21 = 63 bits
+constexpr std::uint64_t kAxisMask = (std::uint64_t{1} << kBitsPerAxis) - 1;
+// Relative margin added to the cell size so that round-off in (lo - origin)/h
+// cannot make two boxes whose lower corners differ by exactly one box width
+// land two cells apart (the quotient is at most 2^20, its round-off ~1e-10).
+constexpr double kCellMargin = 1e-6;
+// Fibonacci hashing multiplier (2^64 / golden ratio).
+constexpr std::uint64_t kHashMultiplier = 0x9E3779B97F4A7C15ULL;
+}  // namespace
+
+std::uint64_t CellGrid::pack(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
+  return static_cast<std::uint64_t>(ix) | (static_cast<std::uint64_t>(iy) << kBitsPerAxis) |
+         (static_cast<std::uint64_t>(iz) << (2 * kBitsPerAxis));
+}
+
+std::int32_t CellGrid::find(std::uint64_t key) const {
+  std::uint64_t h = (key * kHashMultiplier) >> hash_shift_;
+  while (true) {
+    const std::uint64_t k = hash_keys_[h];
+    if (k == key) {
+      return static_cast<std::int32_t>(hash_cells_[h]);
+    }
+    if (k == kEmptyKey) {
+      return kNoCell;
+    }
+    h = (h + 1) & hash_mask_;
+  }
+}
+
+std::uint32_t CellGrid::find_or_insert(std::uint64_t key) {
+  std::uint64_t h = (key * kHashMultiplier) >> hash_shift_;
+  while (true) {
+    const std::uint64_t k = hash_keys_[h];
+    if (k == key) {
+      return hash_cells_[h];
+    }
+    if (k == kEmptyKey) {
+      const auto cell = static_cast<std::uint32_t>(cell_keys_.size());
+      hash_keys_[h] = key;
+      hash_cells_[h] = cell;
+      cell_keys_.push_back(key);
+      return cell;
+    }
+    h = (h + 1) & hash_mask_;
+  }
+}
+
+void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
+  const std::size_t n = boxes.size();
+  assert(n < std::numeric_limits<std::uint32_t>::max());
+  cell_keys_.clear();
+  item_cell_.resize(n);
+  sorted_items_.resize(n);
+  if (n == 0) {
+    cell_size_ = min_cell_size;
+    cell_start_.assign(1, 0);
+    cell_neighbors_.clear();
+    return;
+  }
+
+  // Grid box from the data: only lower corners are binned, so their range
+  // sets the number of cells per axis.
+  Eigen::Vector3d origin = boxes[0].lo;
+  Eigen::Vector3d top = boxes[0].lo;
+  for (const Box& b : boxes) {
+    origin = origin.cwiseMin(b.lo);
+    top = top.cwiseMax(b.lo);
+  }
+  const double extent = (top - origin).maxCoeff();
+  double h = min_cell_size * (1.0 + kCellMargin);
+  h = std::max(h, extent / static_cast<double>(kMaxCellsPerAxis));
+  if (!(h > 0.0)) {
+    h = 1.0;  // all boxes are one point: any cell size works
+  }
+  cell_size_ = h;
+
+  // Open-addressing table at most half full.
+  const std::uint64_t capacity = std::max<std::uint64_t>(16, std::bit_ceil(2 * n));
+  hash_mask_ = capacity - 1;
+  hash_shift_ = 64 - std::countr_zero(capacity);
+  hash_keys_.assign(capacity, kEmptyKey);
+  hash_cells_.resize(capacity);
+
+  // Cells get ids in order of first appearance (by box index): deterministic.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = (boxes[i].lo - origin) / h;
+    const auto ix = static_cast<std::int64_t>(std::floor(q.x()));
+    const auto iy = static_cast<std::int64_t>(std::floor(q.y()));
+    const auto iz = static_cast<std::int64_t>(std::floor(q.z()));
+    item_cell_[i] = find_or_insert(pack(ix, iy, iz));
+  }
+  const std::size_t nc = cell_keys_.size();
+
+  // Counting sort by cell; stable, so each cell lists its boxes ascending.
+  cell_start_.assign(nc + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    ++cell_start_[item_cell_[i] + 1];
+  }
+  for (std::size_t c = 0; c < nc; ++c) {
+    cell_start_[c + 1] += cell_start_[c];
+  }
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    sorted_items_[fill_[item_cell_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // The 27 cells around each occupied cell, looked up once per cell rather
+  // than once per box.
+  cell_neighbors_.resize(nc);
+  const auto nc_signed = static_cast<std::int64_t>(nc);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t c = 0; c < nc_signed; ++c) {
+    const std::uint64_t key = cell_keys_[static_cast<std::size_t>(c)];
+    const auto ix = static_cast<std::int64_t>(key & kAxisMask);
+    const auto iy = static_cast<std::int64_t>((key >> kBitsPerAxis) & kAxisMask);
+    const auto iz = static_cast<std::int64_t>(key >> (2 * kBitsPerAxis));
+    auto& out = cell_neighbors_[static_cast<std::size_t>(c)];
+    std::size_t k = 0;
+    for (std::int64_t dz = -1; dz <= 1; ++dz) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          const std::int64_t jx = ix + dx;
+          const std::int64_t jy = iy + dy;
+          const std::int64_t jz = iz + dz;
+          out[k++] = (jx < 0 || jy < 0 || jz < 0) ? kNoCell : find(pack(jx, jy, jz));
+        }
+      }
+    }
+  }
+}
+
+}  // namespace fiberdem::neighbor

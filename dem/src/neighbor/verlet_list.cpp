@@ -1,0 +1,208 @@
+#include "fiberdem/neighbor/verlet_list.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <sstream>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "fiberdem/neighbor/segment_distance.hpp"
+
+namespace fiberdem::neighbor {
+
+namespace {
+// Extra box inflation so the box prefilter stays conservative under
+// round-off: relative to the inflation (radius + skin/2) and to the size of
+// the coordinates (a few ulps of |x|). Both are far below any physical length.
+constexpr double kPadRelative = 1e-9;
+constexpr double kPadCoordinate = 1e-13;
+
+int max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+}  // namespace
+
+std::string Options::validate() const {
+  if (!std::isfinite(skin) || skin < 0.0) {
+    std::ostringstream msg;
+    msg << "neighbor.skin = " << skin << ": must be finite and >= 0";
+    return msg.str();
+  }
+  return {};
+}
+
+bool axes_within(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                 const Eigen::Vector3d& q1, double cutoff) {
+  return segment_distance_squared(p0, p1, q0, q1) < cutoff * cutoff;
+}
+
+void VerletList::build(std::span<const Eigen::Vector3d> positions,
+                       std::span<const Element> elements, std::span<const double> radius,
+                       const Options& opt) {
+  ref_positions_.assign(positions.begin(), positions.end());
+  build_impl(elements, radius, opt);
+}
+
+void VerletList::build(std::span<const double> x, std::span<const double> y,
+                       std::span<const double> z, std::span<const Element> elements,
+                       std::span<const double> radius, const Options& opt) {
+  assert(x.size() == y.size() && x.size() == z.size());
+  ref_positions_.resize(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    ref_positions_[k] = Eigen::Vector3d(x[k], y[k], z[k]);
+  }
+  build_impl(elements, radius, opt);
+}
+
+void VerletList::build_impl(std::span<const Element> elements, std::span<const double> radius,
+                            const Options& opt) {
+  assert(opt.validate().empty());
+  assert(radius.size() == elements.size());
+  skin_ = opt.skin;
+  ++builds_;
+  const std::span<const Eigen::Vector3d> pos(ref_positions_);
+  const std::size_t n = elements.size();
+  const auto n_signed = static_cast<std::int64_t>(n);
+  const double half_skin = 0.5 * opt.skin;
+
+  // Element boxes inflated by r + skin/2: if two axes are closer than
+  // r_i + r_j + skin, their inflated boxes overlap on every axis.
+  boxes_.resize(n);
+  double max_width = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_width)
+  for (std::int64_t ii = 0; ii < n_signed; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const Element& e = elements[i];
+    assert(e.node0 < pos.size() && e.node1 < pos.size());
+    assert(radius[i] >= 0.0);
+    const Eigen::Vector3d& a = pos[e.node0];
+    const Eigen::Vector3d& b = pos[e.node1];
+    assert(a.allFinite() && b.allFinite());
+    const double inflate = radius[i] + half_skin;
+    const double scale = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
+    const double grow = inflate * (1.0 + kPadRelative) + kPadCoordinate * scale;
+    boxes_[i].lo = a.cwiseMin(b).array() - grow;
+    boxes_[i].hi = a.cwiseMax(b).array() + grow;
+    max_width = std::max(max_width, (boxes_[i].hi - boxes_[i].lo).maxCoeff());
+  }
+
+  // Cell size = the largest inflated box width (see cell_grid.hpp): then the
+  // 27 cells around a box's lower corner hold every box that can overlap it.
+  grid_.build(boxes_, max_width);
+
+  const auto sorted = grid_.sorted_items();
+  packed_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t e = sorted[k];
+    const Box& b = boxes_[e];
+    packed_[k] = PackedBox{{b.lo.x(), b.lo.y(), b.lo.z()}, {b.hi.x(), b.hi.y(), b.hi.z()}, e};
+  }
+
+  // Each thread takes a contiguous range of i and keeps its pairs in its own
+  // buffer; concatenating the buffers in thread order gives pairs sorted by
+  // (i, j) whatever the thread count.
+  const auto slots = static_cast<std::size_t>(max_threads());
+  if (thread_pairs_.size() < slots) {
+    thread_pairs_.resize(slots);
+  }
+  thread_tests_.assign(slots, 0);
+  std::size_t used_threads = 1;
+#pragma omp parallel
+  {
+#ifdef _OPENMP
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+#else
+    const std::size_t nt = 1;
+    const std::size_t t = 0;
+#endif
+    if (t == 0) {
+      used_threads = nt;
+    }
+    std::vector<Pair>& out = thread_pairs_[t];
+    out.clear();
+    std::size_t tests = 0;
+    const std::size_t begin = n * t / nt;
+    const std::size_t end = n * (t + 1) / nt;
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto iu = static_cast<std::uint32_t>(i);
+      const Box& bi = boxes_[i];
+      const Element& ei = elements[i];
+      const std::size_t first = out.size();
+      for (const std::int32_t nb : grid_.neighbors_of(grid_.cell_of(iu))) {
+        if (nb == CellGrid::kNoCell) {
+          continue;
+        }
+        const auto c = static_cast<std::uint32_t>(nb);
+        for (std::uint32_t k = grid_.begin_of(c); k < grid_.end_of(c); ++k) {
+          const PackedBox& pj = packed_[k];
+          const std::uint32_t j = pj.element;
+          if (j <= iu) {
+            continue;
+          }
+          if (pj.lo[0] > bi.hi.x() || pj.hi[0] < bi.lo.x() || pj.lo[1] > bi.hi.y() ||
+              pj.hi[1] < bi.lo.y() || pj.lo[2] > bi.hi.z() || pj.hi[2] < bi.lo.z()) {
+            continue;
+          }
+          const Element& ej = elements[j];
+          if (ei.node0 == ej.node0 || ei.node0 == ej.node1 || ei.node1 == ej.node0 ||
+              ei.node1 == ej.node1) {
+            continue;  // elements sharing a node never contact each other
+          }
+          ++tests;
+          if (axes_within(pos[ei.node0], pos[ei.node1], pos[ej.node0], pos[ej.node1],
+                          radius[i] + radius[j] + opt.skin)) {
+            out.emplace_back(iu, j);
+          }
+        }
+      }
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    }
+    thread_tests_[t] = tests;
+  }
+
+  pairs_.clear();
+  distance_tests_ = 0;
+  for (std::size_t t = 0; t < used_threads; ++t) {
+    pairs_.insert(pairs_.end(), thread_pairs_[t].begin(), thread_pairs_[t].end());
+    distance_tests_ += thread_tests_[t];
+  }
+}
+
+bool VerletList::needs_rebuild(std::span<const Eigen::Vector3d> positions) const {
+  if (builds_ == 0 || positions.size() != ref_positions_.size()) {
+    return true;
+  }
+  const double limit2 = 0.25 * skin_ * skin_;  // (skin/2)^2
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    if ((positions[k] - ref_positions_[k]).squaredNorm() > limit2) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool VerletList::needs_rebuild(std::span<const double> x, std::span<const double> y,
+                               std::span<const double> z) const {
+  assert(x.size() == y.size() && x.size() == z.size());
+  if (builds_ == 0 || x.size() != ref_positions_.size()) {
+    return true;
+  }
+  const double limit2 = 0.25 * skin_ * skin_;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const Eigen::Vector3d d = Eigen::Vector3d(x[k], y[k], z[k]) - ref_positions_[k];
+    if (d.squaredNorm() > limit2) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace fiberdem::neighbor
