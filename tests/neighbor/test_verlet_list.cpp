@@ -1,0 +1,262 @@
+// VerletList against a brute-force all-pairs filter, the Verlet guarantee
+// under random motion, exclusions, determinism over thread counts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <tuple>
+#include <vector>
+
+#include <omp.h>
+
+#include "fiber_scene.hpp"
+#include "fiberdem/neighbor/segment_distance.hpp"
+#include "fiberdem/neighbor/verlet_list.hpp"
+
+namespace fiberdem::neighbor {
+namespace {
+
+using Eigen::Vector3d;
+using testing::FiberScene;
+
+// The paper's fiber: r = 1.2 mm, 11 nodes, 60 mm tip to tip (l_b = 5.76 mm).
+constexpr double kR = 1.2e-3;
+constexpr double kLb = 5.76e-3;
+constexpr int kNodes = 11;
+
+std::vector<Pair> build_pairs(VerletList& list, const FiberScene& s, double skin) {
+  Options opt;
+  opt.skin = skin;
+  list.build(s.nodes, s.elements, s.radius, opt);
+  return {list.pairs().begin(), list.pairs().end()};
+}
+
+bool same_fiber_nonadjacent_present(const std::vector<Pair>& pairs, int elements_per_fiber) {
+  return std::any_of(pairs.begin(), pairs.end(), [&](const Pair& p) {
+    const auto e = static_cast<std::uint32_t>(elements_per_fiber);
+    return p.first / e == p.second / e;
+  });
+}
+
+// (seed, curl, skin): dense scenes (solid fraction ~0.25 counting overlaps),
+// straight to tightly folded, skin from zero to larger than the radius.
+class MatchesBruteForce : public ::testing::TestWithParam<std::tuple<int, double, double>> {};
+
+TEST_P(MatchesBruteForce, OnRandomDenseFiberScenes) {
+  const auto [seed, curl, skin] = GetParam();
+  const FiberScene s =
+      testing::random_scene(60, kNodes, kLb, kR, 0.04, curl, static_cast<std::uint64_t>(seed));
+  VerletList list;
+  const std::vector<Pair> got = build_pairs(list, s, skin);
+  const std::vector<Pair> ref = testing::brute_force_pairs(s, skin);
+  ASSERT_FALSE(ref.empty());
+  EXPECT_EQ(got, ref);
+  EXPECT_TRUE(std::is_sorted(got.begin(), got.end()));
+  if (curl >= 1.0) {  // the folded scenes must exercise same-fiber pairs
+    EXPECT_TRUE(same_fiber_nonadjacent_present(ref, kNodes - 1));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, MatchesBruteForce,
+                         ::testing::Combine(::testing::Values(1, 2, 3),
+                                            ::testing::Values(0.0, 0.4, 1.5),
+                                            ::testing::Values(0.0, 0.3e-3, 3e-3)));
+
+TEST(VerletList, MatchesBruteForceWithHairpinsAndMixedRadii) {
+  FiberScene s = testing::random_scene(30, kNodes, kLb, kR, 0.03, 0.8, 7);
+  testing::add_hairpin(s, Vector3d(0.01, 0.01, 0.01), 5, kLb, 2.5 * kR, kR);
+  testing::add_hairpin(s, Vector3d(0.0, 0.02, 0.015), 5, kLb, 1.9 * kR, kR);
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(0.3, 2.0);
+  for (double& r : s.radius) {
+    r *= u(rng);  // the cell size must follow the largest element
+  }
+  VerletList list;
+  const double skin = 0.5e-3;
+  EXPECT_EQ(build_pairs(list, s, skin), testing::brute_force_pairs(s, skin));
+}
+
+TEST(VerletList, SceneOfArbitraryExtentMatchesBruteForce) {
+  // A dense bed plus fibers hundreds of metres away on both sides: the grid
+  // box comes from the data and memory follows the occupied cells.
+  FiberScene s = testing::random_scene(40, kNodes, kLb, kR, 0.04, 0.5, 11);
+  std::mt19937_64 rng(5);
+  testing::add_fiber(s, Vector3d(900.0, -3.0, 2.0), kNodes, kLb, kR, 0.5, rng);
+  testing::add_fiber(s, Vector3d(-450.0, 1e3, -7.0), kNodes, kLb, kR, 0.5, rng);
+  testing::add_fiber(s, Vector3d(-450.0, 1e3, -7.0 + kR), kNodes, kLb, kR, 0.5, rng);
+  VerletList list;
+  const double skin = 0.4e-3;
+  EXPECT_EQ(build_pairs(list, s, skin), testing::brute_force_pairs(s, skin));
+  EXPECT_LE(list.num_cells(), s.elements.size());
+}
+
+TEST(VerletList, ExcludesOnlyElementsSharingANode) {
+  // Z-shaped fiber of three elements folded flat: every element is within
+  // the cutoff of every other, but 0-1 and 1-2 share a node.
+  FiberScene s;
+  s.nodes = {Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 0.1, 0), Vector3d(1, 0.2, 0)};
+  s.elements = {{0, 1}, {1, 2}, {2, 3}};
+  s.radius = {0.1, 0.1, 0.1};
+  VerletList list;
+  const std::vector<Pair> got = build_pairs(list, s, 0.0);
+  EXPECT_EQ(got, (std::vector<Pair>{{0, 2}}));
+}
+
+TEST(VerletList, ExcludesSharedNodesInAnyOrientation) {
+  // Elements whose shared node is node0/node0, node1/node1 or node0/node1;
+  // all elements lie within the cutoff (2 r = 1.2) of each other.
+  FiberScene s;
+  s.nodes = {Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(1, 0.1, 0), Vector3d(0, 0.1, 0),
+             Vector3d(0.5, 0.05, 0.05)};
+  s.elements = {{0, 1}, {2, 1}, {0, 3}, {4, 0}, {2, 3}};
+  s.radius.assign(5, 0.6);
+  VerletList list;
+  const std::vector<Pair> expected = {{0, 4}, {1, 2}, {1, 3}, {3, 4}};
+  EXPECT_EQ(build_pairs(list, s, 0.0), expected);
+  EXPECT_EQ(testing::brute_force_pairs(s, 0.0), expected);
+}
+
+TEST(VerletList, CutoffIsStrictAndBoxPrefilterIsConservative) {
+  // Parallel axes at distance exactly r_i + r_j + skin = 0.75 (exact in
+  // binary): not a candidate; a hair closer: a candidate.
+  FiberScene s;
+  s.nodes = {Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 0.75, 0), Vector3d(1, 0.75, 0)};
+  s.elements = {{0, 1}, {2, 3}};
+  s.radius = {0.25, 0.25};
+  VerletList list;
+  EXPECT_TRUE(build_pairs(list, s, 0.25).empty());
+  s.nodes[2].y() = s.nodes[3].y() = std::nextafter(0.75, 0.0);
+  EXPECT_EQ(build_pairs(list, s, 0.25), (std::vector<Pair>{{0, 1}}));
+}
+
+TEST(VerletList, StructureOfArraysOverloadGivesSamePairs) {
+  const FiberScene s = testing::random_scene(50, kNodes, kLb, kR, 0.04, 0.5, 21);
+  std::vector<double> x, y, z;
+  for (const Vector3d& p : s.nodes) {
+    x.push_back(p.x());
+    y.push_back(p.y());
+    z.push_back(p.z());
+  }
+  Options opt;
+  opt.skin = 0.5e-3;
+  VerletList aos;
+  VerletList soa;
+  aos.build(s.nodes, s.elements, s.radius, opt);
+  soa.build(x, y, z, s.elements, s.radius, opt);
+  EXPECT_TRUE(std::equal(aos.pairs().begin(), aos.pairs().end(), soa.pairs().begin(),
+                         soa.pairs().end()));
+  EXPECT_FALSE(soa.needs_rebuild(x, y, z));
+  x[3] += 0.26e-3;
+  EXPECT_TRUE(soa.needs_rebuild(x, y, z));
+}
+
+TEST(VerletList, OutputIndependentOfThreadCount) {
+  const FiberScene s = testing::random_scene(200, kNodes, kLb, kR, 0.06, 0.7, 31);
+  const int saved = omp_get_max_threads();
+  VerletList one;
+  VerletList two;
+  omp_set_num_threads(1);
+  const std::vector<Pair> p1 = build_pairs(one, s, 0.6e-3);
+  omp_set_num_threads(2);
+  const std::vector<Pair> p2 = build_pairs(two, s, 0.6e-3);
+  // A list built first with two threads then reused with one.
+  const std::vector<Pair> p2again = build_pairs(two, s, 0.6e-3);
+  omp_set_num_threads(1);
+  const std::vector<Pair> p1after2 = build_pairs(two, s, 0.6e-3);
+  omp_set_num_threads(saved);
+  ASSERT_FALSE(p1.empty());
+  EXPECT_EQ(p1, p2);
+  EXPECT_EQ(p1, p2again);
+  EXPECT_EQ(p1, p1after2);
+  EXPECT_EQ(one.distance_tests(), two.distance_tests());
+}
+
+TEST(VerletList, NeedsRebuildWhenANodeMovesMoreThanHalfTheSkin) {
+  FiberScene s = testing::random_scene(10, kNodes, kLb, kR, 0.04, 0.3, 41);
+  VerletList list;
+  EXPECT_TRUE(list.needs_rebuild(s.nodes));  // never built
+  const double skin = 1e-3;
+  build_pairs(list, s, skin);
+  EXPECT_FALSE(list.needs_rebuild(s.nodes));
+  const Vector3d dir = Vector3d(1, 2, -2) / 3.0;
+  s.nodes[17] += 0.49 * skin * dir;
+  EXPECT_FALSE(list.needs_rebuild(s.nodes));
+  s.nodes[17] += 0.02 * skin * dir;
+  EXPECT_TRUE(list.needs_rebuild(s.nodes));
+  s.nodes.pop_back();
+  EXPECT_TRUE(list.needs_rebuild(s.nodes));  // node count changed
+  EXPECT_EQ(list.builds(), 1U);
+}
+
+TEST(VerletList, EveryContactIsListedUnderRandomMotion) {
+  // Verlet guarantee: rebuild only when needs_rebuild() says so, and check at
+  // every step that all pairs with axis distance < r_i + r_j are listed.
+  FiberScene s = testing::random_scene(30, kNodes, kLb, kR, 0.03, 1.0, 51);
+  const double skin = 0.6e-3;
+  Options opt;
+  opt.skin = skin;
+  std::mt19937_64 rng(52);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  // Each fiber drifts with its own velocity plus per-node jitter, so some
+  // nodes cross skin/2 within a few steps and others slowly.
+  std::vector<Vector3d> drift(s.nodes.size());
+  for (std::size_t f = 0; f < s.nodes.size(); f += kNodes) {
+    const Vector3d v = 0.04 * skin * Vector3d(u(rng), u(rng), u(rng));
+    for (std::size_t k = f; k < f + kNodes; ++k) {
+      drift[k] = v;
+    }
+  }
+  VerletList list;
+  list.build(s.nodes, s.elements, s.radius, opt);
+  constexpr int kSteps = 300;
+  std::size_t contacts_checked = 0;
+  for (int step = 0; step < kSteps; ++step) {
+    for (std::size_t k = 0; k < s.nodes.size(); ++k) {
+      s.nodes[k] += drift[k] + 0.03 * skin * Vector3d(u(rng), u(rng), u(rng));
+    }
+    if (list.needs_rebuild(s.nodes)) {
+      list.build(s.nodes, s.elements, s.radius, opt);
+    }
+    const auto listed = list.pairs();
+    // Actual contacts: skin 0 reference.
+    for (const Pair& c : testing::brute_force_pairs(s, 0.0)) {
+      ++contacts_checked;
+      ASSERT_TRUE(std::binary_search(listed.begin(), listed.end(), c))
+          << "step " << step << " missing pair " << c.first << "," << c.second;
+    }
+  }
+  EXPECT_GT(contacts_checked, 1000U);  // the check is not vacuous
+  EXPECT_GT(list.builds(), 5U);        // rebuilds were triggered...
+  EXPECT_LT(list.builds(), static_cast<std::size_t>(kSteps / 2));  // ...but not every step
+}
+
+TEST(VerletList, ReusesStorageWhenSizesDoNotChange) {
+  const FiberScene s = testing::random_scene(80, kNodes, kLb, kR, 0.04, 0.5, 61);
+  VerletList list;
+  build_pairs(list, s, 0.5e-3);
+  const Pair* before = list.pairs().data();
+  build_pairs(list, s, 0.5e-3);
+  EXPECT_EQ(list.pairs().data(), before);
+  EXPECT_EQ(list.builds(), 2U);
+}
+
+TEST(VerletList, EmptyAndSingleElementScenes) {
+  FiberScene s;
+  VerletList list;
+  EXPECT_TRUE(build_pairs(list, s, 1e-3).empty());
+  s.nodes = {Vector3d(0, 0, 0), Vector3d(1, 0, 0)};
+  s.elements = {{0, 1}};
+  s.radius = {0.1};
+  EXPECT_TRUE(build_pairs(list, s, 1e-3).empty());
+  EXPECT_EQ(list.num_cells(), 1U);
+}
+
+TEST(Options, ValidateNamesKeyValueAndRule) {
+  Options opt;
+  EXPECT_TRUE(opt.validate().empty());
+  opt.skin = -0.1;
+  EXPECT_EQ(opt.validate(), "neighbor.skin = -0.1: must be finite and >= 0");
+}
+
+}  // namespace
+}  // namespace fiberdem::neighbor
