@@ -1,0 +1,326 @@
+#include "fiberdem/calibration/cli.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "fiberdem/calibration/report.hpp"
+#include "fiberdem/calibration/synthetic.hpp"
+
+namespace fiberdem::calibration {
+namespace {
+
+constexpr int exit_ok = 0;
+constexpr int exit_fit_failed = 1;
+constexpr int exit_bad_input = 2;
+
+std::string command_line(const std::vector<std::string>& args) {
+  std::string s = "fiberdem calibrate";
+  for (const auto& a : args) s += " " + a;
+  return s;
+}
+
+double rad(double deg_value) { return deg_value * pi / 180.0; }
+
+struct KappaArgs {
+  std::vector<std::string> data;
+  std::vector<std::string> data_sphere;
+  std::vector<double> angle_deg{90.0};
+  double contact_length = 0.0;
+  CLI::Option* contact_length_opt = nullptr;
+  ContactMaterial material;
+  std::string loss = "none";
+  double loss_scale = 0.0;
+  CLI::Option* loss_scale_opt = nullptr;
+  bool fit_modulus = false;
+  std::string out = "calibration-kappa";
+  bool no_plot = false;
+};
+
+struct DampingArgs {
+  std::string data;
+  ImpactModel model;
+  std::string diff = "central";
+  std::string out = "calibration-damping";
+  bool no_plot = false;
+};
+
+void add_material(CLI::App* app, ContactMaterial& m, bool required) {
+  app->add_option("--radius", m.radius, "fiber radius r [m]")->required(required);
+  app->add_option("--youngs", m.youngs, "Young's modulus E_c [Pa]")->required(required);
+  app->add_option("--poisson", m.poisson, "Poisson's ratio nu [-]")->required(required);
+  app->add_option("--alpha", m.alpha, "Hertz ellipticity correction alpha (Eq. 19)")
+      ->capture_default_str();
+}
+
+void add_impact_model(CLI::App* app, ImpactModel& m) {
+  app->add_option("--radius", m.radius, "fiber radius r [m]")->capture_default_str();
+  app->add_option("--length", m.length, "fiber length L, tip to tip [m]")->capture_default_str();
+  app->add_option("--density", m.density, "density rho [kg/m^3]")->capture_default_str();
+  app->add_option("--nodes", m.nodes, "nodes per fiber N_n (N_n - 1 elements)")
+      ->capture_default_str();
+  app->add_option("--youngs", m.youngs, "Young's modulus E_c [Pa]")->capture_default_str();
+  app->add_option("--poisson", m.poisson, "Poisson's ratio nu [-]")->capture_default_str();
+  app->add_option("--dt", m.dt, "time step of the simulator [s]")->capture_default_str();
+}
+
+int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
+  const auto loss = loss_from_string(a.loss);
+  if (!loss) {
+    std::cerr << "calibrate kappa: --loss " << a.loss << ": must be huber, cauchy or none\n";
+    return exit_bad_input;
+  }
+  if (a.angle_deg.size() != 1 && a.angle_deg.size() != a.data.size()) {
+    std::cerr << "calibrate kappa: give one --angle for all --data files or one per file ("
+              << a.data.size() << " files, " << a.angle_deg.size() << " angles)\n";
+    return exit_bad_input;
+  }
+  KappaFitOptions o;
+  o.material = a.material;
+  o.loss = *loss;
+  if (a.loss_scale_opt->count()) o.loss_scale = a.loss_scale;
+  o.fit_modulus = a.fit_modulus;
+  if (auto m = o.validate(); !m.empty()) {
+    std::cerr << "calibrate kappa: " << m << '\n';
+    return exit_bad_input;
+  }
+  const std::size_t min_points = o.fit_modulus ? 3 : 2;  // more points than parameters
+  std::optional<double> lc;
+  if (a.contact_length_opt->count()) lc = a.contact_length;
+  std::vector<ForceCurve> curves;
+  for (std::size_t i = 0; i < a.data.size(); ++i) {
+    const double ang = a.angle_deg[a.angle_deg.size() == 1 ? 0 : i];
+    auto c = load_force_curve(a.data[i], CurveLaw::skewed_cylinders, rad(ang), lc, min_points);
+    if (!c.ok()) {
+      std::cerr << "calibrate kappa: " << c.error << '\n';
+      return exit_bad_input;
+    }
+    curves.push_back(std::move(c.curve));
+  }
+  for (const auto& f : a.data_sphere) {
+    auto c = load_force_curve(f, CurveLaw::hemisphere_hemisphere, 0.0, std::nullopt, min_points);
+    if (!c.ok()) {
+      std::cerr << "calibrate kappa: " << c.error << '\n';
+      return exit_bad_input;
+    }
+    curves.push_back(std::move(c.curve));
+  }
+  const auto r = fit_kappa(curves, o);
+  if (!r.success) {
+    std::cerr << "calibrate kappa: " << (r.bad_input ? "refused: " : "fit failed: ") << r.message
+              << '\n';
+    return r.bad_input ? exit_bad_input : exit_fit_failed;
+  }
+  print_kappa_result(std::cout, curves, o, r);
+  std::string error;
+  if (!write_kappa_outputs(a.out, curves, o, r, command_line(args), !a.no_plot, std::cerr,
+                           error)) {
+    std::cerr << "calibrate kappa: " << error << '\n';
+    return exit_fit_failed;
+  }
+  std::cout << "wrote " << a.out << "/result.json, fit.csv, model.csv"
+            << (a.no_plot ? "" : ", fit.png") << '\n';
+  return exit_ok;
+}
+
+int run_damping(const DampingArgs& a, const std::vector<std::string>& args) {
+  DampingFitOptions o;
+  o.model = a.model;
+  if (a.diff == "ridders") {
+    o.method = DiffMethod::ridders;
+  } else if (a.diff != "central") {
+    std::cerr << "calibrate damping: --diff " << a.diff << ": must be central or ridders\n";
+    return exit_bad_input;
+  }
+  if (auto m = o.validate(); !m.empty()) {
+    std::cerr << "calibrate damping: " << m << '\n';
+    return exit_bad_input;
+  }
+  const auto d = load_restitution_data(a.data, 2);
+  if (!d.ok()) {
+    std::cerr << "calibrate damping: " << d.error << '\n';
+    return exit_bad_input;
+  }
+  const auto r = fit_beta_c(d.data, o);
+  if (!r.success) {
+    std::cerr << "calibrate damping: " << (r.bad_input ? "refused: " : "fit failed: ")
+              << r.message << '\n';
+    return r.bad_input ? exit_bad_input : exit_fit_failed;
+  }
+  print_damping_result(std::cout, d.data, o, r);
+  std::string error;
+  if (!write_damping_outputs(a.out, d.data, o, r, command_line(args), !a.no_plot, std::cerr,
+                             error)) {
+    std::cerr << "calibrate damping: " << error << '\n';
+    return exit_fit_failed;
+  }
+  std::cout << "wrote " << a.out << "/result.json, fit.csv, model.csv"
+            << (a.no_plot ? "" : ", fit.png") << '\n';
+  return exit_ok;
+}
+
+std::vector<std::string> synthetic_header(const std::string& what, const std::string& truth,
+                                          const std::vector<std::string>& args) {
+  return {"SYNTHETIC data (not a measurement): " + what,
+          "true values: " + truth,
+          "made by: " + command_line(args)};
+}
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+}  // namespace
+
+int calibrate_main(const std::vector<std::string>& args) {
+  CLI::App app{"Fit contact-model parameters to force-overlap and restitution data (Ceres)",
+               "fiberdem calibrate"};
+  app.require_subcommand(1);
+
+  KappaArgs ka;
+  auto* kappa = app.add_subcommand("kappa", "fit kappa (Eqs. 19/21) to force-overlap curves");
+  kappa->add_option("--data", ka.data, "CSV overlap_m,force_N[,force_std_N]; repeatable")
+      ->required();
+  kappa->add_option("--data-sphere", ka.data_sphere,
+                    "CSV of a hemisphere-hemisphere curve (Eq. 16, no kappa); repeatable");
+  kappa->add_option("--angle", ka.angle_deg,
+                    "acute angle between the cylinder axes [deg], one or one per --data")
+      ->capture_default_str();
+  ka.contact_length_opt = kappa->add_option("--contact-length", ka.contact_length,
+                                            "contact length L_c [m] (needed below 18 deg)");
+  add_material(kappa, ka.material, true);
+  kappa->add_option("--loss", ka.loss, "robust loss: huber, cauchy or none")->capture_default_str();
+  ka.loss_scale_opt = kappa->add_option("--loss-scale", ka.loss_scale,
+                                        "robust loss scale (default: from the MAD of residuals)");
+  kappa->add_flag("--fit-modulus", ka.fit_modulus,
+                  "fit E_c too (needs a --data-sphere curve: kappa E_c is a product)");
+  kappa->add_option("--out", ka.out, "output directory")->capture_default_str();
+  kappa->add_flag("--no-plot", ka.no_plot, "skip fit.png");
+
+  DampingArgs da;
+  auto* damping = app.add_subcommand("damping", "fit beta_c (Eq. 27) to restitution data");
+  damping->add_option("--data", da.data, "CSV impact_speed_m_s,restitution[,restitution_std]")
+      ->required();
+  add_impact_model(damping, da.model);
+  damping->add_option("--diff", da.diff, "numeric derivative: central or ridders")
+      ->capture_default_str();
+  damping->add_option("--out", da.out, "output directory")->capture_default_str();
+  damping->add_flag("--no-plot", da.no_plot, "skip fit.png");
+
+  auto* synth = app.add_subcommand("synth", "write SYNTHETIC data from known parameters");
+  synth->require_subcommand(1);
+  KappaSynthOptions ks;
+  std::string ks_out;
+  double ks_angle = 90.0;
+  double ks_lc = 0.0;
+  bool ks_no_std = false;
+  bool ks_sphere = false;
+  auto* sk = synth->add_subcommand("kappa", "force-overlap curve of Eq. 19/21 (or Eq. 16)");
+  sk->add_option("--kappa", ks.kappa, "true kappa")->capture_default_str();
+  add_material(sk, ks.material, true);
+  sk->add_option("--angle", ks_angle, "axis angle [deg]")->capture_default_str();
+  auto* ks_lc_opt = sk->add_option("--contact-length", ks_lc, "L_c [m]");
+  sk->add_option("--max-overlap", ks.max_overlap, "largest overlap [m]")->capture_default_str();
+  sk->add_option("--points", ks.points, "number of points")->capture_default_str();
+  sk->add_option("--noise", ks.noise, "relative force noise (std / force)")->capture_default_str();
+  sk->add_option("--noise-floor", ks.noise_floor, "absolute force noise [N]")->capture_default_str();
+  sk->add_option("--seed", ks.seed, "random seed")->capture_default_str();
+  sk->add_option("--outliers", ks.outlier_fraction, "fraction of outliers")->capture_default_str();
+  sk->add_option("--outlier-factor", ks.outlier_factor, "outlier force multiplier")
+      ->capture_default_str();
+  sk->add_flag("--no-std", ks_no_std, "omit the force_std_N column");
+  sk->add_flag("--sphere", ks_sphere, "hemisphere-hemisphere law (Eq. 16) instead");
+  sk->add_option("--out", ks_out, "output CSV")->required();
+
+  DampingSynthOptions ds;
+  std::string ds_out;
+  bool ds_no_std = false;
+  auto* sd = synth->add_subcommand("damping", "restitution of end-to-end impacts");
+  sd->add_option("--beta", ds.beta_c, "true beta_c")->capture_default_str();
+  add_impact_model(sd, ds.model);
+  sd->add_option("--speed-min", ds.speed_min, "smallest impact speed [m/s]")->capture_default_str();
+  sd->add_option("--speed-max", ds.speed_max, "largest impact speed [m/s]")->capture_default_str();
+  sd->add_option("--points", ds.points, "number of speeds")->capture_default_str();
+  sd->add_option("--noise", ds.noise, "absolute restitution noise (std)")->capture_default_str();
+  sd->add_option("--seed", ds.seed, "random seed")->capture_default_str();
+  sd->add_flag("--no-std", ds_no_std, "omit the restitution_std column");
+  sd->add_option("--out", ds_out, "output CSV")->required();
+
+  try {
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses from the back
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? exit_ok : exit_bad_input;
+  }
+
+  try {
+    if (kappa->parsed()) return run_kappa(ka, args);
+    if (damping->parsed()) return run_damping(da, args);
+    if (sk->parsed()) {
+      ks.angle_rad = rad(ks_angle);
+      if (ks_lc_opt->count()) ks.contact_length = ks_lc;
+      ks.write_std = !ks_no_std;
+      if (ks_sphere) ks.law = CurveLaw::hemisphere_hemisphere;
+      if (auto m = ks.validate(); !m.empty()) {
+        std::cerr << "calibrate synth kappa: " << m << '\n';
+        return exit_bad_input;
+      }
+      const auto c = synth_force_curve(ks);
+      const std::string law = ks_sphere ? "hemisphere-hemisphere, Eq. 16"
+                              : ks_angle == 90.0 ? "crossed cylinders, Eq. 19"
+                                                 : "skewed cylinders, Eq. 21";
+      std::string truth = "kappa=" + fmt(ks.kappa) + " E_c=" + fmt(ks.material.youngs) +
+                          " Pa nu=" + fmt(ks.material.poisson) + " r=" +
+                          fmt(ks.material.radius) + " m alpha=" + fmt(ks.material.alpha) +
+                          " angle=" + fmt(ks_angle) + " deg noise=" + fmt(ks.noise) +
+                          " noise_floor=" + fmt(ks.noise_floor) + " N outliers=" +
+                          fmt(ks.outlier_fraction) + " seed=" + std::to_string(ks.seed);
+      if (ks.contact_length) truth += " L_c=" + fmt(*ks.contact_length) + " m";
+      std::string error;
+      if (!write_force_curve_csv(ks_out, c, synthetic_header(law, truth, args), error)) {
+        std::cerr << "calibrate synth kappa: " << error << '\n';
+        return exit_fit_failed;
+      }
+      std::cout << "wrote " << ks_out << " (" << c.size() << " SYNTHETIC points)\n";
+      return exit_ok;
+    }
+    if (sd->parsed()) {
+      ds.write_std = !ds_no_std;
+      if (auto m = ds.validate(); !m.empty()) {
+        std::cerr << "calibrate synth damping: " << m << '\n';
+        return exit_bad_input;
+      }
+      const auto s = synth_restitution(ds);
+      if (!s.error.empty()) {
+        std::cerr << "calibrate synth damping: " << s.error << '\n';
+        return exit_fit_failed;
+      }
+      const auto& m = ds.model;
+      const std::string truth =
+          "beta_c=" + fmt(ds.beta_c) + " r=" + fmt(m.radius) + " m L=" + fmt(m.length) +
+          " m rho=" + fmt(m.density) + " kg/m^3 nodes=" + std::to_string(m.nodes) + " E_c=" +
+          fmt(m.youngs) + " Pa nu=" + fmt(m.poisson) + " dt=" + fmt(m.dt) + " s noise=" +
+          fmt(ds.noise) + " seed=" + std::to_string(ds.seed);
+      std::string error;
+      if (!write_restitution_csv(ds_out, s.data,
+                                 synthetic_header("end-to-end impacts, Eqs. 16 + 27", truth, args),
+                                 error)) {
+        std::cerr << "calibrate synth damping: " << error << '\n';
+        return exit_fit_failed;
+      }
+      std::cout << "wrote " << ds_out << " (" << s.data.size() << " SYNTHETIC points)\n";
+      return exit_ok;
+    }
+  } catch (const std::exception& e) {  // I/O tier
+    std::cerr << "calibrate: " << e.what() << '\n';
+    return exit_fit_failed;
+  }
+  return exit_bad_input;
+}
+
+}  // namespace fiberdem::calibration

@@ -1,0 +1,261 @@
+#include "fiberdem/calibration/report.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace fiberdem::calibration {
+namespace {
+
+// %.<precision>g, or %.<precision>f with fixed = true.
+std::string fmt(double v, int precision, bool fixed = false) {
+  char buf[96];
+  if (fixed) {
+    std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+  }
+  return buf;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string curve_label(const ForceCurve& c) {
+  if (c.law == CurveLaw::hemisphere_hemisphere) return "hemisphere-hemisphere (Eq. 16)";
+  if (c.angle_rad == 0.5 * pi) return "crossed cylinders (Eq. 19)";
+  return "skewed cylinders " + fmt(c.angle_rad * 180.0 / pi, 4) + " deg (Eq. 21)";
+}
+
+// Calls the plot script; warns and returns when python or the script is missing.
+void run_plot(const std::string& kind, const std::string& dir, const std::string& title,
+              std::ostream& warn) {
+  const std::string python = FIBERDEM_PYTHON;
+  const std::string script = std::string(FIBERDEM_SOURCE_DIR) + "/calibration/scripts/plot_fit.py";
+  if (python.empty() || access(python.c_str(), X_OK) != 0) {
+    warn << "warning: python3 (" << (python.empty() ? "not found at configure time" : python)
+         << ") is not available: fit.png skipped\n";
+    return;
+  }
+  if (access(script.c_str(), R_OK) != 0) {
+    warn << "warning: " << script << " not found: fit.png skipped\n";
+    return;
+  }
+  const std::string cmd = shell_quote(python) + " " + shell_quote(script) + " --kind " + kind +
+                          " --dir " + shell_quote(dir) + " --title " + shell_quote(title);
+  if (std::system(cmd.c_str()) != 0) {
+    warn << "warning: the plot script failed (is matplotlib installed?): fit.png skipped\n";
+  }
+}
+
+bool open_out(const std::string& path, std::ofstream& out, std::string& error) {
+  out.open(path);
+  if (!out) error = path + ": cannot open for writing";
+  return static_cast<bool>(out);
+}
+
+bool make_dir(const std::string& dir, std::string& error) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) error = dir + ": cannot create directory: " + ec.message();
+  return !ec;
+}
+
+}  // namespace
+
+void print_kappa_result(std::ostream& out, const std::vector<ForceCurve>& curves,
+                        const KappaFitOptions& o, const KappaFitResult& r) {
+  out << "kappa fit: " << r.n_points << " points in " << curves.size() << " curve(s), "
+      << r.n_parameters << " parameter(s), loss " << to_string(o.loss) << '\n';
+  for (const auto& c : curves) out << "  " << c.source << ": " << curve_label(c) << ", " << c.size() << " points\n";
+  out << "  kappa        = " << fmt(r.kappa, 6) << " +- " << fmt(r.kappa_std, 3)
+      << " (std error)\n";
+  out << "  95% interval = [" << fmt(r.kappa_ci95[0], 6) << ", "
+      << fmt(r.kappa_ci95[1], 6) << "] (Student t, " << r.n_points - r.n_parameters
+      << " dof, t = " << fmt(r.t_quantile, 4, true) << ")\n";
+  if (r.correlation) {
+    out << "  E_c          = " << fmt(r.youngs, 6) << " +- " << fmt(r.youngs_std, 3)
+        << " Pa, corr(kappa, E_c) = " << fmt(*r.correlation, 4, true) << '\n';
+  }
+  out << "  residual RMS = " << fmt(r.rms_residual_n, 4) << " N";
+  if (r.weighted) out << ", reduced chi^2 = " << fmt(r.reduced_chi2, 3, true) << " (sigma from force_std_N)";
+  else out << ", s = " << fmt(r.residual_sigma, 4) << " N (covariance scaled by s^2)";
+  out << '\n';
+  if (o.loss != LossKind::none) out << "  robust loss scale = " << fmt(r.loss_scale, 4) << '\n';
+  out << "  Ceres: " << r.ceres_brief << ", " << r.iterations << " iterations, "
+      << fmt(r.solve_time_s, 3) << " s\n";
+}
+
+void print_damping_result(std::ostream& out, const RestitutionData& d, const DampingFitOptions& o,
+                          const DampingFitResult& r) {
+  out << "beta_c fit: " << r.n_points << " impacts from " << d.source
+      << " (hemisphere-hemisphere, Eqs. 16 + 27, velocity Verlet dt = " << fmt(o.model.dt, 3)
+      << " s, m* = " << fmt(o.model.effective_mass(), 4) << " kg)\n";
+  out << "  beta_c       = " << fmt(r.beta_c, 6) << " +- " << fmt(r.beta_std, 3)
+      << " (std error)\n";
+  out << "  95% interval = [" << fmt(r.beta_ci95[0], 6) << ", " << fmt(r.beta_ci95[1], 6)
+      << "] (Student t, " << r.n_points - 1 << " dof)\n";
+  out << "  residual RMS = " << fmt(r.rms_residual, 4);
+  if (r.weighted) out << ", reduced chi^2 = " << fmt(r.reduced_chi2, 3, true);
+  out << '\n';
+  out << "  Ceres: " << r.ceres_brief << ", " << r.forward_simulations << " forward simulations ("
+      << (o.method == DiffMethod::ridders ? "Ridders" : "central") << " differences), "
+      << fmt(r.solve_time_s, 3) << " s\n";
+}
+
+bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& curves,
+                         const KappaFitOptions& o, const KappaFitResult& r,
+                         const std::string& command, bool plot, std::ostream& warn,
+                         std::string& error) {
+  if (!make_dir(dir, error)) return false;
+  nlohmann::json j;
+  j["kappa"] = r.kappa;
+  j["kappa_std"] = r.kappa_std;
+  j["kappa_ci95"] = {r.kappa_ci95[0], r.kappa_ci95[1]};
+  j["rms_residual_N"] = r.rms_residual_n;
+  j["n_points"] = r.n_points;
+  j["n_parameters"] = r.n_parameters;
+  j["dof"] = r.n_points - r.n_parameters;
+  j["t_quantile_975"] = r.t_quantile;
+  j["weighted"] = r.weighted;
+  j["covariance_scaled_by_s2"] = r.covariance_scaled;
+  j["residual_sigma"] = r.residual_sigma;
+  j["reduced_chi2"] = r.reduced_chi2;
+  j["loss"] = std::string(to_string(o.loss));
+  j["loss_scale"] = r.loss_scale;
+  j["fit_modulus"] = o.fit_modulus;
+  j["youngs_Pa"] = r.youngs;
+  j["youngs_std_Pa"] = r.youngs_std;
+  j["correlation_kappa_youngs"] =
+      r.correlation ? nlohmann::json(*r.correlation) : nlohmann::json(nullptr);
+  j["radius_m"] = o.material.radius;
+  j["poisson"] = o.material.poisson;
+  j["alpha"] = o.material.alpha;
+  for (const auto& c : curves) {
+    nlohmann::json cj = {{"file", c.source}, {"law", curve_label(c)}, {"n_points", c.size()}};
+    if (c.law == CurveLaw::skewed_cylinders) cj["angle_deg"] = c.angle_rad * 180.0 / pi;
+    if (c.contact_length) cj["contact_length_m"] = *c.contact_length;
+    j["curves"].push_back(cj);
+  }
+  j["ceres"] = {{"brief", r.ceres_brief}, {"iterations", r.iterations},
+                {"solve_time_s", r.solve_time_s}};
+  j["command"] = command;
+  std::ofstream jf;
+  if (!open_out(dir + "/result.json", jf, error)) return false;
+  jf << j.dump(2) << '\n';
+
+  std::ofstream fit;
+  if (!open_out(dir + "/fit.csv", fit, error)) return false;
+  fit << "curve,overlap_m,force_N,force_std_N,fit_N,residual_N\n";
+  std::size_t k = 0;
+  for (std::size_t ci = 0; ci < curves.size(); ++ci) {
+    const auto& c = curves[ci];
+    for (std::size_t i = 0; i < c.size(); ++i, ++k) {
+      fit << ci << ',' << fmt(c.overlap_m[i], 10) << ',' << fmt(c.force_n[i], 10) << ','
+          << fmt(c.weighted() ? c.force_std_n[i] : 0.0, 6) << ','
+          << fmt(r.fitted_n[k], 10) << ',' << fmt(r.residual_n[k], 6) << '\n';
+    }
+  }
+  std::ofstream model;
+  if (!open_out(dir + "/model.csv", model, error)) return false;
+  model << "curve,label,overlap_m,fit_N\n";
+  constexpr int dense_points = 200;
+  const double q = r.youngs / o.material.youngs;
+  for (std::size_t ci = 0; ci < curves.size(); ++ci) {
+    const auto& c = curves[ci];
+    double dmax = 0.0;
+    for (double d : c.overlap_m) dmax = std::max(dmax, d);
+    for (int i = 0; i <= dense_points; ++i) {
+      const double d = dmax * i / dense_points;
+      model << ci << ",\"" << curve_label(c) << "\"," << fmt(d, 10) << ','
+            << fmt(model_force(c, o.material, r.kappa, q, d), 10) << '\n';
+    }
+  }
+  if (!jf || !fit || !model) {
+    error = dir + ": write failed";
+    return false;
+  }
+  jf.close();
+  fit.close();
+  model.close();
+  if (plot) {
+    run_plot("kappa", dir,
+             "kappa = " + fmt(r.kappa, 4) + " +- " + fmt(r.kappa_std, 2) + " (" +
+                 std::to_string(r.n_points) + " points)",
+             warn);
+  }
+  return true;
+}
+
+bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
+                           const DampingFitOptions& o, const DampingFitResult& r,
+                           const std::string& command, bool plot, std::ostream& warn,
+                           std::string& error) {
+  if (!make_dir(dir, error)) return false;
+  nlohmann::json j;
+  j["beta_c"] = r.beta_c;
+  j["beta_c_std"] = r.beta_std;
+  j["beta_c_ci95"] = {r.beta_ci95[0], r.beta_ci95[1]};
+  j["rms_residual"] = r.rms_residual;
+  j["n_points"] = r.n_points;
+  j["dof"] = r.n_points - 1;
+  j["t_quantile_975"] = r.t_quantile;
+  j["weighted"] = r.weighted;
+  j["reduced_chi2"] = r.reduced_chi2;
+  j["forward_simulations"] = r.forward_simulations;
+  j["differentiation"] = o.method == DiffMethod::ridders ? "ridders" : "central";
+  const auto& m = o.model;
+  j["model"] = {{"radius_m", m.radius},   {"length_m", m.length},   {"density_kg_m3", m.density},
+                {"nodes", m.nodes},       {"youngs_Pa", m.youngs}, {"poisson", m.poisson},
+                {"dt_s", m.dt},           {"element_mass_kg", m.element_mass()},
+                {"effective_mass_kg", m.effective_mass()}};
+  j["ceres"] = {{"brief", r.ceres_brief}, {"iterations", r.iterations},
+                {"solve_time_s", r.solve_time_s}};
+  j["data"] = d.source;
+  j["command"] = command;
+  std::ofstream jf;
+  if (!open_out(dir + "/result.json", jf, error)) return false;
+  jf << j.dump(2) << '\n';
+  std::ofstream fit;
+  if (!open_out(dir + "/fit.csv", fit, error)) return false;
+  fit << "curve,impact_speed_m_s,restitution,restitution_std,fit,residual\n";
+  double vmax = 0.0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    vmax = std::max(vmax, d.impact_speed_m_s[i]);
+    fit << "0," << fmt(d.impact_speed_m_s[i], 10) << ',' << fmt(d.restitution[i], 10)
+        << ',' << fmt(d.weighted() ? d.restitution_std[i] : 0.0, 6) << ','
+        << fmt(r.fitted[i], 10) << ',' << fmt(r.residual[i], 6) << '\n';
+  }
+  std::ofstream model;
+  if (!open_out(dir + "/model.csv", model, error)) return false;
+  model << "curve,label,impact_speed_m_s,fit\n";
+  constexpr int dense_points = 60;
+  for (int i = 1; i <= dense_points; ++i) {
+    const double v = vmax * i / dense_points;
+    const auto sim = simulate_impact(o.model, r.beta_c, v);
+    if (sim.ok) model << "0,\"Eqs. 16 + 27\"," << fmt(v, 10) << ',' << fmt(sim.restitution, 10) << '\n';
+  }
+  if (!jf || !fit || !model) {
+    error = dir + ": write failed";
+    return false;
+  }
+  jf.close();
+  fit.close();
+  model.close();
+  if (plot) {
+    run_plot("damping", dir,
+             "beta_c = " + fmt(r.beta_c, 4) + " +- " + fmt(r.beta_std, 2) + " (" +
+                 std::to_string(r.n_points) + " impacts)",
+             warn);
+  }
+  return true;
+}
+
+}  // namespace fiberdem::calibration
