@@ -1,0 +1,98 @@
+#pragma once
+// Contact geometry of two elements, or of an element and a wall: overlap,
+// normal, point, parameters, angle and contact length. No forces. The type
+// classification of paper Fig. 3 and Section 3 (walls) is decided here, from
+// geometry only (docs/contact.md lists every rule).
+//
+// Conventions:
+//   delta > 0 is penetration (Eq. 15: delta = r_a + r_b - L_sh).
+//   normal: unit, from b to a (from the wall into the fiber for walls), so a
+//     repulsive normal force on a is +F_n * normal.
+//   point: middle of the overlap zone along the normal,
+//     point = pa - normal (r_a - delta / 2); for equal radii the midpoint of
+//     the two axis points.
+//   s, t: parameters on a and b of the axis points used (t = 0 for walls).
+//   theta: acute angle between the axes in [0, pi/2] (fiber-fiber); for walls
+//     the angle between the element axis and the wall surface (plane) or the
+//     cylinder axis (inner cylinder).
+//   contact_length: L_c of Eqs. 18, 20 and 22 (0 for point-contact types).
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "fiberdem/contact/segment_distance.hpp"
+#include "fiberdem/contact/types.hpp"
+
+namespace fiberdem::contact {
+
+struct ContactGeometry {
+  ContactType type;
+  double delta;
+  Eigen::Vector3d normal;
+  Eigen::Vector3d point;
+  double s, t;
+  double theta;
+  double contact_length;
+};
+
+struct GeometryOptions {
+  // Fiber-fiber: cylinder_parallel (Eq. 18) applies when the acute angle is
+  // <= parallel_angle, the projections of the two cylinder parts overlap and
+  // both ends of that overlap penetrate (the whole L_c is in contact). 0.02
+  // rad: Eq. 21 is already within 6.4 % of F_n^max there, so the switch to
+  // the skewed law changes the force little when both closest points are
+  // inside; the line law covers side-by-side fibers whose closest points would
+  // otherwise sit at an end (a point law for a line contact).
+  double parallel_angle = 0.02;
+  // Walls: wall_parallel (Eq. 22) when the angle between the element axis and
+  // the wall (plane) or cylinder axis is <= wall_parallel_angle and both ends
+  // of the element penetrate; otherwise wall_end (Eq. 23) at the deeper end.
+  double wall_parallel_angle = 0.02;
+
+  // Empty when valid, else "contact.<key> = <value>: <rule>".
+  std::string validate() const;
+};
+
+// Element a (radius ra) against element b (radius rb); nullopt when delta <= 0.
+std::optional<ContactGeometry> element_contact(const Segment& a, double ra, const Segment& b,
+                                               double rb, const GeometryOptions& options);
+inline std::optional<ContactGeometry> element_contact(const Segment& a, double ra,
+                                                      const Segment& b, double rb) {
+  return element_contact(a, ra, b, rb, GeometryOptions{});
+}
+
+// Skewed L_c (Eq. 20): overlap length after turning b about the contact point
+// parallel to a from the acute side: b then covers [s La - t Lb, s La + (1-t) Lb]
+// of a's axis, so L_c = min(s La, t Lb) + min((1-s) La, (1-t) Lb).
+double skewed_contact_length(double s, double length_a, double t, double length_b);
+
+// Flat wall. normal must be unit length and point into the fiber side.
+struct Plane {
+  Eigen::Vector3d point, normal;
+};
+std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const Plane& w,
+                                             const GeometryOptions& options);
+inline std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const Plane& w) {
+  return plane_contact(a, ra, w, GeometryOptions{});
+}
+
+// Fibers inside a cylinder (container wall). axis_dir must be unit length.
+struct InnerCylinder {
+  Eigen::Vector3d axis_point, axis_dir;
+  double radius;
+};
+std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, double ra,
+                                                      const InnerCylinder& c,
+                                                      const GeometryOptions& options);
+inline std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, double ra,
+                                                             const InnerCylinder& c) {
+  return inner_cylinder_contact(a, ra, c, GeometryOptions{});
+}
+
+namespace detail {
+// A unit vector perpendicular to d (d != 0), chosen deterministically.
+Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& d);
+}  // namespace detail
+
+}  // namespace fiberdem::contact

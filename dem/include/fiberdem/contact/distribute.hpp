@@ -1,0 +1,26 @@
+#pragma once
+// Force distribution to the nodes of an element (paper Eqs. 11-14).
+//
+// A force F at `point` on element a = [p0, p1] goes to the nodes by the lever
+// rule, f0 = (1 - s) F, f1 = s F (Eqs. 11-14 with lambda1 = s L,
+// lambda2 = (1 - s) L). The lever rule carries the moment of F about p0 only
+// for the axis point c = p0 + s (p1 - p0); the rest, (point - c) x F (lever
+// arm from the axis to the surface point), goes to the nodes as torques
+// m0 = (1 - s) M, m1 = s M. Then f0 + f1 = F and
+// p0 x f0 + p1 x f1 + m0 + m1 = point x F exactly: total force and total
+// torque about any point are preserved.
+// For the partner b of a fiber pair call distribute(b, g.t, g.point, -force).
+#include <Eigen/Core>
+
+#include "fiberdem/contact/segment_distance.hpp"
+
+namespace fiberdem::contact {
+
+struct NodeLoads {
+  Eigen::Vector3d f0, f1, m0, m1;
+};
+
+NodeLoads distribute(const Segment& a, double s, const Eigen::Vector3d& point,
+                     const Eigen::Vector3d& force);
+
+}  // namespace fiberdem::contact

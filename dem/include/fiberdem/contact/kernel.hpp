@@ -1,0 +1,80 @@
+#pragma once
+// The contact kernel: one call evaluates normal law (Eqs. 16-23), normal
+// damping (Eq. 27), friction (Coulomb Eq. 24 or Mindlin Eqs. 25-26 with
+// tangential damping Eq. 28) and updates the contact's tangential history.
+// No heap allocation, no virtual or std::function dispatch: the engine calls
+// it ~1e10 times in a study.
+//
+// Conventions (docs/contact.md):
+//   v_rel = velocity of a's material point at the contact point minus b's
+//     (a wall's, for walls). v_n = v_rel . normal > 0 means separating.
+//   force_on_a = F_n normal + F_t; b receives -force_on_a.
+//   Friction opposes the relative tangential motion of a with respect to b.
+//   (Eq. 25 as printed adds +8 G* a v_t dt and then uses -mu F_n F_t1/|F_t1|,
+//   i.e. it stores the tangential displacement spring with the opposite sign;
+//   we store the force on a: F_t1 = R(F_t0) - K_t v_t dt.)
+#include <string>
+
+#include <Eigen/Core>
+
+#include "fiberdem/contact/contact_geometry.hpp"
+#include "fiberdem/contact/normal_laws.hpp"
+#include "fiberdem/contact/types.hpp"
+
+namespace fiberdem::contact {
+
+struct PairParams {
+  NormalLawParams normal;
+  TangentialModel tangential = TangentialModel::mindlin;
+  double e_star = 0.0;  // fiber_effective_modulus or wall_effective_modulus [Pa]
+  double g_star = 0.0;  // Eq. 26, see shear_effective_modulus [Pa]
+  double mu = 0.0;      // friction coefficient of this pair kind (ff or fw)
+  double beta_c = 0.0;  // contact damping, Eqs. 27-28
+
+  // Empty when valid, else "contact.<key> = <value>: <rule>".
+  std::string validate() const;
+};
+
+// Eq. 26: 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2 with G = E / (2 (1 + nu)).
+inline double shear_effective_modulus(double e1, double nu1, double e2, double nu2) {
+  const double g1 = e1 / (2.0 * (1.0 + nu1));
+  const double g2 = e2 / (2.0 * (1.0 + nu2));
+  return 1.0 / ((2.0 - nu1) / g1 + (2.0 - nu2) / g2);
+}
+
+// Mindlin tangential stiffness K_t = 8 G* a with a = sqrt(2 r delta) / 2
+// (Eqs. 25, 28).
+inline double mindlin_stiffness(double g_star, double r, double delta) {
+  return 8.0 * g_star * 0.5 * std::sqrt(2.0 * r * delta);
+}
+
+// Per-pair state carried from step to step (the engine keeps it per pair and
+// erases it when the contact opens). tangential_force is the elastic Mindlin
+// force on a (without damping).
+struct ContactHistory {
+  Eigen::Vector3d tangential_force = Eigen::Vector3d::Zero();
+};
+
+struct ContactResult {
+  Eigen::Vector3d force_on_a;  // normal + damping + tangential; b gets minus it
+  double normal_force;         // F_n incl. damping, clamped >= 0 (no attraction)
+  double tangential_force;     // |F_t|
+  bool sticking;               // |F_t| < mu F_n (static contact, paper Fig. 14)
+  double elastic_normal_force; // F_n of the law alone (before damping)
+};
+
+// Eq. 24. Zero tangential velocity gives zero force (direction undefined).
+Eigen::Vector3d coulomb_force(double mu, double normal_force, const Eigen::Vector3d& v_t);
+
+// The stored force carried into the plane perpendicular to normal with its
+// magnitude kept (zero if it is parallel to the normal).
+Eigen::Vector3d rotate_into_tangent_plane(const Eigen::Vector3d& f, const Eigen::Vector3d& normal);
+
+// r: fiber radius used by the laws (equal radii, as in the paper); m_eff: the
+// effective mass m* = m_a m_b / (m_a + m_b) of the two elements (m_a for a
+// wall), used in Eqs. 27 and 28; dt: time step.
+ContactResult evaluate_contact(const ContactGeometry& g, const PairParams& p, double r,
+                               double m_eff, const Eigen::Vector3d& v_rel, double dt,
+                               ContactHistory& h);
+
+}  // namespace fiberdem::contact

@@ -1,0 +1,15 @@
+// Lever-rule distribution of a contact force to the nodes (Eqs. 11-14).
+#include "fiberdem/contact/distribute.hpp"
+
+#include <Eigen/Geometry>
+
+namespace fiberdem::contact {
+
+NodeLoads distribute(const Segment& a, double s, const Eigen::Vector3d& point,
+                     const Eigen::Vector3d& force) {
+  const Eigen::Vector3d c = a.p0 + s * (a.p1 - a.p0);  // axis point of the contact
+  const Eigen::Vector3d moment = (point - c).cross(force);
+  return {(1.0 - s) * force, s * force, (1.0 - s) * moment, s * moment};
+}
+
+}  // namespace fiberdem::contact

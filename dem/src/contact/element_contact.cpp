@@ -1,0 +1,139 @@
+// Fiber-fiber contact geometry and type classification (paper Fig. 3).
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Geometry>
+
+#include "fiberdem/contact/contact_geometry.hpp"
+
+namespace fiberdem::contact {
+namespace {
+
+using Eigen::Vector3d;
+
+// Below this fraction of r_a + r_b the axis points are treated as coincident
+// and the normal falls back to the axis cross product (its limit).
+constexpr double coincident_fraction = 1e-12;
+
+double distance_to_segment(const Segment& b, const Vector3d& x) {
+  const double t = closest_parameter(b, x);
+  return (x - (b.p0 + t * (b.p1 - b.p0))).norm();
+}
+
+std::string check_angle(const char* key, double v) {
+  if (!(v >= 0.0 && v < 0.5 * 3.14159265358979323846)) {
+    std::ostringstream os;
+    os << "contact." << key << " = " << v << ": must be in [0, pi/2)";
+    return os.str();
+  }
+  return {};
+}
+
+}  // namespace
+
+namespace detail {
+Vector3d any_perpendicular(const Vector3d& d) {
+  // Cross with the coordinate axis least aligned with d: well conditioned.
+  Eigen::Index i = 0;
+  d.cwiseAbs().minCoeff(&i);
+  return d.cross(Vector3d::Unit(i)).normalized();
+}
+}  // namespace detail
+
+std::string GeometryOptions::validate() const {
+  std::string m = check_angle("parallel_angle", parallel_angle);
+  if (!m.empty()) return m;
+  return check_angle("wall_parallel_angle", wall_parallel_angle);
+}
+
+double skewed_contact_length(double s, double length_a, double t, double length_b) {
+  return std::min(s * length_a, t * length_b) +
+         std::min((1.0 - s) * length_a, (1.0 - t) * length_b);
+}
+
+std::optional<ContactGeometry> element_contact(const Segment& a, double ra, const Segment& b,
+                                               double rb, const GeometryOptions& options) {
+  const ClosestPoints cp = closest_points(a, b);
+  const double reach = ra + rb;
+  if (cp.distance >= reach) return std::nullopt;  // most candidates end here
+
+  const Vector3d da = a.p1 - a.p0;
+  const Vector3d db = b.p1 - b.p0;
+  const double la = da.norm();
+  const double lb = db.norm();
+  const Vector3d cross = da.cross(db);
+  const bool degenerate = cp.kind == SegmentCase::degenerate;
+  // atan2 keeps full accuracy near 0 and pi/2 (acos does not).
+  const double theta = degenerate ? 0.0 : std::atan2(cross.norm(), std::abs(da.dot(db)));
+
+  ContactGeometry g{};
+  g.theta = theta;
+  Vector3d pa = cp.pa;
+  Vector3d pb = cp.pb;
+  double dist = cp.distance;
+  bool classified = false;
+
+  // Line contact (Eq. 18): nearly parallel, overlapping cylinder parts, and
+  // the whole overlap penetrating. Contact point: middle of the overlap.
+  if (!degenerate && theta <= options.parallel_angle) {
+    const double aa = la * la;
+    const double u0 = (b.p0 - a.p0).dot(da) / aa;
+    const double u1 = (b.p1 - a.p0).dot(da) / aa;
+    const double lo = std::max(0.0, std::min(u0, u1));
+    const double hi = std::min(1.0, std::max(u0, u1));
+    if (hi > lo && distance_to_segment(b, a.p0 + lo * da) < reach &&
+        distance_to_segment(b, a.p0 + hi * da) < reach) {
+      g.s = 0.5 * (lo + hi);
+      pa = a.p0 + g.s * da;
+      g.t = closest_parameter(b, pa);
+      pb = b.p0 + g.t * db;
+      dist = (pa - pb).norm();
+      g.type = ContactType::cylinder_parallel;
+      g.contact_length = (hi - lo) * la;
+      classified = true;
+    }
+  }
+  if (!classified) {
+    g.s = cp.s;
+    g.t = cp.t;
+    g.contact_length = 0.0;
+    switch (cp.kind) {
+      case SegmentCase::side_side:
+      case SegmentCase::parallel:  // parallel but not all of the overlap inside
+        g.type = ContactType::cylinder_skewed;
+        g.contact_length = skewed_contact_length(cp.s, la, cp.t, lb);
+        break;
+      case SegmentCase::end_side:
+      case SegmentCase::side_end:
+        g.type = ContactType::hemisphere_cylinder;
+        break;
+      case SegmentCase::end_end:
+        g.type = ContactType::hemisphere_hemisphere;
+        break;
+      case SegmentCase::degenerate: {
+        // A point element is a sphere: the other's point decides.
+        const bool a_point = la <= lb;
+        const double other = a_point ? cp.t : cp.s;
+        g.type = (other == 0.0 || other == 1.0) ? ContactType::hemisphere_hemisphere
+                                                : ContactType::hemisphere_cylinder;
+        break;
+      }
+    }
+  }
+
+  g.delta = reach - dist;
+  if (!(g.delta > 0.0)) return std::nullopt;
+  if (dist > coincident_fraction * reach) {
+    g.normal = (pa - pb) / dist;
+  } else if (cross.squaredNorm() > 0.0 && !degenerate && theta > 0.0) {
+    g.normal = cross.normalized();  // axes cross: the limit of (pa - pb)/|pa - pb| up to sign
+  } else {
+    const Vector3d axis = la >= lb ? da : db;
+    g.normal = axis.squaredNorm() > 0.0 ? detail::any_perpendicular(axis) : Vector3d::UnitZ();
+  }
+  g.point = pa - (ra - 0.5 * g.delta) * g.normal;
+  return g;
+}
+
+}  // namespace fiberdem::contact

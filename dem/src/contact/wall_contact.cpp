@@ -1,0 +1,93 @@
+// Element-wall contact geometry: flat wall (plane, piston, bottom) and the
+// inside of a cylindrical container. Types wall_parallel (Eq. 22) and
+// wall_end (Eq. 23).
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "fiberdem/contact/contact_geometry.hpp"
+
+namespace fiberdem::contact {
+namespace {
+
+using Eigen::Vector3d;
+
+ContactGeometry finish(ContactType type, double delta, const Vector3d& normal,
+                       const Vector3d& axis_point, double ra, double s, double theta,
+                       double contact_length) {
+  ContactGeometry g{};
+  g.type = type;
+  g.delta = delta;
+  g.normal = normal;
+  g.point = axis_point - (ra - 0.5 * delta) * normal;  // middle of the overlap zone
+  g.s = s;
+  g.t = 0.0;
+  g.theta = theta;
+  g.contact_length = contact_length;
+  return g;
+}
+
+}  // namespace
+
+std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const Plane& w,
+                                             const GeometryOptions& options) {
+  const Vector3d d = a.p1 - a.p0;
+  const double h0 = (a.p0 - w.point).dot(w.normal);  // signed heights of the nodes
+  const double h1 = (a.p1 - w.point).dot(w.normal);
+  const double hn = d.dot(w.normal);
+  const double length = d.norm();
+  // Angle between the axis and the wall surface; atan2 is exact near 0.
+  const double phi = std::atan2(std::abs(hn), (d - hn * w.normal).norm());
+  const bool both_in = ra - h0 > 0.0 && ra - h1 > 0.0;
+  if (length > 0.0 && phi <= options.wall_parallel_angle && both_in) {
+    // Eq. 22: L_c is the cylinder length of the element; the overlap is the
+    // one at the middle (the mean over the element: h is linear in s).
+    return finish(ContactType::wall_parallel, ra - 0.5 * (h0 + h1), w.normal,
+                  a.p0 + 0.5 * d, ra, 0.5, phi, length);
+  }
+  // Eq. 23 at the deeper end (h is linear in s, so its minimum is at an end).
+  const bool first = h0 <= h1;
+  const double delta = ra - (first ? h0 : h1);
+  if (!(delta > 0.0)) return std::nullopt;
+  return finish(ContactType::wall_end, delta, w.normal, first ? a.p0 : a.p1, ra,
+                first ? 0.0 : 1.0, phi, 0.0);
+}
+
+std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, double ra,
+                                                      const InnerCylinder& c,
+                                                      const GeometryOptions& options) {
+  const Vector3d& u = c.axis_dir;
+  const auto radial = [&](const Vector3d& x) {  // from the axis to x, perpendicular to it
+    const Vector3d q = x - c.axis_point;
+    return Vector3d(q - q.dot(u) * u);
+  };
+  const Vector3d w0 = radial(a.p0);
+  const Vector3d w1 = radial(a.p1);
+  const double rho0 = w0.norm();
+  const double rho1 = w1.norm();
+  const Vector3d d = a.p1 - a.p0;
+  const double length = d.norm();
+  // Angle between the element axis and the cylinder axis.
+  const double phi = std::atan2(d.cross(u).norm(), std::abs(d.dot(u)));
+  const auto inward = [&](const Vector3d& wr, double rho) {
+    return rho > 0.0 ? Vector3d(-wr / rho) : detail::any_perpendicular(u);
+  };
+  const bool both_in = rho0 + ra - c.radius > 0.0 && rho1 + ra - c.radius > 0.0;
+  if (length > 0.0 && phi <= options.wall_parallel_angle && both_in) {
+    const Vector3d mid = a.p0 + 0.5 * d;
+    const Vector3d wm = radial(mid);
+    const double rho = wm.norm();
+    return finish(ContactType::wall_parallel, rho + ra - c.radius, inward(wm, rho), mid, ra, 0.5,
+                  phi, length);
+  }
+  // rho^2 is a convex quadratic in s: the deepest point is an end.
+  const bool first = rho0 >= rho1;
+  const double rho = first ? rho0 : rho1;
+  const double delta = rho + ra - c.radius;
+  if (!(delta > 0.0)) return std::nullopt;
+  return finish(ContactType::wall_end, delta, inward(first ? w0 : w1, rho), first ? a.p0 : a.p1,
+                ra, first ? 0.0 : 1.0, phi, 0.0);
+}
+
+}  // namespace fiberdem::contact

@@ -1,0 +1,230 @@
+// Contact geometry and type classification: fiber-fiber, plane, inner cylinder.
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "fiberdem/contact/contact_geometry.hpp"
+
+namespace fiberdem::contact {
+namespace {
+
+using Eigen::Vector3d;
+constexpr double pi = std::numbers::pi;
+constexpr double r = 1.2e-3;   // paper Table 1 fiber radius
+constexpr double len = 6e-3;   // element length of an 11-node 60 mm fiber
+// Round-off of mm-scale coordinates: 1e-15 m is a few ulps of 1e-2.
+constexpr double tol = 1e-15;
+constexpr double angle_tol = 1e-12;
+
+TEST(ElementContact, PerpendicularCrossingIsSkewedWithFullLength) {
+  const double delta = 1e-4;
+  const double h = 2 * r - delta;
+  const Segment a{{-len / 2, 0, 0}, {len / 2, 0, 0}};
+  const Segment b{{0, -len / 2, h}, {0, len / 2, h}};
+  const auto g = element_contact(a, r, b, r);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::cylinder_skewed);
+  EXPECT_NEAR(g->delta, delta, tol);
+  EXPECT_NEAR(g->theta, pi / 2, angle_tol);
+  EXPECT_TRUE(g->normal.isApprox(Vector3d(0, 0, -1), 1e-14));  // from b to a
+  EXPECT_TRUE(g->point.isApprox(Vector3d(0, 0, h / 2), 1e-12));
+  EXPECT_NEAR(g->s, 0.5, 1e-14);
+  EXPECT_NEAR(g->t, 0.5, 1e-14);
+  // Turning b about the point parallel to a: both halves overlap fully.
+  EXPECT_NEAR(g->contact_length, len, tol);
+}
+
+TEST(ElementContact, SkewedContactLengthByRotationAboutContactPoint) {
+  const double theta = 0.3;
+  const double h = 2 * r - 5e-5;
+  const Segment a{{0, 0, 0}, {len, 0, 0}};
+  const Vector3d c(len / 3, 0, h);
+  const Vector3d dir(std::cos(theta), std::sin(theta), 0);
+  const Segment b{c - 0.5 * len * dir, c + 0.5 * len * dir};
+  const auto g = element_contact(a, r, b, r);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::cylinder_skewed);
+  EXPECT_NEAR(g->theta, theta, angle_tol);
+  // Rotated b covers [len/3 - len/2, len/3 + len/2] on a = [0, len]:
+  // overlap = len/3 + len/2.
+  EXPECT_NEAR(g->contact_length, len / 3 + len / 2, 1e-14);
+  // Obtuse crossing gives the same acute angle and L_c.
+  const Segment b_rev{b.p1, b.p0};
+  const auto gr = element_contact(a, r, b_rev, r);
+  ASSERT_TRUE(gr);
+  EXPECT_NEAR(gr->theta, theta, angle_tol);
+  EXPECT_NEAR(gr->contact_length, g->contact_length, 1e-14);
+}
+
+TEST(ElementContact, SideBySideParallelUsesOverlapOfCylinderParts) {
+  const double delta = 2e-5;
+  const Segment a{{0, 0, 0}, {len, 0, 0}};
+  const Segment b{{2e-3, 2 * r - delta, 0}, {9e-3, 2 * r - delta, 0}};
+  const auto g = element_contact(a, r, b, r);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::cylinder_parallel);
+  EXPECT_NEAR(g->contact_length, 4e-3, tol);
+  EXPECT_NEAR(g->s, 4.0 / 6.0, 1e-14);  // middle of the overlap [2, 6] mm
+  EXPECT_NEAR(g->delta, delta, tol);
+  EXPECT_NEAR(g->theta, 0.0, angle_tol);
+  EXPECT_TRUE(g->normal.isApprox(Vector3d(0, -1, 0), 1e-14));
+}
+
+TEST(ElementContact, SlightlyTiltedStaysParallelWhileWholeOverlapPenetrates) {
+  const double tilt = 0.005;  // gap varies by len * tilt = 30 um along the overlap
+  const Segment a{{0, 0, 0}, {len, 0, 0}};
+  const Vector3d dir(std::cos(tilt), std::sin(tilt), 0);
+  const Vector3d mid(len / 2, 2 * r - 1e-4, 0);  // 100 um at the middle
+  const Segment b{mid - 0.5 * len * dir, mid + 0.5 * len * dir};
+  const auto g = element_contact(a, r, b, r);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::cylinder_parallel);
+  EXPECT_NEAR(g->s, 0.5, 1e-3);
+  EXPECT_NEAR(g->delta, 1e-4, 1e-7);  // overlap at the middle = mean overlap
+  // Shallower: the far end leaves contact -> classified by closest points.
+  const Vector3d mid2(len / 2, 2 * r - 1e-5, 0);
+  const Segment b2{mid2 - 0.5 * len * dir, mid2 + 0.5 * len * dir};
+  const auto g2 = element_contact(a, r, b2, r);
+  ASSERT_TRUE(g2);
+  EXPECT_NE(g2->type, ContactType::cylinder_parallel);
+  // Beyond the parallel angle: never parallel.
+  GeometryOptions narrow;
+  narrow.parallel_angle = 0.001;
+  const auto g3 = element_contact(a, r, b, r, narrow);
+  ASSERT_TRUE(g3);
+  EXPECT_NE(g3->type, ContactType::cylinder_parallel);
+}
+
+TEST(ElementContact, EndOnSideIsHemisphereCylinderAndEndOnEndIsHemisphereHemisphere) {
+  const Segment a{{0, 0, 0}, {len, 0, 0}};
+  const Segment b{{len / 2, 2 * r - 1e-4, 0}, {len / 2, 2 * r - 1e-4 + len, 0}};  // end on side
+  const auto g = element_contact(a, r, b, r);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::hemisphere_cylinder);
+  EXPECT_EQ(g->t, 0.0);
+  EXPECT_NEAR(g->delta, 1e-4, tol);
+  const Segment c{{len + 2 * r - 1e-4, 0, 0}, {2 * len, len, 0}};  // end on end
+  const auto h = element_contact(a, r, c, r);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->type, ContactType::hemisphere_hemisphere);
+  EXPECT_NEAR(h->delta, 1e-4, tol);
+  EXPECT_TRUE(h->normal.isApprox(Vector3d(-1, 0, 0), 1e-14));
+}
+
+TEST(ElementContact, SeparatedOrTouchingGivesNone) {
+  const Segment a{{0, 0, 0}, {len, 0, 0}};
+  EXPECT_FALSE(element_contact(a, r, Segment{{0, 3 * r, 0}, {len, 3 * r, 0}}, r));
+  EXPECT_FALSE(element_contact(a, r, Segment{{0, 0, 2 * r}, {0, len, 2 * r}}, r));  // delta = 0
+}
+
+TEST(ElementContact, CoincidentAxesGiveAUnitNormal) {
+  const Segment a{{-len / 2, 0, 0}, {len / 2, 0, 0}};
+  const auto g = element_contact(a, r, Segment{{0, -len / 2, 0}, {0, len / 2, 0}}, r);
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->normal.norm(), 1.0, 1e-14);
+  EXPECT_NEAR(std::abs(g->normal.z()), 1.0, 1e-14);  // the limit: along the axes' cross product
+  EXPECT_NEAR(g->delta, 2 * r, tol);
+  const auto c = element_contact(a, r, Segment{{0, 0, 0}, {len, 0, 0}}, r);  // collinear
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->normal.norm(), 1.0, 1e-14);
+  EXPECT_NEAR(c->normal.x(), 0.0, 1e-14);
+  EXPECT_EQ(c->type, ContactType::cylinder_parallel);
+}
+
+TEST(ElementContact, ZeroLengthElementIsASphere) {
+  const Segment p{{len / 2, 2 * r - 1e-4, 0}, {len / 2, 2 * r - 1e-4, 0}};
+  const auto g = element_contact(p, r, Segment{{0, 0, 0}, {len, 0, 0}}, r);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::hemisphere_cylinder);
+  EXPECT_NEAR(g->delta, 1e-4, tol);
+}
+
+TEST(PlaneContact, LyingFlatIsWallParallelWithCylinderLength) {
+  const Plane floor{{0, 0, 0}, {0, 0, 1}};
+  const double delta = 3e-5;
+  const Segment a{{0, 0, r - delta}, {len, 0, r - delta}};
+  const auto g = plane_contact(a, r, floor);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::wall_parallel);
+  EXPECT_NEAR(g->delta, delta, tol);
+  EXPECT_NEAR(g->contact_length, len, tol);
+  EXPECT_EQ(g->s, 0.5);
+  EXPECT_TRUE(g->normal.isApprox(Vector3d(0, 0, 1)));
+  EXPECT_TRUE(g->point.isApprox(Vector3d(len / 2, 0, -delta / 2), 1e-12));
+}
+
+TEST(PlaneContact, TiltClassification) {
+  const Plane floor{{0, 0, 0}, {0, 0, 1}};
+  // Tilt 0.01 rad <= 0.02 with both ends penetrating: parallel, mean overlap.
+  const double tilt = 0.01;
+  const double dz = len * std::sin(tilt);
+  const Segment a{{0, 0, r - 1e-4}, {len * std::cos(tilt), 0, r - 1e-4 + dz}};
+  const auto g = plane_contact(a, r, floor);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::wall_parallel);
+  EXPECT_NEAR(g->delta, 1e-4 - dz / 2, tol);
+  EXPECT_NEAR(g->theta, tilt, angle_tol);
+  // Tilt 0.1 rad: end contact at the lower end.
+  const Segment b{{0, 0, r - 1e-4}, {len * std::cos(0.1), 0, r - 1e-4 + len * std::sin(0.1)}};
+  const auto h = plane_contact(b, r, floor);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->type, ContactType::wall_end);
+  EXPECT_EQ(h->s, 0.0);
+  EXPECT_NEAR(h->delta, 1e-4, tol);
+  const auto hr = plane_contact(Segment{b.p1, b.p0}, r, floor);
+  ASSERT_TRUE(hr);
+  EXPECT_EQ(hr->s, 1.0);
+  // Above the wall: none. Pushed through: finite overlap beyond r.
+  EXPECT_FALSE(plane_contact(Segment{{0, 0, r}, {len, 0, 2 * r}}, r, floor));
+  const auto deep = plane_contact(Segment{{0, 0, -r}, {len, 0, -r}}, r, floor);
+  ASSERT_TRUE(deep);
+  EXPECT_NEAR(deep->delta, 2 * r, tol);
+  // Piston: normal pointing down.
+  const Plane piston{{0, 0, 0.05}, {0, 0, -1}};
+  const auto p = plane_contact(Segment{{0, 0, 0.05 - r + 1e-5}, {0, 0.001, 0.04}}, r, piston);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->type, ContactType::wall_end);
+  EXPECT_NEAR(p->delta, 1e-5, 1e-14);
+}
+
+TEST(InnerCylinderContact, VerticalElementAtTheWallIsParallel) {
+  const InnerCylinder c{{0, 0, 0}, {0, 0, 1}, 0.04};
+  const double delta = 2e-5;
+  const double rho = 0.04 - r + delta;
+  const Vector3d radial = Vector3d(1, 1, 0).normalized();
+  const Segment a{rho * radial, rho * radial + Vector3d(0, 0, len)};
+  const auto g = inner_cylinder_contact(a, r, c);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::wall_parallel);
+  EXPECT_NEAR(g->delta, delta, 1e-14);
+  EXPECT_NEAR(g->contact_length, len, tol);
+  EXPECT_TRUE(g->normal.isApprox(-radial, 1e-12));  // from the wall into the fiber
+}
+
+TEST(InnerCylinderContact, HorizontalChordTouchesWithItsOuterEnd) {
+  const InnerCylinder c{{0, 0, 0}, {0, 0, 1}, 0.04};
+  // Radial element pointing outwards: the outer end is deepest.
+  const double rho1 = 0.04 - r + 5e-5;
+  const Segment a{{rho1 - len, 0, 0.01}, {rho1, 0, 0.01}};
+  const auto g = inner_cylinder_contact(a, r, c);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->type, ContactType::wall_end);
+  EXPECT_EQ(g->s, 1.0);
+  EXPECT_NEAR(g->delta, 5e-5, 1e-14);
+  EXPECT_TRUE(g->normal.isApprox(Vector3d(-1, 0, 0), 1e-12));
+  EXPECT_NEAR(g->theta, pi / 2, angle_tol);
+  // Well inside: none.
+  EXPECT_FALSE(inner_cylinder_contact(Segment{{0, 0, 0}, {0.01, 0, 0}}, r, c));
+}
+
+TEST(GeometryOptions, ValidateNamesKeyAndRule) {
+  GeometryOptions o;
+  EXPECT_TRUE(o.validate().empty());
+  o.parallel_angle = -0.1;
+  EXPECT_NE(o.validate().find("contact.parallel_angle = -0.1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fiberdem::contact
