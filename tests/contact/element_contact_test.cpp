@@ -1,6 +1,9 @@
 // Contact geometry and type classification: fiber-fiber, plane, inner cylinder.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <functional>
+#include <random>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -217,6 +220,109 @@ TEST(InnerCylinderContact, HorizontalChordTouchesWithItsOuterEnd) {
   EXPECT_NEAR(g->theta, pi / 2, angle_tol);
   // Well inside: none.
   EXPECT_FALSE(inner_cylinder_contact(Segment{{0, 0, 0}, {0.01, 0, 0}}, r, c));
+}
+
+// Brute force: the overlap is the largest over the axis of (reach - distance
+// to the partner), sampled densely (convex distance: 20001 samples, error
+// <= (L / 20000)^2 / (2 d) ~ 1e-13 m at these sizes, or L / 20000 near d = 0).
+double sampled_max_overlap(const Segment& a, double reach,
+                           const std::function<double(const Vector3d&)>& dist) {
+  double best = -1e300;
+  for (int i = 0; i <= 20000; ++i) {
+    best = std::max(best, reach - dist(a.p0 + (i / 20000.0) * (a.p1 - a.p0)));
+  }
+  return best;
+}
+
+TEST(ElementContact, RandomNearPairsAgreeWithSampledOverlap) {
+  std::mt19937_64 rng(99);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int types[contact_type_count] = {};
+  for (int i = 0; i < 3000; ++i) {
+    const auto seg = [&](const Vector3d& c, double l) {
+      const Vector3d d = Vector3d(n(rng), n(rng), n(rng)).normalized() * (0.5 * l);
+      return Segment{c - d, c + d};
+    };
+    const Segment a = seg(Vector3d::Zero(), len);
+    Segment b = seg(Vector3d(u(rng), u(rng), u(rng)) * 4e-3, len * (0.5 + 0.5 * (u(rng) + 1)));
+    if (i % 4 == 1) {  // nearly parallel neighbours
+      const Vector3d off = Vector3d(u(rng), u(rng), u(rng)) * 2.5e-3;
+      const double tilt = 0.03 * (u(rng) + 1.0) / 2.0;
+      const Vector3d d = (a.p1 - a.p0).normalized();
+      const Vector3d dir = Eigen::AngleAxisd(tilt, detail::any_perpendicular(d)) * d;
+      b = {off - 0.4 * len * dir, off + 0.6 * len * dir};
+    }
+    const auto g = element_contact(a, r, b, r);
+    const auto dist = [&](const Vector3d& x) {
+      const double t = closest_parameter(b, x);
+      return (x - (b.p0 + t * (b.p1 - b.p0))).norm();
+    };
+    const double ref = sampled_max_overlap(a, 2 * r, dist);
+    // Sampling error bound near d ~ 0 (cone): L / 20000 = 3e-7 m.
+    constexpr double sample_tol = 3e-7;
+    if (!g) {
+      EXPECT_LT(ref, sample_tol) << i;
+      continue;
+    }
+    ++types[static_cast<int>(g->type)];
+    EXPECT_NEAR(g->normal.norm(), 1.0, 1e-14);
+    EXPECT_GT(g->delta, 0.0);
+    EXPECT_GE(g->theta, 0.0);
+    EXPECT_LE(g->theta, pi / 2 + 1e-15);
+    // The geometry is the one at (s, t): delta = reach - |a(s) - b(t)|.
+    const Vector3d pa = a.p0 + g->s * (a.p1 - a.p0);
+    const Vector3d pb = b.p0 + g->t * (b.p1 - b.p0);
+    EXPECT_NEAR(g->delta, 2 * r - (pa - pb).norm(), 1e-15) << i;
+    if (g->type == ContactType::cylinder_parallel) {
+      // Mean overlap: never more than the maximum overlap.
+      EXPECT_LE(g->delta, ref + sample_tol) << i;
+    } else {
+      EXPECT_NEAR(g->delta, ref, sample_tol) << i;
+      EXPECT_NEAR(g->normal.dot(pa - pb), (pa - pb).norm(), 1e-15) << i;  // from b to a
+    }
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_GT(types[k], 0) << to_string(static_cast<ContactType>(k));
+}
+
+TEST(WallContact, RandomElementsAgreeWithSampledOverlap) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Plane floor{{0, 0, 0}, Vector3d(0.1, -0.2, 1).normalized()};
+  const InnerCylinder can{{0, 0, 0}, {0, 0, 1}, 0.04};
+  for (int i = 0; i < 2000; ++i) {
+    const Vector3d d = Vector3d(n(rng), n(rng), n(rng)).normalized() * (0.5 * len);
+    const Vector3d c1 = floor.normal * (2e-3 * u(rng));
+    const Segment a{c1 - d, c1 + d};
+    const auto g = plane_contact(a, r, floor);
+    const double ref = sampled_max_overlap(a, r, [&](const Vector3d& x) {
+      return (x - floor.point).dot(floor.normal);
+    });
+    if (!g) {
+      EXPECT_LE(ref, 0.0) << i;
+    } else if (g->type == ContactType::wall_end) {
+      EXPECT_NEAR(g->delta, ref, 1e-15) << i;  // extremes of a linear function: exact ends
+    } else {
+      EXPECT_LE(g->delta, ref + 1e-15);
+    }
+    const Vector3d c2(0.04 * (0.9 + 0.1 * u(rng)), 0, 0.02 * u(rng));
+    const Segment b{c2 - d, c2 + d};
+    const auto gc = inner_cylinder_contact(b, r, can);
+    const double refc = sampled_max_overlap(b, r, [&](const Vector3d& x) {
+      return can.radius - std::hypot(x.x(), x.y());
+    });
+    if (!gc) {
+      EXPECT_LE(refc, 0.0) << i;
+    } else {
+      EXPECT_NEAR(gc->normal.norm(), 1.0, 1e-14);
+      if (gc->type == ContactType::wall_end) {
+        EXPECT_NEAR(gc->delta, refc, 1e-15) << i;  // convex rho^2: maximum at an end
+      } else {
+        EXPECT_LE(gc->delta, refc + 1e-15);
+      }
+    }
+  }
 }
 
 TEST(GeometryOptions, ValidateNamesKeyAndRule) {
