@@ -23,9 +23,10 @@ struct Pair {
   Segment a, b;
 };
 
-// Random element pairs whose centres lie within a cube of side `box`: with
-// box = 8 mm about a third touch (the neighbour list's candidates are
-// similarly near; most are not in contact).
+// Random element pairs (6 mm long, random directions) whose centres lie
+// within a cube of side `box`: 57 % touch at box = 8 mm, 10 % at 16 mm (a
+// Verlet list with a 1-2 mm skin yields candidates between these; most are
+// not in contact).
 std::vector<Pair> random_pairs(double box, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -52,7 +53,7 @@ PairParams params() {
 }
 
 void BM_CandidatePair(benchmark::State& state) {
-  const auto pairs = random_pairs(8e-3, 1);
+  const auto pairs = random_pairs(static_cast<double>(state.range(0)) * 1e-3, 1);
   std::size_t in_contact = 0;
   for (const auto& p : pairs) in_contact += element_contact(p.a, r, p.b, r).has_value();
   std::size_t i = 0;
@@ -66,7 +67,7 @@ void BM_CandidatePair(benchmark::State& state) {
       static_cast<double>(in_contact) / static_cast<double>(n_pairs);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_CandidatePair);
+BENCHMARK(BM_CandidatePair)->Arg(8)->Arg(16)->ArgName("box_mm");
 
 // Active contacts only: geometries precomputed, one Mindlin step each.
 void BM_EvaluateContact(benchmark::State& state) {
