@@ -1,0 +1,179 @@
+#include "commands.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "fiberdem/io/output.hpp"
+#include "fiberdem/io/scene_io.hpp"
+#include "fiberdem/runner.hpp"
+#include "fiberdem/simulation.hpp"
+#include "fiberdem/verify.hpp"
+
+namespace fiberdem::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM only
+extern "C" void on_signal(int) { g_stop.store(true); }
+}  // namespace
+
+int cmd_run(const std::string& scene_file, const std::string& out,
+            const std::vector<std::string>& sets, int threads, bool force, bool quiet) {
+  const Scene scene = load_scene(scene_file, sets);
+  RunOptions opt;
+  opt.out_dir = out.empty() ? fs::path("out") / fs::path(scene_file).stem() : fs::path(out);
+  opt.force = force;
+  opt.threads = threads;
+  opt.progress = !quiet;
+  opt.stop_flag = &g_stop;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const RunSummary s = run_scene(scene, opt);
+  std::printf("%s: %s (%s), %lld steps, t = %.6g s, wall %.3g s, %.1f ns/node-step\n",
+              to_string(s.status).c_str(), s.message.c_str(), s.termination.c_str(),
+              static_cast<long long>(s.steps), s.simulated_time, s.wall_time, s.ns_per_node_step);
+  std::printf("results: %s (summary.json, timeseries.csv, nodes.csv, fibers.pvd)\n",
+              opt.out_dir.string().c_str());
+  if (s.status == RunStatus::failure) {
+    std::fprintf(stderr, "error: %s\n", s.message.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+int cmd_check(const std::string& scene_file, const std::vector<std::string>& sets) {
+  const Scene scene = load_scene(scene_file, sets);
+  Simulation sim(scene);
+  const double dtc = sim.critical_time_step();
+  std::size_t nodes = sim.nodes().size(), bonds = sim.bond_count();
+  double mass = 0.0;
+  for (double m : sim.nodes().mass) mass += m;
+  std::printf("scene: %s\n", scene.source.c_str());
+  std::printf("fibers: %zu, nodes: %zu, bonds (elements): %zu, total mass: %.6g kg\n",
+              sim.fibers().size(), nodes, bonds, mass);
+  for (std::size_t f = 0; f < sim.fibers().size() && f < 3; ++f) {
+    const auto& r = sim.fibers()[f];
+    const auto& p = sim.params_of_bond(r.first_bond);
+    std::printf("fiber %zu: N_n = %u, r = %.4g m, l_b = %.6g m, node mass %.4g kg (end %.4g kg), "
+                "inertia %.4g kg m^2\n",
+                f, r.nodes, r.radius, r.rest_length, sim.nodes().mass[r.first_node + 1],
+                sim.nodes().mass[r.first_node], sim.nodes().inertia[r.first_node + 1]);
+    std::printf("  bond stiffness: K_n = %.4g N/m, K_t = %.4g N/m, K_twist = %.4g N m, K_bend = %.4g N m\n",
+                p.kn, p.kt, p.ktwist, p.kbend);
+  }
+  if (sim.fibers().size() > 3) std::printf("(%zu more fibers)\n", sim.fibers().size() - 3);
+  const double steps = scene.duration / scene.dt;
+  std::printf("dt = %.4g s, critical estimate %.4g s, ratio %.3f\n", scene.dt, dtc, scene.dt / dtc);
+  std::printf("duration %.6g s -> %.0f steps\n", scene.duration, steps);
+  // State: per node 7 Vec3 + 4 doubles + id; per bond state + loads + params index.
+  const double bytes = static_cast<double>(nodes) * (7 * 24 + 4 * 8 + 4) +
+                       static_cast<double>(bonds) * (3 * 24 + 8 + 3 * 24 + 8);
+  std::printf("memory estimate: %.3g MB (fibers; contacts add ~200 B per candidate pair)\n",
+              bytes / 1e6);
+  // Runtime estimate at the 100 ns per node-step target of a bare fiber.
+  std::printf("runtime estimate: %.3g s at 100 ns/node-step (more with contacts)\n",
+              steps * static_cast<double>(nodes) * 1e-7);
+  int warnings = 0;
+  if (scene.dt > 0.9 * dtc) {
+    std::printf("warning: dt is %.2f x the critical estimate (> 0.9): risk of instability\n",
+                scene.dt / dtc);
+    ++warnings;
+  }
+  try {
+    validate_time_step(scene, dtc);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  std::printf("check: OK (%d warning%s)\n", warnings, warnings == 1 ? "" : "s");
+  return 0;
+}
+
+int cmd_verify(const std::vector<std::string>& names, const std::string& json,
+               const std::string& out, int threads) {
+  std::vector<verify::Case> all = verify::model_cases();
+  for (auto&& v : {verify::contact_cases(), verify::fem_cases()})
+    all.insert(all.end(), v.begin(), v.end());
+  for (const auto& n : names) {
+    if (std::none_of(all.begin(), all.end(), [&](const auto& c) { return c.name == n; })) {
+      std::fprintf(stderr, "error: unknown verification case '%s'; known:", n.c_str());
+      for (const auto& c : all) std::fprintf(stderr, " %s", c.name.c_str());
+      std::fprintf(stderr, "\n");
+      return 2;
+    }
+  }
+  verify::Context ctx;
+  ctx.out_dir = out;
+  ctx.data_dir = fs::path(FIBERDEM_SOURCE_DIR) / "data";
+  ctx.threads = threads;
+  std::vector<verify::Row> rows;
+  for (const auto& c : all) {
+    if (!names.empty() && std::find(names.begin(), names.end(), c.name) == names.end()) continue;
+    std::fprintf(stderr, "verify: %s: %s\n", c.name.c_str(), c.description.c_str());
+    auto r = c.run(ctx);
+    rows.insert(rows.end(), r.begin(), r.end());
+  }
+  std::printf("%-22s %-44s %14s %14s %10s %s\n", "case", "metric", "value", "reference",
+              "tolerance", "pass");
+  int failed = 0;
+  nlohmann::json j;
+  j["cases"] = nlohmann::json::array();
+  for (const auto& r : rows) {
+    std::printf("%-22s %-44s %14.7g %14.7g %9.3g%s %s\n", r.case_name.c_str(), r.metric.c_str(),
+                r.value, r.reference, r.tolerance, r.relative ? "r" : "a", r.pass ? "yes" : "NO");
+    failed += r.pass ? 0 : 1;
+    j["cases"].push_back({{"case", r.case_name},
+                          {"metric", r.metric},
+                          {"value", r.value},
+                          {"reference", r.reference},
+                          {"tolerance", r.tolerance},
+                          {"tolerance_kind", r.relative ? "relative" : "absolute"},
+                          {"pass", r.pass}});
+  }
+  std::printf("%zu checks, %d failed (tolerance: r = relative, a = absolute)\n", rows.size(), failed);
+  if (!json.empty()) write_file_atomic(json, j.dump(2) + "\n");
+  // Plot of the cantilever case (paper Fig. 2b) when its CSV exists.
+  const fs::path csv = fs::path(out) / "cantilever.csv";
+  if (fs::exists(csv) && fs::exists(FIBERDEM_PYTHON)) {
+    const std::string cmd = std::string(FIBERDEM_PYTHON) + " " + FIBERDEM_SOURCE_DIR +
+                            "/scripts/plot_cantilever.py " + csv.string() + " " +
+                            (fs::path(out) / "cantilever.png").string();
+    if (std::system(cmd.c_str()) == 0)
+      std::printf("plot: %s\n", (fs::path(out) / "cantilever.png").string().c_str());
+  }
+  return failed ? 1 : 0;
+}
+
+int cmd_fem(int argc, char** argv) {
+  // Dispatch to the deal.II reference executable next to this one.
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  fs::path dir = n > 0 ? fs::path(std::string(self, static_cast<std::size_t>(n))).parent_path()
+                       : fs::path(".");
+  const fs::path exe = dir / "fiberdem-fem";
+  if (!fs::exists(exe)) {
+    std::fprintf(stderr, "error: %s not found (build with -DFIBERDEM_BUILD_FEM=ON)\n",
+                 exe.string().c_str());
+    return 2;
+  }
+  std::vector<char*> args;
+  std::string exe_s = exe.string();
+  args.push_back(exe_s.data());
+  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  execv(exe_s.c_str(), args.data());
+  std::perror("execv fiberdem-fem");
+  return 2;
+}
+
+}  // namespace fiberdem::app

@@ -1,0 +1,15 @@
+#pragma once
+// The subcommands of the fiberdem executable; each returns the exit code
+// (0 success, 1 failed run or verification, 2 bad input).
+#include <string>
+#include <vector>
+
+namespace fiberdem::app {
+int cmd_run(const std::string& scene, const std::string& out, const std::vector<std::string>& sets,
+            int threads, bool force, bool quiet);
+int cmd_check(const std::string& scene, const std::vector<std::string>& sets);
+int cmd_verify(const std::vector<std::string>& cases, const std::string& json,
+               const std::string& out, int threads);
+int cmd_bench(const std::vector<std::string>& cases, const std::string& json, int reps);
+int cmd_fem(int argc, char** argv);
+}  // namespace fiberdem::app

@@ -1,0 +1,50 @@
+#pragma once
+// Run output: time-series CSV, nodes.csv, VTK PolyData snapshots (+ .pvd
+// index), summary.json. Files are written to a temporary name and renamed,
+// so a reader never sees half a file.
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "fiberdem/simulation.hpp"
+
+namespace fiberdem {
+
+// Write `content` to `path` atomically (temporary file in the same folder, rename).
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+// Prepare an output directory: refuse an existing non-empty one unless force.
+// Throws InputError when refused.
+void prepare_output_dir(const std::filesystem::path& dir, bool force);
+
+class TimeSeriesWriter {
+ public:
+  TimeSeriesWriter(const std::filesystem::path& file, std::vector<std::string> columns);
+  void row(const std::vector<double>& values);
+  void flush() { out_.flush(); }
+ private:
+  std::ofstream out_;
+  std::size_t ncol_;
+};
+
+// nodes.csv: fiber,node,x,y,z
+void write_nodes_csv(const Simulation& sim, const std::filesystem::path& file);
+
+// VTK PolyData of the fibers as polylines with point data radius, and the
+// element force magnitude per cell when given. Adds an entry to the .pvd.
+class VtkSeries {
+ public:
+  VtkSeries(std::filesystem::path dir, std::string stem);
+  void write(const Simulation& sim);
+  void finish();  // rewrite the .pvd index
+  std::size_t count() const { return entries_.size(); }
+ private:
+  std::filesystem::path dir_;
+  std::string stem_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+std::string to_string(RunStatus s);
+
+}  // namespace fiberdem

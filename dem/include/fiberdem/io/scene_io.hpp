@@ -1,0 +1,31 @@
+#pragma once
+// Scene files (TOML) -> validated Scene. Every rule violation is reported as
+// InputError naming the file, line, key and the broken rule; nothing is
+// written by the parser.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fiberdem/model/scene.hpp"
+
+namespace fiberdem {
+
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// overrides: "key.path=value" strings from --set (value in TOML syntax, e.g.
+// simulation.dt=1e-5, fibers.0.nodes=21, contact.tangential_model="coulomb";
+// a bare word is taken as a string).
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+Scene parse_scene(const std::string& text, const std::string& source_name,
+                  const std::vector<std::string>& overrides = {});
+
+// Checks that need the built state (critical time step): throws InputError.
+void validate_time_step(const Scene& scene, double critical_dt);
+
+// Levenshtein-nearest candidate, or empty when nothing is close.
+std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates);
+
+}  // namespace fiberdem

@@ -1,0 +1,124 @@
+#pragma once
+// The validated description of a simulation: what the scene file says, in SI
+// units, after defaults. Built by io/scene_parser (from TOML) or directly in
+// code (tests, verification cases, calibration). Nothing here runs.
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fiberdem/contact/normal_laws.hpp"
+#include "fiberdem/contact/types.hpp"
+
+namespace fiberdem {
+
+struct Material {
+  std::string name;
+  double density = 1157.5;           // kg/m^3
+  double youngs = 6.35e6;            // E_c, contact modulus (Pa)
+  double bond_youngs = 6.35e6;       // E_b, bond modulus (Pa); defaults to youngs in files
+  double poisson = 0.3;              // nu (also nu_b of the bonds)
+  double bond_damping = 0.0;         // beta_b, Eqs. 7-10
+  double contact_damping = 0.0;      // beta_c, Eqs. 27-28
+};
+
+// How a node's rotational inertia is chosen (docs/model.md).
+enum class NodeInertia : std::uint8_t { rod, sphere };
+
+struct FixedNode {
+  int fiber = 0;
+  int node = 0;
+  bool translation = true;
+  bool rotation = true;
+};
+
+struct NodeLoad {
+  int fiber = 0;
+  int node = 0;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   // N, dead load (global frame)
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // N m
+  double ramp_time = 0.0;  // s; linear ramp from 0 to full over this time
+};
+
+struct FiberSpec {
+  int material = 0;                     // index into Scene::materials
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();      // tip (hemisphere pole) at start
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX(); // unit
+  double length = 0.06;                 // L, tip to tip (m)
+  double radius = 1.2e-3;               // r (m)
+  int nodes = 11;                       // N_n
+  // Optional explicit node positions (packings); when set, start/direction/
+  // length only describe the rest state: rest bond lengths come from length.
+  std::vector<Eigen::Vector3d> positions;
+};
+
+struct StopCriteria {
+  double kinetic_energy_below = 0.0;  // J; 0 disables
+  double max_force_below = 0.0;       // N, largest unbalanced node force; 0 disables
+  double min_time = 0.0;              // s, do not stop before this time
+  int check_interval = 1000;          // steps
+};
+
+struct OutputOptions {
+  double interval = 0.0;             // s between time-series rows; 0: only the end
+  double vtk_interval = 0.0;         // s between VTK snapshots; 0: only the end
+  double checkpoint_interval = 0.0;  // s between checkpoints; 0: only the end
+  bool vtk = true;
+};
+
+// Fiber-fiber contact and the laws shared with walls (paper Section 3).
+struct ContactOptions {
+  bool fiber_fiber = false;  // search fiber-fiber contacts (incl. self-contact)
+  contact::NormalLawParams normal;  // kappa, alpha, geometry-dependent | simplified
+  contact::TangentialModel tangential = contact::TangentialModel::mindlin;
+  double mu_ff = 1.4;  // fiber-fiber friction
+  double mu_fw = 0.6;  // default fiber-wall friction (a wall may override)
+  double skin = 0.0;   // Verlet skin (m); 0 = automatic (0.25 r)
+  double max_overlap_ratio = 0.5;  // blow-up guard: overlap > ratio * r stops the run
+};
+
+// One segment of a prescribed wall motion along the wall's travel axis.
+struct MotionSegment {
+  double velocity = 0.0;          // m/s along the travel axis (0 = hold)
+  double duration = 0.0;          // s; 0 = no time limit
+  std::optional<double> until_position;  // stop when the position passes this (m)
+  std::optional<double> until_force;     // stop when the wall's normal force exceeds (N)
+};
+
+struct Wall {
+  std::string name;
+  enum class Kind { plane, cylinder } kind = Kind::plane;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    // plane: a point; cylinder: on the axis
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // plane: into the fibers; cylinder: axis
+  double radius = 0.0;                                // cylinder inner radius
+  double youngs = 3.2e9;
+  double poisson = 0.3;
+  std::optional<double> friction;  // default ContactOptions::mu_fw
+  Eigen::Vector3d travel_axis = Eigen::Vector3d::UnitZ();  // motion direction (+velocity)
+  std::vector<MotionSegment> motion;  // planes only; position = point . travel_axis
+};
+
+struct Scene {
+  std::string source;  // file the scene came from (for messages)
+  std::vector<Material> materials;
+  std::vector<FiberSpec> fibers;
+  std::vector<FixedNode> fixed;
+  std::vector<NodeLoad> loads;
+
+  double dt = 6e-6;        // s
+  double duration = 0.0;   // s; the run ends at this time (or a stop criterion)
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+  double global_damping = 0.0;  // 1/s, numerical viscous damping -c m v (off by default)
+  bool allow_unstable_dt = false;
+  NodeInertia node_inertia = NodeInertia::rod;
+  StopCriteria stop;
+  OutputOptions output;
+  ContactOptions contact;
+  std::vector<Wall> walls;
+  int threads = 1;
+  std::uint64_t seed = 1;
+  bool has_contacts() const { return contact.fiber_fiber || !walls.empty(); }
+};
+
+}  // namespace fiberdem

@@ -1,0 +1,29 @@
+#pragma once
+// `fiberdem run`: a Simulation with its output (time series, VTK, nodes.csv,
+// summary.json), progress on stderr and clean interruption.
+#include <atomic>
+#include <filesystem>
+#include <string>
+
+#include "fiberdem/model/scene.hpp"
+#include "fiberdem/simulation.hpp"
+
+namespace fiberdem {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  bool force = false;
+  int threads = 0;          // 0: the scene's value
+  bool progress = true;     // progress line(s) on stderr
+  const std::atomic<bool>* stop_flag = nullptr;
+};
+
+// Column names and current values of the time series (base + contact system).
+std::vector<std::string> timeseries_columns(const Simulation& sim);
+std::vector<double> timeseries_values(const Simulation& sim);
+
+// Validates (time step), creates the output directory, runs, writes results.
+// Throws InputError for bad input before anything is written.
+RunSummary run_scene(const Scene& scene, const RunOptions& opt);
+
+}  // namespace fiberdem

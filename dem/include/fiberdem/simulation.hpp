@@ -1,0 +1,125 @@
+#pragma once
+// A running simulation: the state built from a Scene and the time loop.
+// Step order (style.md): prescribed motion -> (neighbor candidates -> contact
+// geometry -> laws) -> bonds -> external loads -> integration -> observers.
+// A scene pays only for what it contains: no walls, no contact search unless
+// the scene asks for them.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fiberdem/model/bond.hpp"
+#include "fiberdem/model/fiber_state.hpp"
+#include "fiberdem/model/scene.hpp"
+
+namespace fiberdem {
+
+struct Energies {
+  double kinetic_translational = 0.0;
+  double kinetic_rotational = 0.0;
+  double bond_elastic = 0.0;
+  double contact_elastic = 0.0;
+  double kinetic() const { return kinetic_translational + kinetic_rotational; }
+};
+
+enum class RunStatus { success, failure, interrupted };
+
+struct RunSummary {
+  RunStatus status = RunStatus::success;
+  std::string termination;  // "duration", "kinetic_energy", "max_force", "blow-up", "signal"
+  std::string message;
+  std::int64_t steps = 0;
+  double simulated_time = 0.0;
+  double wall_time = 0.0;
+  double ns_per_node_step = 0.0;
+};
+
+class ContactSystem;  // dem/src/engine: contacts and walls, only when the scene has them
+
+class Simulation {
+ public:
+  explicit Simulation(const Scene& scene);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  // One velocity-Verlet step of dt.
+  void step();
+
+  // Callback after a step; return false to stop the run (status interrupted).
+  using StepHook = std::function<bool(const Simulation&)>;
+  // Run until the scene's duration or stop criterion; `hook` is called every
+  // step (keep it cheap); `stop_flag` (e.g. set by a signal) ends the run.
+  RunSummary run(const StepHook& hook = {}, const std::atomic<bool>* stop_flag = nullptr);
+
+  const Scene& scene() const { return scene_; }
+  const NodeArrays& nodes() const { return nodes_; }
+  NodeArrays& nodes() { return nodes_; }
+  const std::vector<FiberRange>& fibers() const { return fibers_; }
+  const std::vector<BondState>& bond_states() const { return bonds_; }
+  std::vector<BondState>& bond_states() { return bonds_; }
+  const std::vector<BondParams>& bond_params() const { return bond_params_; }
+  std::size_t bond_count() const { return bond_node0_.size(); }
+  std::uint32_t bond_node0(std::size_t b) const { return bond_node0_[b]; }
+  const BondParams& params_of_bond(std::size_t b) const { return bond_params_[bond_param_index_[b]]; }
+
+  double time() const { return time_; }
+  std::int64_t step_count() const { return steps_; }
+  void set_time(double t, std::int64_t steps) { time_ = t; steps_ = steps; }
+  double dt() const { return dt_; }
+  void set_dt(double dt) { dt_ = dt; }
+
+  Energies energies() const;
+  double max_unbalanced_force() const;  // largest |F| on a free node in the last step
+  // Node index of (fiber, node); node < 0 counts from the end (-1 = last).
+  std::uint32_t node_index(int fiber, int node) const;
+
+  // Critical time step estimate of the bonded fibers (2 / omega_max of the
+  // linearized straight-fiber system, per fiber type), and of contacts when present.
+  double critical_time_step() const;
+
+  ContactSystem* contacts() { return contacts_.get(); }
+  const ContactSystem* contacts() const { return contacts_.get(); }
+  void set_threads(int n) { threads_ = n; }
+  int threads() const { return threads_; }
+
+ private:
+  void compute_forces();
+  void apply_bonds();
+  void apply_external();
+  bool stop_criterion_met(std::string& which) const;
+  std::string blow_up_diagnostic() const;
+
+  Scene scene_;
+  NodeArrays nodes_;
+  std::vector<FiberRange> fibers_;
+  std::vector<std::uint32_t> bond_node0_;
+  std::vector<std::uint32_t> bond_param_index_;
+  std::vector<BondParams> bond_params_;
+  std::vector<BondState> bonds_;
+  std::vector<BondLoad> bond_loads_;
+  std::vector<std::uint8_t> fixed_rot_;  // per node
+  std::vector<std::uint8_t> fixed_trans_;
+  std::unique_ptr<ContactSystem> contacts_;
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  std::int64_t steps_ = 0;
+  int threads_ = 1;
+  double max_force_ = 0.0;
+};
+
+// Mass and inertia lumping of one fiber (docs/model.md): node masses
+// proportional to the length each node represents (interior l_b, ends
+// l_b/2 + r) of the sphero-cylinder's mass rho (pi r^2 (L - 2r) + 4/3 pi r^3).
+struct LumpedFiber {
+  std::vector<double> mass, inertia;
+  double rest_length = 0.0;
+  double total_mass = 0.0;
+};
+LumpedFiber lump_fiber(const FiberSpec& f, const Material& m, NodeInertia inertia);
+double fiber_volume(double length, double radius);
+
+}  // namespace fiberdem

@@ -1,0 +1,118 @@
+#include "fiberdem/runner.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "engine/contact_system.hpp"
+#include "fiberdem/io/output.hpp"
+#include "fiberdem/io/scene_io.hpp"
+
+namespace fiberdem {
+
+std::vector<std::string> timeseries_columns(const Simulation& sim) {
+  std::vector<std::string> c = {"time_s",          "kinetic_energy_J", "bond_energy_J",
+                                "contact_energy_J", "max_node_force_N"};
+  if (sim.contacts()) {
+    const auto extra = sim.contacts()->columns();
+    c.insert(c.end(), extra.begin(), extra.end());
+  }
+  return c;
+}
+
+std::vector<double> timeseries_values(const Simulation& sim) {
+  const Energies e = sim.energies();
+  std::vector<double> v = {sim.time(), e.kinetic(), e.bond_elastic, e.contact_elastic,
+                           sim.max_unbalanced_force()};
+  if (sim.contacts()) sim.contacts()->values(sim, v);
+  return v;
+}
+
+namespace {
+
+class Progress {
+ public:
+  explicit Progress(bool on) : on_(on), tty_(isatty(2) != 0) {}
+  void update(const Simulation& sim, double duration) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (since < (tty_ ? 0.5 : 5.0)) return;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double frac = duration > 0 ? sim.time() / duration : 0.0;
+    const double rate = static_cast<double>(sim.step_count() - steps0_) / std::max(elapsed, 1e-9);
+    const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+    std::fprintf(stderr, "%s%5.1f%%  t = %.4g s  %.3g steps/s  ETA %.0f s%s", tty_ ? "\r" : "",
+                 100.0 * frac, sim.time(), rate, eta, tty_ ? "   " : "\n");
+    last_ = now;
+  }
+  void done() {
+    if (on_ && tty_) std::fprintf(stderr, "\n");
+  }
+  void mark(const Simulation& sim) { steps0_ = sim.step_count(); }
+
+ private:
+  bool on_, tty_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_ = start_;
+  std::int64_t steps0_ = 0;
+};
+
+}  // namespace
+
+RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
+  Simulation sim(scene);
+  sim.set_threads(opt.threads > 0 ? opt.threads : scene.threads);
+  validate_time_step(scene, sim.critical_time_step());
+  prepare_output_dir(opt.out_dir, opt.force);
+
+  TimeSeriesWriter ts(opt.out_dir / "timeseries.csv", timeseries_columns(sim));
+  VtkSeries vtk(opt.out_dir, "fibers");
+  const auto every = [&](double interval) {
+    return interval > 0.0 ? std::max<std::int64_t>(1, std::llround(interval / scene.dt)) : 0;
+  };
+  const std::int64_t ts_every = every(scene.output.interval);
+  const std::int64_t vtk_every = scene.output.vtk ? every(scene.output.vtk_interval) : 0;
+  ts.row(timeseries_values(sim));
+  if (scene.output.vtk) vtk.write(sim);
+  Progress progress(opt.progress);
+  progress.mark(sim);
+  const auto hook = [&](const Simulation& s) {
+    if (ts_every && s.step_count() % ts_every == 0) ts.row(timeseries_values(s));
+    if (vtk_every && s.step_count() % vtk_every == 0) vtk.write(s);
+    progress.update(s, scene.duration);
+    return true;
+  };
+  RunSummary sum = sim.run(hook, opt.stop_flag);
+  progress.done();
+  if (!ts_every || sim.step_count() % ts_every != 0) ts.row(timeseries_values(sim));
+  ts.flush();
+  if (scene.output.vtk && sum.status != RunStatus::failure) vtk.write(sim);
+  write_nodes_csv(sim, opt.out_dir / "nodes.csv");
+
+  nlohmann::json j;
+  j["status"] = to_string(sum.status);
+  j["termination"] = sum.termination;
+  j["message"] = sum.message;
+  j["steps"] = sum.steps;
+  j["simulated_time_s"] = sum.simulated_time;
+  j["wall_time_s"] = sum.wall_time;
+  j["ns_per_node_step"] = sum.ns_per_node_step;
+  j["dt_s"] = scene.dt;
+  j["critical_dt_s"] = sim.critical_time_step();
+  j["threads"] = sim.threads();
+  j["scene"] = scene.source;
+  nlohmann::json fin;
+  const auto cols = timeseries_columns(sim);
+  const auto vals = timeseries_values(sim);
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    fin[cols[i]] = std::isfinite(vals[i]) ? nlohmann::json(vals[i]) : nlohmann::json(nullptr);
+  j["final"] = fin;
+  write_file_atomic(opt.out_dir / "summary.json", j.dump(2) + "\n");
+  return sum;
+}
+
+}  // namespace fiberdem

@@ -1,0 +1,355 @@
+#include "fiberdem/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "engine/contact_system.hpp"
+#include "fiberdem/model/stability.hpp"
+
+namespace fiberdem {
+
+double fiber_volume(double length, double radius) {
+  const double pi = std::numbers::pi;
+  return pi * radius * radius * (length - 2.0 * radius) + 4.0 / 3.0 * pi * std::pow(radius, 3);
+}
+
+LumpedFiber lump_fiber(const FiberSpec& f, const Material& mat, NodeInertia inertia) {
+  LumpedFiber out;
+  const auto n = static_cast<std::size_t>(f.nodes);
+  out.rest_length = (f.length - 2.0 * f.radius) / static_cast<double>(n - 1);  // tip to tip L
+  out.total_mass = mat.density * fiber_volume(f.length, f.radius);
+  out.mass.resize(n);
+  out.inertia.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool end = (i == 0 || i + 1 == n);
+    const double share = end ? 0.5 * out.rest_length + f.radius : out.rest_length;
+    const double m = out.total_mass * share / f.length;
+    out.mass[i] = m;
+    // rod: transverse inertia of the rod piece the node stands for,
+    // m (l^2/12 + r^2/4); sphere: 2/5 m r^2 (model-notes: ~5x smaller dt).
+    out.inertia[i] = inertia == NodeInertia::rod
+                         ? m * (share * share / 12.0 + f.radius * f.radius / 4.0)
+                         : 0.4 * m * f.radius * f.radius;
+  }
+  return out;
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
+  std::size_t total_nodes = 0;
+  for (const auto& f : scene.fibers) total_nodes += static_cast<std::size_t>(f.nodes);
+  auto& nd = nodes_;
+  nd.x.reserve(total_nodes);
+  for (std::size_t fi = 0; fi < scene.fibers.size(); ++fi) {
+    const auto& f = scene.fibers[fi];
+    const auto& mat = scene.materials[static_cast<std::size_t>(f.material)];
+    const LumpedFiber lf = lump_fiber(f, mat, scene.node_inertia);
+    FiberRange range;
+    range.first_node = static_cast<std::uint32_t>(nd.x.size());
+    range.nodes = static_cast<std::uint32_t>(f.nodes);
+    range.first_bond = static_cast<std::uint32_t>(bond_node0_.size());
+    range.material = f.material;
+    range.radius = f.radius;
+    range.rest_length = lf.rest_length;
+    const Vec3 dir = f.direction.normalized();
+    for (int i = 0; i < f.nodes; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      const Vec3 x = f.positions.empty()
+                         ? Vec3(f.start + dir * (f.radius + lf.rest_length * i))
+                         : f.positions[iu];
+      nd.x.push_back(x);
+      nd.mass.push_back(lf.mass[iu]);
+      nd.inertia.push_back(lf.inertia[iu]);
+      nd.fiber.push_back(static_cast<std::uint32_t>(fi));
+    }
+    // One parameter set per fiber (identical bonds within a fiber; end bonds
+    // use the same effective mass convention with the interior mass).
+    const double m_int = lf.mass[std::min<std::size_t>(1, lf.mass.size() - 1)];
+    const double j_int = lf.inertia[std::min<std::size_t>(1, lf.inertia.size() - 1)];
+    const auto pidx = static_cast<std::uint32_t>(bond_params_.size());
+    bond_params_.push_back(make_bond_params(mat.bond_youngs, mat.poisson, f.radius, lf.rest_length,
+                                            mat.bond_damping, 0.5 * m_int, 0.5 * j_int));
+    for (int i = 0; i + 1 < f.nodes; ++i) {
+      const std::uint32_t n0 = range.first_node + static_cast<std::uint32_t>(i);
+      bond_node0_.push_back(n0);
+      bond_param_index_.push_back(pidx);
+      BondState s{};
+      s.shear_force.setZero();
+      s.twist_moment = 0.0;
+      s.bend_moment.setZero();
+      s.axis = (nd.x[n0 + 1] - nd.x[n0]).normalized();
+      bonds_.push_back(s);
+    }
+    fibers_.push_back(range);
+  }
+  const std::size_t n = nd.x.size();
+  nd.v.assign(n, Vec3::Zero());
+  nd.w.assign(n, Vec3::Zero());
+  nd.f.assign(n, Vec3::Zero());
+  nd.m.assign(n, Vec3::Zero());
+  fixed_trans_.assign(n, 0);
+  fixed_rot_.assign(n, 0);
+  for (const auto& fx : scene.fixed) {
+    const auto i = node_index(fx.fiber, fx.node);
+    if (fx.translation) fixed_trans_[i] = 1;
+    if (fx.rotation) fixed_rot_[i] = 1;
+  }
+  nd.inv_mass.resize(n);
+  nd.inv_inertia.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    nd.inv_mass[i] = fixed_trans_[i] ? 0.0 : 1.0 / nd.mass[i];
+    nd.inv_inertia[i] = fixed_rot_[i] ? 0.0 : 1.0 / nd.inertia[i];
+  }
+  bond_loads_.resize(bonds_.size());
+  contacts_ = make_contact_system(scene_, *this);
+  compute_forces();  // forces at t = 0 for the first half kick
+}
+
+std::uint32_t Simulation::node_index(int fiber, int node) const {
+  const auto& r = fibers_[static_cast<std::size_t>(fiber)];
+  const int k = node < 0 ? static_cast<int>(r.nodes) + node : node;
+  return r.first_node + static_cast<std::uint32_t>(k);
+}
+
+void Simulation::apply_bonds() {
+  const auto nb = static_cast<std::int64_t>(bonds_.size());
+  auto& nd = nodes_;
+  // Per-bond loads in parallel, gathered per node in a fixed order below, so
+  // the result is bitwise independent of the thread count.
+#pragma omp parallel for schedule(static) num_threads(threads_) if (nb > 4096)
+  for (std::int64_t b = 0; b < nb; ++b) {
+    const auto bu = static_cast<std::size_t>(b);
+    const std::uint32_t i = bond_node0_[bu];
+    const std::uint32_t j = i + 1;
+    const BondKinematics k{nd.x[i], nd.x[j], nd.v[i], nd.v[j], nd.w[i], nd.w[j]};
+    bond_loads_[bu] = update_bond(bond_params_[bond_param_index_[bu]], k, bonds_[bu], dt_);
+  }
+  for (const auto& fr : fibers_) {
+    for (std::uint32_t k = 0; k + 1 < fr.nodes; ++k) {
+      const auto& l = bond_loads_[fr.first_bond + k];
+      const std::uint32_t i = fr.first_node + k;
+      nd.f[i] -= l.force_j;
+      nd.m[i] += l.moment_i;
+      nd.f[i + 1] += l.force_j;
+      nd.m[i + 1] += l.moment_j;
+    }
+  }
+}
+
+void Simulation::apply_external() {
+  auto& nd = nodes_;
+  const bool gravity = scene_.gravity.squaredNorm() > 0.0;
+  const double c = scene_.global_damping;
+  if (gravity || c > 0.0) {
+    const std::size_t n = nd.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (gravity) nd.f[i] += nd.mass[i] * scene_.gravity;
+      if (c > 0.0) {  // numerical damping for quasi-static solves (documented)
+        nd.f[i] -= c * nd.mass[i] * nd.v[i];
+        nd.m[i] -= c * nd.inertia[i] * nd.w[i];
+      }
+    }
+  }
+  for (const auto& ld : scene_.loads) {
+    const double ramp = ld.ramp_time > 0.0 ? std::min(1.0, time_ / ld.ramp_time) : 1.0;
+    const auto i = node_index(ld.fiber, ld.node);
+    nd.f[i] += ramp * ld.force;
+    nd.m[i] += ramp * ld.moment;
+  }
+}
+
+void Simulation::compute_forces() {
+  auto& nd = nodes_;
+  std::fill(nd.f.begin(), nd.f.end(), Vec3::Zero());
+  std::fill(nd.m.begin(), nd.m.end(), Vec3::Zero());
+  if (contacts_) contacts_->compute(*this);
+  apply_bonds();
+  apply_external();
+}
+
+void Simulation::step() {
+  auto& nd = nodes_;
+  const double h = 0.5 * dt_;
+  const auto n = static_cast<std::int64_t>(nd.size());
+  // Kick (half step) and drift. Fixed DOFs have inv_mass = 0 and stay at rest.
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 8192)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    nd.v[i] += (h * nd.inv_mass[i]) * nd.f[i];
+    nd.w[i] += (h * nd.inv_inertia[i]) * nd.m[i];
+    nd.x[i] += dt_ * nd.v[i];
+  }
+  if (contacts_) contacts_->advance_walls(time_, dt_);
+  time_ += dt_;
+  ++steps_;
+  compute_forces();
+  double fmax2 = 0.0;
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    nd.v[i] += (h * nd.inv_mass[i]) * nd.f[i];
+    nd.w[i] += (h * nd.inv_inertia[i]) * nd.m[i];
+    if (nd.inv_mass[i] > 0.0) fmax2 = std::max(fmax2, nd.f[i].squaredNorm());
+  }
+  max_force_ = std::sqrt(fmax2);
+}
+
+Energies Simulation::energies() const {
+  Energies e;
+  const auto& nd = nodes_;
+  for (std::size_t i = 0; i < nd.size(); ++i) {
+    e.kinetic_translational += 0.5 * nd.mass[i] * nd.v[i].squaredNorm();
+    e.kinetic_rotational += 0.5 * nd.inertia[i] * nd.w[i].squaredNorm();
+  }
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    const auto i = bond_node0_[b];
+    e.bond_elastic += bond_energy(params_of_bond(b), nd.x[i], nd.x[i + 1], bonds_[b]);
+  }
+  if (contacts_) e.contact_elastic = contacts_->elastic_energy();
+  return e;
+}
+
+double Simulation::max_unbalanced_force() const { return max_force_; }
+
+double Simulation::critical_time_step() const {
+  double dt_c = std::numeric_limits<double>::infinity();
+  for (std::size_t fi = 0; fi < fibers_.size(); ++fi) {
+    const auto& fr = fibers_[fi];
+    // Fibers with identical parameters and node count share an estimate.
+    bool seen = false;
+    for (std::size_t g = 0; g < fi && !seen; ++g) {
+      const auto& o = fibers_[g];
+      seen = o.nodes == fr.nodes && o.material == fr.material && o.radius == fr.radius &&
+             o.rest_length == fr.rest_length;
+    }
+    bool any_fixed = false;
+    for (std::uint32_t k = 0; k < fr.nodes; ++k)
+      any_fixed = any_fixed || fixed_trans_[fr.first_node + k] || fixed_rot_[fr.first_node + k];
+    if (seen && !any_fixed) continue;
+    std::vector<double> m(fr.nodes), j(fr.nodes);
+    std::vector<bool> ft(fr.nodes), fr_(fr.nodes);
+    for (std::uint32_t k = 0; k < fr.nodes; ++k) {
+      m[k] = nodes_.mass[fr.first_node + k];
+      j[k] = nodes_.inertia[fr.first_node + k];
+      ft[k] = fixed_trans_[fr.first_node + k] != 0;
+      fr_[k] = fixed_rot_[fr.first_node + k] != 0;
+    }
+    if (fr.nodes < 2) continue;
+    const double w = fiber_max_frequency(bond_params_[bond_param_index_[fr.first_bond]], m, j, ft, fr_);
+    if (w > 0.0) dt_c = std::min(dt_c, 2.0 / w);
+  }
+  if (contacts_) dt_c = std::min(dt_c, contacts_->critical_time_step(*this));
+  return dt_c;
+}
+
+bool Simulation::stop_criterion_met(std::string& which) const {
+  const auto& st = scene_.stop;
+  if (time_ < st.min_time) return false;
+  if (st.kinetic_energy_below > 0.0 && energies().kinetic() < st.kinetic_energy_below) {
+    which = "kinetic_energy";
+    return true;
+  }
+  if (st.max_force_below > 0.0 && max_force_ < st.max_force_below) {
+    which = "max_force";
+    return true;
+  }
+  return false;
+}
+
+std::string Simulation::blow_up_diagnostic() const {
+  const auto& nd = nodes_;
+  for (std::size_t i = 0; i < nd.size(); ++i) {
+    if (!nd.x[i].allFinite() || !nd.v[i].allFinite() || !nd.w[i].allFinite()) {
+      std::ostringstream os;
+      os << "non-finite state at step " << steps_ << " (t = " << time_ << " s), fiber "
+         << nd.fiber[i] << " node " << (i - fibers_[nd.fiber[i]].first_node)
+         << "; likely cause: time step " << dt_ << " s too large for the stiffness (critical "
+         << "estimate " << critical_time_step() << " s)";
+      return os.str();
+    }
+  }
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    const auto i = bond_node0_[b];
+    const double len = (nd.x[i + 1] - nd.x[i]).norm();
+    const double l0 = params_of_bond(b).rest_length;
+    if (len > 2.0 * l0 || len < 0.2 * l0) {
+      std::ostringstream os;
+      os << "bond " << b << " (fiber " << nd.fiber[i] << ") stretched to " << len / l0
+         << " x its rest length at step " << steps_ << " (t = " << time_
+         << " s); likely cause: time step " << dt_ << " s too large (critical estimate "
+         << critical_time_step() << " s) or an excessive load";
+      return os.str();
+    }
+  }
+  if (contacts_) return contacts_->check_health(*this);
+  return {};
+}
+
+RunSummary Simulation::run(const StepHook& hook, const std::atomic<bool>* stop_flag) {
+  RunSummary s;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t start_steps = steps_;
+  const auto total = static_cast<std::int64_t>(std::llround(scene_.duration / dt_));
+  const int check = std::max(1, scene_.stop.check_interval);
+  double ke_ref = -1.0;
+  while (steps_ < total) {
+    step();
+    const bool check_now = (steps_ % check) == 0 || steps_ == total;
+    if (check_now) {
+      std::string diag = blow_up_diagnostic();
+      if (diag.empty()) {
+        // Kinetic energy jumping by orders of magnitude between checks.
+        const double ke = energies().kinetic();
+        if (ke_ref > 0.0 && ke > 1e6 * ke_ref && ke > 1e-6) {
+          diag = "kinetic energy jumped from " + std::to_string(ke_ref) + " J to " +
+                 std::to_string(ke) + " J within " + std::to_string(check) + " steps at step " +
+                 std::to_string(steps_) + "; likely cause: time step too large (critical estimate " +
+                 std::to_string(critical_time_step()) + " s)";
+        }
+        ke_ref = std::max(ke, 1e-300);
+      }
+      if (!diag.empty()) {
+        s.status = RunStatus::failure;
+        s.termination = "blow-up";
+        s.message = diag;
+        break;
+      }
+      std::string which;
+      if (stop_criterion_met(which)) {
+        s.termination = which;
+        s.message = "stop criterion " + which + " met";
+        break;
+      }
+    }
+    if (hook && !hook(*this)) {
+      s.status = RunStatus::interrupted;
+      s.termination = "hook";
+      s.message = "stopped by observer";
+      break;
+    }
+    if (stop_flag && stop_flag->load(std::memory_order_relaxed)) {
+      s.status = RunStatus::interrupted;
+      s.termination = "signal";
+      s.message = "interrupted by signal";
+      break;
+    }
+  }
+  if (s.termination.empty()) {
+    s.termination = "duration";
+    s.message = "reached the scene duration";
+  }
+  s.steps = steps_;
+  s.simulated_time = time_;
+  s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto done = steps_ - start_steps;
+  if (done > 0 && !nodes_.x.empty())
+    s.ns_per_node_step = s.wall_time * 1e9 / (static_cast<double>(done) * static_cast<double>(nodes_.size()));
+  return s;
+}
+
+}  // namespace fiberdem

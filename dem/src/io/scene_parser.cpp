@@ -1,0 +1,129 @@
+// Scene file (TOML) -> Scene. Every key is documented in docs/scene-format.md.
+#include <fstream>
+#include <sstream>
+
+#include "fiberdem/io/scene_io.hpp"
+#include "io/scene_sections.hpp"
+#include "io/toml_reader.hpp"
+
+namespace fiberdem {
+
+std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(3, key.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    std::vector<std::size_t> prev(c.size() + 1), cur(c.size() + 1);
+    for (std::size_t j = 0; j <= c.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= key.size(); ++i) {
+      cur[0] = i;
+      for (std::size_t j = 1; j <= c.size(); ++j) {
+        const std::size_t sub = prev[j - 1] + (key[i - 1] == c[j - 1] ? 0 : 1);
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+      }
+      std::swap(prev, cur);
+    }
+    if (prev[c.size()] < best_d) {
+      best_d = prev[c.size()];
+      best = c;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+using io::TableReader;
+
+void apply_override(toml::table& root, const std::string& spec, const std::string& file) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + spec + ": expected key.path=value");
+  const std::string path = spec.substr(0, eq);
+  std::string value = spec.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::parse("v = \"" + value + "\"");  // bare word: a string
+  }
+  // Walk the path; numeric segments index arrays of tables.
+  toml::node* cur = &root;
+  std::size_t pos = 0;
+  std::string seg;
+  std::vector<std::string> segs;
+  std::istringstream is(path);
+  while (std::getline(is, seg, '.')) segs.push_back(seg);
+  for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
+    const std::string& s = segs[i];
+    if (auto* t = cur->as_table()) {
+      if (!t->contains(s)) t->insert(s, toml::table{});
+      cur = t->get(s);
+    } else if (auto* a = cur->as_array()) {
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(s);
+      } catch (...) {
+        throw InputError("--set " + spec + ": '" + s + "' must be an array index");
+      }
+      if (idx >= a->size())
+        throw InputError("--set " + spec + ": index " + s + " out of range (" + file + " has " +
+                         std::to_string(a->size()) + ")");
+      cur = a->get(idx);
+    }
+    (void)pos;
+  }
+  auto* t = cur->as_table();
+  if (!t) throw InputError("--set " + spec + ": '" + path + "' does not name a table entry");
+  t->insert_or_assign(segs.back(), *parsed.get("v"));
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source_name,
+                  const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column
+       << ": TOML syntax error: " << e.description();
+    throw InputError(os.str());
+  }
+  for (const auto& o : overrides) apply_override(root, o, source_name);
+
+  Scene scene;
+  scene.source = source_name;
+  TableReader top(root, "", source_name);
+  top.allow({"simulation", "stop", "output", "materials", "fibers", "fixed", "loads", "contact",
+             "walls", "container", "piston", "packing", "title", "description"});
+  top.reject_unknown();
+  io::read_simulation(top, scene);
+  io::read_materials(top, scene);
+  io::read_fibers(top, scene);
+  io::read_constraints(top, scene);
+  io::read_contact_and_walls(top, scene);
+  return scene;
+}
+
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot open scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scene(ss.str(), file.string(), overrides);
+}
+
+void validate_time_step(const Scene& scene, double critical_dt) {
+  if (scene.allow_unstable_dt || !(critical_dt > 0.0) || !std::isfinite(critical_dt)) return;
+  if (scene.dt > critical_dt) {
+    std::ostringstream os;
+    os << scene.source << ": simulation.dt = " << scene.dt
+       << ": exceeds the critical time step estimate " << critical_dt << " s (ratio "
+       << scene.dt / critical_dt
+       << "); lower it or set simulation.allow_unstable_dt = true";
+    throw InputError(os.str());
+  }
+}
+
+}  // namespace fiberdem

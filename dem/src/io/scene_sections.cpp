@@ -1,0 +1,291 @@
+// Readers of the scene file's sections. Rules are stated in the messages and
+// in docs/scene-format.md.
+#include <cmath>
+#include <sstream>
+
+#include "io/scene_sections.hpp"
+
+namespace fiberdem::io {
+namespace {
+
+std::string idx_path(const char* name, std::size_t i) {
+  return std::string(name) + "[" + std::to_string(i) + "]";
+}
+
+template <class F>
+void for_each_table(const TableReader& parent, const char* key, F&& f) {
+  const toml::array* a = parent.array(key);
+  if (!a) return;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::table* t = (*a)[i].as_table();
+    if (!t) parent.fail(key, "must be an array of tables ([[" + std::string(key) + "]])");
+    TableReader r(*t, idx_path(key, i), parent.file());
+    f(r, i);
+  }
+}
+
+int material_index(const TableReader& r, const Scene& scene) {
+  if (!r.has("material")) {
+    r.require(scene.materials.size() == 1, "material",
+              "is required when the scene defines several materials");
+    return 0;
+  }
+  const std::string name = r.string("material", "");
+  for (std::size_t i = 0; i < scene.materials.size(); ++i)
+    if (scene.materials[i].name == name) return static_cast<int>(i);
+  std::vector<std::string> names;
+  for (const auto& m : scene.materials) names.push_back(m.name);
+  const std::string near = nearest_key(name, names);
+  r.fail("material", "no material of that name" +
+                         (near.empty() ? std::string() : " (did you mean '" + near + "'?)"));
+}
+
+void check_fiber_node(const TableReader& r, const Scene& scene, int fiber, int node) {
+  r.require(fiber >= 0 && static_cast<std::size_t>(fiber) < scene.fibers.size(), "fiber",
+            "must index a fiber (0.." + std::to_string(scene.fibers.size()) + "-1)");
+  const int n = scene.fibers[static_cast<std::size_t>(fiber)].nodes;
+  r.require(node >= -n && node < n, "node",
+            "must index a node of the fiber (0.." + std::to_string(n - 1) + ", or -1 for the last)");
+}
+
+}  // namespace
+
+void read_simulation(const TableReader& top, Scene& s) {
+  if (const toml::table* t = top.table("simulation")) {
+    TableReader r(*t, "simulation", top.file());
+    r.allow({"dt", "duration", "gravity", "global_damping", "allow_unstable_dt", "node_inertia",
+             "threads", "seed"});
+    r.reject_unknown();
+    s.dt = r.number("dt", s.dt);
+    r.require(s.dt > 0.0 && std::isfinite(s.dt), "dt", "must be > 0 (s)");
+    s.duration = r.number("duration", s.duration);
+    r.require(s.duration >= 0.0, "duration", "must be >= 0 (s)");
+    s.gravity = r.vec3("gravity", s.gravity);
+    s.global_damping = r.number("global_damping", 0.0);
+    r.require(s.global_damping >= 0.0, "global_damping", "must be >= 0 (1/s)");
+    s.allow_unstable_dt = r.boolean("allow_unstable_dt", false);
+    const std::string inertia = r.string("node_inertia", "rod");
+    r.require(inertia == "rod" || inertia == "sphere", "node_inertia",
+              "must be \"rod\" or \"sphere\"");
+    s.node_inertia = inertia == "rod" ? NodeInertia::rod : NodeInertia::sphere;
+    s.threads = r.integer("threads", 1);
+    r.require(s.threads >= 1, "threads", "must be >= 1");
+    s.seed = static_cast<std::uint64_t>(r.integer("seed", 1));
+  }
+  if (const toml::table* t = top.table("stop")) {
+    TableReader r(*t, "stop", top.file());
+    r.allow({"kinetic_energy_below", "max_force_below", "min_time", "check_interval"});
+    r.reject_unknown();
+    s.stop.kinetic_energy_below = r.number("kinetic_energy_below", 0.0);
+    r.require(s.stop.kinetic_energy_below >= 0.0, "kinetic_energy_below", "must be >= 0 (J)");
+    s.stop.max_force_below = r.number("max_force_below", 0.0);
+    r.require(s.stop.max_force_below >= 0.0, "max_force_below", "must be >= 0 (N)");
+    s.stop.min_time = r.number("min_time", 0.0);
+    s.stop.check_interval = r.integer("check_interval", 1000);
+    r.require(s.stop.check_interval >= 1, "check_interval", "must be >= 1 (steps)");
+  }
+  if (const toml::table* t = top.table("output")) {
+    TableReader r(*t, "output", top.file());
+    r.allow({"interval", "vtk_interval", "checkpoint_interval", "vtk"});
+    r.reject_unknown();
+    s.output.interval = r.number("interval", 0.0);
+    r.require(s.output.interval >= 0.0, "interval", "must be >= 0 (s)");
+    s.output.vtk_interval = r.number("vtk_interval", 0.0);
+    r.require(s.output.vtk_interval >= 0.0, "vtk_interval", "must be >= 0 (s)");
+    s.output.checkpoint_interval = r.number("checkpoint_interval", 0.0);
+    r.require(s.output.checkpoint_interval >= 0.0, "checkpoint_interval", "must be >= 0 (s)");
+    s.output.vtk = r.boolean("vtk", true);
+  }
+}
+
+void read_materials(const TableReader& top, Scene& s) {
+  for_each_table(top, "materials", [&](TableReader& r, std::size_t i) {
+    r.allow({"name", "density", "youngs", "bond_youngs", "poisson", "bond_damping",
+             "contact_damping"});
+    r.reject_unknown();
+    Material m;
+    m.name = r.string("name", "material" + std::to_string(i));
+    m.density = r.number("density", m.density);
+    r.require(m.density > 0.0, "density", "must be > 0 (kg/m^3)");
+    m.youngs = r.number("youngs", m.youngs);
+    r.require(m.youngs > 0.0, "youngs", "must be > 0 (Pa)");
+    m.bond_youngs = r.number("bond_youngs", m.youngs);
+    r.require(m.bond_youngs > 0.0, "bond_youngs", "must be > 0 (Pa)");
+    m.poisson = r.number("poisson", m.poisson);
+    r.require(m.poisson > -1.0 && m.poisson < 0.5, "poisson", "must lie in (-1, 0.5)");
+    m.bond_damping = r.number("bond_damping", 0.0);
+    r.require(m.bond_damping >= 0.0, "bond_damping", "must be >= 0");
+    m.contact_damping = r.number("contact_damping", 0.0);
+    r.require(m.contact_damping >= 0.0 && m.contact_damping < 1.0, "contact_damping",
+              "must lie in [0, 1)");
+    for (const auto& o : s.materials)
+      r.require(o.name != m.name, "name", "duplicates an earlier material name");
+    s.materials.push_back(m);
+  });
+  if (s.materials.empty()) s.materials.push_back(Material{"default"});
+}
+
+void read_fibers(const TableReader& top, Scene& s) {
+  for_each_table(top, "fibers", [&](TableReader& r, std::size_t) {
+    r.allow({"material", "start", "direction", "length", "radius", "nodes", "positions"});
+    r.reject_unknown();
+    FiberSpec f;
+    f.material = material_index(r, s);
+    f.start = r.vec3("start", f.start);
+    f.direction = r.vec3("direction", f.direction);
+    r.require(f.direction.norm() > 0.0, "direction", "must be a non-zero vector");
+    f.direction.normalize();
+    f.radius = r.number("radius", f.radius);
+    r.require(f.radius > 0.0, "radius", "must be > 0 (m)");
+    f.length = r.number("length", f.length);
+    f.nodes = r.integer("nodes", f.nodes);
+    r.require(f.nodes >= 2, "nodes", "must be >= 2");
+    r.require(f.length > 2.0 * f.radius, "length",
+              "must exceed the diameter 2 r (L is tip to tip, m)");
+    s.fibers.push_back(f);
+  });
+}
+
+void read_constraints(const TableReader& top, Scene& s) {
+  for_each_table(top, "fixed", [&](TableReader& r, std::size_t) {
+    r.allow({"fiber", "node", "translation", "rotation"});
+    r.reject_unknown();
+    FixedNode fx;
+    fx.fiber = r.integer("fiber", 0);
+    fx.node = r.integer("node", 0);
+    check_fiber_node(r, s, fx.fiber, fx.node);
+    fx.translation = r.boolean("translation", true);
+    fx.rotation = r.boolean("rotation", true);
+    s.fixed.push_back(fx);
+  });
+  for_each_table(top, "loads", [&](TableReader& r, std::size_t) {
+    r.allow({"fiber", "node", "force", "moment", "ramp_time"});
+    r.reject_unknown();
+    NodeLoad ld;
+    ld.fiber = r.integer("fiber", 0);
+    ld.node = r.integer("node", -1);
+    check_fiber_node(r, s, ld.fiber, ld.node);
+    ld.force = r.vec3("force", ld.force);
+    ld.moment = r.vec3("moment", ld.moment);
+    ld.ramp_time = r.number("ramp_time", 0.0);
+    r.require(ld.ramp_time >= 0.0, "ramp_time", "must be >= 0 (s)");
+    s.loads.push_back(ld);
+  });
+}
+
+void read_contact_and_walls(const TableReader& top, Scene& s) {
+  if (const toml::table* t = top.table("contact")) {
+    TableReader r(*t, "contact", top.file());
+    r.allow({"fiber_fiber", "normal_model", "tangential_model", "kappa", "alpha", "mu_ff",
+             "mu_fw", "skin", "max_overlap_ratio"});
+    r.reject_unknown();
+    auto& c = s.contact;
+    c.fiber_fiber = r.boolean("fiber_fiber", true);
+    const std::string nm = r.string("normal_model", "geometry-dependent");
+    const auto nme = contact::enum_from_string<contact::NormalModel>(contact::normal_model_names, nm);
+    r.require(nme.has_value(), "normal_model", "must be \"geometry-dependent\" or \"simplified\"");
+    c.normal.model = *nme;
+    const std::string tm = r.string("tangential_model", "mindlin");
+    const auto tme =
+        contact::enum_from_string<contact::TangentialModel>(contact::tangential_model_names, tm);
+    r.require(tme.has_value(), "tangential_model", "must be \"mindlin\" or \"coulomb\"");
+    c.tangential = *tme;
+    c.normal.kappa = r.number("kappa", c.normal.kappa);
+    r.require(c.normal.kappa > 0.0, "kappa", "must be > 0");
+    c.normal.alpha = r.number("alpha", c.normal.alpha);
+    r.require(c.normal.alpha > 0.0, "alpha", "must be > 0");
+    c.mu_ff = r.number("mu_ff", c.mu_ff);
+    r.require(c.mu_ff >= 0.0, "mu_ff", "must be >= 0");
+    c.mu_fw = r.number("mu_fw", c.mu_fw);
+    r.require(c.mu_fw >= 0.0, "mu_fw", "must be >= 0");
+    c.skin = r.number("skin", 0.0);
+    r.require(c.skin >= 0.0, "skin", "must be >= 0 (m)");
+    c.max_overlap_ratio = r.number("max_overlap_ratio", c.max_overlap_ratio);
+    r.require(c.max_overlap_ratio > 0.0, "max_overlap_ratio", "must be > 0");
+  }
+  for_each_table(top, "walls", [&](TableReader& r, std::size_t i) {
+    r.allow({"name", "type", "point", "normal", "axis", "radius", "youngs", "poisson", "friction",
+             "travel_axis", "motion", "cycles"});
+    r.reject_unknown();
+    Wall w;
+    w.name = r.string("name", "wall" + std::to_string(i));
+    const std::string type = r.string("type", "plane");
+    r.require(type == "plane" || type == "cylinder", "type", "must be \"plane\" or \"cylinder\"");
+    w.kind = type == "plane" ? Wall::Kind::plane : Wall::Kind::cylinder;
+    w.point = r.vec3("point", w.point);
+    if (w.kind == Wall::Kind::plane) {
+      w.normal = r.vec3("normal", w.normal);
+      r.require(w.normal.norm() > 0.0, "normal", "must be a non-zero vector");
+    } else {
+      w.normal = r.vec3("axis", w.normal);
+      r.require(w.normal.norm() > 0.0, "axis", "must be a non-zero vector");
+      w.radius = r.number_required("radius");
+      r.require(w.radius > 0.0, "radius", "must be > 0 (m)");
+    }
+    w.normal.normalize();
+    w.youngs = r.number("youngs", w.youngs);
+    r.require(w.youngs > 0.0, "youngs", "must be > 0 (Pa)");
+    w.poisson = r.number("poisson", w.poisson);
+    r.require(w.poisson > -1.0 && w.poisson < 0.5, "poisson", "must lie in (-1, 0.5)");
+    if (r.has("friction")) {
+      w.friction = r.number("friction", 0.0);
+      r.require(*w.friction >= 0.0, "friction", "must be >= 0");
+    }
+    w.travel_axis = r.vec3("travel_axis", w.travel_axis);
+    r.require(w.travel_axis.norm() > 0.0, "travel_axis", "must be a non-zero vector");
+    w.travel_axis.normalize();
+    for_each_table(r, "motion", [&](TableReader& m, std::size_t) {
+      m.allow({"velocity", "duration", "until_position", "until_force"});
+      m.reject_unknown();
+      MotionSegment seg;
+      seg.velocity = m.number("velocity", 0.0);
+      seg.duration = m.number("duration", 0.0);
+      m.require(seg.duration >= 0.0, "duration", "must be >= 0 (s)");
+      if (m.has("until_position")) seg.until_position = m.number("until_position", 0.0);
+      if (m.has("until_force")) {
+        seg.until_force = m.number("until_force", 0.0);
+        m.require(*seg.until_force > 0.0, "until_force", "must be > 0 (N)");
+      }
+      m.require(seg.duration > 0.0 || seg.until_position || seg.until_force, "duration",
+                "a motion segment needs duration, until_position or until_force");
+      m.require(!seg.until_position || seg.velocity != 0.0, "velocity",
+                "must be non-zero with until_position");
+      w.motion.push_back(seg);
+    });
+    if (const toml::table* ct = r.table("cycles")) {
+      TableReader c(*ct, r.key_path("cycles"), top.file());
+      c.allow({"count", "speed", "lower", "upper", "force_limit", "unload_from", "hold"});
+      c.reject_unknown();
+      const int count = c.integer("count", 1);
+      c.require(count >= 1, "count", "must be >= 1");
+      const double speed = c.number_required("speed");
+      c.require(speed > 0.0, "speed", "must be > 0 (m/s)");
+      const double upper = c.number_required("upper");
+      std::vector<double> lowers = c.number_list("unload_from");
+      if (lowers.empty()) lowers.assign(static_cast<std::size_t>(count), c.number_required("lower"));
+      c.require(lowers.size() == static_cast<std::size_t>(count), "unload_from",
+                "must list one position per cycle (count = " + std::to_string(count) + ")");
+      for (double lo : lowers) c.require(lo < upper, "unload_from", "each lower position must be below upper");
+      const double flimit = c.number("force_limit", 0.0);
+      const double hold = c.number("hold", 0.0);
+      c.require(hold >= 0.0, "hold", "must be >= 0 (s)");
+      for (double lo : lowers) {
+        MotionSegment down;
+        down.velocity = -speed;
+        down.until_position = lo;
+        if (flimit > 0.0) down.until_force = flimit;
+        w.motion.push_back(down);
+        if (hold > 0.0) w.motion.push_back(MotionSegment{0.0, hold, {}, {}});
+        MotionSegment up;
+        up.velocity = speed;
+        up.until_position = upper;
+        w.motion.push_back(up);
+      }
+    }
+    r.require(w.motion.empty() || w.kind == Wall::Kind::plane, "motion",
+              "only plane walls can move");
+    s.walls.push_back(w);
+  });
+}
+
+}  // namespace fiberdem::io

@@ -1,0 +1,97 @@
+#include "fiberdem/model/bond.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace fiberdem {
+
+BondParams make_bond_params(double youngs, double poisson, double radius, double rest_length,
+                            double beta_b, double m_eff, double j_eff) {
+  const double pi = std::numbers::pi;
+  const double area = pi * radius * radius;
+  const double i_area = pi * std::pow(radius, 4) / 4.0;  // I, Section 2
+  const double i_polar = 2.0 * i_area;                    // I_p
+  const double shear_mod = youngs / (2.0 * (1.0 + poisson));  // G_b
+  BondParams p{};
+  p.kn = youngs * area / rest_length;          // Eq. 3
+  p.kt = shear_mod * area / rest_length;       // Eq. 4
+  p.ktwist = shear_mod * i_polar / rest_length;  // Eq. 5
+  p.kbend = youngs * i_area / rest_length;     // Eq. 6
+  p.cn = beta_b * std::sqrt(2.0 * m_eff * p.kn);         // Eq. 7
+  p.ct = beta_b * std::sqrt(2.0 * m_eff * p.kt);         // Eq. 8
+  p.ctwist = beta_b * std::sqrt(2.0 * j_eff * p.ktwist);  // Eq. 9
+  p.cbend = beta_b * std::sqrt(2.0 * j_eff * p.kbend);    // Eq. 10
+  p.rest_length = rest_length;
+  return p;
+}
+
+Vec3 rotate_minimal(const Vec3& a, const Vec3& b, const Vec3& u) {
+  // Rodrigues without normalising the axis: k = a x b (|k| = sin phi),
+  // u' = u + k x u + k x (k x u) / (1 + cos phi). Valid for cos phi > -1;
+  // a bond never flips within one step.
+  const Vec3 k = a.cross(b);
+  const double c = a.dot(b);
+  const Vec3 ku = k.cross(u);
+  return u + ku + k.cross(ku) / (1.0 + c);
+}
+
+namespace {
+// Carry a stored perpendicular vector into the new frame and keep its
+// magnitude (model-notes: rotate, do not just project).
+Vec3 carry(const Vec3& u, const Vec3& n_old, const Vec3& n, double cos_spin, double sin_spin) {
+  const double mag2 = u.squaredNorm();
+  if (mag2 == 0.0) return u;
+  Vec3 r = rotate_minimal(n_old, n, u);
+  r = r * cos_spin + n.cross(r) * sin_spin;
+  r -= r.dot(n) * n;
+  const double r2 = r.squaredNorm();
+  return r2 > 0.0 ? Vec3(r * std::sqrt(mag2 / r2)) : Vec3::Zero();
+}
+}  // namespace
+
+BondLoad update_bond(const BondParams& p, const BondKinematics& k, BondState& s, double dt) {
+  const Vec3 d = k.xj - k.xi;
+  const double len = d.norm();
+  const Vec3 n = d / len;
+  const Vec3 half = 0.5 * d;
+
+  // Frame update of the incremental quantities.
+  const double spin = 0.5 * (k.wi + k.wj).dot(n) * dt;
+  const double cs = std::cos(spin), sn = std::sin(spin);
+  s.shear_force = carry(s.shear_force, s.axis, n, cs, sn);
+  s.bend_moment = carry(s.bend_moment, s.axis, n, cs, sn);
+  s.axis = n;
+
+  // Relative velocity of j's bond point w.r.t. i's, at the bond midpoint.
+  const Vec3 v_rel = k.vj - k.vi - (k.wi + k.wj).cross(half);
+  const double v_n = v_rel.dot(n);
+  const Vec3 v_t = v_rel - v_n * n;
+  const Vec3 w_rel = k.wj - k.wi;
+  const double twist_rate = w_rel.dot(n);
+  const Vec3 bend_rate = w_rel - twist_rate * n;
+
+  // Increments, Eqs. 4-6 (the stored loads act on j against its relative motion).
+  s.shear_force -= p.kt * dt * v_t;
+  s.twist_moment -= p.ktwist * dt * twist_rate;
+  s.bend_moment -= p.kbend * dt * bend_rate;
+
+  // Eq. 3 (total stretch) + damping Eqs. 7-8.
+  const Vec3 force_j = (-p.kn * (len - p.rest_length) - p.cn * v_n) * n + s.shear_force -
+                       p.ct * v_t;
+  // Eqs. 5-6 + damping Eqs. 9-10.
+  const Vec3 bond_moment_j =
+      (s.twist_moment - p.ctwist * twist_rate) * n + s.bend_moment - p.cbend * bend_rate;
+  // The force acts at the bond midpoint: lever moment (-d/2) x F on both nodes
+  // (node i: (d/2) x (-F)), so angular momentum is conserved exactly.
+  const Vec3 lever = (-half).cross(force_j);
+  return {force_j, lever - bond_moment_j, lever + bond_moment_j};
+}
+
+double bond_energy(const BondParams& p, const Vec3& xi, const Vec3& xj, const BondState& s) {
+  const double stretch = (xj - xi).norm() - p.rest_length;
+  return 0.5 * p.kn * stretch * stretch + 0.5 * s.shear_force.squaredNorm() / p.kt +
+         0.5 * s.twist_moment * s.twist_moment / p.ktwist +
+         0.5 * s.bend_moment.squaredNorm() / p.kbend;
+}
+
+}  // namespace fiberdem

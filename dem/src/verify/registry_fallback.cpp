@@ -1,0 +1,8 @@
+// Case lists of areas that have not contributed verification cases yet.
+// Each list moves to its area's source file when that area lands cases.
+#include "fiberdem/verify.hpp"
+
+namespace fiberdem::verify {
+std::vector<Case> fem_cases() { return {}; }
+std::vector<Case> contact_cases() { return {}; }
+}  // namespace fiberdem::verify
