@@ -14,14 +14,19 @@
 namespace fiberdem::calibration {
 namespace {
 
+constexpr double min_beta = 1e-8;  // lower bound of the search (beta_c = 0 is not representable in ln)
+
 std::string num(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
 }
 
-// One impact: r = w (e_model(beta_c, v_i) - e_i). A forward simulation that
-// fails returns false, and Ceres backs off the step.
+// One impact: r = w (e_model(beta_c, v_i) - e_i), parameter x = ln(beta_c).
+// The log keeps beta_c > 0 for every trial step: Ceres' Ridders method starts
+// with an absolute step of at least 0.01 * 2^5 (NumericDiffOptions defaults),
+// larger than beta_c itself. A forward simulation that fails returns false,
+// and Ceres backs off the step.
 struct ImpactResidual {
   const ImpactModel* model;
   double speed;
@@ -31,7 +36,7 @@ struct ImpactResidual {
 
   bool operator()(const double* beta, double* residual) const {
     ++*counter;
-    const auto r = simulate_impact(*model, beta[0], speed);
+    const auto r = simulate_impact(*model, std::exp(beta[0]), speed);
     if (!r.ok) return false;
     residual[0] = weight * (r.restitution - restitution);
     return true;
@@ -122,8 +127,9 @@ DampingFitResult fit_beta_c(const RestitutionData& data, const DampingFitOptions
     double mean_e = 0.0;
     for (double e : data.restitution) mean_e += e / static_cast<double>(n);
     beta = std::min(beta_from_linear_restitution(mean_e), 0.5 * o.beta_max);
-    if (beta <= 0.0) beta = 1e-3;  // keep the start off the bound
   }
+  beta = std::max(beta, 1e-3);  // keep the start off the lower bound
+  double log_beta = std::log(beta);
 
   const auto t0 = std::chrono::steady_clock::now();
   ceres::Problem problem;
@@ -133,10 +139,10 @@ DampingFitResult fit_beta_c(const RestitutionData& data, const DampingFitOptions
                                  &res.forward_simulations};
     problem.AddResidualBlock(o.method == DiffMethod::ridders ? make_cost<ceres::RIDDERS>(f)
                                                               : make_cost<ceres::CENTRAL>(f),
-                             nullptr, &beta);
+                             nullptr, &log_beta);
   }
-  problem.SetParameterLowerBound(&beta, 0, 0.0);
-  problem.SetParameterUpperBound(&beta, 0, o.beta_max);
+  problem.SetParameterLowerBound(&log_beta, 0, std::log(min_beta));
+  problem.SetParameterUpperBound(&log_beta, 0, std::log(o.beta_max));
 
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
@@ -158,13 +164,15 @@ DampingFitResult fit_beta_c(const RestitutionData& data, const DampingFitOptions
   co.algorithm_type = ceres::DENSE_SVD;
   co.num_threads = 1;
   ceres::Covariance covariance(co);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{&beta, &beta}};
+  const std::vector<std::pair<const double*, const double*>> blocks = {{&log_beta, &log_beta}};
   if (!covariance.Compute(blocks, &problem)) {
     res.message = "covariance failed: restitution does not depend on beta_c here";
     return res;
   }
-  double var = 0.0;
-  covariance.GetCovarianceBlock(&beta, &beta, &var);
+  double var_log = 0.0;
+  covariance.GetCovarianceBlock(&log_beta, &log_beta, &var_log);
+  beta = std::exp(log_beta);
+  const double var = var_log * beta * beta;  // d beta = beta d(ln beta)
   res.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   res.beta_c = beta;

@@ -33,7 +33,9 @@ ForceCurve synth_force_curve(const KappaSynthOptions& o) {
     const double f = model_force(c, o.material, o.kappa, o.modulus_factor, delta);
     const double sigma = std::hypot(o.noise * f, o.noise_floor);
     double value = f + sigma * rng();
-    if (o.outlier_fraction > 0.0 && rng.uniform() < o.outlier_fraction) value *= o.outlier_factor;
+    // Always draw, so the noise is the same with and without outliers.
+    const bool outlier = rng.uniform() < o.outlier_fraction;
+    if (outlier) value *= o.outlier_factor;
     c.overlap_m.push_back(delta);
     c.force_n.push_back(value);
     if (o.write_std && has_noise) c.force_std_n.push_back(sigma);

@@ -2,7 +2,8 @@
 // Fit of the contact damping coefficient beta_c (Eq. 27) to restitution data
 // of end-to-end element impacts. The forward model is the contact ODE the
 // simulator integrates (restitution.hpp); Ceres differentiates it
-// numerically (central differences or Ridders' extrapolation).
+// numerically (central differences or Ridders' extrapolation) with respect to
+// ln(beta_c); the standard error is mapped back by d beta = beta d(ln beta).
 #include <array>
 #include <cstdint>
 #include <optional>

@@ -33,7 +33,8 @@ struct KappaSynthOptions {
 
 // Points F_i = F_true(delta_i) + sigma_i z_i, sigma_i^2 = (noise F_true)^2 +
 // noise_floor^2, z_i standard normal (NormalGenerator(seed)); outliers chosen
-// by the same generator.
+// by the same generator (drawn for every point, so the noise does not
+// depend on outlier_fraction).
 ForceCurve synth_force_curve(const KappaSynthOptions& o);
 
 struct DampingSynthOptions {

@@ -1,0 +1,14 @@
+# Calibration tests (fiberdem_calibration). Each TEST runs in its own process
+# (gtest_discover_tests); the fits take milliseconds.
+add_executable(test_calibration
+  test_statistics.cpp test_table.cpp test_kappa_fit.cpp test_damping_fit.cpp test_cli.cpp)
+target_link_libraries(test_calibration PRIVATE fiberdem_calibration fiberdem_warnings
+  GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_calibration PRIVATE
+  FIBERDEM_CALIB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+gtest_discover_tests(test_calibration DISCOVERY_TIMEOUT 60)
+
+# Benchmark (not a test): kappa fit on 1000 points, beta_c fit.
+add_executable(bench_calibration bench_calibration.cpp)
+target_link_libraries(bench_calibration PRIVATE fiberdem_calibration fiberdem_warnings
+  benchmark::benchmark)
