@@ -96,16 +96,17 @@ TEST(SegmentDistance, RandomPairsMatchIndependentMinimisation) {
   constexpr double kTol = 1e-9;
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::uniform_real_distribution<double> tiny(-1e-7, 1e-7);
-  for (int k = 0; k < 4000; ++k) {
+  std::uniform_real_distribution<double> log_tilt(-12.0, -1.0);
+  for (int k = 0; k < 20000; ++k) {
     const Vector3d p0(u(rng), u(rng), u(rng));
     const Vector3d p1(u(rng), u(rng), u(rng));
     Vector3d q0(u(rng), u(rng), u(rng));
     Vector3d q1(u(rng), u(rng), u(rng));
-    if (k % 4 == 1) {  // nearly parallel: q is p shifted, slightly rotated
+    if (k % 4 == 1) {  // nearly parallel: q is p shifted, tilted by 1e-12 .. 1e-1
       const Vector3d shift = 0.3 * Vector3d(u(rng), u(rng), u(rng));
-      q0 = p0 + shift + Vector3d(tiny(rng), tiny(rng), tiny(rng));
-      q1 = p1 + shift + Vector3d(tiny(rng), tiny(rng), tiny(rng));
+      const double tilt = std::pow(10.0, log_tilt(rng));
+      q0 = p0 + shift + tilt * Vector3d(u(rng), u(rng), u(rng));
+      q1 = p1 + shift + tilt * Vector3d(u(rng), u(rng), u(rng));
     } else if (k % 4 == 2) {  // exactly parallel, different length, offset along axis
       q0 = p0 + 0.2 * Vector3d(u(rng), u(rng), u(rng));
       q1 = q0 + u(rng) * (p1 - p0);

@@ -66,7 +66,7 @@ void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
   if (n == 0) {
     cell_size_ = min_cell_size;
     cell_start_.assign(1, 0);
-    cell_neighbors_.clear();
+    cell_rows_.clear();
     return;
   }
 
@@ -93,7 +93,7 @@ void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
   hash_keys_.assign(capacity, kEmptyKey);
   hash_cells_.resize(capacity);
 
-  // Cells get ids in order of first appearance (by box index): deterministic.
+  // Cells get provisional ids in order of first appearance (by box index).
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d q = (boxes[i].lo - origin) / h;
     const auto ix = static_cast<std::int64_t>(std::floor(q.x()));
@@ -102,6 +102,29 @@ void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
     item_cell_[i] = find_or_insert(pack(ix, iy, iz));
   }
   const std::size_t nc = cell_keys_.size();
+
+  // Renumber cells by key so that x-neighbors are consecutive (keys are
+  // unique, so the order is fully determined).
+  order_.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    order_[c] = static_cast<std::uint32_t>(c);
+  }
+  std::sort(order_.begin(), order_.end(),
+            [this](std::uint32_t x, std::uint32_t y) { return cell_keys_[x] < cell_keys_[y]; });
+  fill_.resize(nc);  // fill_ = rank of each provisional id
+  keys_scratch_.assign(cell_keys_.begin(), cell_keys_.end());
+  for (std::size_t r = 0; r < nc; ++r) {
+    fill_[order_[r]] = static_cast<std::uint32_t>(r);
+    cell_keys_[r] = keys_scratch_[order_[r]];
+  }
+  for (std::size_t slot = 0; slot < hash_keys_.size(); ++slot) {
+    if (hash_keys_[slot] != kEmptyKey) {
+      hash_cells_[slot] = fill_[hash_cells_[slot]];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    item_cell_[i] = fill_[item_cell_[i]];
+  }
 
   // Counting sort by cell; stable, so each cell lists its boxes ascending.
   cell_start_.assign(nc + 1, 0);
@@ -116,9 +139,10 @@ void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
     sorted_items_[fill_[item_cell_[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  // The 27 cells around each occupied cell, looked up once per cell rather
-  // than once per box.
-  cell_neighbors_.resize(nc);
+  // Rows of the 27-cell stencil around each occupied cell: the occupied
+  // cells among (ix-1..ix+1, iy+dy, iz+dz) have consecutive ids, so their
+  // boxes are one range of sorted_items_.
+  cell_rows_.resize(nc);
   const auto nc_signed = static_cast<std::int64_t>(nc);
 #pragma omp parallel for schedule(static)
   for (std::int64_t c = 0; c < nc_signed; ++c) {
@@ -126,15 +150,29 @@ void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
     const auto ix = static_cast<std::int64_t>(key & kAxisMask);
     const auto iy = static_cast<std::int64_t>((key >> kBitsPerAxis) & kAxisMask);
     const auto iz = static_cast<std::int64_t>(key >> (2 * kBitsPerAxis));
-    auto& out = cell_neighbors_[static_cast<std::size_t>(c)];
+    auto& rows = cell_rows_[static_cast<std::size_t>(c)];
     std::size_t k = 0;
     for (std::int64_t dz = -1; dz <= 1; ++dz) {
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          const std::int64_t jx = ix + dx;
-          const std::int64_t jy = iy + dy;
-          const std::int64_t jz = iz + dz;
-          out[k++] = (jx < 0 || jy < 0 || jz < 0) ? kNoCell : find(pack(jx, jy, jz));
+        const std::int64_t jy = iy + dy;
+        const std::int64_t jz = iz + dz;
+        std::int32_t first = kNoCell;
+        std::int32_t last = kNoCell;
+        if (jy >= 0 && jz >= 0) {
+          for (std::int64_t jx = std::max<std::int64_t>(ix - 1, 0); jx <= ix + 1; ++jx) {
+            const std::int32_t cell = find(pack(jx, jy, jz));
+            if (cell != kNoCell) {
+              first = first == kNoCell ? cell : first;
+              last = cell;
+            }
+          }
+        }
+        Range& row = rows[k++];
+        if (first == kNoCell) {
+          row = Range{};
+        } else {
+          row = Range{cell_start_[static_cast<std::size_t>(first)],
+                      cell_start_[static_cast<std::size_t>(last) + 1]};
         }
       }
     }

@@ -98,11 +98,19 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   grid_.build(boxes_, max_width);
 
   const auto sorted = grid_.sorted_items();
-  packed_.resize(n);
+  for (auto& v : sorted_bounds_) {
+    v.resize(n);
+  }
+  sorted_element_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t e = sorted[k];
     const Box& b = boxes_[e];
-    packed_[k] = PackedBox{{b.lo.x(), b.lo.y(), b.lo.z()}, {b.hi.x(), b.hi.y(), b.hi.z()}, e};
+    for (Eigen::Index d = 0; d < 3; ++d) {
+      const auto du = static_cast<std::size_t>(d);
+      sorted_bounds_[du][k] = b.lo[d];
+      sorted_bounds_[du + 3][k] = b.hi[d];
+    }
+    sorted_element_[k] = e;
   }
 
   // Each thread takes a contiguous range of i and keeps its pairs in its own
@@ -111,6 +119,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   const auto slots = static_cast<std::size_t>(max_threads());
   if (thread_pairs_.size() < slots) {
     thread_pairs_.resize(slots);
+    thread_candidates_.resize(slots);
   }
   thread_tests_.assign(slots, 0);
   std::size_t used_threads = 1;
@@ -127,40 +136,51 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
       used_threads = nt;
     }
     std::vector<Pair>& out = thread_pairs_[t];
+    std::vector<std::uint32_t>& cand = thread_candidates_[t];
     out.clear();
     std::size_t tests = 0;
+    const double* lx = sorted_bounds_[0].data();
+    const double* ly = sorted_bounds_[1].data();
+    const double* lz = sorted_bounds_[2].data();
+    const double* hx = sorted_bounds_[3].data();
+    const double* hy = sorted_bounds_[4].data();
+    const double* hz = sorted_bounds_[5].data();
+    const std::uint32_t* se = sorted_element_.data();
     const std::size_t begin = n * t / nt;
     const std::size_t end = n * (t + 1) / nt;
     for (std::size_t i = begin; i < end; ++i) {
       const auto iu = static_cast<std::uint32_t>(i);
       const Box& bi = boxes_[i];
+      const double ilx = bi.lo.x(), ily = bi.lo.y(), ilz = bi.lo.z();
+      const double ihx = bi.hi.x(), ihy = bi.hi.y(), ihz = bi.hi.z();
+      // Box prefilter without data-dependent branches: every box of the 9
+      // rows is tested, survivors are compacted into `cand`.
+      std::size_t count = 0;
+      for (const CellGrid::Range& row : grid_.rows_of(grid_.cell_of(iu))) {
+        if (cand.size() < count + (row.end - row.begin)) {
+          cand.resize(2 * (count + (row.end - row.begin)));
+        }
+        std::uint32_t* c = cand.data();
+        for (std::uint32_t k = row.begin; k < row.end; ++k) {
+          const bool keep = (se[k] > iu) & (lx[k] <= ihx) & (hx[k] >= ilx) & (ly[k] <= ihy) &
+                            (hy[k] >= ily) & (lz[k] <= ihz) & (hz[k] >= ilz);
+          c[count] = se[k];
+          count += keep ? 1U : 0U;
+        }
+      }
       const Element& ei = elements[i];
       const std::size_t first = out.size();
-      for (const std::int32_t nb : grid_.neighbors_of(grid_.cell_of(iu))) {
-        if (nb == CellGrid::kNoCell) {
-          continue;
+      for (std::size_t q = 0; q < count; ++q) {
+        const std::uint32_t j = cand[q];
+        const Element& ej = elements[j];
+        if (ei.node0 == ej.node0 || ei.node0 == ej.node1 || ei.node1 == ej.node0 ||
+            ei.node1 == ej.node1) {
+          continue;  // elements sharing a node never contact each other
         }
-        const auto c = static_cast<std::uint32_t>(nb);
-        for (std::uint32_t k = grid_.begin_of(c); k < grid_.end_of(c); ++k) {
-          const PackedBox& pj = packed_[k];
-          const std::uint32_t j = pj.element;
-          if (j <= iu) {
-            continue;
-          }
-          if (pj.lo[0] > bi.hi.x() || pj.hi[0] < bi.lo.x() || pj.lo[1] > bi.hi.y() ||
-              pj.hi[1] < bi.lo.y() || pj.lo[2] > bi.hi.z() || pj.hi[2] < bi.lo.z()) {
-            continue;
-          }
-          const Element& ej = elements[j];
-          if (ei.node0 == ej.node0 || ei.node0 == ej.node1 || ei.node1 == ej.node0 ||
-              ei.node1 == ej.node1) {
-            continue;  // elements sharing a node never contact each other
-          }
-          ++tests;
-          if (axes_within(pos[ei.node0], pos[ei.node1], pos[ej.node0], pos[ej.node1],
-                          radius[i] + radius[j] + opt.skin)) {
-            out.emplace_back(iu, j);
-          }
+        ++tests;
+        if (axes_within(pos[ei.node0], pos[ei.node1], pos[ej.node0], pos[ej.node1],
+                        radius[i] + radius[j] + opt.skin)) {
+          out.emplace_back(iu, j);
         }
       }
       std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());

@@ -10,6 +10,11 @@
 // the 27 cells around a box's cell hold every box that can overlap it, and
 // each box sits in exactly one cell (no duplicates to remove). Boxes that span
 // several cells are therefore handled without being inserted several times.
+//
+// Occupied cells are numbered in order of their key (z, then y, then x), so
+// the three cells ix-1, ix, ix+1 of one (iy, iz) row are consecutive and their
+// boxes form ONE contiguous range of sorted_items(): a query reads 9 ranges
+// instead of 27 cells.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -38,7 +43,7 @@ class CellGrid {
 
   std::size_t num_cells() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
   double cell_size() const { return cell_size_; }
-  // Cell of box `item` (0 .. num_cells()-1).
+  // Cell of box `item` (0 .. num_cells()-1, ascending in (iz, iy, ix)).
   std::uint32_t cell_of(std::uint32_t item) const { return item_cell_[item]; }
   // Boxes in cell c, in ascending index order.
   std::span<const std::uint32_t> items_in(std::uint32_t c) const {
@@ -48,10 +53,14 @@ class CellGrid {
   std::uint32_t begin_of(std::uint32_t c) const { return cell_start_[c]; }
   std::uint32_t end_of(std::uint32_t c) const { return cell_start_[c + 1]; }
   std::span<const std::uint32_t> sorted_items() const { return sorted_items_; }
-  // The 27 cells around cell c (itself included); kNoCell where unoccupied.
-  const std::array<std::int32_t, 27>& neighbors_of(std::uint32_t c) const {
-    return cell_neighbors_[c];
-  }
+  // Positions [begin, end) in sorted_items() of the boxes in the 27 cells
+  // around cell c (itself included), as 9 rows along x; empty rows have
+  // begin == end.
+  struct Range {
+    std::uint32_t begin = 0;
+    std::uint32_t end = 0;
+  };
+  const std::array<Range, 9>& rows_of(std::uint32_t c) const { return cell_rows_[c]; }
 
  private:
   std::uint64_t pack(std::int64_t ix, std::int64_t iy, std::int64_t iz) const;
@@ -68,7 +77,9 @@ class CellGrid {
   std::vector<std::uint32_t> cell_start_;    // CSR offsets into sorted_items_
   std::vector<std::uint32_t> sorted_items_;  // boxes grouped by cell
   std::vector<std::uint32_t> fill_;          // scratch for the counting sort
-  std::vector<std::array<std::int32_t, 27>> cell_neighbors_;
+  std::vector<std::uint32_t> order_;         // scratch: cells sorted by key
+  std::vector<std::uint64_t> keys_scratch_;  // scratch: keys in first-seen order
+  std::vector<std::array<Range, 9>> cell_rows_;
 };
 
 }  // namespace fiberdem::neighbor

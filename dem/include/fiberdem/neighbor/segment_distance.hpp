@@ -13,14 +13,11 @@ double point_segment_distance_squared(const Eigen::Vector3d& p, const Eigen::Vec
 
 // Squared distance between segments [p0, p1] and [q0, q1].
 //
-// The squared distance f(s, t) = |p0 + s d1 - q0 - t d2|^2 is convex on the
-// unit square, so its minimum is either the unconstrained stationary point
-// (when it lies inside the square and the segments are not parallel) or lies
-// on one of the four edges s = 0, s = 1, t = 0, t = 1, each of which is a
-// point-segment distance. Every candidate is a distance between two actual
-// points of the segments, so taking the smallest candidate never
-// underestimates, and parallel or degenerate segments need no special branch
-// beyond skipping the stationary point.
+// f(s, t) = |p0 + s d1 - q0 - t d2|^2 is convex on the unit square. The
+// stationary point in s is clamped to [0, 1], t is the best parameter for it,
+// and when that t leaves [0, 1] it is clamped and s re-optimised. For convex
+// f this satisfies the KKT conditions of the constrained minimum; parallel
+// and zero-length segments are named branches.
 double segment_distance_squared(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
                                 const Eigen::Vector3d& q0, const Eigen::Vector3d& q1);
 

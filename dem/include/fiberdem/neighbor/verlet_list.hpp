@@ -9,6 +9,7 @@
 // than r_i + r_j were closer than r_i + r_j + skin at the build: every actual
 // contact is in the list. needs_rebuild() tests exactly that condition. Radii
 // and the element set are assumed fixed between builds.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -70,14 +71,6 @@ class VerletList {
   std::size_t distance_tests() const { return distance_tests_; }
 
  private:
-  // Lower/upper box corners in cell order, so the inner loop reads memory
-  // sequentially.
-  struct PackedBox {
-    double lo[3];
-    double hi[3];
-    std::uint32_t element;
-  };
-
   void build_impl(std::span<const Element> elements, std::span<const double> radius,
                   const Options& opt);
 
@@ -87,8 +80,12 @@ class VerletList {
   std::size_t distance_tests_ = 0;
   CellGrid grid_;
   std::vector<Box> boxes_;
-  std::vector<PackedBox> packed_;
+  // Box corners and element ids in cell order (structure of arrays), so the
+  // inner loop reads memory sequentially.
+  std::array<std::vector<double>, 6> sorted_bounds_;  // lo x, y, z, hi x, y, z
+  std::vector<std::uint32_t> sorted_element_;
   std::vector<std::vector<Pair>> thread_pairs_;
+  std::vector<std::vector<std::uint32_t>> thread_candidates_;
   std::vector<std::size_t> thread_tests_;
   std::vector<Pair> pairs_;
 };
