@@ -274,10 +274,13 @@ int calibrate_main(const std::vector<std::string>& args) {
       const std::string law = ks_sphere ? "hemisphere-hemisphere, Eq. 16"
                               : ks_angle == 90.0 ? "crossed cylinders, Eq. 19"
                                                  : "skewed cylinders, Eq. 21";
-      std::string truth = "kappa=" + fmt(ks.kappa) + " E_c=" + fmt(ks.material.youngs) +
+      std::string truth = (ks_sphere ? std::string("(Eq. 16 has no kappa)")
+                                     : "kappa=" + fmt(ks.kappa)) +
+                          " E_c=" + fmt(ks.material.youngs * ks.modulus_factor) +
                           " Pa nu=" + fmt(ks.material.poisson) + " r=" +
                           fmt(ks.material.radius) + " m alpha=" + fmt(ks.material.alpha) +
-                          " angle=" + fmt(ks_angle) + " deg noise=" + fmt(ks.noise) +
+                          (ks_sphere ? "" : " angle=" + fmt(ks_angle) + " deg") +
+                          " noise=" + fmt(ks.noise) +
                           " noise_floor=" + fmt(ks.noise_floor) + " N outliers=" +
                           fmt(ks.outlier_fraction) + " seed=" + std::to_string(ks.seed);
       if (ks.contact_length) truth += " L_c=" + fmt(*ks.contact_length) + " m";
