@@ -151,23 +151,28 @@ TEST(VerletList, StructureOfArraysOverloadGivesSamePairs) {
 }
 
 TEST(VerletList, OutputIndependentOfThreadCount) {
-  const FiberScene s = testing::random_scene(200, kNodes, kLb, kR, 0.06, 0.7, 31);
+  const FiberScene s = testing::random_scene(200, kNodes, kLb, kR, 0.05, 0.7, 31);
   const int saved = omp_get_max_threads();
+  Options opt;
+  opt.skin = 0.6e-3;
+  opt.min_parallel_elements = 0;  // force the threaded path on this small scene
+  auto run = [&](VerletList& list, int threads) {
+    omp_set_num_threads(threads);
+    list.build(s.nodes, s.elements, s.radius, opt);
+    return std::vector<Pair>(list.pairs().begin(), list.pairs().end());
+  };
   VerletList one;
   VerletList two;
-  omp_set_num_threads(1);
-  const std::vector<Pair> p1 = build_pairs(one, s, 0.6e-3);
-  omp_set_num_threads(2);
-  const std::vector<Pair> p2 = build_pairs(two, s, 0.6e-3);
-  // A list built first with two threads then reused with one.
-  const std::vector<Pair> p2again = build_pairs(two, s, 0.6e-3);
-  omp_set_num_threads(1);
-  const std::vector<Pair> p1after2 = build_pairs(two, s, 0.6e-3);
+  const std::vector<Pair> p1 = run(one, 1);
+  const std::vector<Pair> p2 = run(two, 2);
+  const std::vector<Pair> p2again = run(two, 2);
+  const std::vector<Pair> p1after2 = run(two, 1);  // buffers sized for 2, used by 1
   omp_set_num_threads(saved);
   ASSERT_FALSE(p1.empty());
   EXPECT_EQ(p1, p2);
   EXPECT_EQ(p1, p2again);
   EXPECT_EQ(p1, p1after2);
+  EXPECT_EQ(p2, testing::brute_force_pairs(s, opt.skin));
   EXPECT_EQ(one.distance_tests(), two.distance_tests());
 }
 

@@ -18,6 +18,8 @@ constexpr std::uint64_t kAxisMask = (std::uint64_t{1} << kBitsPerAxis) - 1;
 constexpr double kCellMargin = 1e-6;
 // Fibonacci hashing multiplier (2^64 / golden ratio).
 constexpr std::uint64_t kHashMultiplier = 0x9E3779B97F4A7C15ULL;
+// Serial below this many occupied cells (fork/join would dominate).
+constexpr std::size_t kMinParallelCells = 1024;
 }  // namespace
 
 std::uint64_t CellGrid::pack(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
@@ -144,7 +146,7 @@ void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
   // boxes are one range of sorted_items_.
   cell_rows_.resize(nc);
   const auto nc_signed = static_cast<std::int64_t>(nc);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nc >= kMinParallelCells)
   for (std::int64_t c = 0; c < nc_signed; ++c) {
     const std::uint64_t key = cell_keys_[static_cast<std::size_t>(c)];
     const auto ix = static_cast<std::int64_t>(key & kAxisMask);

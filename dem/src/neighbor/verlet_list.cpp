@@ -76,7 +76,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   // r_i + r_j + skin, their inflated boxes overlap on every axis.
   boxes_.resize(n);
   double max_width = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_width)
+#pragma omp parallel for schedule(static) reduction(max : max_width) if (n >= opt.min_parallel_elements)
   for (std::int64_t ii = 0; ii < n_signed; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const Element& e = elements[i];
@@ -123,7 +123,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   }
   thread_tests_.assign(slots, 0);
   std::size_t used_threads = 1;
-#pragma omp parallel
+#pragma omp parallel if (n >= opt.min_parallel_elements)
   {
 #ifdef _OPENMP
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());

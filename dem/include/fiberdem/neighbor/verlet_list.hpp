@@ -29,6 +29,10 @@ struct Element {
 
 struct Options {
   double skin = 0.0;  // Verlet skin (m), >= 0
+  // Builds with fewer elements run on one thread: below a few thousand
+  // elements the OpenMP fork/join (and barrier waits on an oversubscribed
+  // machine) cost more than they save. The output does not depend on it.
+  std::size_t min_parallel_elements = 4096;
   // Empty when valid, otherwise a message naming the key, value and rule.
   std::string validate() const;
 };
