@@ -1,4 +1,6 @@
 // fiberdem bench: medians of repeated timed runs of fixed scenes.
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -45,6 +47,7 @@ Scene bonds_scene() {
 double run_once(const BenchCase& c, int threads, double& per_node_ns) {
   Simulation sim(c.make());
   sim.set_threads(threads);
+  omp_set_num_threads(threads);
   std::mt19937_64 rng(42);
   std::normal_distribution<double> nd(0.0, 0.01);
   for (auto& v : sim.nodes().v) v = Vec3(nd(rng), nd(rng), nd(rng));

@@ -17,6 +17,9 @@ class ContactSystem {
   // Prescribed wall motion before the drift.
   virtual void advance_walls(double t, double dt) = 0;
   virtual double elastic_energy() const = 0;
+  // True when every wall with a motion program has completed it (false when
+  // no wall has one).
+  virtual bool motion_finished() const = 0;
   virtual double critical_time_step(const Simulation& sim) const = 0;
   // Empty string when healthy; otherwise a diagnostic naming the contact.
   virtual std::string check_health(const Simulation& sim) const = 0;

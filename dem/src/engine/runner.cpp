@@ -1,5 +1,6 @@
 #include "fiberdem/runner.hpp"
 
+#include <omp.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -66,6 +67,10 @@ class Progress {
 RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   Simulation sim(scene);
   sim.set_threads(opt.threads > 0 ? opt.threads : scene.threads);
+  // Every OpenMP region of the run (including library code such as the
+  // neighbor search) uses this many threads; with 1 no worker thread exists
+  // that could spin-wait and steal the core on a shared machine.
+  omp_set_num_threads(sim.threads());
   validate_time_step(scene, sim.critical_time_step());
   prepare_output_dir(opt.out_dir, opt.force);
 

@@ -320,6 +320,11 @@ RunSummary Simulation::run(const StepHook& hook, const std::atomic<bool>* stop_f
         break;
       }
       std::string which;
+      if (contacts_ && contacts_->motion_finished()) {
+        s.termination = "motion_done";
+        s.message = "every wall motion program has completed";
+        break;
+      }
       if (stop_criterion_met(which)) {
         s.termination = which;
         s.message = "stop criterion " + which + " met";

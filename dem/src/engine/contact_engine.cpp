@@ -1,0 +1,460 @@
+#include "engine/contact_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace fiberdem {
+
+using contact::ContactGeometry;
+using contact::ContactType;
+using contact::Segment;
+
+namespace {
+
+// Effective modulus of a fiber pair in the paper's convention: for equal
+// materials E_c / (1 - nu^2) (Eq. 16); in general twice the Hertz E*.
+double pair_modulus(const Material& a, const Material& b) {
+  return 2.0 / ((1.0 - a.poisson * a.poisson) / a.youngs + (1.0 - b.poisson * b.poisson) / b.youngs);
+}
+
+// Elastic energy of the normal law at overlap delta: 2/5 F delta for the
+// delta^1.5 laws, 1/2 F delta for the (nearly) linear line laws.
+double normal_energy(ContactType t, double f, double delta, contact::NormalModel model) {
+  const bool fiber = t != ContactType::wall_parallel && t != ContactType::wall_end;
+  const bool power = t == ContactType::hemisphere_hemisphere || t == ContactType::hemisphere_cylinder ||
+                     t == ContactType::wall_end || (fiber && model == contact::NormalModel::simplified);
+  return (power ? 0.4 : 0.5) * f * delta;
+}
+
+}  // namespace
+
+ContactEngine::ContactEngine(const Scene& scene, const Simulation& sim)
+    : copt_(scene.contact), mats_(scene.materials), fiber_fiber_(scene.contact.fiber_fiber), dt_(scene.dt) {
+  const auto& fibers = sim.fibers();
+  nmat_ = static_cast<int>(scene.materials.size());
+  for (std::size_t f = 0; f < fibers.size(); ++f) {
+    const auto& r = fibers[f];
+    const auto& spec = scene.fibers[f];
+    const double mass = scene.materials[static_cast<std::size_t>(r.material)].density *
+                        fiber_volume(spec.length, spec.radius);
+    fiber_volume_ += fiber_volume(spec.length, spec.radius);
+    fiber_len_.push_back(spec.length);
+    const int count = static_cast<int>(r.nodes) - 1;
+    for (int k = 0; k < count; ++k) {
+      Elem e;
+      e.n0 = r.first_node + static_cast<std::uint32_t>(k);
+      e.n1 = e.n0 + 1;
+      e.fiber = static_cast<int>(f);
+      e.index = k;
+      e.count = count;
+      e.radius = r.radius;
+      e.mass = mass / count;  // element mass (docs/model.md)
+      e.material = r.material;
+      elems_.push_back(e);
+      nelems_.push_back({e.n0, e.n1});
+      radius_.push_back(e.radius);
+    }
+  }
+  double rmin = std::numeric_limits<double>::infinity();
+  for (double r : radius_) rmin = std::min(rmin, r);
+  nopt_.skin = scene.contact.skin > 0.0 ? scene.contact.skin : 0.25 * (std::isfinite(rmin) ? rmin : 0.0);
+  // Fiber-fiber parameters per material pair.
+  ff_params_.resize(static_cast<std::size_t>(nmat_ * nmat_));
+  for (int a = 0; a < nmat_; ++a)
+    for (int b = 0; b < nmat_; ++b) {
+      const auto& ma = scene.materials[static_cast<std::size_t>(a)];
+      const auto& mb = scene.materials[static_cast<std::size_t>(b)];
+      contact::PairParams p;
+      p.normal = scene.contact.normal;
+      p.tangential = scene.contact.tangential;
+      p.e_star = pair_modulus(ma, mb);
+      p.g_star = contact::shear_effective_modulus(ma.youngs, ma.poisson, mb.youngs, mb.poisson);
+      p.mu = scene.contact.mu_ff;
+      p.beta_c = 0.5 * (ma.contact_damping + mb.contact_damping);
+      ff_params_[static_cast<std::size_t>(a * nmat_ + b)] = p;
+    }
+  for (const auto& w : scene.walls) {
+    WallState ws;
+    ws.spec = w;
+    ws.motion = WallMotion(w);
+    walls_.push_back(ws);
+  }
+  const std::size_t nw = walls_.size();
+  wall_hist_.assign(elems_.size() * nw, contact::ContactHistory{});
+  wall_active_.assign(elems_.size() * nw, 0);
+  wall_loads_.resize(elems_.size() * nw);
+  wall_force_on_elem_.assign(elems_.size() * nw, Eigen::Vector3d::Zero());
+  wall_fn_.assign(elems_.size() * nw, 0.0);
+  wall_ft_.assign(elems_.size() * nw, 0.0);
+  wall_delta_.assign(elems_.size() * nw, 0.0);
+  wall_type_.assign(elems_.size() * nw, ContactType::wall_end);
+}
+
+Segment ContactEngine::segment(const Simulation& sim, std::size_t e) const {
+  return Segment{sim.nodes().x[elems_[e].n0], sim.nodes().x[elems_[e].n1]};
+}
+
+Eigen::Vector3d ContactEngine::point_velocity(const Simulation& sim, std::size_t e, double s,
+                                              const Eigen::Vector3d& p) const {
+  const auto& nd = sim.nodes();
+  const Elem& el = elems_[e];
+  const Eigen::Vector3d axis_pt = (1.0 - s) * nd.x[el.n0] + s * nd.x[el.n1];
+  const Eigen::Vector3d v = (1.0 - s) * nd.v[el.n0] + s * nd.v[el.n1];
+  const Eigen::Vector3d w = (1.0 - s) * nd.w[el.n0] + s * nd.w[el.n1];
+  return v + w.cross(p - axis_pt);
+}
+
+void ContactEngine::update_candidates(const Simulation& sim) {
+  const auto x = std::span<const Eigen::Vector3d>(sim.nodes().x);
+  if (!force_rebuild_ && list_.builds() > 0 && !list_.needs_rebuild(x)) return;
+  force_rebuild_ = false;
+  list_.build(x, nelems_, radius_, nopt_);
+  // Carry histories over by pair identity: both lists are sorted by (i, j).
+  std::vector<PairSlot> next;
+  const auto cand = list_.pairs();
+  next.reserve(cand.size());
+  std::size_t o = 0;
+  for (const auto& [i, j] : cand) {
+    PairSlot s;
+    s.i = i;
+    s.j = j;
+    while (o < pairs_.size() && (pairs_[o].i < i || (pairs_[o].i == i && pairs_[o].j < j))) ++o;
+    if (o < pairs_.size() && pairs_[o].i == i && pairs_[o].j == j) s = pairs_[o];
+    next.push_back(s);
+  }
+  pairs_.swap(next);
+  pair_loads_.resize(pairs_.size());
+}
+
+void ContactEngine::fiber_pairs(const Simulation& sim) {
+  const auto n = static_cast<std::int64_t>(pairs_.size());
+  const double dt = sim.dt();
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 2048)
+  for (std::int64_t k = 0; k < n; ++k) {
+    PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
+    const Elem& ea = elems_[slot.i];
+    const Elem& eb = elems_[slot.j];
+    const Segment sa = segment(sim, slot.i), sb = segment(sim, slot.j);
+    auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_);
+    bool keep = g.has_value();
+    if (keep) {
+      // Joint rule (contact/joints.hpp): a contact on a shared hemisphere counts once.
+      Segment pa_prev, pa_next, pb_prev, pb_next;
+      contact::JointNeighbors an, bn;
+      if (ea.index > 0) { pa_prev = segment(sim, slot.i - 1); an.prev = &pa_prev; }
+      if (ea.index + 1 < ea.count) { pa_next = segment(sim, slot.i + 1); an.next = &pa_next; }
+      if (eb.index > 0) { pb_prev = segment(sim, slot.j - 1); bn.prev = &pb_prev; }
+      if (eb.index + 1 < eb.count) { pb_next = segment(sim, slot.j + 1); bn.next = &pb_next; }
+      keep = contact::owns_joint_contact(*g, sa, ea.radius, an, sb, eb.radius, bn, gopt_);
+    }
+    if (!keep) {
+      slot.active = false;
+      slot.history = contact::ContactHistory{};  // history lives as long as the contact
+      continue;
+    }
+    const auto& p = ff_params_[static_cast<std::size_t>(ea.material * nmat_ + eb.material)];
+    const Eigen::Vector3d v_rel =
+        point_velocity(sim, slot.i, g->s, g->point) - point_velocity(sim, slot.j, g->t, g->point);
+    const double m_eff = ea.mass * eb.mass / (ea.mass + eb.mass);
+    const double r = 0.5 * (ea.radius + eb.radius);
+    const auto res = contact::evaluate_contact(*g, p, r, m_eff, v_rel, dt, slot.history);
+    slot.active = true;
+    slot.sticking = res.sticking;
+    slot.type = g->type;
+    slot.delta = g->delta;
+    slot.fn = res.normal_force;
+    slot.ft = res.tangential_force;
+    Loads& l = pair_loads_[static_cast<std::size_t>(k)];
+    l.a = contact::distribute(sa, g->s, g->point, res.force_on_a);
+    l.b = contact::distribute(sb, g->t, g->point, -res.force_on_a);
+  }
+}
+
+void ContactEngine::wall_contacts(const Simulation& sim) {
+  const std::size_t nw = walls_.size();
+  const auto ne = static_cast<std::int64_t>(elems_.size());
+  const double dt = sim.dt();
+  const auto& mats = mats_;
+#pragma omp parallel for schedule(static) num_threads(threads_) if (ne > 2048)
+  for (std::int64_t ei = 0; ei < ne; ++ei) {
+    const auto e = static_cast<std::size_t>(ei);
+    const Elem& el = elems_[e];
+    const Segment sa = segment(sim, e);
+    for (std::size_t w = 0; w < nw; ++w) {
+      const std::size_t slot = e * nw + w;
+      const WallState& ws = walls_[w];
+      auto geom = [&](const Segment& s) -> std::optional<ContactGeometry> {
+        if (ws.spec.kind == Wall::Kind::plane)
+          return contact::plane_contact(s, el.radius, contact::Plane{ws.spec.point, ws.spec.normal}, gopt_);
+        return contact::inner_cylinder_contact(
+            s, el.radius, contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt_);
+      };
+      auto g = geom(sa);
+      bool keep = g.has_value();
+      if (keep) {
+        std::optional<ContactGeometry> prev;
+        if (el.index > 0) prev = geom(segment(sim, e - 1));
+        keep = contact::owns_joint_wall_contact(*g, el.index + 1 < el.count, prev);
+      }
+      if (!keep) {
+        wall_active_[slot] = 0;
+        wall_hist_[slot] = contact::ContactHistory{};
+        continue;
+      }
+      const Material& m = mats[static_cast<std::size_t>(el.material)];
+      contact::PairParams p;
+      p.normal = copt_.normal;
+      p.tangential = copt_.tangential;
+      p.e_star = contact::wall_effective_modulus(m.youngs, m.poisson, ws.spec.youngs, ws.spec.poisson);
+      p.g_star = contact::shear_effective_modulus(m.youngs, m.poisson, ws.spec.youngs, ws.spec.poisson);
+      p.mu = ws.spec.friction.value_or(copt_.mu_fw);
+      p.beta_c = m.contact_damping;
+      const Eigen::Vector3d v_rel = point_velocity(sim, e, g->s, g->point) - ws.motion.velocity();
+      const auto res = contact::evaluate_contact(*g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
+      wall_active_[slot] = 1;
+      wall_loads_[slot].a = contact::distribute(sa, g->s, g->point, res.force_on_a);
+      wall_force_on_elem_[slot] = res.force_on_a;
+      wall_fn_[slot] = res.normal_force;
+      wall_ft_[slot] = res.tangential_force;
+      wall_delta_[slot] = g->delta;
+      wall_type_[slot] = g->type;
+    }
+  }
+}
+
+void ContactEngine::compute(Simulation& sim) {
+  threads_ = sim.threads();
+  auto& nd = sim.nodes();
+  stats_ = ContactStats{};
+  energy_ = 0.0;
+  if (fiber_fiber_ && !elems_.empty()) {
+    update_candidates(sim);
+    fiber_pairs(sim);
+    // Gather in pair order (deterministic).
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      const PairSlot& s = pairs_[k];
+      if (!s.active) continue;
+      const Loads& l = pair_loads_[k];
+      const Elem& ea = elems_[s.i];
+      const Elem& eb = elems_[s.j];
+      nd.f[ea.n0] += l.a.f0; nd.f[ea.n1] += l.a.f1; nd.m[ea.n0] += l.a.m0; nd.m[ea.n1] += l.a.m1;
+      nd.f[eb.n0] += l.b.f0; nd.f[eb.n1] += l.b.f1; nd.m[eb.n0] += l.b.m0; nd.m[eb.n1] += l.b.m1;
+      ++stats_.fiber_fiber;
+      ++stats_.by_type[static_cast<std::size_t>(s.type)];
+      if (s.sticking) ++stats_.fiber_fiber_static;
+      const double ratio = s.delta / (0.5 * (ea.radius + eb.radius));
+      if (ratio > stats_.max_overlap_ratio) {
+        stats_.max_overlap_ratio = ratio;
+        stats_.worst_pair = static_cast<std::int64_t>(k);
+      }
+      const auto& p = ff_params_[static_cast<std::size_t>(ea.material * nmat_ + eb.material)];
+      energy_ += normal_energy(s.type, s.fn, s.delta, p.normal.model);
+      const double kt = contact::mindlin_stiffness(p.g_star, 0.5 * (ea.radius + eb.radius), s.delta);
+      if (kt > 0.0 && p.tangential == contact::TangentialModel::mindlin)
+        energy_ += 0.5 * s.history.tangential_force.squaredNorm() / kt;
+    }
+  }
+  if (!walls_.empty()) {
+    wall_contacts(sim);
+    const std::size_t nw = walls_.size();
+    for (auto& w : walls_) {
+      w.force.setZero();
+      w.contacts = 0;
+      w.normal_force = 0.0;
+      w.shear_axial = 0.0;
+    }
+    for (std::size_t e = 0; e < elems_.size(); ++e) {
+      for (std::size_t w = 0; w < nw; ++w) {
+        const std::size_t slot = e * nw + w;
+        if (!wall_active_[slot]) continue;
+        const auto& l = wall_loads_[slot].a;
+        const Elem& el = elems_[e];
+        nd.f[el.n0] += l.f0; nd.f[el.n1] += l.f1; nd.m[el.n0] += l.m0; nd.m[el.n1] += l.m1;
+        WallState& ws = walls_[w];
+        const Eigen::Vector3d fw = -wall_force_on_elem_[slot];  // force on the wall
+        ws.force += fw;
+        ++ws.contacts;
+        ++stats_.fiber_wall;
+        if (ws.spec.kind == Wall::Kind::plane) {
+          ws.normal_force += -fw.dot(ws.spec.normal);
+        } else {
+          // Radial outward component (normal stress) and drag along -axis.
+          const Eigen::Vector3d& ax = ws.spec.normal;
+          const Eigen::Vector3d c = nd.x[el.n0] - ws.spec.point;
+          Eigen::Vector3d radial = c - c.dot(ax) * ax;
+          const double rn = radial.norm();
+          if (rn > 0.0) radial /= rn;
+          ws.normal_force += fw.dot(radial);
+          ws.shear_axial += -fw.dot(ax);
+        }
+        energy_ += normal_energy(wall_type_[slot], wall_fn_[slot], wall_delta_[slot], copt_.normal.model);
+      }
+    }
+  }
+}
+
+void ContactEngine::advance_walls(double, double dt) {
+  for (auto& w : walls_) {
+    if (!w.motion.has_program()) continue;
+    w.motion.advance(w.spec.point, dt, w.normal_force);
+  }
+}
+
+bool ContactEngine::motion_finished() const {
+  bool any = false;
+  for (const auto& w : walls_) {
+    if (!w.motion.has_program()) continue;
+    any = true;
+    if (!w.motion.finished()) return false;
+  }
+  return any;
+}
+
+double ContactEngine::wetted_height(const Simulation& sim) const {
+  const WallState* cyl = nullptr;
+  for (const auto& w : walls_)
+    if (w.spec.kind == Wall::Kind::cylinder) cyl = &w;
+  const Eigen::Vector3d ax = cyl ? cyl->spec.normal : Eigen::Vector3d::UnitZ();
+  double bottom = -std::numeric_limits<double>::infinity();
+  double top = std::numeric_limits<double>::infinity();
+  for (const auto& w : walls_) {
+    if (w.spec.kind != Wall::Kind::plane) continue;
+    const double c = w.spec.normal.dot(ax);
+    const double h = w.spec.point.dot(ax);
+    if (c > 0.5) bottom = std::max(bottom, h);
+    if (c < -0.5) top = std::min(top, h);
+  }
+  if (!std::isfinite(top)) {
+    top = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < sim.nodes().size(); ++i)
+      top = std::max(top, sim.nodes().x[i].dot(ax) + sim.fibers()[sim.nodes().fiber[i]].radius);
+  }
+  if (!std::isfinite(bottom)) bottom = cyl ? cyl->spec.point.dot(ax) : 0.0;
+  return top - bottom;
+}
+
+double ContactEngine::critical_time_step(const Simulation&) const {
+  // Contact stiffness K = dF/d delta of the stiffest law at the reference
+  // overlap delta = 0.05 r, against the element's effective mass:
+  // dt_c = 2 / sqrt(K / m*) (docs/model.md).
+  double dt_c = std::numeric_limits<double>::infinity();
+  for (const auto& e : elems_) {
+    const double r = e.radius;
+    const double d = 0.05 * r;
+    const double len = (fiber_len_[static_cast<std::size_t>(e.fiber)] - 2.0 * r) / e.count;
+    const Material& m = mats_[static_cast<std::size_t>(e.material)];
+    if (fiber_fiber_) {
+      const auto& p = ff_params_[static_cast<std::size_t>(e.material * nmat_ + e.material)];
+      double k = 0.0;
+      for (auto t : {ContactType::hemisphere_hemisphere, ContactType::hemisphere_cylinder,
+                     ContactType::cylinder_parallel, ContactType::cylinder_skewed})
+        k = std::max(k, contact::normal_force<double>(t, p.normal, r, p.e_star, d, 0.0, len).stiffness);
+      dt_c = std::min(dt_c, 2.0 / std::sqrt(k / (0.5 * e.mass)));
+    }
+    for (const auto& w : walls_) {
+      const double es = contact::wall_effective_modulus(m.youngs, m.poisson, w.spec.youngs, w.spec.poisson);
+      double k = 0.0;
+      for (auto t : {ContactType::wall_parallel, ContactType::wall_end})
+        k = std::max(k, contact::normal_force<double>(t, copt_.normal, r, es, d, 0.0, len).stiffness);
+      dt_c = std::min(dt_c, 2.0 / std::sqrt(k / e.mass));
+    }
+    break;  // elements of a scene share their parameters in practice; first is representative
+  }
+  return dt_c;
+}
+
+std::string ContactEngine::check_health(const Simulation& sim) const {
+  const double limit = copt_.max_overlap_ratio;
+  if (stats_.max_overlap_ratio > limit && stats_.worst_pair >= 0) {
+    const auto& s = pairs_[static_cast<std::size_t>(stats_.worst_pair)];
+    std::ostringstream os;
+    os << "fiber-fiber overlap " << stats_.max_overlap_ratio << " r exceeds contact.max_overlap_ratio = "
+       << limit << " at step " << sim.step_count() << " (t = " << sim.time() << " s): elements " << s.i
+       << " (fiber " << elems_[s.i].fiber << ") and " << s.j << " (fiber " << elems_[s.j].fiber
+       << "), type " << contact::to_string(s.type)
+       << "; likely cause: time step too large for the contact stiffness or a too fast wall";
+    return os.str();
+  }
+  const std::size_t nw = walls_.size();
+  for (std::size_t slot = 0; slot < wall_active_.size(); ++slot) {
+    if (!wall_active_[slot]) continue;
+    const std::size_t e = slot / nw;
+    const auto sa = segment(sim, e);
+    const WallState& ws = walls_[slot % nw];
+    std::optional<ContactGeometry> g =
+        ws.spec.kind == Wall::Kind::plane
+            ? contact::plane_contact(sa, elems_[e].radius, contact::Plane{ws.spec.point, ws.spec.normal}, gopt_)
+            : contact::inner_cylinder_contact(sa, elems_[e].radius,
+                                              contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt_);
+    if (g && g->delta > limit * elems_[e].radius) {
+      std::ostringstream os;
+      os << "wall '" << ws.spec.name << "' overlap " << g->delta / elems_[e].radius
+         << " r exceeds contact.max_overlap_ratio = " << limit << " at step " << sim.step_count()
+         << ": element " << e << " (fiber " << elems_[e].fiber
+         << "); likely cause: wall too fast or time step too large";
+      return os.str();
+    }
+  }
+  return {};
+}
+
+std::vector<std::string> ContactEngine::columns() const {
+  std::vector<std::string> c;
+  if (fiber_fiber_) {
+    c.insert(c.end(), {"ff_contacts", "ff_hemisphere_hemisphere", "ff_hemisphere_cylinder",
+                       "ff_cylinder_parallel", "ff_cylinder_skewed", "ff_static_fraction",
+                       "max_overlap_over_r"});
+  }
+  if (!walls_.empty()) c.push_back("fw_contacts");
+  bool cylinder = false;
+  for (const auto& w : walls_) {
+    if (w.spec.kind == Wall::Kind::plane) {
+      c.push_back(w.spec.name + "_position_m");
+      c.push_back(w.spec.name + "_force_N");
+    } else {
+      cylinder = true;
+    }
+    c.push_back(w.spec.name + "_fx_N");
+    c.push_back(w.spec.name + "_fy_N");
+    c.push_back(w.spec.name + "_fz_N");
+  }
+  if (cylinder) {
+    c.insert(c.end(), {"wetted_height_m", "solid_fraction", "wall_sigma_rr_Pa", "wall_sigma_ry_Pa",
+                       "wall_stress_ratio"});
+  }
+  return c;
+}
+
+void ContactEngine::values(const Simulation& sim, std::vector<double>& out) const {
+  if (fiber_fiber_) {
+    const double n = stats_.fiber_fiber;
+    out.insert(out.end(), {n, double(stats_.by_type[0]), double(stats_.by_type[1]),
+                           double(stats_.by_type[2]), double(stats_.by_type[3]),
+                           n > 0 ? stats_.fiber_fiber_static / n : 0.0, stats_.max_overlap_ratio});
+  }
+  if (!walls_.empty()) out.push_back(stats_.fiber_wall);
+  const WallState* cyl = nullptr;
+  for (const auto& w : walls_) {
+    if (w.spec.kind == Wall::Kind::plane) {
+      out.push_back(w.spec.point.dot(w.spec.travel_axis));
+      out.push_back(w.normal_force);
+    } else {
+      cyl = &w;
+    }
+    out.insert(out.end(), {w.force.x(), w.force.y(), w.force.z()});
+  }
+  if (cyl) {
+    const double h = wetted_height(sim);
+    const double r = cyl->spec.radius;
+    const double area = 2.0 * std::numbers::pi * r * h;
+    const double phi = fiber_volume_ / (std::numbers::pi * r * r * h);
+    const double srr = area > 0 ? cyl->normal_force / area : 0.0;
+    const double sry = area > 0 ? cyl->shear_axial / area : 0.0;
+    out.insert(out.end(), {h, phi, srr, sry, srr != 0.0 ? sry / srr : 0.0});
+  }
+}
+
+}  // namespace fiberdem

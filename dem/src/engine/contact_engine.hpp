@@ -1,0 +1,113 @@
+#pragma once
+// The many-fiber contact engine (issue 4): Verlet candidate list over
+// elements, fiber-fiber contacts with persistent history keyed by the pair
+// of element ids, flat and cylindrical walls with prescribed motion, and the
+// wall observables. Per-contact loads are computed in parallel into per-pair
+// slots and gathered into the nodes in a fixed order: results are bitwise
+// identical for any thread count.
+#include <cstdint>
+#include <vector>
+
+#include "engine/contact_system.hpp"
+#include "engine/wall_motion.hpp"
+#include "fiberdem/contact/contact.hpp"
+#include "fiberdem/neighbor/verlet_list.hpp"
+
+namespace fiberdem {
+
+struct ContactStats {
+  std::array<int, contact::contact_type_count> by_type{};
+  int fiber_fiber = 0, fiber_wall = 0, fiber_fiber_static = 0;
+  double max_overlap_ratio = 0.0;
+  std::int64_t worst_pair = -1;  // pair slot of the deepest fiber-fiber overlap
+};
+
+class ContactEngine final : public ContactSystem {
+ public:
+  ContactEngine(const Scene& scene, const Simulation& sim);
+  void compute(Simulation& sim) override;
+  void advance_walls(double t, double dt) override;
+  double elastic_energy() const override { return energy_; }
+  double critical_time_step(const Simulation& sim) const override;
+  std::string check_health(const Simulation& sim) const override;
+  std::vector<std::string> columns() const override;
+  void values(const Simulation& sim, std::vector<double>& out) const override;
+
+  // For observers, checkpoints and tests.
+  struct PairSlot {
+    std::uint32_t i = 0, j = 0;  // element ids, i < j (stable identity)
+    contact::ContactHistory history;
+    bool active = false, sticking = false;
+    contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
+    double delta = 0.0, fn = 0.0, ft = 0.0;
+  };
+  const std::vector<PairSlot>& pairs() const { return pairs_; }
+  std::vector<PairSlot>& pairs() { return pairs_; }
+  const ContactStats& stats() const { return stats_; }
+  void force_rebuild() { force_rebuild_ = true; }
+  std::size_t rebuilds() const { return list_.builds(); }
+  struct WallState {
+    Wall spec;
+    WallMotion motion;
+    contact::PairParams params;
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();  // total force on the wall
+    double normal_force = 0.0;  // compressive force along -normal (planes) / radial sum (cylinder)
+    double shear_axial = 0.0;   // cylinder: force on the wall along -axis (downward drag)
+    int contacts = 0;
+  };
+  const std::vector<WallState>& walls() const { return walls_; }
+  std::vector<WallState>& walls() { return walls_; }
+  std::vector<contact::ContactHistory>& wall_histories() { return wall_hist_; }
+  bool motion_finished() const override;
+  double total_fiber_volume() const { return fiber_volume_; }
+  // Wetted height below the piston (downward-facing plane) above the bottom
+  // (upward-facing plane); with no piston, the top of the fibers.
+  double wetted_height(const Simulation& sim) const;
+
+ private:
+  struct Elem {
+    std::uint32_t n0, n1;
+    int fiber, index, count;  // index within fiber, elements in fiber
+    double radius, mass;
+    int material;
+  };
+  struct Loads {
+    contact::NodeLoads a, b;
+  };
+  void update_candidates(const Simulation& sim);
+  void fiber_pairs(const Simulation& sim);
+  void wall_contacts(const Simulation& sim);
+  contact::Segment segment(const Simulation& sim, std::size_t e) const;
+  Eigen::Vector3d point_velocity(const Simulation& sim, std::size_t e, double s,
+                                 const Eigen::Vector3d& p) const;
+
+  ContactOptions copt_;
+  std::vector<Material> mats_;
+  std::vector<double> fiber_len_;
+  bool fiber_fiber_ = false;
+  contact::GeometryOptions gopt_;
+  std::vector<Elem> elems_;
+  std::vector<neighbor::Element> nelems_;
+  std::vector<double> radius_;
+  neighbor::VerletList list_;
+  neighbor::Options nopt_;
+  bool force_rebuild_ = false;
+  std::vector<PairSlot> pairs_;
+  std::vector<Loads> pair_loads_;
+  std::vector<contact::PairParams> ff_params_;  // per material pair (ma * nmat + mb)
+  int nmat_ = 1;
+  std::vector<WallState> walls_;
+  std::vector<contact::ContactHistory> wall_hist_;   // elems x walls
+  std::vector<std::uint8_t> wall_active_;
+  std::vector<Loads> wall_loads_;                    // only .a used
+  std::vector<Eigen::Vector3d> wall_force_on_elem_;
+  std::vector<double> wall_fn_, wall_ft_, wall_delta_;
+  std::vector<contact::ContactType> wall_type_;
+  ContactStats stats_;
+  double energy_ = 0.0;
+  double fiber_volume_ = 0.0;
+  double dt_ = 0.0;
+  int threads_ = 1;
+};
+
+}  // namespace fiberdem

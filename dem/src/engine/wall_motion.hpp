@@ -1,0 +1,38 @@
+#pragma once
+// Prescribed motion of a plane wall: a program of segments executed in order
+// (constant velocity until a duration, a position or a force limit is
+// reached; velocity 0 is a hold). The piston of the compression study is a
+// wall with such a program (load-unload cycles expand into segments).
+#include <cstddef>
+
+#include "fiberdem/model/scene.hpp"
+
+namespace fiberdem {
+
+class WallMotion {
+ public:
+  WallMotion() = default;
+  explicit WallMotion(const Wall& w) : program_(w.motion), axis_(w.travel_axis) {}
+
+  bool active() const { return !program_.empty() && seg_ < program_.size(); }
+  bool finished() const { return !program_.empty() && seg_ >= program_.size(); }
+  bool has_program() const { return !program_.empty(); }
+  std::size_t segment() const { return seg_; }
+  double segment_time() const { return seg_time_; }
+  // Velocity vector during the coming step.
+  Eigen::Vector3d velocity() const { return active() ? Eigen::Vector3d(program_[seg_].velocity * axis_) : Eigen::Vector3d::Zero(); }
+
+  // Move `point` over dt; `normal_force` is the wall's current compressive
+  // normal force (for until_force). Advances to the next segment when the
+  // current one ends.
+  void advance(Eigen::Vector3d& point, double dt, double normal_force);
+  void restore(std::size_t seg, double seg_time) { seg_ = seg; seg_time_ = seg_time; }
+
+ private:
+  std::vector<MotionSegment> program_;
+  Eigen::Vector3d axis_ = Eigen::Vector3d::UnitZ();
+  std::size_t seg_ = 0;
+  double seg_time_ = 0.0;
+};
+
+}  // namespace fiberdem
