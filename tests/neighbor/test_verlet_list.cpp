@@ -230,6 +230,8 @@ TEST(VerletList, EveryContactIsListedUnderRandomMotion) {
           << "step " << step << " missing pair " << c.first << "," << c.second;
     }
   }
+  RecordProperty("builds", static_cast<int>(list.builds()));
+  RecordProperty("contacts_checked", static_cast<int>(contacts_checked));
   EXPECT_GT(contacts_checked, 1000U);  // the check is not vacuous
   EXPECT_GT(list.builds(), 5U);        // rebuilds were triggered...
   EXPECT_LT(list.builds(), static_cast<std::size_t>(kSteps / 2));  // ...but not every step
