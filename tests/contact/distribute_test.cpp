@@ -40,6 +40,29 @@ TEST(Distribute, PreservesTotalForceAndTorqueAboutAnyPoint) {
   }
 }
 
+TEST(Distribute, PointVelocityIsPowerConsistentWithDistribution) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto v = [&] { return Vector3d(u(rng), u(rng), u(rng)); };
+  for (int i = 0; i < 500; ++i) {
+    const Segment a{v() * 1e-2, v() * 1e-2};
+    const double s = unit(rng);
+    const Vector3d point = a.p0 + s * (a.p1 - a.p0) + v() * 1.2e-3;
+    const Vector3d force = v(), v0 = v(), v1 = v(), w0 = v() * 10, w1 = v() * 10;
+    const auto l = distribute(a, s, point, force);
+    const double node_power = l.f0.dot(v0) + l.f1.dot(v1) + l.m0.dot(w0) + l.m1.dot(w1);
+    EXPECT_NEAR(force.dot(point_velocity(a, s, point, v0, v1, w0, w1)), node_power, 1e-14);
+  }
+  // Rigid translation and rigid rotation of a straight element: exact.
+  const Segment a{{0, 0, 0}, {1, 0, 0}};
+  const Vector3d w(0, 0, 2);
+  const Vector3d p(0.3, 0.1, 0);
+  // Nodes of a rigid body rotating about the origin: v_i = w x p_i, w_i = w.
+  EXPECT_TRUE(point_velocity(a, 0.3, p, w.cross(a.p0), w.cross(a.p1), w, w)
+                  .isApprox(w.cross(p), 1e-15));
+}
+
 TEST(Distribute, ForceThroughTheAxisNeedsNoNodeTorque) {
   const Segment a{{0, 0, 0}, {0, 0, 1}};
   const auto l = distribute(a, 0.4, Vector3d(0, 0, 0.4), Vector3d(1, 2, 0));

@@ -23,4 +23,13 @@ struct NodeLoads {
 NodeLoads distribute(const Segment& a, double s, const Eigen::Vector3d& point,
                      const Eigen::Vector3d& force);
 
+// Velocity of a's material point at `point`, the dual of distribute:
+// v = (1 - s) v0 + s v1 + ((1 - s) w0 + s w1) x (point - a(s)). With it the
+// contact force does the same power on the point as the node loads on the
+// nodes (F . v = f0 . v0 + f1 . v1 + m0 . w0 + m1 . w1), so v_rel for
+// evaluate_contact is point_velocity(a, ...) - point_velocity(b, ...).
+Eigen::Vector3d point_velocity(const Segment& a, double s, const Eigen::Vector3d& point,
+                               const Eigen::Vector3d& v0, const Eigen::Vector3d& v1,
+                               const Eigen::Vector3d& w0, const Eigen::Vector3d& w1);
+
 }  // namespace fiberdem::contact
