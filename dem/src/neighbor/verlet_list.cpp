@@ -113,9 +113,12 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
     sorted_element_[k] = e;
   }
 
-  // Each thread takes a contiguous range of i and keeps its pairs in its own
-  // buffer; concatenating the buffers in thread order gives pairs sorted by
-  // (i, j) whatever the thread count.
+  // Pair search in cell order over a half shell: from the box at sorted
+  // position k, scan the rest of its own row (positions > k: its own cell
+  // after k and the cell at x+1) and the four rows ahead of it ((dy, dz) =
+  // (+1, 0) and (*, +1)). Every pair of boxes in neighboring cells is then
+  // visited exactly once, and memory is read in cell order. Each thread takes
+  // a contiguous range of positions and keeps its own buffer.
   const auto slots = static_cast<std::size_t>(max_threads());
   if (thread_pairs_.size() < slots) {
     thread_pairs_.resize(slots);
@@ -148,51 +151,84 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
     const std::uint32_t* se = sorted_element_.data();
     const std::size_t begin = n * t / nt;
     const std::size_t end = n * (t + 1) / nt;
-    for (std::size_t i = begin; i < end; ++i) {
-      const auto iu = static_cast<std::uint32_t>(i);
-      const Box& bi = boxes_[i];
-      const double ilx = bi.lo.x(), ily = bi.lo.y(), ilz = bi.lo.z();
-      const double ihx = bi.hi.x(), ihy = bi.hi.y(), ihz = bi.hi.z();
-      // Box prefilter without data-dependent branches: every box of the 9
-      // rows is tested, survivors are compacted into `cand`.
+    for (std::size_t k = begin; k < end; ++k) {
+      const double ilx = lx[k], ily = ly[k], ilz = lz[k];
+      const double ihx = hx[k], ihy = hy[k], ihz = hz[k];
+      const std::uint32_t a = se[k];
+      const auto& rows = grid_.rows_of(grid_.cell_of(a));
+      // Rows are indexed (dz + 1) * 3 + (dy + 1); 4 is the box's own row.
+      const std::array<CellGrid::Range, 5> shell = {
+          CellGrid::Range{static_cast<std::uint32_t>(k + 1), rows[4].end}, rows[5], rows[6],
+          rows[7], rows[8]};
+      // Box prefilter without data-dependent branches: every box of the
+      // shell is tested, survivors are compacted into `cand`.
       std::size_t count = 0;
-      for (const CellGrid::Range& row : grid_.rows_of(grid_.cell_of(iu))) {
+      for (const CellGrid::Range& row : shell) {
+        if (row.end <= row.begin) {
+          continue;
+        }
         if (cand.size() < count + (row.end - row.begin)) {
           cand.resize(2 * (count + (row.end - row.begin)));
         }
         std::uint32_t* c = cand.data();
-        for (std::uint32_t k = row.begin; k < row.end; ++k) {
-          const bool keep = (se[k] > iu) & (lx[k] <= ihx) & (hx[k] >= ilx) & (ly[k] <= ihy) &
-                            (hy[k] >= ily) & (lz[k] <= ihz) & (hz[k] >= ilz);
-          c[count] = se[k];
+        for (std::uint32_t q = row.begin; q < row.end; ++q) {
+          const bool keep = (lx[q] <= ihx) & (hx[q] >= ilx) & (ly[q] <= ihy) & (hy[q] >= ily) &
+                            (lz[q] <= ihz) & (hz[q] >= ilz);
+          c[count] = se[q];
           count += keep ? 1U : 0U;
         }
       }
-      const Element& ei = elements[i];
-      const std::size_t first = out.size();
       for (std::size_t q = 0; q < count; ++q) {
-        const std::uint32_t j = cand[q];
+        const std::uint32_t i = std::min(a, cand[q]);
+        const std::uint32_t j = std::max(a, cand[q]);
+        const Element& ei = elements[i];
         const Element& ej = elements[j];
         if (ei.node0 == ej.node0 || ei.node0 == ej.node1 || ei.node1 == ej.node0 ||
             ei.node1 == ej.node1) {
           continue;  // elements sharing a node never contact each other
         }
         ++tests;
+        // Evaluated in (i, j) order so that any other evaluation of the
+        // criterion on (i, j) gives the same bits.
         if (axes_within(pos[ei.node0], pos[ei.node1], pos[ej.node0], pos[ej.node1],
                         radius[i] + radius[j] + opt.skin)) {
-          out.emplace_back(iu, j);
+          out.emplace_back(i, j);
         }
       }
-      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
     }
     thread_tests_[t] = tests;
   }
 
-  pairs_.clear();
+  // Canonical order: counting sort by i, then each i's few partners by j.
+  // The result is the sorted set, whatever the thread ranges were.
+  pair_start_.assign(n + 1, 0);
   distance_tests_ = 0;
+  std::size_t total = 0;
   for (std::size_t t = 0; t < used_threads; ++t) {
-    pairs_.insert(pairs_.end(), thread_pairs_[t].begin(), thread_pairs_[t].end());
+    for (const Pair& pr : thread_pairs_[t]) {
+      ++pair_start_[pr.first + 1];
+    }
+    total += thread_pairs_[t].size();
     distance_tests_ += thread_tests_[t];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    pair_start_[i + 1] += pair_start_[i];
+  }
+  pairs_.resize(total);
+  pair_fill_.assign(pair_start_.begin(), pair_start_.end() - 1);
+  for (std::size_t t = 0; t < used_threads; ++t) {
+    for (const Pair& pr : thread_pairs_[t]) {
+      pairs_[pair_fill_[pr.first]++] = pr;
+    }
+  }
+#pragma omp parallel for schedule(static) if (n >= opt.min_parallel_elements)
+  for (std::int64_t ii = 0; ii < n_signed; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const auto first = static_cast<std::ptrdiff_t>(pair_start_[i]);
+    const auto last = static_cast<std::ptrdiff_t>(pair_start_[i + 1]);
+    if (last - first > 1) {
+      std::sort(pairs_.begin() + first, pairs_.begin() + last);
+    }
   }
 }
 

@@ -90,6 +90,8 @@ class VerletList {
   std::vector<std::uint32_t> sorted_element_;
   std::vector<std::vector<Pair>> thread_pairs_;
   std::vector<std::vector<std::uint32_t>> thread_candidates_;
+  std::vector<std::size_t> pair_start_;  // counting sort of the pairs by i
+  std::vector<std::size_t> pair_fill_;
   std::vector<std::size_t> thread_tests_;
   std::vector<Pair> pairs_;
 };
