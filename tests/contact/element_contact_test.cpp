@@ -325,6 +325,42 @@ TEST(WallContact, RandomElementsAgreeWithSampledOverlap) {
   }
 }
 
+TEST(ElementContact, SwappingTheElementsMirrorsTheGeometry) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int parallel = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const auto seg = [&](const Vector3d& c, const Vector3d& d) {
+      return Segment{c - 0.5 * len * d, c + 0.5 * len * d};
+    };
+    const Vector3d da = Vector3d(n(rng), n(rng), n(rng)).normalized();
+    Vector3d db = Vector3d(n(rng), n(rng), n(rng)).normalized();
+    if (i % 2) db = (da + 0.01 * u(rng) * detail::any_perpendicular(da)).normalized();
+    const Segment a = seg(Vector3d::Zero(), da);
+    const Segment b = seg(Vector3d(u(rng), u(rng), u(rng)) * 3e-3, db);
+    const auto g = element_contact(a, r, b, r);
+    const auto h = element_contact(b, r, a, r);
+    ASSERT_EQ(g.has_value(), h.has_value()) << i;
+    if (!g) continue;
+    EXPECT_EQ(g->type, h->type) << i;
+    // Tilted parallel pairs take the overlap on the first element's axis: the
+    // two orders differ by O(h theta) in the overlap ends (h <= 2r = 2.4 mm
+    // axis offset, theta <= 0.01 here: 2.4e-5 m), by O(theta) in the normal
+    // and by O(theta^2 L) in delta. Exact mirror otherwise.
+    const bool par = g->type == ContactType::cylinder_parallel;
+    parallel += par;
+    const double ends_tol = par ? 3e-5 : 1e-15;
+    EXPECT_NEAR(g->delta, h->delta, par ? 1e-6 : 1e-15) << i;
+    EXPECT_LT((g->normal + h->normal).norm(), par ? 0.02 : 1e-12) << i;
+    EXPECT_NEAR(g->s, h->t, ends_tol / len) << i;
+    EXPECT_NEAR(g->t, h->s, ends_tol / len) << i;
+    EXPECT_NEAR(g->contact_length, h->contact_length, ends_tol) << i;
+    EXPECT_NEAR(g->theta, h->theta, 1e-15) << i;
+  }
+  EXPECT_GT(parallel, 20);
+}
+
 TEST(GeometryOptions, ValidateNamesKeyAndRule) {
   GeometryOptions o;
   EXPECT_TRUE(o.validate().empty());
