@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/io/scene_io.hpp"
 #include "fiberdem/runner.hpp"
@@ -27,11 +28,27 @@ std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM only
 extern "C" void on_signal(int) { g_stop.store(true); }
 }  // namespace
 
-int cmd_run(const std::string& scene_file, const std::string& out,
-            const std::vector<std::string>& sets, int threads, bool force, bool quiet) {
+int cmd_run(const std::string& scene_arg, const std::string& out,
+            const std::vector<std::string>& sets_arg, int threads, bool force, bool quiet,
+            const std::string& resume) {
+  std::string scene_file = scene_arg;
+  std::vector<std::string> sets = sets_arg;
+  if (!resume.empty()) {
+    // The run's own record says which scene and overrides it used.
+    std::ifstream in(fs::path(resume) / "run.json");
+    if (!in) throw InputError(resume + ": not a run directory (no run.json)");
+    const auto j = nlohmann::json::parse(in);
+    scene_file = j.at("scene").get<std::string>();
+    sets = j.at("overrides").get<std::vector<std::string>>();
+    if (threads <= 0) threads = j.value("threads", 0);
+  }
   const Scene scene = load_scene(scene_file, sets);
   RunOptions opt;
-  opt.out_dir = out.empty() ? fs::path("out") / fs::path(scene_file).stem() : fs::path(out);
+  opt.resume = !resume.empty();
+  opt.overrides = sets;
+  opt.out_dir = !resume.empty() ? fs::path(resume)
+                : out.empty()   ? fs::path("out") / fs::path(scene_file).stem()
+                                : fs::path(out);
   opt.force = force;
   opt.threads = threads;
   opt.progress = !quiet;
@@ -42,8 +59,16 @@ int cmd_run(const std::string& scene_file, const std::string& out,
   std::printf("%s: %s (%s), %lld steps, t = %.6g s, wall %.3g s, %.1f ns/node-step\n",
               to_string(s.status).c_str(), s.message.c_str(), s.termination.c_str(),
               static_cast<long long>(s.steps), s.simulated_time, s.wall_time, s.ns_per_node_step);
-  std::printf("results: %s (summary.json, timeseries.csv, nodes.csv, fibers.pvd)\n",
+  std::printf("results: %s (summary.json, timeseries.csv, nodes.csv, fibers.pvd, checkpoint.bin)\n",
               opt.out_dir.string().c_str());
+  if (scene.packing.enabled) {
+    std::ifstream in(opt.out_dir / "summary.json");
+    const auto j = nlohmann::json::parse(in);
+    if (j.contains("bed"))
+      std::printf("bed: height %.4g m, solid fraction %.4f, phi x AR = %.3f (random rod packing: ~5)\n",
+                  j["bed"]["height_m"].get<double>(), j["bed"]["solid_fraction"].get<double>(),
+                  j["bed"]["phi_times_aspect_ratio"].get<double>());
+  }
   if (s.status == RunStatus::failure) {
     std::fprintf(stderr, "error: %s\n", s.message.c_str());
     return 1;

@@ -6,7 +6,7 @@
 
 namespace fiberdem::app {
 int cmd_run(const std::string& scene, const std::string& out, const std::vector<std::string>& sets,
-            int threads, bool force, bool quiet);
+            int threads, bool force, bool quiet, const std::string& resume = {});
 int cmd_check(const std::string& scene, const std::vector<std::string>& sets);
 int cmd_verify(const std::vector<std::string>& cases, const std::string& json,
                const std::string& out, int threads);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/scene_io.hpp"
 #include "fiberdem/version.hpp"
 #ifdef FIBERDEM_HAVE_CALIBRATION
@@ -39,13 +40,14 @@ int main(int argc, char** argv) {
       "Also: fiberdem calibrate kappa|damping ... (Ceres fits), fiberdem fem cantilever|crossed-cylinders "
       "... (deal.II reference). Exit codes: 0 success, 1 failed run or verification, 2 bad input.");
 
-  std::string scene, out, json, vout = "out/verify";
+  std::string scene, out, json, vout = "out/verify", resume;
   std::vector<std::string> sets, cases;
   int threads = 0, reps = 5;
   bool force = false, quiet = false;
 
   auto* run = app.add_subcommand("run", "run a scene file");
-  run->add_option("scene", scene, "scene file (TOML)")->required();
+  run->add_option("scene", scene, "scene file (TOML)");
+  run->add_option("--resume", resume, "continue the run in this output directory from its checkpoint");
   run->add_option("--out,-o", out, "output directory (default: out/<scene name>)");
   run->add_option("--set", sets, "override a scene key: key.path=value (repeatable)");
   run->add_option("--threads,-j", threads, "OpenMP threads (default: the scene's)");
@@ -74,10 +76,19 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*run) return cmd_run(scene, out, sets, threads, force, quiet);
+    if (*run) {
+      if (scene.empty() == resume.empty()) {
+        std::fprintf(stderr, "error: run needs a scene file or --resume DIR (not both)\n");
+        return 2;
+      }
+      return cmd_run(scene, out, sets, threads, force, quiet, resume);
+    }
     if (*check) return cmd_check(scene, sets);
     if (*verify) return cmd_verify(cases, json, vout, threads > 0 ? threads : 1);
     if (*bench) return cmd_bench(cases, json, reps);
+  } catch (const fiberdem::CheckpointError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
   } catch (const fiberdem::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

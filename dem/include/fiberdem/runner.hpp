@@ -4,6 +4,7 @@
 #include <atomic>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "fiberdem/model/scene.hpp"
 #include "fiberdem/simulation.hpp"
@@ -16,6 +17,8 @@ struct RunOptions {
   int threads = 0;          // 0: the scene's value
   bool progress = true;     // progress line(s) on stderr
   const std::atomic<bool>* stop_flag = nullptr;
+  bool resume = false;                  // continue from out_dir/checkpoint.bin
+  std::vector<std::string> overrides;   // recorded in run.json for --resume
 };
 
 // Column names and current values of the time series (base + contact system).

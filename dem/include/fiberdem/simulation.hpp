@@ -74,6 +74,10 @@ class Simulation {
 
   Energies energies() const;
   double max_unbalanced_force() const;  // largest |F| on a free node in the last step
+  void set_last_max_force(double f) { max_force_ = f; }
+  // Recompute the forces of the current state (after replacing it, e.g. from
+  // a packing). Not idempotent for incremental springs: never call mid-run.
+  void recompute_forces() { compute_forces(); }
   // Node index of (fiber, node); node < 0 counts from the end (-1 = last).
   std::uint32_t node_index(int fiber, int node) const;
 

@@ -9,7 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/contact_system.hpp"
+#include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
+#include "fiberdem/model/packing.hpp"
 #include "fiberdem/io/scene_io.hpp"
 
 namespace fiberdem {
@@ -65,29 +67,50 @@ class Progress {
 }  // namespace
 
 RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
+  namespace fs = std::filesystem;
   Simulation sim(scene);
   sim.set_threads(opt.threads > 0 ? opt.threads : scene.threads);
   // Every OpenMP region of the run (including library code such as the
   // neighbor search) uses this many threads; with 1 no worker thread exists
   // that could spin-wait and steal the core on a shared machine.
   omp_set_num_threads(sim.threads());
-  validate_time_step(scene, sim.critical_time_step());
-  prepare_output_dir(opt.out_dir, opt.force);
+  const fs::path ckpt = opt.out_dir / "checkpoint.bin";
+  if (opt.resume) {
+    load_checkpoint(sim, ckpt, RestoreMode::resume);
+  } else {
+    validate_time_step(scene, sim.critical_time_step());
+    if (!scene.packing.from.empty()) load_checkpoint(sim, scene.packing.from, RestoreMode::packing);
+    prepare_output_dir(opt.out_dir, opt.force);
+    nlohmann::json run;
+    run["scene"] = fs::absolute(scene.source).string();
+    run["overrides"] = opt.overrides;
+    run["threads"] = sim.threads();
+    write_file_atomic(opt.out_dir / "run.json", run.dump(2) + "\n");
+  }
 
-  TimeSeriesWriter ts(opt.out_dir / "timeseries.csv", timeseries_columns(sim));
-  VtkSeries vtk(opt.out_dir, "fibers");
+  const bool append = opt.resume;
+  if (append) truncate_timeseries(opt.out_dir / "timeseries.csv", sim.time());
+  TimeSeriesWriter ts(opt.out_dir / "timeseries.csv", timeseries_columns(sim), append);
+  VtkSeries vtk(opt.out_dir, "fibers", append);
   const auto every = [&](double interval) {
     return interval > 0.0 ? std::max<std::int64_t>(1, std::llround(interval / scene.dt)) : 0;
   };
   const std::int64_t ts_every = every(scene.output.interval);
   const std::int64_t vtk_every = scene.output.vtk ? every(scene.output.vtk_interval) : 0;
-  ts.row(timeseries_values(sim));
-  if (scene.output.vtk) vtk.write(sim);
+  const std::int64_t ck_every = every(scene.output.checkpoint_interval);
+  if (!append) {
+    ts.row(timeseries_values(sim));
+    if (scene.output.vtk) vtk.write(sim);
+  }
   Progress progress(opt.progress);
   progress.mark(sim);
   const auto hook = [&](const Simulation& s) {
     if (ts_every && s.step_count() % ts_every == 0) ts.row(timeseries_values(s));
     if (vtk_every && s.step_count() % vtk_every == 0) vtk.write(s);
+    if (ck_every && s.step_count() % ck_every == 0) {
+      ts.flush();
+      save_checkpoint(s, ckpt);
+    }
     progress.update(s, scene.duration);
     return true;
   };
@@ -95,7 +118,12 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   progress.done();
   if (!ts_every || sim.step_count() % ts_every != 0) ts.row(timeseries_values(sim));
   ts.flush();
-  if (scene.output.vtk && sum.status != RunStatus::failure) vtk.write(sim);
+  // A blown-up run keeps its last good checkpoint; otherwise save the end
+  // state (also on SIGINT/SIGTERM, so the run can be resumed).
+  if (sum.status != RunStatus::failure) {
+    save_checkpoint(sim, ckpt);
+    if (scene.output.vtk) vtk.write(sim);
+  }
   write_nodes_csv(sim, opt.out_dir / "nodes.csv");
 
   nlohmann::json j;
@@ -106,10 +134,22 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   j["simulated_time_s"] = sum.simulated_time;
   j["wall_time_s"] = sum.wall_time;
   j["ns_per_node_step"] = sum.ns_per_node_step;
+  j["ns_per_element_step"] = sim.bond_count() > 0
+                                 ? sum.ns_per_node_step * static_cast<double>(sim.nodes().size()) /
+                                       static_cast<double>(sim.bond_count())
+                                 : 0.0;
   j["dt_s"] = scene.dt;
   j["critical_dt_s"] = sim.critical_time_step();
   j["threads"] = sim.threads();
   j["scene"] = scene.source;
+  j["checkpoint"] = sum.status != RunStatus::failure ? ckpt.string() : "kept the last good one";
+  if (scene.packing.enabled) {
+    const BedMeasure b = measure_bed(sim.nodes().x, scene.packing);
+    j["bed"] = {{"height_m", b.height},
+                {"solid_fraction", b.solid_fraction},
+                {"phi_times_aspect_ratio", b.solid_fraction * b.aspect_ratio},
+                {"definition", "98th percentile node height + r above the bottom; phi = fiber volume / (pi R^2 h)"}};
+  }
   nlohmann::json fin;
   const auto cols = timeseries_columns(sim);
   const auto vals = timeseries_values(sim);

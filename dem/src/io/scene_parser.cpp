@@ -103,6 +103,7 @@ Scene parse_scene(const std::string& text, const std::string& source_name,
   io::read_fibers(top, scene);
   io::read_constraints(top, scene);
   io::read_contact_and_walls(top, scene);
+  io::read_packing(top, scene);
   return scene;
 }
 

@@ -5,6 +5,11 @@
 
 #include "io/scene_sections.hpp"
 
+#include <filesystem>
+#include <stdexcept>
+
+#include "fiberdem/model/packing.hpp"
+
 namespace fiberdem::io {
 namespace {
 
@@ -286,6 +291,60 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
               "only plane walls can move");
     s.walls.push_back(w);
   });
+}
+
+void read_packing(const TableReader& top, Scene& s) {
+  const toml::table* t = top.table("packing");
+  if (!t) return;
+  TableReader r(*t, "packing", top.file());
+  r.allow({"count", "batch", "material", "length", "radius", "nodes", "column_fraction",
+           "max_tilt_deg", "gap", "bottom", "container_radius", "from", "seed"});
+  r.reject_unknown();
+  PackingSpec& p = s.packing;
+  p.enabled = true;
+  p.count = r.integer("count", p.count);
+  r.require(p.count >= 1, "count", "must be >= 1");
+  p.batch = r.integer("batch", p.batch);
+  r.require(p.batch >= 1, "batch", "must be >= 1");
+  p.material = material_index(r, s);
+  p.radius = r.number("radius", p.radius);
+  r.require(p.radius > 0.0, "radius", "must be > 0 (m)");
+  p.length = r.number("length", p.length);
+  r.require(p.length > 2.0 * p.radius, "length", "must exceed the diameter 2 r (m)");
+  p.nodes = r.integer("nodes", p.nodes);
+  r.require(p.nodes >= 2, "nodes", "must be >= 2");
+  p.column_fraction = r.number("column_fraction", p.column_fraction);
+  r.require(p.column_fraction > 0.0 && p.column_fraction < 0.3, "column_fraction",
+            "must lie in (0, 0.3)");
+  p.max_tilt_deg = r.number("max_tilt_deg", p.max_tilt_deg);
+  r.require(p.max_tilt_deg >= 0.0 && p.max_tilt_deg <= 90.0, "max_tilt_deg", "must lie in [0, 90]");
+  p.gap = r.number("gap", p.gap);
+  r.require(p.gap >= 0.0, "gap", "must be >= 0 (m)");
+  // Container from the walls unless given.
+  for (const auto& w : s.walls) {
+    if (w.kind == Wall::Kind::cylinder) p.container_radius = w.radius;
+    if (w.kind == Wall::Kind::plane && w.normal.z() > 0.5) p.bottom = w.point.z();
+  }
+  p.bottom = r.number("bottom", p.bottom);
+  p.container_radius = r.number("container_radius", p.container_radius);
+  r.require(p.container_radius > p.radius, "container_radius", "must exceed the fiber radius (m)");
+  r.require(p.length - 2.0 * p.radius < 2.0 * (p.container_radius - p.radius) || p.max_tilt_deg > 0.0,
+            "length", "horizontal fibers longer than the container diameter cannot be placed");
+  p.from = r.string("from", "");
+  if (!p.from.empty()) {
+    namespace fs = std::filesystem;
+    fs::path f(p.from);
+    if (f.is_relative()) f = fs::path(top.file()).parent_path() / f;
+    p.from = f.lexically_normal().string();
+    r.require(fs::exists(f), "from", "no such checkpoint file (run the packing scene first)");
+  }
+  const auto seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<int>(s.seed)));
+  try {
+    auto fibers = place_fibers(p, seed);
+    s.fibers.insert(s.fibers.end(), fibers.begin(), fibers.end());
+  } catch (const std::runtime_error& e) {
+    r.fail("count", e.what());
+  }
 }
 
 }  // namespace fiberdem::io

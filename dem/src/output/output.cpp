@@ -31,12 +31,32 @@ void prepare_output_dir(const fs::path& dir, bool force) {
   fs::create_directories(dir);
 }
 
-TimeSeriesWriter::TimeSeriesWriter(const fs::path& file, std::vector<std::string> columns)
-    : out_(file), ncol_(columns.size()) {
+TimeSeriesWriter::TimeSeriesWriter(const fs::path& file, std::vector<std::string> columns,
+                                   bool append)
+    : out_(file, append ? std::ios::app : std::ios::trunc), ncol_(columns.size()) {
   if (!out_) throw std::runtime_error("cannot write " + file.string());
-  for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
-  out_ << "\n";
+  if (!append) {
+    for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
+    out_ << "\n";
+  }
   out_ << std::setprecision(10);
+}
+
+void truncate_timeseries(const fs::path& file, double t) {
+  std::ifstream in(file);
+  if (!in) return;
+  std::string line, out;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header || line.empty()) {
+      out += line + "\n";
+      header = false;
+      continue;
+    }
+    const double ti = std::strtod(line.c_str(), nullptr);
+    if (ti <= t * (1.0 + 1e-12) + 1e-15) out += line + "\n";
+  }
+  write_file_atomic(file, out);
 }
 
 void TimeSeriesWriter::row(const std::vector<double>& values) {
@@ -46,7 +66,7 @@ void TimeSeriesWriter::row(const std::vector<double>& values) {
 
 void write_nodes_csv(const Simulation& sim, const fs::path& file) {
   std::ostringstream os;
-  os << std::setprecision(12) << "fiber,node,x,y,z\n";
+  os << std::setprecision(17) << "fiber,node,x,y,z\n";
   const auto& nd = sim.nodes();
   for (std::size_t f = 0; f < sim.fibers().size(); ++f) {
     const auto& r = sim.fibers()[f];
@@ -58,7 +78,20 @@ void write_nodes_csv(const Simulation& sim, const fs::path& file) {
   write_file_atomic(file, os.str());
 }
 
-VtkSeries::VtkSeries(fs::path dir, std::string stem) : dir_(std::move(dir)), stem_(std::move(stem)) {}
+VtkSeries::VtkSeries(fs::path dir, std::string stem, bool resume)
+    : dir_(std::move(dir)), stem_(std::move(stem)) {
+  if (!resume) return;
+  // Re-read the index so the .pvd keeps the snapshots written before.
+  std::ifstream in(dir_ / (stem_ + ".pvd"));
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto a = line.find("timestep=\""), b = line.find("file=\"");
+    if (a == std::string::npos || b == std::string::npos) continue;
+    const double t = std::strtod(line.c_str() + a + 10, nullptr);
+    const auto e = line.find('"', b + 6);
+    entries_.emplace_back(t, line.substr(b + 6, e - b - 6));
+  }
+}
 
 void VtkSeries::write(const Simulation& sim) {
   const auto& nd = sim.nodes();

@@ -20,7 +20,9 @@ void prepare_output_dir(const std::filesystem::path& dir, bool force);
 
 class TimeSeriesWriter {
  public:
-  TimeSeriesWriter(const std::filesystem::path& file, std::vector<std::string> columns);
+  // append: continue an existing file (no header), e.g. after --resume.
+  TimeSeriesWriter(const std::filesystem::path& file, std::vector<std::string> columns,
+                   bool append = false);
   void row(const std::vector<double>& values);
   void flush() { out_.flush(); }
  private:
@@ -28,14 +30,19 @@ class TimeSeriesWriter {
   std::size_t ncol_;
 };
 
-// nodes.csv: fiber,node,x,y,z
+// Drop the rows of a time series written after time t (kept: the header and
+// rows with time <= t), so a resumed run continues without duplicates.
+void truncate_timeseries(const std::filesystem::path& file, double t);
+
+// nodes.csv: fiber,node,x,y,z (17 significant digits: round-trip exact)
 void write_nodes_csv(const Simulation& sim, const std::filesystem::path& file);
 
 // VTK PolyData of the fibers as polylines with point data radius, and the
 // element force magnitude per cell when given. Adds an entry to the .pvd.
 class VtkSeries {
  public:
-  VtkSeries(std::filesystem::path dir, std::string stem);
+  // resume: continue numbering after the existing snapshots of the folder.
+  VtkSeries(std::filesystem::path dir, std::string stem, bool resume = false);
   void write(const Simulation& sim);
   void finish();  // rewrite the .pvd index
   std::size_t count() const { return entries_.size(); }

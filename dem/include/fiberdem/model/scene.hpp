@@ -99,6 +99,24 @@ struct Wall {
   std::vector<MotionSegment> motion;  // planes only; position = point . travel_axis
 };
 
+// Random loose placement of fibers in a vertical cylinder ("rain"), poured
+// under gravity: the paper's packing procedure (5 fibers dropped at a time)
+// as batches stacked in a column (docs/model.md, "Packing").
+struct PackingSpec {
+  bool enabled = false;
+  int count = 550;
+  int batch = 5;
+  int material = 0;
+  double length = 0.06, radius = 1.2e-3;
+  int nodes = 11;
+  double column_fraction = 0.05;  // solid fraction of the loose column
+  double max_tilt_deg = 90.0;     // max angle of a fiber from the horizontal
+  double gap = 0.2e-3;            // min surface gap between placed fibers (m)
+  double bottom = 0.0;            // container bottom height (m)
+  double container_radius = 0.04; // inner radius (m)
+  std::string from;               // a checkpoint to start from (a settled packing)
+};
+
 struct Scene {
   std::string source;  // file the scene came from (for messages)
   std::vector<Material> materials;
@@ -116,6 +134,7 @@ struct Scene {
   OutputOptions output;
   ContactOptions contact;
   std::vector<Wall> walls;
+  PackingSpec packing;
   int threads = 1;
   std::uint64_t seed = 1;
   bool has_contacts() const { return contact.fiber_fiber || !walls.empty(); }

@@ -1,0 +1,247 @@
+#include "fiberdem/io/checkpoint.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "engine/contact_engine.hpp"
+#include "fiberdem/io/output.hpp"
+#include "fiberdem/version.hpp"
+
+namespace fiberdem {
+
+namespace {
+
+constexpr char kMagic[8] = {'F', 'D', 'E', 'M', 'C', 'K', 'P', 'T'};
+
+std::uint64_t fnv1a(const char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+class Out {
+ public:
+  template <class T>
+  void pod(const T& v) {
+    buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  void vec3s(const std::vector<Vec3>& v) {
+    pod<std::uint64_t>(v.size());
+    for (const auto& x : v) pod(x);
+  }
+  std::string& str() { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+class In {
+ public:
+  In(const std::string& b, std::string file) : b_(b), file_(std::move(file)) {}
+  template <class T>
+  T pod() {
+    if (pos_ + sizeof(T) > b_.size()) fail("truncated");
+    T v;
+    std::memcpy(static_cast<void*>(&v), b_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  std::vector<Vec3> vec3s(std::size_t expect) {
+    const auto n = pod<std::uint64_t>();
+    if (n != expect) fail("holds " + std::to_string(n) + " entries where the scene has " + std::to_string(expect));
+    std::vector<Vec3> v(n);
+    for (auto& x : v) x = pod<Vec3>();
+    return v;
+  }
+  [[noreturn]] void fail(const std::string& why) const {
+    throw CheckpointError(file_ + ": checkpoint refused: " + why);
+  }
+  std::size_t pos() const { return pos_; }
+
+ private:
+  const std::string& b_;
+  std::string file_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+void save_checkpoint(const Simulation& sim, const std::filesystem::path& file) {
+  Out o;
+  const auto& nd = sim.nodes();
+  o.pod<double>(sim.time());
+  o.pod<std::int64_t>(sim.step_count());
+  o.pod<double>(sim.dt());
+  o.pod<double>(sim.max_unbalanced_force());
+  o.vec3s(nd.x);
+  o.vec3s(nd.v);
+  o.vec3s(nd.w);
+  o.vec3s(nd.f);
+  o.vec3s(nd.m);
+  o.pod<std::uint64_t>(sim.bond_states().size());
+  for (const auto& b : sim.bond_states()) {
+    o.pod(b.shear_force);
+    o.pod(b.twist_moment);
+    o.pod(b.bend_moment);
+    o.pod(b.axis);
+  }
+  const auto* ce = dynamic_cast<const ContactEngine*>(sim.contacts());
+  // Fiber-fiber histories of active contacts, keyed by element pair.
+  std::uint64_t n_active = 0;
+  if (ce)
+    for (const auto& p : ce->pairs()) n_active += p.active ? 1 : 0;
+  o.pod<std::uint64_t>(n_active);
+  if (ce)
+    for (const auto& p : ce->pairs())
+      if (p.active) {  // field by field: no padding bytes in the file
+        o.pod(p.i);
+        o.pod(p.j);
+        o.pod(p.history.tangential_force);
+        o.pod<std::uint8_t>(p.sticking ? 1 : 0);
+        o.pod<std::uint8_t>(static_cast<std::uint8_t>(p.type));
+        o.pod(p.delta);
+        o.pod(p.fn);
+        o.pod(p.ft);
+      }
+  // Walls: position, motion state, last normal force, histories.
+  o.pod<std::uint64_t>(ce ? ce->walls().size() : 0);
+  if (ce) {
+    for (const auto& w : ce->walls()) {
+      o.pod(w.spec.point);
+      o.pod<std::uint64_t>(w.motion.segment());
+      o.pod<double>(w.motion.segment_time());
+      o.pod<double>(w.normal_force);
+    }
+    auto& hist = const_cast<ContactEngine*>(ce)->wall_histories();
+    o.pod<std::uint64_t>(hist.size());
+    for (const auto& h : hist) o.pod(h);
+  }
+  std::string payload = std::move(o.str());
+  Out head;
+  head.str().append(kMagic, sizeof kMagic);
+  head.pod<std::int32_t>(checkpoint_format_version);
+  head.pod<std::uint64_t>(payload.size());
+  head.pod<std::uint64_t>(fnv1a(payload.data(), payload.size()));
+  write_file_atomic(file, head.str() + payload);
+}
+
+void load_checkpoint(Simulation& sim, const std::filesystem::path& file, RestoreMode mode) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CheckpointError(file.string() + ": cannot open checkpoint");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string all = ss.str();
+  const std::size_t head = sizeof kMagic + sizeof(std::int32_t) + 2 * sizeof(std::uint64_t);
+  if (all.size() < head || std::memcmp(all.data(), kMagic, sizeof kMagic) != 0)
+    throw CheckpointError(file.string() + ": checkpoint refused: not a fiberdem checkpoint");
+  std::int32_t version;
+  std::uint64_t size, sum;
+  std::memcpy(&version, all.data() + 8, 4);
+  std::memcpy(&size, all.data() + 12, 8);
+  std::memcpy(&sum, all.data() + 20, 8);
+  if (version != checkpoint_format_version)
+    throw CheckpointError(file.string() + ": checkpoint refused: format version " + std::to_string(version) +
+                          ", this build reads version " + std::to_string(checkpoint_format_version));
+  if (all.size() - head != size)
+    throw CheckpointError(file.string() + ": checkpoint refused: truncated (" +
+                          std::to_string(all.size() - head) + " of " + std::to_string(size) + " bytes)");
+  const std::string payload = all.substr(head);
+  if (fnv1a(payload.data(), payload.size()) != sum)
+    throw CheckpointError(file.string() + ": checkpoint refused: checksum mismatch (corrupt file)");
+
+  // Parse everything into temporaries first; commit only when all is valid.
+  In r(payload, file.string());
+  const std::size_t nn = sim.nodes().size();
+  const double t = r.pod<double>();
+  const auto steps = r.pod<std::int64_t>();
+  const double dt = r.pod<double>();
+  const double fmax = r.pod<double>();
+  auto x = r.vec3s(nn), v = r.vec3s(nn), w = r.vec3s(nn), f = r.vec3s(nn), m = r.vec3s(nn);
+  const auto nb = r.pod<std::uint64_t>();
+  if (nb != sim.bond_states().size()) r.fail("bond count differs from the scene's");
+  std::vector<BondState> bonds(nb);
+  for (auto& b : bonds) {
+    b.shear_force = r.pod<Vec3>();
+    b.twist_moment = r.pod<double>();
+    b.bend_moment = r.pod<Vec3>();
+    b.axis = r.pod<Vec3>();
+  }
+  auto* ce = dynamic_cast<ContactEngine*>(sim.contacts());
+  const auto np = r.pod<std::uint64_t>();
+  std::vector<ContactEngine::PairSlot> pairs(np);
+  for (auto& p : pairs) {
+    p.i = r.pod<std::uint32_t>();
+    p.j = r.pod<std::uint32_t>();
+    p.history.tangential_force = r.pod<Vec3>();
+    p.active = true;
+    p.sticking = r.pod<std::uint8_t>() != 0;
+    const auto type = r.pod<std::uint8_t>();
+    if (type >= contact::contact_type_count) r.fail("invalid contact type");
+    p.type = static_cast<contact::ContactType>(type);
+    p.delta = r.pod<double>();
+    p.fn = r.pod<double>();
+    p.ft = r.pod<double>();
+  }
+  const auto nw = r.pod<std::uint64_t>();
+  struct WallSnap {
+    Vec3 point;
+    std::uint64_t seg;
+    double seg_time, fn;
+  };
+  std::vector<WallSnap> walls(nw);
+  std::vector<contact::ContactHistory> wall_hist;
+  if (nw > 0) {
+    for (auto& ws : walls) {
+      ws.point = r.pod<Vec3>();
+      ws.seg = r.pod<std::uint64_t>();
+      ws.seg_time = r.pod<double>();
+      ws.fn = r.pod<double>();
+    }
+    const auto nh = r.pod<std::uint64_t>();
+    wall_hist.resize(nh);
+    for (auto& h : wall_hist) h = r.pod<contact::ContactHistory>();
+  }
+  if (r.pos() != payload.size()) r.fail("trailing data");
+  if (mode == RestoreMode::resume) {
+    if (dt != sim.dt()) r.fail("time step " + std::to_string(dt) + " differs from the scene's " + std::to_string(sim.dt()));
+    if (nw != (ce ? ce->walls().size() : 0)) r.fail("wall count differs from the scene's");
+    if (ce && wall_hist.size() != ce->wall_histories().size()) r.fail("wall contact slots differ");
+  }
+  if (np > 0 && !ce) r.fail("holds fiber contacts but the scene has no contacts");
+
+  auto& nd = sim.nodes();
+  nd.x = std::move(x);
+  nd.v = std::move(v);
+  nd.w = std::move(w);
+  sim.bond_states() = std::move(bonds);
+  if (mode == RestoreMode::resume) {
+    nd.f = std::move(f);
+    nd.m = std::move(m);
+    sim.set_time(t, steps);
+    sim.set_last_max_force(fmax);
+  } else {
+    // A packing starts a new run at rest in the new scene's walls.
+    for (auto& q : nd.v) q.setZero();
+    for (auto& q : nd.w) q.setZero();
+    sim.set_time(0.0, 0);
+  }
+  if (ce) {
+    ce->pairs() = std::move(pairs);  // merged by identity at the forced rebuild
+    ce->force_rebuild();
+    if (mode == RestoreMode::resume) {
+      for (std::size_t i = 0; i < nw; ++i) {
+        ce->walls()[i].spec.point = walls[i].point;
+        ce->walls()[i].motion.restore(walls[i].seg, walls[i].seg_time);
+        ce->walls()[i].normal_force = walls[i].fn;
+      }
+      ce->wall_histories() = std::move(wall_hist);
+    }
+  }
+  if (mode == RestoreMode::packing) sim.recompute_forces();
+}
+
+}  // namespace fiberdem
