@@ -90,6 +90,19 @@ TEST(VerletList, SceneOfArbitraryExtentMatchesBruteForce) {
   EXPECT_LE(list.num_cells(), s.elements.size());
 }
 
+TEST(VerletList, SceneWiderThanTheCellCapGrowsTheCells) {
+  // 1e5 m / 8.5 mm is ~1.2e7 cells per axis, above CellGrid::kMaxCellsPerAxis:
+  // the cell size must grow (then the dense bed shares few cells, still exact).
+  FiberScene s = testing::random_scene(30, kNodes, kLb, kR, 0.03, 0.5, 13);
+  std::mt19937_64 rng(6);
+  testing::add_fiber(s, Vector3d(1e5, 0.0, 0.0), kNodes, kLb, kR, 0.5, rng);
+  testing::add_fiber(s, Vector3d(1e5, 0.0, 2.0 * kR), kNodes, kLb, kR, 0.5, rng);
+  VerletList list;
+  const double skin = 0.4e-3;
+  EXPECT_EQ(build_pairs(list, s, skin), testing::brute_force_pairs(s, skin));
+  EXPECT_GE(list.cell_size(), 1e5 / static_cast<double>(CellGrid::kMaxCellsPerAxis));
+}
+
 TEST(VerletList, ExcludesOnlyElementsSharingANode) {
   // Z-shaped fiber of three elements folded flat: every element is within
   // the cutoff of every other, but 0-1 and 1-2 share a node.

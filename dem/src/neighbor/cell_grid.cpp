@@ -18,27 +18,11 @@ constexpr std::uint64_t kAxisMask = (std::uint64_t{1} << kBitsPerAxis) - 1;
 constexpr double kCellMargin = 1e-6;
 // Fibonacci hashing multiplier (2^64 / golden ratio).
 constexpr std::uint64_t kHashMultiplier = 0x9E3779B97F4A7C15ULL;
-// Serial below this many occupied cells (fork/join would dominate).
-constexpr std::size_t kMinParallelCells = 1024;
 }  // namespace
 
 std::uint64_t CellGrid::pack(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
   return static_cast<std::uint64_t>(ix) | (static_cast<std::uint64_t>(iy) << kBitsPerAxis) |
          (static_cast<std::uint64_t>(iz) << (2 * kBitsPerAxis));
-}
-
-std::int32_t CellGrid::find(std::uint64_t key) const {
-  std::uint64_t h = (key * kHashMultiplier) >> hash_shift_;
-  while (true) {
-    const std::uint64_t k = hash_keys_[h];
-    if (k == key) {
-      return static_cast<std::int32_t>(hash_cells_[h]);
-    }
-    if (k == kEmptyKey) {
-      return kNoCell;
-    }
-    h = (h + 1) & hash_mask_;
-  }
 }
 
 std::uint32_t CellGrid::find_or_insert(std::uint64_t key) {
@@ -106,7 +90,8 @@ void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
   const std::size_t nc = cell_keys_.size();
 
   // Renumber cells by key so that x-neighbors are consecutive (keys are
-  // unique, so the order is fully determined).
+  // unique, so the order is fully determined). The hash table keeps the
+  // provisional ids; it is not used after this point.
   order_.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) {
     order_[c] = static_cast<std::uint32_t>(c);
@@ -118,11 +103,6 @@ void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
   for (std::size_t r = 0; r < nc; ++r) {
     fill_[order_[r]] = static_cast<std::uint32_t>(r);
     cell_keys_[r] = keys_scratch_[order_[r]];
-  }
-  for (std::size_t slot = 0; slot < hash_keys_.size(); ++slot) {
-    if (hash_keys_[slot] != kEmptyKey) {
-      hash_cells_[slot] = fill_[hash_cells_[slot]];
-    }
   }
   for (std::size_t i = 0; i < n; ++i) {
     item_cell_[i] = fill_[item_cell_[i]];
@@ -143,39 +123,35 @@ void CellGrid::build(std::span<const Box> boxes, double min_cell_size) {
 
   // Rows of the 27-cell stencil around each occupied cell: the occupied
   // cells among (ix-1..ix+1, iy+dy, iz+dz) have consecutive ids, so their
-  // boxes are one range of sorted_items_.
+  // boxes are one range of sorted_items_. With cells in key order, the first
+  // key of a row, key(max(ix-1, 0), iy+dy, iz+dz), never decreases from one
+  // cell to the next, so each of the 9 rows is found by a pointer that only
+  // moves forward through the sorted keys: O(cells), no hashing.
   cell_rows_.resize(nc);
-  const auto nc_signed = static_cast<std::int64_t>(nc);
-#pragma omp parallel for schedule(static) if (nc >= kMinParallelCells)
-  for (std::int64_t c = 0; c < nc_signed; ++c) {
-    const std::uint64_t key = cell_keys_[static_cast<std::size_t>(c)];
-    const auto ix = static_cast<std::int64_t>(key & kAxisMask);
-    const auto iy = static_cast<std::int64_t>((key >> kBitsPerAxis) & kAxisMask);
-    const auto iz = static_cast<std::int64_t>(key >> (2 * kBitsPerAxis));
-    auto& rows = cell_rows_[static_cast<std::size_t>(c)];
-    std::size_t k = 0;
-    for (std::int64_t dz = -1; dz <= 1; ++dz) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        const std::int64_t jy = iy + dy;
-        const std::int64_t jz = iz + dz;
-        std::int32_t first = kNoCell;
-        std::int32_t last = kNoCell;
-        if (jy >= 0 && jz >= 0) {
-          for (std::int64_t jx = std::max<std::int64_t>(ix - 1, 0); jx <= ix + 1; ++jx) {
-            const std::int32_t cell = find(pack(jx, jy, jz));
-            if (cell != kNoCell) {
-              first = first == kNoCell ? cell : first;
-              last = cell;
-            }
-          }
-        }
-        Range& row = rows[k++];
-        if (first == kNoCell) {
+  std::size_t k = 0;
+  for (std::int64_t dz = -1; dz <= 1; ++dz) {
+    for (std::int64_t dy = -1; dy <= 1; ++dy, ++k) {
+      std::size_t p = 0;
+      for (std::size_t c = 0; c < nc; ++c) {
+        const std::uint64_t key = cell_keys_[c];
+        const auto ix = static_cast<std::int64_t>(key & kAxisMask);
+        const std::int64_t jy = static_cast<std::int64_t>((key >> kBitsPerAxis) & kAxisMask) + dy;
+        const std::int64_t jz = static_cast<std::int64_t>(key >> (2 * kBitsPerAxis)) + dz;
+        Range& row = cell_rows_[c][k];
+        if (jy < 0 || jz < 0) {
           row = Range{};
-        } else {
-          row = Range{cell_start_[static_cast<std::size_t>(first)],
-                      cell_start_[static_cast<std::size_t>(last) + 1]};
+          continue;
         }
+        const std::uint64_t lo_key = pack(std::max<std::int64_t>(ix - 1, 0), jy, jz);
+        const std::uint64_t hi_key = pack(ix + 1, jy, jz);
+        while (p < nc && cell_keys_[p] < lo_key) {
+          ++p;
+        }
+        std::size_t q = p;
+        while (q < nc && cell_keys_[q] <= hi_key) {
+          ++q;
+        }
+        row = Range{cell_start_[p], cell_start_[q]};
       }
     }
   }

@@ -101,7 +101,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   for (auto& v : sorted_bounds_) {
     v.resize(n);
   }
-  sorted_element_.resize(n);
+  sorted_segments_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t e = sorted[k];
     const Box& b = boxes_[e];
@@ -110,7 +110,9 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
       sorted_bounds_[du][k] = b.lo[d];
       sorted_bounds_[du + 3][k] = b.hi[d];
     }
-    sorted_element_[k] = e;
+    const Element& el = elements[e];
+    sorted_segments_[k] = SortedSegment{pos[el.node0], pos[el.node1], radius[e], e, el.node0,
+                                        el.node1};
   }
 
   // Pair search in cell order over a half shell: from the box at sorted
@@ -148,14 +150,14 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
     const double* hx = sorted_bounds_[3].data();
     const double* hy = sorted_bounds_[4].data();
     const double* hz = sorted_bounds_[5].data();
-    const std::uint32_t* se = sorted_element_.data();
+    const SortedSegment* seg = sorted_segments_.data();
     const std::size_t begin = n * t / nt;
     const std::size_t end = n * (t + 1) / nt;
     for (std::size_t k = begin; k < end; ++k) {
       const double ilx = lx[k], ily = ly[k], ilz = lz[k];
       const double ihx = hx[k], ihy = hy[k], ihz = hz[k];
-      const std::uint32_t a = se[k];
-      const auto& rows = grid_.rows_of(grid_.cell_of(a));
+      const SortedSegment& sa = seg[k];
+      const auto& rows = grid_.rows_of(grid_.cell_of(sa.element));
       // Rows are indexed (dz + 1) * 3 + (dy + 1); 4 is the box's own row.
       const std::array<CellGrid::Range, 5> shell = {
           CellGrid::Range{static_cast<std::uint32_t>(k + 1), rows[4].end}, rows[5], rows[6],
@@ -174,25 +176,24 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
         for (std::uint32_t q = row.begin; q < row.end; ++q) {
           const bool keep = (lx[q] <= ihx) & (hx[q] >= ilx) & (ly[q] <= ihy) & (hy[q] >= ily) &
                             (lz[q] <= ihz) & (hz[q] >= ilz);
-          c[count] = se[q];
+          c[count] = q;
           count += keep ? 1U : 0U;
         }
       }
       for (std::size_t q = 0; q < count; ++q) {
-        const std::uint32_t i = std::min(a, cand[q]);
-        const std::uint32_t j = std::max(a, cand[q]);
-        const Element& ei = elements[i];
-        const Element& ej = elements[j];
-        if (ei.node0 == ej.node0 || ei.node0 == ej.node1 || ei.node1 == ej.node0 ||
-            ei.node1 == ej.node1) {
+        const SortedSegment& sb = seg[cand[q]];
+        const bool a_first = sa.element < sb.element;
+        const SortedSegment& si = a_first ? sa : sb;  // the lower element index
+        const SortedSegment& sj = a_first ? sb : sa;
+        if (si.node0 == sj.node0 || si.node0 == sj.node1 || si.node1 == sj.node0 ||
+            si.node1 == sj.node1) {
           continue;  // elements sharing a node never contact each other
         }
         ++tests;
         // Evaluated in (i, j) order so that any other evaluation of the
         // criterion on (i, j) gives the same bits.
-        if (axes_within(pos[ei.node0], pos[ei.node1], pos[ej.node0], pos[ej.node1],
-                        radius[i] + radius[j] + opt.skin)) {
-          out.emplace_back(i, j);
+        if (axes_within(si.p0, si.p1, sj.p0, sj.p1, si.radius + sj.radius + opt.skin)) {
+          out.emplace_back(si.element, sj.element);
         }
       }
     }

@@ -31,7 +31,6 @@ struct Box {
 
 class CellGrid {
  public:
-  static constexpr std::int32_t kNoCell = -1;
   // Cells per axis are capped so that (ix, iy, iz) pack into a 63-bit key;
   // above the cap the cell size grows, which stays correct (only slower).
   static constexpr std::int64_t kMaxCellsPerAxis = std::int64_t{1} << 20;
@@ -64,12 +63,11 @@ class CellGrid {
 
  private:
   std::uint64_t pack(std::int64_t ix, std::int64_t iy, std::int64_t iz) const;
-  std::int32_t find(std::uint64_t key) const;
   std::uint32_t find_or_insert(std::uint64_t key);
 
   double cell_size_ = 0.0;
   std::vector<std::uint64_t> hash_keys_;     // open addressing, linear probing
-  std::vector<std::uint32_t> hash_cells_;    // cell id of each hash slot
+  std::vector<std::uint32_t> hash_cells_;    // provisional cell id of each hash slot
   std::uint64_t hash_mask_ = 0;
   int hash_shift_ = 64;
   std::vector<std::uint64_t> cell_keys_;     // packed (ix, iy, iz) of each cell

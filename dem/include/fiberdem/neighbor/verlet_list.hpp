@@ -87,7 +87,17 @@ class VerletList {
   // Box corners and element ids in cell order (structure of arrays), so the
   // inner loop reads memory sequentially.
   std::array<std::vector<double>, 6> sorted_bounds_;  // lo x, y, z, hi x, y, z
-  std::vector<std::uint32_t> sorted_element_;
+  // Axis end points, radius and node ids in cell order: the exact test reads
+  // them next to the box instead of through node indices.
+  struct SortedSegment {
+    Eigen::Vector3d p0;
+    Eigen::Vector3d p1;
+    double radius;
+    std::uint32_t element;
+    std::uint32_t node0;
+    std::uint32_t node1;
+  };
+  std::vector<SortedSegment> sorted_segments_;
   std::vector<std::vector<Pair>> thread_pairs_;
   std::vector<std::vector<std::uint32_t>> thread_candidates_;
   std::vector<std::size_t> pair_start_;  // counting sort of the pairs by i
