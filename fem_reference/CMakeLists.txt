@@ -1,2 +1,31 @@
 # deal.II FEM reference programs (issue "FEM reference"). Built as a separate
 # executable, fiberdem-fem, so no DEM binary pays deal.II's start-up cost.
+# Toolchain notes: link with lld (global), make our own INTERFACE target from
+# the deal.II config instead of DEAL_II_SETUP_TARGET (which leaks -O2 -g).
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR})
+include(${DEAL_II_TARGET_CONFIG})
+
+add_library(fiberdem_dealii INTERFACE)
+target_include_directories(fiberdem_dealii SYSTEM INTERFACE ${DEAL_II_INCLUDE_DIRS})
+target_compile_definitions(fiberdem_dealii INTERFACE ${DEAL_II_USER_DEFINITIONS}
+  $<$<CONFIG:Debug>:${DEAL_II_USER_DEFINITIONS_DEBUG}>)
+target_link_libraries(fiberdem_dealii INTERFACE $<IF:$<CONFIG:Debug>,deal.ii.g,deal.ii>)
+
+# The problems live in a library so that tests/fem can run them in-process
+# (one deal.II start-up per test binary). Headers in include/ carry no deal.II.
+add_library(fiberdem_fem STATIC
+  src/cantilever.cpp
+  src/crossed_cylinders.cpp
+  src/report.cpp)
+target_include_directories(fiberdem_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/dem/include)  # header-only elastica reference
+target_link_libraries(fiberdem_fem PUBLIC fiberdem_dealii
+  PRIVATE fiberdem_warnings)
+
+add_executable(fiberdem-fem src/main.cpp)
+target_link_libraries(fiberdem-fem PRIVATE fiberdem_fem CLI11::CLI11 fiberdem_warnings)
+
+# Parameter files next to the binary so `fiberdem fem ...` finds its defaults.
+foreach(prm cantilever.prm crossed_cylinders.prm)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/${prm} ${CMAKE_BINARY_DIR}/bin/${prm} COPYONLY)
+endforeach()

@@ -1,0 +1,71 @@
+#pragma once
+// Two identical elastic cylinders with crossing angle theta pressed together
+// without friction (paper Fig. 5): F_n against the approach of the two axes
+// delta_n (the DEM overlap). deal.II stays in the .cpp.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fiberdem_fem/report.hpp"
+
+namespace fiberdem::fem {
+
+struct CrossedCylindersParameters {
+  double radius = 10e-3;           // m (paper: 20 mm cords)
+  double length = 100e-3;          // m
+  double youngs_modulus = 6.35e6;  // Pa
+  double poisson_ratio = 0.3;
+  double crossing_angle_deg = 90.0;  // angle between the axes, (0, 90]
+  // Mesh at refinement 0; --refine N adds N refinements of the contact zone.
+  unsigned axial_cells = 8;             // over the modeled length
+  unsigned contact_refinements = 5;     // graded levels towards the contact point
+  double contact_zone_radius = 0.8;     // / radius: zone refined by --refine
+  unsigned fe_degree = 2;
+  // Overlaps delta_n / r at which F_n is recorded, increasing.
+  std::vector<double> overlaps{0.0025, 0.005, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2};
+  // Contact: penalty eps = penalty_factor * E / h_min with augmented-Lagrangian
+  // updates until the largest penetration is below penetration_tolerance*delta.
+  double penalty_factor = 100.0;
+  double penetration_tolerance = 1e-3;
+  unsigned max_active_set_iterations = 40;
+  bool write_vtu = true;
+
+  std::string validate() const;
+  ParameterList as_list() const;
+};
+
+struct CrossedCylindersPoint {
+  double overlap;              // m, delta_n
+  double force;                // N, F_n
+  double patch_area;           // m^2, area with positive pressure
+  double patch_radius_x;       // m, extent of the patch along the bisector of the axes
+  double patch_radius_y;       // m, extent across it
+  double max_penetration;      // m, after the augmented-Lagrangian loop
+  unsigned iterations;         // linear solves
+};
+
+struct CrossedCylindersResult {
+  bool success = false;
+  std::string message;
+  unsigned refinement = 0;
+  unsigned n_cells = 0;
+  std::uint64_t n_dofs = 0;
+  double min_cell_size = 0.0;  // m, near the contact point
+  std::string mesh;
+  std::vector<CrossedCylindersPoint> points;
+  double wall_time_s = 0.0;
+};
+
+CrossedCylindersParameters read_crossed_cylinders_parameters(const std::string& prm_file);
+std::string default_crossed_cylinders_prm();
+CrossedCylindersResult run_crossed_cylinders(const CrossedCylindersParameters& params,
+                                             unsigned refinement, const std::string& out_dir);
+CsvTable crossed_cylinders_table(const CrossedCylindersParameters& params,
+                                 const CrossedCylindersResult& result);
+std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& params,
+                                           const CrossedCylindersResult& result);
+
+// Hertz for two equal crossed cylinders: F = (2/3) E/(1-nu^2) sqrt(r) delta^1.5.
+double hertz_crossed_cylinders(double r, double e, double nu, double delta);
+
+}  // namespace fiberdem::fem

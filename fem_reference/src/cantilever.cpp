@@ -1,0 +1,591 @@
+// Large-deflection cantilever, total Lagrangian, in the style of deal.II's
+// step-44 (without the mixed fields): one class, run() -> make_grid,
+// setup_system, assemble_system, solve, output_results.
+//
+// Equations. Reference configuration Omega_0 (beam along z, clamp at z = 0),
+// displacement u, F = I + Grad u, C = F^T F, E = (C - I)/2, J = det F.
+// Weak form: find u with u = 0 on Gamma_clamp such that for all v
+//   int_Omega0 P(F) : Grad v dV = int_Gamma_tip t0 . v dA,
+// P = F S, t0 = (F_tip / A_tip) e_y a dead load (fixed in magnitude and
+// direction), so the total end force is exactly F_tip = alpha E I / L^2.
+// S from Saint Venant-Kirchhoff, S = lambda tr(E) I + 2 mu E, or from the
+// compressible neo-Hookean energy psi = mu/2 (tr C - 3) - mu ln J +
+// lambda/2 (ln J)^2, S = mu (I - C^-1) + lambda ln J C^-1.
+// Newton: K du = -R with the consistent tangent, backtracking on |R|.
+#include "fiberdem_fem/cantilever.hpp"
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/base/work_stream.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/mapping_q_cache.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "fiberdem/elastica.hpp"
+#include "material_laws.hpp"
+#include "prm_helpers.hpp"
+
+namespace fiberdem::fem {
+
+using namespace dealii;
+
+namespace {
+constexpr unsigned dim = 3;
+constexpr types::boundary_id lateral_id = 0;
+constexpr types::boundary_id clamp_id = 1;
+constexpr types::boundary_id tip_id = 2;
+constexpr types::manifold_id lateral_manifold_id = 1;
+
+void declare(ParameterHandler& prm) {
+  const CantileverParameters d;
+  prm.enter_subsection("Geometry");
+  prm.declare_entry("Radius", format_double(d.radius), Patterns::Double(), "Fiber radius r [m]");
+  prm.declare_entry("Length", format_double(d.length), Patterns::Double(),
+                    "Beam length L from clamp to loaded face [m]");
+  prm.leave_subsection();
+  prm.enter_subsection("Material");
+  prm.declare_entry("Young's modulus", format_double(d.youngs_modulus), Patterns::Double(),
+                    "E [Pa]");
+  prm.declare_entry("Poisson's ratio", format_double(d.poisson_ratio), Patterns::Double(),
+                    "nu [-], in (-1, 0.5)");
+  prm.declare_entry("Model", d.material,
+                    Patterns::Selection("neo-Hookean|Saint Venant-Kirchhoff"),
+                    "Hyperelastic law (both reduce to Hooke's law for small strain)");
+  prm.leave_subsection();
+  prm.enter_subsection("Mesh");
+  prm.declare_entry("Axial cells", std::to_string(d.axial_cells), Patterns::Integer(),
+                    "Cells along the axis at refinement 0 (doubled per --refine level)");
+  prm.declare_entry("Cross-section refinements", std::to_string(d.cross_section_refinements),
+                    Patterns::Integer(), "Global refinements of the 5-cell disk");
+  prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
+                    "Degree of the Lagrange elements (2 recommended)");
+  prm.leave_subsection();
+  prm.enter_subsection("Load");
+  prm.declare_entry("Output loads", "0.25, 0.5, 1, 2, 5, 10",
+                    Patterns::List(Patterns::Double()),
+                    "Values of alpha = F L^2/(E I) at which the tip is recorded, increasing");
+  prm.declare_entry("Maximum load increment", format_double(d.max_load_increment),
+                    Patterns::Double(), "Largest step in alpha");
+  prm.declare_entry("Maximum cutbacks", std::to_string(d.max_cutbacks), Patterns::Integer(),
+                    "Times a failed load step may be halved");
+  prm.leave_subsection();
+  prm.enter_subsection("Solver");
+  prm.declare_entry("Maximum Newton iterations", std::to_string(d.max_newton_iterations),
+                    Patterns::Integer(), "Per load step");
+  prm.declare_entry("Residual tolerance", format_double(d.residual_tolerance),
+                    Patterns::Double(), "|R| / |F_ext| at convergence");
+  prm.leave_subsection();
+  prm.enter_subsection("Output");
+  prm.declare_entry("Write VTU", d.write_vtu ? "true" : "false", Patterns::Bool(),
+                    "Write cantilever_refine<N>_<step>.vtu and a .pvd for ParaView");
+  prm.leave_subsection();
+}
+
+CantileverParameters parse(ParameterHandler& prm) {
+  CantileverParameters p;
+  prm.enter_subsection("Geometry");
+  p.radius = prm.get_double("Radius");
+  p.length = prm.get_double("Length");
+  prm.leave_subsection();
+  prm.enter_subsection("Material");
+  p.youngs_modulus = prm.get_double("Young's modulus");
+  p.poisson_ratio = prm.get_double("Poisson's ratio");
+  p.material = prm.get("Model");
+  prm.leave_subsection();
+  prm.enter_subsection("Mesh");
+  p.axial_cells = get_unsigned(prm, "Mesh", "Axial cells");
+  p.cross_section_refinements = get_unsigned(prm, "Mesh", "Cross-section refinements");
+  p.fe_degree = get_unsigned(prm, "Mesh", "Polynomial degree");
+  prm.leave_subsection();
+  prm.enter_subsection("Load");
+  p.output_loads = get_double_list(prm, "Output loads");
+  p.max_load_increment = prm.get_double("Maximum load increment");
+  p.max_cutbacks = get_unsigned(prm, "Load", "Maximum cutbacks");
+  prm.leave_subsection();
+  prm.enter_subsection("Solver");
+  p.max_newton_iterations = get_unsigned(prm, "Solver", "Maximum Newton iterations");
+  p.residual_tolerance = prm.get_double("Residual tolerance");
+  prm.leave_subsection();
+  prm.enter_subsection("Output");
+  p.write_vtu = prm.get_bool("Write VTU");
+  prm.leave_subsection();
+  return p;
+}
+}  // namespace
+
+std::string CantileverParameters::validate() const {
+  auto bad = [](const std::string& key, double v, const std::string& rule) {
+    return key + " = " + format_double(v) + ": " + rule;
+  };
+  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
+  if (!(length > 2 * radius)) return bad("Geometry/Length", length, "must be > 2 Radius");
+  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+  if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
+    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+  if (axial_cells < 1) return bad("Mesh/Axial cells", axial_cells, "must be >= 1");
+  if (cross_section_refinements > 4)
+    return bad("Mesh/Cross-section refinements", cross_section_refinements, "must be <= 4");
+  if (fe_degree < 1 || fe_degree > 4)
+    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
+  if (output_loads.empty()) return "Load/Output loads: must not be empty";
+  for (std::size_t i = 0; i < output_loads.size(); ++i)
+    if (!(output_loads[i] > (i ? output_loads[i - 1] : 0.0)))
+      return bad("Load/Output loads", output_loads[i], "must be > 0 and increasing");
+  if (!(max_load_increment > 0))
+    return bad("Load/Maximum load increment", max_load_increment, "must be > 0");
+  if (max_newton_iterations < 1)
+    return bad("Solver/Maximum Newton iterations", max_newton_iterations, "must be >= 1");
+  if (!(residual_tolerance > 0 && residual_tolerance < 1e-2))
+    return bad("Solver/Residual tolerance", residual_tolerance, "must be in (0, 1e-2)");
+  return {};
+}
+
+ParameterList CantileverParameters::as_list() const {
+  std::string loads;
+  for (double a : output_loads) loads += (loads.empty() ? "" : " ") + format_double(a);
+  return {{"radius", format_double(radius) + " m"},
+          {"length", format_double(length) + " m"},
+          {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
+          {"poisson_ratio", format_double(poisson_ratio)},
+          {"material", material},
+          {"axial_cells_refine0", std::to_string(axial_cells)},
+          {"cross_section_refinements", std::to_string(cross_section_refinements)},
+          {"fe_degree", std::to_string(fe_degree)},
+          {"output_loads_alpha", loads},
+          {"max_load_increment_alpha", format_double(max_load_increment)},
+          {"residual_tolerance", format_double(residual_tolerance)},
+          {"gravity", "off"},
+          {"load", "dead vertical traction F/A on the end face, F = alpha E I / L^2"}};
+}
+
+CantileverParameters read_cantilever_parameters(const std::string& prm_file) {
+  ParameterHandler prm;
+  declare(prm);
+  parse_prm_file(prm, prm_file);
+  auto p = parse(prm);
+  if (const auto msg = p.validate(); !msg.empty()) throw ParameterError(prm_file + ": " + msg);
+  return p;
+}
+
+std::string default_cantilever_prm() {
+  ParameterHandler prm;
+  declare(prm);
+  std::ostringstream s;
+  prm.print_parameters(s, ParameterHandler::PRM);
+  return s.str();
+}
+
+namespace {
+
+class CantileverProblem {
+ public:
+  CantileverProblem(const CantileverParameters& params, unsigned refinement, std::string out_dir);
+  CantileverResult run();
+
+ private:
+  void make_grid();
+  void setup_system();
+  // Residual R(u) always, the tangent K(u) when with_matrix; returns |R|.
+  double assemble_system(bool with_matrix);
+  bool solve_load_step(double alpha, unsigned& iterations);
+  void solve();  // newton_update = -K^{-1} R
+  Tensor<1, dim> tip_average_displacement() const;
+  void output_results(unsigned step, double alpha);
+
+  struct Scratch {
+    Scratch(const Mapping<dim>& mapping, const FiniteElement<dim>& fe, const Quadrature<dim>& q,
+            const Quadrature<dim - 1>& qf)
+        : fe_values(mapping, fe, q, update_gradients | update_JxW_values),
+          fe_face_values(mapping, fe, qf, update_values | update_JxW_values),
+          grad_u(q.size()) {}
+    Scratch(const Scratch& o)
+        : fe_values(o.fe_values.get_mapping(), o.fe_values.get_fe(),
+                    o.fe_values.get_quadrature(), o.fe_values.get_update_flags()),
+          fe_face_values(o.fe_face_values.get_mapping(), o.fe_face_values.get_fe(),
+                         o.fe_face_values.get_quadrature(), o.fe_face_values.get_update_flags()),
+          grad_u(o.grad_u.size()) {}
+    FEValues<dim> fe_values;
+    FEFaceValues<dim> fe_face_values;
+    std::vector<Tensor<2, dim>> grad_u;
+  };
+  struct Copy {
+    FullMatrix<double> matrix;
+    Vector<double> rhs;  // -R_cell
+    std::vector<types::global_dof_index> dofs;
+  };
+
+  CantileverParameters params_;
+  unsigned refinement_;
+  std::string out_dir_;
+  Material material_;
+  double tip_force_ = 0.0;
+  double tip_area_ = 0.0;
+  double current_traction_ = 0.0;
+
+  Triangulation<dim> triangulation_;
+  FESystem<dim> fe_;
+  MappingQCache<dim> mapping_;  // Q2 support points on the manifold, computed once
+  DoFHandler<dim> dof_handler_;
+  AffineConstraints<double> constraints_;
+  SparsityPattern sparsity_;
+  SparseMatrix<double> tangent_;
+  Vector<double> solution_;
+  Vector<double> newton_update_;
+  Vector<double> rhs_;  // -R
+  std::vector<std::pair<double, std::string>> pvd_records_;
+  bool verbose_ = std::getenv("FIBERDEM_FEM_VERBOSE") != nullptr;
+};
+
+CantileverProblem::CantileverProblem(const CantileverParameters& params, unsigned refinement,
+                                     std::string out_dir)
+    : params_(params),
+      refinement_(refinement),
+      out_dir_(std::move(out_dir)),
+      material_(make_material(params.material, params.youngs_modulus, params.poisson_ratio)),
+      fe_(FE_Q<dim>(params.fe_degree), dim),
+      mapping_(params.fe_degree),
+      dof_handler_(triangulation_) {
+  const double inertia = std::numbers::pi * std::pow(params_.radius, 4) / 4.0;
+  tip_force_ = params_.youngs_modulus * inertia / (params_.length * params_.length);  // per alpha
+}
+
+// A 5-cell disk (refined in 2D, then flattened) extruded along z; the lateral
+// surface gets a cylindrical manifold so the Q2 mapping follows the circle.
+void CantileverProblem::make_grid() {
+  Triangulation<2> disk;
+  GridGenerator::hyper_ball(disk, Point<2>(), params_.radius);
+  disk.refine_global(params_.cross_section_refinements);
+  Triangulation<2> flat_disk;
+  GridGenerator::flatten_triangulation(disk, flat_disk);
+  const unsigned n_axial = params_.axial_cells << refinement_;
+  GridGenerator::extrude_triangulation(flat_disk, n_axial + 1, params_.length, triangulation_);
+  const double tol = 1e-6 * params_.radius;
+  for (const auto& cell : triangulation_.active_cell_iterators())
+    for (const auto& face : cell->face_iterators()) {
+      if (!face->at_boundary()) continue;
+      const Point<dim> c = face->center();
+      if (std::abs(c[2]) < tol)
+        face->set_boundary_id(clamp_id);
+      else if (std::abs(c[2] - params_.length) < tol)
+        face->set_boundary_id(tip_id);
+      else {
+        face->set_boundary_id(lateral_id);
+        face->set_all_manifold_ids(lateral_manifold_id);
+      }
+    }
+  triangulation_.set_manifold(lateral_manifold_id, CylindricalManifold<dim>(2));
+}
+
+void CantileverProblem::setup_system() {
+  mapping_.initialize(MappingQ<dim>(params_.fe_degree), triangulation_);
+  dof_handler_.distribute_dofs(fe_);
+  constraints_.clear();
+  VectorTools::interpolate_boundary_values(mapping_, dof_handler_, clamp_id,
+                                           Functions::ZeroFunction<dim>(dim), constraints_);
+  constraints_.close();
+  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
+  sparsity_.copy_from(dsp);
+  tangent_.reinit(sparsity_);
+  solution_.reinit(dof_handler_.n_dofs());
+  newton_update_.reinit(dof_handler_.n_dofs());
+  rhs_.reinit(dof_handler_.n_dofs());
+
+  // Discrete end-face area, so that sum of tractions = F exactly.
+  const QGauss<dim - 1> qf(params_.fe_degree + 1);
+  FEFaceValues<dim> fv(mapping_, fe_, qf, update_JxW_values);
+  tip_area_ = 0.0;
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (const auto f : cell->face_indices())
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == tip_id) {
+        fv.reinit(cell, f);
+        for (unsigned q = 0; q < qf.size(); ++q) tip_area_ += fv.JxW(q);
+      }
+}
+
+double CantileverProblem::assemble_system(bool with_matrix) {
+  if (with_matrix) tangent_ = 0;
+  rhs_ = 0;
+  const QGauss<dim> quad(params_.fe_degree + 1);
+  const QGauss<dim - 1> quad_face(params_.fe_degree + 1);
+  const unsigned n = fe_.n_dofs_per_cell();
+
+  auto worker = [&](const typename DoFHandler<dim>::active_cell_iterator& cell, Scratch& s,
+                    Copy& c) {
+    c.matrix.reinit(with_matrix ? n : 0, with_matrix ? n : 0);
+    c.rhs.reinit(n);
+    c.dofs.resize(n);
+    cell->get_dof_indices(c.dofs);
+    s.fe_values.reinit(cell);
+    const FEValuesExtractors::Vector u_ex(0);
+    s.fe_values[u_ex].get_function_gradients(solution_, s.grad_u);
+    std::vector<SymmetricTensor<2, dim>> dE(n), dS(n);
+    std::vector<Tensor<1, dim>> grad_phi(n);
+    std::vector<unsigned> comp(n);
+    for (unsigned i = 0; i < n; ++i) comp[i] = fe_.system_to_component_index(i).first;
+    for (unsigned q = 0; q < quad.size(); ++q) {
+      const Tensor<2, dim> F = unit_symmetric_tensor<dim>() + s.grad_u[q];
+      const MaterialPoint mp = material_.evaluate(F);
+      const double jxw = s.fe_values.JxW(q);
+      for (unsigned i = 0; i < n; ++i) {
+        // Grad phi_i = e_c (x) g: dE_i = sym(F^T Grad phi_i) = sym(F_c (x) g).
+        grad_phi[i] = s.fe_values.shape_grad_component(i, q, comp[i]);
+        Tensor<1, dim> f_row;
+        for (unsigned k = 0; k < dim; ++k) f_row[k] = F[comp[i]][k];
+        dE[i] = symmetrize(outer_product(f_row, grad_phi[i]));
+        // P : Grad phi_i = (F S)_{c,:} . g
+        c.rhs(i) -= (F * mp.S)[comp[i]] * grad_phi[i] * jxw;
+        if (with_matrix) dS[i] = material_.tangent_times(mp, dE[i]);
+      }
+      if (!with_matrix) continue;
+      for (unsigned i = 0; i < n; ++i) {
+        const Tensor<1, dim> S_g = mp.S * grad_phi[i];
+        for (unsigned j = 0; j <= i; ++j) {
+          double k = dE[i] * dS[j];
+          if (comp[i] == comp[j]) k += grad_phi[j] * S_g;  // geometric stiffness
+          c.matrix(i, j) += k * jxw;
+        }
+      }
+    }
+    if (with_matrix)
+      for (unsigned i = 0; i < n; ++i)
+        for (unsigned j = i + 1; j < n; ++j) c.matrix(i, j) = c.matrix(j, i);
+    // Dead traction on the end face: R -= int t0 . v dA.
+    for (const auto f : cell->face_indices())
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == tip_id) {
+        s.fe_face_values.reinit(cell, f);
+        for (unsigned q = 0; q < quad_face.size(); ++q)
+          for (unsigned i = 0; i < n; ++i)
+            if (comp[i] == 1)
+              c.rhs(i) += current_traction_ * s.fe_face_values.shape_value(i, q) *
+                          s.fe_face_values.JxW(q);
+      }
+  };
+  auto copier = [&](const Copy& c) {
+    if (with_matrix)
+      constraints_.distribute_local_to_global(c.matrix, c.rhs, c.dofs, tangent_, rhs_);
+    else
+      constraints_.distribute_local_to_global(c.rhs, c.dofs, rhs_);
+  };
+  WorkStream::run(dof_handler_.begin_active(), dof_handler_.end(), worker, copier,
+                  Scratch(mapping_, fe_, quad, quad_face), Copy());
+  return rhs_.l2_norm();
+}
+
+void CantileverProblem::solve() {
+  SparseDirectUMFPACK direct;
+  direct.initialize(tangent_);
+  direct.vmult(newton_update_, rhs_);
+  constraints_.distribute(newton_update_);
+}
+
+// Newton with a line search on the directional derivative of the potential
+// energy, g(s) = du . (-R(u + s du)), not on |R|: for a slender beam the
+// axial stiffness is ~4 (L/r)^2 = 1e4 times the bending one, so |R| of a full,
+// perfectly good Newton step is dominated by the axial force of the rotation
+// (quadratic in s) and a |R| merit function would stall. Accept s when
+// |g(s)| <= 0.8 |g(0)| (Crisfield), else take the secant root in [0.1, 1].
+bool CantileverProblem::solve_load_step(double alpha, unsigned& iterations) {
+  current_traction_ = alpha * tip_force_ / tip_area_;
+  const double f_norm = std::abs(alpha * tip_force_);  // |F_ext| scale
+  const Vector<double> start = solution_;
+  double r = assemble_system(true);
+  for (unsigned it = 0; it < params_.max_newton_iterations; ++it) {
+    if (r <= params_.residual_tolerance * f_norm) return true;
+    if (verbose_) std::cerr << "  alpha " << alpha << " it " << it << " |R| " << r << "\n";
+    solve();
+    ++iterations;
+    const Vector<double> base = solution_;
+    const double g0 = newton_update_ * rhs_;
+    double s = 1.0;
+    bool have_matrix = false;
+    for (unsigned ls = 0; ls < 5; ++ls) {
+      solution_ = base;
+      solution_.add(s, newton_update_);
+      have_matrix = ls == 0;  // the full step is accepted almost always
+      r = assemble_system(have_matrix);
+      const double g = newton_update_ * rhs_;
+      if (!std::isfinite(r)) {
+        s *= 0.25;  // an element inverted: back off hard
+        continue;
+      }
+      if (std::abs(g) <= 0.8 * std::abs(g0) || g0 == g) break;
+      s = std::clamp(s * g0 / (g0 - g), 0.1 * s, s);
+    }
+    if (!std::isfinite(r)) break;
+    if (!have_matrix || s != 1.0) r = assemble_system(true);
+  }
+  if (r <= params_.residual_tolerance * f_norm) return true;
+  solution_ = start;
+  return false;
+}
+
+Tensor<1, dim> CantileverProblem::tip_average_displacement() const {
+  const QGauss<dim - 1> qf(params_.fe_degree + 1);
+  FEFaceValues<dim> fv(mapping_, fe_, qf, update_values | update_JxW_values);
+  std::vector<Tensor<1, dim>> u(qf.size());
+  Tensor<1, dim> sum;
+  double area = 0.0;
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (const auto f : cell->face_indices())
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == tip_id) {
+        fv.reinit(cell, f);
+        fv[FEValuesExtractors::Vector(0)].get_function_values(solution_, u);
+        for (unsigned q = 0; q < qf.size(); ++q) {
+          sum += u[q] * fv.JxW(q);
+          area += fv.JxW(q);
+        }
+      }
+  return sum / area;
+}
+
+void CantileverProblem::output_results(unsigned step, double alpha) {
+  if (out_dir_.empty() || !params_.write_vtu) return;
+  DataOut<dim> data_out;
+  data_out.attach_dof_handler(dof_handler_);
+  const std::vector<std::string> names(dim, "displacement");
+  const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
+      dim, DataComponentInterpretation::component_is_part_of_vector);
+  data_out.add_data_vector(solution_, names, DataOut<dim>::type_dof_data, interp);
+  data_out.build_patches(mapping_, params_.fe_degree, DataOut<dim>::curved_inner_cells);
+  const std::string stem = "cantilever_refine" + std::to_string(refinement_);
+  const std::string name = stem + "_" + Utilities::int_to_string(step, 3) + ".vtu";
+  std::ofstream out(out_dir_ + "/" + name);
+  data_out.write_vtu(out);
+  pvd_records_.emplace_back(alpha, name);
+  std::ofstream pvd(out_dir_ + "/" + stem + ".pvd");
+  DataOutBase::write_pvd_record(pvd, pvd_records_);
+}
+
+CantileverResult CantileverProblem::run() {
+  Timer timer;
+  CantileverResult res;
+  res.refinement = refinement_;
+  make_grid();
+  setup_system();
+  res.n_cells = triangulation_.n_active_cells();
+  res.n_dofs = dof_handler_.n_dofs();
+  res.mesh = "extruded disk, " + std::to_string(triangulation_.n_active_cells() /
+                                                (params_.axial_cells << refinement_)) +
+             " cells per cross-section x " + std::to_string(params_.axial_cells << refinement_) +
+             " axial, Q" + std::to_string(params_.fe_degree) + " elements and mapping";
+  double alpha = 0.0;
+  unsigned step = 0;
+  unsigned its_since_output = 0;
+  output_results(step++, 0.0);
+  for (const double target : params_.output_loads) {
+    while (alpha < target) {
+      double inc = std::min(params_.max_load_increment, target - alpha);
+      unsigned cutbacks = 0;
+      while (!solve_load_step(alpha + inc, its_since_output)) {
+        if (++cutbacks > params_.max_cutbacks) {
+          res.message = "Newton failed at alpha = " + format_double(alpha + inc) + " after " +
+                        std::to_string(params_.max_cutbacks) + " cutbacks";
+          res.wall_time_s = timer.wall_time();
+          return res;
+        }
+        inc *= 0.5;
+      }
+      alpha += inc;
+      ++res.load_steps;
+    }
+    const Tensor<1, dim> u = tip_average_displacement();
+    res.points.push_back(
+        {target, u[1] / params_.length, -u[2] / params_.length, its_since_output});
+    res.newton_iterations += its_since_output;
+    its_since_output = 0;
+    output_results(step++, target);
+  }
+  res.success = true;
+  res.message = "converged at all output loads";
+  res.wall_time_s = timer.wall_time();
+  return res;
+}
+
+}  // namespace
+
+CantileverResult run_cantilever(const CantileverParameters& params, unsigned refinement,
+                                const std::string& out_dir) {
+  if (const auto msg = params.validate(); !msg.empty()) {
+    CantileverResult r;
+    r.message = msg;
+    return r;
+  }
+  CantileverProblem problem(params, refinement, out_dir);
+  return problem.run();
+}
+
+CsvTable cantilever_table(const CantileverParameters& params, const CantileverResult& result) {
+  CsvTable t;
+  t.comments.push_back("fiberdem-fem cantilever: 3D total-Lagrangian large-deflection cantilever");
+  t.comments.push_back("clamp: u = 0 on z = 0; tip: dead vertical traction; y0 and shortening "
+                       "are end-face averages");
+  for (const auto& [k, v] : params.as_list()) t.comments.push_back(k + " = " + v);
+  t.comments.push_back("refinement = " + std::to_string(result.refinement));
+  t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
+                       " cells, " + std::to_string(result.n_dofs) + " DoFs");
+  t.comments.push_back("date = " + utc_timestamp());
+  t.comments.push_back("deal.II = " + dealii_version());
+  t.comments.push_back("elastica_y0_over_L = inextensible Euler-Bernoulli reference "
+                       "(fiberdem/elastica.hpp)");
+  t.header = {"alpha", "y0_over_L", "shortening_over_L", "elastica_y0_over_L",
+              "elastica_shortening_over_L"};
+  for (const auto& p : result.points) {
+    const auto e = fiberdem::elastica_tip_load(p.alpha);
+    t.rows.push_back({p.alpha, p.y0_over_L, p.shortening_over_L, e.y0_over_L,
+                      e.shortening_over_L});
+  }
+  return t;
+}
+
+std::string cantilever_summary_json(const CantileverParameters& params,
+                                    const CantileverResult& result) {
+  std::ostringstream s;
+  s << "{\n  \"program\": \"cantilever\",\n  \"success\": " << (result.success ? "true" : "false")
+    << ",\n  \"message\": \"" << result.message << "\",\n  \"refinement\": " << result.refinement
+    << ",\n  \"cells\": " << result.n_cells << ",\n  \"dofs\": " << result.n_dofs
+    << ",\n  \"load_steps\": " << result.load_steps
+    << ",\n  \"newton_iterations\": " << result.newton_iterations
+    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s)
+    << ",\n  \"material\": \"" << params.material << "\",\n  \"deal_ii\": \"" << dealii_version()
+    << "\",\n  \"points\": [";
+  for (std::size_t i = 0; i < result.points.size(); ++i) {
+    const auto& p = result.points[i];
+    const auto e = fiberdem::elastica_tip_load(p.alpha);
+    s << (i ? "," : "") << "\n    {\"alpha\": " << format_double(p.alpha)
+      << ", \"y0_over_L\": " << format_double(p.y0_over_L)
+      << ", \"shortening_over_L\": " << format_double(p.shortening_over_L)
+      << ", \"elastica_y0_over_L\": " << format_double(e.y0_over_L)
+      << ", \"relative_error_y0\": " << format_double(p.y0_over_L / e.y0_over_L - 1.0)
+      << ", \"newton_iterations\": " << p.newton_iterations << "}";
+  }
+  s << "\n  ]\n}\n";
+  return s.str();
+}
+
+}  // namespace fiberdem::fem

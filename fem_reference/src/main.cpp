@@ -1,0 +1,108 @@
+// fiberdem-fem: deal.II reference solutions for the DEM fiber model.
+//   fiberdem-fem cantilever|crossed-cylinders [--prm FILE] [--refine N] [--out DIR]
+// Writes the reference curve (CSV, '#' preamble with every parameter) and
+// summary.json into DIR. Exit codes: 0 ok, 1 solver failure, 2 bad input.
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "fiberdem_fem/cantilever.hpp"
+#include "fiberdem_fem/crossed_cylinders.hpp"
+
+namespace {
+using namespace fiberdem::fem;
+
+struct Cli {
+  std::string prm;
+  unsigned refine = 0;
+  std::string out = ".";
+  bool print_prm = false;
+  std::optional<double> angle;
+};
+
+void add_common(CLI::App* sub, Cli& cli) {
+  sub->add_option("--prm", cli.prm, "Parameter file (defaults: built-in, see --print-prm)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--refine", cli.refine, "Mesh refinement level")->check(CLI::Range(0u, 6u));
+  sub->add_option("--out", cli.out, "Output directory (created if missing)");
+  sub->add_flag("--print-prm", cli.print_prm, "Print the documented default parameters");
+}
+
+int run_cantilever_cmd(const Cli& cli) {
+  if (cli.print_prm) {
+    std::cout << default_cantilever_prm();
+    return 0;
+  }
+  const CantileverParameters p =
+      cli.prm.empty() ? CantileverParameters{} : read_cantilever_parameters(cli.prm);
+  std::filesystem::create_directories(cli.out);
+  const auto r = run_cantilever(p, cli.refine, cli.out);
+  const std::string csv = cli.out + "/cantilever_refine" + std::to_string(cli.refine) + ".csv";
+  write_csv(csv, cantilever_table(p, r));
+  write_text(cli.out + "/summary.json", cantilever_summary_json(p, r));
+  std::cout << "cantilever refine " << cli.refine << ": " << r.n_cells << " cells, " << r.n_dofs
+            << " DoFs, " << r.wall_time_s << " s: " << r.message << "\n";
+  for (const auto& pt : r.points)
+    std::cout << "  alpha " << pt.alpha << "  y0/L " << pt.y0_over_L << "  shortening/L "
+              << pt.shortening_over_L << "\n";
+  return r.success ? 0 : 1;
+}
+
+int run_crossed_cmd(const Cli& cli) {
+  if (cli.print_prm) {
+    std::cout << default_crossed_cylinders_prm();
+    return 0;
+  }
+  CrossedCylindersParameters p = cli.prm.empty() ? CrossedCylindersParameters{}
+                                                 : read_crossed_cylinders_parameters(cli.prm);
+  if (cli.angle) {
+    p.crossing_angle_deg = *cli.angle;
+    if (const auto msg = p.validate(); !msg.empty()) throw ParameterError("--angle: " + msg);
+  }
+  std::filesystem::create_directories(cli.out);
+  const auto r = run_crossed_cylinders(p, cli.refine, cli.out);
+  const std::string stem = cli.out + "/crossed_cylinders_" +
+                           format_double(p.crossing_angle_deg) + "deg_refine" +
+                           std::to_string(cli.refine);
+  write_csv(stem + ".csv", crossed_cylinders_table(p, r));
+  write_text(cli.out + "/summary.json", crossed_cylinders_summary_json(p, r));
+  std::cout << "crossed cylinders " << p.crossing_angle_deg << " deg refine " << cli.refine
+            << ": " << r.n_cells << " cells, " << r.n_dofs << " DoFs, " << r.wall_time_s
+            << " s: " << r.message << "\n";
+  for (const auto& pt : r.points)
+    std::cout << "  delta " << pt.overlap << " m  F " << pt.force << " N  Hertz "
+              << hertz_crossed_cylinders(p.radius, p.youngs_modulus, p.poisson_ratio, pt.overlap)
+              << " N  patch area " << pt.patch_area << " m^2\n";
+  return r.success ? 0 : 1;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fiberdem-fem: deal.II FEM reference curves for fiberdem"};
+  app.require_subcommand(1);
+  Cli cli;
+  auto* cant = app.add_subcommand("cantilever", "Large-deflection cantilever, tip load");
+  add_common(cant, cli);
+  auto* crossed = app.add_subcommand("crossed-cylinders", "Frictionless crossed-cylinder contact");
+  add_common(crossed, cli);
+  crossed->add_option("--angle", cli.angle, "Crossing angle [deg], overrides the .prm");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    return cant->parsed() ? run_cantilever_cmd(cli) : run_crossed_cmd(cli);
+  } catch (const ParameterError& e) {
+    std::cerr << "fiberdem-fem: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fiberdem-fem: error: " << e.what() << "\n";
+    return 1;
+  }
+}
