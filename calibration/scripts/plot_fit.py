@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plot a calibration fit written by `fiberdem calibrate kappa|damping`.
+"""Plot a calibration fit written by `fiberdem calibrate kappa|damping|bond-damping`.
 
 Reads DIR/fit.csv (data, fit, residual per point) and DIR/model.csv (dense
 model curve) and writes DIR/fit.png: data and fitted model on top, residuals
@@ -23,7 +23,7 @@ def read(path):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--kind", choices=["kappa", "damping"], required=True)
+    ap.add_argument("--kind", choices=["kappa", "damping", "bond-damping"], required=True)
     ap.add_argument("--dir", required=True)
     ap.add_argument("--title", default="")
     a = ap.parse_args()
@@ -34,6 +34,11 @@ def main():
                                           "overlap [mm]", "normal force [N]", "N")
         fy = "fit_N"
         ry = "residual_N"
+    elif a.kind == "bond-damping":
+        x, y, s, xs, xl, yl, res_unit = ("time_s", "tip_displacement_m", "std", 1.0,
+                                          "time [s]", "tip displacement [m]", "m")
+        fy = "fit"
+        ry = "residual"
     else:
         x, y, s, xs, xl, yl, res_unit = ("impact_speed_m_s", "restitution", "restitution_std",
                                           1.0, "impact speed [m/s]", "restitution [-]", "-")
@@ -50,7 +55,9 @@ def main():
         py = [float(r[y]) for r in pts]
         ps = [float(r[s]) for r in pts]
         label = mod[0]["label"] if mod else f"curve {c}"
-        if any(v > 0 for v in ps):
+        if a.kind == "bond-damping":
+            ax.plot(px, py, ".", ms=2, color=color, label=f"data {c}")
+        elif any(v > 0 for v in ps):
             ax.errorbar(px, py, yerr=ps, fmt="o", ms=3, color=color, label=f"data {c}")
         else:
             ax.plot(px, py, "o", ms=3, color=color, label=f"data {c}")

@@ -161,6 +161,52 @@ int run_damping(const DampingArgs& a, const std::vector<std::string>& args) {
   return exit_ok;
 }
 
+struct BondArgs {
+  std::string data;
+  BondDampingFitOptions options;
+  std::string out = "calibration-bond-damping";
+  bool no_plot = false;
+};
+
+void add_decay_model(CLI::App* app, CantileverDecayModel& m) {
+  app->add_option("--radius", m.radius, "fiber radius r [m]")->capture_default_str();
+  app->add_option("--length", m.length, "fiber length L, tip to tip [m]")->capture_default_str();
+  app->add_option("--density", m.density, "density rho [kg/m^3]")->capture_default_str();
+  app->add_option("--nodes", m.nodes, "nodes per fiber N_n")->capture_default_str();
+  app->add_option("--youngs", m.youngs, "bond Young's modulus E_b [Pa]")->capture_default_str();
+  app->add_option("--poisson", m.poisson, "Poisson's ratio nu [-]")->capture_default_str();
+  app->add_option("--dt", m.dt, "time step [s] (0: half the critical estimate)")
+      ->capture_default_str();
+}
+
+int run_bond_damping(const BondArgs& a, const std::vector<std::string>& args) {
+  if (auto m = a.options.validate(); !m.empty()) {
+    std::cerr << "calibrate bond-damping: " << m << '\n';
+    return exit_bad_input;
+  }
+  const auto d = load_decay_data(a.data, 3);
+  if (!d.ok()) {
+    std::cerr << "calibrate bond-damping: " << d.error << '\n';
+    return exit_bad_input;
+  }
+  const auto r = fit_beta_b(d.data, a.options);
+  if (!r.success) {
+    std::cerr << "calibrate bond-damping: " << (r.bad_input ? "refused: " : "fit failed: ")
+              << r.message << '\n';
+    return r.bad_input ? exit_bad_input : exit_fit_failed;
+  }
+  print_bond_damping_result(std::cout, d.data, a.options, r);
+  std::string error;
+  if (!write_bond_damping_outputs(a.out, d.data, a.options, r, command_line(args), !a.no_plot,
+                                  std::cerr, error)) {
+    std::cerr << "calibrate bond-damping: " << error << '\n';
+    return exit_fit_failed;
+  }
+  std::cout << "wrote " << a.out << "/result.json, fit.csv, model.csv"
+            << (a.no_plot ? "" : ", fit.png") << '\n';
+  return exit_ok;
+}
+
 std::vector<std::string> synthetic_header(const std::string& what, const std::string& truth,
                                           const std::vector<std::string>& args) {
   return {"SYNTHETIC data (not a measurement): " + what,
@@ -211,6 +257,17 @@ int calibrate_main(const std::vector<std::string>& args) {
   damping->add_option("--out", da.out, "output directory")->capture_default_str();
   damping->add_flag("--no-plot", da.no_plot, "skip fit.png");
 
+  BondArgs ba;
+  auto* bond = app.add_subcommand("bond-damping",
+                                  "fit beta_b (Eqs. 7-10) to a cantilever ring-down (simulator)");
+  bond->add_option("--data", ba.data, "CSV time_s,tip_displacement_m (t = 0 at a zero crossing)")
+      ->required();
+  add_decay_model(bond, ba.options.model);
+  bond->add_option("--beta-initial", ba.options.beta_initial, "starting beta_b")
+      ->capture_default_str();
+  bond->add_option("--out", ba.out, "output directory")->capture_default_str();
+  bond->add_flag("--no-plot", ba.no_plot, "skip fit.png");
+
   auto* synth = app.add_subcommand("synth", "write SYNTHETIC data from known parameters");
   synth->require_subcommand(1);
   KappaSynthOptions ks;
@@ -250,6 +307,19 @@ int calibrate_main(const std::vector<std::string>& args) {
   sd->add_flag("--no-std", ds_no_std, "omit the restitution_std column");
   sd->add_option("--out", ds_out, "output CSV")->required();
 
+  RingDownSynthOptions rs;
+  std::string rs_out;
+  auto* sb = synth->add_subcommand("bond-damping", "cantilever ring-down from the simulator");
+  sb->add_option("--beta", rs.beta_b, "true beta_b")->capture_default_str();
+  add_decay_model(sb, rs.model);
+  sb->add_option("--tip-speed", rs.tip_speed, "initial tip speed v0 [m/s]")->capture_default_str();
+  sb->add_option("--periods", rs.periods, "record length [first-mode periods]")
+      ->capture_default_str();
+  sb->add_option("--points", rs.points, "number of samples")->capture_default_str();
+  sb->add_option("--noise", rs.noise, "absolute displacement noise [m]")->capture_default_str();
+  sb->add_option("--seed", rs.seed, "random seed")->capture_default_str();
+  sb->add_option("--out", rs_out, "output CSV")->required();
+
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses from the back
     app.parse(reversed);
@@ -261,6 +331,35 @@ int calibrate_main(const std::vector<std::string>& args) {
   try {
     if (kappa->parsed()) return run_kappa(ka, args);
     if (damping->parsed()) return run_damping(da, args);
+    if (bond->parsed()) return run_bond_damping(ba, args);
+    if (sb->parsed()) {
+      if (auto m = rs.validate(); !m.empty()) {
+        std::cerr << "calibrate synth bond-damping: " << m << '\n';
+        return exit_bad_input;
+      }
+      const auto s = synth_ring_down(rs);
+      if (!s.error.empty()) {
+        std::cerr << "calibrate synth bond-damping: " << s.error << '\n';
+        return exit_fit_failed;
+      }
+      const auto& m = rs.model;
+      const std::string truth =
+          "beta_b=" + fmt(rs.beta_b) + " v0=" + fmt(rs.tip_speed) + " m/s r=" + fmt(m.radius) +
+          " m L=" + fmt(m.length) + " m rho=" + fmt(m.density) + " nodes=" +
+          std::to_string(m.nodes) + " E_b=" + fmt(m.youngs) + " nu=" + fmt(m.poisson) +
+          " dt=" + (m.dt > 0.0 ? fmt(m.dt) : std::string("auto")) + " noise=" + fmt(rs.noise) +
+          " m seed=" + std::to_string(rs.seed);
+      std::string error;
+      if (!write_decay_csv(rs_out, s.data,
+                           synthetic_header("cantilever ring-down, fiberdem simulator", truth,
+                                            args),
+                           error)) {
+        std::cerr << "calibrate synth bond-damping: " << error << '\n';
+        return exit_fit_failed;
+      }
+      std::cout << "wrote " << rs_out << " (" << s.data.size() << " SYNTHETIC points)\n";
+      return exit_ok;
+    }
     if (sk->parsed()) {
       ks.angle_rad = rad(ks_angle);
       if (ks_lc_opt->count()) ks.contact_length = ks_lc;

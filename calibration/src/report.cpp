@@ -258,4 +258,78 @@ bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
   return true;
 }
 
+void print_bond_damping_result(std::ostream& out, const DecayData& d,
+                               const BondDampingFitOptions& o, const BondDampingFitResult& r) {
+  out << "beta_b fit: " << r.n_points << " tip displacements from " << d.source
+      << " (cantilever ring-down, Eqs. 3-10, " << o.model.nodes << " nodes, dt = " << fmt(r.dt, 3)
+      << " s)\n";
+  out << "  beta_b       = " << fmt(r.beta_b, 6) << " +- " << fmt(r.beta_std, 3)
+      << " (std error)\n";
+  out << "  95% interval = [" << fmt(r.beta_ci95[0], 6) << ", " << fmt(r.beta_ci95[1], 6)
+      << "] (Student t, " << r.n_points - 2 << " dof)\n";
+  out << "  v0 (tip)     = " << fmt(r.tip_speed, 6) << " +- " << fmt(r.tip_speed_std, 3)
+      << " m/s, corr(beta_b, v0) = " << fmt(r.correlation, 4, true) << '\n';
+  out << "  residual RMS = " << fmt(r.rms_residual_m, 4) << " m\n";
+  out << "  Ceres: " << r.ceres_brief << ", " << r.forward_simulations
+      << " forward simulations, " << fmt(r.solve_time_s, 3) << " s\n";
+}
+
+bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
+                                const BondDampingFitOptions& o, const BondDampingFitResult& r,
+                                const std::string& command, bool plot, std::ostream& warn,
+                                std::string& error) {
+  if (!make_dir(dir, error)) return false;
+  nlohmann::json j;
+  j["beta_b"] = r.beta_b;
+  j["beta_b_std"] = r.beta_std;
+  j["beta_b_ci95"] = {r.beta_ci95[0], r.beta_ci95[1]};
+  j["tip_speed_m_s"] = r.tip_speed;
+  j["tip_speed_std_m_s"] = r.tip_speed_std;
+  j["correlation_beta_b_tip_speed"] = r.correlation;
+  j["rms_residual_m"] = r.rms_residual_m;
+  j["n_points"] = r.n_points;
+  j["dof"] = r.n_points - 2;
+  j["t_quantile_975"] = r.t_quantile;
+  j["forward_simulations"] = r.forward_simulations;
+  const auto& m = o.model;
+  j["model"] = {{"radius_m", m.radius}, {"length_m", m.length}, {"density_kg_m3", m.density},
+                {"nodes", m.nodes},     {"youngs_Pa", m.youngs}, {"poisson", m.poisson},
+                {"dt_s", r.dt}};
+  j["ceres"] = {{"brief", r.ceres_brief}, {"iterations", r.iterations},
+                {"solve_time_s", r.solve_time_s}};
+  j["data"] = d.source;
+  j["command"] = command;
+  std::ofstream jf;
+  if (!open_out(dir + "/result.json", jf, error)) return false;
+  jf << j.dump(2) << '\n';
+  std::ofstream fit;
+  if (!open_out(dir + "/fit.csv", fit, error)) return false;
+  fit << "curve,time_s,tip_displacement_m,std,fit,residual\n";
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    fit << "0," << fmt(d.time_s[i], 10) << ',' << fmt(d.tip_displacement_m[i], 10) << ",0,"
+        << fmt(r.fitted_m[i], 10) << ',' << fmt(r.residual_m[i], 6) << '\n';
+  }
+  std::ofstream model;
+  if (!open_out(dir + "/model.csv", model, error)) return false;
+  model << "curve,label,time_s,fit\n";
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    model << "0,\"Eqs. 3-10 ring-down\"," << fmt(d.time_s[i], 10) << ',' << fmt(r.fitted_m[i], 10)
+          << '\n';
+  }
+  if (!jf || !fit || !model) {
+    error = dir + ": write failed";
+    return false;
+  }
+  jf.close();
+  fit.close();
+  model.close();
+  if (plot) {
+    run_plot("bond-damping", dir,
+             "beta_b = " + fmt(r.beta_b, 4) + " +- " + fmt(r.beta_std, 2) + " (" +
+                 std::to_string(r.n_points) + " points)",
+             warn);
+  }
+  return true;
+}
+
 }  // namespace fiberdem::calibration

@@ -74,6 +74,34 @@ SynthRestitution synth_restitution(const DampingSynthOptions& o) {
   return out;
 }
 
+std::string RingDownSynthOptions::validate() const {
+  if (auto m = model.validate(); !m.empty()) return m;
+  if (!(beta_b > 0.0)) return "beta_b: must be > 0";
+  if (!(periods > 0.0)) return "periods: must be > 0";
+  if (points < 3) return "points: must be >= 3";
+  if (!(noise >= 0.0)) return "noise: must be >= 0";
+  return {};
+}
+
+SynthRingDown synth_ring_down(const RingDownSynthOptions& o) {
+  SynthRingDown out;
+  auto& d = out.data;
+  d.source = "synthetic";
+  const double t_end = o.periods * 2.0 * pi / o.model.first_mode_omega();
+  for (int i = 1; i <= o.points; ++i) {
+    d.time_s.push_back(t_end * i / o.points);
+    d.lines.push_back(i);
+  }
+  const auto run = simulate_cantilever_decay(o.model, o.beta_b, o.tip_speed, d.time_s);
+  if (!run.ok) {
+    out.error = run.message;
+    return out;
+  }
+  NormalGenerator rng(o.seed);
+  for (double y : run.tip_displacement_m) d.tip_displacement_m.push_back(y + o.noise * rng());
+  return out;
+}
+
 namespace {
 bool write_columns(const std::string& path, const std::vector<std::string>& comments,
                    const std::string& header, const std::vector<const std::vector<double>*>& cols,
@@ -119,6 +147,12 @@ bool write_restitution_csv(const std::string& path, const RestitutionData& d,
   }
   return write_columns(path, comments, "impact_speed_m_s,restitution",
                        {&d.impact_speed_m_s, &d.restitution}, error);
+}
+
+bool write_decay_csv(const std::string& path, const DecayData& d,
+                     const std::vector<std::string>& comments, std::string& error) {
+  return write_columns(path, comments, "time_s,tip_displacement_m",
+                       {&d.time_s, &d.tip_displacement_m}, error);
 }
 
 }  // namespace fiberdem::calibration

@@ -23,3 +23,7 @@ CORD=(--radius 0.01 --youngs 6.35e6 --poisson 0.3 --max-overlap 3e-3 --points 30
 # End-to-end impacts of two Table 1 fiber elements (defaults), beta_c = 0.016.
 "${CAL[@]}" synth damping --beta 0.016 --speed-min 0.05 --speed-max 1.0 --points 20 \
   --noise 0.002 --seed 5 --out $D/restitution_synthetic.csv
+# Cantilever ring-down from the fiberdem simulator (Table 1 fiber, 11 nodes, dt = half the
+# critical estimate), beta_b = 0.0335, 20 first-mode periods. Takes about 1 s.
+"${CAL[@]}" synth bond-damping --beta 0.0335 --tip-speed 0.05 --periods 20 --points 400 \
+  --noise 2e-6 --seed 6 --out $D/ring_down_synthetic.csv

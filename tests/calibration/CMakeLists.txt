@@ -1,12 +1,18 @@
 # Calibration tests (fiberdem_calibration). Each TEST runs in its own process
 # (gtest_discover_tests); the fits take milliseconds.
 add_executable(test_calibration
-  test_statistics.cpp test_table.cpp test_kappa_fit.cpp test_damping_fit.cpp test_cli.cpp)
+  test_statistics.cpp test_table.cpp test_kappa_fit.cpp test_damping_fit.cpp test_cli.cpp test_bond_damping_fit.cpp)
 target_link_libraries(test_calibration PRIVATE fiberdem_calibration fiberdem_warnings
   GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_calibration PRIVATE
   FIBERDEM_CALIB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(test_calibration DISCOVERY_TIMEOUT 60)
+
+# Fits that run the fiber simulator many times (beta_b from a ring-down, ~10 s).
+add_executable(test_calibration_slow test_bond_damping_fit_slow.cpp)
+target_link_libraries(test_calibration_slow PRIVATE fiberdem_calibration fiberdem_warnings
+  GTest::gtest_main)
+gtest_discover_tests(test_calibration_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow)
 
 # Benchmark (not a test): kappa fit on 1000 points, beta_c fit.
 add_executable(bench_calibration bench_calibration.cpp)

@@ -2,7 +2,8 @@
 // `fiberdem calibrate ...`: the command-line front end of the calibration.
 //   fiberdem calibrate kappa   --data F.csv --radius R --youngs E --poisson NU [...]
 //   fiberdem calibrate damping --data F.csv [--radius --length --density --nodes ...]
-//   fiberdem calibrate synth kappa|damping ... --out F.csv   (SYNTHETIC data)
+//   fiberdem calibrate bond-damping --data F.csv [...]   (beta_b, runs the simulator)
+//   fiberdem calibrate synth kappa|damping|bond-damping ... --out F.csv   (SYNTHETIC data)
 // `fiberdem calibrate --help` lists every option.
 #include <string>
 #include <vector>

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fiberdem/calibration/cantilever_decay.hpp"
 #include "fiberdem/calibration/damping_fit.hpp"
 #include "fiberdem/calibration/kappa_fit.hpp"
 
@@ -26,5 +27,12 @@ bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
                            const DampingFitOptions& o, const DampingFitResult& r,
                            const std::string& command, bool plot, std::ostream& warn,
                            std::string& error);
+
+void print_bond_damping_result(std::ostream& out, const DecayData& d,
+                               const BondDampingFitOptions& o, const BondDampingFitResult& r);
+bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
+                                const BondDampingFitOptions& o, const BondDampingFitResult& r,
+                                const std::string& command, bool plot, std::ostream& warn,
+                                std::string& error);
 
 }  // namespace fiberdem::calibration

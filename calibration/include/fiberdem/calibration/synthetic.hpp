@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fiberdem/calibration/cantilever_decay.hpp"
 #include "fiberdem/calibration/damping_fit.hpp"
 #include "fiberdem/calibration/force_curve.hpp"
 
@@ -55,10 +56,29 @@ struct SynthRestitution {
 };
 SynthRestitution synth_restitution(const DampingSynthOptions& o);
 
+struct RingDownSynthOptions {
+  CantileverDecayModel model;
+  double beta_b = 0.0335;
+  double tip_speed = 0.05;  // v0 [m/s]
+  double periods = 20.0;    // record length in continuum first-mode periods
+  int points = 400;         // samples evenly spaced in (0, end]
+  double noise = 0.0;       // absolute displacement noise (std) [m]
+  std::uint64_t seed = 1;
+  std::string validate() const;
+};
+struct SynthRingDown {
+  DecayData data;
+  std::string error;
+};
+SynthRingDown synth_ring_down(const RingDownSynthOptions& o);
+
 // CSV writers. `comments` are written first, one '# ' line each.
 bool write_force_curve_csv(const std::string& path, const ForceCurve& c,
                            const std::vector<std::string>& comments, std::string& error);
 bool write_restitution_csv(const std::string& path, const RestitutionData& d,
                            const std::vector<std::string>& comments, std::string& error);
+
+bool write_decay_csv(const std::string& path, const DecayData& d,
+                     const std::vector<std::string>& comments, std::string& error);
 
 }  // namespace fiberdem::calibration
