@@ -204,6 +204,8 @@ TEST(InnerCylinderContact, VerticalElementAtTheWallIsParallel) {
   EXPECT_NEAR(g->delta, delta, 1e-14);
   EXPECT_NEAR(g->contact_length, len, tol);
   EXPECT_TRUE(g->normal.isApprox(-radial, 1e-12));  // from the wall into the fiber
+  // Middle of the overlap zone: radius R + delta/2, at mid height.
+  EXPECT_TRUE(g->point.isApprox((0.04 + delta / 2) * radial + Vector3d(0, 0, len / 2), 1e-12));
 }
 
 TEST(InnerCylinderContact, HorizontalChordTouchesWithItsOuterEnd) {

@@ -1,7 +1,7 @@
 // Element-wall contact geometry: flat wall (plane, piston, bottom) and the
 // inside of a cylindrical container. Types wall_parallel (Eq. 22) and
 // wall_end (Eq. 23).
-#include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -32,6 +32,7 @@ ContactGeometry finish(ContactType type, double delta, const Vector3d& normal,
 
 std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const Plane& w,
                                              const GeometryOptions& options) {
+  assert(std::abs(w.normal.squaredNorm() - 1.0) < 1e-12 && "Plane::normal must be unit length");
   const Vector3d d = a.p1 - a.p0;
   const double h0 = (a.p0 - w.point).dot(w.normal);  // signed heights of the nodes
   const double h1 = (a.p1 - w.point).dot(w.normal);
@@ -57,6 +58,8 @@ std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const 
 std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, double ra,
                                                       const InnerCylinder& c,
                                                       const GeometryOptions& options) {
+  assert(std::abs(c.axis_dir.squaredNorm() - 1.0) < 1e-12 &&
+         "InnerCylinder::axis_dir must be unit length");
   const Vector3d& u = c.axis_dir;
   const auto radial = [&](const Vector3d& x) {  // from the axis to x, perpendicular to it
     const Vector3d q = x - c.axis_point;
