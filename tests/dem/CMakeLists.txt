@@ -1,0 +1,15 @@
+# Tests of the bonded-fiber model (paper Section 2), the integrator, the
+# cantilever verification and the scene parser. The whole set runs in a few
+# seconds; anything slower would go in a separate executable labelled `slow`.
+set(FIBERDEM_DEM_TESTS
+  bond_stiffness_test.cpp
+  bond_objectivity_test.cpp
+  energy_damping_test.cpp
+  stability_test.cpp
+  lumping_test.cpp
+  elastica_test.cpp
+  cantilever_test.cpp
+  scene_parser_test.cpp)
+add_executable(test_dem ${FIBERDEM_DEM_TESTS})
+target_link_libraries(test_dem PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
+gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 30)

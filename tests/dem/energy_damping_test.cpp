@@ -1,0 +1,163 @@
+// The integrator with the bond model: energy conservation without damping,
+// and the decay rate of a one-bond oscillator with bond damping (Eqs. 3, 7).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "fiberdem/simulation.hpp"
+#include "test_fiber.hpp"
+
+namespace fiberdem {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double total_energy(const Simulation& sim) {
+  const Energies e = sim.energies();
+  return e.kinetic() + e.bond_elastic;
+}
+
+// Random translational and angular velocities with zero mean: a vibrating
+// free fiber exciting all its modes (translations ~1 cm/s, spins ~1 rad/s).
+void randomize_velocities(Simulation& sim, std::uint64_t seed, double v, double w) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto& nd = sim.nodes();
+  for (std::size_t i = 0; i < nd.size(); ++i) {
+    nd.v[i] = v * Vec3(g(rng), g(rng), g(rng));
+    nd.w[i] = w * Vec3(g(rng), g(rng), g(rng));
+  }
+}
+
+TEST(Energy, UndampedVibratingFiberConservesTotalEnergy) {
+  // Paper fiber, 11 nodes, dt = 6e-6 s (paper), 1e5 steps = 0.6 s.
+  Simulation sim(test::paper_fiber_scene(11, 6e-6));
+  randomize_velocities(sim, 42, 0.01, 1.0);
+  const double e0 = total_energy(sim);
+  ASSERT_GT(e0, 0.0);
+  constexpr int kSteps = 100000, kWindow = 2000;
+  double first = 0.0, last = 0.0, worst = 0.0, bond_max = 0.0;
+  for (int n = 1; n <= kSteps; ++n) {
+    sim.step();
+    const double e = total_energy(sim);
+    worst = std::max(worst, std::abs(e - e0));
+    bond_max = std::max(bond_max, sim.energies().bond_elastic);
+    if (n <= kWindow) first += e / kWindow;
+    if (n > kSteps - kWindow) last += e / kWindow;
+  }
+  // The energy is really exchanged (not a trivially rigid motion).
+  EXPECT_GT(bond_max, 0.1 * e0);
+  // Secular drift (window means at start and end): acceptance of the issue.
+  constexpr double kDriftTolerance = 1e-4;
+  EXPECT_LT(std::abs(last - first) / e0, kDriftTolerance);
+  RecordProperty("relative_drift", std::to_string(std::abs(last - first) / e0));
+  RecordProperty("relative_excursion", std::to_string(worst / e0));
+  // Velocity Verlet keeps a shadow energy; the measured one oscillates by
+  // O((omega dt)^2) of the highest modes: omega_max dt = 2 dt / dt_c =
+  // 0.17 here, (omega dt)^2 / 8 = 4e-3 bounds the excursion.
+  const double wdt = 2.0 * sim.dt() / sim.critical_time_step();
+  EXPECT_LT(worst / e0, wdt * wdt / 8.0);
+}
+
+struct Oscillator {
+  double stretch0_amplitude = 0.0;
+  std::vector<double> peaks;  // successive maxima of the bond stretch
+  double m_osc = 0.0, kn = 0.0, cn = 0.0, dt = 0.0;
+};
+
+// Axial one-bond oscillator: a 2-node paper fiber (l_b = 57.6 mm) with
+// beta_b > 0; both nodes free (symmetric initial velocities) or node 0 fixed
+// in translation. No rotation or shear is excited.
+Oscillator run_oscillator(bool fix_node0, double beta) {
+  Scene s = test::paper_fiber_scene(2, 1.0);
+  s.materials[0].bond_damping = beta;
+  if (fix_node0) s.fixed.push_back(FixedNode{0, 0, true, false});
+  Simulation probe(s);
+  Oscillator o;
+  o.kn = probe.params_of_bond(0).kn;
+  o.cn = probe.params_of_bond(0).cn;
+  const double m0 = probe.nodes().mass[0], m1 = probe.nodes().mass[1];
+  // The mass of the relative coordinate: m0 m1 / (m0 + m1), or m1 alone.
+  o.m_osc = fix_node0 ? m1 : m0 * m1 / (m0 + m1);
+  const double period = 2.0 * kPi / std::sqrt(o.kn / o.m_osc);
+  s.dt = period / 2000.0;
+  Simulation sim(s);
+  o.dt = s.dt;
+  if (fix_node0) {
+    sim.nodes().v[1] = Vec3(0.01, 0, 0);
+  } else {
+    sim.nodes().v[0] = Vec3(-0.005, 0, 0);
+    sim.nodes().v[1] = Vec3(0.005, 0, 0);
+  }
+  const double l0 = sim.params_of_bond(0).rest_length;
+  std::vector<double> y;
+  for (int n = 0; n < 12 * 2000; ++n) {
+    sim.step();
+    y.push_back((sim.nodes().x[1] - sim.nodes().x[0]).norm() - l0);
+  }
+  // Peaks refined by a parabola through the three samples around each.
+  for (std::size_t k = 1; k + 1 < y.size(); ++k) {
+    if (y[k] > y[k - 1] && y[k] >= y[k + 1] && y[k] > 0.0) {
+      const double a = y[k - 1], b = y[k], c = y[k + 1];
+      o.peaks.push_back(b + (a - c) * (a - c) / (8.0 * (2.0 * b - a - c)));
+    }
+  }
+  return o;
+}
+
+// Predicted logarithmic decrement of m x'' + c x' + K x = 0.
+double predicted_decrement(const Oscillator& o) {
+  const double zeta = o.cn / (2.0 * std::sqrt(o.m_osc * o.kn));
+  return 2.0 * kPi * zeta / std::sqrt(1.0 - zeta * zeta);
+}
+
+double measured_decrement(const Oscillator& o) {
+  const std::size_t n = o.peaks.size() - 1;
+  return std::log(o.peaks.front() / o.peaks.back()) / static_cast<double>(n);
+}
+
+// Velocity Verlet with the damping evaluated at half-step velocities:
+// errors O((omega dt)^2) = (2 pi / 2000)^2 = 1e-5 relative; peak refinement
+// error ~1e-7. 1e-3 leaves margin while a wrong mass convention (factor
+// sqrt 2 in zeta) or a missing damping term is far outside.
+constexpr double kDecrementTolerance = 1e-3;
+
+TEST(BondDamping, FreeOneBondOscillatorDecaysAtEq7Rate) {
+  const double beta = 0.05;
+  const Oscillator o = run_oscillator(false, beta);
+  ASSERT_GE(o.peaks.size(), 10u);
+  // Convention (make_bond_params / simulation.cpp): c_n = beta sqrt(2 m* K_n)
+  // with m* the pair's effective mass, here exactly the oscillator mass, so
+  // zeta = beta / sqrt(2).
+  EXPECT_NEAR(o.cn, beta * std::sqrt(2.0 * o.m_osc * o.kn), 1e-12 * o.cn);
+  const double pred = predicted_decrement(o);
+  EXPECT_NEAR(pred, 2.0 * kPi * (beta / std::sqrt(2.0)) / std::sqrt(1.0 - beta * beta / 2.0),
+              1e-12);
+  EXPECT_NEAR(measured_decrement(o), pred, kDecrementTolerance * pred);
+  RecordProperty("decrement_rel_error", std::to_string(measured_decrement(o) / pred - 1.0));
+}
+
+TEST(BondDamping, OneBondOscillatorWithFixedNodeDecaysAtEq7Rate) {
+  const double beta = 0.08;
+  const Oscillator o = run_oscillator(true, beta);
+  ASSERT_GE(o.peaks.size(), 10u);
+  // Same c_n (effective mass of the unfixed pair), oscillator mass m_1:
+  // zeta = beta sqrt(2 m1/2 K) / (2 sqrt(m1 K)) = beta / 2.
+  const double pred = predicted_decrement(o);
+  EXPECT_NEAR(pred, 2.0 * kPi * (beta / 2.0) / std::sqrt(1.0 - beta * beta / 4.0), 1e-12);
+  EXPECT_NEAR(measured_decrement(o), pred, kDecrementTolerance * pred);
+  RecordProperty("decrement_rel_error", std::to_string(measured_decrement(o) / pred - 1.0));
+}
+
+TEST(BondDamping, UndampedOscillatorDoesNotDecay) {
+  const Oscillator o = run_oscillator(false, 0.0);
+  ASSERT_GE(o.peaks.size(), 10u);
+  // Verlet is symplectic: peak amplitudes constant to O((omega dt)^2).
+  EXPECT_LT(std::abs(measured_decrement(o)), 1e-6);
+}
+
+}  // namespace
+}  // namespace fiberdem
