@@ -66,6 +66,7 @@ void BM_Build(benchmark::State& state) {
   const auto n_el = static_cast<double>(s.elements.size());
   state.counters["elements"] = n_el;
   state.counters["pairs_per_el"] = static_cast<double>(list.pairs().size()) / n_el;
+  state.counters["box_tests_per_el"] = static_cast<double>(list.box_tests()) / n_el;
   state.counters["dist_tests_per_el"] = static_cast<double>(list.distance_tests()) / n_el;
   state.counters["el_per_cell"] = n_el / static_cast<double>(list.num_cells());
   state.counters["sec_per_el"] = benchmark::Counter(

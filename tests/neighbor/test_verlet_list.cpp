@@ -187,6 +187,11 @@ TEST(VerletList, OutputIndependentOfThreadCount) {
   EXPECT_EQ(p1, p1after2);
   EXPECT_EQ(p2, testing::brute_force_pairs(s, opt.skin));
   EXPECT_EQ(one.distance_tests(), two.distance_tests());
+  EXPECT_EQ(one.box_tests(), two.box_tests());
+  // Half shell: each box pair is scanned at most once.
+  const std::size_t n = s.elements.size();
+  EXPECT_LE(one.box_tests(), n * (n - 1) / 2);
+  EXPECT_GE(one.box_tests(), one.distance_tests());
 }
 
 TEST(VerletList, NeedsRebuildWhenANodeMovesMoreThanHalfTheSkin) {

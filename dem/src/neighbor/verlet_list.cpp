@@ -127,6 +127,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
     thread_candidates_.resize(slots);
   }
   thread_tests_.assign(slots, 0);
+  thread_box_tests_.assign(slots, 0);
   std::size_t used_threads = 1;
 #pragma omp parallel if (n >= opt.min_parallel_elements)
   {
@@ -144,6 +145,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
     std::vector<std::uint32_t>& cand = thread_candidates_[t];
     out.clear();
     std::size_t tests = 0;
+    std::size_t box_tests = 0;
     const double* lx = sorted_bounds_[0].data();
     const double* ly = sorted_bounds_[1].data();
     const double* lz = sorted_bounds_[2].data();
@@ -169,6 +171,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
         if (row.end <= row.begin) {
           continue;
         }
+        box_tests += row.end - row.begin;
         if (cand.size() < count + (row.end - row.begin)) {
           cand.resize(2 * (count + (row.end - row.begin)));
         }
@@ -198,12 +201,14 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
       }
     }
     thread_tests_[t] = tests;
+    thread_box_tests_[t] = box_tests;
   }
 
   // Canonical order: counting sort by i, then each i's few partners by j.
   // The result is the sorted set, whatever the thread ranges were.
   pair_start_.assign(n + 1, 0);
   distance_tests_ = 0;
+  box_tests_ = 0;
   std::size_t total = 0;
   for (std::size_t t = 0; t < used_threads; ++t) {
     for (const Pair& pr : thread_pairs_[t]) {
@@ -211,6 +216,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
     }
     total += thread_pairs_[t].size();
     distance_tests_ += thread_tests_[t];
+    box_tests_ += thread_box_tests_[t];
   }
   for (std::size_t i = 0; i < n; ++i) {
     pair_start_[i + 1] += pair_start_[i];

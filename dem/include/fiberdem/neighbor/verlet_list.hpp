@@ -71,6 +71,8 @@ class VerletList {
   // Statistics of the last build.
   double cell_size() const { return grid_.cell_size(); }
   std::size_t num_cells() const { return grid_.num_cells(); }
+  // Boxes scanned by the half-shell search (each box pair at most once).
+  std::size_t box_tests() const { return box_tests_; }
   // Pairs that passed the box test and were given to the segment distance.
   std::size_t distance_tests() const { return distance_tests_; }
 
@@ -82,6 +84,7 @@ class VerletList {
   double skin_ = 0.0;
   std::size_t builds_ = 0;
   std::size_t distance_tests_ = 0;
+  std::size_t box_tests_ = 0;
   CellGrid grid_;
   std::vector<Box> boxes_;
   // Box corners and element ids in cell order (structure of arrays), so the
@@ -103,6 +106,7 @@ class VerletList {
   std::vector<std::size_t> pair_start_;  // counting sort of the pairs by i
   std::vector<std::size_t> pair_fill_;
   std::vector<std::size_t> thread_tests_;
+  std::vector<std::size_t> thread_box_tests_;
   std::vector<Pair> pairs_;
 };
 
