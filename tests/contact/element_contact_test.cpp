@@ -225,15 +225,29 @@ TEST(InnerCylinderContact, HorizontalChordTouchesWithItsOuterEnd) {
 }
 
 // Brute force: the overlap is the largest over the axis of (reach - distance
-// to the partner), sampled densely (convex distance: 20001 samples, error
-// <= (L / 20000)^2 / (2 d) ~ 1e-13 m at these sizes, or L / 20000 near d = 0).
+// to the partner). Dense sampling (2001 points, both ends included) brackets
+// the smallest distance; golden-section search refines it (exact for the
+// convex fiber-fiber and plane distances; for the concave cylinder distance the
+// extremum is an end, which the samples contain).
 double sampled_max_overlap(const Segment& a, double reach,
                            const std::function<double(const Vector3d&)>& dist) {
-  double best = -1e300;
-  for (int i = 0; i <= 20000; ++i) {
-    best = std::max(best, reach - dist(a.p0 + (i / 20000.0) * (a.p1 - a.p0)));
+  const auto f = [&](double s) { return dist(a.p0 + s * (a.p1 - a.p0)); };
+  constexpr int n = 2000;
+  int best = 0;
+  double fb = f(0.0);
+  for (int i = 1; i <= n; ++i) {
+    const double v = f(static_cast<double>(i) / n);
+    if (v < fb) { fb = v; best = i; }
   }
-  return best;
+  double lo = std::max(0, best - 1) / static_cast<double>(n);
+  double hi = std::min(n, best + 1) / static_cast<double>(n);
+  const double gr = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 100; ++it) {
+    const double m1 = hi - gr * (hi - lo);
+    const double m2 = lo + gr * (hi - lo);
+    if (f(m1) <= f(m2)) hi = m2; else lo = m1;
+  }
+  return reach - std::min(fb, f(0.5 * (lo + hi)));
 }
 
 TEST(ElementContact, RandomNearPairsAgreeWithSampledOverlap) {
@@ -261,8 +275,9 @@ TEST(ElementContact, RandomNearPairsAgreeWithSampledOverlap) {
       return (x - (b.p0 + t * (b.p1 - b.p0))).norm();
     };
     const double ref = sampled_max_overlap(a, 2 * r, dist);
-    // Sampling error bound near d ~ 0 (cone): L / 20000 = 3e-7 m.
-    constexpr double sample_tol = 3e-7;
+    // Golden-section refinement converges to round-off (1e-15 m at mm scale);
+    // 1e-13 m leaves room for the flat minimum of nearly parallel pairs.
+    constexpr double sample_tol = 1e-13;
     if (!g) {
       EXPECT_LT(ref, sample_tol) << i;
       continue;
