@@ -303,6 +303,21 @@ void ContactEngine::advance_walls(double, double dt) {
   }
 }
 
+void ContactEngine::place_walls(const Simulation& sim) {
+  for (auto& w : walls_) {
+    if (w.spec.kind != Wall::Kind::plane) continue;
+    const Eigen::Vector3d& ax = w.spec.travel_axis;
+    if (w.spec.start_gap) {
+      double top = -std::numeric_limits<double>::infinity();
+      const auto& nd = sim.nodes();
+      for (std::size_t i = 0; i < nd.size(); ++i)
+        top = std::max(top, nd.x[i].dot(ax) + sim.fibers()[nd.fiber[i]].radius);
+      if (std::isfinite(top)) w.spec.point += (top + *w.spec.start_gap - w.spec.point.dot(ax)) * ax;
+    }
+    w.motion.resolve_start(w.spec.point.dot(ax));
+  }
+}
+
 bool ContactEngine::motion_finished() const {
   bool any = false;
   for (const auto& w : walls_) {

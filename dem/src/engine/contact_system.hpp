@@ -20,6 +20,7 @@ class ContactSystem {
   // True when every wall with a motion program has completed it (false when
   // no wall has one).
   virtual bool motion_finished() const = 0;
+  virtual void place_walls(const Simulation& sim) = 0;
   virtual double critical_time_step(const Simulation& sim) const = 0;
   // Empty string when healthy; otherwise a diagnostic naming the contact.
   virtual std::string check_health(const Simulation& sim) const = 0;

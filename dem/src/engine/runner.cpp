@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
-#include "engine/contact_system.hpp"
+#include "engine/contact_engine.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/model/packing.hpp"
@@ -17,8 +19,8 @@
 namespace fiberdem {
 
 std::vector<std::string> timeseries_columns(const Simulation& sim) {
-  std::vector<std::string> c = {"time_s",          "kinetic_energy_J", "bond_energy_J",
-                                "contact_energy_J", "max_node_force_N"};
+  std::vector<std::string> c = {"time_s",           "kinetic_energy_J", "rotational_kinetic_energy_J",
+                                "bond_energy_J",    "contact_energy_J", "max_node_force_N"};
   if (sim.contacts()) {
     const auto extra = sim.contacts()->columns();
     c.insert(c.end(), extra.begin(), extra.end());
@@ -28,8 +30,8 @@ std::vector<std::string> timeseries_columns(const Simulation& sim) {
 
 std::vector<double> timeseries_values(const Simulation& sim) {
   const Energies e = sim.energies();
-  std::vector<double> v = {sim.time(), e.kinetic(), e.bond_elastic, e.contact_elastic,
-                           sim.max_unbalanced_force()};
+  std::vector<double> v = {sim.time(),     e.kinetic(),       e.kinetic_rotational,
+                           e.bond_elastic, e.contact_elastic, sim.max_unbalanced_force()};
   if (sim.contacts()) sim.contacts()->values(sim, v);
   return v;
 }
@@ -80,6 +82,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   } else {
     validate_time_step(scene, sim.critical_time_step());
     if (!scene.packing.from.empty()) load_checkpoint(sim, scene.packing.from, RestoreMode::packing);
+    if (sim.contacts()) {
+      sim.contacts()->place_walls(sim);
+      sim.recompute_forces();  // at rest: bond and friction increments are zero
+    }
     prepare_output_dir(opt.out_dir, opt.force);
     nlohmann::json run;
     run["scene"] = fs::absolute(scene.source).string();
@@ -104,7 +110,29 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   }
   Progress progress(opt.progress);
   progress.mark(sim);
+  // Fiber-fiber contact force samples for PDFs (paper Fig. 13) while the
+  // solid fraction lies in the chosen window.
+  const std::int64_t fs_every = every(scene.output.force_sample_interval);
+  std::unique_ptr<std::ofstream> fs_out;
+  const auto* ce = dynamic_cast<const ContactEngine*>(sim.contacts());
+  if (fs_every && ce) {
+    fs_out = std::make_unique<std::ofstream>(opt.out_dir / "contact_forces.csv",
+                                             append ? std::ios::app : std::ios::trunc);
+    if (!append) *fs_out << "time_s,solid_fraction,type,normal_force_N,tangential_force_N,static\n";
+  }
+  const auto sample_forces = [&](const Simulation& s) {
+    const auto cols = timeseries_columns(s);
+    const auto it = std::find(cols.begin(), cols.end(), "solid_fraction");
+    if (it == cols.end()) return;
+    const double phi = timeseries_values(s)[static_cast<std::size_t>(it - cols.begin())];
+    if (phi < scene.output.force_sample_phi_min || phi > scene.output.force_sample_phi_max) return;
+    for (const auto& p : ce->pairs())
+      if (p.active)
+        *fs_out << s.time() << "," << phi << "," << static_cast<int>(p.type) << "," << p.fn << ","
+                << p.ft << "," << (p.sticking ? 1 : 0) << "\n";
+  };
   const auto hook = [&](const Simulation& s) {
+    if (fs_out && s.step_count() % fs_every == 0) sample_forces(s);
     if (ts_every && s.step_count() % ts_every == 0) ts.row(timeseries_values(s));
     if (vtk_every && s.step_count() % vtk_every == 0) vtk.write(s);
     if (ck_every && s.step_count() % ck_every == 0) {

@@ -3,6 +3,7 @@
 // (constant velocity until a duration, a position or a force limit is
 // reached; velocity 0 is a hold). The piston of the compression study is a
 // wall with such a program (load-unload cycles expand into segments).
+#include <cmath>
 #include <cstddef>
 
 #include "fiberdem/model/scene.hpp"
@@ -27,6 +28,11 @@ class WallMotion {
   // current one ends.
   void advance(Eigen::Vector3d& point, double dt, double normal_force);
   void restore(std::size_t seg, double seg_time) { seg_ = seg; seg_time_ = seg_time; }
+  // Replace "return to start" targets (infinite positions) by `start`.
+  void resolve_start(double start) {
+    for (auto& s : program_)
+      if (s.until_position && !std::isfinite(*s.until_position)) s.until_position = start;
+  }
 
  private:
   std::vector<MotionSegment> program_;

@@ -1,6 +1,7 @@
 // Readers of the scene file's sections. Rules are stated in the messages and
 // in docs/scene-format.md.
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "io/scene_sections.hpp"
@@ -91,7 +92,8 @@ void read_simulation(const TableReader& top, Scene& s) {
   }
   if (const toml::table* t = top.table("output")) {
     TableReader r(*t, "output", top.file());
-    r.allow({"interval", "vtk_interval", "checkpoint_interval", "vtk"});
+    r.allow({"interval", "vtk_interval", "checkpoint_interval", "vtk", "force_sample_interval",
+             "force_sample_phi_min", "force_sample_phi_max"});
     r.reject_unknown();
     s.output.interval = r.number("interval", 0.0);
     r.require(s.output.interval >= 0.0, "interval", "must be >= 0 (s)");
@@ -100,6 +102,12 @@ void read_simulation(const TableReader& top, Scene& s) {
     s.output.checkpoint_interval = r.number("checkpoint_interval", 0.0);
     r.require(s.output.checkpoint_interval >= 0.0, "checkpoint_interval", "must be >= 0 (s)");
     s.output.vtk = r.boolean("vtk", true);
+    s.output.force_sample_interval = r.number("force_sample_interval", 0.0);
+    r.require(s.output.force_sample_interval >= 0.0, "force_sample_interval", "must be >= 0 (s)");
+    s.output.force_sample_phi_min = r.number("force_sample_phi_min", 0.2);
+    s.output.force_sample_phi_max = r.number("force_sample_phi_max", 0.55);
+    r.require(s.output.force_sample_phi_max > s.output.force_sample_phi_min, "force_sample_phi_max",
+              "must exceed force_sample_phi_min");
   }
 }
 
@@ -210,7 +218,7 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
   }
   for_each_table(top, "walls", [&](TableReader& r, std::size_t i) {
     r.allow({"name", "type", "point", "normal", "axis", "radius", "youngs", "poisson", "friction",
-             "travel_axis", "motion", "cycles"});
+             "travel_axis", "motion", "cycles", "start_gap"});
     r.reject_unknown();
     Wall w;
     w.name = r.string("name", "wall" + std::to_string(i));
@@ -235,6 +243,10 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
     if (r.has("friction")) {
       w.friction = r.number("friction", 0.0);
       r.require(*w.friction >= 0.0, "friction", "must be >= 0");
+    }
+    if (r.has("start_gap")) {
+      w.start_gap = r.number("start_gap", 0.0);
+      r.require(*w.start_gap >= 0.0, "start_gap", "must be >= 0 (m)");
     }
     w.travel_axis = r.vec3("travel_axis", w.travel_axis);
     r.require(w.travel_axis.norm() > 0.0, "travel_axis", "must be a non-zero vector");
@@ -265,7 +277,10 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
       c.require(count >= 1, "count", "must be >= 1");
       const double speed = c.number_required("speed");
       c.require(speed > 0.0, "speed", "must be > 0 (m/s)");
-      const double upper = c.number_required("upper");
+      // Without `upper` the wall returns to where it started (start_gap or point).
+      const bool to_start = !c.has("upper");
+      const double upper = to_start ? std::numeric_limits<double>::infinity() : c.number("upper", 0.0);
+      w.cycles_return_to_start = to_start;
       std::vector<double> lowers = c.number_list("unload_from");
       if (lowers.empty()) lowers.assign(static_cast<std::size_t>(count), c.number_required("lower"));
       c.require(lowers.size() == static_cast<std::size_t>(count), "unload_from",

@@ -65,6 +65,9 @@ struct OutputOptions {
   double vtk_interval = 0.0;         // s between VTK snapshots; 0: only the end
   double checkpoint_interval = 0.0;  // s between checkpoints; 0: only the end
   bool vtk = true;
+  double force_sample_interval = 0.0;  // s between contact-force samples; 0: none
+  double force_sample_phi_min = 0.2;   // sample only inside this solid-fraction window
+  double force_sample_phi_max = 0.55;
 };
 
 // Fiber-fiber contact and the laws shared with walls (paper Section 3).
@@ -97,6 +100,10 @@ struct Wall {
   std::optional<double> friction;  // default ContactOptions::mu_fw
   Eigen::Vector3d travel_axis = Eigen::Vector3d::UnitZ();  // motion direction (+velocity)
   std::vector<MotionSegment> motion;  // planes only; position = point . travel_axis
+  // Planes: at the start of a run, place the wall this gap (m) above the
+  // highest fiber surface along travel_axis (a piston resting on the bed).
+  std::optional<double> start_gap;
+  bool cycles_return_to_start = false;  // cycles without `upper`: go back to the start position
 };
 
 // Random loose placement of fibers in a vertical cylinder ("rain"), poured
