@@ -68,8 +68,8 @@ double CantileverDecayModel::first_mode_omega() const {
   return mode1_beta * mode1_beta * std::sqrt(ei / (mass_per_length * std::pow(span, 4)));
 }
 
-DecayRun simulate_cantilever_decay(const CantileverDecayModel& m, double beta_b,
-                                   double tip_speed, const std::vector<double>& times) {
+DecayRun simulate_cantilever_decay(const CantileverDecayModel& m, double beta_b, double tip_speed,
+                                   const std::vector<double>& times) {
   DecayRun run;
   if (!(beta_b >= 0.0) || !std::isfinite(beta_b) || !std::isfinite(tip_speed)) {
     run.message = "beta_b must be >= 0 and v0 finite";

@@ -1,7 +1,6 @@
 #include "fiberdem/calibration/cli.hpp"
 
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -115,8 +114,7 @@ int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
   }
   print_kappa_result(std::cout, curves, o, r);
   std::string error;
-  if (!write_kappa_outputs(a.out, curves, o, r, command_line(args), !a.no_plot, std::cerr,
-                           error)) {
+  if (!write_kappa_outputs(a.out, curves, o, r, command_line(args), !a.no_plot, std::cerr, error)) {
     std::cerr << "calibrate kappa: " << error << '\n';
     return exit_fit_failed;
   }
@@ -145,8 +143,8 @@ int run_damping(const DampingArgs& a, const std::vector<std::string>& args) {
   }
   const auto r = fit_beta_c(d.data, o);
   if (!r.success) {
-    std::cerr << "calibrate damping: " << (r.bad_input ? "refused: " : "fit failed: ")
-              << r.message << '\n';
+    std::cerr << "calibrate damping: " << (r.bad_input ? "refused: " : "fit failed: ") << r.message
+              << '\n';
     return r.bad_input ? exit_bad_input : exit_fit_failed;
   }
   print_damping_result(std::cout, d.data, o, r);
@@ -209,8 +207,7 @@ int run_bond_damping(const BondArgs& a, const std::vector<std::string>& args) {
 
 std::vector<std::string> synthetic_header(const std::string& what, const std::string& truth,
                                           const std::vector<std::string>& args) {
-  return {"SYNTHETIC data (not a measurement): " + what,
-          "true values: " + truth,
+  return {"SYNTHETIC data (not a measurement): " + what, "true values: " + truth,
           "made by: " + command_line(args)};
 }
 
@@ -233,8 +230,9 @@ int calibrate_main(const std::vector<std::string>& args) {
       ->required();
   kappa->add_option("--data-sphere", ka.data_sphere,
                     "CSV of a hemisphere-hemisphere curve (Eq. 16, no kappa); repeatable");
-  kappa->add_option("--angle", ka.angle_deg,
-                    "acute angle between the cylinder axes [deg], one or one per --data")
+  kappa
+      ->add_option("--angle", ka.angle_deg,
+                   "acute angle between the cylinder axes [deg], one or one per --data")
       ->capture_default_str();
   ka.contact_length_opt = kappa->add_option("--contact-length", ka.contact_length,
                                             "contact length L_c [m] (needed below 18 deg)");
@@ -284,7 +282,8 @@ int calibrate_main(const std::vector<std::string>& args) {
   sk->add_option("--max-overlap", ks.max_overlap, "largest overlap [m]")->capture_default_str();
   sk->add_option("--points", ks.points, "number of points")->capture_default_str();
   sk->add_option("--noise", ks.noise, "relative force noise (std / force)")->capture_default_str();
-  sk->add_option("--noise-floor", ks.noise_floor, "absolute force noise [N]")->capture_default_str();
+  sk->add_option("--noise-floor", ks.noise_floor, "absolute force noise [N]")
+      ->capture_default_str();
   sk->add_option("--seed", ks.seed, "random seed")->capture_default_str();
   sk->add_option("--outliers", ks.outlier_fraction, "fraction of outliers")->capture_default_str();
   sk->add_option("--outlier-factor", ks.outlier_factor, "outlier force multiplier")
@@ -343,17 +342,16 @@ int calibrate_main(const std::vector<std::string>& args) {
         return exit_fit_failed;
       }
       const auto& m = rs.model;
-      const std::string truth =
-          "beta_b=" + fmt(rs.beta_b) + " v0=" + fmt(rs.tip_speed) + " m/s r=" + fmt(m.radius) +
-          " m L=" + fmt(m.length) + " m rho=" + fmt(m.density) + " nodes=" +
-          std::to_string(m.nodes) + " E_b=" + fmt(m.youngs) + " nu=" + fmt(m.poisson) +
-          " dt=" + (m.dt > 0.0 ? fmt(m.dt) : std::string("auto")) + " noise=" + fmt(rs.noise) +
-          " m seed=" + std::to_string(rs.seed);
+      const std::string truth = "beta_b=" + fmt(rs.beta_b) + " v0=" + fmt(rs.tip_speed) +
+                                " m/s r=" + fmt(m.radius) + " m L=" + fmt(m.length) +
+                                " m rho=" + fmt(m.density) + " nodes=" + std::to_string(m.nodes) +
+                                " E_b=" + fmt(m.youngs) + " nu=" + fmt(m.poisson) +
+                                " dt=" + (m.dt > 0.0 ? fmt(m.dt) : std::string("auto")) +
+                                " noise=" + fmt(rs.noise) + " m seed=" + std::to_string(rs.seed);
       std::string error;
-      if (!write_decay_csv(rs_out, s.data,
-                           synthetic_header("cantilever ring-down, fiberdem simulator", truth,
-                                            args),
-                           error)) {
+      if (!write_decay_csv(
+              rs_out, s.data,
+              synthetic_header("cantilever ring-down, fiberdem simulator", truth, args), error)) {
         std::cerr << "calibrate synth bond-damping: " << error << '\n';
         return exit_fit_failed;
       }
@@ -370,18 +368,17 @@ int calibrate_main(const std::vector<std::string>& args) {
         return exit_bad_input;
       }
       const auto c = synth_force_curve(ks);
-      const std::string law = ks_sphere ? "hemisphere-hemisphere, Eq. 16"
+      const std::string law = ks_sphere          ? "hemisphere-hemisphere, Eq. 16"
                               : ks_angle == 90.0 ? "crossed cylinders, Eq. 19"
                                                  : "skewed cylinders, Eq. 21";
-      std::string truth = (ks_sphere ? std::string("(Eq. 16 has no kappa)")
-                                     : "kappa=" + fmt(ks.kappa)) +
-                          " E_c=" + fmt(ks.material.youngs * ks.modulus_factor) +
-                          " Pa nu=" + fmt(ks.material.poisson) + " r=" +
-                          fmt(ks.material.radius) + " m alpha=" + fmt(ks.material.alpha) +
-                          (ks_sphere ? "" : " angle=" + fmt(ks_angle) + " deg") +
-                          " noise=" + fmt(ks.noise) +
-                          " noise_floor=" + fmt(ks.noise_floor) + " N outliers=" +
-                          fmt(ks.outlier_fraction) + " seed=" + std::to_string(ks.seed);
+      std::string truth =
+          (ks_sphere ? std::string("(Eq. 16 has no kappa)") : "kappa=" + fmt(ks.kappa)) +
+          " E_c=" + fmt(ks.material.youngs * ks.modulus_factor) +
+          " Pa nu=" + fmt(ks.material.poisson) + " r=" + fmt(ks.material.radius) +
+          " m alpha=" + fmt(ks.material.alpha) +
+          (ks_sphere ? "" : " angle=" + fmt(ks_angle) + " deg") + " noise=" + fmt(ks.noise) +
+          " noise_floor=" + fmt(ks.noise_floor) + " N outliers=" + fmt(ks.outlier_fraction) +
+          " seed=" + std::to_string(ks.seed);
       if (ks.contact_length) truth += " L_c=" + fmt(*ks.contact_length) + " m";
       std::string error;
       if (!write_force_curve_csv(ks_out, c, synthetic_header(law, truth, args), error)) {
@@ -405,9 +402,9 @@ int calibrate_main(const std::vector<std::string>& args) {
       const auto& m = ds.model;
       const std::string truth =
           "beta_c=" + fmt(ds.beta_c) + " r=" + fmt(m.radius) + " m L=" + fmt(m.length) +
-          " m rho=" + fmt(m.density) + " kg/m^3 nodes=" + std::to_string(m.nodes) + " E_c=" +
-          fmt(m.youngs) + " Pa nu=" + fmt(m.poisson) + " dt=" + fmt(m.dt) + " s noise=" +
-          fmt(ds.noise) + " seed=" + std::to_string(ds.seed);
+          " m rho=" + fmt(m.density) + " kg/m^3 nodes=" + std::to_string(m.nodes) +
+          " E_c=" + fmt(m.youngs) + " Pa nu=" + fmt(m.poisson) + " dt=" + fmt(m.dt) +
+          " s noise=" + fmt(ds.noise) + " seed=" + std::to_string(ds.seed);
       std::string error;
       if (!write_restitution_csv(ds_out, s.data,
                                  synthetic_header("end-to-end impacts, Eqs. 16 + 27", truth, args),

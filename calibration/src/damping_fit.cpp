@@ -14,7 +14,8 @@
 namespace fiberdem::calibration {
 namespace {
 
-constexpr double min_beta = 1e-8;  // lower bound of the search (beta_c = 0 is not representable in ln)
+constexpr double min_beta =
+    1e-8;  // lower bound of the search (beta_c = 0 is not representable in ln)
 
 std::string num(double v) {
   char buf[64];
@@ -59,8 +60,8 @@ std::string validate_restitution(const RestitutionData& d, std::size_t min_point
   }
   if (d.size() < min_points) {
     return (d.lines.empty() ? d.source : where(d.size() - 1)) + ": only " +
-           std::to_string(d.size()) + " data points; need at least " +
-           std::to_string(min_points) + " (more points than parameters)";
+           std::to_string(d.size()) + " data points; need at least " + std::to_string(min_points) +
+           " (more points than parameters)";
   }
   for (std::size_t i = 0; i < d.size(); ++i) {
     if (!(d.impact_speed_m_s[i] > 0.0)) {
@@ -87,7 +88,8 @@ RestitutionResult load_restitution_data(const std::string& path, std::size_t min
   d.source = path;
   d.impact_speed_m_s = t.table.column("impact_speed_m_s");
   d.restitution = t.table.column("restitution");
-  if (t.table.column_index("restitution_std")) d.restitution_std = t.table.column("restitution_std");
+  if (t.table.column_index("restitution_std"))
+    d.restitution_std = t.table.column("restitution_std");
   d.lines = t.table.row_lines;
   res.error = validate_restitution(d, min_points);
   return res;
@@ -138,7 +140,7 @@ DampingFitResult fit_beta_c(const RestitutionData& data, const DampingFitOptions
                                  data.weighted() ? 1.0 / data.restitution_std[i] : 1.0,
                                  &res.forward_simulations};
     problem.AddResidualBlock(o.method == DiffMethod::ridders ? make_cost<ceres::RIDDERS>(f)
-                                                              : make_cost<ceres::CENTRAL>(f),
+                                                             : make_cost<ceres::CENTRAL>(f),
                              nullptr, &log_beta);
   }
   problem.SetParameterLowerBound(&log_beta, 0, std::log(min_beta));

@@ -16,7 +16,8 @@ std::string num(double v) {
 std::string ContactMaterial::validate() const {
   if (!(radius > 0.0) || !std::isfinite(radius)) return "radius = " + num(radius) + ": must be > 0";
   if (!(youngs > 0.0) || !std::isfinite(youngs)) return "youngs = " + num(youngs) + ": must be > 0";
-  if (!(poisson > -1.0 && poisson < 0.5)) return "poisson = " + num(poisson) + ": must be in (-1, 0.5)";
+  if (!(poisson > -1.0 && poisson < 0.5))
+    return "poisson = " + num(poisson) + ": must be in (-1, 0.5)";
   if (!(alpha > 0.0) || !std::isfinite(alpha)) return "alpha = " + num(alpha) + ": must be > 0";
   return {};
 }

@@ -24,7 +24,8 @@ struct ForceResidual {
 
   template <class T>
   bool operator()(const T* kappa, const T* modulus_factor, T* residual) const {
-    const T f = model_force(*curve, *material, kappa[0], modulus_factor[0], curve->overlap_m[index]);
+    const T f =
+        model_force(*curve, *material, kappa[0], modulus_factor[0], curve->overlap_m[index]);
     residual[0] = T(weight) * (f - T(curve->force_n[index]));
     return true;
   }
@@ -50,8 +51,8 @@ struct Pass {
 // Builds and solves one least-squares problem from params (updated in place).
 // With compute_covariance, also fills cov (2x2, row-major) from (J^T J)^-1.
 bool solve_pass(const std::vector<ForceCurve>& curves, const KappaFitOptions& o, LossKind loss,
-                double loss_scale, double* kappa, double* q, Pass& pass,
-                std::array<double, 4>* cov, std::string& error) {
+                double loss_scale, double* kappa, double* q, Pass& pass, std::array<double, 4>* cov,
+                std::string& error) {
   ceres::Problem problem;
   // One shared loss object: the problem owns it once (Ceres counts shared pointers).
   ceres::LossFunction* loss_fn = make_loss(loss, loss_scale);
@@ -77,8 +78,7 @@ bool solve_pass(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
   so.logging_type = ceres::SILENT;
   const auto t0 = std::chrono::steady_clock::now();
   ceres::Solve(so, &problem, &pass.summary);
-  pass.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  pass.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!pass.summary.IsSolutionUsable()) {
     error = "Ceres did not converge: " + pass.summary.message;
     return false;
@@ -94,8 +94,9 @@ bool solve_pass(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
   std::vector<std::pair<const double*, const double*>> blocks = {{kappa, kappa}};
   if (o.fit_modulus) blocks.insert(blocks.end(), {{kappa, q}, {q, q}});
   if (!covariance.Compute(blocks, &problem)) {
-    error = "the covariance matrix is rank deficient: the parameters are not identifiable "
-            "from these data (kappa and E_c enter Eqs. 18-22 only as a product)";
+    error =
+        "the covariance matrix is rank deficient: the parameters are not identifiable "
+        "from these data (kappa and E_c enter Eqs. 18-22 only as a product)";
     return false;
   }
   cov->fill(0.0);

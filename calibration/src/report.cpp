@@ -74,19 +74,22 @@ void print_kappa_result(std::ostream& out, const std::vector<ForceCurve>& curves
                         const KappaFitOptions& o, const KappaFitResult& r) {
   out << "kappa fit: " << r.n_points << " points in " << curves.size() << " curve(s), "
       << r.n_parameters << " parameter(s), loss " << to_string(o.loss) << '\n';
-  for (const auto& c : curves) out << "  " << c.source << ": " << curve_label(c) << ", " << c.size() << " points\n";
+  for (const auto& c : curves)
+    out << "  " << c.source << ": " << curve_label(c) << ", " << c.size() << " points\n";
   out << "  kappa        = " << fmt(r.kappa, 6) << " +- " << fmt(r.kappa_std, 3)
       << " (std error)\n";
-  out << "  95% interval = [" << fmt(r.kappa_ci95[0], 6) << ", "
-      << fmt(r.kappa_ci95[1], 6) << "] (Student t, " << r.n_points - r.n_parameters
+  out << "  95% interval = [" << fmt(r.kappa_ci95[0], 6) << ", " << fmt(r.kappa_ci95[1], 6)
+      << "] (Student t, " << r.n_points - r.n_parameters
       << " dof, t = " << fmt(r.t_quantile, 4, true) << ")\n";
   if (r.correlation) {
     out << "  E_c          = " << fmt(r.youngs, 6) << " +- " << fmt(r.youngs_std, 3)
         << " Pa, corr(kappa, E_c) = " << fmt(*r.correlation, 4, true) << '\n';
   }
   out << "  residual RMS = " << fmt(r.rms_residual_n, 4) << " N";
-  if (r.weighted) out << ", reduced chi^2 = " << fmt(r.reduced_chi2, 3, true) << " (sigma from force_std_N)";
-  else out << ", s = " << fmt(r.residual_sigma, 4) << " N (covariance scaled by s^2)";
+  if (r.weighted)
+    out << ", reduced chi^2 = " << fmt(r.reduced_chi2, 3, true) << " (sigma from force_std_N)";
+  else
+    out << ", s = " << fmt(r.residual_sigma, 4) << " N (covariance scaled by s^2)";
   out << '\n';
   if (o.loss != LossKind::none) out << "  robust loss scale = " << fmt(r.loss_scale, 4) << '\n';
   out << "  Ceres: " << r.ceres_brief << ", " << r.iterations << " iterations, "
@@ -144,8 +147,8 @@ bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& 
     if (c.contact_length) cj["contact_length_m"] = *c.contact_length;
     j["curves"].push_back(cj);
   }
-  j["ceres"] = {{"brief", r.ceres_brief}, {"iterations", r.iterations},
-                {"solve_time_s", r.solve_time_s}};
+  j["ceres"] = {
+      {"brief", r.ceres_brief}, {"iterations", r.iterations}, {"solve_time_s", r.solve_time_s}};
   j["command"] = command;
   std::ofstream jf;
   if (!open_out(dir + "/result.json", jf, error)) return false;
@@ -159,8 +162,8 @@ bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& 
     const auto& c = curves[ci];
     for (std::size_t i = 0; i < c.size(); ++i, ++k) {
       fit << ci << ',' << fmt(c.overlap_m[i], 10) << ',' << fmt(c.force_n[i], 10) << ','
-          << fmt(c.weighted() ? c.force_std_n[i] : 0.0, 6) << ','
-          << fmt(r.fitted_n[k], 10) << ',' << fmt(r.residual_n[k], 6) << '\n';
+          << fmt(c.weighted() ? c.force_std_n[i] : 0.0, 6) << ',' << fmt(r.fitted_n[k], 10) << ','
+          << fmt(r.residual_n[k], 6) << '\n';
     }
   }
   std::ofstream model;
@@ -212,12 +215,17 @@ bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
   j["forward_simulations"] = r.forward_simulations;
   j["differentiation"] = o.method == DiffMethod::ridders ? "ridders" : "central";
   const auto& m = o.model;
-  j["model"] = {{"radius_m", m.radius},   {"length_m", m.length},   {"density_kg_m3", m.density},
-                {"nodes", m.nodes},       {"youngs_Pa", m.youngs}, {"poisson", m.poisson},
-                {"dt_s", m.dt},           {"element_mass_kg", m.element_mass()},
+  j["model"] = {{"radius_m", m.radius},
+                {"length_m", m.length},
+                {"density_kg_m3", m.density},
+                {"nodes", m.nodes},
+                {"youngs_Pa", m.youngs},
+                {"poisson", m.poisson},
+                {"dt_s", m.dt},
+                {"element_mass_kg", m.element_mass()},
                 {"effective_mass_kg", m.effective_mass()}};
-  j["ceres"] = {{"brief", r.ceres_brief}, {"iterations", r.iterations},
-                {"solve_time_s", r.solve_time_s}};
+  j["ceres"] = {
+      {"brief", r.ceres_brief}, {"iterations", r.iterations}, {"solve_time_s", r.solve_time_s}};
   j["data"] = d.source;
   j["command"] = command;
   std::ofstream jf;
@@ -229,9 +237,9 @@ bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
   double vmax = 0.0;
   for (std::size_t i = 0; i < d.size(); ++i) {
     vmax = std::max(vmax, d.impact_speed_m_s[i]);
-    fit << "0," << fmt(d.impact_speed_m_s[i], 10) << ',' << fmt(d.restitution[i], 10)
-        << ',' << fmt(d.weighted() ? d.restitution_std[i] : 0.0, 6) << ','
-        << fmt(r.fitted[i], 10) << ',' << fmt(r.residual[i], 6) << '\n';
+    fit << "0," << fmt(d.impact_speed_m_s[i], 10) << ',' << fmt(d.restitution[i], 10) << ','
+        << fmt(d.weighted() ? d.restitution_std[i] : 0.0, 6) << ',' << fmt(r.fitted[i], 10) << ','
+        << fmt(r.residual[i], 6) << '\n';
   }
   std::ofstream model;
   if (!open_out(dir + "/model.csv", model, error)) return false;
@@ -240,7 +248,8 @@ bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
   for (int i = 1; i <= dense_points; ++i) {
     const double v = vmax * i / dense_points;
     const auto sim = simulate_impact(o.model, r.beta_c, v);
-    if (sim.ok) model << "0,\"Eqs. 16 + 27\"," << fmt(v, 10) << ',' << fmt(sim.restitution, 10) << '\n';
+    if (sim.ok)
+      model << "0,\"Eqs. 16 + 27\"," << fmt(v, 10) << ',' << fmt(sim.restitution, 10) << '\n';
   }
   if (!jf || !fit || !model) {
     error = dir + ": write failed";
@@ -270,8 +279,8 @@ void print_bond_damping_result(std::ostream& out, const DecayData& d,
   out << "  v0 (tip)     = " << fmt(r.tip_speed, 6) << " +- " << fmt(r.tip_speed_std, 3)
       << " m/s, corr(beta_b, v0) = " << fmt(r.correlation, 4, true) << '\n';
   out << "  residual RMS = " << fmt(r.rms_residual_m, 4) << " m\n";
-  out << "  Ceres: " << r.ceres_brief << ", " << r.forward_simulations
-      << " forward simulations, " << fmt(r.solve_time_s, 3) << " s\n";
+  out << "  Ceres: " << r.ceres_brief << ", " << r.forward_simulations << " forward simulations, "
+      << fmt(r.solve_time_s, 3) << " s\n";
 }
 
 bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
@@ -292,11 +301,11 @@ bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
   j["t_quantile_975"] = r.t_quantile;
   j["forward_simulations"] = r.forward_simulations;
   const auto& m = o.model;
-  j["model"] = {{"radius_m", m.radius}, {"length_m", m.length}, {"density_kg_m3", m.density},
+  j["model"] = {{"radius_m", m.radius}, {"length_m", m.length},  {"density_kg_m3", m.density},
                 {"nodes", m.nodes},     {"youngs_Pa", m.youngs}, {"poisson", m.poisson},
                 {"dt_s", r.dt}};
-  j["ceres"] = {{"brief", r.ceres_brief}, {"iterations", r.iterations},
-                {"solve_time_s", r.solve_time_s}};
+  j["ceres"] = {
+      {"brief", r.ceres_brief}, {"iterations", r.iterations}, {"solve_time_s", r.solve_time_s}};
   j["data"] = d.source;
   j["command"] = command;
   std::ofstream jf;

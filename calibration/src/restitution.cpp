@@ -22,8 +22,8 @@ std::string ImpactModel::validate() const {
 }
 
 double ImpactModel::element_mass() const {
-  const double volume = pi * radius * radius * (length - 2.0 * radius) +
-                        4.0 / 3.0 * pi * radius * radius * radius;
+  const double volume =
+      pi * radius * radius * (length - 2.0 * radius) + 4.0 / 3.0 * pi * radius * radius * radius;
   return density * volume / (nodes - 1);
 }
 
@@ -45,8 +45,8 @@ ImpactResult simulate_impact(const ImpactModel& model, double beta_c, double imp
   // State: overlap delta and its rate u = d(delta)/dt = -v_n (v_n > 0 separating).
   // Relative acceleration of the overlap: du/dt = -(F_n + F_dn) / m*.
   const auto accel = [&](double delta, double u) {
-    if (delta <= 0.0) return 0.0;  // no contact, no force
-    const auto nf = contact::hemisphere_hemisphere(r, e_star, delta);  // Eq. 16
+    if (delta <= 0.0) return 0.0;                                        // no contact, no force
+    const auto nf = contact::hemisphere_hemisphere(r, e_star, delta);    // Eq. 16
     const double fd = contact::normal_damping_force(beta_c, nf, m, -u);  // Eq. 27, v_n = -u
     return -(nf.force + fd) / m;
   };
@@ -54,10 +54,10 @@ ImpactResult simulate_impact(const ImpactModel& model, double beta_c, double imp
   double u = impact_speed;
   double a = 0.0;
   for (std::int64_t k = 1; k <= model.max_steps; ++k) {
-    u += h * a;       // half kick
-    delta += dt * u;  // drift
+    u += h * a;           // half kick
+    delta += dt * u;      // drift
     a = accel(delta, u);  // forces from the half-step velocity, as the simulator does
-    u += h * a;       // half kick
+    u += h * a;           // half kick
     if (!std::isfinite(delta) || !std::isfinite(u)) {
       res.message = "non-finite state after " + std::to_string(k) + " steps";
       return res;

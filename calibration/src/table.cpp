@@ -98,8 +98,8 @@ TableResult parse_table(const std::string& text, const std::string& path,
     for (std::size_t j = 0; j < cells.size(); ++j) {
       const auto v = parse_number(cells[j]);
       if (!v) {
-        res.error = where + "column '" + t.columns[j] + "': '" + cells[j] +
-                    "' is not a finite number";
+        res.error =
+            where + "column '" + t.columns[j] + "': '" + cells[j] + "' is not a finite number";
         return res;
       }
       row.push_back(*v);

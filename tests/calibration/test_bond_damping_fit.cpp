@@ -32,8 +32,8 @@ TEST(CantileverDecay, OscillatesNearContinuumFirstMode) {
     if (a > 0.0 && b <= 0.0) crossings.push_back(t[i - 1] + (t[i] - t[i - 1]) * a / (a - b));
   }
   ASSERT_GE(crossings.size(), 2u);
-  const double period = (crossings.back() - crossings.front()) /
-                        static_cast<double>(crossings.size() - 1);
+  const double period =
+      (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
   EXPECT_NEAR(period, 2.0 * pi / m.first_mode_omega(), 0.05 * 2.0 * pi / m.first_mode_omega());
   // Started at zero displacement with v0 > 0: the first excursion is upward,
   // of amplitude about v0 / omega.
@@ -48,9 +48,9 @@ TEST(CantileverDecay, MoreBondDampingDecaysFaster) {
     const auto run = fc::simulate_cantilever_decay(m, beta, 0.05, t);
     ASSERT_TRUE(run.ok);
     double last_peak = 0.0;
-    for (std::size_t i = 400; i < t.size(); ++i) last_peak = std::max(last_peak, std::abs(run.tip_displacement_m[i]));
+    for (std::size_t i = 400; i < t.size(); ++i)
+      last_peak = std::max(last_peak, std::abs(run.tip_displacement_m[i]));
     EXPECT_LT(last_peak, prev_last_peak) << "beta " << beta;
     prev_last_peak = last_peak;
   }
 }
-

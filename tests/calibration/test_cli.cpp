@@ -16,8 +16,8 @@ namespace {
 // A fresh directory per test (ctest may run tests in parallel).
 std::string test_dir() {
   const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::path(FIBERDEM_CALIB_TEST_TMP) / (std::string(info->test_suite_name()) +
-                                                         "." + info->name());
+  const fs::path d = fs::path(FIBERDEM_CALIB_TEST_TMP) /
+                     (std::string(info->test_suite_name()) + "." + info->name());
   fs::remove_all(d);
   fs::create_directories(d);
   return d.string();
@@ -43,8 +43,8 @@ Run run(const std::vector<std::string>& args) {
 }
 
 std::vector<std::string> kappa_args(const std::string& data, const std::string& out) {
-  return {"kappa", "--data", data, "--radius", "0.01", "--youngs", "6.35e6", "--poisson", "0.3",
-          "--out", out, "--no-plot"};
+  return {"kappa",  "--data",    data,  "--radius", "0.01", "--youngs",
+          "6.35e6", "--poisson", "0.3", "--out",    out,    "--no-plot"};
 }
 
 nlohmann::json read_json(const std::string& path) {
@@ -60,7 +60,8 @@ TEST(CalibrateCli, BadKappaInputGivesFileLineAndExitCode2) {
     std::string name, text, expect;
   };
   const std::vector<Case> cases = {
-      {"missing_column.csv", "# c\noverlap_m,force\n1e-4,1\n2e-4,2\n", ":2: missing column 'force_N'"},
+      {"missing_column.csv", "# c\noverlap_m,force\n1e-4,1\n2e-4,2\n",
+       ":2: missing column 'force_N'"},
       {"non_numeric.csv", "overlap_m,force_N\n1e-4,1\n2e-4,abc\n", ":3: column 'force_N': 'abc'"},
       {"negative_overlap.csv", "overlap_m,force_N\n1e-4,1\n-2e-4,2\n3e-4,3\n",
        ":3: overlap_m = -0.0002: must be >= 0"},
@@ -137,8 +138,8 @@ TEST(CalibrateCli, SynthThenFitDamping) {
   const auto dir = test_dir();
   const auto data = dir + "/e.csv";
   ASSERT_EQ(run({"synth", "damping", "--beta", "0.05", "--out", data}).code, 0);
-  const auto r = run({"damping", "--data", data, "--out", dir + "/out", "--no-plot", "--diff",
-                      "ridders"});
+  const auto r =
+      run({"damping", "--data", data, "--out", dir + "/out", "--no-plot", "--diff", "ridders"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = read_json(dir + "/out/result.json");
   EXPECT_NEAR(j["beta_c"].get<double>(), 0.05, 1e-6 * 0.05);  // noise-free

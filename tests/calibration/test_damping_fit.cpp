@@ -19,7 +19,8 @@ double rk4_restitution(const fc::ImpactModel& m, double beta, double v0) {
   const auto rhs = [&](double delta, double u) {
     const double d = std::max(delta, 0.0);
     const double k = 1.5 * coeff * std::sqrt(d);
-    const double f = coeff * d * std::sqrt(d) + std::sqrt(5.0 / 6.0) * beta * std::sqrt(2.0 * mass * k) * u;
+    const double f =
+        coeff * d * std::sqrt(d) + std::sqrt(5.0 / 6.0) * beta * std::sqrt(2.0 * mass * k) * u;
     return -f / mass;
   };
   const double h = m.dt / 200.0;

@@ -127,8 +127,8 @@ TEST(KappaFit, NinetyFivePercentIntervalCoversTrueKappaAtFivePercentNoise) {
   EXPECT_LE(hits_unweighted, max_hits_unweighted);
   RecordProperty("hits_weighted", hits_weighted);
   RecordProperty("hits_unweighted", hits_unweighted);
-  std::printf("coverage: weighted %d/%d, unweighted %d/%d\n", hits_weighted, seeds,
-              hits_unweighted, seeds);
+  std::printf("coverage: weighted %d/%d, unweighted %d/%d\n", hits_weighted, seeds, hits_unweighted,
+              seeds);
 }
 
 TEST(KappaFit, SkewedAngleUsesEq21Weight) {

@@ -32,7 +32,7 @@ TEST(IncompleteBeta, ClosedForms) {
   constexpr double tol = 1e-13;
   for (double x : {0.0, 0.1, 0.5, 0.93, 1.0}) {
     EXPECT_NEAR(fc::incomplete_beta(1.0, 1.0, x), x, tol);
-    EXPECT_NEAR(fc::incomplete_beta(3.0, 1.0, x), x * x * x, tol);          // I_x(a,1) = x^a
+    EXPECT_NEAR(fc::incomplete_beta(3.0, 1.0, x), x * x * x, tol);                // I_x(a,1) = x^a
     EXPECT_NEAR(fc::incomplete_beta(1.0, 2.0, x), 1.0 - (1 - x) * (1 - x), tol);  // 1-(1-x)^b
   }
 }

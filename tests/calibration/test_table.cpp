@@ -5,8 +5,9 @@
 namespace fc = fiberdem::calibration;
 
 TEST(Table, SkipsCommentsAndBlankLinesAndKeepsFileLines) {
-  const auto r = fc::parse_table("# SYNTHETIC\n\noverlap_m, force_N\n1e-4,2\n  # c\n+2e-4 , 3.5\r\n",
-                                 "f.csv", {"overlap_m", "force_N"});
+  const auto r =
+      fc::parse_table("# SYNTHETIC\n\noverlap_m, force_N\n1e-4,2\n  # c\n+2e-4 , 3.5\r\n", "f.csv",
+                      {"overlap_m", "force_N"});
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(r.table.header_line, 3);
   ASSERT_EQ(r.table.rows.size(), 2u);

@@ -22,7 +22,7 @@ struct CantileverDecayModel {
   int nodes = 11;           // N_n
   double youngs = 6.35e6;   // E_b [Pa]
   double poisson = 0.3;
-  double dt = 0.0;          // [s]; 0: half the simulator's critical step estimate
+  double dt = 0.0;  // [s]; 0: half the simulator's critical step estimate
   NodeInertia inertia = NodeInertia::rod;
   std::string validate() const;
   // Continuum first bending frequency of the clamped span L - 2r (rad/s):

@@ -64,8 +64,8 @@ struct DampingFitResult {
   std::int64_t forward_simulations = 0;  // impact simulations, solve + covariance
   double solve_time_s = 0.0;             // solve + covariance
   std::string ceres_brief;
-  std::vector<double> fitted;     // model restitution per point
-  std::vector<double> residual;   // data - model
+  std::vector<double> fitted;    // model restitution per point
+  std::vector<double> residual;  // data - model
 };
 
 DampingFitResult fit_beta_c(const RestitutionData& data, const DampingFitOptions& options);

@@ -22,8 +22,8 @@ enum class CurveLaw {
 struct ForceCurve {
   std::string source;  // file name, for messages and reports
   CurveLaw law = CurveLaw::skewed_cylinders;
-  double angle_rad = 0.5 * pi;          // acute angle between the axes (skewed only)
-  std::optional<double> contact_length; // L_c of Eqs. 20-21, needed when angle < 0.1 pi
+  double angle_rad = 0.5 * pi;           // acute angle between the axes (skewed only)
+  std::optional<double> contact_length;  // L_c of Eqs. 20-21, needed when angle < 0.1 pi
   std::vector<double> overlap_m;
   std::vector<double> force_n;
   std::vector<double> force_std_n;  // empty: unweighted; else weights 1/sigma
@@ -35,10 +35,10 @@ struct ForceCurve {
 
 // Material and geometry shared by all curves of one fit.
 struct ContactMaterial {
-  double radius = 0.0;    // fiber radius r [m]
-  double youngs = 0.0;    // E_c [Pa]
-  double poisson = 0.3;   // nu [-]
-  double alpha = 0.974;   // Hertz ellipticity correction, Eqs. 17, 19
+  double radius = 0.0;           // fiber radius r [m]
+  double youngs = 0.0;           // E_c [Pa]
+  double poisson = 0.3;          // nu [-]
+  double alpha = 0.974;          // Hertz ellipticity correction, Eqs. 17, 19
   std::string validate() const;  // empty when valid
 };
 

@@ -54,7 +54,7 @@ struct KappaFitResult {
   double t_quantile = 0.0;  // t_{0.975, N - p}
   int iterations = 0;       // Ceres iterations, all passes
   double solve_time_s = 0.0;
-  std::string ceres_brief;  // Solver::Summary::BriefReport() of the last pass
+  std::string ceres_brief;         // Solver::Summary::BriefReport() of the last pass
   std::vector<double> fitted_n;    // model force per point, curves concatenated
   std::vector<double> residual_n;  // data - model [N]
   std::vector<int> curve_index;    // which curve each point belongs to

@@ -12,13 +12,13 @@
 namespace fiberdem::calibration {
 
 struct ImpactModel {
-  double radius = 1.2e-3;    // r [m]
-  double length = 60e-3;     // fiber length L, tip to tip [m] (docs/model.md)
-  double density = 1157.5;   // rho [kg/m^3]
-  int nodes = 11;            // N_n: the fiber has N_n - 1 elements
-  double youngs = 6.35e6;    // E_c [Pa]
-  double poisson = 0.3;      // nu [-]
-  double dt = 6e-6;          // time step [s] (Table 1)
+  double radius = 1.2e-3;               // r [m]
+  double length = 60e-3;                // fiber length L, tip to tip [m] (docs/model.md)
+  double density = 1157.5;              // rho [kg/m^3]
+  int nodes = 11;                       // N_n: the fiber has N_n - 1 elements
+  double youngs = 6.35e6;               // E_c [Pa]
+  double poisson = 0.3;                 // nu [-]
+  double dt = 6e-6;                     // time step [s] (Table 1)
   std::int64_t max_steps = 10'000'000;  // a contact longer than this is a failure
 
   std::string validate() const;  // empty when valid
@@ -32,10 +32,10 @@ struct ImpactModel {
 
 struct ImpactResult {
   bool ok = false;
-  std::string message;         // why the simulation failed
-  double restitution = 0.0;    // separation speed / impact speed
-  double contact_time = 0.0;   // [s]
-  double max_overlap = 0.0;    // [m]
+  std::string message;        // why the simulation failed
+  double restitution = 0.0;   // separation speed / impact speed
+  double contact_time = 0.0;  // [s]
+  double max_overlap = 0.0;   // [m]
   std::int64_t steps = 0;
 };
 

@@ -23,8 +23,8 @@ struct KappaSynthOptions {
   std::optional<double> contact_length;
   double max_overlap = 2e-3;  // [m]; points at max_overlap * i / n, i = 1..n
   int points = 30;
-  double noise = 0.0;         // relative standard deviation of the force
-  double noise_floor = 0.0;   // absolute standard deviation added in quadrature [N]
+  double noise = 0.0;        // relative standard deviation of the force
+  double noise_floor = 0.0;  // absolute standard deviation added in quadrature [N]
   std::uint64_t seed = 1;
   double outlier_fraction = 0.0;  // share of points multiplied by outlier_factor
   double outlier_factor = 3.0;
@@ -43,8 +43,8 @@ struct DampingSynthOptions {
   double beta_c = 0.016;
   double speed_min = 0.05;  // [m/s]
   double speed_max = 1.0;
-  int points = 20;          // speeds evenly spaced in [speed_min, speed_max]
-  double noise = 0.0;       // absolute standard deviation of the restitution
+  int points = 20;     // speeds evenly spaced in [speed_min, speed_max]
+  double noise = 0.0;  // absolute standard deviation of the restitution
   std::uint64_t seed = 1;
   bool write_std = true;
   std::string validate() const;
