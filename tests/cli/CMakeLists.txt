@@ -1,0 +1,19 @@
+# Command-line tests: run the built `fiberdem` executable on good and bad
+# scenes through tests/cli/cli_test.sh (one ctest per case, each in its own
+# work directory under the build tree).
+set(FIBERDEM_CLI_CASES
+  bad_scene
+  syntax_error
+  unknown_key
+  unstable_dt
+  missing_scene
+  existing_output
+  check_ratio
+  verify_unknown
+  run_cantilever)
+foreach(case IN LISTS FIBERDEM_CLI_CASES)
+  add_test(NAME cli_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:fiberdem>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${case} ${case})
+  set_tests_properties(cli_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
+endforeach()
