@@ -150,5 +150,36 @@ TEST(Joints, WallContactAtAJointCountsOnce) {
   EXPECT_EQ(kept, 2);
 }
 
+TEST(Joints, FiberAlongTheContainerWallTouchesAtEveryNodeOnce) {
+  // A fiber bent along the inside of the container: nodes on a circle of
+  // radius R - r + delta (with +-1 um jitter so that ends are never tied),
+  // element middles off the wall (sagitta 0.11 mm). Every node is a separate
+  // contact and must be counted exactly once.
+  const InnerCylinder can{{0, 0, 0}, {0, 0, 1}, 0.04};
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> jitter(-1e-6, 1e-6);
+  const double rho = 0.04 - r + 2e-5;
+  const double step = 2 * std::asin(lb / (2 * rho));
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Vector3d> nodes;
+    for (int k = 0; k <= 10; ++k) {
+      const double rk = rho + jitter(rng);
+      nodes.emplace_back(rk * std::cos(k * step), rk * std::sin(k * step), 0.02);
+    }
+    const auto f = fiber(nodes);
+    int kept = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const auto all = inner_cylinder_contacts(f[i], r, can);
+      EXPECT_EQ(all.count, 2);
+      for (int c = 0; c < all.count; ++c) {
+        const auto& g = all.items[static_cast<std::size_t>(c)];
+        EXPECT_EQ(g.type, ContactType::wall_end);
+        if (owns_joint_wall_contact(g, i + 1 < f.size(), false)) ++kept;
+      }
+    }
+    EXPECT_EQ(kept, 11) << trial;
+  }
+}
+
 }  // namespace
 }  // namespace fiberdem::contact

@@ -41,9 +41,14 @@ bool owns_joint_contact(const ContactGeometry& g, const Segment& a, double ra, J
 }
 
 bool owns_joint_wall_contact(const ContactGeometry& g, bool has_next,
+                             bool prev_has_interior_contact) {
+  return side_keeps(g.s, prev_has_interior_contact, has_next, [] { return true; });
+}
+
+bool owns_joint_wall_contact(const ContactGeometry& g, bool has_next,
                              const std::optional<ContactGeometry>& prev_contact) {
-  return side_keeps(g.s, prev_contact.has_value(), has_next,
-                    [&] { return prev_contact.has_value() && interior(prev_contact->s); });
+  return owns_joint_wall_contact(g, has_next,
+                                 prev_contact.has_value() && interior(prev_contact->s));
 }
 
 }  // namespace fiberdem::contact

@@ -55,9 +55,8 @@ std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const 
                 first ? 0.0 : 1.0, phi, 0.0);
 }
 
-std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, double ra,
-                                                      const InnerCylinder& c,
-                                                      const GeometryOptions& options) {
+WallContacts inner_cylinder_contacts(const Segment& a, double ra, const InnerCylinder& c,
+                                     const GeometryOptions& options) {
   assert(std::abs(c.axis_dir.squaredNorm() - 1.0) < 1e-12 &&
          "InnerCylinder::axis_dir must be unit length");
   const Vector3d& u = c.axis_dir;
@@ -69,6 +68,10 @@ std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, double r
   const Vector3d w1 = radial(a.p1);
   const double rho0 = w0.norm();
   const double rho1 = w1.norm();
+  const double delta0 = rho0 + ra - c.radius;
+  const double delta1 = rho1 + ra - c.radius;
+  WallContacts out{};
+  if (!(delta0 > 0.0) && !(delta1 > 0.0)) return out;  // rho is convex: ends are deepest
   const Vector3d d = a.p1 - a.p0;
   const double length = d.norm();
   // Angle between the element axis and the cylinder axis.
@@ -76,21 +79,38 @@ std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, double r
   const auto inward = [&](const Vector3d& wr, double rho) {
     return rho > 0.0 ? Vector3d(-wr / rho) : detail::any_perpendicular(u);
   };
-  const bool both_in = rho0 + ra - c.radius > 0.0 && rho1 + ra - c.radius > 0.0;
-  if (length > 0.0 && phi <= options.wall_parallel_angle && both_in) {
+  if (length > 0.0 && phi <= options.wall_parallel_angle && delta0 > 0.0 && delta1 > 0.0) {
     const Vector3d mid = a.p0 + 0.5 * d;
     const Vector3d wm = radial(mid);
     const double rho = wm.norm();
-    return finish(ContactType::wall_parallel, rho + ra - c.radius, inward(wm, rho), mid, ra, 0.5,
-                  phi, length);
+    out.items[0] = finish(ContactType::wall_parallel, rho + ra - c.radius, inward(wm, rho), mid,
+                          ra, 0.5, phi, length);
+    out.count = 1;
+    return out;
   }
-  // rho^2 is a convex quadratic in s: the deepest point is an end.
+  // Deeper end first (ties: node 0), then the other end if it penetrates too
+  // (a chord pressed against the concave wall touches with both ends).
   const bool first = rho0 >= rho1;
-  const double rho = first ? rho0 : rho1;
-  const double delta = rho + ra - c.radius;
-  if (!(delta > 0.0)) return std::nullopt;
-  return finish(ContactType::wall_end, delta, inward(first ? w0 : w1, rho), first ? a.p0 : a.p1,
-                ra, first ? 0.0 : 1.0, phi, 0.0);
+  const auto end_contact = [&](bool node0) {
+    return finish(ContactType::wall_end, node0 ? delta0 : delta1,
+                  inward(node0 ? w0 : w1, node0 ? rho0 : rho1), node0 ? a.p0 : a.p1, ra,
+                  node0 ? 0.0 : 1.0, phi, 0.0);
+  };
+  out.items[0] = end_contact(first);
+  out.count = 1;
+  if (length > 0.0 && (first ? delta1 : delta0) > 0.0) {
+    out.items[1] = end_contact(!first);
+    out.count = 2;
+  }
+  return out;
+}
+
+std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, double ra,
+                                                      const InnerCylinder& c,
+                                                      const GeometryOptions& options) {
+  const WallContacts all = inner_cylinder_contacts(a, ra, c, options);
+  if (all.count == 0) return std::nullopt;
+  return all.items[0];
 }
 
 }  // namespace fiberdem::contact

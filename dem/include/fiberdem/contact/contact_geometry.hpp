@@ -16,6 +16,7 @@
 //     the angle between the element axis and the wall surface (plane) or the
 //     cylinder axis (inner cylinder).
 //   contact_length: L_c of Eqs. 18, 20 and 22 (0 for point-contact types).
+#include <array>
 #include <optional>
 #include <string>
 
@@ -82,6 +83,7 @@ struct InnerCylinder {
   Eigen::Vector3d axis_point, axis_dir;
   double radius;
 };
+// Single contact: wall_parallel, or wall_end at the deeper end.
 std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, double ra,
                                                       const InnerCylinder& c,
                                                       const GeometryOptions& options);
@@ -89,6 +91,20 @@ inline std::optional<ContactGeometry> inner_cylinder_contact(const Segment& a, d
                                                              const InnerCylinder& c) {
   return inner_cylinder_contact(a, ra, c, GeometryOptions{});
 }
+
+// All contacts of an element with the inside of a cylinder: one
+// wall_parallel, or a wall_end at each penetrating end (deeper end first).
+// Prefer this for the container: along a straight element the penetration
+// into a concave wall is convex in s, so a chord can touch with both ends,
+// and a fiber following the wall touches at every node; with one contact per
+// element the joint rule could then drop real node contacts
+// (tests/contact/joints_test.cpp, FiberAlongTheContainerWall).
+struct WallContacts {
+  std::array<ContactGeometry, 2> items;
+  int count = 0;
+};
+WallContacts inner_cylinder_contacts(const Segment& a, double ra, const InnerCylinder& c,
+                                     const GeometryOptions& options = {});
 
 namespace detail {
 // A unit vector perpendicular to d (d != 0), chosen deterministically.

@@ -17,7 +17,10 @@
 //        Otherwise KEEP (it is the joint contact, seen by both elements).
 //    "s == 1" and "s == 0" and "interior" use a tolerance of 1e-9 in the
 //    parameter (a crossing exactly through a joint gives 1 - eps and eps).
-//    A contact is kept when neither side drops it. At least one element of
+//    A contact is kept when neither side drops it.
+//    Walls: the same rule on a's side. For the concave container wall use
+//    inner_cylinder_contacts (every penetrating end), so that the next
+//    element does report the shared node when this one drops it. At least one element of
 //    every touching chain keeps the contact; a fiber pressed exactly onto a
 //    joint yields one contact, not two (tests/contact/joints_test.cpp).
 #include <optional>
@@ -48,8 +51,13 @@ bool owns_joint_contact(const ContactGeometry& g, const Segment& a, double ra, J
                         const Segment& b, double rb, JointNeighbors bn,
                         const GeometryOptions& options = {});
 
-// Element-wall: g = plane_contact / inner_cylinder_contact of a; prev_contact
-// is the same wall's contact with a's previous element (nullopt if none or no
+// Element-wall: g = a contact of a with a wall (plane_contact, or each of
+// inner_cylinder_contacts). prev_has_interior_contact: a's previous element
+// has a contact with the same wall at an interior point (wall_parallel);
+// false if there is no previous element.
+bool owns_joint_wall_contact(const ContactGeometry& g, bool has_next,
+                             bool prev_has_interior_contact);
+// Same, with the previous element's single contact (nullopt if none or no
 // previous element).
 bool owns_joint_wall_contact(const ContactGeometry& g, bool has_next,
                              const std::optional<ContactGeometry>& prev_contact);
