@@ -180,7 +180,12 @@ TEST(VerletList, OutputIndependentOfThreadCount) {
   const std::vector<Pair> p2 = run(two, 2);
   const std::vector<Pair> p2again = run(two, 2);
   const std::vector<Pair> p1after2 = run(two, 1);  // buffers sized for 2, used by 1
+  omp_set_num_threads(1);
+  opt.threads = 2;  // explicit team size overrides the OpenMP default
+  VerletList explicit_two;
+  const std::vector<Pair> p2explicit = run(explicit_two, 1);
   omp_set_num_threads(saved);
+  EXPECT_EQ(p1, p2explicit);
   ASSERT_FALSE(p1.empty());
   EXPECT_EQ(p1, p2);
   EXPECT_EQ(p1, p2again);
@@ -281,6 +286,9 @@ TEST(Options, ValidateNamesKeyValueAndRule) {
   EXPECT_TRUE(opt.validate().empty());
   opt.skin = -0.1;
   EXPECT_EQ(opt.validate(), "neighbor.skin = -0.1: must be finite and >= 0");
+  opt.skin = 0.0;
+  opt.threads = -1;
+  EXPECT_EQ(opt.validate(), "neighbor.threads = -1: must be >= 0 (0 = OpenMP default)");
 }
 
 }  // namespace

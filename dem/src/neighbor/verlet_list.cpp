@@ -35,6 +35,11 @@ std::string Options::validate() const {
     msg << "neighbor.skin = " << skin << ": must be finite and >= 0";
     return msg.str();
   }
+  if (threads < 0) {
+    std::ostringstream msg;
+    msg << "neighbor.threads = " << threads << ": must be >= 0 (0 = OpenMP default)";
+    return msg.str();
+  }
   return {};
 }
 
@@ -71,12 +76,14 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   const std::size_t n = elements.size();
   const auto n_signed = static_cast<std::int64_t>(n);
   const double half_skin = 0.5 * opt.skin;
+  const int team = opt.threads > 0 ? opt.threads : max_threads();
 
   // Element boxes inflated by r + skin/2: if two axes are closer than
   // r_i + r_j + skin, their inflated boxes overlap on every axis.
   boxes_.resize(n);
   double max_width = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_width) if (n >= opt.min_parallel_elements)
+#pragma omp parallel for schedule(static) reduction(max : max_width) num_threads(team) \
+    if (n >= opt.min_parallel_elements)
   for (std::int64_t ii = 0; ii < n_signed; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const Element& e = elements[i];
@@ -121,7 +128,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   // (+1, 0) and (*, +1)). Every pair of boxes in neighboring cells is then
   // visited exactly once, and memory is read in cell order. Each thread takes
   // a contiguous range of positions and keeps its own buffer.
-  const auto slots = static_cast<std::size_t>(max_threads());
+  const auto slots = static_cast<std::size_t>(team);
   if (thread_pairs_.size() < slots) {
     thread_pairs_.resize(slots);
     thread_candidates_.resize(slots);
@@ -129,7 +136,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   thread_tests_.assign(slots, 0);
   thread_box_tests_.assign(slots, 0);
   std::size_t used_threads = 1;
-#pragma omp parallel if (n >= opt.min_parallel_elements)
+#pragma omp parallel num_threads(team) if (n >= opt.min_parallel_elements)
   {
 #ifdef _OPENMP
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
@@ -228,7 +235,8 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
       pairs_[pair_fill_[pr.first]++] = pr;
     }
   }
-#pragma omp parallel for schedule(static) if (n >= opt.min_parallel_elements)
+#pragma omp parallel for schedule(static) num_threads(team) \
+    if (n >= opt.min_parallel_elements)
   for (std::int64_t ii = 0; ii < n_signed; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const auto first = static_cast<std::ptrdiff_t>(pair_start_[i]);

@@ -33,6 +33,8 @@ struct Options {
   // elements the OpenMP fork/join (and barrier waits on an oversubscribed
   // machine) cost more than they save. The output does not depend on it.
   std::size_t min_parallel_elements = 4096;
+  // OpenMP threads for a build; 0 = the OpenMP default (omp_get_max_threads).
+  int threads = 0;
   // Empty when valid, otherwise a message naming the key, value and rule.
   std::string validate() const;
 };
