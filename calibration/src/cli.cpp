@@ -29,6 +29,8 @@ struct KappaArgs {
   std::vector<double> angle_deg{90.0};
   double contact_length = 0.0;
   CLI::Option* contact_length_opt = nullptr;
+  double max_overlap = 0.0;
+  CLI::Option* max_overlap_opt = nullptr;
   ContactMaterial material;
   std::string loss = "none";
   double loss_scale = 0.0;
@@ -96,6 +98,13 @@ int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
       std::cerr << "calibrate kappa: " << c.error << '\n';
       return exit_bad_input;
     }
+    if (a.max_overlap_opt->count()) {
+      c.curve = truncate_curve(c.curve, a.max_overlap);
+      if (auto m = validate_curve(c.curve, min_points); !m.empty()) {
+        std::cerr << "calibrate kappa: after --max-overlap " << a.max_overlap << ": " << m << '\n';
+        return exit_bad_input;
+      }
+    }
     curves.push_back(std::move(c.curve));
   }
   for (const auto& f : a.data_sphere) {
@@ -103,6 +112,13 @@ int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
     if (!c.ok()) {
       std::cerr << "calibrate kappa: " << c.error << '\n';
       return exit_bad_input;
+    }
+    if (a.max_overlap_opt->count()) {
+      c.curve = truncate_curve(c.curve, a.max_overlap);
+      if (auto m = validate_curve(c.curve, min_points); !m.empty()) {
+        std::cerr << "calibrate kappa: after --max-overlap " << a.max_overlap << ": " << m << '\n';
+        return exit_bad_input;
+      }
     }
     curves.push_back(std::move(c.curve));
   }
@@ -236,6 +252,8 @@ int calibrate_main(const std::vector<std::string>& args) {
       ->capture_default_str();
   ka.contact_length_opt = kappa->add_option("--contact-length", ka.contact_length,
                                             "contact length L_c [m] (needed below 18 deg)");
+  ka.max_overlap_opt = kappa->add_option("--max-overlap", ka.max_overlap,
+                                         "use only points with overlap <= this [m]");
   add_material(kappa, ka.material, true);
   kappa->add_option("--loss", ka.loss, "robust loss: huber, cauchy or none")->capture_default_str();
   ka.loss_scale_opt = kappa->add_option("--loss-scale", ka.loss_scale,

@@ -67,6 +67,22 @@ std::string validate_curve(const ForceCurve& c, std::size_t min_points) {
   return {};
 }
 
+ForceCurve truncate_curve(const ForceCurve& c, double max_overlap) {
+  ForceCurve out = c;
+  out.overlap_m.clear();
+  out.force_n.clear();
+  out.force_std_n.clear();
+  out.lines.clear();
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (c.overlap_m[i] > max_overlap) continue;
+    out.overlap_m.push_back(c.overlap_m[i]);
+    out.force_n.push_back(c.force_n[i]);
+    if (c.weighted()) out.force_std_n.push_back(c.force_std_n[i]);
+    if (i < c.lines.size()) out.lines.push_back(c.lines[i]);
+  }
+  return out;
+}
+
 CurveResult load_force_curve(const std::string& path, CurveLaw law, double angle_rad,
                              std::optional<double> contact_length, std::size_t min_points) {
   CurveResult res;

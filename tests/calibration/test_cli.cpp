@@ -129,6 +129,12 @@ TEST(CalibrateCli, SynthThenFitKappaWritesResultJson) {
   EXPECT_LT(lo, j["kappa"].get<double>());
   EXPECT_GT(hi, j["kappa"].get<double>());
   EXPECT_NEAR(j["kappa"].get<double>(), 2.5, 4.0 * j["kappa_std"].get<double>());
+  auto trunc = kappa_args(data, dir + "/out_trunc");
+  trunc.insert(trunc.end(), {"--max-overlap", "1.01e-3"});  // 30 points to 2 mm: 15 kept
+  ASSERT_EQ(run(trunc).code, 0);
+  EXPECT_EQ(read_json(dir + "/out_trunc/result.json")["n_points"].get<int>(), 15);
+  trunc.back() = "1e-5";  // no point left
+  EXPECT_EQ(run(trunc).code, 2);
   EXPECT_TRUE(fs::exists(dir + "/out/fit.csv"));
   EXPECT_TRUE(fs::exists(dir + "/out/model.csv"));
   EXPECT_FALSE(fs::exists(dir + "/out/fit.png"));  // --no-plot

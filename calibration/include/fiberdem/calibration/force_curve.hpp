@@ -56,6 +56,10 @@ struct CurveResult {
 CurveResult load_force_curve(const std::string& path, CurveLaw law, double angle_rad,
                              std::optional<double> contact_length, std::size_t min_points);
 
+// The points with overlap <= max_overlap (e.g. to stay in the small-overlap
+// range of a law); lines are kept for messages.
+ForceCurve truncate_curve(const ForceCurve& curve, double max_overlap);
+
 // Forward model: predicted normal force at overlap delta for scaling constant
 // kappa and modulus factor q (E_c = q * material.youngs). delta <= 0 gives 0
 // (no contact; also keeps sqrt(0) out of the Jet derivatives).
