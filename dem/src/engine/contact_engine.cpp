@@ -192,6 +192,30 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
         return contact::inner_cylinder_contact(
             s, el.radius, contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt_);
       };
+      // Cheap exact rejection before the full geometry: a plane is touched
+      // only if an end is closer than r; the inside of a cylinder only if an
+      // end is farther than R - r from the axis (rho^2 is convex along the
+      // element, so its maximum is at an end).
+      bool near = true;
+      if (ws.spec.kind == Wall::Kind::plane) {
+        const double d0 = (sa.p0 - ws.spec.point).dot(ws.spec.normal);
+        const double d1 = (sa.p1 - ws.spec.point).dot(ws.spec.normal);
+        near = std::min(d0, d1) < el.radius;
+      } else {
+        const Eigen::Vector3d& ax = ws.spec.normal;
+        const Eigen::Vector3d c0 = sa.p0 - ws.spec.point, c1 = sa.p1 - ws.spec.point;
+        const double r0 = (c0 - c0.dot(ax) * ax).squaredNorm();
+        const double r1 = (c1 - c1.dot(ax) * ax).squaredNorm();
+        const double lim = ws.spec.radius - el.radius;
+        near = lim <= 0.0 || std::max(r0, r1) > lim * lim;
+      }
+      if (!near) {
+        if (wall_active_[slot]) {
+          wall_active_[slot] = 0;
+          wall_hist_[slot] = contact::ContactHistory{};
+        }
+        continue;
+      }
       auto g = geom(sa);
       bool keep = g.has_value();
       if (keep) {

@@ -57,7 +57,16 @@ BondLoad update_bond(const BondParams& p, const BondKinematics& k, BondState& s,
 
   // Frame update of the incremental quantities.
   const double spin = 0.5 * (k.wi + k.wj).dot(n) * dt;
-  const double cs = std::cos(spin), sn = std::sin(spin);
+  double cs, sn;
+  if (std::abs(spin) < 1e-2) {
+    // Taylor to 5th order: error below spin^6/720 ~ 1e-15 relative.
+    const double s2 = spin * spin;
+    cs = 1.0 - s2 * (0.5 - s2 / 24.0);
+    sn = spin * (1.0 - s2 * (1.0 / 6.0 - s2 / 120.0));
+  } else {
+    cs = std::cos(spin);
+    sn = std::sin(spin);
+  }
   s.shear_force = carry(s.shear_force, s.axis, n, cs, sn);
   s.bend_moment = carry(s.bend_moment, s.axis, n, cs, sn);
   s.axis = n;
