@@ -86,9 +86,9 @@ void BM_NeedsRebuild(benchmark::State& state) {
   for (auto _ : state) {
     benchmark::DoNotOptimize(list.needs_rebuild(s.nodes));
   }
-  state.counters["sec_per_node"] =
-      benchmark::Counter(static_cast<double>(s.nodes.size()),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["sec_per_node"] = benchmark::Counter(
+      static_cast<double>(s.nodes.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_NeedsRebuild)->Arg(550)->Arg(10000)->Unit(benchmark::kMicrosecond);
 

@@ -35,8 +35,8 @@ inline Eigen::Vector3d random_unit(std::mt19937_64& rng) {
 // Appends one fiber of n_nodes nodes from `start`; each element direction is
 // the previous one plus `curl` times a random unit vector (curl = 0: straight,
 // curl >~ 1: tightly folded).
-inline void add_fiber(FiberScene& s, const Eigen::Vector3d& start, int n_nodes, double lb,
-                      double r, double curl, std::mt19937_64& rng) {
+inline void add_fiber(FiberScene& s, const Eigen::Vector3d& start, int n_nodes, double lb, double r,
+                      double curl, std::mt19937_64& rng) {
   Eigen::Vector3d p = start;
   Eigen::Vector3d dir = random_unit(rng);
   s.nodes.push_back(p);

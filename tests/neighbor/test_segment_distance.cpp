@@ -73,9 +73,7 @@ double ref_point_segment(const Vector3d& p, const Vector3d& a, const Vector3d& b
 // convex function), and for fixed s the best t is the clamped projection.
 double reference_distance(const Vector3d& p0, const Vector3d& p1, const Vector3d& q0,
                           const Vector3d& q1) {
-  auto h = [&](double s) {
-    return ref_point_segment(p0 + s * (p1 - p0), q0, q1);
-  };
+  auto h = [&](double s) { return ref_point_segment(p0 + s * (p1 - p0), q0, q1); };
   double lo = 0.0;
   double hi = 1.0;
   for (int it = 0; it < 200; ++it) {

@@ -156,8 +156,8 @@ TEST(VerletList, StructureOfArraysOverloadGivesSamePairs) {
   VerletList soa;
   aos.build(s.nodes, s.elements, s.radius, opt);
   soa.build(x, y, z, s.elements, s.radius, opt);
-  EXPECT_TRUE(std::equal(aos.pairs().begin(), aos.pairs().end(), soa.pairs().begin(),
-                         soa.pairs().end()));
+  EXPECT_TRUE(
+      std::equal(aos.pairs().begin(), aos.pairs().end(), soa.pairs().begin(), soa.pairs().end()));
   EXPECT_FALSE(soa.needs_rebuild(x, y, z));
   x[3] += 0.26e-3;
   EXPECT_TRUE(soa.needs_rebuild(x, y, z));
@@ -255,8 +255,8 @@ TEST(VerletList, EveryContactIsListedUnderRandomMotion) {
   }
   RecordProperty("builds", static_cast<int>(list.builds()));
   RecordProperty("contacts_checked", static_cast<int>(contacts_checked));
-  EXPECT_GT(contacts_checked, 1000U);  // the check is not vacuous
-  EXPECT_GT(list.builds(), 5U);        // rebuilds were triggered...
+  EXPECT_GT(contacts_checked, 1000U);                              // the check is not vacuous
+  EXPECT_GT(list.builds(), 5U);                                    // rebuilds were triggered...
   EXPECT_LT(list.builds(), static_cast<std::size_t>(kSteps / 2));  // ...but not every step
 }
 

@@ -82,8 +82,9 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   // r_i + r_j + skin, their inflated boxes overlap on every axis.
   boxes_.resize(n);
   double max_width = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_width) num_threads(team) \
-    if (n >= opt.min_parallel_elements)
+#pragma omp parallel for schedule(static) reduction(max          \
+                                                    : max_width) \
+    num_threads(team) if (n >= opt.min_parallel_elements)
   for (std::int64_t ii = 0; ii < n_signed; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const Element& e = elements[i];
@@ -118,8 +119,8 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
       sorted_bounds_[du + 3][k] = b.hi[d];
     }
     const Element& el = elements[e];
-    sorted_segments_[k] = SortedSegment{pos[el.node0], pos[el.node1], radius[e], e, el.node0,
-                                        el.node1};
+    sorted_segments_[k] =
+        SortedSegment{pos[el.node0], pos[el.node1], radius[e], e, el.node0, el.node1};
   }
 
   // Pair search in cell order over a half shell: from the box at sorted
@@ -235,8 +236,7 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
       pairs_[pair_fill_[pr.first]++] = pr;
     }
   }
-#pragma omp parallel for schedule(static) num_threads(team) \
-    if (n >= opt.min_parallel_elements)
+#pragma omp parallel for schedule(static) num_threads(team) if (n >= opt.min_parallel_elements)
   for (std::int64_t ii = 0; ii < n_signed; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const auto first = static_cast<std::ptrdiff_t>(pair_start_[i]);

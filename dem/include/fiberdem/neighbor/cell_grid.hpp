@@ -66,8 +66,8 @@ class CellGrid {
   std::uint32_t find_or_insert(std::uint64_t key);
 
   double cell_size_ = 0.0;
-  std::vector<std::uint64_t> hash_keys_;     // open addressing, linear probing
-  std::vector<std::uint32_t> hash_cells_;    // provisional cell id of each hash slot
+  std::vector<std::uint64_t> hash_keys_;   // open addressing, linear probing
+  std::vector<std::uint32_t> hash_cells_;  // provisional cell id of each hash slot
   std::uint64_t hash_mask_ = 0;
   int hash_shift_ = 64;
   std::vector<std::uint64_t> cell_keys_;     // packed (ix, iy, iz) of each cell

@@ -58,8 +58,7 @@ class VerletList {
              std::span<const double> radius, const Options& opt);
   // Structure-of-arrays overload: node k is (x[k], y[k], z[k]).
   void build(std::span<const double> x, std::span<const double> y, std::span<const double> z,
-             std::span<const Element> elements, std::span<const double> radius,
-             const Options& opt);
+             std::span<const Element> elements, std::span<const double> radius, const Options& opt);
 
   // True when some node moved more than skin/2 since the last build (or the
   // node count changed, or there was no build yet).
