@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fiberdem/model/bond.hpp"
+#include "test_fiber.hpp"
 
 namespace fiberdem {
 namespace {
@@ -70,11 +71,15 @@ TEST(BondObjectivity, RigidSpinOfUnloadedFiberKeepsLoadsAtRoundOff) {
     const auto iu = static_cast<std::size_t>(i);
     s[iu] = BondState{Vec3::Zero(), 0.0, Vec3::Zero(), (body.x0[iu + 1] - body.x0[iu]).normalized()};
   }
-  // Any spurious increment is K dt |v_rel| with v_rel at round-off
-  // (eps |w| |x| ~ 1e-16 * 500 * 0.05); summed over 1e5 steps as a random
-  // walk or even linearly that stays below 1e-12 of the loads of a 1e-3 strain.
+  // Any spurious increment is K_t dt |v_rel| with v_rel at round-off
+  // (eps |w| |x - c| ~ 3e-15 m/s, 4e-17 N per step); summed over 1e5 steps,
+  // even linearly, that is 4e-12 N, 4e-10 of the loads of a 1e-3 strain
+  // (measured: 2e-13 N, 2e-11). A bond that misses the rotation part of the
+  // relative velocity would instead see K_t dt |w| l_b per step (1e-2 N).
   const double f_ref = p.kt * kLb * 1e-3;
-  const double m_ref = p.kbend * 1e-3;
+  // Moments: bending of a 1e-3 rad bend, or the lever (l_b/2) x F of the
+  // shear force, whichever is larger (the lever one: 3.2e-5 N m).
+  const double m_ref = std::max(p.kbend * 1e-3, 0.5 * kLb * f_ref);
   constexpr double kRoundOffBudget = 1e-9;
   double fmax = 0.0, mmax = 0.0;
   for (int n = 1; n <= kSteps; ++n) {
@@ -87,8 +92,8 @@ TEST(BondObjectivity, RigidSpinOfUnloadedFiberKeepsLoadsAtRoundOff) {
   }
   EXPECT_LT(fmax, kRoundOffBudget * f_ref) << "largest bond force " << fmax << " N";
   EXPECT_LT(mmax, kRoundOffBudget * m_ref) << "largest bond moment " << mmax << " N m";
-  RecordProperty("fmax_over_fref", std::to_string(fmax / f_ref));
-  RecordProperty("mmax_over_mref", std::to_string(mmax / m_ref));
+  RecordProperty("fmax_over_fref", test::fmt(fmax / f_ref));
+  RecordProperty("mmax_over_mref", test::fmt(mmax / m_ref));
 }
 
 struct Drift {
@@ -189,8 +194,8 @@ TEST(BondObjectivity, PreloadedBentFiberTurnsWithTheBodyAboutAGenericAxis) {
   const Drift h = spin_preloaded(250.0 * axis);
   EXPECT_LT(h.bend, 1.05 * frame_truncation_bound(250.0));
   EXPECT_NEAR(d.bend / h.bend, 8.0, 0.2);
-  RecordProperty("drift_500", std::to_string(d.bend));
-  RecordProperty("drift_250", std::to_string(h.bend));
+  RecordProperty("drift_500", test::fmt(d.bend));
+  RecordProperty("drift_250", test::fmt(h.bend));
 }
 
 // The frame update could be exact for a rigid spin: with the half-step mean

@@ -7,6 +7,7 @@
 
 #include "fiberdem/elastica.hpp"
 #include "fiberdem/verify/cantilever.hpp"
+#include "test_fiber.hpp"
 
 namespace fiberdem {
 namespace {
@@ -29,10 +30,9 @@ TEST_P(CantileverAlphaOne, TipDeflectionMatchesTheElastica) {
   // discretization error of a correct clamp (model-notes: a fraction of a
   // percent in y0) and far below a clamp or lever bug (5-15 % in y0).
   EXPECT_NEAR(res.shortening_over_L, ref.shortening_over_L, 0.05 * ref.shortening_over_L);
-  RecordProperty("y0_over_L", std::to_string(res.y0_over_L));
-  RecordProperty("rel_error", std::to_string(res.y0_over_L / ref.y0_over_L - 1.0));
-  RecordProperty("shortening_rel_error",
-                 std::to_string(res.shortening_over_L / ref.shortening_over_L - 1.0));
+  RecordProperty("y0_over_L", test::fmt(res.y0_over_L));
+  RecordProperty("rel_error", test::fmt(res.y0_over_L / ref.y0_over_L - 1.0));
+  RecordProperty("shortening_rel_error", test::fmt(res.shortening_over_L / ref.shortening_over_L - 1.0));
 }
 
 INSTANTIATE_TEST_SUITE_P(Nodes, CantileverAlphaOne, ::testing::Values(7, 11, 21));
@@ -46,7 +46,7 @@ TEST(Cantilever, SmallLoadMatchesLinearTheory) {
   const auto res = verify::solve_cantilever(c);
   EXPECT_EQ(res.summary.termination, "max_force");
   EXPECT_NEAR(res.y0_over_L, c.alpha / 3.0, kCantileverTolerance * c.alpha / 3.0);
-  RecordProperty("rel_error", std::to_string(res.y0_over_L / (c.alpha / 3.0) - 1.0));
+  RecordProperty("rel_error", test::fmt(res.y0_over_L / (c.alpha / 3.0) - 1.0));
 }
 
 }  // namespace

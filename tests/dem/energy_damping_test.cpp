@@ -53,8 +53,8 @@ TEST(Energy, UndampedVibratingFiberConservesTotalEnergy) {
   // Secular drift (window means at start and end): acceptance of the issue.
   constexpr double kDriftTolerance = 1e-4;
   EXPECT_LT(std::abs(last - first) / e0, kDriftTolerance);
-  RecordProperty("relative_drift", std::to_string(std::abs(last - first) / e0));
-  RecordProperty("relative_excursion", std::to_string(worst / e0));
+  RecordProperty("relative_drift", test::fmt(std::abs(last - first) / e0));
+  RecordProperty("relative_excursion", test::fmt(worst / e0));
   // Velocity Verlet keeps a shadow energy; the measured one oscillates by
   // O((omega dt)^2) of the highest modes: omega_max dt = 2 dt / dt_c =
   // 0.17 here, (omega dt)^2 / 8 = 4e-3 bounds the excursion.
@@ -137,7 +137,7 @@ TEST(BondDamping, FreeOneBondOscillatorDecaysAtEq7Rate) {
   EXPECT_NEAR(pred, 2.0 * kPi * (beta / std::sqrt(2.0)) / std::sqrt(1.0 - beta * beta / 2.0),
               1e-12);
   EXPECT_NEAR(measured_decrement(o), pred, kDecrementTolerance * pred);
-  RecordProperty("decrement_rel_error", std::to_string(measured_decrement(o) / pred - 1.0));
+  RecordProperty("decrement_rel_error", test::fmt(measured_decrement(o) / pred - 1.0));
 }
 
 TEST(BondDamping, OneBondOscillatorWithFixedNodeDecaysAtEq7Rate) {
@@ -149,7 +149,7 @@ TEST(BondDamping, OneBondOscillatorWithFixedNodeDecaysAtEq7Rate) {
   const double pred = predicted_decrement(o);
   EXPECT_NEAR(pred, 2.0 * kPi * (beta / 2.0) / std::sqrt(1.0 - beta * beta / 4.0), 1e-12);
   EXPECT_NEAR(measured_decrement(o), pred, kDecrementTolerance * pred);
-  RecordProperty("decrement_rel_error", std::to_string(measured_decrement(o) / pred - 1.0));
+  RecordProperty("decrement_rel_error", test::fmt(measured_decrement(o) / pred - 1.0));
 }
 
 TEST(BondDamping, UndampedOscillatorDoesNotDecay) {

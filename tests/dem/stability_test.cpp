@@ -128,15 +128,15 @@ TEST(CriticalTimeStep, RunsAtHalfTheEstimateStayBounded) {
   EXPECT_EQ(t.summary.status, RunStatus::success) << t.summary.message;
   EXPECT_EQ(t.summary.steps, 20000);
   EXPECT_LT(t.energy_ratio, kBoundedEnergyRatio);
-  RecordProperty("energy_ratio", std::to_string(t.energy_ratio));
-  RecordProperty("dt_c", std::to_string(t.dt_c));
+  RecordProperty("energy_ratio", test::fmt(t.energy_ratio));
+  RecordProperty("dt_c", test::fmt(t.dt_c));
 }
 
 TEST(CriticalTimeStep, RunsAtNinetyPercentOfTheEstimateStayBounded) {
   const Trial t = run_at(0.9);
   EXPECT_EQ(t.summary.status, RunStatus::success) << t.summary.message;
   EXPECT_LT(t.energy_ratio, kBoundedEnergyRatio);
-  RecordProperty("energy_ratio", std::to_string(t.energy_ratio));
+  RecordProperty("energy_ratio", test::fmt(t.energy_ratio));
 }
 
 TEST(CriticalTimeStep, RunAboveTheEstimateFailsNamingTheTimeStep) {
