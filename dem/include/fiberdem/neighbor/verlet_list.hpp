@@ -94,12 +94,12 @@ class VerletList {
   // Axis end points, radius and node ids in cell order: the exact test reads
   // them next to the box instead of through node indices.
   struct SortedSegment {
-    Eigen::Vector3d p0;
-    Eigen::Vector3d p1;
-    double radius;
-    std::uint32_t element;
-    std::uint32_t node0;
-    std::uint32_t node1;
+    Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
+    Eigen::Vector3d p1 = Eigen::Vector3d::Zero();
+    double radius = 0.0;
+    std::uint32_t element = 0;
+    std::uint32_t node0 = 0;
+    std::uint32_t node1 = 0;
   };
   std::vector<SortedSegment> sorted_segments_;
   std::vector<std::vector<Pair>> thread_pairs_;
