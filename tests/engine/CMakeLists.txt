@@ -1,0 +1,30 @@
+# Engine tests: determinism over thread counts, checkpoints (refusal, kill and
+# resume through the real executable), contact history through rebuilds,
+# active contacts vs brute force, walls and blow-up handling. The fast set
+# runs in a few seconds; the executable runs carry LABELS slow.
+add_executable(test_engine
+  determinism_test.cpp
+  checkpoint_test.cpp
+  history_rebuild_test.cpp
+  brute_force_contacts_test.cpp
+  walls_test.cpp
+  blowup_test.cpp)
+target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+target_link_libraries(test_engine PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
+gtest_discover_tests(test_engine DISCOVERY_TIMEOUT 30)
+
+add_executable(test_engine_resume resume_test.cpp)
+target_include_directories(test_engine_resume PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+target_link_libraries(test_engine_resume PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
+target_compile_definitions(test_engine_resume PRIVATE
+  FIBERDEM_EXE="$<TARGET_FILE:fiberdem>"
+  ENGINE_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/work_resume")
+add_dependencies(test_engine_resume fiberdem)
+gtest_discover_tests(test_engine_resume DISCOVERY_TIMEOUT 30 PROPERTIES LABELS slow TIMEOUT 120)
+
+# `fiberdem verify` on the engine-level contact cases.
+add_test(NAME verify_contact_cases
+         COMMAND $<TARGET_FILE:fiberdem> verify head_on_collision wall_impact crossed_squeeze
+                 parallel_squeeze incline oblique_impact
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/verify_out)
+set_tests_properties(verify_contact_cases PROPERTIES LABELS verify TIMEOUT 120)
