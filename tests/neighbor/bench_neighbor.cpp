@@ -73,7 +73,7 @@ void BM_Build(benchmark::State& state) {
       n_el, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Build)
-    ->ArgsProduct({{100, 300, 1000, 3000, 10000}, {1, 2}})
+    ->ArgsProduct({{100, 300, 550, 1000, 3000, 10000}, {1, 2}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
