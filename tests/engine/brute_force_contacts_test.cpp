@@ -1,1 +1,87 @@
+// The engine's active fiber-fiber contacts (Verlet candidates + geometry +
+// joint rule) equal a brute-force evaluation over all element pairs, on a
+// dense random scene, before and after many list rebuilds.
 #include <gtest/gtest.h>
+
+#include <set>
+#include <utility>
+
+#include "engine/contact_engine.hpp"
+#include "engine_scenes.hpp"
+#include "fiberdem/contact/contact.hpp"
+
+namespace fiberdem {
+namespace {
+
+using PairKey = std::pair<std::uint32_t, std::uint32_t>;
+
+struct ElemRef {
+  std::uint32_t n0;
+  int index, count;
+  double radius;
+};
+
+std::vector<ElemRef> elements(const Simulation& sim) {
+  std::vector<ElemRef> out;
+  for (const auto& f : sim.fibers())
+    for (std::uint32_t k = 0; k + 1 < f.nodes; ++k)
+      out.push_back({f.first_node + k, static_cast<int>(k), static_cast<int>(f.nodes) - 1, f.radius});
+  return out;
+}
+
+// All pairs i < j that do not share a node: element_contact + joint rule.
+std::set<PairKey> brute_force(const Simulation& sim) {
+  const auto el = elements(sim);
+  const auto& x = sim.nodes().x;
+  const auto seg = [&](std::size_t e) { return contact::Segment{x[el[e].n0], x[el[e].n0 + 1]}; };
+  std::set<PairKey> out;
+  for (std::size_t i = 0; i < el.size(); ++i) {
+    for (std::size_t j = i + 1; j < el.size(); ++j) {
+      const std::uint32_t a0 = el[i].n0, b0 = el[j].n0;
+      if (a0 == b0 || a0 + 1 == b0 || b0 + 1 == a0) continue;  // shared node
+      const auto sa = seg(i), sb = seg(j);
+      const auto g = contact::element_contact(sa, el[i].radius, sb, el[j].radius);
+      if (!g) continue;
+      contact::Segment ap, an, bp, bn;
+      contact::JointNeighbors na, nb;
+      if (el[i].index > 0) { ap = seg(i - 1); na.prev = &ap; }
+      if (el[i].index + 1 < el[i].count) { an = seg(i + 1); na.next = &an; }
+      if (el[j].index > 0) { bp = seg(j - 1); nb.prev = &bp; }
+      if (el[j].index + 1 < el[j].count) { bn = seg(j + 1); nb.next = &bn; }
+      if (contact::owns_joint_contact(*g, sa, el[i].radius, na, sb, el[j].radius, nb))
+        out.insert({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
+    }
+  }
+  return out;
+}
+
+std::set<PairKey> engine_active(const Simulation& sim) {
+  std::set<PairKey> out;
+  for (const auto& p : dynamic_cast<const ContactEngine*>(sim.contacts())->pairs())
+    if (p.active) out.insert({p.i, p.j});
+  return out;
+}
+
+TEST(ActiveContacts, EqualBruteForceAllPairsThroughManyRebuilds) {
+  const Scene scene = test::pour_scene(80, 11);
+  Simulation sim(scene);
+  auto* ce = dynamic_cast<ContactEngine*>(sim.contacts());
+  std::size_t checked = 0, max_contacts = 0;
+  for (int k = 1; k <= 2400; ++k) {
+    if (k % 7 == 0) ce->force_rebuild();
+    sim.step();
+    if (k % 100 != 0) continue;
+    const auto expected = brute_force(sim);
+    const auto got = engine_active(sim);
+    EXPECT_EQ(got, expected) << "step " << k << ": engine " << got.size() << " contacts, brute force "
+                             << expected.size();
+    max_contacts = std::max(max_contacts, expected.size());
+    ++checked;
+  }
+  EXPECT_GT(ce->rebuilds(), 300u);
+  EXPECT_GT(max_contacts, 100u) << "scene not dense enough";
+  EXPECT_EQ(checked, 24u);
+}
+
+}  // namespace
+}  // namespace fiberdem

@@ -1,1 +1,127 @@
+// Contact history and the Verlet list: rebuilding the candidate list must not
+// change a single bit of the stored Mindlin forces (they are carried by pair
+// identity), and a contact that opens must lose its history.
 #include <gtest/gtest.h>
+
+#include <cstring>
+#include <map>
+#include <utility>
+
+#include "engine/contact_engine.hpp"
+#include "engine_scenes.hpp"
+
+namespace fiberdem {
+namespace {
+
+using PairKey = std::pair<std::uint32_t, std::uint32_t>;
+
+const ContactEngine& engine(const Simulation& s) {
+  return *dynamic_cast<const ContactEngine*>(s.contacts());
+}
+ContactEngine& engine(Simulation& s) { return *dynamic_cast<ContactEngine*>(s.contacts()); }
+
+std::map<PairKey, Eigen::Vector3d> active_histories(const Simulation& s) {
+  std::map<PairKey, Eigen::Vector3d> out;
+  for (const auto& p : engine(s).pairs())
+    if (p.active) out[{p.i, p.j}] = p.history.tangential_force;
+  return out;
+}
+
+bool bitwise_equal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+}
+
+TEST(ContactHistory, ForcedRebuildsKeepStickingHistoriesBitwise) {
+  const Scene scene = test::pour_scene(60);
+  Simulation a(scene), b(scene);
+  for (int k = 0; k < 1500; ++k) {
+    a.step();
+    b.step();
+  }
+  int sticking = 0;
+  for (const auto& p : engine(a).pairs())
+    if (p.active && p.sticking && p.history.tangential_force.norm() > 0.0) ++sticking;
+  ASSERT_GT(sticking, 5) << "the test needs sticking contacts with a stored force";
+
+  // b rebuilds its candidate list before every one of the next 200 steps.
+  const std::size_t builds_before = engine(b).rebuilds();
+  for (int k = 0; k < 200; ++k) {
+    engine(b).force_rebuild();
+    a.step();
+    b.step();
+    const auto ha = active_histories(a), hb = active_histories(b);
+    ASSERT_EQ(ha.size(), hb.size()) << "step " << a.step_count();
+    for (const auto& [key, f] : ha) {
+      const auto it = hb.find(key);
+      ASSERT_NE(it, hb.end());
+      ASSERT_TRUE(bitwise_equal(f, it->second))
+          << "pair (" << key.first << ", " << key.second << ") at step " << a.step_count();
+    }
+  }
+  EXPECT_EQ(engine(b).rebuilds(), builds_before + 200);
+  EXPECT_EQ(std::memcmp(a.nodes().x.data(), b.nodes().x.data(), a.nodes().x.size() * sizeof(Vec3)), 0);
+}
+
+TEST(ContactHistory, OpenedContactLosesItsHistory) {
+  const Scene scene = test::pour_scene(60);
+  Simulation sim(scene);
+  std::map<PairKey, Eigen::Vector3d> previous;
+  int opened_with_history = 0;
+  for (int k = 0; k < 2500; ++k) {
+    sim.step();
+    if (k % 50 == 0) engine(sim).force_rebuild();  // also through rebuilds
+    for (const auto& p : engine(sim).pairs()) {
+      if (p.active) continue;
+      // Inactive slots hold no history at all.
+      ASSERT_EQ(p.history.tangential_force.squaredNorm(), 0.0)
+          << "pair (" << p.i << ", " << p.j << ") inactive with a stored force at step " << k;
+      const auto it = previous.find({p.i, p.j});
+      if (it != previous.end() && it->second.squaredNorm() > 0.0) ++opened_with_history;
+    }
+    previous = active_histories(sim);
+  }
+  // The pour opens many contacts that had a stored force: the check above
+  // did see them.
+  EXPECT_GT(opened_with_history, 10);
+}
+
+TEST(ContactHistory, LiftedOffPairHasNoStoredForce) {
+  // Two crossed single-element fibers (one clamped): pressed and sheared
+  // (stored force), then lifted apart: the slot stays in the list but its
+  // stored force is exactly zero.
+  Scene s;
+  s.materials.push_back(Material{});
+  s.contact.fiber_fiber = true;
+  s.contact.mu_ff = 10.0;  // never slides
+  FiberSpec f0, f1;
+  f0.length = f1.length = 0.01;
+  f0.nodes = f1.nodes = 2;
+  f0.start = Eigen::Vector3d(-0.005, 0.0, 0.0);
+  f0.direction = Eigen::Vector3d::UnitX();
+  f1.start = Eigen::Vector3d(0.0, -0.005, 2.0 * f0.radius - 2e-5);  // 20 um overlap
+  f1.direction = Eigen::Vector3d::UnitY();
+  s.fibers = {f0, f1};
+  s.fixed = {{0, 0, true, true}, {0, 1, true, true}};
+  s.dt = 1e-7;
+  Simulation sim(s);
+  auto& nd = sim.nodes();
+  const auto move = [&](const Eigen::Vector3d& v) {
+    for (std::uint32_t i = 2; i < 4; ++i) nd.v[i] = v;
+  };
+  move(Eigen::Vector3d(1e-3, 0.0, 0.0));  // shear
+  for (int k = 0; k < 20; ++k) sim.step();
+  const auto* p = &engine(sim).pairs().at(0);
+  ASSERT_TRUE(p->active);
+  ASSERT_GT(p->history.tangential_force.norm(), 0.0);
+  move(Eigen::Vector3d(0.0, 0.0, 1.0));  // lift off
+  for (int k = 0; k < 400; ++k) {
+    sim.step();
+    move(Eigen::Vector3d(0.0, 0.0, 1.0));
+  }
+  p = &engine(sim).pairs().at(0);
+  ASSERT_FALSE(p->active);
+  EXPECT_EQ(p->history.tangential_force.squaredNorm(), 0.0);
+}
+
+}  // namespace
+}  // namespace fiberdem
