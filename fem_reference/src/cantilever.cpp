@@ -412,7 +412,10 @@ void CantileverProblem::solve() {
 // |g(s)| <= 0.8 |g(0)| (Crisfield), else take the secant root in [0.1, 1].
 bool CantileverProblem::solve_load_step(double alpha, unsigned& iterations) {
   current_traction_ = alpha * tip_force_ / tip_area_;
-  const double f_norm = std::abs(alpha * tip_force_);  // |F_ext| scale
+  // |R| is judged against max(|F|, F(alpha = 1)): at very small loads the
+  // round-off of the internal forces (axial stiffness 1e4 x bending) would
+  // otherwise sit above a purely relative tolerance.
+  const double f_norm = std::max(std::abs(alpha), 1.0) * tip_force_;
   const Vector<double> start = solution_;
   double r = assemble_system(true);
   for (unsigned it = 0; it < params_.max_newton_iterations; ++it) {

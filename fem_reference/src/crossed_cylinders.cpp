@@ -1,24 +1,755 @@
+// Frictionless contact of two identical crossed elastic cylinders (paper
+// Fig. 5), small-strain linear elasticity, in the style of the deal.II
+// tutorials: one class, run() -> make_grid, setup_system, assemble_system,
+// solve (condensed contact problem), output_results.
+//
+// Geometry (frame of cylinder A): contact point at the origin, A's axis along
+// x at height z = r, B's axis at angle theta in the plane z = -r. B is the
+// image of A under the rotation R by pi about the bisector m of the two axes
+// (m in the plane z = 0 at angle theta/2): R(x, y, z) = (S(x, y), -z), S the
+// reflection of the plan across m. Identical bodies, identical materials and
+// no friction make the solution R-symmetric, u_B(R X) = R u_A(X), so only A is
+// meshed and B's deformed surface is the image of A's: both bodies deform.
+// Gap at plan point P (small slope, measured along z as in Hertz theory):
+//   g(P) = z_A(P) + z_A(SP) + u_z(X(P)) + u_z(X(SP)),  z_A(P) = r - sqrt(r^2 - P_y^2),
+// X(P) the point of A's lower surface above P. Note the interface is a saddle,
+// not the symmetry plane: one cylinder on a rigid flat would be wrong.
+//
+// Modeled part of A: the half below its axis, z in [0, r]; the axial plane
+// z = r moves rigidly by (0, 0, -delta/2) (B's by +delta/2), so delta is the
+// approach of the two axes = the DEM overlap. For theta = 90 deg the planes
+// x = 0 and y = 0 are symmetry planes of both bodies (quarter model).
+//
+// Contact (Signorini at the Q2 surface nodes of a candidate zone): nodal forces
+// f >= 0 on A (upward), gaps g = q + M f >= 0, f.g = 0, with
+// M = (I + W) G, G = compliance of the candidate z-DoFs (one UMFPACK
+// factorization, one back-substitution per candidate), W the interpolation
+// of u_z at the image points SP. Solved by a primal-dual active-set method.
 #include "fiberdem_fem/crossed_cylinders.hpp"
 
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/mapping_q_cache.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/lapack_full_matrix.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "prm_helpers.hpp"
+
 namespace fiberdem::fem {
+
+using namespace dealii;
+
 double hertz_crossed_cylinders(double r, double e, double nu, double delta) {
   return 2.0 / 3.0 * e / (1 - nu * nu) * std::sqrt(r) * std::pow(delta, 1.5);
 }
-}  // namespace fiberdem::fem
-namespace fiberdem::fem {
-std::string CrossedCylindersParameters::validate() const { return {}; }
-CrossedCylindersParameters read_crossed_cylinders_parameters(const std::string&) { return {}; }
-std::string default_crossed_cylinders_prm() { return {}; }
-CrossedCylindersResult run_crossed_cylinders(const CrossedCylindersParameters&, unsigned,
-                                             const std::string&) {
+
+namespace {
+constexpr unsigned dim = 3;
+constexpr types::boundary_id curved_id = 0;
+constexpr types::boundary_id axial_plane_id = 1;
+constexpr types::boundary_id sym_y_id = 2;  // y = 0, u_y = 0 (quarter model)
+constexpr types::boundary_id sym_x_id = 3;  // x = 0, u_x = 0 (quarter model)
+constexpr types::boundary_id end_id = 4;
+constexpr types::manifold_id curved_manifold_id = 1;
+
+void declare(ParameterHandler& prm) {
+  const CrossedCylindersParameters d;
+  prm.enter_subsection("Geometry");
+  prm.declare_entry("Radius", format_double(d.radius), Patterns::Double(), "Cylinder radius r [m]");
+  prm.declare_entry("Length", format_double(d.length), Patterns::Double(), "Cylinder length [m]");
+  prm.declare_entry("Crossing angle", format_double(d.crossing_angle_deg), Patterns::Double(),
+                    "Angle between the two axes [deg], in [10, 90]");
+  prm.leave_subsection();
+  prm.enter_subsection("Material");
+  prm.declare_entry("Young's modulus", format_double(d.youngs_modulus), Patterns::Double(),
+                    "E [Pa]");
+  prm.declare_entry("Poisson's ratio", format_double(d.poisson_ratio), Patterns::Double(),
+                    "nu [-], in (-1, 0.5); Q2 elements do not lock up to 0.49");
+  prm.leave_subsection();
+  prm.enter_subsection("Mesh");
+  prm.declare_entry("Axial cells", std::to_string(d.axial_cells), Patterns::Integer(),
+                    "Coarse cells along the modeled half length");
+  prm.declare_entry("Contact refinements", std::to_string(d.contact_refinements),
+                    Patterns::Integer(), "Graded refinement levels at --refine 0 (+1 per level)");
+  prm.declare_entry("Contact zone radius", format_double(d.contact_zone_radius),
+                    Patterns::Double(), "Outer radius of the graded zone and of the candidate "
+                                        "contact surface, in units of r");
+  prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
+                    "Degree of elements and mapping");
+  prm.leave_subsection();
+  prm.enter_subsection("Load");
+  prm.declare_entry("Overlaps", "0.001, 0.0025, 0.005, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2",
+                    Patterns::List(Patterns::Double()),
+                    "Approach of the axes delta_n / r at which F_n is recorded, increasing");
+  prm.leave_subsection();
+  prm.enter_subsection("Contact");
+  prm.declare_entry("Maximum active-set iterations", std::to_string(d.max_active_set_iterations),
+                    Patterns::Integer(), "Primal-dual active-set iterations per overlap");
+  prm.leave_subsection();
+  prm.enter_subsection("Output");
+  prm.declare_entry("Write VTU", d.write_vtu ? "true" : "false", Patterns::Bool(),
+                    "Write crossed_cylinders_<angle>deg_refine<N>_<k>.vtu and a .pvd");
+  prm.leave_subsection();
+}
+
+CrossedCylindersParameters parse(ParameterHandler& prm) {
+  CrossedCylindersParameters p;
+  prm.enter_subsection("Geometry");
+  p.radius = prm.get_double("Radius");
+  p.length = prm.get_double("Length");
+  p.crossing_angle_deg = prm.get_double("Crossing angle");
+  prm.leave_subsection();
+  prm.enter_subsection("Material");
+  p.youngs_modulus = prm.get_double("Young's modulus");
+  p.poisson_ratio = prm.get_double("Poisson's ratio");
+  prm.leave_subsection();
+  prm.enter_subsection("Mesh");
+  p.axial_cells = get_unsigned(prm, "Mesh", "Axial cells");
+  p.contact_refinements = get_unsigned(prm, "Mesh", "Contact refinements");
+  p.contact_zone_radius = prm.get_double("Contact zone radius");
+  p.fe_degree = get_unsigned(prm, "Mesh", "Polynomial degree");
+  prm.leave_subsection();
+  prm.enter_subsection("Load");
+  p.overlaps = get_double_list(prm, "Overlaps");
+  prm.leave_subsection();
+  prm.enter_subsection("Contact");
+  p.max_active_set_iterations = get_unsigned(prm, "Contact", "Maximum active-set iterations");
+  prm.leave_subsection();
+  prm.enter_subsection("Output");
+  p.write_vtu = prm.get_bool("Write VTU");
+  prm.leave_subsection();
+  return p;
+}
+}  // namespace
+
+std::string CrossedCylindersParameters::validate() const {
+  auto bad = [](const std::string& key, double v, const std::string& rule) {
+    return key + " = " + format_double(v) + ": " + rule;
+  };
+  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
+  if (!(length >= 4 * radius)) return bad("Geometry/Length", length, "must be >= 4 Radius");
+  if (!(crossing_angle_deg >= 10 && crossing_angle_deg <= 90))
+    return bad("Geometry/Crossing angle", crossing_angle_deg,
+               "must be in [10, 90] deg (near-parallel contacts need a longer zone)");
+  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+  if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
+    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+  if (axial_cells < 2) return bad("Mesh/Axial cells", axial_cells, "must be >= 2");
+  if (contact_refinements > 10)
+    return bad("Mesh/Contact refinements", contact_refinements, "must be <= 10");
+  if (!(contact_zone_radius > 0.1 && contact_zone_radius <= 1.0))
+    return bad("Mesh/Contact zone radius", contact_zone_radius, "must be in (0.1, 1]");
+  if (fe_degree < 1 || fe_degree > 3)
+    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 3]");
+  if (overlaps.empty()) return "Load/Overlaps: must not be empty";
+  for (std::size_t i = 0; i < overlaps.size(); ++i)
+    if (!(overlaps[i] > (i ? overlaps[i - 1] : 0.0)) || overlaps[i] > 0.3)
+      return bad("Load/Overlaps", overlaps[i], "must be increasing, in (0, 0.3]");
+  // The candidate zone must hold the largest Hertz patch, a = sqrt(r delta).
+  if (std::sqrt(overlaps.back()) * 1.25 > contact_zone_radius)
+    return bad("Mesh/Contact zone radius", contact_zone_radius,
+               "must be >= 1.25 sqrt(max overlap / r) to hold the contact patch");
+  if (max_active_set_iterations < 1)
+    return bad("Contact/Maximum active-set iterations", max_active_set_iterations, "must be >= 1");
   return {};
 }
-CsvTable crossed_cylinders_table(const CrossedCylindersParameters&, const CrossedCylindersResult&) {
-  return {};
+
+ParameterList CrossedCylindersParameters::as_list() const {
+  std::string ov;
+  for (double a : overlaps) ov += (ov.empty() ? "" : " ") + format_double(a);
+  return {{"radius", format_double(radius) + " m"},
+          {"length", format_double(length) + " m"},
+          {"crossing_angle", format_double(crossing_angle_deg) + " deg"},
+          {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
+          {"poisson_ratio", format_double(poisson_ratio)},
+          {"axial_cells", std::to_string(axial_cells)},
+          {"contact_refinements_refine0", std::to_string(contact_refinements)},
+          {"contact_zone_radius", format_double(contact_zone_radius) + " r"},
+          {"fe_degree", std::to_string(fe_degree)},
+          {"overlaps", ov + " (delta_n / r)"},
+          {"friction", "none"},
+          {"kinematics", "small strain, gap along the common normal z (Hertz-type)"},
+          {"loading", "axial plane of each cylinder moves rigidly by delta/2"}};
 }
-std::string crossed_cylinders_summary_json(const CrossedCylindersParameters&,
-                                           const CrossedCylindersResult&) {
-  return {};
+
+CrossedCylindersParameters read_crossed_cylinders_parameters(const std::string& prm_file) {
+  ParameterHandler prm;
+  declare(prm);
+  parse_prm_file(prm, prm_file);
+  auto p = parse(prm);
+  if (const auto msg = p.validate(); !msg.empty()) throw ParameterError(prm_file + ": " + msg);
+  return p;
 }
+
+std::string default_crossed_cylinders_prm() {
+  ParameterHandler prm;
+  declare(prm);
+  std::ostringstream s;
+  prm.print_parameters(s, ParameterHandler::PRM);
+  return s.str();
+}
+
+namespace {
+
+class CrossedCylindersProblem {
+ public:
+  CrossedCylindersProblem(const CrossedCylindersParameters& p, unsigned refinement,
+                          std::string out_dir);
+  CrossedCylindersResult run();
+
+ private:
+  void make_grid();
+  void setup_system();
+  void assemble_system();
+  void find_contact_candidates();
+  void compute_compliance();
+  bool solve(double delta, CrossedCylindersPoint& point);  // active-set LCP
+  void output_results(unsigned step, double delta);
+
+  struct Candidate {
+    types::global_dof_index dof;  // z-DoF of a surface node
+    Point<dim> position;
+    double area;  // tributary area int N_i dA
+    std::vector<std::pair<unsigned, double>> image;  // candidate index, weight
+  };
+
+  CrossedCylindersParameters params_;
+  unsigned refinement_;
+  std::string out_dir_;
+  bool quarter_;
+  double theta_;
+  double multiplicity_;  // 4 for the quarter model, 1 otherwise
+
+  Triangulation<dim> triangulation_;
+  FESystem<dim> fe_;
+  MappingQCache<dim> mapping_;
+  DoFHandler<dim> dof_handler_;
+  AffineConstraints<double> constraints_;  // homogeneous: Dirichlet moves rigidly
+  SparsityPattern sparsity_;
+  SparseMatrix<double> stiffness_;
+  SparseDirectUMFPACK direct_;
+  std::vector<Candidate> candidates_;
+  FullMatrix<double> compliance_;  // G
+  Vector<double> forces_;          // nodal contact forces of the last solve
+  Vector<double> solution_;
+  double min_cell_size_ = 0.0;
+  std::vector<std::pair<double, std::string>> pvd_records_;
+};
+
+CrossedCylindersProblem::CrossedCylindersProblem(const CrossedCylindersParameters& p,
+                                                 unsigned refinement, std::string out_dir)
+    : params_(p),
+      refinement_(refinement),
+      out_dir_(std::move(out_dir)),
+      quarter_(std::abs(p.crossing_angle_deg - 90.0) < 1e-9),
+      theta_(p.crossing_angle_deg * std::numbers::pi / 180.0),
+      multiplicity_(quarter_ ? 4.0 : 1.0),
+      fe_(FE_Q<dim>(p.fe_degree), dim),
+      mapping_(p.fe_degree),
+      dof_handler_(triangulation_) {}
+
+// Cross-section of the lower half of A (quarter disk for theta = 90 deg, half
+// disk otherwise) extruded along the axis, then refined in nested balls around
+// the contact point with radii graded geometrically from the zone radius to
+// 0.05 r: more levels (--refine) make every ring finer, not only the centre.
+void CrossedCylindersProblem::make_grid() {
+  const double r = params_.radius;
+  Triangulation<2> section;
+  if (quarter_)
+    GridGenerator::quarter_hyper_ball(section, Point<2>(), r);
+  else
+    GridGenerator::half_hyper_ball(section, Point<2>(), r);
+  bool flip = false;  // half_hyper_ball must be a >= 0; rotate by pi if not
+  for (const auto& v : section.get_vertices()) flip = flip || v[0] < -1e-12 * r;
+  Triangulation<2> flat;
+  GridGenerator::flatten_triangulation(section, flat);
+  const double half = 0.5 * params_.length;
+  std::vector<double> slices;
+  const unsigned n = params_.axial_cells;
+  for (unsigned i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    slices.push_back(quarter_ ? half * t : half * (2 * t - 1));
+  }
+  GridGenerator::extrude_triangulation(flat, slices, triangulation_);
+  // (a, b, s) -> (x, y, z) = (s, b, r - a): orientation preserving.
+  GridTools::transform(
+      [&](const Point<dim>& p) {
+        const double a = flip ? -p[0] : p[0];
+        const double b = flip ? -p[1] : p[1];
+        return Point<dim>(p[2], b, r - a);
+      },
+      triangulation_);
+  const double tol = 1e-8 * r;
+  const Point<dim> axis_point(0, 0, r);
+  auto set_ids = [&]() {
+    for (const auto& cell : triangulation_.active_cell_iterators())
+      for (const auto& face : cell->face_iterators()) {
+        if (!face->at_boundary()) continue;
+        bool on_circle = true;
+        for (const auto v : face->vertex_indices()) {
+          const Point<dim>& x = face->vertex(v);
+          on_circle = on_circle && std::abs(std::hypot(x[1], x[2] - r) - r) < 1e-6 * r;
+        }
+        const Point<dim> c = face->center();
+        if (std::abs(c[2] - r) < tol)
+          face->set_boundary_id(axial_plane_id);
+        else if (quarter_ && std::abs(c[1]) < tol)
+          face->set_boundary_id(sym_y_id);
+        else if (quarter_ && std::abs(c[0]) < tol)
+          face->set_boundary_id(sym_x_id);
+        else if (std::abs(std::abs(c[0]) - half) < tol)
+          face->set_boundary_id(end_id);
+        else if (on_circle) {
+          face->set_boundary_id(curved_id);
+          face->set_all_manifold_ids(curved_manifold_id);
+        }
+      }
+  };
+  set_ids();
+  triangulation_.set_manifold(curved_manifold_id,
+                              CylindricalManifold<dim>(Tensor<1, dim>({1., 0., 0.}), axis_point));
+  const unsigned levels = params_.contact_refinements + refinement_;
+  const double r_out = params_.contact_zone_radius * r;
+  const double r_in = 0.05 * r;
+  for (unsigned k = 0; k < levels; ++k) {
+    const double radius =
+        levels == 1 ? r_out : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
+    for (const auto& cell : triangulation_.active_cell_iterators())
+      if (cell->center().norm() - 0.5 * cell->diameter() < radius) cell->set_refine_flag();
+    triangulation_.execute_coarsening_and_refinement();
+  }
+  min_cell_size_ = GridTools::minimal_cell_diameter(triangulation_);
+}
+
+void CrossedCylindersProblem::setup_system() {
+  mapping_.initialize(MappingQ<dim>(params_.fe_degree), triangulation_);
+  dof_handler_.distribute_dofs(fe_);
+  constraints_.clear();
+  DoFTools::make_hanging_node_constraints(dof_handler_, constraints_);
+  // Clamped axial plane for the half model (it fixes the rigid modes); the
+  // quarter model fixes them with its symmetry planes, so the plane may slide.
+  const bool sliding = quarter_ && std::getenv("FIBERDEM_FEM_SLIDING") != nullptr;
+  VectorTools::interpolate_boundary_values(
+      mapping_, dof_handler_, axial_plane_id, Functions::ZeroFunction<dim>(dim), constraints_,
+      sliding ? fe_.component_mask(FEValuesExtractors::Scalar(2)) : ComponentMask());
+  if (quarter_) {
+    VectorTools::interpolate_boundary_values(mapping_, dof_handler_, sym_y_id,
+                                             Functions::ZeroFunction<dim>(dim), constraints_,
+                                             fe_.component_mask(FEValuesExtractors::Scalar(1)));
+    VectorTools::interpolate_boundary_values(mapping_, dof_handler_, sym_x_id,
+                                             Functions::ZeroFunction<dim>(dim), constraints_,
+                                             fe_.component_mask(FEValuesExtractors::Scalar(0)));
+  }
+  constraints_.close();
+  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
+  sparsity_.copy_from(dsp);
+  stiffness_.reinit(sparsity_);
+  solution_.reinit(dof_handler_.n_dofs());
+  forces_.reinit(dof_handler_.n_dofs());
+}
+
+// Linear elasticity, K_ij = int (lambda div phi_i div phi_j + 2 mu eps_i : eps_j).
+void CrossedCylindersProblem::assemble_system() {
+  const double e = params_.youngs_modulus, nu = params_.poisson_ratio;
+  const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
+  const QGauss<dim> quad(params_.fe_degree + 1);
+  FEValues<dim> fv(mapping_, fe_, quad, update_gradients | update_JxW_values);
+  const unsigned n = fe_.n_dofs_per_cell();
+  FullMatrix<double> cell_matrix(n, n);
+  std::vector<types::global_dof_index> dofs(n);
+  const FEValuesExtractors::Vector u(0);
+  std::vector<SymmetricTensor<2, dim>> eps(n);
+  std::vector<double> div(n);
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    fv.reinit(cell);
+    cell_matrix = 0;
+    for (unsigned q = 0; q < quad.size(); ++q) {
+      for (unsigned i = 0; i < n; ++i) {
+        eps[i] = fv[u].symmetric_gradient(i, q);
+        div[i] = trace(eps[i]);
+      }
+      for (unsigned i = 0; i < n; ++i)
+        for (unsigned j = 0; j <= i; ++j)
+          cell_matrix(i, j) += (lambda * div[i] * div[j] + 2 * mu * (eps[i] * eps[j])) * fv.JxW(q);
+    }
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = i + 1; j < n; ++j) cell_matrix(i, j) = cell_matrix(j, i);
+    cell->get_dof_indices(dofs);
+    constraints_.distribute_local_to_global(cell_matrix, dofs, stiffness_);
+  }
+  direct_.initialize(stiffness_);
+}
+
+// Candidate nodes: unconstrained z-DoFs of curved faces inside the zone. For
+// each, the tributary area and the interpolation weights of u_z at its image.
+void CrossedCylindersProblem::find_contact_candidates() {
+  const double r = params_.radius;
+  const double zone = params_.contact_zone_radius * r;
+  const QGauss<dim - 1> qf(params_.fe_degree + 1);
+  FEFaceValues<dim> fv(mapping_, fe_, qf, update_values | update_JxW_values);
+  std::map<types::global_dof_index, unsigned> index;
+  const std::vector<Point<dim>> support = [&] {
+    std::map<types::global_dof_index, Point<dim>> m;
+    DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, m);
+    std::vector<Point<dim>> v(dof_handler_.n_dofs());
+    for (const auto& [d, p] : m) v[d] = p;
+    return v;
+  }();
+  std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != curved_id) continue;
+      const Point<dim> c = cell->face(f)->center();
+      if (std::hypot(c[0], c[1]) > zone) continue;
+      cell->get_dof_indices(dofs);
+      fv.reinit(cell, f);
+      for (unsigned i = 0; i < dofs.size(); ++i) {
+        if (fe_.system_to_component_index(i).first != 2) continue;
+        if (!fe_.has_support_on_face(i, f) || constraints_.is_constrained(dofs[i])) continue;
+        const Point<dim>& x = support[dofs[i]];
+        if (std::hypot(x[0], x[1]) > zone) continue;
+        double a = 0.0;
+        for (unsigned q = 0; q < qf.size(); ++q) a += fv.shape_value(i, q) * fv.JxW(q);
+        auto [it, inserted] = index.emplace(dofs[i], static_cast<unsigned>(candidates_.size()));
+        if (inserted) candidates_.push_back({dofs[i], support[dofs[i]], 0.0, {}});
+        candidates_[it->second].area += a;
+      }
+    }
+  // Image points SP on A's surface, nudged towards the axis so the point search
+  // finds them inside the discrete (Q2) surface.
+  const double c2 = std::cos(theta_), s2 = std::sin(theta_);
+  for (auto& cand : candidates_) {
+    const Point<dim>& p = cand.position;
+    const double sx = c2 * p[0] + s2 * p[1], sy = s2 * p[0] - c2 * p[1];
+    const double sz = r - std::sqrt(std::max(r * r - sy * sy, 0.0));
+    Point<dim> img(sx, sy, sz);
+    const Tensor<1, dim> to_axis = Point<dim>(sx, 0, r) - img;
+    // Nudge towards the axis until the point search finds the point inside
+    // the discrete (Q2) surface, which lies up to ~3e-4 r inside the circle on
+    // the coarsest faces; then snap the reference point back onto the curved
+    // face so that only the face's nodes carry weight.
+    std::pair<DoFHandler<dim>::active_cell_iterator, Point<dim>> found{dof_handler_.end(), {}};
+    for (const double nudge : {1e-6, 1e-5, 1e-4, 1e-3}) {
+      try {
+        found = GridTools::find_active_cell_around_point(mapping_, dof_handler_,
+                                                         img + nudge * to_axis, {}, 1e-6);
+      } catch (const std::exception&) {
+        found.first = dof_handler_.end();
+      }
+      if (found.first != dof_handler_.end()) break;
+    }
+    auto [cell, unit] = found;
+    if (cell == dof_handler_.end())
+      throw std::runtime_error("image point (" + format_double(img[0]) + ", " +
+                               format_double(img[1]) + ", " + format_double(img[2]) +
+                               ") not found in the mesh");
+    double best = 1e9;
+    unsigned best_face = 0;
+    for (const auto f : cell->face_indices())
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == curved_id) {
+        const double d = std::abs(unit[f / 2] - (f % 2));
+        if (d < best) best = d, best_face = f;
+      }
+    if (best > 0.5) throw std::runtime_error("image point not next to the curved surface");
+    unit[best_face / 2] = best_face % 2;
+    std::vector<types::global_dof_index> cdofs(fe_.n_dofs_per_cell());
+    cell->get_dof_indices(cdofs);
+    for (unsigned i = 0; i < cdofs.size(); ++i) {
+      if (fe_.system_to_component_index(i).first != 2) continue;
+      const double w = fe_.shape_value(i, unit);
+      if (std::abs(w) < 1e-14) continue;
+      // The image depends on DoFs outside the candidate set only where the
+      // zone boundary is crossed; there u_z is taken as part of the set if it
+      // is a candidate, else through constraints (hanging nodes) or dropped.
+      const auto add = [&](types::global_dof_index d, double weight) {
+        const auto it = index.find(d);
+        if (it != index.end()) cand.image.emplace_back(it->second, weight);
+      };
+      if (constraints_.is_constrained(cdofs[i])) {
+        if (const auto* line = constraints_.get_constraint_entries(cdofs[i]))
+          for (const auto& [d, v] : *line) add(d, w * v);
+      } else {
+        add(cdofs[i], w);
+      }
+    }
+  }
+}
+
+void debug_weights(const std::vector<std::vector<std::pair<unsigned, double>>>& imgs) {
+  double lo = 1e9, hi = -1e9;
+  for (const auto& im : imgs) {
+    double sum = 0;
+    for (const auto& [k, w] : im) sum += w;
+    lo = std::min(lo, sum);
+    hi = std::max(hi, sum);
+  }
+  std::cerr << "image weight sums in [" << lo << ", " << hi << "] over " << imgs.size() << "\n";
+}
+
+// G(:, j) = z-DoFs of the candidates of K^-1 e_j: one back-substitution each.
+void CrossedCylindersProblem::compute_compliance() {
+  const unsigned nc = static_cast<unsigned>(candidates_.size());
+  compliance_.reinit(nc, nc);
+  Vector<double> rhs(dof_handler_.n_dofs());
+  for (unsigned j = 0; j < nc; ++j) {
+    rhs = 0;
+    rhs(candidates_[j].dof) = 1.0;
+    direct_.solve(rhs);
+    for (unsigned i = 0; i < nc; ++i) compliance_(i, j) = rhs(candidates_[i].dof);
+  }
+}
+
+// Primal-dual active set for f >= 0, g = q + M f >= 0, f g = 0 with
+// q_i = h_i - delta (the rigid motion -delta/2 of each body) and M = (I + W) G.
+bool CrossedCylindersProblem::solve(double delta, CrossedCylindersPoint& point) {
+  const unsigned nc = static_cast<unsigned>(candidates_.size());
+  const double r = params_.radius;
+  FullMatrix<double> m(nc, nc);
+  Vector<double> q(nc);
+  const double c2 = std::cos(theta_), s2 = std::sin(theta_);
+  for (unsigned i = 0; i < nc; ++i) {
+    const Point<dim>& p = candidates_[i].position;
+    const double sy = s2 * p[0] - c2 * p[1];
+    q(i) = (r - std::sqrt(r * r - p[1] * p[1])) + (r - std::sqrt(std::max(r * r - sy * sy, 0.0))) -
+           delta;
+    for (unsigned j = 0; j < nc; ++j) m(i, j) = compliance_(i, j);
+    if (std::getenv("FIBERDEM_FEM_RIGID_B") == nullptr)
+      for (const auto& [k, w] : candidates_[i].image)
+        for (unsigned j = 0; j < nc; ++j) m(i, j) += w * compliance_(k, j);
+  }
+  // The continuous operator is symmetric (the image map is an involution and
+  // preserves area); the discrete M is not, only because the nodes are not
+  // mapped onto nodes. Use its symmetric part: PDAS and PGS below need it.
+  for (unsigned i = 0; i < nc; ++i)
+    for (unsigned j = 0; j < i; ++j) m(i, j) = m(j, i) = 0.5 * (m(i, j) + m(j, i));
+  Vector<double> f(nc), g(q);
+  std::vector<bool> active(nc), previous(nc);
+  for (unsigned i = 0; i < nc; ++i) active[i] = q(i) < 0;
+  const double c = 1.0 / (m.frobenius_norm() / nc);  // scale between f and g
+  unsigned it = 0;
+  bool converged = false;
+  for (; it < params_.max_active_set_iterations && !converged; ++it) {
+    std::vector<unsigned> ids;
+    for (unsigned i = 0; i < nc; ++i)
+      if (active[i]) ids.push_back(i);
+    const unsigned na = static_cast<unsigned>(ids.size());
+    f = 0;
+    if (na > 0) {
+      LAPACKFullMatrix<double> a(na, na);
+      Vector<double> b(na);
+      for (unsigned i = 0; i < na; ++i) {
+        b(i) = -q(ids[i]);
+        for (unsigned j = 0; j < na; ++j) a(i, j) = m(ids[i], ids[j]);
+      }
+      a.compute_lu_factorization();
+      a.solve(b);
+      for (unsigned i = 0; i < na; ++i) f(ids[i]) = b(i);
+    }
+    g = q;
+    m.vmult_add(g, f);
+    previous = active;
+    for (unsigned i = 0; i < nc; ++i) active[i] = f(i) - c * g(i) > 0;
+    converged = active == previous;
+  }
+  if (!converged) {
+    // The active set cycles between neighbours of the patch edge: finish with
+    // projected Gauss-Seidel (convergent for symmetric positive definite M).
+    for (unsigned sweep = 0; sweep < 100000 && !converged; ++sweep) {
+      double change = 0, scale = 0;
+      for (unsigned i = 0; i < nc; ++i) {
+        double gi = q(i);
+        for (unsigned j = 0; j < nc; ++j) gi += m(i, j) * f(j);
+        const double fi = std::max(0.0, f(i) - gi / m(i, i));
+        change = std::max(change, std::abs(fi - f(i)));
+        scale = std::max(scale, fi);
+        f(i) = fi;
+      }
+      converged = change <= 1e-12 * scale;
+      ++it;
+    }
+    g = q;
+    m.vmult_add(g, f);
+  }
+  double force = 0, area = 0, ext_m = 0, ext_p = 0, pen = 0;
+  const double mx = std::cos(0.5 * theta_), my = std::sin(0.5 * theta_);
+  for (unsigned i = 0; i < nc; ++i) {
+    force += f(i);
+    pen = std::max(pen, -g(i));
+    if (f(i) > 0) {
+      const Point<dim>& p = candidates_[i].position;
+      area += candidates_[i].area;
+      ext_m = std::max(ext_m, std::abs(mx * p[0] + my * p[1]));
+      ext_p = std::max(ext_p, std::abs(-my * p[0] + mx * p[1]));
+    }
+  }
+  point = {delta, multiplicity_ * force, multiplicity_ * area, ext_m, ext_p, pen, it};
+  forces_ = 0;
+  for (unsigned i = 0; i < nc; ++i) forces_(candidates_[i].dof) = f(i);
+  return converged;
+}
+
+void CrossedCylindersProblem::output_results(unsigned step, double delta) {
+  if (out_dir_.empty() || !params_.write_vtu) return;
+  solution_ = forces_;
+  direct_.solve(solution_);
+  constraints_.distribute(solution_);
+  std::vector<bool> zdofs(dof_handler_.n_dofs(), false);
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    std::vector<types::global_dof_index> d(fe_.n_dofs_per_cell());
+    cell->get_dof_indices(d);
+    for (unsigned i = 0; i < d.size(); ++i)
+      if (fe_.system_to_component_index(i).first == 2) zdofs[d[i]] = true;
+  }
+  for (unsigned i = 0; i < solution_.size(); ++i)
+    if (zdofs[i]) solution_(i) -= 0.5 * delta;
+  DataOut<dim> data_out;
+  data_out.attach_dof_handler(dof_handler_);
+  const std::vector<std::string> names(dim, "displacement");
+  const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
+      dim, DataComponentInterpretation::component_is_part_of_vector);
+  data_out.add_data_vector(solution_, names, DataOut<dim>::type_dof_data, interp);
+  const std::vector<std::string> fnames(dim, "contact_force");
+  data_out.add_data_vector(forces_, fnames, DataOut<dim>::type_dof_data, interp);
+  data_out.build_patches(mapping_, params_.fe_degree);
+  const std::string stem = "crossed_cylinders_" + format_double(params_.crossing_angle_deg) +
+                           "deg_refine" + std::to_string(refinement_);
+  const std::string name = stem + "_" + Utilities::int_to_string(step, 3) + ".vtu";
+  std::ofstream out(out_dir_ + "/" + name);
+  data_out.write_vtu(out);
+  pvd_records_.emplace_back(delta, name);
+  std::ofstream pvd(out_dir_ + "/" + stem + ".pvd");
+  DataOutBase::write_pvd_record(pvd, pvd_records_);
+}
+
+CrossedCylindersResult CrossedCylindersProblem::run() {
+  Timer timer;
+  CrossedCylindersResult res;
+  res.refinement = refinement_;
+  make_grid();
+  setup_system();
+  assemble_system();
+  find_contact_candidates();
+  compute_compliance();
+  if (std::getenv("FIBERDEM_FEM_VERBOSE")) {
+    std::vector<std::vector<std::pair<unsigned, double>>> imgs;
+    for (const auto& c : candidates_) imgs.push_back(c.image);
+    debug_weights(imgs);
+  }
+  res.n_cells = triangulation_.n_active_cells();
+  res.n_dofs = dof_handler_.n_dofs();
+  res.min_cell_size = min_cell_size_;
+  res.mesh = std::string(quarter_ ? "quarter" : "half") + " cylinder below the axis, " +
+             std::to_string(params_.contact_refinements + refinement_) +
+             " graded contact levels, " + std::to_string(candidates_.size()) +
+             " candidate contact nodes, Q" + std::to_string(params_.fe_degree);
+  unsigned step = 0;
+  for (const double ov : params_.overlaps) {
+    CrossedCylindersPoint pt{};
+    const bool ok = solve(ov * params_.radius, pt);
+    res.points.push_back(pt);
+    output_results(step++, ov * params_.radius);
+    if (!ok) {
+      res.message = "active set did not settle at delta/r = " + format_double(ov);
+      res.wall_time_s = timer.wall_time();
+      return res;
+    }
+  }
+  res.success = true;
+  res.message = "active set converged at all overlaps";
+  res.wall_time_s = timer.wall_time();
+  return res;
+}
+
+}  // namespace
+
+CrossedCylindersResult run_crossed_cylinders(const CrossedCylindersParameters& params,
+                                             unsigned refinement, const std::string& out_dir) {
+  if (const auto msg = params.validate(); !msg.empty()) {
+    CrossedCylindersResult r;
+    r.message = msg;
+    return r;
+  }
+  CrossedCylindersProblem problem(params, refinement, out_dir);
+  return problem.run();
+}
+
+CsvTable crossed_cylinders_table(const CrossedCylindersParameters& params,
+                                 const CrossedCylindersResult& result) {
+  CsvTable t;
+  t.comments.push_back("fiberdem-fem crossed-cylinders: two identical elastic cylinders, "
+                       "frictionless, R-symmetric reduction (both bodies deform)");
+  for (const auto& [k, v] : params.as_list()) t.comments.push_back(k + " = " + v);
+  t.comments.push_back("refinement = " + std::to_string(result.refinement));
+  t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
+                       " cells, " + std::to_string(result.n_dofs) + " DoFs, smallest cell " +
+                       format_double(result.min_cell_size) + " m");
+  t.comments.push_back("date = " + utc_timestamp());
+  t.comments.push_back("deal.II = " + dealii_version());
+  t.comments.push_back("hertz_N = (2/3) E/(1-nu^2) sqrt(r) delta^1.5; patch_area_m2 = area with "
+                       "positive nodal force; patch_extent_* = half extents along / across the "
+                       "bisector of the axes");
+  t.header = {"overlap_m",           "force_N",          "hertz_N",
+              "patch_area_m2",       "patch_extent_bisector_m", "patch_extent_cross_m",
+              "max_penetration_m"};
+  for (const auto& p : result.points)
+    t.rows.push_back({p.overlap, p.force,
+                      hertz_crossed_cylinders(params.radius, params.youngs_modulus,
+                                              params.poisson_ratio, p.overlap),
+                      p.patch_area, p.patch_radius_x, p.patch_radius_y, p.max_penetration});
+  return t;
+}
+
+std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& params,
+                                           const CrossedCylindersResult& result) {
+  std::ostringstream s;
+  s << "{\n  \"program\": \"crossed-cylinders\",\n  \"success\": "
+    << (result.success ? "true" : "false") << ",\n  \"message\": \"" << result.message
+    << "\",\n  \"crossing_angle_deg\": " << format_double(params.crossing_angle_deg)
+    << ",\n  \"refinement\": " << result.refinement << ",\n  \"cells\": " << result.n_cells
+    << ",\n  \"dofs\": " << result.n_dofs
+    << ",\n  \"min_cell_size_m\": " << format_double(result.min_cell_size)
+    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s)
+    << ",\n  \"deal_ii\": \"" << dealii_version() << "\",\n  \"points\": [";
+  for (std::size_t i = 0; i < result.points.size(); ++i) {
+    const auto& p = result.points[i];
+    const double h = hertz_crossed_cylinders(params.radius, params.youngs_modulus,
+                                             params.poisson_ratio, p.overlap);
+    s << (i ? "," : "") << "\n    {\"overlap_m\": " << format_double(p.overlap)
+      << ", \"force_N\": " << format_double(p.force) << ", \"hertz_N\": " << format_double(h)
+      << ", \"force_over_hertz\": " << format_double(p.force / h)
+      << ", \"patch_area_m2\": " << format_double(p.patch_area)
+      << ", \"max_penetration_m\": " << format_double(p.max_penetration)
+      << ", \"active_set_iterations\": " << p.iterations << "}";
+  }
+  s << "\n  ]\n}\n";
+  return s.str();
+}
+
 }  // namespace fiberdem::fem

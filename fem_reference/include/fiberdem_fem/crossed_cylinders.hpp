@@ -22,7 +22,7 @@ struct CrossedCylindersParameters {
   double contact_zone_radius = 0.8;     // / radius: zone refined by --refine
   unsigned fe_degree = 2;
   // Overlaps delta_n / r at which F_n is recorded, increasing.
-  std::vector<double> overlaps{0.0025, 0.005, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2};
+  std::vector<double> overlaps{0.001, 0.0025, 0.005, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2};
   // Contact: penalty eps = penalty_factor * E / h_min with augmented-Lagrangian
   // updates until the largest penetration is below penetration_tolerance*delta.
   double penalty_factor = 100.0;

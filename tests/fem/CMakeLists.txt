@@ -1,0 +1,12 @@
+# deal.II reference tests: ONE test binary (each process pays ~0.8 s of
+# deal.II start-up), coarse meshes, all labelled fem.
+add_executable(test_fem test_fem_reference.cpp)
+target_link_libraries(test_fem PRIVATE fiberdem_fem GTest::gtest_main fiberdem_warnings)
+gtest_discover_tests(test_fem PROPERTIES LABELS fem DISCOVERY_TIMEOUT 60)
+
+# Bad .prm files are refused with exit code 2 (fiberdem-fem itself).
+foreach(bad unknown_entry negative_modulus)
+  add_test(NAME fem_cli_refuses_${bad}
+    COMMAND sh -c "$<TARGET_FILE:fiberdem-fem> cantilever --prm ${CMAKE_CURRENT_SOURCE_DIR}/bad_${bad}.prm --out ${CMAKE_CURRENT_BINARY_DIR}/bad; test $? -eq 2")
+  set_tests_properties(fem_cli_refuses_${bad} PROPERTIES LABELS fem)
+endforeach()
