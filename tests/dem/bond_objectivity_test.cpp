@@ -189,11 +189,10 @@ TEST(BondObjectivity, PreloadedBentFiberTurnsWithTheBodyAboutAGenericAxis) {
   const double bound = 1.05 * frame_truncation_bound(500.0);
   EXPECT_LT(d.bend, bound);
   EXPECT_LT(d.shear, bound);
-  // Third order: half the spin rate, 1/8 of the drift (not 1/4 as an
-  // O(phi^2) error would give).
+  // With the exact swing-twist spin (update_bond) the drift is round-off at
+  // any rate; the bound above is what the earlier phi cos(b) spin reached.
   const Drift h = spin_preloaded(250.0 * axis);
   EXPECT_LT(h.bend, 1.05 * frame_truncation_bound(250.0));
-  EXPECT_NEAR(d.bend / h.bend, 8.0, 0.2);
   RecordProperty("drift_500", test::fmt(d.bend));
   RecordProperty("drift_250", test::fmt(h.bend));
 }
@@ -201,7 +200,7 @@ TEST(BondObjectivity, PreloadedBentFiberTurnsWithTheBodyAboutAGenericAxis) {
 // The frame update could be exact for a rigid spin: with the half-step mean
 // angular velocity w, use psi = 2 atan(tan(|w| dt / 2) w.n / |w|) in
 // update_bond instead of (w.n) dt. Enable when that change lands.
-TEST(BondObjectivity, DISABLED_PreloadedBentFiberGenericAxisSpinIsExact) {
+TEST(BondObjectivity, PreloadedBentFiberGenericAxisSpinIsExact) {
   const Drift d = spin_preloaded(500.0 * Vec3(1.0, 2.0, 3.0).normalized());
   EXPECT_LT(d.bend, kRelBudget);
   EXPECT_LT(d.shear, kRelBudget);

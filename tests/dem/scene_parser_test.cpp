@@ -360,7 +360,7 @@ TEST(NearestKey, SuggestsOnlyCloseCandidates) {
 // BUG (reported): fibers[].positions is an allowed key but read_fibers never
 // reads it, so explicit node positions are silently ignored. Enable when the
 // parser fills FiberSpec::positions (or rejects the key).
-TEST(SceneParser, DISABLED_FiberPositionsAreReadOrRejected) {
+TEST(SceneParser, FiberPositionsAreReadOrRejected) {
   const std::string text =
       "[[fibers]]\nnodes = 3\nlength = 0.0124\nradius = 1e-3\n"
       "positions = [[0.001, 0, 0], [0.006, 0.001, 0], [0.011, 0, 0]]\n";

@@ -82,15 +82,16 @@ ContactEngine::ContactEngine(const Scene& scene, const Simulation& sim)
     ws.motion = WallMotion(w);
     walls_.push_back(ws);
   }
-  const std::size_t nw = walls_.size();
-  wall_hist_.assign(elems_.size() * nw, contact::ContactHistory{});
-  wall_active_.assign(elems_.size() * nw, 0);
-  wall_loads_.resize(elems_.size() * nw);
-  wall_force_on_elem_.assign(elems_.size() * nw, Eigen::Vector3d::Zero());
-  wall_fn_.assign(elems_.size() * nw, 0.0);
-  wall_ft_.assign(elems_.size() * nw, 0.0);
-  wall_delta_.assign(elems_.size() * nw, 0.0);
-  wall_type_.assign(elems_.size() * nw, ContactType::wall_end);
+  const std::size_t ns = elems_.size() * walls_.size() * kWallSlots;
+  wall_hist_.assign(ns, contact::ContactHistory{});
+  wall_active_.assign(ns, 0);
+  wall_loads_.resize(ns);
+  wall_force_on_elem_.assign(ns, Eigen::Vector3d::Zero());
+  wall_point_.assign(ns, Eigen::Vector3d::Zero());
+  wall_fn_.assign(ns, 0.0);
+  wall_ft_.assign(ns, 0.0);
+  wall_delta_.assign(ns, 0.0);
+  wall_type_.assign(ns, ContactType::wall_end);
 }
 
 Segment ContactEngine::segment(const Simulation& sim, std::size_t e) const {
@@ -111,6 +112,7 @@ void ContactEngine::update_candidates(const Simulation& sim) {
   const auto x = std::span<const Eigen::Vector3d>(sim.nodes().x);
   if (!force_rebuild_ && list_.builds() > 0 && !list_.needs_rebuild(x)) return;
   force_rebuild_ = false;
+  nopt_.threads = threads_;
   list_.build(x, nelems_, radius_, nopt_);
   // Carry histories over by pair identity: both lists are sorted by (i, j).
   std::vector<PairSlot> next;
@@ -184,14 +186,8 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
     const Elem& el = elems_[e];
     const Segment sa = segment(sim, e);
     for (std::size_t w = 0; w < nw; ++w) {
-      const std::size_t slot = e * nw + w;
+      const std::size_t base = (e * nw + w) * kWallSlots;
       const WallState& ws = walls_[w];
-      auto geom = [&](const Segment& s) -> std::optional<ContactGeometry> {
-        if (ws.spec.kind == Wall::Kind::plane)
-          return contact::plane_contact(s, el.radius, contact::Plane{ws.spec.point, ws.spec.normal}, gopt_);
-        return contact::inner_cylinder_contact(
-            s, el.radius, contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt_);
-      };
       // Cheap exact rejection before the full geometry: a plane is touched
       // only if an end is closer than r; the inside of a cylinder only if an
       // end is farther than R - r from the axis (rho^2 is convex along the
@@ -209,42 +205,61 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
         const double lim = ws.spec.radius - el.radius;
         near = lim <= 0.0 || std::max(r0, r1) > lim * lim;
       }
-      if (!near) {
-        if (wall_active_[slot]) {
-          wall_active_[slot] = 0;
-          wall_hist_[slot] = contact::ContactHistory{};
+      // Contacts of an element with this wall: one for a plane, up to two
+      // (both ends) for the concave cylinder. Sub-slot by end: s <= 0.5 -> 0.
+      auto contacts_of = [&](const Segment& sg) {
+        contact::WallContacts wc;
+        if (ws.spec.kind == Wall::Kind::plane) {
+          if (auto g = contact::plane_contact(sg, el.radius, contact::Plane{ws.spec.point, ws.spec.normal}, gopt_)) {
+            wc.items[0] = *g;
+            wc.count = 1;
+          }
+        } else {
+          wc = contact::inner_cylinder_contacts(
+              sg, el.radius, contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt_);
         }
-        continue;
+        return wc;
+      };
+      std::array<bool, kWallSlots> seen{false, false};
+      if (near) {
+        const contact::WallContacts wc = contacts_of(sa);
+        bool prev_interior = false;
+        if (wc.count > 0 && el.index > 0) {
+          const contact::WallContacts pc = contacts_of(segment(sim, e - 1));
+          for (int q = 0; q < pc.count; ++q)
+            prev_interior = prev_interior || pc.items[static_cast<std::size_t>(q)].type == ContactType::wall_parallel;
+        }
+        for (int q = 0; q < wc.count; ++q) {
+          const ContactGeometry& g = wc.items[static_cast<std::size_t>(q)];
+          if (!contact::owns_joint_wall_contact(g, el.index + 1 < el.count, prev_interior)) continue;
+          const std::size_t k = g.s > 0.5 ? 1 : 0;
+          const std::size_t slot = base + k;
+          seen[k] = true;
+          const Material& m = mats[static_cast<std::size_t>(el.material)];
+          contact::PairParams p;
+          p.normal = copt_.normal;
+          p.tangential = copt_.tangential;
+          p.e_star = contact::wall_effective_modulus(m.youngs, m.poisson, ws.spec.youngs, ws.spec.poisson);
+          p.g_star = contact::shear_effective_modulus(m.youngs, m.poisson, ws.spec.youngs, ws.spec.poisson);
+          p.mu = ws.spec.friction.value_or(copt_.mu_fw);
+          p.beta_c = m.contact_damping;
+          const Eigen::Vector3d v_rel = point_velocity(sim, e, g.s, g.point) - ws.motion.velocity();
+          const auto res = contact::evaluate_contact(g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
+          wall_active_[slot] = 1;
+          wall_loads_[slot].a = contact::distribute(sa, g.s, g.point, res.force_on_a);
+          wall_force_on_elem_[slot] = res.force_on_a;
+          wall_fn_[slot] = res.normal_force;
+          wall_ft_[slot] = res.tangential_force;
+          wall_delta_[slot] = g.delta;
+          wall_type_[slot] = g.type;
+          wall_point_[slot] = g.point;
+        }
       }
-      auto g = geom(sa);
-      bool keep = g.has_value();
-      if (keep) {
-        std::optional<ContactGeometry> prev;
-        if (el.index > 0) prev = geom(segment(sim, e - 1));
-        keep = contact::owns_joint_wall_contact(*g, el.index + 1 < el.count, prev);
+      for (std::size_t k = 0; k < kWallSlots; ++k) {
+        if (seen[k] || !wall_active_[base + k]) continue;
+        wall_active_[base + k] = 0;  // the contact opened: its history goes with it
+        wall_hist_[base + k] = contact::ContactHistory{};
       }
-      if (!keep) {
-        wall_active_[slot] = 0;
-        wall_hist_[slot] = contact::ContactHistory{};
-        continue;
-      }
-      const Material& m = mats[static_cast<std::size_t>(el.material)];
-      contact::PairParams p;
-      p.normal = copt_.normal;
-      p.tangential = copt_.tangential;
-      p.e_star = contact::wall_effective_modulus(m.youngs, m.poisson, ws.spec.youngs, ws.spec.poisson);
-      p.g_star = contact::shear_effective_modulus(m.youngs, m.poisson, ws.spec.youngs, ws.spec.poisson);
-      p.mu = ws.spec.friction.value_or(copt_.mu_fw);
-      p.beta_c = m.contact_damping;
-      const Eigen::Vector3d v_rel = point_velocity(sim, e, g->s, g->point) - ws.motion.velocity();
-      const auto res = contact::evaluate_contact(*g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
-      wall_active_[slot] = 1;
-      wall_loads_[slot].a = contact::distribute(sa, g->s, g->point, res.force_on_a);
-      wall_force_on_elem_[slot] = res.force_on_a;
-      wall_fn_[slot] = res.normal_force;
-      wall_ft_[slot] = res.tangential_force;
-      wall_delta_[slot] = g->delta;
-      wall_type_[slot] = g->type;
     }
   }
 }
@@ -291,8 +306,9 @@ void ContactEngine::compute(Simulation& sim) {
       w.shear_axial = 0.0;
     }
     for (std::size_t e = 0; e < elems_.size(); ++e) {
-      for (std::size_t w = 0; w < nw; ++w) {
-        const std::size_t slot = e * nw + w;
+      for (std::size_t ws_i = 0; ws_i < nw * kWallSlots; ++ws_i) {
+        const std::size_t w = ws_i / kWallSlots;
+        const std::size_t slot = e * nw * kWallSlots + ws_i;
         if (!wall_active_[slot]) continue;
         const auto& l = wall_loads_[slot].a;
         const Elem& el = elems_[e];
@@ -307,7 +323,7 @@ void ContactEngine::compute(Simulation& sim) {
         } else {
           // Radial outward component (normal stress) and drag along -axis.
           const Eigen::Vector3d& ax = ws.spec.normal;
-          const Eigen::Vector3d c = nd.x[el.n0] - ws.spec.point;
+          const Eigen::Vector3d c = wall_point_[slot] - ws.spec.point;
           Eigen::Vector3d radial = c - c.dot(ax) * ax;
           const double rn = radial.norm();
           if (rn > 0.0) radial /= rn;
@@ -417,20 +433,13 @@ std::string ContactEngine::check_health(const Simulation& sim) const {
        << "; likely cause: time step too large for the contact stiffness or a too fast wall";
     return os.str();
   }
-  const std::size_t nw = walls_.size();
   for (std::size_t slot = 0; slot < wall_active_.size(); ++slot) {
     if (!wall_active_[slot]) continue;
-    const std::size_t e = slot / nw;
-    const auto sa = segment(sim, e);
-    const WallState& ws = walls_[slot % nw];
-    std::optional<ContactGeometry> g =
-        ws.spec.kind == Wall::Kind::plane
-            ? contact::plane_contact(sa, elems_[e].radius, contact::Plane{ws.spec.point, ws.spec.normal}, gopt_)
-            : contact::inner_cylinder_contact(sa, elems_[e].radius,
-                                              contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt_);
-    if (g && g->delta > limit * elems_[e].radius) {
+    const std::size_t e = slot / (walls_.size() * kWallSlots);
+    const WallState& ws = walls_[(slot / kWallSlots) % walls_.size()];
+    if (wall_delta_[slot] > limit * elems_[e].radius) {
       std::ostringstream os;
-      os << "wall '" << ws.spec.name << "' overlap " << g->delta / elems_[e].radius
+      os << "wall '" << ws.spec.name << "' overlap " << wall_delta_[slot] / elems_[e].radius
          << " r exceeds contact.max_overlap_ratio = " << limit << " at step " << sim.step_count()
          << ": element " << e << " (fiber " << elems_[e].fiber
          << "); likely cause: wall too fast or time step too large";

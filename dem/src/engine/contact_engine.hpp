@@ -100,7 +100,9 @@ class ContactEngine final : public ContactSystem {
   std::vector<contact::PairParams> ff_params_;  // per material pair (ma * nmat + mb)
   int nmat_ = 1;
   std::vector<WallState> walls_;
-  std::vector<contact::ContactHistory> wall_hist_;   // elems x walls
+  static constexpr std::size_t kWallSlots = 2;  // per (element, wall): one per element end
+  std::vector<contact::ContactHistory> wall_hist_;   // elems x walls x kWallSlots
+  std::vector<Eigen::Vector3d> wall_point_;
   std::vector<std::uint8_t> wall_active_;
   std::vector<Loads> wall_loads_;                    // only .a used
   std::vector<Eigen::Vector3d> wall_force_on_elem_;

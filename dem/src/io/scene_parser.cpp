@@ -96,7 +96,7 @@ Scene parse_scene(const std::string& text, const std::string& source_name,
   scene.source = source_name;
   TableReader top(root, "", source_name);
   top.allow({"simulation", "stop", "output", "materials", "fibers", "fixed", "loads", "contact",
-             "walls", "container", "piston", "packing", "title", "description"});
+             "walls", "packing", "title", "description"});
   top.reject_unknown();
   io::read_simulation(top, scene);
   io::read_materials(top, scene);

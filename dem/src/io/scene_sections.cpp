@@ -48,7 +48,8 @@ int material_index(const TableReader& r, const Scene& scene) {
 
 void check_fiber_node(const TableReader& r, const Scene& scene, int fiber, int node) {
   r.require(fiber >= 0 && static_cast<std::size_t>(fiber) < scene.fibers.size(), "fiber",
-            "must index a fiber (0.." + std::to_string(scene.fibers.size()) + "-1)");
+            scene.fibers.empty() ? std::string("must index a fiber, but the scene has none")
+                                 : "must index a fiber (0.." + std::to_string(scene.fibers.size() - 1) + ")");
   const int n = scene.fibers[static_cast<std::size_t>(fiber)].nodes;
   r.require(node >= -n && node < n, "node",
             "must index a node of the fiber (0.." + std::to_string(n - 1) + ", or -1 for the last)");
@@ -76,7 +77,9 @@ void read_simulation(const TableReader& top, Scene& s) {
     s.node_inertia = inertia == "rod" ? NodeInertia::rod : NodeInertia::sphere;
     s.threads = r.integer("threads", 1);
     r.require(s.threads >= 1, "threads", "must be >= 1");
-    s.seed = static_cast<std::uint64_t>(r.integer("seed", 1));
+    const int seed = r.integer("seed", 1);
+    r.require(seed >= 0, "seed", "must be >= 0");
+    s.seed = static_cast<std::uint64_t>(seed);
   }
   if (const toml::table* t = top.table("stop")) {
     TableReader r(*t, "stop", top.file());
@@ -87,6 +90,7 @@ void read_simulation(const TableReader& top, Scene& s) {
     s.stop.max_force_below = r.number("max_force_below", 0.0);
     r.require(s.stop.max_force_below >= 0.0, "max_force_below", "must be >= 0 (N)");
     s.stop.min_time = r.number("min_time", 0.0);
+    r.require(s.stop.min_time >= 0.0, "min_time", "must be >= 0 (s)");
     s.stop.check_interval = r.integer("check_interval", 1000);
     r.require(s.stop.check_interval >= 1, "check_interval", "must be >= 1 (steps)");
   }
@@ -140,7 +144,7 @@ void read_materials(const TableReader& top, Scene& s) {
 
 void read_fibers(const TableReader& top, Scene& s) {
   for_each_table(top, "fibers", [&](TableReader& r, std::size_t) {
-    r.allow({"material", "start", "direction", "length", "radius", "nodes", "positions"});
+    r.allow({"material", "start", "direction", "length", "radius", "nodes"});
     r.reject_unknown();
     FiberSpec f;
     f.material = material_index(r, s);

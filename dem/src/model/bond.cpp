@@ -56,7 +56,18 @@ BondLoad update_bond(const BondParams& p, const BondKinematics& k, BondState& s,
   const Vec3 half = 0.5 * d;
 
   // Frame update of the incremental quantities.
-  const double spin = 0.5 * (k.wi + k.wj).dot(n) * dt;
+  // Spin of the frame about the new axis: for a rigid rotation by
+  // phi = |w| dt about w (w the mean angular velocity, c = cos(w, n)) the
+  // exact turn is 2 atan(tan(phi/2) c); to 5th order phi c (1 + phi^2 (1 - c^2)/12).
+  const Vec3 wm = 0.5 * (k.wi + k.wj);
+  const double wn = wm.norm();
+  double spin = 0.0;
+  if (wn > 0.0) {
+    const double phi = wn * dt;
+    const double c = wm.dot(n) / wn;
+    spin = std::abs(phi) < 1e-2 ? phi * c * (1.0 + phi * phi * (1.0 - c * c) / 12.0)
+                                : 2.0 * std::atan(std::tan(0.5 * phi) * c);
+  }
   double cs, sn;
   if (std::abs(spin) < 1e-2) {
     // Taylor to 5th order: error below spin^6/720 ~ 1e-15 relative.

@@ -81,14 +81,14 @@ template <class T>
 NormalForce<T> hemisphere_cylinder(T r, T e_star, T delta, double alpha) {
   using std::pow;
   using std::sqrt;
-  return detail::power15(sqrt(T(8) * r / T(27)) * T(std::pow(alpha, -1.5)) * e_star, delta);
+  return detail::power15(sqrt(T(8) * r / T(27)) * T(1.0 / (alpha * std::sqrt(alpha))) * e_star, delta);
 }
 
 // Eq. 19: F_n^min, crossed (perpendicular) cylinders.
 template <class T>
 NormalForce<T> crossed_cylinders(T r, T e_star, T delta, T kappa, double alpha) {
   using std::sqrt;
-  return detail::power15(T(2) / T(3) * kappa * sqrt(r) * T(std::pow(alpha, -1.5)) * e_star, delta);
+  return detail::power15(T(2) / T(3) * kappa * sqrt(r) * T(1.0 / (alpha * std::sqrt(alpha))) * e_star, delta);
 }
 
 // Eqs. 18 / 20: parallel cylinders over contact length L_c, b = sqrt(2 r delta),
