@@ -50,6 +50,7 @@ TEST(EngineDeterminism, DensePourIsBitwiseIdenticalOnOneAndTwoThreads) {
   ASSERT_GT(one.candidates, 2048u) << "scene too sparse to exercise the parallel pair loop";
   ASSERT_GT(one.contacts, 100) << "scene has too few fiber-fiber contacts to mean anything";
   std::printf("candidates %zu, fiber-fiber contacts %d\n", one.candidates, one.contacts);
+  for (const auto& x : one.nodes.x) ASSERT_TRUE(x.allFinite()) << "the pour blew up";
   EXPECT_EQ(one.contacts, two.contacts);
   EXPECT_TRUE(same_bytes(one.nodes.x, two.nodes.x)) << "positions differ";
   EXPECT_TRUE(same_bytes(one.nodes.v, two.nodes.v)) << "velocities differ";

@@ -1,1 +1,147 @@
+// Walls: a piston program (load-unload cycles from a scene file) reaches its
+// positions, until_force ends a segment at the first step the force passes
+// the limit, and a bed at rest puts its weight on the walls.
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/contact_engine.hpp"
+#include "engine_scenes.hpp"
+#include "fiberdem/io/scene_io.hpp"
+
+namespace fiberdem {
+namespace {
+
+ContactEngine& engine(Simulation& s) { return *dynamic_cast<ContactEngine*>(s.contacts()); }
+
+TEST(WallMotionProgram, CyclesReachTheirLowerAndUpperPositions) {
+  const Scene scene = parse_scene(R"(
+[simulation]
+dt = 1e-5
+duration = 2.0
+[[materials]]
+name = "m"
+[[fibers]]
+material = "m"
+start = [-0.005, 0, 0.002]
+direction = [1, 0, 0]
+length = 0.01
+nodes = 2
+[[walls]]
+name = "piston"
+type = "plane"
+point = [0, 0, 0.05]
+normal = [0, 0, -1]
+[walls.cycles]
+count = 2
+speed = 0.1
+lower = 0.02
+upper = 0.04
+)", "cycles.toml");
+  Simulation sim(scene);
+  auto& ce = engine(sim);
+  ce.place_walls(sim);
+  std::vector<double> switch_positions;
+  std::size_t seg = 0;
+  const auto hook = [&](const Simulation&) {
+    const auto& w = ce.walls()[0];
+    if (w.motion.segment() != seg) {
+      seg = w.motion.segment();
+      switch_positions.push_back(w.spec.point.z());
+    }
+    return true;
+  };
+  const RunSummary s = sim.run(hook);
+  EXPECT_EQ(s.termination, "motion_done");
+  ASSERT_EQ(switch_positions.size(), 4u);
+  // A segment ends on the first step that passes its target: at most one
+  // step of travel (v dt = 1e-6 m) beyond it.
+  constexpr double one_step = 0.1 * 1e-5 * (1.0 + 1e-9);
+  const double targets[] = {0.02, 0.04, 0.02, 0.04};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double overshoot = (k % 2 == 0) ? targets[k] - switch_positions[k] : switch_positions[k] - targets[k];
+    EXPECT_GE(overshoot, -1e-12) << "segment " << k << " ended before its target";
+    EXPECT_LE(overshoot, one_step) << "segment " << k;
+  }
+  // 0.03 + 3 x 0.02 m at 0.1 m/s.
+  // The run notices the end of the program at the next stop check.
+  EXPECT_GE(s.simulated_time, 0.9 - 2e-5);
+  EXPECT_LE(s.simulated_time, 0.9 + scene.stop.check_interval * scene.dt + 2e-5);
+}
+
+TEST(WallMotionProgram, UntilForceEndsTheSegmentAtTheFirstStepPastTheLimit) {
+  // One element lying on the bottom, squeezed by a piston (gravity off).
+  Scene s;
+  s.materials.push_back(Material{});
+  s.materials[0].contact_damping = 0.2;
+  FiberSpec f;
+  f.length = 0.01;
+  f.nodes = 2;
+  f.start = Eigen::Vector3d(-0.005, 0.0, f.radius);
+  s.fibers = {f};
+  Wall bottom;
+  bottom.name = "bottom";
+  Wall piston;
+  piston.name = "piston";
+  piston.point = Eigen::Vector3d(0.0, 0.0, 2.0 * f.radius + 1e-4);
+  piston.normal = -Eigen::Vector3d::UnitZ();
+  constexpr double limit = 0.5;  // N
+  piston.motion = {MotionSegment{-0.01, 0.0, {}, limit}, MotionSegment{0.0, 0.005, {}, {}}};
+  s.walls = {bottom, piston};
+  s.dt = 2e-6;
+  s.duration = 0.1;
+  Simulation sim(s);
+  auto& ce = engine(sim);
+  double last_force = 0.0, switch_force = -1.0, force_before = -1.0, z_stop = 0.0;
+  bool held_still = true;
+  const auto hook = [&](const Simulation&) {
+    const auto& w = ce.walls()[1];
+    if (w.motion.segment() == 1 && switch_force < 0.0) {
+      // advance() saw last step's force; this step's force is w.normal_force.
+      switch_force = last_force;
+      z_stop = w.spec.point.z();
+    } else if (switch_force >= 0.0 && w.spec.point.z() != z_stop) {
+      held_still = false;
+    }
+    if (switch_force < 0.0) force_before = last_force;
+    last_force = w.normal_force;
+    return true;
+  };
+  const RunSummary r = sim.run(hook);
+  EXPECT_EQ(r.termination, "motion_done");
+  EXPECT_GE(switch_force, limit);
+  EXPECT_LT(force_before, limit) << "the segment should have ended one step earlier";
+  EXPECT_TRUE(held_still) << "the piston moved during the hold";
+}
+
+// DISABLED: engine finding (see the report of the engine helper). This bed
+// never comes to rest: with g = 50 m/s^2 and global damping 40 1/s, fiber 3's
+// end node 12 keeps bouncing on the bottom at ~0.5 m/s (period ~180 steps,
+// 2.8 ms) at step 50000, KE ~1e-6 J, so the walls carry only 72 % of the
+// weight. Something injects energy at the bottom contact of an element that
+// is interlaced with another fiber; suspect the wall_parallel <-> wall_end
+// switch (mean overlap at the middle vs the deeper end). Enable when fixed.
+TEST(WallForces, DISABLED_BedAtRestPutsItsWeightOnBottomAndCylinder) {
+  Scene scene = test::pour_scene(40, 3, -50.0);
+  scene.global_damping = 40.0;  // settle quickly; vanishes at rest
+  scene.duration = 40000 * scene.dt;
+  scene.stop.kinetic_energy_below = 1e-12;
+  scene.stop.min_time = 5000 * scene.dt;
+  scene.stop.check_interval = 500;
+  Simulation sim(scene);
+  const RunSummary run = sim.run();
+  ASSERT_NE(run.status, RunStatus::failure) << run.message;
+  double mass = 0.0;
+  for (double m : sim.nodes().mass) mass += m;
+  const double weight = mass * scene.gravity.z();  // N, negative (downwards)
+  double fz = 0.0;
+  for (const auto& w : engine(sim).walls()) fz += w.force.z();
+  // 1 %: the residual is inertia and damping of a bed not perfectly at rest.
+  constexpr double balance_tolerance = 0.01;
+  EXPECT_NEAR(fz, weight, balance_tolerance * std::abs(weight))
+      << "kinetic energy " << sim.energies().kinetic() << " J at step " << sim.step_count();
+  EXPECT_GT(engine(sim).walls()[1].contacts, 0) << "no fiber leans on the cylinder";
+}
+
+}  // namespace
+}  // namespace fiberdem
