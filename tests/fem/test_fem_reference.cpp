@@ -13,9 +13,9 @@ namespace fiberdem::fem {
 namespace {
 
 // Coarse cantilever: 20-cell disk x 8 axial Q2 cells. Measured errors of this
-// mesh (docs/verification.md, FEM reference): -1.3 % at small load, -1.1 % at
-// alpha = 5; the 3D continuum adds +0.1 % of shear and Poisson effects at
-// aspect ratio 25. 2.5 % bounds the coarse-mesh error with margin and still
+// mesh in y0/L (docs/verification.md, FEM reference): -1.28 % at alpha = 0.01,
+// -1.53 % at alpha = 5 (shortening -2.3 % and -3.1 %); the 3D continuum adds
+// about +0.1 % of shear deflection, 3 E I / (k G A L^2), at aspect ratio 25. 2.5 % bounds the coarse-mesh error with margin and still
 // fails for a clamp or load-scaling bug (which shows up as 5-30 %).
 constexpr double kCoarseCantileverTolerance = 0.025;
 
@@ -34,8 +34,9 @@ TEST(FemCantilever, SmallLoadMatchesLinearBeamTheory) {
   ASSERT_EQ(r.points.size(), 1u);
   const double linear = 0.01 / 3.0;  // y0/L = alpha/3 for F L^3 / (3 E I)
   EXPECT_NEAR(r.points[0].y0_over_L / linear, 1.0, kCoarseCantileverTolerance);
-  // Shortening is second order in the load: (alpha/3)^2 * 3/5... tiny.
-  EXPECT_LT(r.points[0].shortening_over_L, 1e-4);
+  // Shortening is second order: (1/2) int theta^2 ds = alpha^2 / 15 for small
+  // alpha (theta = alpha (s - s^2/2)); 5 % covers the coarse mesh's -2.3 %.
+  EXPECT_NEAR(r.points[0].shortening_over_L / (0.01 * 0.01 / 15.0), 1.0, 0.05);
 }
 
 TEST(FemCantilever, Alpha5MatchesElastica) {
