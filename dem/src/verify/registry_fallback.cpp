@@ -4,5 +4,4 @@
 
 namespace fiberdem::verify {
 std::vector<Case> fem_cases() { return {}; }
-std::vector<Case> contact_cases() { return {}; }
 }  // namespace fiberdem::verify
