@@ -111,6 +111,8 @@ void declare(ParameterHandler& prm) {
   prm.enter_subsection("Contact");
   prm.declare_entry("Maximum active-set iterations", std::to_string(d.max_active_set_iterations),
                     Patterns::Integer(), "Primal-dual active-set iterations per overlap");
+  prm.declare_entry("Rigid partner", d.rigid_partner ? "true" : "false", Patterns::Bool(),
+                    "Verification mode: B rigid (Hertz with E/(1-nu^2) applies)");
   prm.leave_subsection();
   prm.enter_subsection("Output");
   prm.declare_entry("Write VTU", d.write_vtu ? "true" : "false", Patterns::Bool(),
@@ -140,6 +142,7 @@ CrossedCylindersParameters parse(ParameterHandler& prm) {
   prm.leave_subsection();
   prm.enter_subsection("Contact");
   p.max_active_set_iterations = get_unsigned(prm, "Contact", "Maximum active-set iterations");
+  p.rigid_partner = prm.get_bool("Rigid partner");
   prm.leave_subsection();
   prm.enter_subsection("Output");
   p.write_vtu = prm.get_bool("Write VTU");
@@ -194,6 +197,7 @@ ParameterList CrossedCylindersParameters::as_list() const {
           {"fe_degree", std::to_string(fe_degree)},
           {"overlaps", ov + " (delta_n / r)"},
           {"friction", "none"},
+          {"rigid_partner", rigid_partner ? "true (verification mode)" : "false"},
           {"kinematics", "small strain, gap along the common normal z (Hertz-type)"},
           {"loading", "axial plane of each cylinder moves rigidly by delta/2"}};
 }
@@ -352,12 +356,11 @@ void CrossedCylindersProblem::setup_system() {
   dof_handler_.distribute_dofs(fe_);
   constraints_.clear();
   DoFTools::make_hanging_node_constraints(dof_handler_, constraints_);
-  // Clamped axial plane for the half model (it fixes the rigid modes); the
-  // quarter model fixes them with its symmetry planes, so the plane may slide.
-  const bool sliding = quarter_ && std::getenv("FIBERDEM_FEM_SLIDING") != nullptr;
-  VectorTools::interpolate_boundary_values(
-      mapping_, dof_handler_, axial_plane_id, Functions::ZeroFunction<dim>(dim), constraints_,
-      sliding ? fe_.component_mask(FEValuesExtractors::Scalar(2)) : ComponentMask());
+  // The axial plane moves rigidly (all components): it also fixes the rigid
+  // modes of the half model. (A sliding plane changes F by < 1 % for
+  // delta/r <= 0.01 and by -10 % at 0.2 on the 90 deg refine-0 mesh.)
+  VectorTools::interpolate_boundary_values(mapping_, dof_handler_, axial_plane_id,
+                                           Functions::ZeroFunction<dim>(dim), constraints_);
   if (quarter_) {
     VectorTools::interpolate_boundary_values(mapping_, dof_handler_, sym_y_id,
                                              Functions::ZeroFunction<dim>(dim), constraints_,
@@ -540,7 +543,7 @@ bool CrossedCylindersProblem::solve(double delta, CrossedCylindersPoint& point) 
     q(i) = (r - std::sqrt(r * r - p[1] * p[1])) + (r - std::sqrt(std::max(r * r - sy * sy, 0.0))) -
            delta;
     for (unsigned j = 0; j < nc; ++j) m(i, j) = compliance_(i, j);
-    if (std::getenv("FIBERDEM_FEM_RIGID_B") == nullptr)
+    if (!params_.rigid_partner)
       for (const auto& [k, w] : candidates_[i].image)
         for (unsigned j = 0; j < nc; ++j) m(i, j) += w * compliance_(k, j);
   }

@@ -23,11 +23,11 @@ struct CrossedCylindersParameters {
   unsigned fe_degree = 2;
   // Overlaps delta_n / r at which F_n is recorded, increasing.
   std::vector<double> overlaps{0.001, 0.0025, 0.005, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2};
-  // Contact: penalty eps = penalty_factor * E / h_min with augmented-Lagrangian
-  // updates until the largest penetration is below penetration_tolerance*delta.
-  double penalty_factor = 100.0;
-  double penetration_tolerance = 1e-3;
+  // Contact: Signorini at the candidate nodes, primal-dual active set, then
+  // projected Gauss-Seidel if the set cycles.
   unsigned max_active_set_iterations = 40;
+  bool rigid_partner = false;  // verification: B rigid, W = 0
+
   bool write_vtu = true;
 
   std::string validate() const;
