@@ -3,11 +3,14 @@
 // the limit, and a bed at rest puts its weight on the walls.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "engine/contact_engine.hpp"
 #include "engine_scenes.hpp"
 #include "fiberdem/io/scene_io.hpp"
+#include "fiberdem/runner.hpp"
 
 namespace fiberdem {
 namespace {
@@ -141,6 +144,63 @@ TEST(WallForces, DISABLED_BedAtRestPutsItsWeightOnBottomAndCylinder) {
   EXPECT_NEAR(fz, weight, balance_tolerance * std::abs(weight))
       << "kinetic energy " << sim.energies().kinetic() << " J at step " << sim.step_count();
   EXPECT_GT(engine(sim).walls()[1].contacts, 0) << "no fiber leans on the cylinder";
+}
+
+TEST(WallForces, RadialLoadGivesSigmaRrAndTheWallsBalanceLoadPlusWeight) {
+  // One vertical element standing on the bottom, pressed against the
+  // container wall by a radial dead load 2F (F per node). At rest: the
+  // cylinder carries 2F radially, bottom + cylinder drag the weight, and
+  // sigma_rr = 2F / (2 pi R h) with h = the fiber top (no piston).
+  Scene s;
+  s.source = "radial_load";
+  s.materials.push_back(Material{});
+  s.materials[0].contact_damping = 0.3;
+  s.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  s.global_damping = 50.0;
+  constexpr double big_r = 0.04, force = 0.05;
+  FiberSpec f;
+  f.length = 0.02;
+  f.nodes = 2;
+  f.start = Eigen::Vector3d(big_r - f.radius, 0.0, 0.0);
+  f.direction = Eigen::Vector3d::UnitZ();
+  s.fibers = {f};
+  s.loads = {NodeLoad{0, 0, Eigen::Vector3d(force, 0, 0), Eigen::Vector3d::Zero(), 0.02},
+             NodeLoad{0, 1, Eigen::Vector3d(force, 0, 0), Eigen::Vector3d::Zero(), 0.02}};
+  Wall bottom;
+  bottom.name = "bottom";
+  Wall cyl;
+  cyl.name = "container";
+  cyl.kind = Wall::Kind::cylinder;
+  cyl.radius = big_r;
+  s.walls = {bottom, cyl};
+  Simulation probe(s);
+  s.dt = 0.5 * probe.critical_time_step();
+  s.duration = 0.3;
+  Simulation sim(s);
+  const RunSummary r = sim.run();
+  ASSERT_EQ(r.status, RunStatus::success) << r.message;
+  const auto& walls = engine(sim).walls();
+  double mass = 0.0;
+  for (double m : sim.nodes().mass) mass += m;
+  // 1 %: the state is at rest to far better than that after 0.3 s at 50 1/s.
+  constexpr double tol = 0.01;
+  EXPECT_NEAR(walls[1].normal_force, 2.0 * force, tol * 2.0 * force);
+  // The bottom / cylinder split of the weight is statically indeterminate
+  // (wall friction holds part of it: ~9 % here); only the sum is fixed.
+  EXPECT_NEAR(walls[0].normal_force + walls[1].shear_axial, mass * 9.81, tol * mass * 9.81);
+  const Eigen::Vector3d total = walls[0].force + walls[1].force;
+  EXPECT_NEAR(total.x(), 2.0 * force, tol * 2.0 * force);
+  EXPECT_NEAR(total.z(), -mass * 9.81, tol * mass * 9.81);
+  const auto cols = timeseries_columns(sim);
+  const auto vals = timeseries_values(sim);
+  const auto at = [&](const std::string& c) {
+    const auto it = std::find(cols.begin(), cols.end(), c);
+    return it == cols.end() ? std::nan("") : vals[static_cast<std::size_t>(it - cols.begin())];
+  };
+  const double h = sim.nodes().x[1].z() + f.radius;  // top of the fiber above the bottom
+  EXPECT_NEAR(at("wetted_height_m"), h, 1e-12);
+  const double sigma = 2.0 * force / (2.0 * std::numbers::pi * big_r * h);
+  EXPECT_NEAR(at("wall_sigma_rr_Pa"), sigma, tol * sigma);
 }
 
 }  // namespace
