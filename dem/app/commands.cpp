@@ -170,9 +170,17 @@ int cmd_verify(const std::vector<std::string>& names, const std::string& json,
   // Plot of the cantilever case (paper Fig. 2b) when its CSV exists.
   const fs::path csv = fs::path(out) / "cantilever.csv";
   if (fs::exists(csv) && fs::exists(FIBERDEM_PYTHON)) {
-    const std::string cmd = std::string(FIBERDEM_PYTHON) + " " + FIBERDEM_SOURCE_DIR +
-                            "/scripts/plot_cantilever.py " + csv.string() + " " +
-                            (fs::path(out) / "cantilever.png").string();
+    std::string cmd = std::string(FIBERDEM_PYTHON) + " " + FIBERDEM_SOURCE_DIR +
+                      "/scripts/plot_cantilever.py " + csv.string() + " " +
+                      (fs::path(out) / "cantilever.png").string();
+    // Overlay the finest shipped FEM curve (issue "FEM reference").
+    for (int k = 9; k >= 0; --k) {
+      const fs::path fem = ctx.data_dir / "reference" / "fem" / ("cantilever_refine" + std::to_string(k) + ".csv");
+      if (fs::exists(fem)) {
+        cmd += " " + fem.string();
+        break;
+      }
+    }
     if (std::system(cmd.c_str()) == 0)
       std::printf("plot: %s\n", (fs::path(out) / "cantilever.png").string().c_str());
   }

@@ -83,7 +83,10 @@ WallContacts inner_cylinder_contacts(const Segment& a, double ra, const InnerCyl
     const Vector3d mid = a.p0 + 0.5 * d;
     const Vector3d wm = radial(mid);
     const double rho = wm.norm();
-    out.items[0] = finish(ContactType::wall_parallel, rho + ra - c.radius, inward(wm, rho), mid,
+    // Overlap: the mean of the two end overlaps. rho is convex along the
+    // element, so the overlap at the middle can be negative while both ends
+    // penetrate (a chord of the concave wall); the mean is always > 0 here.
+    out.items[0] = finish(ContactType::wall_parallel, 0.5 * (delta0 + delta1), inward(wm, rho), mid,
                           ra, 0.5, phi, length);
     out.count = 1;
     return out;

@@ -4,6 +4,7 @@
 // reached; velocity 0 is a hold). The piston of the compression study is a
 // wall with such a program (load-unload cycles expand into segments).
 #include <cmath>
+#include <limits>
 #include <cstddef>
 
 #include "fiberdem/model/scene.hpp"
@@ -19,6 +20,7 @@ class WallMotion {
   bool finished() const { return !program_.empty() && seg_ >= program_.size(); }
   bool has_program() const { return !program_.empty(); }
   std::size_t segment() const { return seg_; }
+  double start_position() const { return start_; }  // NaN until resolve_start
   double segment_time() const { return seg_time_; }
   // Velocity vector during the coming step.
   Eigen::Vector3d velocity() const { return active() ? Eigen::Vector3d(program_[seg_].velocity * axis_) : Eigen::Vector3d::Zero(); }
@@ -30,6 +32,7 @@ class WallMotion {
   void restore(std::size_t seg, double seg_time) { seg_ = seg; seg_time_ = seg_time; }
   // Replace "return to start" targets (infinite positions) by `start`.
   void resolve_start(double start) {
+    start_ = start;
     for (auto& s : program_)
       if (s.until_position && !std::isfinite(*s.until_position)) s.until_position = start;
   }
@@ -38,6 +41,7 @@ class WallMotion {
   std::vector<MotionSegment> program_;
   Eigen::Vector3d axis_ = Eigen::Vector3d::UnitZ();
   std::size_t seg_ = 0;
+  double start_ = std::numeric_limits<double>::quiet_NaN();
   double seg_time_ = 0.0;
 };
 

@@ -1,5 +1,6 @@
 #include "fiberdem/io/checkpoint.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -115,6 +116,7 @@ void save_checkpoint(const Simulation& sim, const std::filesystem::path& file) {
       o.pod<std::uint64_t>(w.motion.segment());
       o.pod<double>(w.motion.segment_time());
       o.pod<double>(w.normal_force);
+      o.pod<double>(w.motion.start_position());
     }
     auto& hist = const_cast<ContactEngine*>(ce)->wall_histories();
     o.pod<std::uint64_t>(hist.size());
@@ -190,7 +192,7 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
   struct WallSnap {
     Vec3 point;
     std::uint64_t seg;
-    double seg_time, fn;
+    double seg_time, fn, start;
   };
   std::vector<WallSnap> walls(nw);
   std::vector<contact::ContactHistory> wall_hist;
@@ -200,6 +202,7 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
       ws.seg = r.pod<std::uint64_t>();
       ws.seg_time = r.pod<double>();
       ws.fn = r.pod<double>();
+      ws.start = r.pod<double>();
     }
     const auto nh = r.pod<std::uint64_t>();
     wall_hist.resize(nh);
@@ -237,6 +240,7 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
         ce->walls()[i].spec.point = walls[i].point;
         ce->walls()[i].motion.restore(walls[i].seg, walls[i].seg_time);
         ce->walls()[i].normal_force = walls[i].fn;
+        if (std::isfinite(walls[i].start)) ce->walls()[i].motion.resolve_start(walls[i].start);
       }
       ce->wall_histories() = std::move(wall_hist);
     }

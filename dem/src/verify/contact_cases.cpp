@@ -8,6 +8,8 @@
 // impulse ratio (oblique impacts).
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 
@@ -414,7 +416,7 @@ double impulse_ratio(double psi_deg, double mu, contact::TangentialModel model) 
   return std::abs(dv.x()) / std::abs(dv.z());
 }
 
-std::vector<Row> oblique_impact(const Context&) {
+std::vector<Row> oblique_impact(const Context& ctx) {
   std::vector<Row> rows;
   const std::string name = "oblique_impact";
   constexpr double mu = 0.5;
@@ -430,6 +432,16 @@ std::vector<Row> oblique_impact(const Context&) {
                                 impulse_ratio(psi, mu, contact::TangentialModel::mindlin), mu, 0.02));
   // Near-normal incidence: the contact sticks, the ratio stays below mu.
   const double low = impulse_ratio(20.0, mu, contact::TangentialModel::mindlin);
+  // The sweep over incidence angles for plots (tangential / normal impulse).
+  if (!ctx.out_dir.empty()) {
+    std::filesystem::create_directories(ctx.out_dir);
+    std::ofstream csv(ctx.out_dir / "oblique_impact.csv");
+    csv << "psi_deg,tan_psi,ratio_coulomb,ratio_mindlin,mu\n";
+    for (int psi = 5; psi <= 85; psi += 5)
+      csv << psi << "," << std::tan(psi * pi / 180.0) << ","
+          << impulse_ratio(psi, mu, contact::TangentialModel::coulomb) << ","
+          << impulse_ratio(psi, mu, contact::TangentialModel::mindlin) << "," << mu << "\n";
+  }
   rows.push_back(Row{name, "Mindlin psi=20 J_t/J_n, pass = below mu (sticks)", low, mu, 0.0, false,
                      std::isfinite(low) && low < mu});
   return rows;

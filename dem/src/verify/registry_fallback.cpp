@@ -3,5 +3,4 @@
 #include "fiberdem/verify.hpp"
 
 namespace fiberdem::verify {
-std::vector<Case> fem_cases() { return {}; }
 }  // namespace fiberdem::verify
