@@ -52,14 +52,14 @@ TEST(BlowUp, UnstableStepFailsWithDiagnosticNamingTheStep) {
   fs::remove_all(dir);
 }
 
-// DISABLED: engine bug (see the engine helper's report). run_scene saves the
+// Was an engine bug (fixed: the runner checkpoints only healthy states and at step 0). run_scene saved the
 // periodic checkpoint from the step hook, but Simulation::run checks health
 // only every stop.check_interval (1000) steps, so the checkpoint of step 950
 // already holds NaN when the failure is detected at step 1000. Fix: in
 // Simulation::run, also run blow_up_diagnostic() on steps where the
 // checkpoint interval falls (before the hook), or expose it and let the
 // runner refuse to save an unhealthy state.
-TEST(BlowUp, DISABLED_KeepsLastGoodCheckpoint) {
+TEST(BlowUp, KeepsLastGoodCheckpoint) {
   const fs::path dir = fs::temp_directory_path() / ("fiberdem_engine_blowup2_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   RunOptions opt;

@@ -124,7 +124,7 @@ TEST(WallMotionProgram, UntilForceEndsTheSegmentAtTheFirstStepPastTheLimit) {
 // weight. Something injects energy at the bottom contact of an element that
 // is interlaced with another fiber; suspect the wall_parallel <-> wall_end
 // switch (mean overlap at the middle vs the deeper end). Enable when fixed.
-TEST(WallForces, DISABLED_BedAtRestPutsItsWeightOnBottomAndCylinder) {
+TEST(WallForces, BedAtRestPutsItsWeightOnBottomAndCylinder) {
   Scene scene = test::pour_scene(40, 3, -50.0);
   scene.global_damping = 40.0;  // settle quickly; vanishes at rest
   scene.duration = 40000 * scene.dt;

@@ -73,6 +73,9 @@ class Simulation {
   void set_dt(double dt) { dt_ = dt; }
 
   Energies energies() const;
+  // Empty when the state is healthy; otherwise a diagnostic (non-finite
+  // values, a wildly stretched bond, an overlap beyond the scene's limit).
+  std::string health_diagnostic() const { return blow_up_diagnostic(); }
   double max_unbalanced_force() const;  // largest |F| on a free node in the last step
   void set_last_max_force(double f) { max_force_ = f; }
   // Recompute the forces of the current state (after replacing it, e.g. from

@@ -51,6 +51,17 @@ std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const 
   const bool first = h0 <= h1;
   const double delta = ra - (first ? h0 : h1);
   if (!(delta > 0.0)) return std::nullopt;
+  if (length > 0.0 && phi <= options.wall_parallel_angle) {
+    // Nearly parallel with one end out: Eq. 22 over the penetrating part
+    // only, L_c = L p_in / (p_in - p_out), at its mean overlap p_in / 2. At
+    // the moment the other end touches this equals the both-ends case, so the
+    // force does not jump there (docs/contact.md, "Partial line contact").
+    const double p_out = ra - (first ? h1 : h0);
+    const double lp = length * delta / (delta - p_out);
+    const double s_mid = first ? 0.5 * lp / length : 1.0 - 0.5 * lp / length;
+    return finish(ContactType::wall_parallel, 0.5 * delta, w.normal, a.p0 + s_mid * d, ra, s_mid,
+                  phi, lp);
+  }
   return finish(ContactType::wall_end, delta, w.normal, first ? a.p0 : a.p1, ra,
                 first ? 0.0 : 1.0, phi, 0.0);
 }
@@ -88,6 +99,20 @@ WallContacts inner_cylinder_contacts(const Segment& a, double ra, const InnerCyl
     // penetrate (a chord of the concave wall); the mean is always > 0 here.
     out.items[0] = finish(ContactType::wall_parallel, 0.5 * (delta0 + delta1), inward(wm, rho), mid,
                           ra, 0.5, phi, length);
+    out.count = 1;
+    return out;
+  }
+  if (length > 0.0 && phi <= options.wall_parallel_angle) {
+    // One end out (see plane_contact): Eq. 22 over the penetrating part,
+    // with the overlap treated as linear along the nearly axial element.
+    const bool in0 = delta0 > 0.0;
+    const double p_in = in0 ? delta0 : delta1, p_out = in0 ? delta1 : delta0;
+    const double lp = length * p_in / (p_in - p_out);
+    const double s_mid = in0 ? 0.5 * lp / length : 1.0 - 0.5 * lp / length;
+    const Vector3d mid = a.p0 + s_mid * d;
+    const Vector3d wm = radial(mid);
+    out.items[0] = finish(ContactType::wall_parallel, 0.5 * p_in, inward(wm, wm.norm()), mid, ra,
+                          s_mid, phi, lp);
     out.count = 1;
     return out;
   }

@@ -88,7 +88,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     }
     prepare_output_dir(opt.out_dir, opt.force);
     nlohmann::json run;
-    run["scene"] = fs::absolute(scene.source).string();
+    run["scene"] = scene.source.empty() ? std::string() : fs::absolute(scene.source).string();
     run["overrides"] = opt.overrides;
     run["threads"] = sim.threads();
     write_file_atomic(opt.out_dir / "run.json", run.dump(2) + "\n");
@@ -107,6 +107,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   if (!append) {
     ts.row(timeseries_values(sim));
     if (scene.output.vtk) vtk.write(sim);
+    save_checkpoint(sim, ckpt);  // a good state to return to exists from the start
   }
   Progress progress(opt.progress);
   progress.mark(sim);
@@ -135,7 +136,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     if (fs_out && s.step_count() % fs_every == 0) sample_forces(s);
     if (ts_every && s.step_count() % ts_every == 0) ts.row(timeseries_values(s));
     if (vtk_every && s.step_count() % vtk_every == 0) vtk.write(s);
-    if (ck_every && s.step_count() % ck_every == 0) {
+    // Never checkpoint an unhealthy state: the run's own check (every
+    // stop.check_interval steps) may not have seen it yet, and a blown-up run
+    // must keep its last good checkpoint.
+    if (ck_every && s.step_count() % ck_every == 0 && s.health_diagnostic().empty()) {
       ts.flush();
       save_checkpoint(s, ckpt);
     }
