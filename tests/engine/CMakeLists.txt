@@ -21,7 +21,8 @@ target_compile_definitions(test_engine_resume PRIVATE
   FIBERDEM_EXE="$<TARGET_FILE:fiberdem>"
   ENGINE_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/work_resume")
 add_dependencies(test_engine_resume fiberdem)
-gtest_discover_tests(test_engine_resume DISCOVERY_TIMEOUT 30 PROPERTIES LABELS slow TIMEOUT 120)
+# The cases share one work folder (the uninterrupted reference run): never in parallel.
+gtest_discover_tests(test_engine_resume DISCOVERY_TIMEOUT 30 PROPERTIES LABELS slow TIMEOUT 120 RUN_SERIAL TRUE)
 
 # `fiberdem verify` on the engine-level contact cases. `incline` is left out
 # until the engine finding it exposes is fixed (Mindlin does not hold a fiber
