@@ -6,31 +6,11 @@
 #include <random>
 #include <stdexcept>
 
+#include "fiberdem/neighbor/segment_distance.hpp"
 #include "fiberdem/simulation.hpp"
 
 namespace fiberdem {
 
-namespace {
-// Distance between two segments by dense clamped minimisation (placement
-// only, not the contact hot path): alternating projections converge for
-// segments; 8 sweeps from both ends are plenty for rejection sampling.
-double segment_distance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
-  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  const double c = d1.dot(r), b = d1.dot(d2);
-  const double den = a * e - b * b;
-  double s = den > 1e-12 * a * e ? std::clamp((b * f - c * e) / den, 0.0, 1.0) : 0.0;
-  double t = (b * s + f) / e;
-  if (t < 0.0) {
-    t = 0.0;
-    s = std::clamp(-c / a, 0.0, 1.0);
-  } else if (t > 1.0) {
-    t = 1.0;
-    s = std::clamp((b - c) / a, 0.0, 1.0);
-  }
-  return ((p0 + s * d1) - (q0 + t * d2)).norm();
-}
-}  // namespace
 
 std::vector<FiberSpec> place_fibers(const PackingSpec& spec, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -72,7 +52,7 @@ std::vector<FiberSpec> place_fibers(const PackingSpec& spec, std::uint64_t seed)
           const auto& [q0, q1] = axes[i];
           if (std::min(q0.z(), q1.z()) > std::max(p0.z(), p1.z()) + 2 * spec.radius + spec.gap) continue;
           if (std::max(q0.z(), q1.z()) < std::min(p0.z(), p1.z()) - 2 * spec.radius - spec.gap) continue;
-          ok = segment_distance(p0, p1, q0, q1) > 2.0 * spec.radius + spec.gap;
+          ok = std::sqrt(neighbor::segment_distance_squared(p0, p1, q0, q1)) > 2.0 * spec.radius + spec.gap;
         }
         if (!ok) continue;
         FiberSpec f;
