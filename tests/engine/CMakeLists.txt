@@ -9,7 +9,8 @@ add_executable(test_engine
   brute_force_contacts_test.cpp
   walls_test.cpp
   blowup_test.cpp
-  cylinder_chord_test.cpp)
+  cylinder_chord_test.cpp
+  resume_sweep_test.cpp)
 target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 target_link_libraries(test_engine PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_engine DISCOVERY_TIMEOUT 30)

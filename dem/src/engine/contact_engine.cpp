@@ -255,9 +255,12 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
           wall_point_[slot] = g.point;
         }
       }
+      // A slot without a contact this step holds no history, whatever the
+      // flags say (they are not part of a checkpoint: after a resume they may
+      // be stale, and the history must not outlive the contact).
       for (std::size_t k = 0; k < kWallSlots; ++k) {
-        if (seen[k] || !wall_active_[base + k]) continue;
-        wall_active_[base + k] = 0;  // the contact opened: its history goes with it
+        if (seen[k]) continue;
+        wall_active_[base + k] = 0;
         wall_hist_[base + k] = contact::ContactHistory{};
       }
     }
