@@ -25,11 +25,11 @@ add_dependencies(test_engine_resume fiberdem)
 # The cases share one work folder (the uninterrupted reference run): never in parallel.
 gtest_discover_tests(test_engine_resume DISCOVERY_TIMEOUT 30 PROPERTIES LABELS slow TIMEOUT 120 RUN_SERIAL TRUE)
 
-# `fiberdem verify` on the engine-level contact cases. `incline` is left out
-# until the engine finding it exposes is fixed (Mindlin does not hold a fiber
-# on a flat plane: wall contacts flicker; see docs/verification.md).
+# `fiberdem verify` on the engine-level contact cases (all six; `incline` was
+# left out until the wall-contact flicker and the history-slot switch were
+# fixed on 2026-12-14).
 add_test(NAME verify_contact_cases
          COMMAND $<TARGET_FILE:fiberdem> verify head_on_collision wall_impact crossed_squeeze
-                 parallel_squeeze oblique_impact
+                 parallel_squeeze oblique_impact incline
                  --out ${CMAKE_CURRENT_BINARY_DIR}/verify_out)
 set_tests_properties(verify_contact_cases PROPERTIES LABELS verify TIMEOUT 120)

@@ -117,17 +117,14 @@ TEST(WallMotionProgram, UntilForceEndsTheSegmentAtTheFirstStepPastTheLimit) {
   EXPECT_TRUE(held_still) << "the piston moved during the hold";
 }
 
-// DISABLED: engine finding (see the report of the engine helper). This bed
-// never comes to rest: with g = 50 m/s^2 and global damping 40 1/s, fiber 3's
-// end node 12 keeps bouncing on the bottom at ~0.5 m/s (period ~180 steps,
-// 2.8 ms) at step 50000, KE ~1e-6 J, so the walls carry only 72 % of the
-// weight. Something injects energy at the bottom contact of an element that
-// is interlaced with another fiber; suspect the wall_parallel <-> wall_end
-// switch (mean overlap at the middle vs the deeper end). Enable when fixed.
+// Was an engine finding (the bed never came to rest: a nearly flat element
+// switched between Eq. 23 and the ~100x stiffer Eq. 22). Fixed by the partial
+// line contact (docs/contact.md) and end-anchored wall history slots; the bed
+// now comes to rest (kinetic energy below 1e-12 J) within 100,000 steps.
 TEST(WallForces, BedAtRestPutsItsWeightOnBottomAndCylinder) {
   Scene scene = test::pour_scene(40, 3, -50.0);
   scene.global_damping = 40.0;  // settle quickly; vanishes at rest
-  scene.duration = 40000 * scene.dt;
+  scene.duration = 100000 * scene.dt;
   scene.stop.kinetic_energy_below = 1e-12;
   scene.stop.min_time = 5000 * scene.dt;
   scene.stop.check_interval = 500;

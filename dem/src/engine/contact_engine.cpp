@@ -232,7 +232,21 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
         for (int q = 0; q < wc.count; ++q) {
           const ContactGeometry& g = wc.items[static_cast<std::size_t>(q)];
           if (!contact::owns_joint_wall_contact(g, el.index + 1 < el.count, prev_interior)) continue;
-          const std::size_t k = g.s > 0.5 ? 1 : 0;
+          // History slot = the element end the contact is anchored at
+          // (s < 0.5 -> 0, s > 0.5 -> 1): a contact that jumps to the other end
+          // starts a new history (carrying a stored spring force to another
+          // material point would create energy). A line contact with both
+          // ends in (s = 0.5) stays in the slot that was active, so a rocking
+          // element that goes end 0 -> both -> end 0 keeps its history (else
+          // Mindlin let a fiber creep down an incline).
+          std::size_t k = g.s < 0.5 ? 0 : 1;
+          // (decided from the histories, which a checkpoint holds, not from
+          // the active flags, which it does not)
+          if (g.s == 0.5)
+            k = wall_hist_[base + 1].tangential_force.squaredNorm() > 0.0 &&
+                        wall_hist_[base].tangential_force.squaredNorm() == 0.0
+                    ? 1
+                    : 0;
           const std::size_t slot = base + k;
           seen[k] = true;
           const Material& m = mats[static_cast<std::size_t>(el.material)];
