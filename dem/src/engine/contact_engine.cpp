@@ -375,6 +375,17 @@ void ContactEngine::place_walls(const Simulation& sim) {
   }
 }
 
+double ContactEngine::motion_end_time() const {
+  double t = -1.0;
+  for (const auto& w : walls_) {
+    if (!w.motion.has_program()) continue;
+    const double start = w.motion.start_position();
+    if (!std::isfinite(start)) return std::numeric_limits<double>::infinity();
+    t = std::max(t, w.motion.total_time(start));
+  }
+  return t < 0.0 ? std::numeric_limits<double>::infinity() : t;
+}
+
 bool ContactEngine::motion_finished() const {
   bool any = false;
   for (const auto& w : walls_) {

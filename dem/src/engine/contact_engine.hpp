@@ -62,6 +62,7 @@ class ContactEngine final : public ContactSystem {
   // Start-of-run placement: walls with start_gap move to rest that far above
   // the fibers; cycles without `upper` learn their start position.
   void place_walls(const Simulation& sim) override;
+  double motion_end_time() const override;
   double total_fiber_volume() const { return fiber_volume_; }
   // Wetted height below the piston (downward-facing plane) above the bottom
   // (upward-facing plane); with no piston, the top of the fibers.

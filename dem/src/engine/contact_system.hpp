@@ -21,6 +21,9 @@ class ContactSystem {
   // no wall has one).
   virtual bool motion_finished() const = 0;
   virtual void place_walls(const Simulation& sim) = 0;
+  // Expected end of the wall motion programs (s), +inf when unknown or none;
+  // used for the progress line only.
+  virtual double motion_end_time() const = 0;
   virtual double critical_time_step(const Simulation& sim) const = 0;
   // Empty string when healthy; otherwise a diagnostic naming the contact.
   virtual std::string check_health(const Simulation& sim) const = 0;

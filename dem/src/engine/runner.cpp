@@ -109,6 +109,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     if (scene.output.vtk) vtk.write(sim);
     save_checkpoint(sim, ckpt);  // a good state to return to exists from the start
   }
+  // The run ends at the scene duration or, earlier, when the wall programs
+  // complete (progress and ETA use the earlier of the two).
+  const double run_end =
+      sim.contacts() ? std::min(scene.duration, sim.contacts()->motion_end_time()) : scene.duration;
   Progress progress(opt.progress);
   progress.mark(sim);
   // Fiber-fiber contact force samples for PDFs (paper Fig. 13) while the
@@ -143,7 +147,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
       ts.flush();
       save_checkpoint(s, ckpt);
     }
-    progress.update(s, scene.duration);
+    progress.update(s, run_end);
     return true;
   };
   RunSummary sum = sim.run(hook, opt.stop_flag);

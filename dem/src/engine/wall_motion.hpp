@@ -21,6 +21,22 @@ class WallMotion {
   bool has_program() const { return !program_.empty(); }
   std::size_t segment() const { return seg_; }
   double start_position() const { return start_; }  // NaN until resolve_start
+  // Time the whole program takes from its start at `start` (position along
+  // the travel axis), or +inf when a segment ends on a force.
+  double total_time(double start) const {
+    double t = 0.0, pos = start;
+    for (const auto& s : program_) {
+      if (s.until_force) return std::numeric_limits<double>::infinity();
+      if (s.until_position && s.velocity != 0.0) {
+        t += std::abs(*s.until_position - pos) / std::abs(s.velocity);
+        pos = *s.until_position;
+      } else {
+        t += s.duration;
+        pos += s.velocity * s.duration;
+      }
+    }
+    return t;
+  }
   double segment_time() const { return seg_time_; }
   // Velocity vector during the coming step.
   Eigen::Vector3d velocity() const { return active() ? Eigen::Vector3d(program_[seg_].velocity * axis_) : Eigen::Vector3d::Zero(); }
