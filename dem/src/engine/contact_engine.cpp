@@ -375,6 +375,13 @@ void ContactEngine::place_walls(const Simulation& sim) {
   }
 }
 
+double ContactEngine::solid_fraction(const Simulation& sim) const {
+  for (const auto& w : walls_)
+    if (w.spec.kind == Wall::Kind::cylinder)
+      return fiber_volume_ / (std::numbers::pi * w.spec.radius * w.spec.radius * wetted_height(sim));
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 double ContactEngine::motion_end_time() const {
   double t = -1.0;
   for (const auto& w : walls_) {
@@ -526,7 +533,7 @@ void ContactEngine::values(const Simulation& sim, std::vector<double>& out) cons
     const double h = wetted_height(sim);
     const double r = cyl->spec.radius;
     const double area = 2.0 * std::numbers::pi * r * h;
-    const double phi = fiber_volume_ / (std::numbers::pi * r * r * h);
+    const double phi = solid_fraction(sim);
     const double srr = area > 0 ? cyl->normal_force / area : 0.0;
     const double sry = area > 0 ? cyl->shear_axial / area : 0.0;
     out.insert(out.end(), {h, phi, srr, sry, srr != 0.0 ? sry / srr : 0.0});

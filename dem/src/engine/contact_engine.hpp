@@ -67,6 +67,9 @@ class ContactEngine final : public ContactSystem {
   // Wetted height below the piston (downward-facing plane) above the bottom
   // (upward-facing plane); with no piston, the top of the fibers.
   double wetted_height(const Simulation& sim) const;
+  // Fiber volume over the container volume below the wetted height (NaN
+  // without a cylinder wall).
+  double solid_fraction(const Simulation& sim) const;
 
  private:
   struct Elem {

@@ -126,10 +126,9 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     if (!append) *fs_out << "time_s,solid_fraction,type,normal_force_N,tangential_force_N,static\n";
   }
   const auto sample_forces = [&](const Simulation& s) {
-    const auto cols = timeseries_columns(s);
-    const auto it = std::find(cols.begin(), cols.end(), "solid_fraction");
-    if (it == cols.end()) return;
-    const double phi = timeseries_values(s)[static_cast<std::size_t>(it - cols.begin())];
+    // Only the solid fraction is needed, not the whole time-series row.
+    const double phi = ce->solid_fraction(s);
+    if (!std::isfinite(phi)) return;
     if (phi < scene.output.force_sample_phi_min || phi > scene.output.force_sample_phi_max) return;
     for (const auto& p : ce->pairs())
       if (p.active)
