@@ -6,3 +6,6 @@ if(FIBERDEM_BUILD_CALIBRATION)
   target_link_libraries(fiberdem PRIVATE fiberdem_calibration)
   target_compile_definitions(fiberdem PRIVATE FIBERDEM_HAVE_CALIBRATION=1)
 endif()
+# sweep.cpp reads sweep files with the scene parser's TOML helper (dem/src/io).
+target_include_directories(fiberdem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+target_link_libraries(fiberdem PRIVATE fiberdem_tomlpp)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "sweep.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/scene_io.hpp"
 #include "fiberdem/version.hpp"
@@ -69,6 +70,16 @@ int main(int argc, char** argv) {
   bench->add_option("--json", json, "write results as JSON");
   bench->add_option("--reps", reps, "repetitions per case")->check(CLI::PositiveNumber);
 
+  SweepOptions sw;
+  auto* sweep = app.add_subcommand("sweep", "run a parameter study (docs/sweep.md) and tabulate it");
+  sweep->add_option("sweep_file", sw.file, "sweep file (TOML)")->required();
+  sweep->add_option("--out,-o", sw.out, "output folder (default: out/sweeps/<sweep name>)");
+  sweep->add_option("--jobs,-j", sw.jobs, "cases at a time (default: cores / threads per case)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--dry-run", sw.dry_run, "print the cases and what would be done; write nothing");
+  sweep->add_flag("--table-only", sw.table_only, "only write DIR/sweep.csv from the case folders");
+  sweep->add_flag("--retry-failed", sw.retry_failed, "run failed cases again from the start");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -86,6 +97,7 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(scene, sets);
     if (*verify) return cmd_verify(cases, json, vout, threads > 0 ? threads : 1);
     if (*bench) return cmd_bench(cases, json, reps);
+    if (*sweep) return cmd_sweep(sw);
   } catch (const fiberdem::CheckpointError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -1,0 +1,251 @@
+#!/bin/sh
+# Tests of `fiberdem sweep` (docs/sweep.md): sweep_test.sh <fiberdem> <work dir> <case>
+# A tiny study (6 fibers of 3 nodes poured into a 30 mm cylinder, then
+# pressed by a piston) run as child processes. Exit 0 = pass; a failed check
+# prints "FAIL [case]: ..." with the captured output.
+set -u
+EXE=$1
+WORK=$2
+CASE=$3
+rm -rf "$WORK"
+mkdir -p "$WORK"
+cd "$WORK" || exit 1
+
+fail() {
+  echo "FAIL [$CASE]: $*"
+  echo "--- stdout"; cat out.txt 2>/dev/null
+  echo "--- stderr"; cat err.txt 2>/dev/null
+  exit 1
+}
+run() {
+  "$EXE" "$@" >out.txt 2>err.txt
+  RC=$?
+}
+expect_rc() { [ "$RC" -eq "$1" ] || fail "exit code $RC, expected $1"; }
+expect_err() { grep -qF -- "$1" err.txt || fail "stderr lacks: $1"; }
+expect_out() { grep -qF -- "$1" out.txt || fail "stdout lacks: $1"; }
+expect_no_out() { ! grep -qF -- "$1" out.txt || fail "stdout has: $1"; }
+expect_absent() { [ ! -e "$1" ] || fail "$1 was created"; }
+expect_file() { [ -f "$1" ] || fail "$1 is missing"; }
+
+# The two scenes: a short pour, and a compression that starts from it.
+scenes() {
+  common='gravity = [0, 0, -9.81]
+[[materials]]
+bond_damping = 0.0335
+contact_damping = 0.016
+[contact]
+max_overlap_ratio = 2.0
+[[walls]]
+name = "bottom"
+normal = [0, 0, 1]
+[[walls]]
+name = "container"
+type = "cylinder"
+radius = 0.015'
+  packing='[packing]
+count = 6
+batch = 6
+length = 0.03
+nodes = 3'
+  cat >pour.toml <<EOF
+[simulation]
+dt = 1e-5
+duration = 0.15
+global_damping = 10.0
+$common
+[output]
+interval = 0.01
+vtk = false
+$packing
+EOF
+  cat >compress.toml <<EOF
+[simulation]
+dt = 1e-5
+duration = 1.0
+$common
+[[walls]]
+name = "piston"
+point = [0, 0, 0.2]
+normal = [0, 0, -1]
+start_gap = 1e-3
+[walls.cycles]
+speed = ${1:-0.2}
+lower = 0.009
+[output]
+interval = 0.001
+vtk = false
+checkpoint_interval = 0.01
+$packing
+EOF
+}
+
+# col FILE NAME: the 1-based index of column NAME in the CSV header.
+col() { head -1 "$1" | tr ',' '\n' | grep -nxF -- "$2" | cut -d: -f1; }
+
+case "$CASE" in
+  run_skip_fail_table)
+    scenes
+    cat >sweep.toml <<'EOF'
+title = "tiny"
+scene = "compress.toml"
+replicates = 2
+[pour]
+scene = "pour.toml"
+[[cases]]
+name = "stable"
+[[cases]]
+name = "unstable"      # blows up: a failed case that must not stop the others
+set = { simulation.dt = 2e-3, simulation.allow_unstable_dt = true, stop.check_interval = 5 }
+[grid]
+contact.mu_ff = [0.5, 1.0]
+[metrics]
+phi = [0.08, 0.1]
+window = [0.07, 0.12]
+EOF
+    run sweep sweep.toml --out out --jobs 2
+    expect_rc 1
+    # Layout: one folder per pour replicate and per case, stable names.
+    for d in pour/rep1 pour/rep2 cases/stable_mu_ff-0.5_rep1 cases/stable_mu_ff-1.0_rep1 \
+             cases/stable_mu_ff-0.5_rep2 cases/stable_mu_ff-1.0_rep2 cases/unstable_mu_ff-0.5_rep1 \
+             cases/unstable_mu_ff-1.0_rep2; do
+      expect_file "out/$d/summary.json"
+    done
+    expect_out "[FAILED] unstable_mu_ff-0.5_rep1"
+    for c in stable_mu_ff-0.5_rep1 stable_mu_ff-1.0_rep1 stable_mu_ff-0.5_rep2 stable_mu_ff-1.0_rep2; do
+      expect_out "[done] $c: SUCCESS"
+      grep -q '"status": "SUCCESS"' "out/cases/$c/summary.json" || fail "$c did not succeed"
+    done
+    # Every case of replicate 2 starts from the pour of replicate 2 (seed 2).
+    grep -qF "simulation.seed=2" out/cases/stable_mu_ff-0.5_rep2/run.json || fail "rep2 seed"
+    grep -qF "pour/rep2/checkpoint.bin" out/cases/stable_mu_ff-0.5_rep2/run.json || fail "rep2 bed"
+    # The table: a header and 8 rows, parameters and metrics.
+    T=out/sweep.csv
+    expect_file $T
+    [ "$(wc -l <$T)" -eq 9 ] || fail "sweep.csv has $(wc -l <$T) lines, expected 9"
+    for c in case replicate cases_name contact.mu_ff status max_piston_force_N \
+             piston_force_N_at_phi_0.08 piston_force_N_at_phi_0.1 sigma_rr_Pa_at_phi_0.1 \
+             mean_stress_ratio_phi_0.07_0.12 mean_ff_static_fraction_phi_0.07_0.12 bed_height_m; do
+      [ -n "$(col $T $c)" ] || fail "sweep.csv lacks column $c"
+    done
+    grep -q '^unstable_mu_ff-1.0_rep2,2,unstable,.*FAILURE' $T || fail "failed row"
+    # One metric recomputed here from the case's own time series: F_p at
+    # phi = 0.1 interpolated on the first loading (piston going down), and
+    # the largest F_p.
+    C=stable_mu_ff-1.0_rep1
+    TS=out/cases/$C/timeseries.csv
+    ref=$(awk -F, -v P="$(col $TS piston_position_m)" -v F="$(col $TS piston_force_N)" \
+          -v S="$(col $TS solid_fraction)" '
+      NR == 1 { next }
+      NR == 2 { pmin = $P; pp = $S; pf = $F; next }
+      { if ($P > pmin + 1e-6) exit; if ($P < pmin) pmin = $P
+        if (!done && pp < 0.1 && $S >= 0.1) { v = pf + (0.1 - pp) / ($S - pp) * ($F - pf); done = 1 }
+        pp = $S; pf = $F }
+      END { printf "%.10g\n", v }' $TS)
+    maxref=$(awk -F, -v F="$(col $TS piston_force_N)" 'NR > 1 && (m == "" || $F > m) { m = $F } END { printf "%.10g\n", m }' $TS)
+    row=$(grep "^$C," $T)
+    got=$(echo "$row" | cut -d, -f"$(col $T piston_force_N_at_phi_0.1)")
+    gotmax=$(echo "$row" | cut -d, -f"$(col $T max_piston_force_N)")
+    awk -v a="$got" -v b="$ref" 'BEGIN { exit !(b != 0 && (a - b) / b < 1e-6 && (b - a) / b < 1e-6) }' ||
+      fail "F_p at phi 0.1: table $got, recomputed $ref"
+    awk -v a="$gotmax" -v b="$maxref" 'BEGIN { exit !(b > 0 && (a - b) / b < 1e-6 && (b - a) / b < 1e-6) }' ||
+      fail "max F_p: table $gotmax, recomputed $maxref"
+    # Second invocation: finished cases are skipped (nothing runs, nothing
+    # is rewritten), the failed ones reported again.
+    stamp=$(ls --full-time out/cases/$C/summary.json out/pour/rep1/summary.json)
+    sleep 1
+    run sweep sweep.toml --out out --jobs 2
+    expect_rc 1
+    expect_out "[skip] $C: finished"
+    expect_out "[skip] pour/rep1: finished"
+    expect_out "[FAILED] unstable_mu_ff-0.5_rep1: failed in an earlier sweep"
+    expect_no_out "[run]"
+    expect_no_out "[resume]"
+    [ "$stamp" = "$(ls --full-time out/cases/$C/summary.json out/pour/rep1/summary.json)" ] ||
+      fail "finished cases were rewritten"
+    # --table-only rewrites the same table.
+    cp $T first.csv
+    run sweep sweep.toml --out out --table-only
+    expect_rc 0
+    cmp -s first.csv $T || fail "--table-only gave another table"
+    # A changed case definition is not mixed with an old result.
+    sed -i 's/mu_ff = \[0.5, 1.0\]/mu_ff = [0.5, 1.0, 2.0]/' sweep.toml
+    run sweep sweep.toml --out out --jobs 2 --dry-run
+    expect_rc 0
+    expect_out "stable_mu_ff-2.0_rep1"
+    expect_absent out/cases/stable_mu_ff-2.0_rep1
+    ;;
+  resume)
+    # A slow case interrupted by SIGTERM to the sweep keeps its checkpoint;
+    # the next invocation resumes it (run --resume) to the end.
+    scenes 0.02
+    cat >sweep.toml <<'EOF'
+scene = "compress.toml"
+[pour]
+scene = "pour.toml"
+EOF
+    "$EXE" sweep sweep.toml --out out --jobs 1 >out.txt 2>err.txt &
+    PID=$!
+    n=0
+    while [ ! -f out/cases/base_rep1/run.json ] && [ $n -lt 300 ]; do sleep 0.05; n=$((n + 1)); done
+    [ -f out/cases/base_rep1/run.json ] || fail "the case did not start"
+    sleep 1
+    kill -TERM $PID
+    wait $PID
+    RC=$?
+    expect_rc 1
+    expect_out "[interrupted] base_rep1"
+    grep -q '"status": "INTERRUPTED"' out/cases/base_rep1/summary.json || fail "not interrupted"
+    t1=$(grep '"simulated_time_s"' out/cases/base_rep1/summary.json)
+    run sweep sweep.toml --out out --jobs 1
+    expect_rc 0
+    expect_out "[skip] pour/rep1: finished"
+    expect_out "[resume] base_rep1"
+    expect_out "[done] base_rep1: SUCCESS"
+    grep -q '"status": "SUCCESS"' out/cases/base_rep1/summary.json || fail "resumed case did not succeed"
+    [ "$t1" != "$(grep '"simulated_time_s"' out/cases/base_rep1/summary.json)" ] || fail "no progress"
+    # The resumed time series continues without repeated or missing rows.
+    awk -F, 'NR > 2 && !($1 > prev) { bad = 1 } NR > 1 { prev = $1 } END { exit bad }' \
+      out/cases/base_rep1/timeseries.csv || fail "time column not increasing after resume"
+    ;;
+  bad_file)
+    scenes
+    printf 'scene = "compress.toml"\nreplicate = 2\n' >bad1.toml
+    run sweep bad1.toml --out out
+    expect_rc 2
+    expect_err "bad1.toml:2: replicate: unknown key (did you mean 'replicates'?)"
+    printf 'scene = "compress.toml"\n[grid]\ncontact.mu_fff = [0.1, 0.2]\n' >bad2.toml
+    run sweep bad2.toml --out out
+    expect_rc 2
+    expect_err "bad2.toml:3: grid.contact.mu_fff[0]:"
+    expect_err "contact.mu_fff: unknown key (did you mean 'mu_ff'?)"
+    printf 'scene = "compress.toml"\n[grid]\ncontact.mu_ff = [0.1, -1.0]\n' >bad3.toml
+    run sweep bad3.toml --out out
+    expect_rc 2
+    expect_err "bad3.toml:3: grid.contact.mu_ff[1]:"
+    expect_err "contact.mu_ff = -1: must be >= 0"
+    printf 'scene = "compress.toml"\n[zip]\ncontact.mu_ff = [0.1, 0.2]\ncontact.mu_fw = [0.1]\n' >bad4.toml
+    run sweep bad4.toml --out out
+    expect_rc 2
+    expect_err "bad4.toml:4: zip.contact.mu_fw: has 1 values, the first zip list 2"
+    printf 'scene = "compress.toml"\n[pour]\nscene = "pour.toml"\n[grid]\nsimulation.seed = [1, 2]\n' >bad5.toml
+    run sweep bad5.toml --out out
+    expect_rc 2
+    expect_err "bad5.toml:5: grid.simulation.seed: set by the sweep"
+    printf 'scene = "nothere.toml"\n' >bad6.toml
+    run sweep bad6.toml --out out
+    expect_rc 2
+    expect_err "bad6.toml:1: scene = \"nothere.toml\": no such scene file"
+    printf 'scene = "compress.toml"\n[grid\n' >bad7.toml
+    run sweep bad7.toml --out out
+    expect_rc 2
+    expect_err "bad7.toml:2"
+    expect_err "TOML syntax error"
+    expect_absent out
+    ;;
+  *)
+    echo "FAIL [$CASE]: unknown case"
+    exit 1
+    ;;
+esac
+echo "PASS [$CASE]"
