@@ -1,0 +1,113 @@
+#pragma once
+// Builders and probes shared by the stability tests (issue 8, part 2): small
+// scenes built in code (paper material, no output), the total mechanical
+// energy, the fiber-fiber normal force of the contact engine, and a counter of
+// step-to-step force jumps.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "engine/contact_engine.hpp"
+#include "fiberdem/model/scene.hpp"
+#include "fiberdem/simulation.hpp"
+
+namespace fiberdem::stab {
+
+// The paper's fiber (Table 1): r = 1.2 mm, L = 60 mm tip to tip, 11 nodes,
+// E_b = E_c = 6.35 MPa, nu = 0.3, rho = 1157.5 kg/m^3.
+constexpr double kR = 1.2e-3;
+constexpr double kL = 0.06;
+constexpr double kEw = 3.2e9;  // paper's wall modulus (504 x the fiber's)
+
+inline Scene base_scene() {
+  Scene s;
+  s.source = "stability_test";
+  s.materials.push_back(Material{});
+  s.materials[0].name = "fiber";
+  s.output.vtk = false;
+  s.stop.check_interval = 100;  // blow-up checks every 100 steps
+  return s;
+}
+
+inline FiberSpec fiber(const Eigen::Vector3d& start, const Eigen::Vector3d& dir, double length = kL,
+                       double radius = kR, int nodes = 11) {
+  FiberSpec f;
+  f.start = start;
+  f.direction = dir.normalized();
+  f.length = length;
+  f.radius = radius;
+  f.nodes = nodes;
+  return f;
+}
+
+inline Wall plane(const std::string& name, double z, double nz, double youngs = kEw) {
+  Wall w;
+  w.name = name;
+  w.kind = Wall::Kind::plane;
+  w.point = Eigen::Vector3d(0.0, 0.0, z);
+  w.normal = Eigen::Vector3d(0.0, 0.0, nz);
+  w.youngs = youngs;
+  return w;
+}
+
+inline ContactEngine& engine(Simulation& s) { return *dynamic_cast<ContactEngine*>(s.contacts()); }
+inline const ContactEngine& engine(const Simulation& s) {
+  return *dynamic_cast<const ContactEngine*>(s.contacts());
+}
+
+// Potential energy of gravity and of the dead loads (ramp_time = 0 only):
+// -sum m g . x - sum F . x (zero without them).
+inline double potential_energy(const Simulation& sim) {
+  double e = 0.0;
+  const auto& nd = sim.nodes();
+  for (std::size_t i = 0; i < nd.size(); ++i) e -= nd.mass[i] * sim.scene().gravity.dot(nd.x[i]);
+  for (const auto& l : sim.scene().loads) e -= l.force.dot(nd.x[sim.node_index(l.fiber, l.node)]);
+  return e;
+}
+
+// Kinetic + bond elastic + contact elastic (normal and Mindlin spring) +
+// potential of gravity and dead loads: constant without damping, friction or wall work.
+inline double mechanical_energy(const Simulation& sim) {
+  const Energies e = sim.energies();
+  return e.kinetic() + e.bond_elastic + e.contact_elastic + potential_energy(sim);
+}
+
+// Sum of |F_n| over the active fiber-fiber contacts.
+inline double fiber_fiber_normal_force(const Simulation& sim) {
+  double f = 0.0;
+  for (const auto& p : engine(sim).pairs())
+    if (p.active) f += p.fn;
+  return f;
+}
+
+inline bool state_finite(const Simulation& sim) {
+  const auto& nd = sim.nodes();
+  for (std::size_t i = 0; i < nd.size(); ++i)
+    if (!nd.x[i].allFinite() || !nd.v[i].allFinite() || !nd.w[i].allFinite()) return false;
+  return true;
+}
+
+// Number of consecutive samples whose difference exceeds `tol`.
+inline int count_jumps(const std::vector<double>& x, double tol) {
+  int n = 0;
+  for (std::size_t k = 1; k < x.size(); ++k)
+    if (std::abs(x[k] - x[k - 1]) > tol) ++n;
+  return n;
+}
+
+inline double max_step_change(const std::vector<double>& x) {
+  double m = 0.0;
+  for (std::size_t k = 1; k < x.size(); ++k) m = std::max(m, std::abs(x[k] - x[k - 1]));
+  return m;
+}
+
+// Measured figures for RecordProperty and the log, %.4g.
+inline std::string fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+}  // namespace fiberdem::stab
