@@ -1,27 +1,52 @@
 // fiberdem bench: medians of repeated timed runs of fixed scenes.
+//
+// Cases:
+//   bonds  1000 free fibers x 11 nodes: bonds + integration, no contacts.
+//   bed    the paper's dense bed (550 fibers x 11 nodes, solid fraction 0.4,
+//          piston moving down at 5 mm/s, dt = 6 us): the whole engine, with
+//          the share of each phase and the memory per element. The bed is
+//          made once by pouring and pressing (data/scenes/bench/) and cached
+//          in the cache folder (default out/bench); a stale cache (other
+//          checkpoint version or scene) is rebuilt.
+#include <malloc.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
+#include "fiberdem/io/scene_io.hpp"
+#include "fiberdem/runner.hpp"
 #include "fiberdem/simulation.hpp"
 
 namespace fiberdem::app {
 namespace {
 
-struct BenchCase {
-  std::string name;
-  std::string description;
-  Scene (*make)();
-  int steps;
+namespace fs = std::filesystem;
+
+struct Measurement {
+  double ns_per_item = 0.0;  // per node-step (bonds) or element-step (bed)
+  PhaseTimes phases;
+  double wall = 0.0;
+  std::size_t bytes = 0;  // heap bytes the simulation holds
+  std::size_t elements = 0;
+  double contacts_per_element = 0.0;
 };
+
+// Heap bytes in use (glibc): the difference around the simulation's life is
+// what it allocated, whatever memory earlier runs left in the heap.
+std::size_t heap_bytes() {
+  const struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+}
 
 // 1000 free fibers of 11 nodes (paper fiber), no contacts, no gravity,
 // random initial velocities so every bond is loaded.
@@ -44,43 +69,148 @@ Scene bonds_scene() {
   return s;
 }
 
-double run_once(const BenchCase& c, int threads, double& per_node_ns) {
-  Simulation sim(c.make());
+Measurement run_bonds(int threads) {
+  constexpr int steps = 2000;
+  Simulation sim(bonds_scene());
   sim.set_threads(threads);
   omp_set_num_threads(threads);
   std::mt19937_64 rng(42);
   std::normal_distribution<double> nd(0.0, 0.01);
   for (auto& v : sim.nodes().v) v = Vec3(nd(rng), nd(rng), nd(rng));
+  sim.phase_times() = {};
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < c.steps; ++i) sim.step();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  per_node_ns = wall * 1e9 / (static_cast<double>(c.steps) * static_cast<double>(sim.nodes().size()));
-  return wall;
+  for (int i = 0; i < steps; ++i) sim.step();
+  Measurement m;
+  m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.ns_per_item = m.wall * 1e9 / (static_cast<double>(steps) * static_cast<double>(sim.nodes().size()));
+  m.phases = sim.phase_times();
+  m.elements = sim.bond_count();
+  return m;
+}
+
+fs::path scene_dir() { return fs::path(FIBERDEM_SOURCE_DIR) / "data" / "scenes" / "bench"; }
+
+// Runs a preparation stage unless its checkpoint exists and loads into the
+// stage's scene (a stale cache after a format change is made again).
+fs::path prepare_stage(const fs::path& cache, const std::string& name,
+                       const std::vector<std::string>& overrides) {
+  const fs::path out = cache / name;
+  const fs::path ckpt = out / "checkpoint.bin";
+  const Scene scene = load_scene(scene_dir() / (name + ".toml"), overrides);
+  if (fs::exists(out / "summary.json") && fs::exists(ckpt)) {
+    try {
+      Simulation probe(scene);
+      load_checkpoint(probe, ckpt, RestoreMode::packing);
+      return ckpt;
+    } catch (const CheckpointError& e) {
+      std::fprintf(stderr, "bench: cached %s is stale (%s); making it again\n", out.c_str(), e.what());
+    }
+  }
+  std::fprintf(stderr, "bench: preparing the bed, stage %s (once; cached in %s)\n", name.c_str(),
+               cache.c_str());
+  RunOptions opt;
+  opt.out_dir = out;
+  opt.force = true;
+  opt.threads = std::max(1, omp_get_num_procs());
+  opt.progress = false;
+  const RunSummary s = run_scene(scene, opt);
+  if (s.status != RunStatus::success)
+    throw std::runtime_error("bench: preparing stage " + name + " failed: " + s.message);
+  return ckpt;
+}
+
+Measurement run_bed(const fs::path& cache, int threads, int steps) {
+  const fs::path pour = prepare_stage(cache, "bed_pour", {});
+  const fs::path dense =
+      prepare_stage(cache, "bed_densify", {"packing.from=\"" + pour.string() + "\""});
+  const Scene scene =
+      load_scene(scene_dir() / "bed_bench.toml", {"packing.from=\"" + dense.string() + "\""});
+  Measurement m;
+  const std::size_t heap0 = heap_bytes();
+  Simulation sim(scene);
+  sim.set_threads(threads);
+  omp_set_num_threads(threads);
+  start_fresh(sim);
+  // Let the restored bed meet the piston before timing (and fill the lists).
+  for (int i = 0; i < 200; ++i) sim.step();
+  sim.phase_times() = {};
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < steps; ++i) sim.step();
+  m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.bytes = heap_bytes() - std::min(heap0, heap_bytes());
+  m.elements = sim.bond_count();
+  m.ns_per_item = m.wall * 1e9 / (static_cast<double>(steps) * static_cast<double>(m.elements));
+  m.phases = sim.phase_times();
+  std::vector<std::string> cols = timeseries_columns(sim);
+  std::vector<double> vals = timeseries_values(sim);
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (cols[i] == "ff_contacts") m.contacts_per_element = vals[i] / static_cast<double>(m.elements);
+  return m;
+}
+
+nlohmann::json phases_json(const PhaseTimes& p) {
+  const double t = p.total() > 0.0 ? p.total() : 1.0;
+  return {{"neighbor", p.neighbor / t},       {"fiber_contacts", p.fiber_contacts / t},
+          {"wall_contacts", p.wall_contacts / t}, {"bonds", p.bonds / t},
+          {"integration", p.integration / t}};
 }
 
 }  // namespace
 
-int cmd_bench(const std::vector<std::string>& names, const std::string& json, int reps) {
-  const std::vector<BenchCase> all = {
-      {"bonds", "1000 fibers x 11 nodes, bonds + integration, no contacts", bonds_scene, 2000}};
+int cmd_bench(const std::vector<std::string>& names, const std::string& json, int reps,
+              const std::string& cache_dir) {
+  const std::vector<std::string> all = {"bonds", "bed"};
+  for (const auto& n : names)
+    if (std::find(all.begin(), all.end(), n) == all.end()) {
+      std::fprintf(stderr, "error: unknown benchmark case '%s' (cases: bonds, bed)\n", n.c_str());
+      return 2;
+    }
+  const fs::path cache = cache_dir.empty() ? fs::path("out/bench") : fs::path(cache_dir);
   nlohmann::json j;
   j["cases"] = nlohmann::json::array();
-  for (const auto& c : all) {
-    if (!names.empty() && std::find(names.begin(), names.end(), c.name) == names.end()) continue;
+  j["machine"] = {{"cores", omp_get_num_procs()}};
+  for (const auto& name : all) {
+    if (!names.empty() && std::find(names.begin(), names.end(), name) == names.end()) continue;
+    std::vector<double> medians;
     for (int threads : {1, 2}) {
-      std::vector<double> v;
-      for (int r = 0; r < reps; ++r) {
-        double ns = 0.0;
-        run_once(c, threads, ns);
-        v.push_back(ns);
+      std::vector<Measurement> v;
+      for (int r = 0; r < reps; ++r)
+        v.push_back(name == "bonds" ? run_bonds(threads) : run_bed(cache, threads, 300));
+      std::sort(v.begin(), v.end(),
+                [](const Measurement& a, const Measurement& b) { return a.ns_per_item < b.ns_per_item; });
+      const Measurement& med = v[v.size() / 2];
+      medians.push_back(med.ns_per_item);
+      const char* unit = name == "bonds" ? "node-step" : "element-step";
+      std::printf("%-6s threads=%d  %.1f ns per %s (median of %d; min %.1f, max %.1f)", name.c_str(),
+                  threads, med.ns_per_item, unit, reps, v.front().ns_per_item, v.back().ns_per_item);
+      const PhaseTimes& p = med.phases;
+      const double t = p.total() > 0.0 ? p.total() : 1.0;
+      std::printf("\n        share: neighbor %.0f%%, fiber contacts %.0f%%, walls %.0f%%, bonds %.0f%%, "
+                  "integration %.0f%%",
+                  100 * p.neighbor / t, 100 * p.fiber_contacts / t, 100 * p.wall_contacts / t,
+                  100 * p.bonds / t, 100 * p.integration / t);
+      if (name == "bed")
+        std::printf("; %.2f fiber-fiber contacts per element; memory %.0f B per element",
+                    med.contacts_per_element,
+                    static_cast<double>(med.bytes) / static_cast<double>(med.elements));
+      std::printf("\n");
+      nlohmann::json c = {{"name", name},
+                          {"threads", threads},
+                          {"repetitions", reps},
+                          {"min", v.front().ns_per_item},
+                          {"max", v.back().ns_per_item},
+                          {"phase_share", phases_json(p)}};
+      c[name == "bonds" ? "ns_per_node_step" : "ns_per_element_step"] = med.ns_per_item;
+      if (name == "bed") {
+        c["description"] = "550 fibers x 11 nodes, solid fraction 0.4, piston 5 mm/s, dt 6 us, 300 steps";
+        c["ff_contacts_per_element"] = med.contacts_per_element;
+        c["bytes_per_element"] = static_cast<double>(med.bytes) / static_cast<double>(med.elements);
+      } else {
+        c["description"] = "1000 fibers x 11 nodes, bonds + integration, no contacts, 2000 steps";
       }
-      std::sort(v.begin(), v.end());
-      const double med = v[v.size() / 2];
-      std::printf("%-8s threads=%d  %.1f ns per node-step (median of %d; min %.1f, max %.1f)\n",
-                  c.name.c_str(), threads, med, reps, v.front(), v.back());
-      j["cases"].push_back({{"name", c.name}, {"threads", threads}, {"ns_per_node_step", med},
-                            {"repetitions", reps}, {"description", c.description}});
+      j["cases"].push_back(c);
     }
+    std::printf("%-6s speed-up 2 vs 1 thread: %.2f\n", name.c_str(), medians[0] / medians[1]);
   }
   if (!json.empty()) write_file_atomic(json, j.dump(2) + "\n");
   return 0;

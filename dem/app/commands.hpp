@@ -10,6 +10,8 @@ int cmd_run(const std::string& scene, const std::string& out, const std::vector<
 int cmd_check(const std::string& scene, const std::vector<std::string>& sets);
 int cmd_verify(const std::vector<std::string>& cases, const std::string& json,
                const std::string& out, int threads);
-int cmd_bench(const std::vector<std::string>& cases, const std::string& json, int reps);
+// Cases bonds, bed (default: all). cache_dir holds the prepared bed (default out/bench).
+int cmd_bench(const std::vector<std::string>& cases, const std::string& json, int reps,
+              const std::string& cache_dir);
 int cmd_fem(int argc, char** argv);
 }  // namespace fiberdem::app

@@ -69,6 +69,8 @@ int main(int argc, char** argv) {
   bench->add_option("cases", cases, "benchmark cases (default: all)");
   bench->add_option("--json", json, "write results as JSON");
   bench->add_option("--reps", reps, "repetitions per case")->check(CLI::PositiveNumber);
+  std::string bench_cache;
+  bench->add_option("--cache", bench_cache, "folder for the prepared bed of case 'bed' (default out/bench)");
 
   SweepOptions sw;
   auto* sweep = app.add_subcommand("sweep", "run a parameter study (docs/sweep.md) and tabulate it");
@@ -96,7 +98,7 @@ int main(int argc, char** argv) {
     }
     if (*check) return cmd_check(scene, sets);
     if (*verify) return cmd_verify(cases, json, vout, threads > 0 ? threads : 1);
-    if (*bench) return cmd_bench(cases, json, reps);
+    if (*bench) return cmd_bench(cases, json, reps, bench_cache);
     if (*sweep) return cmd_sweep(sw);
   } catch (const fiberdem::CheckpointError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -25,6 +25,10 @@ struct RunOptions {
 std::vector<std::string> timeseries_columns(const Simulation& sim);
 std::vector<double> timeseries_values(const Simulation& sim);
 
+// The start of a fresh run: the packing of scene.packing.from (if set) is
+// loaded, walls with start_gap / cycles are placed, forces recomputed.
+void start_fresh(Simulation& sim);
+
 // Validates (time step), creates the output directory, runs, writes results.
 // Throws InputError for bad input before anything is written.
 RunSummary run_scene(const Scene& scene, const RunOptions& opt);

@@ -37,6 +37,17 @@ struct RunSummary {
   double ns_per_node_step = 0.0;
 };
 
+// Wall-clock seconds spent per phase of the step (always on: a few
+// steady_clock reads per step, ~0.1 us, against milliseconds of work).
+struct PhaseTimes {
+  double neighbor = 0.0;        // candidate list rebuilds (inside contacts)
+  double fiber_contacts = 0.0;  // fiber-fiber geometry + laws + gather (excl. neighbor)
+  double wall_contacts = 0.0;   // element-wall contacts + gather
+  double bonds = 0.0;           // Eqs. 1-10 + gather
+  double integration = 0.0;     // velocity Verlet kicks/drift, externals, wall motion
+  double total() const { return neighbor + fiber_contacts + wall_contacts + bonds + integration; }
+};
+
 class ContactSystem;  // dem/src/engine: contacts and walls, only when the scene has them
 
 class Simulation {
@@ -92,6 +103,8 @@ class Simulation {
   const ContactSystem* contacts() const { return contacts_.get(); }
   void set_threads(int n) { threads_ = n; }
   int threads() const { return threads_; }
+  const PhaseTimes& phase_times() const { return times_; }
+  PhaseTimes& phase_times() { return times_; }
 
  private:
   void compute_forces();
@@ -116,6 +129,7 @@ class Simulation {
   std::int64_t steps_ = 0;
   int threads_ = 1;
   double max_force_ = 0.0;
+  PhaseTimes times_;
 };
 
 // Mass and inertia lumping of one fiber (docs/model.md): node masses

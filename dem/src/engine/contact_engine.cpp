@@ -1,6 +1,7 @@
 #include "engine/contact_engine.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -13,6 +14,11 @@ using contact::ContactType;
 using contact::Segment;
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // Effective modulus of a fiber pair in the paper's convention: for equal
 // materials E_c / (1 - nu^2) (Eq. 16); in general twice the Hertz E*.
@@ -131,47 +137,107 @@ void ContactEngine::update_candidates(const Simulation& sim) {
   pair_loads_.resize(pairs_.size());
 }
 
+bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double dt) {
+  PairSlot& slot = pairs_[k];
+  const Elem& ea = elems_[slot.i];
+  const Elem& eb = elems_[slot.j];
+  const Segment sa = segment(sim, slot.i), sb = segment(sim, slot.j);
+  auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_);
+  bool keep = g.has_value();
+  if (keep) {
+    // Joint rule (contact/joints.hpp): a contact on a shared hemisphere counts once.
+    Segment pa_prev, pa_next, pb_prev, pb_next;
+    contact::JointNeighbors an, bn;
+    if (ea.index > 0) { pa_prev = segment(sim, slot.i - 1); an.prev = &pa_prev; }
+    if (ea.index + 1 < ea.count) { pa_next = segment(sim, slot.i + 1); an.next = &pa_next; }
+    if (eb.index > 0) { pb_prev = segment(sim, slot.j - 1); bn.prev = &pb_prev; }
+    if (eb.index + 1 < eb.count) { pb_next = segment(sim, slot.j + 1); bn.next = &pb_next; }
+    keep = contact::owns_joint_contact(*g, sa, ea.radius, an, sb, eb.radius, bn, gopt_);
+  }
+  if (!keep) {
+    slot.active = false;
+    // History lives as long as the contact. Kept aside for this step only, in
+    // case the contact reappears on a neighbouring element (joint crossing).
+    slot.released = slot.history;
+    slot.history = contact::ContactHistory{};
+    return false;
+  }
+  const auto& p = ff_params_[static_cast<std::size_t>(ea.material * nmat_ + eb.material)];
+  const Eigen::Vector3d v_rel =
+      point_velocity(sim, slot.i, g->s, g->point) - point_velocity(sim, slot.j, g->t, g->point);
+  const double m_eff = ea.mass * eb.mass / (ea.mass + eb.mass);
+  const double r = 0.5 * (ea.radius + eb.radius);
+  const auto res = contact::evaluate_contact(*g, p, r, m_eff, v_rel, dt, slot.history);
+  slot.active = true;
+  slot.sticking = res.sticking;
+  slot.type = g->type;
+  slot.delta = g->delta;
+  slot.fn = res.normal_force;
+  slot.ft = res.tangential_force;
+  Loads& l = pair_loads_[k];
+  l.a = contact::distribute(sa, g->s, g->point, res.force_on_a);
+  l.b = contact::distribute(sb, g->t, g->point, -res.force_on_a);
+  return true;
+}
+
 void ContactEngine::fiber_pairs(const Simulation& sim) {
   const auto n = static_cast<std::int64_t>(pairs_.size());
   const double dt = sim.dt();
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 2048)
+  std::uint8_t any_fresh = 0;
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 2048) reduction(| : any_fresh)
   for (std::int64_t k = 0; k < n; ++k) {
     PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
-    const Elem& ea = elems_[slot.i];
-    const Elem& eb = elems_[slot.j];
-    const Segment sa = segment(sim, slot.i), sb = segment(sim, slot.j);
-    auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_);
-    bool keep = g.has_value();
-    if (keep) {
-      // Joint rule (contact/joints.hpp): a contact on a shared hemisphere counts once.
-      Segment pa_prev, pa_next, pb_prev, pb_next;
-      contact::JointNeighbors an, bn;
-      if (ea.index > 0) { pa_prev = segment(sim, slot.i - 1); an.prev = &pa_prev; }
-      if (ea.index + 1 < ea.count) { pa_next = segment(sim, slot.i + 1); an.next = &pa_next; }
-      if (eb.index > 0) { pb_prev = segment(sim, slot.j - 1); bn.prev = &pb_prev; }
-      if (eb.index + 1 < eb.count) { pb_next = segment(sim, slot.j + 1); bn.next = &pb_next; }
-      keep = contact::owns_joint_contact(*g, sa, ea.radius, an, sb, eb.radius, bn, gopt_);
-    }
-    if (!keep) {
-      slot.active = false;
-      slot.history = contact::ContactHistory{};  // history lives as long as the contact
-      continue;
-    }
-    const auto& p = ff_params_[static_cast<std::size_t>(ea.material * nmat_ + eb.material)];
-    const Eigen::Vector3d v_rel =
-        point_velocity(sim, slot.i, g->s, g->point) - point_velocity(sim, slot.j, g->t, g->point);
-    const double m_eff = ea.mass * eb.mass / (ea.mass + eb.mass);
-    const double r = 0.5 * (ea.radius + eb.radius);
-    const auto res = contact::evaluate_contact(*g, p, r, m_eff, v_rel, dt, slot.history);
-    slot.active = true;
-    slot.sticking = res.sticking;
-    slot.type = g->type;
-    slot.delta = g->delta;
-    slot.fn = res.normal_force;
-    slot.ft = res.tangential_force;
-    Loads& l = pair_loads_[static_cast<std::size_t>(k)];
-    l.a = contact::distribute(sa, g->s, g->point, res.force_on_a);
-    l.b = contact::distribute(sb, g->t, g->point, -res.force_on_a);
+    // A contact is new when it starts the step without history (decided from
+    // the history, which checkpoints hold, not from the active flag).
+    const bool had_history = slot.history.tangential_force.squaredNorm() > 0.0;
+    slot.released = contact::ContactHistory{};
+    slot.fresh = evaluate_pair(sim, static_cast<std::size_t>(k), dt) && !had_history;
+    any_fresh |= static_cast<std::uint8_t>(slot.fresh);
+  }
+  if (any_fresh && copt_.history_across_joints && copt_.tangential == contact::TangentialModel::mindlin)
+    carry_over_joints(sim, dt);
+}
+
+std::int64_t ContactEngine::find_pair(std::uint32_t i, std::uint32_t j) const {
+  if (i > j) std::swap(i, j);
+  const auto it = std::lower_bound(pairs_.begin(), pairs_.end(), std::pair{i, j},
+                                   [](const PairSlot& s, const std::pair<std::uint32_t, std::uint32_t>& key) {
+                                     return s.i < key.first || (s.i == key.first && s.j < key.second);
+                                   });
+  if (it == pairs_.end() || it->i != i || it->j != j) return -1;
+  return it - pairs_.begin();
+}
+
+void ContactEngine::carry_over_joints(const Simulation& sim, double dt) {
+  // Serial, in pair order (deterministic): a fresh contact (a, b) takes the
+  // history that (a, b +- 1) or (a +- 1, b) released this very step, b +- 1
+  // being the neighbour across a joint of the same fiber: the contact point
+  // slid over the joint onto this element. The pair is evaluated again with
+  // the carried tangential force (rotated into the new tangent plane by the
+  // kernel, magnitude kept, capped at mu F_n).
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    PairSlot& slot = pairs_[k];
+    if (!slot.fresh) continue;
+    std::int64_t from = -1;
+    const auto consider = [&](std::uint32_t keep_el, std::uint32_t moved_el, int step) {
+      const Elem& e = elems_[moved_el];
+      const int idx = e.index + step;
+      if (from >= 0 || idx < 0 || idx >= e.count) return;
+      const auto other = static_cast<std::uint32_t>(static_cast<int>(moved_el) + step);
+      if (other == keep_el) return;
+      const std::int64_t q = find_pair(keep_el, other);
+      if (q >= 0 && pairs_[static_cast<std::size_t>(q)].released.tangential_force.squaredNorm() > 0.0) from = q;
+    };
+    for (int step : {-1, 1}) consider(slot.i, slot.j, step);
+    for (int step : {-1, 1}) consider(slot.j, slot.i, step);
+    if (from < 0) continue;
+    PairSlot& src = pairs_[static_cast<std::size_t>(from)];
+    slot.history = src.released;
+    src.released = contact::ContactHistory{};
+    slot.released = contact::ContactHistory{};
+    slot.fresh = false;
+    ++carried_;
+    evaluate_pair(sim, k, dt);
   }
 }
 
@@ -286,8 +352,12 @@ void ContactEngine::compute(Simulation& sim) {
   auto& nd = sim.nodes();
   stats_ = ContactStats{};
   energy_ = 0.0;
+  PhaseTimes& times = sim.phase_times();
+  auto t0 = Clock::now();
   if (fiber_fiber_ && !elems_.empty()) {
     update_candidates(sim);
+    times.neighbor += seconds_since(t0);
+    t0 = Clock::now();
     fiber_pairs(sim);
     // Gather in pair order (deterministic).
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
@@ -313,6 +383,8 @@ void ContactEngine::compute(Simulation& sim) {
         energy_ += 0.5 * s.history.tangential_force.squaredNorm() / kt;
     }
   }
+  times.fiber_contacts += seconds_since(t0);
+  t0 = Clock::now();
   if (!walls_.empty()) {
     wall_contacts(sim);
     const std::size_t nw = walls_.size();
@@ -351,6 +423,7 @@ void ContactEngine::compute(Simulation& sim) {
       }
     }
   }
+  times.wall_contacts += seconds_since(t0);
 }
 
 void ContactEngine::advance_walls(double, double dt) {

@@ -37,7 +37,9 @@ class ContactEngine final : public ContactSystem {
   struct PairSlot {
     std::uint32_t i = 0, j = 0;  // element ids, i < j (stable identity)
     contact::ContactHistory history;
+    contact::ContactHistory released;  // history of a contact that opened this step
     bool active = false, sticking = false;
+    bool fresh = false;  // became active this step without history
     contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
     double delta = 0.0, fn = 0.0, ft = 0.0;
   };
@@ -46,6 +48,8 @@ class ContactEngine final : public ContactSystem {
   const ContactStats& stats() const { return stats_; }
   void force_rebuild() { force_rebuild_ = true; }
   std::size_t rebuilds() const { return list_.builds(); }
+  // Contacts that took over a neighbour's history across a joint (so far).
+  std::int64_t joint_carry_overs() const { return carried_; }
   struct WallState {
     Wall spec;
     WallMotion motion;
@@ -83,6 +87,10 @@ class ContactEngine final : public ContactSystem {
   };
   void update_candidates(const Simulation& sim);
   void fiber_pairs(const Simulation& sim);
+  // Pair k: geometry, joint rule, laws, loads; false if not in contact.
+  bool evaluate_pair(const Simulation& sim, std::size_t k, double dt);
+  void carry_over_joints(const Simulation& sim, double dt);
+  std::int64_t find_pair(std::uint32_t i, std::uint32_t j) const;
   void wall_contacts(const Simulation& sim);
   contact::Segment segment(const Simulation& sim, std::size_t e) const;
   Eigen::Vector3d point_velocity(const Simulation& sim, std::size_t e, double s,
@@ -117,6 +125,7 @@ class ContactEngine final : public ContactSystem {
   double fiber_volume_ = 0.0;
   double dt_ = 0.0;
   int threads_ = 1;
+  std::int64_t carried_ = 0;
 };
 
 }  // namespace fiberdem

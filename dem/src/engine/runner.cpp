@@ -68,6 +68,15 @@ class Progress {
 
 }  // namespace
 
+void start_fresh(Simulation& sim) {
+  const Scene& scene = sim.scene();
+  if (!scene.packing.from.empty()) load_checkpoint(sim, scene.packing.from, RestoreMode::packing);
+  if (sim.contacts()) {
+    sim.contacts()->place_walls(sim);
+    sim.recompute_forces();  // at rest: bond and friction increments are zero
+  }
+}
+
 RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   namespace fs = std::filesystem;
   Simulation sim(scene);
@@ -81,11 +90,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     load_checkpoint(sim, ckpt, RestoreMode::resume);
   } else {
     validate_time_step(scene, sim.critical_time_step());
-    if (!scene.packing.from.empty()) load_checkpoint(sim, scene.packing.from, RestoreMode::packing);
-    if (sim.contacts()) {
-      sim.contacts()->place_walls(sim);
-      sim.recompute_forces();  // at rest: bond and friction increments are zero
-    }
+    start_fresh(sim);
     prepare_output_dir(opt.out_dir, opt.force);
     nlohmann::json run;
     run["scene"] = scene.source.empty() ? std::string() : fs::absolute(scene.source).string();
@@ -173,6 +178,21 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
                                  ? sum.ns_per_node_step * static_cast<double>(sim.nodes().size()) /
                                        static_cast<double>(sim.bond_count())
                                  : 0.0;
+  {
+    // Wall-clock share of each phase (of a resumed run: since the resume).
+    const PhaseTimes& pt = sim.phase_times();
+    const double tot = pt.total();
+    auto share = [&](double v) { return tot > 0.0 ? v / tot : 0.0; };
+    j["phase_seconds"] = {{"neighbor", pt.neighbor},           {"fiber_contacts", pt.fiber_contacts},
+                          {"wall_contacts", pt.wall_contacts}, {"bonds", pt.bonds},
+                          {"integration", pt.integration}};
+    j["phase_share"] = {{"neighbor", share(pt.neighbor)},
+                        {"fiber_contacts", share(pt.fiber_contacts)},
+                        {"wall_contacts", share(pt.wall_contacts)},
+                        {"bonds", share(pt.bonds)},
+                        {"integration", share(pt.integration)},
+                        {"outside_step", sum.wall_time > 0.0 ? 1.0 - tot / sum.wall_time : 0.0}};
+  }
   j["dt_s"] = scene.dt;
   j["critical_dt_s"] = sim.critical_time_step();
   j["threads"] = sim.threads();

@@ -10,6 +10,12 @@
 #include "fiberdem/model/stability.hpp"
 
 namespace fiberdem {
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
 
 double fiber_volume(double length, double radius) {
   const double pi = std::numbers::pi;
@@ -168,15 +174,20 @@ void Simulation::compute_forces() {
   auto& nd = nodes_;
   std::fill(nd.f.begin(), nd.f.end(), Vec3::Zero());
   std::fill(nd.m.begin(), nd.m.end(), Vec3::Zero());
-  if (contacts_) contacts_->compute(*this);
+  if (contacts_) contacts_->compute(*this);  // books neighbor / contact times itself
+  auto t0 = Clock::now();
   apply_bonds();
+  times_.bonds += seconds_since(t0);
+  t0 = Clock::now();
   apply_external();
+  times_.integration += seconds_since(t0);
 }
 
 void Simulation::step() {
   auto& nd = nodes_;
   const double h = 0.5 * dt_;
   const auto n = static_cast<std::int64_t>(nd.size());
+  auto t0 = Clock::now();
   // Kick (half step) and drift. Fixed DOFs have inv_mass = 0 and stay at rest.
 #pragma omp parallel for schedule(static) num_threads(threads_) if (n > 8192)
   for (std::int64_t ii = 0; ii < n; ++ii) {
@@ -188,7 +199,9 @@ void Simulation::step() {
   if (contacts_) contacts_->advance_walls(time_, dt_);
   time_ += dt_;
   ++steps_;
+  times_.integration += seconds_since(t0);
   compute_forces();
+  t0 = Clock::now();
   double fmax2 = 0.0;
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
@@ -197,6 +210,7 @@ void Simulation::step() {
     if (nd.inv_mass[i] > 0.0) fmax2 = std::max(fmax2, nd.f[i].squaredNorm());
   }
   max_force_ = std::sqrt(fmax2);
+  times_.integration += seconds_since(t0);
 }
 
 Energies Simulation::energies() const {

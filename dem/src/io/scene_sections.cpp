@@ -194,7 +194,7 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
   if (const toml::table* t = top.table("contact")) {
     TableReader r(*t, "contact", top.file());
     r.allow({"fiber_fiber", "normal_model", "tangential_model", "kappa", "alpha", "mu_ff",
-             "mu_fw", "skin", "max_overlap_ratio"});
+             "mu_fw", "skin", "max_overlap_ratio", "history_across_joints"});
     r.reject_unknown();
     auto& c = s.contact;
     c.fiber_fiber = r.boolean("fiber_fiber", true);
@@ -219,6 +219,7 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
     r.require(c.skin >= 0.0, "skin", "must be >= 0 (m)");
     c.max_overlap_ratio = r.number("max_overlap_ratio", c.max_overlap_ratio);
     r.require(c.max_overlap_ratio > 0.0, "max_overlap_ratio", "must be > 0");
+    c.history_across_joints = r.boolean("history_across_joints", c.history_across_joints);
   }
   for_each_table(top, "walls", [&](TableReader& r, std::size_t i) {
     r.allow({"name", "type", "point", "normal", "axis", "radius", "youngs", "poisson", "friction",

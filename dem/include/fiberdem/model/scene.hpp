@@ -79,6 +79,10 @@ struct ContactOptions {
   double mu_fw = 0.6;  // default fiber-wall friction (a wall may override)
   double skin = 0.0;   // Verlet skin (m); 0 = automatic (0.25 r)
   double max_overlap_ratio = 0.5;  // blow-up guard: overlap > ratio * r stops the run
+  // A fiber-fiber contact whose point slides over a joint onto the next
+  // element of the same fiber keeps its stored tangential force (true), or
+  // starts afresh as in the paper (false). docs/contact.md.
+  bool history_across_joints = true;
 };
 
 // One segment of a prescribed wall motion along the wall's travel axis.
