@@ -70,6 +70,7 @@ struct Spec {
   int threads = 1;
   std::vector<double> phis = {0.25, 0.3, 0.35, 0.4};
   double window_lo = 0.25, window_hi = 0.4;
+  double band = 0.0;  // > 0: values at phi are means over phi +- band
   std::string piston = "piston";
   std::vector<std::string> param_keys;  // varied keys, first-appearance order
 };
@@ -376,7 +377,7 @@ Spec read_spec(const fs::path& file) {
 
   if (const toml::table* m = top.table("metrics")) {
     TableReader r(*m, "metrics", fname);
-    r.allow({"phi", "window", "piston"});
+    r.allow({"phi", "window", "band", "piston"});
     r.reject_unknown();
     if (r.has("phi")) {
       s.phis = r.number_list("phi");
@@ -390,6 +391,8 @@ Spec read_spec(const fs::path& file) {
       s.window_lo = w[0];
       s.window_hi = w[1];
     }
+    s.band = r.number("band", 0.0);
+    r.require(s.band >= 0.0 && s.band < 0.5, "band", "must lie in [0, 0.5)");
     s.piston = r.string("piston", s.piston);
     r.require(!s.piston.empty(), "piston", "must name the piston wall");
   }
@@ -667,8 +670,30 @@ Metrics compute_metrics(const Spec& s, const Series& ts) {
     const double phi = at(ts.rows[i], iphi);
     if (std::isfinite(phi)) m.phi_max = std::isfinite(m.phi_max) ? std::max(m.phi_max, phi) : phi;
   }
+  // Mean of column c over the first-loading rows with phi in [lo, hi].
+  const auto mean_over = [&](int c, double lo, double hi) {
+    if (c < 0) return kNaN;
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i <= end; ++i) {
+      const double phi = at(ts.rows[i], iphi), v = at(ts.rows[i], c);
+      if (phi >= lo && phi <= hi && std::isfinite(v)) {
+        sum += v;
+        ++n;
+      }
+    }
+    return n ? sum / n : kNaN;
+  };
   for (std::size_t k = 0; k < s.phis.size(); ++k) {
     const double target = s.phis[k];
+    if (s.band > 0.0) {
+      // Reached on the first loading at all?
+      if (!(m.phi_max >= target)) continue;
+      m.fp_at[k] = mean_over(iF, target - s.band, target + s.band);
+      m.srr_at[k] = mean_over(isrr, target - s.band, target + s.band);
+      continue;
+    }
+    // Linear interpolation at the first crossing.
     for (std::size_t i = 0; i < end; ++i) {
       const double a = at(ts.rows[i], iphi), b = at(ts.rows[i + 1], iphi);
       if (a < target && target <= b) {
@@ -679,21 +704,8 @@ Metrics compute_metrics(const Spec& s, const Series& ts) {
       }
     }
   }
-  const auto window_mean = [&](int c) {
-    if (c < 0) return kNaN;
-    double sum = 0.0;
-    int n = 0;
-    for (std::size_t i = 0; i <= end; ++i) {
-      const double phi = at(ts.rows[i], iphi), v = at(ts.rows[i], c);
-      if (phi >= s.window_lo && phi <= s.window_hi && std::isfinite(v)) {
-        sum += v;
-        ++n;
-      }
-    }
-    return n ? sum / n : kNaN;
-  };
-  m.ratio_mean = window_mean(irat);
-  m.static_mean = window_mean(ist);
+  m.ratio_mean = mean_over(irat, s.window_lo, s.window_hi);
+  m.static_mean = mean_over(ist, s.window_lo, s.window_hi);
   return m;
 }
 
@@ -910,8 +922,8 @@ int cmd_sweep(const SweepOptions& opt) {
       if (j.state == Job::State::pending && j.pour_index >= 0 &&
           jobs[static_cast<std::size_t>(j.pour_index)].state == Job::State::failed) {
         j.state = Job::State::failed;
-        j.note =
-            "not run: its pour (" + jobs[static_cast<std::size_t>(j.pour_index)].name + ") failed";
+        const Job& pj = jobs[static_cast<std::size_t>(j.pour_index)];
+        j.note = "not run: its pour (" + pj.name + ") " + (pj.note.empty() ? "failed" : pj.note);
         std::printf("[FAILED] %s: %s\n", j.name.c_str(), j.note.c_str());
       }
     if (g_sweep_stop && !stopping) {

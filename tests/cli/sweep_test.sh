@@ -168,6 +168,21 @@ EOF
     run sweep sweep.toml --out out --table-only
     expect_rc 0
     cmp -s first.csv $T || fail "--table-only gave another table"
+    # metrics.band: the value at phi is the mean over phi +- band on the first loading.
+    sed 's/^window = .*/&\nband = 0.01/' sweep.toml >band.toml
+    run sweep band.toml --out out --table-only
+    expect_rc 0
+    ref=$(awk -F, -v P="$(col $TS piston_position_m)" -v F="$(col $TS piston_force_N)" \
+          -v S="$(col $TS solid_fraction)" '
+      NR == 1 { next }
+      NR == 2 { pmin = $P }
+      { if ($P > pmin + 1e-6) exit; if ($P < pmin) pmin = $P
+        if ($S >= 0.09 && $S <= 0.11) { s += $F; n++ } }
+      END { printf "%.10g\n", s / n }' $TS)
+    got=$(grep "^$C," $T | cut -d, -f"$(col $T piston_force_N_at_phi_0.1)")
+    awk -v a="$got" -v b="$ref" 'BEGIN { exit !(b != 0 && (a - b) / b < 1e-6 && (b - a) / b < 1e-6) }' ||
+      fail "band mean of F_p at phi 0.1: table $got, recomputed $ref"
+    cmp -s first.csv $T && fail "band did not change the table"
     # A changed case definition is not mixed with an old result.
     sed -i 's/mu_ff = \[0.5, 1.0\]/mu_ff = [0.5, 1.0, 2.0]/' sweep.toml
     run sweep sweep.toml --out out --jobs 2 --dry-run
