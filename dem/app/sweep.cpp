@@ -1,6 +1,8 @@
 // `fiberdem sweep SWEEP.toml`: parameter studies of one scene (docs/sweep.md).
 #include "sweep.hpp"
 
+#include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -582,6 +584,9 @@ pid_t launch(const std::string& exe, const std::vector<std::string>& args, const
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
+    // A child outliving a killed sweep would race with the next sweep's
+    // resume of its folder: stop it (it checkpoints) when the sweep dies.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       dup2(fd, 1);
@@ -885,6 +890,10 @@ int cmd_sweep(const SweepOptions& opt) {
   }
 
   fs::create_directories(dir / "logs");
+  // One sweep per folder at a time (the lock ends with the process).
+  const int lock_fd = ::open((dir / "sweep.lock").c_str(), O_WRONLY | O_CREAT, 0644);
+  if (lock_fd < 0 || flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
+    throw InputError(dir.string() + ": another fiberdem sweep is running in this folder");
   struct sigaction sa {};
   sa.sa_handler = on_sweep_signal;
   sigemptyset(&sa.sa_mask);

@@ -204,6 +204,10 @@ EOF
     n=0
     while [ ! -f out/cases/base_rep1/run.json ] && [ $n -lt 300 ]; do sleep 0.05; n=$((n + 1)); done
     [ -f out/cases/base_rep1/run.json ] || fail "the case did not start"
+    # A second sweep on the same folder is refused while the first runs.
+    "$EXE" sweep sweep.toml --out out --jobs 1 >out2.txt 2>err2.txt
+    [ $? -eq 2 ] || fail "second concurrent sweep not refused"
+    grep -qF "another fiberdem sweep is running in this folder" err2.txt || fail "lock message"
     sleep 1
     kill -TERM $PID
     wait $PID
