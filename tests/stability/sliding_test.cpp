@@ -1,0 +1,209 @@
+// Force continuity and energy of fiber-fiber contacts that move: a fiber
+// sliding along a nearly parallel one, and type transitions at speed (a
+// fiber sliding off the side or the end of another). Fiber A is a rigid rail
+// (every node fixed), fiber B is free, under gravity, frictionless (mu_ff =
+// 0) and undamped unless stated, so the mechanical energy (kinetic + bond +
+// contact + gravity) is conserved by the model: nothing does work on B but
+// gravity.
+//
+// A force jump is a step-to-step change d_k = |F_n(k) - F_n(k-1)| of the
+// total fiber-fiber normal force that is above 25 % of B's weight AND more
+// than 4 x the changes of the neighbouring steps (d_{k-1}, d_{k+1}): an
+// isolated discontinuity, not the fast but smooth force of a vibrating
+// contact (at dt = 0.5 x dt_c a contact mode changes its force by about its
+// amplitude per step). Expectation: every jump happens at a step where a
+// contact changed type, opened or closed (the paper accepts jumps at type
+// changes, Section 3; anywhere else a jump is a defect of the laws or the
+// geometry).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "stability_scenes.hpp"
+
+namespace fiberdem::stab {
+namespace {
+
+struct SlideStats {
+  RunSummary summary;
+  int jumps = 0, unexplained_jumps = 0, type_changes = 0;
+  double max_jump_over_weight = 0.0;
+  double energy_gain = 0.0;         // max (E - E0) / E_scale, contact energy estimated
+  double free_energy_gain = -1.0;   // the same while no contact is active, after the first
+  std::map<contact::ContactType, int> types_seen;  // steps with each type active
+};
+
+// Signature of the active contacts: (pair, type) list.
+using Signature = std::vector<std::pair<std::uint64_t, int>>;
+
+Signature signature(const Simulation& sim) {
+  Signature s;
+  for (const auto& p : engine(sim).pairs())
+    if (p.active) s.push_back({(std::uint64_t{p.i} << 32) | p.j, static_cast<int>(p.type)});
+  return s;
+}
+
+double weight_of_fiber1(const Simulation& sim) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < sim.nodes().size(); ++i)
+    if (sim.nodes().fiber[i] == 1) m += sim.nodes().mass[i];
+  return m * sim.scene().gravity.norm();
+}
+
+// E_scale: B's kinetic energy at the start plus its weight times r (the
+// energy of a fall of one radius); the gain is measured against it.
+SlideStats run_slide(Scene s, const Eigen::Vector3d& v0) {
+  Simulation sim(s);
+  for (std::size_t i = 0; i < sim.nodes().size(); ++i)
+    if (sim.nodes().fiber[i] == 1) sim.nodes().v[i] = v0;
+  const double w = weight_of_fiber1(sim);
+  const double e0 = mechanical_energy(sim);
+  const double scale = sim.energies().kinetic() + w * kR;
+  SlideStats st;
+  std::vector<double> fn{fiber_fiber_normal_force(sim)};
+  std::vector<bool> changed{false};
+  Signature sig_prev = signature(sim);
+  bool touched = !sig_prev.empty();
+  st.summary = sim.run([&](const Simulation& x) {
+    fn.push_back(fiber_fiber_normal_force(x));
+    const Signature sig = signature(x);
+    changed.push_back(sig != sig_prev);
+    if (changed.back()) ++st.type_changes;
+    for (const auto& [id, t] : sig) ++st.types_seen[static_cast<contact::ContactType>(t)];
+    const double gain = (mechanical_energy(x) - e0) / scale;
+    st.energy_gain = std::max(st.energy_gain, gain);
+    touched = touched || !sig.empty();
+    if (touched && sig.empty()) st.free_energy_gain = std::max(st.free_energy_gain, gain);
+    sig_prev = sig;
+    return true;
+  });
+  for (std::size_t k = 2; k + 1 < fn.size(); ++k) {
+    const double d = std::abs(fn[k] - fn[k - 1]);
+    const double around = std::max(std::abs(fn[k - 1] - fn[k - 2]), std::abs(fn[k + 1] - fn[k]));
+    st.max_jump_over_weight = std::max(st.max_jump_over_weight, d / w);
+    if (d > 0.25 * w && d > 4.0 * around) {
+      ++st.jumps;
+      if (!changed[k]) ++st.unexplained_jumps;
+    }
+  }
+  return st;
+}
+
+void report(const char* name, const SlideStats& st) {
+  std::printf("%s: %s; jumps > 0.25 W: %d (unexplained %d), type/contact changes %d, max jump %.3g W, "
+              "energy gain %.3g (out of contact %.3g) of the scale; types:",
+              name, st.summary.message.c_str(), st.jumps, st.unexplained_jumps, st.type_changes,
+              st.max_jump_over_weight, st.energy_gain, st.free_energy_gain);
+  for (const auto& [t, n] : st.types_seen) std::printf(" %s %d", std::string(contact::to_string(t)).c_str(), n);
+  std::printf("\n");
+}
+
+// A: the paper fiber along x at z = 0, every node fixed (a rigid rail).
+Scene rail_scene() {
+  Scene s = base_scene();
+  s.fibers = {fiber({-kL / 2, 0, 0}, {1, 0, 0})};
+  for (int n = 0; n < 11; ++n) s.fixed.push_back({0, n, true, true});
+  s.gravity = Eigen::Vector3d(0, 0, -9.81);
+  s.contact.fiber_fiber = true;
+  s.contact.mu_ff = 0.0;
+  return s;
+}
+
+// ---------------------------------------------------------------------------
+// Nearly parallel: B lies on top of A in the same vertical plane (y = 0, so
+// it cannot roll off), tilted by 0.005 rad (inside the 0.02 rad parallel
+// angle), shifted by 2.5 element lengths, and slides along x at 0.05 m/s for
+// 0.3 s (15 mm, past 2.6 joints of A). Contact damping 0.3 settles the
+// bouncing of the first contact; the energy is not tested here.
+TEST(NearlyParallelSliding, NormalForceJumpsOnlyAtTypeChanges) {
+  Scene s = rail_scene();
+  s.materials[0].contact_damping = 0.3;
+  const double lb = (kL - 2 * kR) / 10;
+  const double tilt = 0.005;
+  const Eigen::Vector3d d(std::cos(tilt), 0.0, std::sin(tilt));
+  s.fibers.push_back(fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
+  s.dt = 0.5 * Simulation(s).critical_time_step();
+  s.duration = 0.3;
+  const SlideStats st = run_slide(s, Eigen::Vector3d(0.05, 0, 0));
+  report("nearly parallel", st);
+  EXPECT_EQ(st.summary.status, RunStatus::success) << st.summary.message;
+  EXPECT_EQ(st.unexplained_jumps, 0);
+  EXPECT_GT(st.types_seen.count(contact::ContactType::cylinder_parallel), 0u);
+  RecordProperty("jumps", std::to_string(st.jumps));
+  RecordProperty("max_jump_over_weight", fmt(st.max_jump_over_weight));
+}
+
+// Exposes the fiber-fiber flicker between cylinder_parallel (Eq. 18, a line
+// law, linear in delta) and hemisphere_cylinder (Eq. 17, delta^1.5): B lies
+// on A under its weight with a line-contact overlap of ~1e-7 m; any
+// vibration that lifts one end of the overlap by more than that switches the
+// pair to the point law, which at this overlap is tens of times softer, and
+// back. Measured in the scene above: 1,684 type changes and 390 jumps in
+// 0.3 s, the largest 36.8 x B's weight (B rests on A: the force should stay
+// near 1 W). The same flicker on walls was removed by the partial line
+// contact (docs/contact.md); fiber-fiber pairs have no such rule. Fix: Eq. 18
+// over the penetrating part of the overlap when one end is out (as for
+// walls, with the resultant at the centroid: contact_work_test.cpp).
+// Expectation: no step-to-step change above 1 x B's weight.
+TEST(NearlyParallelSliding, DISABLED_NormalForceOfAFiberLyingOnAnotherHasNoJumpAboveItsWeight) {
+  Scene s = rail_scene();
+  s.materials[0].contact_damping = 0.3;
+  const double lb = (kL - 2 * kR) / 10;
+  const double tilt = 0.005;
+  const Eigen::Vector3d d(std::cos(tilt), 0.0, std::sin(tilt));
+  s.fibers.push_back(fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
+  s.dt = 0.5 * Simulation(s).critical_time_step();
+  s.duration = 0.3;
+  const SlideStats st = run_slide(s, Eigen::Vector3d(0.05, 0, 0));
+  EXPECT_LT(st.max_jump_over_weight, 1.0);
+}
+
+// ---------------------------------------------------------------------------
+// Type transitions at speed, frictionless and undamped. Expectations: the
+// run succeeds; every force jump coincides with a type change; the energy
+// out of contact (exact) never exceeds the start by more than 1 % of the
+// scale, and in contact by more than 10 % (the 1/2 or 2/5 F delta estimate
+// of the stored energy and the bounded Verlet error).
+void expect_transition_ok(const SlideStats& st) {
+  EXPECT_EQ(st.summary.status, RunStatus::success) << st.summary.message;
+  EXPECT_EQ(st.unexplained_jumps, 0);
+  EXPECT_GT(st.types_seen.size(), 1u) << "no type transition happened";
+  EXPECT_LT(st.free_energy_gain, 0.01);
+  EXPECT_LT(st.energy_gain, 0.1);
+}
+
+// (A fiber across another sliding along its own axis until its end passes
+// is not a case: it is a seesaw on a point support and tips off the side
+// first, at 1 m/s after 13 mm, at 3 m/s after 20 mm of its 30 mm.)
+
+TEST(TypeTransitionsAtSpeed, FiberSweptAcrossTheEndOfAnother) {
+  // B across A at right angles near A's end, pushed sideways along x at
+  // 1 m/s: B's cylinder over A's cylinder (skewed), then over A's end
+  // hemisphere (hemisphere_cylinder), then off.
+  Scene s = rail_scene();
+  s.fibers.push_back(fiber({kL / 2 - 6e-3, -kL / 2, 2 * kR}, {0, 1, 0}));
+  s.dt = 0.5 * Simulation(s).critical_time_step();
+  s.duration = 0.02;
+  const SlideStats st = run_slide(s, Eigen::Vector3d(1.0, 0, 0));
+  report("across the end", st);
+  expect_transition_ok(st);
+}
+
+TEST(TypeTransitionsAtSpeed, FiberSlidingAlongAnotherOverItsJointsAndOffItsEnd) {
+  // B parallel on top of A (same vertical plane), two elements ahead,
+  // sliding along x at 1 m/s: parallel line contacts that move over A's
+  // joints, then B's center of mass passes A's end (after 18.5 mm), B tips
+  // over A's end hemisphere and falls.
+  Scene s = rail_scene();
+  const double lb = (kL - 2 * kR) / 10;
+  s.fibers.push_back(fiber({-kL / 2 + 2 * lb, 0.0, 2 * kR}, {1, 0, 0}));
+  s.dt = 0.5 * Simulation(s).critical_time_step();
+  s.duration = 0.05;
+  const SlideStats st = run_slide(s, Eigen::Vector3d(1.0, 0, 0));
+  report("along and off the end", st);
+  expect_transition_ok(st);
+}
+
+}  // namespace
+}  // namespace fiberdem::stab
