@@ -897,7 +897,7 @@ int cmd_sweep(const SweepOptions& opt) {
   struct sigaction sa {};
   sa.sa_handler = on_sweep_signal;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: waitpid returns on a signal
+  sa.sa_flags = 0;
   struct sigaction old_int {
   }, old_term{};
   sigaction(SIGINT, &sa, &old_int);
@@ -958,9 +958,14 @@ int cmd_sweep(const SweepOptions& opt) {
       ++ran;
     }
     if (running == 0) break;
+    // Poll (a signal between the stop check and a blocking wait would
+    // otherwise go unnoticed until a case ends).
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) continue;  // EINTR: a signal
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid <= 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
     for (auto& j : jobs) {
       if (j.state != Job::State::running || j.pid != pid) continue;
       --running;
