@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -34,6 +35,7 @@ namespace fs = std::filesystem;
 
 struct Measurement {
   double ns_per_item = 0.0;  // per node-step (bonds) or element-step (bed)
+  double cpu_ns_per_item = 0.0;  // the same from the process CPU time (all threads)
   PhaseTimes phases;
   double wall = 0.0;
   std::size_t bytes = 0;  // heap bytes the simulation holds
@@ -46,6 +48,13 @@ struct Measurement {
 std::size_t heap_bytes() {
   const struct mallinfo2 mi = mallinfo2();
   return mi.uordblks + mi.hblkhd;
+}
+
+// CPU seconds of the whole process (all threads).
+double process_cpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // 1000 free fibers of 11 nodes (paper fiber), no contacts, no gravity,
@@ -78,11 +87,14 @@ Measurement run_bonds(int threads) {
   std::normal_distribution<double> nd(0.0, 0.01);
   for (auto& v : sim.nodes().v) v = Vec3(nd(rng), nd(rng), nd(rng));
   sim.phase_times() = {};
+  const double c0 = process_cpu();
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < steps; ++i) sim.step();
   Measurement m;
   m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  m.ns_per_item = m.wall * 1e9 / (static_cast<double>(steps) * static_cast<double>(sim.nodes().size()));
+  const double items = static_cast<double>(steps) * static_cast<double>(sim.nodes().size());
+  m.ns_per_item = m.wall * 1e9 / items;
+  m.cpu_ns_per_item = (process_cpu() - c0) * 1e9 / items;
   m.phases = sim.phase_times();
   m.elements = sim.bond_count();
   return m;
@@ -111,7 +123,7 @@ fs::path prepare_stage(const fs::path& cache, const std::string& name,
   RunOptions opt;
   opt.out_dir = out;
   opt.force = true;
-  opt.threads = std::max(1, omp_get_num_procs());
+  opt.threads = 1;  // the machine may be shared: no spinning worker threads
   opt.progress = false;
   const RunSummary s = run_scene(scene, opt);
   if (s.status != RunStatus::success)
@@ -134,12 +146,15 @@ Measurement run_bed(const fs::path& cache, int threads, int steps) {
   // Let the restored bed meet the piston before timing (and fill the lists).
   for (int i = 0; i < 200; ++i) sim.step();
   sim.phase_times() = {};
+  const double c0 = process_cpu();
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < steps; ++i) sim.step();
   m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   m.bytes = heap_bytes() - std::min(heap0, heap_bytes());
   m.elements = sim.bond_count();
-  m.ns_per_item = m.wall * 1e9 / (static_cast<double>(steps) * static_cast<double>(m.elements));
+  const double items = static_cast<double>(steps) * static_cast<double>(m.elements);
+  m.ns_per_item = m.wall * 1e9 / items;
+  m.cpu_ns_per_item = (process_cpu() - c0) * 1e9 / items;
   m.phases = sim.phase_times();
   std::vector<std::string> cols = timeseries_columns(sim);
   std::vector<double> vals = timeseries_values(sim);
@@ -165,7 +180,8 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
       std::fprintf(stderr, "error: unknown benchmark case '%s' (cases: bonds, bed)\n", n.c_str());
       return 2;
     }
-  const fs::path cache = cache_dir.empty() ? fs::path("out/bench") : fs::path(cache_dir);
+  // Absolute: packing.from is resolved against the scene file's folder.
+  const fs::path cache = fs::absolute(cache_dir.empty() ? fs::path("out/bench") : fs::path(cache_dir));
   nlohmann::json j;
   j["cases"] = nlohmann::json::array();
   j["machine"] = {{"cores", omp_get_num_procs()}};
@@ -181,8 +197,9 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
       const Measurement& med = v[v.size() / 2];
       medians.push_back(med.ns_per_item);
       const char* unit = name == "bonds" ? "node-step" : "element-step";
-      std::printf("%-6s threads=%d  %.1f ns per %s (median of %d; min %.1f, max %.1f)", name.c_str(),
-                  threads, med.ns_per_item, unit, reps, v.front().ns_per_item, v.back().ns_per_item);
+      std::printf("%-6s threads=%d  %.1f ns per %s (median of %d; min %.1f, max %.1f; CPU %.1f)",
+                  name.c_str(), threads, med.ns_per_item, unit, reps, v.front().ns_per_item,
+                  v.back().ns_per_item, med.cpu_ns_per_item);
       const PhaseTimes& p = med.phases;
       const double t = p.total() > 0.0 ? p.total() : 1.0;
       std::printf("\n        share: neighbor %.0f%%, fiber contacts %.0f%%, walls %.0f%%, bonds %.0f%%, "
@@ -199,6 +216,7 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
                           {"repetitions", reps},
                           {"min", v.front().ns_per_item},
                           {"max", v.back().ns_per_item},
+                          {"cpu_ns_per_item", med.cpu_ns_per_item},
                           {"phase_share", phases_json(p)}};
       c[name == "bonds" ? "ns_per_node_step" : "ns_per_element_step"] = med.ns_per_item;
       if (name == "bed") {

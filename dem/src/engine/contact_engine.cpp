@@ -351,7 +351,6 @@ void ContactEngine::compute(Simulation& sim) {
   threads_ = sim.threads();
   auto& nd = sim.nodes();
   stats_ = ContactStats{};
-  energy_ = 0.0;
   PhaseTimes& times = sim.phase_times();
   auto t0 = Clock::now();
   if (fiber_fiber_ && !elems_.empty()) {
@@ -376,11 +375,6 @@ void ContactEngine::compute(Simulation& sim) {
         stats_.max_overlap_ratio = ratio;
         stats_.worst_pair = static_cast<std::int64_t>(k);
       }
-      const auto& p = ff_params_[static_cast<std::size_t>(ea.material * nmat_ + eb.material)];
-      energy_ += normal_energy(s.type, s.fn, s.delta, p.normal.model);
-      const double kt = contact::mindlin_stiffness(p.g_star, 0.5 * (ea.radius + eb.radius), s.delta);
-      if (kt > 0.0 && p.tangential == contact::TangentialModel::mindlin)
-        energy_ += 0.5 * s.history.tangential_force.squaredNorm() / kt;
     }
   }
   times.fiber_contacts += seconds_since(t0);
@@ -419,11 +413,28 @@ void ContactEngine::compute(Simulation& sim) {
           ws.normal_force += fw.dot(radial);
           ws.shear_axial += -fw.dot(ax);
         }
-        energy_ += normal_energy(wall_type_[slot], wall_fn_[slot], wall_delta_[slot], copt_.normal.model);
       }
     }
   }
   times.wall_contacts += seconds_since(t0);
+}
+
+double ContactEngine::elastic_energy() const {
+  // On demand (output intervals only), from the state the last step left.
+  double e = 0.0;
+  for (const PairSlot& s : pairs_) {
+    if (!s.active) continue;
+    const Elem& ea = elems_[s.i];
+    const Elem& eb = elems_[s.j];
+    const auto& p = ff_params_[static_cast<std::size_t>(ea.material * nmat_ + eb.material)];
+    e += normal_energy(s.type, s.fn, s.delta, p.normal.model);
+    const double kt = contact::mindlin_stiffness(p.g_star, 0.5 * (ea.radius + eb.radius), s.delta);
+    if (kt > 0.0 && p.tangential == contact::TangentialModel::mindlin)
+      e += 0.5 * s.history.tangential_force.squaredNorm() / kt;
+  }
+  for (std::size_t slot = 0; slot < wall_active_.size(); ++slot)
+    if (wall_active_[slot]) e += normal_energy(wall_type_[slot], wall_fn_[slot], wall_delta_[slot], copt_.normal.model);
+  return e;
 }
 
 void ContactEngine::advance_walls(double, double dt) {

@@ -27,7 +27,7 @@ class ContactEngine final : public ContactSystem {
   ContactEngine(const Scene& scene, const Simulation& sim);
   void compute(Simulation& sim) override;
   void advance_walls(double t, double dt) override;
-  double elastic_energy() const override { return energy_; }
+  double elastic_energy() const override;
   double critical_time_step(const Simulation& sim) const override;
   std::string check_health(const Simulation& sim) const override;
   std::vector<std::string> columns() const override;
@@ -121,7 +121,6 @@ class ContactEngine final : public ContactSystem {
   std::vector<double> wall_fn_, wall_ft_, wall_delta_;
   std::vector<contact::ContactType> wall_type_;
   ContactStats stats_;
-  double energy_ = 0.0;
   double fiber_volume_ = 0.0;
   double dt_ = 0.0;
   int threads_ = 1;

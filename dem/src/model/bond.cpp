@@ -36,16 +36,36 @@ Vec3 rotate_minimal(const Vec3& a, const Vec3& b, const Vec3& u) {
 }
 
 namespace {
-// Carry a stored perpendicular vector into the new frame and keep its
-// magnitude (model-notes: rotate, do not just project).
-Vec3 carry(const Vec3& u, const Vec3& n_old, const Vec3& n, double cos_spin, double sin_spin) {
+// The frame rotation of one step, shared by the two stored vectors: the
+// minimal rotation n_old -> n (Rodrigues with k = n_old x n, |k| = sin phi),
+// then the spin about n by (cos_spin, sin_spin).
+struct FrameRotation {
+  Vec3 k;
+  double inv_1pc;  // 1 / (1 + cos phi); a bond never flips within one step
+  Vec3 n;
+  double cs, sn;
+  Vec3 apply(const Vec3& u) const {
+    const Vec3 ku = k.cross(u);
+    Vec3 r = u + ku + inv_1pc * k.cross(ku);
+    r = cs * r + sn * n.cross(r);
+    return r - r.dot(n) * n;  // remove the round-off component along n
+  }
+};
+
+// Carry a stored perpendicular vector into the new frame (model-notes:
+// rotate, do not just project). The rotation keeps the magnitude to
+// round-off; the magnitude is restored exactly only when the round-off
+// could matter (relative change above 1e-12), which a rotation never
+// produces: no square root per bond and step in practice.
+Vec3 carry(const Vec3& u, const FrameRotation& rot) {
   const double mag2 = u.squaredNorm();
   if (mag2 == 0.0) return u;
-  Vec3 r = rotate_minimal(n_old, n, u);
-  r = r * cos_spin + n.cross(r) * sin_spin;
-  r -= r.dot(n) * n;
+  const Vec3 r = rot.apply(u);
   const double r2 = r.squaredNorm();
-  return r2 > 0.0 ? Vec3(r * std::sqrt(mag2 / r2)) : Vec3::Zero();
+  if (!(r2 > 0.0)) return Vec3::Zero();
+  const double rel = r2 / mag2 - 1.0;
+  if (std::abs(rel) < 1e-12) return r;
+  return r * std::sqrt(mag2 / r2);
 }
 }  // namespace
 
@@ -58,28 +78,37 @@ BondLoad update_bond(const BondParams& p, const BondKinematics& k, BondState& s,
   // Frame update of the incremental quantities.
   // Spin of the frame about the new axis: for a rigid rotation by
   // phi = |w| dt about w (w the mean angular velocity, c = cos(w, n)) the
-  // exact turn is 2 atan(tan(phi/2) c); to 5th order phi c (1 + phi^2 (1 - c^2)/12).
+  // exact turn is 2 atan(tan(phi/2) c); to 5th order
+  // phi c (1 + phi^2 (1 - c^2)/12) = (w.n) dt (1 + dt^2 (|w|^2 - (w.n)^2)/12),
+  // which needs no square root.
   const Vec3 wm = 0.5 * (k.wi + k.wj);
-  const double wn = wm.norm();
+  const double w2 = wm.squaredNorm();
   double spin = 0.0;
-  if (wn > 0.0) {
-    const double phi = wn * dt;
-    const double c = wm.dot(n) / wn;
-    spin = std::abs(phi) < 1e-2 ? phi * c * (1.0 + phi * phi * (1.0 - c * c) / 12.0)
-                                : 2.0 * std::atan(std::tan(0.5 * phi) * c);
+  if (w2 > 0.0) {
+    const double wn_dt = wm.dot(n) * dt;
+    const double phi2 = w2 * dt * dt;
+    if (phi2 < 1e-4) {
+      spin = wn_dt * (1.0 + (phi2 - wn_dt * wn_dt) / 12.0);
+    } else {
+      const double phi = std::sqrt(phi2);
+      spin = 2.0 * std::atan(std::tan(0.5 * phi) * (wn_dt / phi));
+    }
   }
-  double cs, sn;
+  FrameRotation rot;
   if (std::abs(spin) < 1e-2) {
     // Taylor to 5th order: error below spin^6/720 ~ 1e-15 relative.
     const double s2 = spin * spin;
-    cs = 1.0 - s2 * (0.5 - s2 / 24.0);
-    sn = spin * (1.0 - s2 * (1.0 / 6.0 - s2 / 120.0));
+    rot.cs = 1.0 - s2 * (0.5 - s2 / 24.0);
+    rot.sn = spin * (1.0 - s2 * (1.0 / 6.0 - s2 / 120.0));
   } else {
-    cs = std::cos(spin);
-    sn = std::sin(spin);
+    rot.cs = std::cos(spin);
+    rot.sn = std::sin(spin);
   }
-  s.shear_force = carry(s.shear_force, s.axis, n, cs, sn);
-  s.bend_moment = carry(s.bend_moment, s.axis, n, cs, sn);
+  rot.k = s.axis.cross(n);
+  rot.inv_1pc = 1.0 / (1.0 + s.axis.dot(n));
+  rot.n = n;
+  s.shear_force = carry(s.shear_force, rot);
+  s.bend_moment = carry(s.bend_moment, rot);
   s.axis = n;
 
   // Relative velocity of j's bond point w.r.t. i's, at the bond midpoint.
