@@ -110,14 +110,20 @@ def mean_curve(cases, column, n=200):
     return grid, ys.mean(axis=0), ys.min(axis=0), ys.max(axis=0)
 
 
-def plot_vs_phi(ax, g, column, label_fmt, logy=False):
-    cmap = plt.get_cmap("viridis")
+def color_of(k, n, qualitative=False):
+    """Ordered parameters: viridis; unordered cases (models): tab10."""
+    if qualitative:
+        return plt.get_cmap("tab10")(k % 10)
+    return plt.get_cmap("viridis")(0.9 * k / max(1, n - 1))
+
+
+def plot_vs_phi(ax, g, column, label_fmt, logy=False, qualitative=False):
     for k, (val, cs) in enumerate(g.items()):
         m = mean_curve(cs, column)
         if m is None:
             continue
         grid, mean, mn, mx = m
-        color = cmap(0.9 * k / max(1, len(g) - 1))
+        color = color_of(k, len(g), qualitative)
         ax.plot(grid, mean, color=color, label=label_fmt(val, len(cs)))
         if len(cs) > 1:
             ax.fill_between(grid, mn, mx, color=color, alpha=0.2, lw=0)
@@ -163,15 +169,17 @@ def fig7(sweep_dir, rows, out, prefix, made):
     cases = [Case(sweep_dir, r) for r in rows]
     g = groups(cases, "cases_name")
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
-    plot_vs_phi(a1, g, "piston_force_N", lambda v, n: f"{v} (n={n})", logy=True)
+    plot_vs_phi(a1, g, "piston_force_N", lambda v, n: f"{v} (n={n})", logy=True, qualitative=True)
     a1.set_ylabel("piston force $F_p$ (N)")
     a1.set_title("Fig. 7: contact models, first loading")
     # F_p at the table's solid fractions, one marker per model.
     cols = fp_phi_columns(rows)
     phis = [float(c.rsplit("_", 1)[1]) for c in cols]
-    for val, cs in g.items():
-        ms = [np.nanmean([num(c.row[col]) for c in cs]) for col in cols]
-        a2.plot(phis, ms, marker="o", label=val)
+    for k, (val, cs) in enumerate(g.items()):
+        ms = np.array([[num(c.row[col]) for c in cs] for col in cols])
+        m = np.nanmean(ms, axis=1)
+        errorbar(a2, np.array(phis), m, np.nanmin(ms, axis=1), np.nanmax(ms, axis=1),
+                 label=f"{val} (n={len(cs)})", color=color_of(k, len(g), True))
     a2.set_yscale("log")
     a2.set_xlabel("solid fraction $\\phi$")
     a2.set_ylabel("$F_p$ at $\\phi$ (N; sweep.csv)")
@@ -207,11 +215,10 @@ def friction(sweep_dir, rows, out, prefix, made, key):
     fig, ax = plt.subplots(figsize=(5.5, 4))
     scale = (lambda m: 5.7 * m**3 - 33.8 * m**2 + 68.5 * m + 1) if mu == "mu_ff" else (
         lambda m: 0.34 * m + 1)
-    cmap = plt.get_cmap("viridis")
     for k, (val, cs) in enumerate(g.items()):
         mc = mean_curve(cs, "piston_force_N")
         if mc is not None:
-            ax.plot(mc[0], mc[1] / scale(float(val)), color=cmap(0.9 * k / max(1, len(g) - 1)),
+            ax.plot(mc[0], mc[1] / scale(float(val)), color=color_of(k, len(g)),
                     label=lab(val, len(cs)))
     ax.set_yscale("log")
     ax.set_xlabel("solid fraction $\\phi$")
@@ -260,7 +267,7 @@ def friction(sweep_dir, rows, out, prefix, made, key):
         if not fns:
             continue
         any_pdf = True
-        color = cmap(0.9 * k / max(1, len(g) - 1))
+        color = color_of(k, len(g))
         for ax, f in ((a1, np.concatenate(fts)), (a2, np.concatenate(fns))):
             f = f[f > 0]
             if f.size < 10:
