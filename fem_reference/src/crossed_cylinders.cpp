@@ -27,6 +27,7 @@
 // of u_z at the image points SP. Solved by a primal-dual active-set method.
 #include "fiberdem_fem/crossed_cylinders.hpp"
 
+#include <deal.II/base/parallel.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
@@ -67,6 +68,42 @@ using namespace dealii;
 
 double hertz_crossed_cylinders(double r, double e, double nu, double delta) {
   return 2.0 / 3.0 * e / (1 - nu * nu) * std::sqrt(r) * std::pow(delta, 1.5);
+}
+
+// Johnson (1985), Sec. 4.2, with e^2 = m = 1 - b^2/a^2 and a along the smaller
+// relative curvature A:  B/A = (E(m)/(1-m) - K(m)) / (K(m) - E(m)),
+// delta = (p0 b / E*) K(m),  A = p0 b (K - E) / (E* m a^2),  F = (2/3) pi a b p0.
+HertzEllipse hertz_crossed_cylinders_angle(double r, double e, double nu, double theta_rad,
+                                           double delta) {
+  const double e_star = e / (2 * (1 - nu * nu));
+  const double s = std::sin(0.5 * theta_rad), c = std::cos(0.5 * theta_rad);
+  const double curv_a = s * s / r, curv_b = c * c / r;  // along / across the bisector
+  HertzEllipse h{};
+  if (std::abs(curv_b - curv_a) <= 1e-12 * curv_b) {  // circle, R_e = 1 / (A + B) = r
+    const double re = 1.0 / (curv_a + curv_b);
+    h.semi_axis_a = h.semi_axis_b = std::sqrt(re * delta);
+    h.force = 4.0 / 3.0 * e_star * std::sqrt(re) * std::pow(delta, 1.5);
+    h.p0 = 1.5 * h.force / (std::numbers::pi * h.semi_axis_a * h.semi_axis_a);
+    h.k_e = 0.5 * std::numbers::pi;
+    return h;
+  }
+  const double ratio = curv_b / curv_a;
+  auto kk = [](double m) { return std::comp_ellint_1(std::sqrt(m)); };
+  auto ee = [](double m) { return std::comp_ellint_2(std::sqrt(m)); };
+  auto ratio_of = [&](double m) { return (ee(m) / (1 - m) - kk(m)) / (kk(m) - ee(m)); };
+  double lo = 1e-10, hi = 1 - 1e-14;  // ratio_of increases from 1 to infinity
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (ratio_of(mid) < ratio ? lo : hi) = mid;
+  }
+  const double m = 0.5 * (lo + hi), k = kk(m), ke = ee(m);
+  const double a2 = delta * (k - ke) / (curv_a * m * k);
+  h.semi_axis_a = std::sqrt(a2);
+  h.semi_axis_b = h.semi_axis_a * std::sqrt(1 - m);
+  h.p0 = curv_a * m * a2 * e_star / ((k - ke) * h.semi_axis_b);
+  h.force = 2.0 / 3.0 * std::numbers::pi * h.semi_axis_a * h.semi_axis_b * h.p0;
+  h.k_e = k;
+  return h;
 }
 
 namespace {
@@ -151,6 +188,17 @@ CrossedCylindersParameters parse(ParameterHandler& prm) {
 }
 }  // namespace
 
+namespace {
+// Stretch of the graded zone and of the candidate surface along the bisector
+// (and 1/stretch across it): sqrt(a/b) of the Hertz ellipse, so that the zone
+// has the shape of the patch and the area of the 90 deg circle.
+double zone_stretch(double theta_rad) {
+  if (std::abs(theta_rad - 0.5 * std::numbers::pi) < 1e-12) return 1.0;
+  const auto h = hertz_crossed_cylinders_angle(1.0, 1.0, 0.0, theta_rad, 1e-4);
+  return std::sqrt(h.semi_axis_a / h.semi_axis_b);
+}
+}  // namespace
+
 std::string CrossedCylindersParameters::validate() const {
   auto bad = [](const std::string& key, double v, const std::string& rule) {
     return key + " = " + format_double(v) + ": " + rule;
@@ -174,10 +222,15 @@ std::string CrossedCylindersParameters::validate() const {
   for (std::size_t i = 0; i < overlaps.size(); ++i)
     if (!(overlaps[i] > (i ? overlaps[i - 1] : 0.0)) || overlaps[i] > 0.3)
       return bad("Load/Overlaps", overlaps[i], "must be increasing, in (0, 0.3]");
-  // The candidate zone must hold the largest Hertz patch, a = sqrt(r delta).
-  if (std::sqrt(overlaps.back()) * 1.25 > contact_zone_radius)
+  // The candidate zone (an ellipse stretched like the Hertz patch, see
+  // zone_stretch) must hold the largest patch: sqrt(a b) = sqrt(r delta / sin theta).
+  const double theta = crossing_angle_deg * std::numbers::pi / 180.0;
+  if (std::sqrt(overlaps.back() / std::sin(theta)) * 1.25 > contact_zone_radius)
     return bad("Mesh/Contact zone radius", contact_zone_radius,
-               "must be >= 1.25 sqrt(max overlap / r) to hold the contact patch");
+               "must be >= 1.25 sqrt(max overlap / (r sin theta)) to hold the contact patch");
+  if (contact_zone_radius * radius * zone_stretch(theta) > 0.45 * length)
+    return bad("Geometry/Length", length,
+               "too short for the contact zone along the bisector at this crossing angle");
   if (max_active_set_iterations < 1)
     return bad("Contact/Maximum active-set iterations", max_active_set_iterations, "must be >= 1");
   return {};
@@ -185,7 +238,10 @@ std::string CrossedCylindersParameters::validate() const {
 
 ParameterList CrossedCylindersParameters::as_list() const {
   std::string ov;
-  for (double a : overlaps) ov += (ov.empty() ? "" : " ") + format_double(a);
+  for (double a : overlaps) {
+    if (!ov.empty()) ov.push_back(' ');
+    ov.append(format_double(a));
+  }
   return {{"radius", format_double(radius) + " m"},
           {"length", format_double(length) + " m"},
           {"crossing_angle", format_double(crossing_angle_deg) + " deg"},
@@ -234,7 +290,19 @@ class CrossedCylindersProblem {
   void find_contact_candidates();
   void compute_compliance();
   bool solve(double delta, CrossedCylindersPoint& point);  // active-set LCP
+  void finite_body_check(CrossedCylindersPoint& point) const;
   void output_results(unsigned step, double delta);
+
+  // Plan coordinates along / across the bisector of the axes.
+  double along(const Point<dim>& p) const { return mx_ * p[0] + my_ * p[1]; }
+  double across(const Point<dim>& p) const { return -my_ * p[0] + mx_ * p[1]; }
+  // Distance from the contact point in the metric of the zone (the plan
+  // stretched by zone_stretch along the bisector; z unscaled). 90 deg: |p|.
+  double zone_distance(const Point<dim>& p, bool with_depth) const {
+    const double d = quarter_ ? std::hypot(p[0], p[1])
+                              : std::hypot(along(p) / stretch_, across(p) * stretch_);
+    return with_depth ? std::hypot(d, p[2]) : d;
+  }
 
   struct Candidate {
     types::global_dof_index dof;  // z-DoF of a surface node
@@ -243,12 +311,25 @@ class CrossedCylindersProblem {
     std::vector<std::pair<unsigned, double>> image;  // candidate index, weight
   };
 
+  // Face quadrature of the candidate surface, for the prescribed Hertz
+  // pressure of finite_body_check: plan position, projected JxW, and the
+  // weights N_i(x_q) of the candidates (hanging nodes resolved).
+  struct LoadPoint {
+    Point<dim> x;
+    double jxw;
+    std::vector<std::pair<unsigned, double>> shape;
+  };
+
   CrossedCylindersParameters params_;
   unsigned refinement_;
   std::string out_dir_;
   bool quarter_;
   double theta_;
   double multiplicity_;  // 4 for the quarter model, 1 otherwise
+  double stretch_;       // zone_stretch(theta)
+  double mx_, my_;       // unit bisector of the axes
+  unsigned centre_ = 0;  // candidate at the contact point
+  std::vector<LoadPoint> load_points_;
 
   Triangulation<dim> triangulation_;
   FESystem<dim> fe_;
@@ -274,6 +355,9 @@ CrossedCylindersProblem::CrossedCylindersProblem(const CrossedCylindersParameter
       quarter_(std::abs(p.crossing_angle_deg - 90.0) < 1e-9),
       theta_(p.crossing_angle_deg * std::numbers::pi / 180.0),
       multiplicity_(quarter_ ? 4.0 : 1.0),
+      stretch_(zone_stretch(theta_)),
+      mx_(std::cos(0.5 * theta_)),
+      my_(std::sin(0.5 * theta_)),
       fe_(FE_Q<dim>(p.fe_degree), dim),
       mapping_(p.fe_degree),
       dof_handler_(triangulation_) {}
@@ -282,6 +366,8 @@ CrossedCylindersProblem::CrossedCylindersProblem(const CrossedCylindersParameter
 // disk otherwise) extruded along the axis, then refined in nested balls around
 // the contact point with radii graded geometrically from the zone radius to
 // 0.05 r: more levels (--refine) make every ring finer, not only the centre.
+// For theta < 90 deg the "balls" are ellipsoids stretched along the bisector
+// like the Hertz patch (zone_distance), with the same plan area.
 void CrossedCylindersProblem::make_grid() {
   const double r = params_.radius;
   Triangulation<2> section;
@@ -345,7 +431,8 @@ void CrossedCylindersProblem::make_grid() {
     const double radius =
         levels == 1 ? r_out : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
     for (const auto& cell : triangulation_.active_cell_iterators())
-      if (cell->center().norm() - 0.5 * cell->diameter() < radius) cell->set_refine_flag();
+      if (zone_distance(cell->center(), true) - 0.5 * cell->diameter() * stretch_ < radius)
+        cell->set_refine_flag();
     triangulation_.execute_coarsening_and_refinement();
   }
   min_cell_size_ = GridTools::minimal_cell_diameter(triangulation_);
@@ -430,14 +517,14 @@ void CrossedCylindersProblem::find_contact_candidates() {
     for (const auto f : cell->face_indices()) {
       if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != curved_id) continue;
       const Point<dim> c = cell->face(f)->center();
-      if (std::hypot(c[0], c[1]) > zone) continue;
+      if (zone_distance(c, false) > zone) continue;
       cell->get_dof_indices(dofs);
       fv.reinit(cell, f);
       for (unsigned i = 0; i < dofs.size(); ++i) {
         if (fe_.system_to_component_index(i).first != 2) continue;
         if (!fe_.has_support_on_face(i, f) || constraints_.is_constrained(dofs[i])) continue;
         const Point<dim>& x = support[dofs[i]];
-        if (std::hypot(x[0], x[1]) > zone) continue;
+        if (zone_distance(x, false) > zone) continue;
         double a = 0.0;
         for (unsigned q = 0; q < qf.size(); ++q) a += fv.shape_value(i, q) * fv.JxW(q);
         auto [it, inserted] = index.emplace(dofs[i], static_cast<unsigned>(candidates_.size()));
@@ -503,6 +590,44 @@ void CrossedCylindersProblem::find_contact_candidates() {
       }
     }
   }
+  // The candidate at the contact point, and the face quadrature (high order:
+  // the Hertz pressure has a square-root edge) for finite_body_check.
+  double best_centre = 1e9;
+  for (unsigned k = 0; k < candidates_.size(); ++k) {
+    const double d = candidates_[k].position.norm();
+    if (d < best_centre) best_centre = d, centre_ = k;
+  }
+  if (best_centre > 1e-9 * r) throw std::runtime_error("no candidate node at the contact point");
+  const QGauss<dim - 1> qload(2 * params_.fe_degree + 4);
+  FEFaceValues<dim> fl(mapping_, fe_, qload,
+                       update_values | update_JxW_values | update_normal_vectors |
+                           update_quadrature_points);
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != curved_id) continue;
+      if (zone_distance(cell->face(f)->center(), false) > zone) continue;
+      cell->get_dof_indices(dofs);
+      fl.reinit(cell, f);
+      for (unsigned q = 0; q < qload.size(); ++q) {
+        LoadPoint lp{fl.quadrature_point(q), fl.JxW(q) * std::abs(fl.normal_vector(q)[2]), {}};
+        for (unsigned i = 0; i < dofs.size(); ++i) {
+          if (fe_.system_to_component_index(i).first != 2 || !fe_.has_support_on_face(i, f))
+            continue;
+          const double w = fl.shape_value(i, q);
+          const auto add = [&](types::global_dof_index d, double weight) {
+            if (const auto it = index.find(d); it != index.end())
+              lp.shape.emplace_back(it->second, weight);
+          };
+          if (constraints_.is_constrained(dofs[i])) {
+            if (const auto* line = constraints_.get_constraint_entries(dofs[i]))
+              for (const auto& [d, v] : *line) add(d, w * v);
+          } else {
+            add(dofs[i], w);
+          }
+        }
+        load_points_.push_back(std::move(lp));
+      }
+    }
 }
 
 void debug_weights(const std::vector<std::vector<std::pair<unsigned, double>>>& imgs) {
@@ -516,17 +641,25 @@ void debug_weights(const std::vector<std::vector<std::pair<unsigned, double>>>& 
   std::cerr << "image weight sums in [" << lo << ", " << hi << "] over " << imgs.size() << "\n";
 }
 
-// G(:, j) = z-DoFs of the candidates of K^-1 e_j: one back-substitution each.
+// G(:, j) = z-DoFs of the candidates of K^-1 e_j: one back-substitution each,
+// the dominant cost (~90 % of a run). Columns are independent and the UMFPACK
+// factors are only read (solve() is const): split them over deal.II's threads
+// (DEAL_II_NUM_THREADS limits them).
 void CrossedCylindersProblem::compute_compliance() {
   const unsigned nc = static_cast<unsigned>(candidates_.size());
   compliance_.reinit(nc, nc);
-  Vector<double> rhs(dof_handler_.n_dofs());
-  for (unsigned j = 0; j < nc; ++j) {
-    rhs = 0;
-    rhs(candidates_[j].dof) = 1.0;
-    direct_.solve(rhs);
-    for (unsigned i = 0; i < nc; ++i) compliance_(i, j) = rhs(candidates_[i].dof);
-  }
+  parallel::apply_to_subranges(
+      0u, nc,
+      [&](const unsigned begin, const unsigned end) {
+        Vector<double> rhs(dof_handler_.n_dofs());
+        for (unsigned j = begin; j < end; ++j) {
+          rhs = 0;
+          rhs(candidates_[j].dof) = 1.0;
+          direct_.solve(rhs);
+          for (unsigned i = 0; i < nc; ++i) compliance_(i, j) = rhs(candidates_[i].dof);
+        }
+      },
+      8);
 }
 
 // Primal-dual active set for f >= 0, g = q + M f >= 0, f g = 0 with
@@ -601,21 +734,71 @@ bool CrossedCylindersProblem::solve(double delta, CrossedCylindersPoint& point) 
     m.vmult_add(g, f);
   }
   double force = 0, area = 0, ext_m = 0, ext_p = 0, pen = 0;
-  const double mx = std::cos(0.5 * theta_), my = std::sin(0.5 * theta_);
   for (unsigned i = 0; i < nc; ++i) {
     force += f(i);
     pen = std::max(pen, -g(i));
     if (f(i) > 0) {
       const Point<dim>& p = candidates_[i].position;
       area += candidates_[i].area;
-      ext_m = std::max(ext_m, std::abs(mx * p[0] + my * p[1]));
-      ext_p = std::max(ext_p, std::abs(-my * p[0] + mx * p[1]));
+      // The quarter model holds one quadrant: its mirror images (+-x, +-y)
+      // are in contact too, so the extents are those of |x|, |y|.
+      const Point<dim> pa = quarter_ ? Point<dim>(std::abs(p[0]), std::abs(p[1]), p[2]) : p;
+      const Point<dim> pb = quarter_ ? Point<dim>(-std::abs(p[0]), std::abs(p[1]), p[2]) : p;
+      ext_m = std::max({ext_m, std::abs(along(pa)), std::abs(along(pb))});
+      ext_p = std::max({ext_p, std::abs(across(pa)), std::abs(across(pb))});
     }
   }
-  point = {delta, multiplicity_ * force, multiplicity_ * area, ext_m, ext_p, pen, it};
+  point = {delta, multiplicity_ * force, multiplicity_ * area, ext_m, ext_p, pen, it, 0.0, 0.0};
   forces_ = 0;
   for (unsigned i = 0; i < nc; ++i) forces_(candidates_[i].dof) = f(i);
   return converged;
+}
+
+// Finite-body check. Hertz's delta is the approach of points far away in two
+// half-spaces; here delta is the approach of the axial planes at depth r. For
+// a small patch the difference is linear in F: delta = delta_H(F) + C F, with
+// C = 2 (w(0) - w_hs(0)) / F, w(0) the centre displacement of A (relative to
+// its axial plane) under the Hertz pressure p0 sqrt(1 - u^2/a^2 - v^2/b^2)
+// computed with the compliance G (no contact), w_hs(0) = delta_H / 2 the same
+// in a half-space (Johnson 1985, Sec. 4.2: p0 b K(e) / (2 E*)). The patch size
+// is taken from Hertz at delta_H and iterated with F. Valid while a << r.
+void CrossedCylindersProblem::finite_body_check(CrossedCylindersPoint& point) const {
+  const double r = params_.radius, e = params_.youngs_modulus, nu = params_.poisson_ratio;
+  const double delta = point.overlap;
+  const unsigned nc = static_cast<unsigned>(candidates_.size());
+  double force = hertz_crossed_cylinders_angle(r, e, nu, theta_, delta).force;
+  double c = 0.0;
+  for (int pass = 0; pass < 4; ++pass) {
+    // Hertz geometry at the Hertz approach of the current force estimate.
+    const auto h1 = hertz_crossed_cylinders_angle(r, e, nu, theta_, delta);
+    const double delta_h = delta * std::pow(force / h1.force, 2.0 / 3.0);
+    const auto h = hertz_crossed_cylinders_angle(r, e, nu, theta_, delta_h);
+    // Nodal loads of the unit-force Hertz pressure on the modeled part of A.
+    const double p0 = 1.5 / (std::numbers::pi * h.semi_axis_a * h.semi_axis_b);
+    Vector<double> load(nc);
+    for (const auto& lp : load_points_) {
+      const double u = along(lp.x) / h.semi_axis_a, v = across(lp.x) / h.semi_axis_b;
+      const double rho2 = u * u + v * v;
+      if (rho2 >= 1) continue;
+      const double p = p0 * std::sqrt(1 - rho2) * lp.jxw;
+      for (const auto& [k, w] : lp.shape) load(k) += w * p;
+    }
+    double w0 = 0;
+    for (unsigned j = 0; j < nc; ++j) w0 += compliance_(centre_, j) * load(j);
+    const double e_star = e / (2 * (1 - nu * nu));
+    const double w_hs = 0.5 * p0 * h.semi_axis_b * h.k_e / e_star;
+    c = 2 * (w0 - w_hs);
+    // Solve delta = delta_H(F) + c F for F (bisection; increasing for a << r).
+    const auto dh = [&](double f) { return delta * std::pow(f / h1.force, 2.0 / 3.0); };
+    double lo = 0, hi = 4 * h1.force;
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (dh(mid) + c * mid < delta ? lo : hi) = mid;
+    }
+    force = 0.5 * (lo + hi);
+  }
+  point.bulk_compliance = c;
+  point.hertz_finite_body = force;
 }
 
 void CrossedCylindersProblem::output_results(unsigned step, double delta) {
@@ -659,7 +842,9 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
   setup_system();
   assemble_system();
   find_contact_candidates();
+  res.setup_time_s = timer.wall_time();
   compute_compliance();
+  res.compliance_time_s = timer.wall_time() - res.setup_time_s;
   if (std::getenv("FIBERDEM_FEM_VERBOSE")) {
     std::vector<std::vector<std::pair<unsigned, double>>> imgs;
     for (const auto& c : candidates_) imgs.push_back(c.image);
@@ -667,6 +852,7 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
   }
   res.n_cells = triangulation_.n_active_cells();
   res.n_dofs = dof_handler_.n_dofs();
+  res.n_candidates = static_cast<unsigned>(candidates_.size());
   res.min_cell_size = min_cell_size_;
   res.mesh = std::string(quarter_ ? "quarter" : "half") + " cylinder below the axis, " +
              std::to_string(params_.contact_refinements + refinement_) +
@@ -676,6 +862,7 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
   for (const double ov : params_.overlaps) {
     CrossedCylindersPoint pt{};
     const bool ok = solve(ov * params_.radius, pt);
+    finite_body_check(pt);
     res.points.push_back(pt);
     output_results(step++, ov * params_.radius);
     if (!ok) {
@@ -687,6 +874,7 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
   res.success = true;
   res.message = "active set converged at all overlaps";
   res.wall_time_s = timer.wall_time();
+  res.contact_time_s = res.wall_time_s - res.setup_time_s - res.compliance_time_s;
   return res;
 }
 
@@ -715,17 +903,30 @@ CsvTable crossed_cylinders_table(const CrossedCylindersParameters& params,
                        format_double(result.min_cell_size) + " m");
   t.comments.push_back("date = " + utc_timestamp());
   t.comments.push_back("deal.II = " + dealii_version());
-  t.comments.push_back("hertz_N = (2/3) E/(1-nu^2) sqrt(r) delta^1.5; patch_area_m2 = area with "
-                       "positive nodal force; patch_extent_* = half extents along / across the "
-                       "bisector of the axes");
-  t.header = {"overlap_m",           "force_N",          "hertz_N",
-              "patch_area_m2",       "patch_extent_bisector_m", "patch_extent_cross_m",
-              "max_penetration_m"};
+  t.comments.push_back("wall_time = " + format_double(result.wall_time_s) + " s");
+  t.comments.push_back("hertz_N = (2/3) E/(1-nu^2) sqrt(r) delta^1.5 (90 deg formula, "
+                       "delta as Hertz's approach of distant points); hertz_angle_N = Hertz for "
+                       "the elliptical contact at this angle (Johnson 4.2); patch_area_m2 = area "
+                       "with positive nodal force; patch_extent_* = half extents along / across "
+                       "the bisector of the axes; bulk_compliance_m_per_N = C in "
+                       "delta = delta_Hertz(F) + C F (finite body: axial planes at depth r, "
+                       "from a prescribed-Hertz-pressure solve, no contact); "
+                       "hertz_finite_body_N = F solving that equation");
+  t.header = {"overlap_m",         "force_N",
+              "hertz_N",           "hertz_angle_N",
+              "patch_area_m2",     "patch_extent_bisector_m",
+              "patch_extent_cross_m", "max_penetration_m",
+              "bulk_compliance_m_per_N", "hertz_finite_body_N"};
+  const double theta = params.crossing_angle_deg * std::numbers::pi / 180.0;
   for (const auto& p : result.points)
     t.rows.push_back({p.overlap, p.force,
                       hertz_crossed_cylinders(params.radius, params.youngs_modulus,
                                               params.poisson_ratio, p.overlap),
-                      p.patch_area, p.patch_radius_x, p.patch_radius_y, p.max_penetration});
+                      hertz_crossed_cylinders_angle(params.radius, params.youngs_modulus,
+                                                    params.poisson_ratio, theta, p.overlap)
+                          .force,
+                      p.patch_area, p.patch_radius_x, p.patch_radius_y, p.max_penetration,
+                      p.bulk_compliance, p.hertz_finite_body});
   return t;
 }
 
@@ -739,6 +940,10 @@ std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& par
     << ",\n  \"dofs\": " << result.n_dofs
     << ",\n  \"min_cell_size_m\": " << format_double(result.min_cell_size)
     << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s)
+    << ",\n  \"setup_time_s\": " << format_double(result.setup_time_s)
+    << ",\n  \"compliance_time_s\": " << format_double(result.compliance_time_s)
+    << ",\n  \"contact_time_s\": " << format_double(result.contact_time_s)
+    << ",\n  \"contact_candidates\": " << result.n_candidates
     << ",\n  \"deal_ii\": \"" << dealii_version() << "\",\n  \"points\": [";
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
@@ -749,6 +954,8 @@ std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& par
       << ", \"force_over_hertz\": " << format_double(p.force / h)
       << ", \"patch_area_m2\": " << format_double(p.patch_area)
       << ", \"max_penetration_m\": " << format_double(p.max_penetration)
+      << ", \"force_over_hertz_finite_body\": " << format_double(p.force / p.hertz_finite_body)
+      << ", \"bulk_compliance_m_per_N\": " << format_double(p.bulk_compliance)
       << ", \"active_set_iterations\": " << p.iterations << "}";
   }
   s << "\n  ]\n}\n";

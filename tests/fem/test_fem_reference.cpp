@@ -49,11 +49,17 @@ TEST(FemCantilever, Alpha5MatchesElastica) {
   EXPECT_NEAR(r.points[0].shortening_over_L / e.shortening_over_L, 1.0, 0.05);
 }
 
-// Coarse crossed cylinders (90 deg, 4 graded levels). At delta/r = 0.0025 the
-// finite-body correction of the rigid-axial-plane loading is about +4 % on the
-// finest meshes and the coarse mesh adds a few %; 10 % still catches a factor
-// error in the effective modulus (2x) or in the gap (a sqrt(2) in radius).
+// Coarse crossed cylinders (90 deg, 4 graded levels, 8 s). delta here is the
+// approach of the axial planes at depth r, Hertz's is that of distant points
+// in half-spaces: delta = delta_H(F) + C F with C < 0 (fiberdem_fem's
+// finite_body_check, from a prescribed-pressure solve without contact). The
+// finest meshes give F/Hertz = 1 + 0.9 sqrt(delta/r) (+4.5 % at 0.0025, +6.5 % at
+// 0.005) and F/Hertz(finite body) within 0.5 %; this mesh adds up to ~2 %.
+// 10 % on raw Hertz catches a factor error in the effective modulus (2x) or
+// in the gap (a sqrt(2) in radius); 3 % on the finite-body Hertz catches an
+// error of the contact solve itself (penetration, image map, active set).
 constexpr double kCoarseHertzTolerance = 0.10;
+constexpr double kCoarseFiniteBodyTolerance = 0.03;
 
 TEST(FemCrossedCylinders, SmallOverlapMatchesHertz) {
   CrossedCylindersParameters p;
@@ -65,10 +71,47 @@ TEST(FemCrossedCylinders, SmallOverlapMatchesHertz) {
   for (const auto& pt : r.points) {
     const double h = hertz_crossed_cylinders(p.radius, p.youngs_modulus, p.poisson_ratio,
                                              pt.overlap);
+    // The finite body is stiffer than the half-spaces: F above Hertz.
+    EXPECT_GT(pt.force / h, 1.0) << "delta = " << pt.overlap;
     EXPECT_NEAR(pt.force / h, 1.0, kCoarseHertzTolerance) << "delta = " << pt.overlap;
-    // Hertz patch area pi a^2 with a^2 = r delta; node-based areas are coarse.
+    EXPECT_NEAR(pt.force / pt.hertz_finite_body, 1.0, kCoarseFiniteBodyTolerance)
+        << "delta = " << pt.overlap;
+    // C E r: the half-space value at depth r below a point load (Boussinesq,
+    // both bodies) is -2 (1+nu)(3-2nu)/(2 pi) = -0.99; the cylinder with its
+    // free sides gives about -0.73. A lost factor 2 or sign leaves [-1, -0.5].
+    const double cer = pt.bulk_compliance * p.youngs_modulus * p.radius;
+    EXPECT_GT(cer, -1.0) << "delta = " << pt.overlap;
+    EXPECT_LT(cer, -0.5) << "delta = " << pt.overlap;
+    // Hertz patch: a circle of radius a = sqrt(r delta) at 90 deg; node-based
+    // extents are coarse (node spacing ~ a / 2 here), areas coarser still.
+    const double a = std::sqrt(p.radius * pt.overlap);
+    EXPECT_NEAR(pt.patch_radius_x / a, 1.0, 0.3) << "delta = " << pt.overlap;
+    EXPECT_NEAR(pt.patch_radius_y / pt.patch_radius_x, 1.0, 1e-12) << "circular at 90 deg";
     EXPECT_NEAR(pt.patch_area / (M_PI * p.radius * pt.overlap), 1.0, 0.5);
     EXPECT_LT(pt.max_penetration, 1e-6 * pt.overlap);
+  }
+}
+
+// Elliptical Hertz (Johnson 4.2) against the circular closed form at 90 deg
+// and, at 60 and 30 deg, against Johnson's approximation b/a ~ (A/B)^(2/3)
+// (0.4 % / 4.5 % off at 60 / 30 deg) and the equivalent radius:
+// a b = R_e delta with R_e = r / sin(theta) (1.6 % / 7 % off).
+TEST(FemCrossedCylinders, EllipticalHertz) {
+  const double r = 0.01, e = 6.35e6, nu = 0.3, d = 1e-4;
+  const auto c = hertz_crossed_cylinders_angle(r, e, nu, M_PI / 2, d);
+  EXPECT_NEAR(c.force / hertz_crossed_cylinders(r, e, nu, d), 1.0, 1e-12);
+  EXPECT_NEAR(c.semi_axis_a / std::sqrt(r * d), 1.0, 1e-12);
+  const auto near90 = hertz_crossed_cylinders_angle(r, e, nu, M_PI / 2 - 1e-4, d);
+  EXPECT_NEAR(near90.force / c.force, 1.0, 1e-4);
+  for (const double deg : {60.0, 30.0}) {
+    const double th = deg * M_PI / 180;
+    const auto h = hertz_crossed_cylinders_angle(r, e, nu, th, d);
+    const double ab = std::pow(std::tan(0.5 * th), 2);  // A / B
+    EXPECT_GT(h.semi_axis_a, h.semi_axis_b) << deg;
+    EXPECT_NEAR(h.semi_axis_b / h.semi_axis_a / std::pow(ab, 2.0 / 3.0), 1.0, 0.06) << deg;
+    EXPECT_NEAR(h.semi_axis_a * h.semi_axis_b / (r / std::sin(th) * d), 1.0, 0.1) << deg;
+    EXPECT_NEAR(h.force / (2.0 / 3.0 * M_PI * h.semi_axis_a * h.semi_axis_b * h.p0), 1.0, 1e-12);
+    EXPECT_GT(h.force, c.force) << "a smaller angle is stiffer";
   }
 }
 

@@ -40,8 +40,13 @@ struct CrossedCylindersPoint {
   double patch_area;           // m^2, area with positive pressure
   double patch_radius_x;       // m, extent of the patch along the bisector of the axes
   double patch_radius_y;       // m, extent across it
-  double max_penetration;      // m, after the augmented-Lagrangian loop
-  unsigned iterations;         // linear solves
+  double max_penetration;      // m, largest violation of g >= 0 after the LCP solve
+  unsigned iterations;         // active-set iterations + projected Gauss-Seidel sweeps
+  // Finite-body check (see crossed_cylinders.md): C = 2 (w_FEM(0) - w_halfspace(0)) / F
+  // for A loaded by the Hertz pressure of this overlap, and the Hertz force
+  // corrected by it, delta = delta_Hertz(F) + C F.
+  double bulk_compliance;      // m/N, C (negative: the fixed axial plane stiffens)
+  double hertz_finite_body;    // N
 };
 
 struct CrossedCylindersResult {
@@ -54,6 +59,10 @@ struct CrossedCylindersResult {
   std::string mesh;
   std::vector<CrossedCylindersPoint> points;
   double wall_time_s = 0.0;
+  // Wall time of the phases: mesh + assembly + factorization, compliance G
+  // (one back-substitution per candidate), contact solves + finite-body checks.
+  double setup_time_s = 0.0, compliance_time_s = 0.0, contact_time_s = 0.0;
+  unsigned n_candidates = 0;
 };
 
 CrossedCylindersParameters read_crossed_cylinders_parameters(const std::string& prm_file);
@@ -67,5 +76,19 @@ std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& par
 
 // Hertz for two equal crossed cylinders: F = (2/3) E/(1-nu^2) sqrt(r) delta^1.5.
 double hertz_crossed_cylinders(double r, double e, double nu, double delta);
+
+// Hertz for two equal cylinders whose axes cross at theta (elliptical contact,
+// Johnson, Contact Mechanics, 1985, Sec. 4.2): relative curvatures
+// A = sin^2(theta/2)/r along the bisector, B = cos^2(theta/2)/r across it,
+// E* = E / (2 (1 - nu^2)). Equals hertz_crossed_cylinders at 90 deg.
+struct HertzEllipse {
+  double force;         // N
+  double semi_axis_a;   // m, along the bisector of the axes (the longer one)
+  double semi_axis_b;   // m, across it
+  double p0;            // Pa, peak pressure
+  double k_e;           // complete elliptic integral K(e), e^2 = 1 - b^2/a^2
+};
+HertzEllipse hertz_crossed_cylinders_angle(double r, double e, double nu, double theta_rad,
+                                           double delta);
 
 }  // namespace fiberdem::fem
