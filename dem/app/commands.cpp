@@ -15,6 +15,7 @@
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/io/scene_io.hpp"
+#include "fiberdem/model/stability.hpp"
 #include "fiberdem/runner.hpp"
 #include "fiberdem/simulation.hpp"
 #include "fiberdem/verify.hpp"
@@ -108,10 +109,10 @@ int cmd_check(const std::string& scene_file, const std::vector<std::string>& set
   // Runtime estimate at the 100 ns per node-step target of a bare fiber.
   std::printf("runtime estimate: %.3g s at 100 ns/node-step (more with contacts)\n",
               steps * static_cast<double>(nodes) * 1e-7);
+  // Pre-run stability warnings (docs/stability.md), each with its number.
   int warnings = 0;
-  if (scene.dt > 0.9 * dtc) {
-    std::printf("warning: dt is %.2f x the critical estimate (> 0.9): risk of instability\n",
-                scene.dt / dtc);
+  for (const auto& w : stability_warnings(scene, dtc)) {
+    std::printf("warning: %s\n", w.text.c_str());
     ++warnings;
   }
   try {

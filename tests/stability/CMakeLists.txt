@@ -6,7 +6,16 @@ add_executable(test_stability
   contact_work_test.cpp
   materials_test.cpp
   sliding_test.cpp
-  overlap_test.cpp)
+  overlap_test.cpp
+  check_warnings_test.cpp)
 target_include_directories(test_stability PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 target_link_libraries(test_stability PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_stability DISCOVERY_TIMEOUT 30)
+
+# `fiberdem check` warnings through the executable (one ctest per case).
+foreach(case check_clean check_warn_dt check_warn_piston check_warn_modulus check_warn_friction)
+  add_test(NAME stability_cli_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_test.sh $<TARGET_FILE:fiberdem>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${case} ${case})
+  set_tests_properties(stability_cli_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
+endforeach()

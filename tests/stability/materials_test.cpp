@@ -107,7 +107,7 @@ INSTANTIATE_TEST_SUITE_P(Ratios, BondContactRatio, ::testing::Values(1e-2, 1e-1,
 
 // ---------------------------------------------------------------------------
 // Walls 500 x stiffer than the fibers (E_w = 3.2 GPa, E_c = 6.35 MPa): the
-// paper fiber dropped onto the floor at 0.3 m/s, flat or tilted (one end
+// paper fiber dropped onto the floor at 0.3 m/s (flat: 0.1 to 1 m/s), flat or tilted (one end
 // first: wall_end -> partial line contact -> wall_parallel), under gravity,
 // no damping, no friction work (the drop is vertical). The energy is exact
 // while no contact is active (kinetic + bond + gravity), so the energy in
@@ -120,7 +120,7 @@ struct DropResult {
   double max_wall_overlap = 0.0;
 };
 
-DropResult drop(double tilt_deg, double dt) {
+DropResult drop(double tilt_deg, double dt, double speed = 0.3) {
   Scene s = base_scene();
   const double t = tilt_deg * 3.14159265358979323846 / 180.0;
   const Eigen::Vector3d d(std::cos(t), 0.0, std::sin(t));
@@ -131,7 +131,7 @@ DropResult drop(double tilt_deg, double dt) {
   s.dt = dt;
   s.duration = 0.01;
   Simulation sim(s);
-  for (auto& v : sim.nodes().v) v = Eigen::Vector3d(0, 0, -0.3);
+  for (auto& v : sim.nodes().v) v = Eigen::Vector3d(0, 0, -speed);
   const double e0 = mechanical_energy(sim);
   DropResult r;
   bool touched = false;
@@ -146,8 +146,10 @@ DropResult drop(double tilt_deg, double dt) {
     r.max_wall_overlap = std::max(r.max_wall_overlap, (kR - zmin) / kR);
     return true;
   });
-  std::printf("drop tilt %g deg, dt %.3g s: %s, energy gain %.3g, in flight %.3g, max wall overlap %.3g r\n",
-              tilt_deg, s.dt, r.summary.message.c_str(), r.energy_gain, r.flight_gain, r.max_wall_overlap);
+  std::printf("drop tilt %g deg at %g m/s, dt %.3g s: %s, energy gain %.3g, in flight %.3g, max wall "
+              "overlap %.3g r\n",
+              tilt_deg, speed, s.dt, r.summary.message.c_str(), r.energy_gain, r.flight_gain,
+              r.max_wall_overlap);
   return r;
 }
 
@@ -188,16 +190,25 @@ INSTANTIATE_TEST_SUITE_P(Tilts, StiffWallDrop, ::testing::Values(0.5, 5.0, 45.0)
 
 // Flat drop (all ten elements hit together, wall_parallel, Eq. 22): the
 // line law is nearly linear, so the contact switches on with its full
-// stiffness and the impact lasts only a few steps. Measured energy in flight
-// after the bounce: +48 % at 0.9 x the estimate (the time step: the impact is
-// resolved by ~2 steps; the run is not stopped by any guard), -1.2 % at
-// 0.5 x, -0.1 % at 0.45 x, -0.06 % at 0.225 x. This test holds 0.45 x.
-TEST(StiffWallFlatDrop, AtLessThanHalfTheEstimateBouncesWithoutEnergyGain) {
-  const DropResult r = drop(0.0, 0.45 * floor_dt_c());
-  EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
-  EXPECT_LT(r.flight_gain, 1e-3);
-  EXPECT_LT(r.max_wall_overlap, 0.5);
-  RecordProperty("flight_energy_gain", fmt(r.flight_gain));
+// stiffness and the impact lasts only a few steps; the energy it returns
+// depends on where in a step the contact starts, so it scatters in sign with
+// dt. Measured envelope of the energy in flight after the bounce over drop
+// speeds 0.1, 0.2, 0.3, 0.5 and 1 m/s: <= +2.6 % for dt <= 0.25 x the
+// estimate (about +1.2 % of it is the model, see below), <= +8.0 % up to
+// 0.5 x, +11 to +25 % at 0.6-0.75 x, +31 % to +272 % at 0.85-1.0 x (no guard
+// stops these runs). Expectations: <= 3 % at 0.1 and 0.2 x, <= 10 % at 0.3,
+// 0.4 and 0.5 x, for 0.1, 0.3 and 1 m/s. `fiberdem check` warns above 0.5 x.
+TEST(StiffWallFlatDrop, EnergyErrorOfAFlatBounceIsBoundedUpToHalfTheEstimate) {
+  const double dtc = floor_dt_c();
+  for (double v : {0.1, 0.3, 1.0}) {
+    for (double f : {0.1, 0.2, 0.3, 0.4, 0.5}) {
+      const DropResult r = drop(0.0, f * dtc, v);
+      EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
+      EXPECT_GT(r.flight_gain, -1.0) << "no flight after the bounce";
+      EXPECT_LT(r.flight_gain, f <= 0.2 ? 0.03 : 0.10) << "v " << v << " m/s, " << f << " x dt_c";
+      EXPECT_LT(r.max_wall_overlap, 0.5);
+    }
+  }
 }
 
 // Exposes the energy source of the partial line contact

@@ -2,7 +2,13 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+#include "fiberdem/contact/normal_laws.hpp"
+#include "fiberdem/simulation.hpp"
 
 namespace fiberdem {
 
@@ -56,6 +62,141 @@ double fiber_max_frequency(const BondParams& p, const std::vector<double>& mass,
                 scale[static_cast<std::size_t>(r)] * scale[static_cast<std::size_t>(c)];
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(a, Eigen::EigenvaluesOnly);
   return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+}
+
+double hertz_impact_overlap(double c, double mass, double speed) {
+  if (c <= 0.0 || mass <= 0.0 || speed == 0.0) return 0.0;
+  // 1/2 m v^2 = 2/5 c delta^(5/2)
+  return std::pow(1.25 * mass * speed * speed / c, 0.4);
+}
+
+namespace {
+
+__attribute__((format(printf, 1, 2))) std::string format(const char* f, ...) {
+  char buf[640];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(buf, sizeof buf, f, ap);
+  va_end(ap);
+  return buf;
+}
+
+// The fiber kinds of a scene: one representative per (material, radius,
+// length, nodes).
+std::vector<const FiberSpec*> fiber_kinds(const Scene& scene) {
+  std::vector<const FiberSpec*> kinds;
+  for (const auto& f : scene.fibers) {
+    const bool seen = std::any_of(kinds.begin(), kinds.end(), [&](const FiberSpec* k) {
+      return k->material == f.material && k->radius == f.radius && k->length == f.length &&
+             k->nodes == f.nodes;
+    });
+    if (!seen) kinds.push_back(&f);
+  }
+  return kinds;
+}
+
+}  // namespace
+
+std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c) {
+  std::vector<StabilityWarning> out;
+  const double dt = scene.dt;
+  // 1. Time step ratio.
+  if (std::isfinite(dt_c) && dt_c > 0.0 && dt / dt_c > kWarnTimeStepRatio) {
+    out.push_back({"dt_ratio", dt / dt_c, kWarnTimeStepRatio,
+                   format("simulation.dt = %.4g s is %.3f x the critical estimate %.4g s (> %.2g): "
+                          "runs may stay bounded up to about 1 x, but an impact on a line contact "
+                          "(a fiber landing flat) lasts only a few steps and returns more energy "
+                          "than it took: measured up to +8 %% per bounce at <= 0.5 x, +11..25 %% at "
+                          "0.6..0.75 x, up to +272 %% at 0.85..1 x (docs/stability.md)",
+                          dt, dt / dt_c, dt_c, kWarnTimeStepRatio)});
+  }
+  const auto kinds = fiber_kinds(scene);
+  // 2. Moving walls: impact overlap of one element struck at the wall's top
+  //    speed (Eq. 23, the softest wall law, so the deepest overlap).
+  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+    const Wall& wall = scene.walls[w];
+    double v = 0.0;
+    for (const auto& m : wall.motion) v = std::max(v, std::abs(m.velocity));
+    if (v == 0.0) continue;
+    for (const FiberSpec* f : kinds) {
+      const Material& mat = scene.materials[static_cast<std::size_t>(f->material)];
+      const double m_elem = mat.density * fiber_volume(f->length, f->radius) / (f->nodes - 1);
+      const double es = contact::wall_effective_modulus(mat.youngs, mat.poisson, wall.youngs, wall.poisson);
+      const double c = 4.0 / 3.0 * std::sqrt(f->radius) * es;
+      const double d = hertz_impact_overlap(c, m_elem, v);
+      const double per_step = v * dt / d;
+      if (per_step > kWarnWallStepOverOverlap) {
+        out.push_back({"wall_speed", per_step, kWarnWallStepOverOverlap,
+                       format("walls[%zu] ('%s') moves at %.4g m/s and advances v dt = %.3g m per step, "
+                              "%.3g of the overlap %.3g m (%.3g r) an element it strikes reaches "
+                              "(Eq. 23, element mass %.3g kg) (> %.2g): the impact lasts only ~%.0f "
+                              "steps; lower the speed or dt",
+                              w, wall.name.c_str(), v, v * dt, per_step, d, d / f->radius, m_elem,
+                              kWarnWallStepOverOverlap, 2.94 / per_step)});
+      }
+      const double guard = scene.contact.max_overlap_ratio * f->radius;
+      if (d / guard > kWarnImpactOverGuard) {
+        out.push_back({"impact_overlap", d / guard, kWarnImpactOverGuard,
+                       format("walls[%zu] ('%s') at %.4g m/s: an element it strikes reaches an overlap "
+                              "of %.3g r, %.3g of the guard contact.max_overlap_ratio = %.3g (> %.2g): "
+                              "the run may stop as a blow-up",
+                              w, wall.name.c_str(), v, d / f->radius, d / guard,
+                              scene.contact.max_overlap_ratio, kWarnImpactOverGuard)});
+      }
+      break;  // one representative fiber per wall is enough for the message
+    }
+  }
+  // 3. Modulus ratios outside the verified range.
+  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    const double q = m.bond_youngs / m.youngs;
+    if (q < kBondContactModulusMin || q > kBondContactModulusMax) {
+      out.push_back({"bond_contact_modulus", q, q < 1.0 ? kBondContactModulusMin : kBondContactModulusMax,
+                     format("materials[%zu] ('%s'): bond_youngs / youngs = %.3g is outside %.0e .. %.0e, "
+                            "the range verified by tests/stability (crossed impacts)",
+                            i, m.name.c_str(), q, kBondContactModulusMin, kBondContactModulusMax)});
+    }
+  }
+  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+    const Wall& wall = scene.walls[w];
+    for (const FiberSpec* f : kinds) {
+      const Material& m = scene.materials[static_cast<std::size_t>(f->material)];
+      const double q = wall.youngs / m.youngs;
+      if (q > kWallFiberModulusMax) {
+        out.push_back({"wall_fiber_modulus", q, kWallFiberModulusMax,
+                       format("walls[%zu] ('%s'): youngs / fiber youngs ('%s') = %.3g exceeds %.0e "
+                              "(verified: the paper's 504); the wall contact stiffness saturates near "
+                              "the fiber's (Eq. 23), so the ratio costs little time step, but it is "
+                              "untested",
+                              w, wall.name.c_str(), m.name.c_str(), q, kWallFiberModulusMax)});
+        break;
+      }
+    }
+  }
+  // 4. Friction that tips a sliding element: the friction force mu F_n acts
+  //    at the surface, r from the axis; its moment exceeds the one the normal
+  //    force can balance within the element (F_n l_b / 2) when mu r > l_b / 2.
+  for (const FiberSpec* f : kinds) {
+    const double lb = (f->length - 2.0 * f->radius) / (f->nodes - 1);
+    double mu = scene.contact.fiber_fiber ? scene.contact.mu_ff : 0.0;
+    std::string which = "contact.mu_ff";
+    for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+      const double mw = scene.walls[w].friction.value_or(scene.contact.mu_fw);
+      if (mw > mu) {
+        mu = mw;
+        which = "walls[" + std::to_string(w) + "] friction";
+      }
+    }
+    if (mu * f->radius > 0.5 * lb) {
+      out.push_back({"friction_tipping", mu * f->radius / (0.5 * lb), 1.0,
+                     format("%s = %.3g: mu r = %.3g m exceeds half the element length l_b / 2 = %.3g m "
+                            "(ratio %.3g): a sliding element tips over its end and hops "
+                            "(tests/stability: mu = 10 slides 2.8 x the Coulomb distance)",
+                            which.c_str(), mu, mu * f->radius, 0.5 * lb, mu * f->radius / (0.5 * lb))});
+      break;
+    }
+  }
+  return out;
 }
 
 }  // namespace fiberdem

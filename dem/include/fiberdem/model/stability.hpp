@@ -1,8 +1,11 @@
 #pragma once
-// Critical time step estimates (docs/model.md, "Time step").
+// Critical time step estimates (docs/model.md, "Time step") and the
+// pre-run stability warnings of `fiberdem check` (docs/stability.md).
+#include <string>
 #include <vector>
 
 #include "fiberdem/model/fiber_state.hpp"
+#include "fiberdem/model/scene.hpp"
 
 namespace fiberdem {
 
@@ -14,5 +17,33 @@ double fiber_max_frequency(const BondParams& p, const std::vector<double>& mass,
                            const std::vector<double>& inertia,
                            const std::vector<bool>& fixed_translation,
                            const std::vector<bool>& fixed_rotation);
+
+// Peak overlap of a body of mass m that hits a flat wall at speed v on its
+// hemisphere (Eq. 23, F = c delta^1.5 with c = 4/3 sqrt(r) E*_w): the
+// kinetic energy 1/2 m v^2 is stored as 2/5 c delta^2.5 (no damping).
+double hertz_impact_overlap(double c, double mass, double speed);
+
+// A reason to expect trouble before a run, with the number that triggered
+// it and the limit it was compared with (docs/stability.md lists them and
+// the measurements behind the limits).
+struct StabilityWarning {
+  std::string key;  // dt_ratio, wall_speed, impact_overlap, bond_contact_modulus,
+                    // wall_fiber_modulus, friction_tipping
+  double value = 0.0;
+  double limit = 0.0;
+  std::string text;
+};
+
+// Limits (tests/stability measure the behaviour on both sides of them).
+inline constexpr double kWarnTimeStepRatio = 0.5;      // dt / dt_c
+inline constexpr double kWarnWallStepOverOverlap = 0.1;  // v dt / impact overlap
+inline constexpr double kWarnImpactOverGuard = 0.5;    // impact overlap / guard
+inline constexpr double kBondContactModulusMin = 1e-2;  // E_b / E_c, verified range
+inline constexpr double kBondContactModulusMax = 1e3;
+inline constexpr double kWallFiberModulusMax = 1e3;    // E_w / E_c (paper: 504)
+
+// The warnings for `scene` whose critical time step estimate is dt_c
+// (Simulation::critical_time_step). Empty when none applies.
+std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c);
 
 }  // namespace fiberdem

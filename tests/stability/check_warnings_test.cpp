@@ -1,0 +1,143 @@
+// The pre-run warnings of `fiberdem check` (stability_warnings): each fires
+// on its side of the limit with the number that triggered it, and stays
+// quiet on the other side. The impact overlap is checked against an
+// independent integration of the wall law (Eq. 23).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "fiberdem/contact/normal_laws.hpp"
+#include "fiberdem/model/stability.hpp"
+#include "stability_scenes.hpp"
+
+namespace fiberdem::stab {
+namespace {
+
+std::vector<StabilityWarning> warnings_of(const Scene& s) {
+  return stability_warnings(s, Simulation(s).critical_time_step());
+}
+
+const StabilityWarning* find(const std::vector<StabilityWarning>& w, const std::string& key) {
+  const auto it = std::find_if(w.begin(), w.end(), [&](const auto& x) { return x.key == key; });
+  return it == w.end() ? nullptr : &*it;
+}
+
+// The paper's compression cell in miniature: the paper fiber and material,
+// floor and piston of 3.2 GPa, mu_ff = 1.4, mu_fw = 0.6, the paper's dt and
+// piston speed (5 mm/s).
+Scene paper_cell() {
+  Scene s = base_scene();
+  s.fibers = {fiber({-kL / 2, 0, kR}, {1, 0, 0})};
+  s.contact.fiber_fiber = true;
+  s.walls = {plane("bottom", 0.0, 1.0), plane("piston", 0.05, -1.0)};
+  MotionSegment m;
+  m.velocity = -5e-3;
+  m.until_position = 0.01;
+  s.walls[1].motion = {m};
+  s.dt = 6e-6;
+  return s;
+}
+
+TEST(HertzImpactOverlap, MatchesTheIntegratedWallLaw) {
+  // 1/2 m v^2 = integral_0^delta F(d) dd with F from normal_force (wall_end),
+  // solved by bisection with a midpoint-rule integral.
+  const double es = contact::wall_effective_modulus(6.35e6, 0.3, kEw, 0.3);
+  const double c = 4.0 / 3.0 * std::sqrt(kR) * es;
+  const double m = 3.1e-5;
+  for (double v : {5e-3, 0.1, 1.0, 10.0}) {
+    const double target = 0.5 * m * v * v;
+    auto work = [&](double delta) {
+      const int n = 4000;
+      double w = 0.0;
+      for (int k = 0; k < n; ++k)
+        w += contact::normal_force<double>(contact::ContactType::wall_end, {}, kR, es,
+                                           (k + 0.5) / n * delta, 0.0, 0.0)
+                 .force *
+             delta / n;
+      return w;
+    };
+    double lo = 0.0, hi = 2.0 * kR;
+    for (int k = 0; k < 80; ++k) (work(0.5 * (lo + hi)) < target ? lo : hi) = 0.5 * (lo + hi);
+    EXPECT_NEAR(hertz_impact_overlap(c, m, v), 0.5 * (lo + hi), 1e-6 * lo) << v;
+  }
+}
+
+TEST(CheckWarnings, PaperCellHasNone) {
+  const auto w = warnings_of(paper_cell());
+  for (const auto& x : w) ADD_FAILURE() << x.text;
+}
+
+TEST(CheckWarnings, TimeStepRatioAboveHalfWithItsValue) {
+  Scene s = paper_cell();
+  const double dtc = Simulation(s).critical_time_step();
+  s.dt = 0.6 * dtc;
+  const auto* w = find(warnings_of(s), "dt_ratio");
+  ASSERT_NE(w, nullptr);
+  EXPECT_NEAR(w->value, 0.6, 1e-12);
+  EXPECT_NE(w->text.find("0.600 x the critical estimate"), std::string::npos) << w->text;
+  s.dt = 0.45 * dtc;
+  EXPECT_EQ(find(warnings_of(s), "dt_ratio"), nullptr);
+}
+
+TEST(CheckWarnings, FastPistonAdvancesTooFarPerStep) {
+  // v dt / delta_peak with delta_peak = (1.25 m v^2 / c)^0.4: at 5 mm/s and
+  // 6e-6 s it is ~0.02 (no warning); at 1 m/s and 2e-5 s ~0.19 (warning).
+  Scene s = paper_cell();
+  s.walls[1].motion[0].velocity = -1.0;
+  s.dt = 2e-5;
+  const auto w = warnings_of(s);
+  const auto* x = find(w, "wall_speed");
+  ASSERT_NE(x, nullptr);
+  const Material& mat = s.materials[0];
+  const double m_elem = mat.density * fiber_volume(kL, kR) / 10.0;
+  const double c = 4.0 / 3.0 * std::sqrt(kR) * contact::wall_effective_modulus(mat.youngs, mat.poisson, kEw, 0.3);
+  EXPECT_NEAR(x->value, 1.0 * 2e-5 / hertz_impact_overlap(c, m_elem, 1.0), 1e-12);
+  EXPECT_GT(x->value, kWarnWallStepOverOverlap);
+  EXPECT_NE(x->text.find("walls[1] ('piston')"), std::string::npos) << x->text;
+  EXPECT_EQ(find(w, "impact_overlap"), nullptr);
+  EXPECT_EQ(find(warnings_of(paper_cell()), "wall_speed"), nullptr);
+}
+
+TEST(CheckWarnings, VeryFastPistonImpactNearTheOverlapGuard) {
+  Scene s = paper_cell();
+  s.walls[1].motion[0].velocity = -20.0;
+  s.dt = 1e-7;
+  const auto* x = find(warnings_of(s), "impact_overlap");
+  ASSERT_NE(x, nullptr);
+  EXPECT_GT(x->value, kWarnImpactOverGuard);
+}
+
+TEST(CheckWarnings, ModulusRatiosOutsideTheVerifiedRange) {
+  Scene s = paper_cell();
+  s.materials[0].bond_youngs = 1e-3 * s.materials[0].youngs;
+  s.dt = 1e-6;
+  auto w = warnings_of(s);
+  ASSERT_NE(find(w, "bond_contact_modulus"), nullptr);
+  EXPECT_NEAR(find(w, "bond_contact_modulus")->value, 1e-3, 1e-15);
+  s.materials[0].bond_youngs = 1e4 * s.materials[0].youngs;
+  s.dt = 1e-7;
+  ASSERT_NE(find(warnings_of(s), "bond_contact_modulus"), nullptr);
+  s.materials[0].bond_youngs = 1e3 * s.materials[0].youngs;  // the tested end
+  EXPECT_EQ(find(warnings_of(s), "bond_contact_modulus"), nullptr);
+
+  Scene t = paper_cell();
+  t.walls[0].youngs = 1e4 * t.materials[0].youngs;
+  w = warnings_of(t);
+  ASSERT_NE(find(w, "wall_fiber_modulus"), nullptr);
+  EXPECT_NEAR(find(w, "wall_fiber_modulus")->value, 1e4, 1e-9);
+  EXPECT_NE(find(w, "wall_fiber_modulus")->text.find("walls[0] ('bottom')"), std::string::npos);
+}
+
+TEST(CheckWarnings, FrictionThatTipsASlidingElement) {
+  // mu r > l_b / 2: paper fiber l_b / 2 = 2.88 mm, r = 1.2 mm: mu > 2.4.
+  Scene s = paper_cell();
+  s.walls[0].friction = 10.0;
+  const auto* x = find(warnings_of(s), "friction_tipping");
+  ASSERT_NE(x, nullptr);
+  EXPECT_NEAR(x->value, 10.0 * kR / (0.5 * (kL - 2 * kR) / 10), 1e-12);
+  s.walls[0].friction = 2.3;
+  EXPECT_EQ(find(warnings_of(s), "friction_tipping"), nullptr);
+}
+
+}  // namespace
+}  // namespace fiberdem::stab
