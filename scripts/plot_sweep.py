@@ -11,7 +11,8 @@ Reads SWEEP_DIR/sweep.csv (fiberdem sweep's table) and, per case,
 SWEEP_DIR/cases/<case>/timeseries.csv and contact_forces.csv. Replicates
 (same parameters, other pour seeds) are shown as their mean with a min/max
 band. PNGs go to --out (default SWEEP_DIR/plots) named <prefix>_<figure>.png
-(prefix: the sweep folder name). Prints the PNG paths."""
+(prefix: the sweep folder name). Prints the PNG paths and a markdown table
+of the replicate means of sweep.csv per case or friction value."""
 import argparse
 import csv
 import math
@@ -302,6 +303,32 @@ def friction(sweep_dir, rows, out, prefix, made, key):
     save(fig, out, prefix, "fig14_static_fraction" if mu == "mu_ff" else "static_fraction", made)
 
 
+def summary_table(rows, key):
+    """Markdown table of the replicate means of sweep.csv per value of key."""
+    cols = [c for c in rows[0] if c.startswith("piston_force_N_at_phi_")]
+    cols += [c for c in rows[0] if c.startswith("sigma_rr_Pa_at_phi_")][-1:]
+    cols += [c for c in rows[0] if c.startswith("mean_stress_ratio_phi_") or
+             c.startswith("mean_ff_static_fraction_phi_")]
+    short = {c: c.replace("piston_force_N_at_phi_", "F_p(N) phi=").replace(
+        "sigma_rr_Pa_at_phi_", "sigma_rr(Pa) phi=").replace(
+        "mean_stress_ratio_phi_", "ratio ").replace("mean_ff_static_fraction_phi_", "static ")
+        for c in cols}
+    g = OrderedDict()
+    for r in rows:
+        if r["status"] == "SUCCESS":
+            g.setdefault(r[key], []).append(r)
+    lines = ["| " + key + " | n | " + " | ".join(short[c] for c in cols) + " |",
+             "|" + "---|" * (len(cols) + 2)]
+    for val, rs in g.items():
+        cells = []
+        for c in cols:
+            v = np.array([num(r[c]) for r in rs])
+            v = v[np.isfinite(v)]
+            cells.append(f"{v.mean():.4g}" if v.size else "")
+        lines.append(f"| {val} | {len(rs)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("kind", choices=["fig7", "mu_ff", "mu_fw"])
@@ -330,6 +357,8 @@ def main():
         friction(a.sweep_dir, rows, out, prefix, made, key)
     for p in made:
         print(p)
+    print()
+    print(summary_table(rows, "cases_name" if a.kind == "fig7" else "contact." + a.kind))
 
 
 if __name__ == "__main__":
