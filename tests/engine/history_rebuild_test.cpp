@@ -123,5 +123,28 @@ TEST(ContactHistory, LiftedOffPairHasNoStoredForce) {
   EXPECT_EQ(p->history.tangential_force.squaredNorm(), 0.0);
 }
 
+TEST(PairSkipping, TravelBoundSkipsOnlyPairsThatCannotTouch) {
+  // The engine skips candidate pairs whose axes were farther apart than
+  // touching by more than twice the largest node travel since. That must not
+  // change a single bit of the run, and it must actually skip.
+  const Scene scene = test::pour_scene(60);
+  Simulation a(scene), b(scene);
+  engine(b).set_pair_skipping(false);
+  for (int k = 0; k < 2500; ++k) {
+    a.step();
+    b.step();
+  }
+  EXPECT_EQ(engine(b).skipped_pairs(), 0);
+  EXPECT_GT(engine(a).skipped_pairs(), engine(a).evaluated_pairs() / 10)
+      << "skipped " << engine(a).skipped_pairs() << " of "
+      << engine(a).skipped_pairs() + engine(a).evaluated_pairs();
+  EXPECT_EQ(std::memcmp(a.nodes().x.data(), b.nodes().x.data(), a.nodes().x.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.nodes().v.data(), b.nodes().v.data(), a.nodes().v.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.nodes().w.data(), b.nodes().w.data(), a.nodes().w.size() * sizeof(Vec3)), 0);
+  const auto ha = active_histories(a), hb = active_histories(b);
+  ASSERT_EQ(ha.size(), hb.size());
+  for (const auto& [key, f] : ha) EXPECT_TRUE(bitwise_equal(f, hb.at(key)));
+}
+
 }  // namespace
 }  // namespace fiberdem

@@ -53,8 +53,10 @@ double skewed_contact_length(double s, double length_a, double t, double length_
 }
 
 std::optional<ContactGeometry> element_contact(const Segment& a, double ra, const Segment& b,
-                                               double rb, const GeometryOptions& options) {
+                                               double rb, const GeometryOptions& options,
+                                               double* axis_distance) {
   const ClosestPoints cp = closest_points(a, b);
+  if (axis_distance) *axis_distance = cp.distance;
   const double reach = ra + rb;
   if (cp.distance >= reach) return std::nullopt;  // most candidates end here
 

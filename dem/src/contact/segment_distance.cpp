@@ -18,7 +18,7 @@ struct Projection {
 };
 
 // Closest point of segment q0 + t d (dd = |d|^2) to x, t clamped to [0, 1].
-Projection project(const Vector3d& q0, const Vector3d& d, double dd, const Vector3d& x) {
+[[gnu::always_inline]] inline Projection project(const Vector3d& q0, const Vector3d& d, double dd, const Vector3d& x) {
   double t = dd > 0.0 ? (x - q0).dot(d) / dd : 0.0;
   t = std::clamp(t, 0.0, 1.0);
   const Vector3d p = q0 + t * d;

@@ -100,20 +100,6 @@ ContactEngine::ContactEngine(const Scene& scene, const Simulation& sim)
   wall_type_.assign(ns, ContactType::wall_end);
 }
 
-Segment ContactEngine::segment(const Simulation& sim, std::size_t e) const {
-  return Segment{sim.nodes().x[elems_[e].n0], sim.nodes().x[elems_[e].n1]};
-}
-
-Eigen::Vector3d ContactEngine::point_velocity(const Simulation& sim, std::size_t e, double s,
-                                              const Eigen::Vector3d& p) const {
-  const auto& nd = sim.nodes();
-  const Elem& el = elems_[e];
-  const Eigen::Vector3d axis_pt = (1.0 - s) * nd.x[el.n0] + s * nd.x[el.n1];
-  const Eigen::Vector3d v = (1.0 - s) * nd.v[el.n0] + s * nd.v[el.n1];
-  const Eigen::Vector3d w = (1.0 - s) * nd.w[el.n0] + s * nd.w[el.n1];
-  return v + w.cross(p - axis_pt);
-}
-
 void ContactEngine::update_candidates(const Simulation& sim) {
   const auto x = std::span<const Eigen::Vector3d>(sim.nodes().x);
   if (!force_rebuild_ && list_.builds() > 0 && !list_.needs_rebuild(x)) return;
@@ -142,7 +128,10 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   const Elem& ea = elems_[slot.i];
   const Elem& eb = elems_[slot.j];
   const Segment sa = segment(sim, slot.i), sb = segment(sim, slot.j);
-  auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_);
+  double axis_distance = 0.0;
+  auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance);
+  slot.margin = axis_distance - (ea.radius + eb.radius);
+  slot.stamp = travel_;
   bool keep = g.has_value();
   if (keep) {
     // Joint rule (contact/joints.hpp): a contact on a shared hemisphere counts once.
@@ -184,9 +173,21 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
   const auto n = static_cast<std::int64_t>(pairs_.size());
   const double dt = sim.dt();
   std::uint8_t any_fresh = 0;
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 2048) reduction(| : any_fresh)
+  std::int64_t skipped = 0;
+  const double travel = travel_;
+  const bool skip = skip_pairs_;
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 2048) reduction(| : any_fresh) reduction(+ : skipped)
   for (std::int64_t k = 0; k < n; ++k) {
     PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
+    // Exact skip: apart by more than twice the travel since measured. Such a
+    // slot is inactive and holds no history (it had no contact since).
+    // (1e-12 m covers the round-off of the distances themselves.)
+    if (skip && slot.margin > 2.0 * (travel - slot.stamp) + 1e-12) {
+      slot.released = contact::ContactHistory{};
+      slot.fresh = false;
+      ++skipped;
+      continue;
+    }
     // A contact is new when it starts the step without history (decided from
     // the history, which checkpoints hold, not from the active flag).
     const bool had_history = slot.history.tangential_force.squaredNorm() > 0.0;
@@ -194,6 +195,8 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
     slot.fresh = evaluate_pair(sim, static_cast<std::size_t>(k), dt) && !had_history;
     any_fresh |= static_cast<std::uint8_t>(slot.fresh);
   }
+  skipped_ += skipped;
+  evaluated_ += n - skipped;
   if (any_fresh && copt_.history_across_joints && copt_.tangential == contact::TangentialModel::mindlin)
     carry_over_joints(sim, dt);
 }
@@ -290,7 +293,12 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
       if (near) {
         const contact::WallContacts wc = contacts_of(sa);
         bool prev_interior = false;
-        if (wc.count > 0 && el.index > 0) {
+        // Only a contact at this element's start node (s = 0, the joint with
+        // the previous element) asks whether the previous element claims it
+        // (joints.hpp); 1e-6 is a superset of the rule's 1e-9 tolerance.
+        bool at_start = false;
+        for (int q = 0; q < wc.count; ++q) at_start = at_start || wc.items[static_cast<std::size_t>(q)].s <= 1e-6;
+        if (at_start && el.index > 0) {
           const contact::WallContacts pc = contacts_of(segment(sim, e - 1));
           for (int q = 0; q < pc.count; ++q)
             prev_interior = prev_interior || pc.items[static_cast<std::size_t>(q)].type == ContactType::wall_parallel;
@@ -354,6 +362,18 @@ void ContactEngine::compute(Simulation& sim) {
   PhaseTimes& times = sim.phase_times();
   auto t0 = Clock::now();
   if (fiber_fiber_ && !elems_.empty()) {
+    // Travel since the last call, from the positions themselves (whoever
+    // moved them: a step, a restored checkpoint, a test).
+    if (x_prev_.size() != nd.x.size()) {
+      x_prev_ = nd.x;  // first call: every slot is new (margin < 0), none is skipped
+    } else {
+      double d2 = 0.0;
+      for (std::size_t i = 0; i < nd.x.size(); ++i) {
+        d2 = std::max(d2, (nd.x[i] - x_prev_[i]).squaredNorm());
+        x_prev_[i] = nd.x[i];
+      }
+      travel_ += std::sqrt(d2) * (1.0 + 1e-12) + 1e-15;
+    }
     update_candidates(sim);
     times.neighbor += seconds_since(t0);
     t0 = Clock::now();

@@ -40,6 +40,9 @@ class ContactEngine final : public ContactSystem {
     contact::ContactHistory released;  // history of a contact that opened this step
     bool active = false, sticking = false;
     bool fresh = false;  // became active this step without history
+    // Skip bound: the axes were `margin` farther apart than touching when
+    // the travel counter stood at `stamp` (see travel_).
+    double margin = -1.0, stamp = 0.0;
     contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
     double delta = 0.0, fn = 0.0, ft = 0.0;
   };
@@ -50,6 +53,10 @@ class ContactEngine final : public ContactSystem {
   std::size_t rebuilds() const { return list_.builds(); }
   // Contacts that took over a neighbour's history across a joint (so far).
   std::int64_t joint_carry_overs() const { return carried_; }
+  // Candidate-pair evaluations skipped by the travel bound / done (so far).
+  std::int64_t skipped_pairs() const { return skipped_; }
+  std::int64_t evaluated_pairs() const { return evaluated_; }
+  void set_pair_skipping(bool on) { skip_pairs_ = on; }
   struct WallState {
     Wall spec;
     WallMotion motion;
@@ -92,9 +99,19 @@ class ContactEngine final : public ContactSystem {
   void carry_over_joints(const Simulation& sim, double dt);
   std::int64_t find_pair(std::uint32_t i, std::uint32_t j) const;
   void wall_contacts(const Simulation& sim);
-  contact::Segment segment(const Simulation& sim, std::size_t e) const;
+  contact::Segment segment(const Simulation& sim, std::size_t e) const {
+    return contact::Segment{sim.nodes().x[elems_[e].n0], sim.nodes().x[elems_[e].n1]};
+  }
+  // Velocity of element e's material point at p (axis parameter s).
   Eigen::Vector3d point_velocity(const Simulation& sim, std::size_t e, double s,
-                                 const Eigen::Vector3d& p) const;
+                                 const Eigen::Vector3d& p) const {
+    const auto& nd = sim.nodes();
+    const Elem& el = elems_[e];
+    const Eigen::Vector3d axis_pt = (1.0 - s) * nd.x[el.n0] + s * nd.x[el.n1];
+    const Eigen::Vector3d v = (1.0 - s) * nd.v[el.n0] + s * nd.v[el.n1];
+    const Eigen::Vector3d w = (1.0 - s) * nd.w[el.n0] + s * nd.w[el.n1];
+    return v + w.cross(p - axis_pt);
+  }
 
   ContactOptions copt_;
   std::vector<Material> mats_;
@@ -125,6 +142,14 @@ class ContactEngine final : public ContactSystem {
   double dt_ = 0.0;
   int threads_ = 1;
   std::int64_t carried_ = 0;
+  // Sum over steps of the largest node displacement of the step (plus a
+  // round-off allowance): the distance of two element axes changes by at
+  // most twice its increase, so a pair whose margin exceeds twice the
+  // travel since it was measured cannot touch and is skipped exactly.
+  double travel_ = 0.0;
+  std::vector<Eigen::Vector3d> x_prev_;  // positions at the last compute
+  std::int64_t skipped_ = 0, evaluated_ = 0;
+  bool skip_pairs_ = true;
 };
 
 }  // namespace fiberdem

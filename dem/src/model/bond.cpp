@@ -44,7 +44,7 @@ struct FrameRotation {
   double inv_1pc;  // 1 / (1 + cos phi); a bond never flips within one step
   Vec3 n;
   double cs, sn;
-  Vec3 apply(const Vec3& u) const {
+  [[gnu::always_inline]] Vec3 apply(const Vec3& u) const {
     const Vec3 ku = k.cross(u);
     Vec3 r = u + ku + inv_1pc * k.cross(ku);
     r = cs * r + sn * n.cross(r);
@@ -57,7 +57,7 @@ struct FrameRotation {
 // round-off; the magnitude is restored exactly only when the round-off
 // could matter (relative change above 1e-12), which a rotation never
 // produces: no square root per bond and step in practice.
-Vec3 carry(const Vec3& u, const FrameRotation& rot) {
+[[gnu::always_inline]] inline Vec3 carry(const Vec3& u, const FrameRotation& rot) {
   const double mag2 = u.squaredNorm();
   if (mag2 == 0.0) return u;
   const Vec3 r = rot.apply(u);

@@ -56,8 +56,11 @@ struct GeometryOptions {
 };
 
 // Element a (radius ra) against element b (radius rb); nullopt when delta <= 0.
+// axis_distance (optional): the closest distance of the two axes, also when
+// there is no contact (the engine uses it to skip pairs that cannot touch yet).
 std::optional<ContactGeometry> element_contact(const Segment& a, double ra, const Segment& b,
-                                               double rb, const GeometryOptions& options);
+                                               double rb, const GeometryOptions& options,
+                                               double* axis_distance = nullptr);
 inline std::optional<ContactGeometry> element_contact(const Segment& a, double ra,
                                                       const Segment& b, double rb) {
   return element_contact(a, ra, b, rb, GeometryOptions{});
