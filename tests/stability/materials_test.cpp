@@ -83,7 +83,7 @@ ImpactResult crossed_impact(double eb_over_ec) {
 
 class BondContactRatio : public ::testing::TestWithParam<double> {};
 
-TEST_P(BondContactRatio, CrossedImpactConservesMomentumGainsNoEnergyAndRebounds) {
+TEST_P(BondContactRatio, CrossedImpactConservesMomentumAndGainsNoEnergy) {
   const ImpactResult r = crossed_impact(GetParam());
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
   EXPECT_LT(r.momentum_error, 1e-9);
