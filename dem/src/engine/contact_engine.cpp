@@ -1,5 +1,7 @@
 #include "engine/contact_engine.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -90,14 +92,6 @@ ContactEngine::ContactEngine(const Scene& scene, const Simulation& sim)
   }
   const std::size_t ns = elems_.size() * walls_.size() * kWallSlots;
   wall_hist_.assign(ns, contact::ContactHistory{});
-  wall_active_.assign(ns, 0);
-  wall_loads_.resize(ns);
-  wall_force_on_elem_.assign(ns, Eigen::Vector3d::Zero());
-  wall_point_.assign(ns, Eigen::Vector3d::Zero());
-  wall_fn_.assign(ns, 0.0);
-  wall_ft_.assign(ns, 0.0);
-  wall_delta_.assign(ns, 0.0);
-  wall_type_.assign(ns, ContactType::wall_end);
 }
 
 void ContactEngine::update_candidates(const Simulation& sim) {
@@ -120,7 +114,60 @@ void ContactEngine::update_candidates(const Simulation& sim) {
     next.push_back(s);
   }
   pairs_.swap(next);
-  pair_loads_.resize(pairs_.size());
+  build_incidence(x.size());
+}
+
+void ContactEngine::build_incidence(std::size_t nodes) {
+  incid_offset_.assign(nodes + 1, 0);
+  for (const PairSlot& p : pairs_)
+    for (std::uint32_t e : {p.i, p.j}) {
+      ++incid_offset_[elems_[e].n0 + 1];
+      ++incid_offset_[elems_[e].n1 + 1];
+    }
+  for (std::size_t n = 0; n < nodes; ++n) incid_offset_[n + 1] += incid_offset_[n];
+  incid_.resize(incid_offset_[nodes]);
+  std::vector<std::uint32_t> fill(incid_offset_.begin(), incid_offset_.end() - 1);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const PairSlot& p = pairs_[k];
+    std::uint64_t side = 0;
+    for (std::uint32_t e : {p.i, p.j}) {
+      incid_[fill[elems_[e].n0]++] = (std::uint64_t{k} << 2) | (side << 1) | 0u;
+      incid_[fill[elems_[e].n1]++] = (std::uint64_t{k} << 2) | (side << 1) | 1u;
+      side = 1;
+    }
+  }
+}
+
+void ContactEngine::gather_pairs(Simulation& sim) const {
+  // Per node, its contributions in ascending pair order: the same additions
+  // in the same order as a serial loop over the pairs (bitwise identical for
+  // any thread count), with the loads of contact::distribute.
+  auto& nd = sim.nodes();
+  const auto nn = static_cast<std::int64_t>(incid_offset_.size()) - 1;
+#pragma omp parallel for schedule(static) num_threads(threads_) if (nn > 2048)
+  for (std::int64_t n = 0; n < nn; ++n) {
+    const auto nu = static_cast<std::size_t>(n);
+    Eigen::Vector3d f = nd.f[nu], m = nd.m[nu];
+    for (std::uint32_t q = incid_offset_[nu]; q < incid_offset_[nu + 1]; ++q) {
+      const std::uint64_t entry = incid_[q];
+      const PairSlot& p = pairs_[entry >> 2];
+      if (!p.active) continue;
+      const bool side_b = (entry & 2u) != 0;
+      const bool end1 = (entry & 1u) != 0;
+      const double u = side_b ? p.t : p.s;
+      const double w = end1 ? u : 1.0 - u;
+      if (side_b) {
+        const Eigen::Vector3d fb = -p.force_a;
+        f += w * fb;
+        m += w * p.moment_b;
+      } else {
+        f += w * p.force_a;
+        m += w * p.moment_a;
+      }
+    }
+    nd.f[nu] = f;
+    nd.m[nu] = m;
+  }
 }
 
 bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double dt) {
@@ -163,9 +210,15 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   slot.delta = g->delta;
   slot.fn = res.normal_force;
   slot.ft = res.tangential_force;
-  Loads& l = pair_loads_[k];
-  l.a = contact::distribute(sa, g->s, g->point, res.force_on_a);
-  l.b = contact::distribute(sb, g->t, g->point, -res.force_on_a);
+  // As contact::distribute (Eqs. 11-14): lever moment about each axis point.
+  slot.force_a = res.force_on_a;
+  slot.s = g->s;
+  slot.t = g->t;
+  const Eigen::Vector3d ca = sa.p0 + g->s * (sa.p1 - sa.p0);
+  const Eigen::Vector3d cb = sb.p0 + g->t * (sb.p1 - sb.p0);
+  const Eigen::Vector3d fb = -res.force_on_a;
+  slot.moment_a = (g->point - ca).cross(res.force_on_a);
+  slot.moment_b = (g->point - cb).cross(fb);
   return true;
 }
 
@@ -176,7 +229,14 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
   std::int64_t skipped = 0;
   const double travel = travel_;
   const bool skip = skip_pairs_;
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 2048) reduction(| : any_fresh) reduction(+ : skipped)
+  // Counts and the deepest overlap, reduced over threads (integers and a
+  // maximum: independent of the thread count).
+  int by_type[contact::contact_type_count] = {};
+  int n_static = 0;
+  double max_ratio = 0.0;
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 2048) \
+    reduction(| : any_fresh) reduction(+ : skipped, n_static, by_type[:contact::contact_type_count]) \
+    reduction(max : max_ratio)
   for (std::int64_t k = 0; k < n; ++k) {
     PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
     // Exact skip: apart by more than twice the travel since measured. Such a
@@ -192,9 +252,21 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
     // the history, which checkpoints hold, not from the active flag).
     const bool had_history = slot.history.tangential_force.squaredNorm() > 0.0;
     slot.released = contact::ContactHistory{};
-    slot.fresh = evaluate_pair(sim, static_cast<std::size_t>(k), dt) && !had_history;
+    const bool active = evaluate_pair(sim, static_cast<std::size_t>(k), dt);
+    slot.fresh = active && !had_history;
     any_fresh |= static_cast<std::uint8_t>(slot.fresh);
+    if (active) {
+      ++by_type[static_cast<std::size_t>(slot.type)];
+      if (slot.sticking) ++n_static;
+      max_ratio = std::max(max_ratio, slot.delta / (0.5 * (elems_[slot.i].radius + elems_[slot.j].radius)));
+    }
   }
+  for (std::size_t t = 0; t < stats_.by_type.size(); ++t) {
+    stats_.by_type[t] = by_type[t];
+    stats_.fiber_fiber += by_type[t];
+  }
+  stats_.fiber_fiber_static = n_static;
+  stats_.max_overlap_ratio = max_ratio;
   skipped_ += skipped;
   evaluated_ += n - skipped;
   if (any_fresh && copt_.history_across_joints && copt_.tangential == contact::TangentialModel::mindlin)
@@ -240,7 +312,15 @@ void ContactEngine::carry_over_joints(const Simulation& sim, double dt) {
     slot.released = contact::ContactHistory{};
     slot.fresh = false;
     ++carried_;
-    evaluate_pair(sim, k, dt);
+    // Re-evaluate with the carried force; keep the counts right.
+    --stats_.by_type[static_cast<std::size_t>(slot.type)];
+    if (slot.sticking) --stats_.fiber_fiber_static;
+    if (evaluate_pair(sim, k, dt)) {
+      ++stats_.by_type[static_cast<std::size_t>(slot.type)];
+      if (slot.sticking) ++stats_.fiber_fiber_static;
+    } else {
+      --stats_.fiber_fiber;
+    }
   }
 }
 
@@ -249,7 +329,16 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
   const auto ne = static_cast<std::int64_t>(elems_.size());
   const double dt = sim.dt();
   const auto& mats = mats_;
-#pragma omp parallel for schedule(static) num_threads(threads_) if (ne > 2048)
+  // Hits go to per-thread lists; with a static schedule thread t owns the
+  // t-th contiguous block of elements, so concatenating the lists in thread
+  // order gives the hits in element (slot) order for any thread count.
+  const bool parallel = ne > 2048 && threads_ > 1;
+  wall_hits_thread_.resize(static_cast<std::size_t>(std::max(1, threads_)));
+  for (auto& v : wall_hits_thread_) v.clear();
+#pragma omp parallel num_threads(threads_) if (parallel)
+  {
+  auto& hits = wall_hits_thread_[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
   for (std::int64_t ei = 0; ei < ne; ++ei) {
     const auto e = static_cast<std::size_t>(ei);
     const Elem& el = elems_[e];
@@ -333,26 +422,20 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
           p.beta_c = m.contact_damping;
           const Eigen::Vector3d v_rel = point_velocity(sim, e, g.s, g.point) - ws.motion.velocity();
           const auto res = contact::evaluate_contact(g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
-          wall_active_[slot] = 1;
-          wall_loads_[slot].a = contact::distribute(sa, g.s, g.point, res.force_on_a);
-          wall_force_on_elem_[slot] = res.force_on_a;
-          wall_fn_[slot] = res.normal_force;
-          wall_ft_[slot] = res.tangential_force;
-          wall_delta_[slot] = g.delta;
-          wall_type_[slot] = g.type;
-          wall_point_[slot] = g.point;
+          hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type, g.s,
+                                 res.normal_force, res.tangential_force, g.delta, res.force_on_a, g.point});
         }
       }
       // A slot without a contact this step holds no history, whatever the
       // flags say (they are not part of a checkpoint: after a resume they may
       // be stale, and the history must not outlive the contact).
-      for (std::size_t k = 0; k < kWallSlots; ++k) {
-        if (seen[k]) continue;
-        wall_active_[base + k] = 0;
-        wall_hist_[base + k] = contact::ContactHistory{};
-      }
+      for (std::size_t k = 0; k < kWallSlots; ++k)
+        if (!seen[k]) wall_hist_[base + k] = contact::ContactHistory{};
     }
   }
+  }  // omp parallel
+  wall_hits_.clear();
+  for (const auto& v : wall_hits_thread_) wall_hits_.insert(wall_hits_.end(), v.begin(), v.end());
 }
 
 void ContactEngine::compute(Simulation& sim) {
@@ -377,25 +460,8 @@ void ContactEngine::compute(Simulation& sim) {
     update_candidates(sim);
     times.neighbor += seconds_since(t0);
     t0 = Clock::now();
-    fiber_pairs(sim);
-    // Gather in pair order (deterministic).
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
-      const PairSlot& s = pairs_[k];
-      if (!s.active) continue;
-      const Loads& l = pair_loads_[k];
-      const Elem& ea = elems_[s.i];
-      const Elem& eb = elems_[s.j];
-      nd.f[ea.n0] += l.a.f0; nd.f[ea.n1] += l.a.f1; nd.m[ea.n0] += l.a.m0; nd.m[ea.n1] += l.a.m1;
-      nd.f[eb.n0] += l.b.f0; nd.f[eb.n1] += l.b.f1; nd.m[eb.n0] += l.b.m0; nd.m[eb.n1] += l.b.m1;
-      ++stats_.fiber_fiber;
-      ++stats_.by_type[static_cast<std::size_t>(s.type)];
-      if (s.sticking) ++stats_.fiber_fiber_static;
-      const double ratio = s.delta / (0.5 * (ea.radius + eb.radius));
-      if (ratio > stats_.max_overlap_ratio) {
-        stats_.max_overlap_ratio = ratio;
-        stats_.worst_pair = static_cast<std::int64_t>(k);
-      }
-    }
+    fiber_pairs(sim);  // also the counts of stats_
+    gather_pairs(sim);
   }
   times.fiber_contacts += seconds_since(t0);
   t0 = Clock::now();
@@ -408,16 +474,14 @@ void ContactEngine::compute(Simulation& sim) {
       w.normal_force = 0.0;
       w.shear_axial = 0.0;
     }
-    for (std::size_t e = 0; e < elems_.size(); ++e) {
-      for (std::size_t ws_i = 0; ws_i < nw * kWallSlots; ++ws_i) {
-        const std::size_t w = ws_i / kWallSlots;
-        const std::size_t slot = e * nw * kWallSlots + ws_i;
-        if (!wall_active_[slot]) continue;
-        const auto& l = wall_loads_[slot].a;
-        const Elem& el = elems_[e];
+    for (const WallHit& h : wall_hits_) {
+      {
+        const std::size_t w = (h.slot / kWallSlots) % nw;
+        const Elem& el = elems_[h.element];
+        const auto l = contact::distribute(segment(sim, h.element), h.s, h.point, h.force_on_elem);
         nd.f[el.n0] += l.f0; nd.f[el.n1] += l.f1; nd.m[el.n0] += l.m0; nd.m[el.n1] += l.m1;
         WallState& ws = walls_[w];
-        const Eigen::Vector3d fw = -wall_force_on_elem_[slot];  // force on the wall
+        const Eigen::Vector3d fw = -h.force_on_elem;  // force on the wall
         ws.force += fw;
         ++ws.contacts;
         ++stats_.fiber_wall;
@@ -426,7 +490,7 @@ void ContactEngine::compute(Simulation& sim) {
         } else {
           // Radial outward component (normal stress) and drag along -axis.
           const Eigen::Vector3d& ax = ws.spec.normal;
-          const Eigen::Vector3d c = wall_point_[slot] - ws.spec.point;
+          const Eigen::Vector3d c = h.point - ws.spec.point;
           Eigen::Vector3d radial = c - c.dot(ax) * ax;
           const double rn = radial.norm();
           if (rn > 0.0) radial /= rn;
@@ -452,8 +516,7 @@ double ContactEngine::elastic_energy() const {
     if (kt > 0.0 && p.tangential == contact::TangentialModel::mindlin)
       e += 0.5 * s.history.tangential_force.squaredNorm() / kt;
   }
-  for (std::size_t slot = 0; slot < wall_active_.size(); ++slot)
-    if (wall_active_[slot]) e += normal_energy(wall_type_[slot], wall_fn_[slot], wall_delta_[slot], copt_.normal.model);
+  for (const WallHit& h : wall_hits_) e += normal_energy(h.type, h.fn, h.delta, copt_.normal.model);
   return e;
 }
 
@@ -562,8 +625,20 @@ double ContactEngine::critical_time_step(const Simulation&) const {
 
 std::string ContactEngine::check_health(const Simulation& sim) const {
   const double limit = copt_.max_overlap_ratio;
-  if (stats_.max_overlap_ratio > limit && stats_.worst_pair >= 0) {
-    const auto& s = pairs_[static_cast<std::size_t>(stats_.worst_pair)];
+  if (stats_.max_overlap_ratio > limit) {
+    // The deepest pair (first in pair order on ties).
+    std::size_t worst = 0;
+    double deepest = -1.0;
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      const auto& p = pairs_[k];
+      if (!p.active) continue;
+      const double ratio = p.delta / (0.5 * (elems_[p.i].radius + elems_[p.j].radius));
+      if (ratio > deepest) {
+        deepest = ratio;
+        worst = k;
+      }
+    }
+    const auto& s = pairs_[worst];
     std::ostringstream os;
     os << "fiber-fiber overlap " << stats_.max_overlap_ratio << " r exceeds contact.max_overlap_ratio = "
        << limit << " at step " << sim.step_count() << " (t = " << sim.time() << " s): elements " << s.i
@@ -572,13 +647,12 @@ std::string ContactEngine::check_health(const Simulation& sim) const {
        << "; likely cause: time step too large for the contact stiffness or a too fast wall";
     return os.str();
   }
-  for (std::size_t slot = 0; slot < wall_active_.size(); ++slot) {
-    if (!wall_active_[slot]) continue;
-    const std::size_t e = slot / (walls_.size() * kWallSlots);
-    const WallState& ws = walls_[(slot / kWallSlots) % walls_.size()];
-    if (wall_delta_[slot] > limit * elems_[e].radius) {
+  for (const WallHit& h : wall_hits_) {
+    const std::size_t e = h.element;
+    const WallState& ws = walls_[(h.slot / kWallSlots) % walls_.size()];
+    if (h.delta > limit * elems_[e].radius) {
       std::ostringstream os;
-      os << "wall '" << ws.spec.name << "' overlap " << wall_delta_[slot] / elems_[e].radius
+      os << "wall '" << ws.spec.name << "' overlap " << h.delta / elems_[e].radius
          << " r exceeds contact.max_overlap_ratio = " << limit << " at step " << sim.step_count()
          << ": element " << e << " (fiber " << elems_[e].fiber
          << "); likely cause: wall too fast or time step too large";
@@ -593,7 +667,7 @@ std::vector<std::string> ContactEngine::columns() const {
   if (fiber_fiber_) {
     c.insert(c.end(), {"ff_contacts", "ff_hemisphere_hemisphere", "ff_hemisphere_cylinder",
                        "ff_cylinder_parallel", "ff_cylinder_skewed", "ff_static_fraction",
-                       "max_overlap_over_r"});
+                       "max_overlap_over_r", "ff_candidate_pairs", "neighbor_rebuilds"});
   }
   if (!walls_.empty()) c.push_back("fw_contacts");
   bool cylinder = false;
@@ -620,7 +694,8 @@ void ContactEngine::values(const Simulation& sim, std::vector<double>& out) cons
     const double n = stats_.fiber_fiber;
     out.insert(out.end(), {n, double(stats_.by_type[0]), double(stats_.by_type[1]),
                            double(stats_.by_type[2]), double(stats_.by_type[3]),
-                           n > 0 ? stats_.fiber_fiber_static / n : 0.0, stats_.max_overlap_ratio});
+                           n > 0 ? stats_.fiber_fiber_static / n : 0.0, stats_.max_overlap_ratio,
+                           double(pairs_.size()), double(list_.builds())});
   }
   if (!walls_.empty()) out.push_back(stats_.fiber_wall);
   const WallState* cyl = nullptr;

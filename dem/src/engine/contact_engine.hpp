@@ -19,7 +19,6 @@ struct ContactStats {
   std::array<int, contact::contact_type_count> by_type{};
   int fiber_fiber = 0, fiber_wall = 0, fiber_fiber_static = 0;
   double max_overlap_ratio = 0.0;
-  std::int64_t worst_pair = -1;  // pair slot of the deepest fiber-fiber overlap
 };
 
 class ContactEngine final : public ContactSystem {
@@ -43,6 +42,12 @@ class ContactEngine final : public ContactSystem {
     // Skip bound: the axes were `margin` farther apart than touching when
     // the travel counter stood at `stamp` (see travel_).
     double margin = -1.0, stamp = 0.0;
+    // Loads of an active contact, gathered per node (Eqs. 11-14, as
+    // contact::distribute): force on a (b gets minus it), axis parameters,
+    // lever moments of the force about each axis point.
+    Eigen::Vector3d force_a = Eigen::Vector3d::Zero();
+    Eigen::Vector3d moment_a = Eigen::Vector3d::Zero(), moment_b = Eigen::Vector3d::Zero();
+    double s = 0.0, t = 0.0;
     contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
     double delta = 0.0, fn = 0.0, ft = 0.0;
   };
@@ -89,8 +94,12 @@ class ContactEngine final : public ContactSystem {
     double radius, mass;
     int material;
   };
-  struct Loads {
-    contact::NodeLoads a, b;
+  // An active element-wall contact of this step (walls_ order of elements).
+  struct WallHit {
+    std::uint32_t element, slot;  // slot: (element * walls + wall) * kWallSlots + end
+    contact::ContactType type;
+    double s, fn, ft, delta;
+    Eigen::Vector3d force_on_elem, point;
   };
   void update_candidates(const Simulation& sim);
   void fiber_pairs(const Simulation& sim);
@@ -125,18 +134,20 @@ class ContactEngine final : public ContactSystem {
   neighbor::Options nopt_;
   bool force_rebuild_ = false;
   std::vector<PairSlot> pairs_;
-  std::vector<Loads> pair_loads_;
+  // Per-node incidence of the candidate pairs (CSR, rebuilt with the list):
+  // entries (pair << 2 | side << 1 | end) in ascending pair order, so the
+  // per-node gather adds in the same order as a serial loop over pairs.
+  std::vector<std::uint32_t> incid_offset_;
+  std::vector<std::uint64_t> incid_;
+  void build_incidence(std::size_t nodes);
+  void gather_pairs(Simulation& sim) const;
   std::vector<contact::PairParams> ff_params_;  // per material pair (ma * nmat + mb)
   int nmat_ = 1;
   std::vector<WallState> walls_;
   static constexpr std::size_t kWallSlots = 2;  // per (element, wall): one per element end
   std::vector<contact::ContactHistory> wall_hist_;   // elems x walls x kWallSlots
-  std::vector<Eigen::Vector3d> wall_point_;
-  std::vector<std::uint8_t> wall_active_;
-  std::vector<Loads> wall_loads_;                    // only .a used
-  std::vector<Eigen::Vector3d> wall_force_on_elem_;
-  std::vector<double> wall_fn_, wall_ft_, wall_delta_;
-  std::vector<contact::ContactType> wall_type_;
+  std::vector<WallHit> wall_hits_;                   // this step's wall contacts, by slot
+  std::vector<std::vector<WallHit>> wall_hits_thread_;
   ContactStats stats_;
   double fiber_volume_ = 0.0;
   double dt_ = 0.0;

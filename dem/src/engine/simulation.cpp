@@ -136,7 +136,12 @@ void Simulation::apply_bonds() {
     const BondKinematics k{nd.x[i], nd.x[j], nd.v[i], nd.v[j], nd.w[i], nd.w[j]};
     bond_loads_[bu] = update_bond(bond_params_[bond_param_index_[bu]], k, bonds_[bu], dt_);
   }
-  for (const auto& fr : fibers_) {
+  // Gather per fiber (fibers own disjoint nodes): the same order of
+  // additions for any thread count.
+  const auto nf = static_cast<std::int64_t>(fibers_.size());
+#pragma omp parallel for schedule(static) num_threads(threads_) if (nb > 4096)
+  for (std::int64_t fi = 0; fi < nf; ++fi) {
+    const auto& fr = fibers_[static_cast<std::size_t>(fi)];
     for (std::uint32_t k = 0; k + 1 < fr.nodes; ++k) {
       const auto& l = bond_loads_[fr.first_bond + k];
       const std::uint32_t i = fr.first_node + k;
@@ -189,7 +194,7 @@ void Simulation::step() {
   const auto n = static_cast<std::int64_t>(nd.size());
   auto t0 = Clock::now();
   // Kick (half step) and drift. Fixed DOFs have inv_mass = 0 and stay at rest.
-#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 8192)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 2048)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     nd.v[i] += (h * nd.inv_mass[i]) * nd.f[i];
@@ -203,6 +208,7 @@ void Simulation::step() {
   compute_forces();
   t0 = Clock::now();
   double fmax2 = 0.0;
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 2048) reduction(max : fmax2)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     nd.v[i] += (h * nd.inv_mass[i]) * nd.f[i];
