@@ -16,6 +16,8 @@
 #include <ctime>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -108,8 +110,15 @@ fs::path prepare_stage(const fs::path& cache, const std::string& name,
                        const std::vector<std::string>& overrides) {
   const fs::path out = cache / name;
   const fs::path ckpt = out / "checkpoint.bin";
-  const Scene scene = load_scene(scene_dir() / (name + ".toml"), overrides);
-  if (fs::exists(out / "summary.json") && fs::exists(ckpt)) {
+  const fs::path scene_file = scene_dir() / (name + ".toml");
+  const Scene scene = load_scene(scene_file, overrides);
+  const auto slurp = [](const fs::path& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  // The cache is valid for the scene text it was made from.
+  const std::string text = slurp(scene_file);
+  if (fs::exists(out / "summary.json") && fs::exists(ckpt) && slurp(out / "scene_used.toml") == text) {
     try {
       Simulation probe(scene);
       load_checkpoint(probe, ckpt, RestoreMode::packing);
@@ -128,6 +137,7 @@ fs::path prepare_stage(const fs::path& cache, const std::string& name,
   const RunSummary s = run_scene(scene, opt);
   if (s.status != RunStatus::success)
     throw std::runtime_error("bench: preparing stage " + name + " failed: " + s.message);
+  write_file_atomic(out / "scene_used.toml", text);
   return ckpt;
 }
 

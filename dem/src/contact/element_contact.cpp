@@ -66,8 +66,13 @@ std::optional<ContactGeometry> element_contact(const Segment& a, double ra, cons
   const double lb = db.norm();
   const Vector3d cross = da.cross(db);
   const bool degenerate = cp.kind == SegmentCase::degenerate;
-  // atan2 keeps full accuracy near 0 and pi/2 (acos does not).
-  const double theta = degenerate ? 0.0 : std::atan2(cross.norm(), std::abs(da.dot(db)));
+  // From sin and cos (full accuracy near 0 and pi/2, unlike acos); atan of
+  // the ratio is atan2 for a non-negative cosine, at half its cost.
+  const double sin_part = cross.norm();
+  const double cos_part = std::abs(da.dot(db));
+  const double theta = degenerate ? 0.0
+                       : cos_part > 0.0 ? std::atan(sin_part / cos_part)
+                                        : 0.5 * 3.14159265358979323846;
 
   ContactGeometry g{};
   g.theta = theta;

@@ -143,6 +143,24 @@ void ContactEngine::gather_pairs(Simulation& sim) const {
   // in the same order as a serial loop over the pairs (bitwise identical for
   // any thread count), with the loads of contact::distribute.
   auto& nd = sim.nodes();
+  if (threads_ <= 1 || pairs_.size() < 2048) {
+    // One thread: the serial loop itself, streaming through the slots.
+    for (const PairSlot& p : pairs_) {
+      if (!p.active) continue;
+      const Elem& ea = elems_[p.i];
+      const Elem& eb = elems_[p.j];
+      const Eigen::Vector3d fb = -p.force_a;
+      nd.f[ea.n0] += (1.0 - p.s) * p.force_a;
+      nd.m[ea.n0] += (1.0 - p.s) * p.moment_a;
+      nd.f[ea.n1] += p.s * p.force_a;
+      nd.m[ea.n1] += p.s * p.moment_a;
+      nd.f[eb.n0] += (1.0 - p.t) * fb;
+      nd.m[eb.n0] += (1.0 - p.t) * p.moment_b;
+      nd.f[eb.n1] += p.t * fb;
+      nd.m[eb.n1] += p.t * p.moment_b;
+    }
+    return;
+  }
   const auto nn = static_cast<std::int64_t>(incid_offset_.size()) - 1;
 #pragma omp parallel for schedule(static) num_threads(threads_) if (nn > 2048)
   for (std::int64_t n = 0; n < nn; ++n) {
