@@ -318,5 +318,68 @@ TEST(FrictionExtremes, MuTenMindlinStopsNoSoonerThanCoulombAllows) {
               coulomb * 1e6, r.final_speed);
 }
 
+// Fiber B in the groove of two rigid parallel rails (every node fixed, axes
+// 2r apart, contact normals 30 deg from the vertical), under gravity,
+// launched along its axis at v0 = 0.1 m/s.
+Scene groove_scene(double mu_ff) {
+  Scene s = base_scene();
+  const double h = std::sqrt(3.0) * kR;  // B's axis above the rails' plane
+  s.fibers = {fiber({-kL / 2, -kR, 0}, {1, 0, 0}), fiber({-kL / 2, kR, 0}, {1, 0, 0}),
+              fiber({-kL / 2, 0, h}, {1, 0, 0})};
+  for (int f = 0; f < 2; ++f)
+    for (int n = 0; n < 11; ++n) s.fixed.push_back({f, n, true, true});
+  s.gravity = Eigen::Vector3d(0, 0, -9.81);
+  s.contact.fiber_fiber = true;
+  s.contact.mu_ff = mu_ff;
+  s.materials[0].contact_damping = 0.1;
+  s.dt = 0.5 * Simulation(s).critical_time_step();
+  s.duration = 0.1;
+  return s;
+}
+
+TEST(FrictionExtremes, MuTenBetweenFibersStopsTheSlideOfAFiberInAGroove) {
+  // Fiber-fiber mu_ff = 10 (Mindlin, beta_c = 0.1): fiber B lies in the
+  // groove of two rigid parallel rails (every node fixed, axes 2r apart, so
+  // the contact normals are 30 deg from the vertical), under gravity, and
+  // slides along its axis at v0 = 0.1 m/s. Each rail carries N = W / (2 cos
+  // 30), so the friction is at most mu W / cos 30 and B cannot stop in less
+  // than v0^2 cos 30 / (2 mu g) = 44.1 um. As on the floor, mu r = 12 mm >
+  // l_b / 2 tips the elements: B hops in the groove (measured: contacts
+  // open and close, vertical speed ~1e-2 m/s after 0.1 s, travel 280 um =
+  // 6.3 x the bound). Expectations: success, finite state, travel >= 0.95 x
+  // the bound, the slide has stopped after 0.1 s (|v_x| < 0.02 v0), no
+  // energy gain above 1 % of B's initial kinetic energy.
+  Simulation sim(groove_scene(10.0));
+  const double v0 = 0.1, g = 9.81, mu = 10.0;
+  for (std::size_t i = 0; i < sim.nodes().size(); ++i)
+    if (sim.nodes().fiber[i] == 2) sim.nodes().v[i] = Eigen::Vector3d(v0, 0, 0);
+  auto com_x = [&](const Simulation& x) {
+    double c = 0.0;
+    for (std::size_t i = 0; i < x.nodes().size(); ++i)
+      if (x.nodes().fiber[i] == 2) c += x.nodes().mass[i] * x.nodes().x[i].x();
+    return c / mass_of(x, 2);
+  };
+  const double x0 = com_x(sim);
+  const double e0 = mechanical_energy(sim);
+  const double ke0 = sim.energies().kinetic();
+  double gain = 0.0;
+  const RunSummary r = sim.run([&](const Simulation& x) {
+    gain = std::max(gain, (mechanical_energy(x) - e0) / ke0);
+    return true;
+  });
+  EXPECT_EQ(r.status, RunStatus::success) << r.message;
+  EXPECT_TRUE(state_finite(sim));
+  const double travel = com_x(sim) - x0;
+  const double bound = v0 * v0 * std::cos(3.14159265358979323846 / 6) / (2 * mu * g);
+  const double speed = std::abs(momentum(sim, 2).x()) / mass_of(sim, 2);
+  EXPECT_GE(travel, 0.95 * bound);
+  EXPECT_LT(speed, 0.02 * v0);
+  EXPECT_LT(gain, 0.01);
+  RecordProperty("travel_um", fmt(travel * 1e6));
+  std::printf("mu_ff 10 in a groove: travel %.4g um (bound %.4g), final |v_x| %.3g m/s, energy gain %.3g x "
+              "KE0\n",
+              travel * 1e6, bound * 1e6, speed, gain);
+}
+
 }  // namespace
 }  // namespace fiberdem::stab
