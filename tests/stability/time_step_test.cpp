@@ -182,10 +182,10 @@ TEST(TimeStepExtremeElements, LongFiberOnTheFloorRunsAtNinetyPercent) {
 // bond + contact + potential of the loads) must stay within the integrator's
 // bounded error of its start value. Measured at 0.3 x the estimate with
 // 0.03 N per node: the gain reaches 2.0e4 x the initial kinetic energy in
-// 12,000 steps (0.126 s; 5.8e4 x after a705ae8, the growth is chaotic); at 0.15 x it grows at the same rate per second (a
-// model effect, not the step). With friction on (Mindlin, mu = 0.6) the
-// same scene blows up above 0.58 x the estimate, with 0.1 N per node above
-// 0.38 x.
+// 12,000 steps (0.126 s; 5.8e4 x after a705ae8, the growth is chaotic); at
+// 0.15 x it grows at the same rate per second (a model effect, not the
+// step). With friction on (Mindlin, mu = 0.6; see also MindlinWork) the same
+// scene blows up above 0.58 x the estimate, with 0.1 N per node above 0.38 x.
 TEST(TimeStepWithContacts, DISABLED_PressedFiberOnFrictionlessFloorKeepsItsEnergy) {
   Scene s = pressed_fiber();
   s.contact.tangential = contact::TangentialModel::mindlin;
