@@ -90,7 +90,8 @@ TEST(CheckWarnings, FastPistonAdvancesTooFarPerStep) {
   ASSERT_NE(x, nullptr);
   const Material& mat = s.materials[0];
   const double m_elem = mat.density * fiber_volume(kL, kR) / 10.0;
-  const double c = 4.0 / 3.0 * std::sqrt(kR) * contact::wall_effective_modulus(mat.youngs, mat.poisson, kEw, 0.3);
+  const double c = 4.0 / 3.0 * std::sqrt(kR) *
+                   contact::wall_effective_modulus(mat.youngs, mat.poisson, kEw, 0.3);
   EXPECT_NEAR(x->value, 1.0 * 2e-5 / hertz_impact_overlap(c, m_elem, 1.0), 1e-12);
   EXPECT_GT(x->value, kWarnWallStepOverOverlap);
   EXPECT_NE(x->text.find("walls[1] ('piston')"), std::string::npos) << x->text;

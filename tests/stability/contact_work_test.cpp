@@ -26,7 +26,8 @@ constexpr double kLb = (kL - 2.0 * kR) / 10.0;  // paper element, 5.76 mm
 // z-forces on node 0 and node 1 at penetrations (p0, p1).
 std::array<double, 2> node_forces(double p0, double p1) {
   const contact::Segment seg{Vector3d(0.0, 0.0, kR - p0), Vector3d(kLb, 0.0, kR - p1)};
-  const auto g = contact::plane_contact(seg, kR, contact::Plane{Vector3d::Zero(), Vector3d::UnitZ()});
+  const auto g =
+      contact::plane_contact(seg, kR, contact::Plane{Vector3d::Zero(), Vector3d::UnitZ()});
   if (!g) return {0.0, 0.0};
   contact::PairParams p;
   p.e_star = contact::wall_effective_modulus(6.35e6, 0.3, kEw, 0.3);
@@ -43,10 +44,8 @@ std::array<double, 2> node_forces(double p0, double p1) {
 // (a0, b0) -> (a1, b0) -> (a1, b1) -> (a0, b1) -> (a0, b0) in (p0, p1),
 // midpoint rule with n steps per side. dh = -dp.
 double loop_work(double a0, double a1, double b0, double b1, int n = 4000) {
-  const std::array<std::array<double, 4>, 4> sides = {{{a0, b0, a1, b0},
-                                                       {a1, b0, a1, b1},
-                                                       {a1, b1, a0, b1},
-                                                       {a0, b1, a0, b0}}};
+  const std::array<std::array<double, 4>, 4> sides = {
+      {{a0, b0, a1, b0}, {a1, b0, a1, b1}, {a1, b1, a0, b1}, {a0, b1, a0, b0}}};
   double w = 0.0;
   for (const auto& s : sides) {
     const double d0 = (s[2] - s[0]) / n, d1 = (s[3] - s[1]) / n;
@@ -75,7 +74,8 @@ TEST(WallContactWork, LoopWithBothEndsInsideDoesNoWork) {
   const double w = loop_work(a0, a1, b0, b1);
   const double scale = work_scale(a1, b1, a1 - a0);
   RecordProperty("loop_work_over_scale", fmt(w / scale));
-  EXPECT_LT(std::abs(w), kLoopTolerance * scale) << "loop work " << w << " J, scale " << scale << " J";
+  EXPECT_LT(std::abs(w), kLoopTolerance * scale)
+      << "loop work " << w << " J, scale " << scale << " J";
 }
 
 TEST(WallContactWork, DISABLED_LoopWithOneEndInsideDoesNoWork) {
@@ -97,7 +97,8 @@ TEST(WallContactWork, DISABLED_LoopWithOneEndInsideDoesNoWork) {
   const double w = loop_work(a0, a1, b0, b1);
   const double scale = work_scale(a1, b1, a1 - a0);
   RecordProperty("loop_work_over_scale", fmt(w / scale));
-  EXPECT_LT(std::abs(w), kLoopTolerance * scale) << "loop work " << w << " J, scale " << scale << " J";
+  EXPECT_LT(std::abs(w), kLoopTolerance * scale)
+      << "loop work " << w << " J, scale " << scale << " J";
 }
 
 }  // namespace
@@ -135,8 +136,14 @@ LoopResult mindlin_loop(double d1, double d2, double u) {
       // Velocity of the body (a) relative to the wall: approach = -z.
       const Vector3d v(leg[1] / (n * dt), 0.0, -leg[0] / (n * dt));
       const double mid = delta + 0.5 * leg[0] / n;
-      contact::ContactGeometry g{contact::ContactType::wall_end, mid, Vector3d::UnitZ(),
-                                 Vector3d(x, 0.0, -0.5 * mid), 0.0, 0.0, 0.0, 0.0};
+      contact::ContactGeometry g{contact::ContactType::wall_end,
+                                 mid,
+                                 Vector3d::UnitZ(),
+                                 Vector3d(x, 0.0, -0.5 * mid),
+                                 0.0,
+                                 0.0,
+                                 0.0,
+                                 0.0};
       const auto res = contact::evaluate_contact(g, p, kR, 1e-4, v, dt, h);
       r.work_on_body += res.force_on_a.dot(v) * dt;
       delta += leg[0] / n;

@@ -97,13 +97,15 @@ TEST_P(BondContactRatio, CrossedImpactConservesMomentumAndGainsNoEnergy) {
   RecordProperty("free_energy_gain", fmt(r.free_energy_gain));
   RecordProperty("restitution", fmt(r.restitution));
   RecordProperty("max_overlap_over_r", fmt(r.max_overlap));
-  std::printf("E_b/E_c %g: dt_c %.3g s, steps %lld, energy gain %.3g (out of contact %.3g), "
-              "restitution %.3f, max overlap %.3g r\n",
-              GetParam(), r.dt_c, static_cast<long long>(r.summary.steps), r.energy_gain,
-              r.free_energy_gain, r.restitution, r.max_overlap);
+  std::printf(
+      "E_b/E_c %g: dt_c %.3g s, steps %lld, energy gain %.3g (out of contact %.3g), "
+      "restitution %.3f, max overlap %.3g r\n",
+      GetParam(), r.dt_c, static_cast<long long>(r.summary.steps), r.energy_gain,
+      r.free_energy_gain, r.restitution, r.max_overlap);
 }
 
-INSTANTIATE_TEST_SUITE_P(Ratios, BondContactRatio, ::testing::Values(1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3));
+INSTANTIATE_TEST_SUITE_P(Ratios, BondContactRatio,
+                         ::testing::Values(1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3));
 
 // ---------------------------------------------------------------------------
 // Walls 500 x stiffer than the fibers (E_w = 3.2 GPa, E_c = 6.35 MPa): the
@@ -146,10 +148,11 @@ DropResult drop(double tilt_deg, double dt, double speed = 0.3) {
     r.max_wall_overlap = std::max(r.max_wall_overlap, (kR - zmin) / kR);
     return true;
   });
-  std::printf("drop tilt %g deg at %g m/s, dt %.3g s: %s, energy gain %.3g, in flight %.3g, max wall "
-              "overlap %.3g r\n",
-              tilt_deg, speed, s.dt, r.summary.message.c_str(), r.energy_gain, r.flight_gain,
-              r.max_wall_overlap);
+  std::printf(
+      "drop tilt %g deg at %g m/s, dt %.3g s: %s, energy gain %.3g, in flight %.3g, max wall "
+      "overlap %.3g r\n",
+      tilt_deg, speed, s.dt, r.summary.message.c_str(), r.energy_gain, r.flight_gain,
+      r.max_wall_overlap);
   return r;
 }
 
@@ -294,8 +297,8 @@ TEST(FrictionExtremes, MuTenCoulombStopsNoSoonerThanTheClosedFormAllows) {
   EXPECT_LT(r.energy_gain, 1e-3);
   RecordProperty("travel_um", fmt(r.travel * 1e6));
   RecordProperty("final_speed", fmt(r.final_speed));
-  std::printf("Coulomb mu 10: travel %.4g um (closed form %.4g), final speed %.3g m/s\n", r.travel * 1e6,
-              1e6 * v0 * v0 / (2 * mu * g), r.final_speed);
+  std::printf("Coulomb mu 10: travel %.4g um (closed form %.4g), final speed %.3g m/s\n",
+              r.travel * 1e6, 1e6 * v0 * v0 / (2 * mu * g), r.final_speed);
 }
 
 TEST(FrictionExtremes, MuTenMindlinStopsNoSoonerThanCoulombAllows) {
@@ -314,8 +317,8 @@ TEST(FrictionExtremes, MuTenMindlinStopsNoSoonerThanCoulombAllows) {
   EXPECT_LT(r.final_speed, 1e-3 * v0);
   EXPECT_LT(r.energy_gain, 1e-3);
   RecordProperty("travel_um", fmt(r.travel * 1e6));
-  std::printf("Mindlin mu 10: travel %.4g um (Coulomb %.4g), final speed %.3g m/s\n", r.travel * 1e6,
-              coulomb * 1e6, r.final_speed);
+  std::printf("Mindlin mu 10: travel %.4g um (Coulomb %.4g), final speed %.3g m/s\n",
+              r.travel * 1e6, coulomb * 1e6, r.final_speed);
 }
 
 // Fiber B in the groove of two rigid parallel rails (every node fixed, axes
@@ -376,9 +379,10 @@ TEST(FrictionExtremes, MuTenBetweenFibersStopsTheSlideOfAFiberInAGroove) {
   EXPECT_LT(speed, 0.02 * v0);
   EXPECT_LT(gain, 0.01);
   RecordProperty("travel_um", fmt(travel * 1e6));
-  std::printf("mu_ff 10 in a groove: travel %.4g um (bound %.4g), final |v_x| %.3g m/s, energy gain %.3g x "
-              "KE0\n",
-              travel * 1e6, bound * 1e6, speed, gain);
+  std::printf(
+      "mu_ff 10 in a groove: travel %.4g um (bound %.4g), final |v_x| %.3g m/s, energy gain %.3g x "
+      "KE0\n",
+      travel * 1e6, bound * 1e6, speed, gain);
 }
 
 }  // namespace

@@ -136,8 +136,8 @@ TEST_P(DeepOverlapSeparation, FibersArePushedApartWithNoMoreEnergyThanTheLawStor
   EXPECT_GT(r.energy_after, 0.0);
   EXPECT_LE(r.energy_after, 1.02 * r.stored) << "stored " << r.stored << " J";
   RecordProperty("energy_after_over_stored", fmt(r.energy_after / r.stored));
-  std::printf("crossed, delta0 = %.2f r: stored %.4g J, kinetic + bond after %.4g J (ratio %.4f)\n", GetParam(),
-              r.stored, r.energy_after, r.energy_after / r.stored);
+  std::printf("crossed, delta0 = %.2f r: stored %.4g J, kinetic + bond after %.4g J (ratio %.4f)\n",
+              GetParam(), r.stored, r.energy_after, r.energy_after / r.stored);
 }
 
 INSTANTIATE_TEST_SUITE_P(Overlaps, DeepOverlapSeparation, ::testing::Values(0.3, 0.8, 1.5));
@@ -159,7 +159,7 @@ Scene pinch(double speed, std::optional<double> until_force) {
   s.gravity = Eigen::Vector3d(0, 0, -9.81);
   s.materials[0].contact_damping = 0.1;
   s.materials[0].bond_damping = 0.05;
-  s.dt = 6e-6;  // the paper's
+  s.dt = 6e-6;                                     // the paper's
   s.duration = 0.5e-3 / speed + 2.0 * kR / speed;  // reach the fiber, then one diameter
   return s;
 }

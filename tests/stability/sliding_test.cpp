@@ -29,8 +29,8 @@ struct SlideStats {
   RunSummary summary;
   int jumps = 0, unexplained_jumps = 0, type_changes = 0;
   double max_jump_over_weight = 0.0;
-  double energy_gain = 0.0;         // max (E - E0) / E_scale, contact energy estimated
-  double free_energy_gain = -1.0;   // the same while no contact is active, after the first
+  double energy_gain = 0.0;        // max (E - E0) / E_scale, contact energy estimated
+  double free_energy_gain = -1.0;  // the same while no contact is active, after the first
   std::map<contact::ContactType, int> types_seen;  // steps with each type active
 };
 
@@ -91,11 +91,13 @@ SlideStats run_slide(Scene s, const Eigen::Vector3d& v0) {
 }
 
 void report(const char* name, const SlideStats& st) {
-  std::printf("%s: %s; jumps > 0.25 W: %d (unexplained %d), type/contact changes %d, max jump %.3g W, "
-              "energy gain %.3g (out of contact %.3g) of the scale; types:",
-              name, st.summary.message.c_str(), st.jumps, st.unexplained_jumps, st.type_changes,
-              st.max_jump_over_weight, st.energy_gain, st.free_energy_gain);
-  for (const auto& [t, n] : st.types_seen) std::printf(" %s %d", std::string(contact::to_string(t)).c_str(), n);
+  std::printf(
+      "%s: %s; jumps > 0.25 W: %d (unexplained %d), type/contact changes %d, max jump %.3g W, "
+      "energy gain %.3g (out of contact %.3g) of the scale; types:",
+      name, st.summary.message.c_str(), st.jumps, st.unexplained_jumps, st.type_changes,
+      st.max_jump_over_weight, st.energy_gain, st.free_energy_gain);
+  for (const auto& [t, n] : st.types_seen)
+    std::printf(" %s %d", std::string(contact::to_string(t)).c_str(), n);
   std::printf("\n");
 }
 
@@ -122,7 +124,8 @@ TEST(NearlyParallelSliding, NormalForceJumpsOnlyAtTypeChanges) {
   const double lb = (kL - 2 * kR) / 10;
   const double tilt = 0.005;
   const Eigen::Vector3d d(std::cos(tilt), 0.0, std::sin(tilt));
-  s.fibers.push_back(fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
+  s.fibers.push_back(
+      fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
   s.dt = 0.5 * Simulation(s).critical_time_step();
   s.duration = 0.3;
   const SlideStats st = run_slide(s, Eigen::Vector3d(0.05, 0, 0));
@@ -152,7 +155,8 @@ TEST(NearlyParallelSliding, DISABLED_NormalForceOfAFiberLyingOnAnotherHasNoJumpA
   const double lb = (kL - 2 * kR) / 10;
   const double tilt = 0.005;
   const Eigen::Vector3d d(std::cos(tilt), 0.0, std::sin(tilt));
-  s.fibers.push_back(fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
+  s.fibers.push_back(
+      fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
   s.dt = 0.5 * Simulation(s).critical_time_step();
   s.duration = 0.3;
   const SlideStats st = run_slide(s, Eigen::Vector3d(0.05, 0, 0));

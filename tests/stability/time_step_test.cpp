@@ -21,8 +21,8 @@ constexpr int kSteps = 20000;
 struct Outcome {
   RunSummary summary;
   double dt_c = 0.0;
-  double max_overlap = 0.0;    // fiber-fiber, / r
-  double energy_gain = 0.0;    // max (E(t) - E0) / KE0
+  double max_overlap = 0.0;  // fiber-fiber, / r
+  double energy_gain = 0.0;  // max (E(t) - E0) / KE0
 };
 
 void excite(Simulation& sim, double v = 0.01, double w = 1.0) {
@@ -194,7 +194,8 @@ TEST(TimeStepWithContacts, DISABLED_PressedFiberOnFrictionlessFloorKeepsItsEnerg
   for (auto& l : s.loads) l.force = Eigen::Vector3d(0, 0, -0.03);
   const Outcome o = run_at(s, 0.3, 12000);
   EXPECT_EQ(o.summary.status, RunStatus::success) << o.summary.message;
-  EXPECT_LT(o.energy_gain, 0.5) << "energy gained: " << o.energy_gain << " x the initial kinetic energy";
+  EXPECT_LT(o.energy_gain, 0.5) << "energy gained: " << o.energy_gain
+                                << " x the initial kinetic energy";
 }
 
 }  // namespace

@@ -102,13 +102,14 @@ std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c
   const double dt = scene.dt;
   // 1. Time step ratio.
   if (std::isfinite(dt_c) && dt_c > 0.0 && dt / dt_c > kWarnTimeStepRatio) {
-    out.push_back({"dt_ratio", dt / dt_c, kWarnTimeStepRatio,
-                   format("simulation.dt = %.4g s is %.3f x the critical estimate %.4g s (> %.2g): "
-                          "runs may stay bounded up to about 1 x, but an impact on a line contact "
-                          "(a fiber landing flat) lasts only a few steps and returns more energy "
-                          "than it took: measured up to +8 %% per bounce at <= 0.5 x, +11..25 %% at "
-                          "0.6..0.75 x, up to +272 %% at 0.85..1 x (docs/stability.md)",
-                          dt, dt / dt_c, dt_c, kWarnTimeStepRatio)});
+    out.push_back(
+        {"dt_ratio", dt / dt_c, kWarnTimeStepRatio,
+         format("simulation.dt = %.4g s is %.3f x the critical estimate %.4g s (> %.2g): "
+                "runs may stay bounded up to about 1 x, but an impact on a line contact "
+                "(a fiber landing flat) lasts only a few steps and returns more energy "
+                "than it took: measured up to +8 %% per bounce at <= 0.5 x, +11..25 %% at "
+                "0.6..0.75 x, up to +272 %% at 0.85..1 x (docs/stability.md)",
+                dt, dt / dt_c, dt_c, kWarnTimeStepRatio)});
   }
   const auto kinds = fiber_kinds(scene);
   // 2. Moving walls: impact overlap of one element struck at the wall's top
@@ -121,27 +122,30 @@ std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c
     for (const FiberSpec* f : kinds) {
       const Material& mat = scene.materials[static_cast<std::size_t>(f->material)];
       const double m_elem = mat.density * fiber_volume(f->length, f->radius) / (f->nodes - 1);
-      const double es = contact::wall_effective_modulus(mat.youngs, mat.poisson, wall.youngs, wall.poisson);
+      const double es =
+          contact::wall_effective_modulus(mat.youngs, mat.poisson, wall.youngs, wall.poisson);
       const double c = 4.0 / 3.0 * std::sqrt(f->radius) * es;
       const double d = hertz_impact_overlap(c, m_elem, v);
       const double per_step = v * dt / d;
       if (per_step > kWarnWallStepOverOverlap) {
-        out.push_back({"wall_speed", per_step, kWarnWallStepOverOverlap,
-                       format("walls[%zu] ('%s') moves at %.4g m/s and advances v dt = %.3g m per step, "
-                              "%.3g of the overlap %.3g m (%.3g r) an element it strikes reaches "
-                              "(Eq. 23, element mass %.3g kg) (> %.2g): the impact lasts only ~%.0f "
-                              "steps; lower the speed or dt",
-                              w, wall.name.c_str(), v, v * dt, per_step, d, d / f->radius, m_elem,
-                              kWarnWallStepOverOverlap, 2.94 / per_step)});
+        out.push_back(
+            {"wall_speed", per_step, kWarnWallStepOverOverlap,
+             format("walls[%zu] ('%s') moves at %.4g m/s and advances v dt = %.3g m per step, "
+                    "%.3g of the overlap %.3g m (%.3g r) an element it strikes reaches "
+                    "(Eq. 23, element mass %.3g kg) (> %.2g): the impact lasts only ~%.0f "
+                    "steps; lower the speed or dt",
+                    w, wall.name.c_str(), v, v * dt, per_step, d, d / f->radius, m_elem,
+                    kWarnWallStepOverOverlap, 2.94 / per_step)});
       }
       const double guard = scene.contact.max_overlap_ratio * f->radius;
       if (d / guard > kWarnImpactOverGuard) {
-        out.push_back({"impact_overlap", d / guard, kWarnImpactOverGuard,
-                       format("walls[%zu] ('%s') at %.4g m/s: an element it strikes reaches an overlap "
-                              "of %.3g r, %.3g of the guard contact.max_overlap_ratio = %.3g (> %.2g): "
-                              "the run may stop as a blow-up",
-                              w, wall.name.c_str(), v, d / f->radius, d / guard,
-                              scene.contact.max_overlap_ratio, kWarnImpactOverGuard)});
+        out.push_back(
+            {"impact_overlap", d / guard, kWarnImpactOverGuard,
+             format("walls[%zu] ('%s') at %.4g m/s: an element it strikes reaches an overlap "
+                    "of %.3g r, %.3g of the guard contact.max_overlap_ratio = %.3g (> %.2g): "
+                    "the run may stop as a blow-up",
+                    w, wall.name.c_str(), v, d / f->radius, d / guard,
+                    scene.contact.max_overlap_ratio, kWarnImpactOverGuard)});
       }
       break;  // one representative fiber per wall is enough for the message
     }
@@ -151,10 +155,11 @@ std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c
     const Material& m = scene.materials[i];
     const double q = m.bond_youngs / m.youngs;
     if (q < kBondContactModulusMin || q > kBondContactModulusMax) {
-      out.push_back({"bond_contact_modulus", q, q < 1.0 ? kBondContactModulusMin : kBondContactModulusMax,
-                     format("materials[%zu] ('%s'): bond_youngs / youngs = %.3g is outside %.0e .. %.0e, "
-                            "the range verified by tests/stability (crossed impacts)",
-                            i, m.name.c_str(), q, kBondContactModulusMin, kBondContactModulusMax)});
+      out.push_back(
+          {"bond_contact_modulus", q, q < 1.0 ? kBondContactModulusMin : kBondContactModulusMax,
+           format("materials[%zu] ('%s'): bond_youngs / youngs = %.3g is outside %.0e .. %.0e, "
+                  "the range verified by tests/stability (crossed impacts)",
+                  i, m.name.c_str(), q, kBondContactModulusMin, kBondContactModulusMax)});
     }
   }
   for (std::size_t w = 0; w < scene.walls.size(); ++w) {
@@ -163,12 +168,13 @@ std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c
       const Material& m = scene.materials[static_cast<std::size_t>(f->material)];
       const double q = wall.youngs / m.youngs;
       if (q > kWallFiberModulusMax) {
-        out.push_back({"wall_fiber_modulus", q, kWallFiberModulusMax,
-                       format("walls[%zu] ('%s'): youngs / fiber youngs ('%s') = %.3g exceeds %.0e "
-                              "(verified: the paper's 504); the wall contact stiffness saturates near "
-                              "the fiber's (Eq. 23), so the ratio costs little time step, but it is "
-                              "untested",
-                              w, wall.name.c_str(), m.name.c_str(), q, kWallFiberModulusMax)});
+        out.push_back(
+            {"wall_fiber_modulus", q, kWallFiberModulusMax,
+             format("walls[%zu] ('%s'): youngs / fiber youngs ('%s') = %.3g exceeds %.0e "
+                    "(verified: the paper's 504); the wall contact stiffness saturates near "
+                    "the fiber's (Eq. 23), so the ratio costs little time step, but it is "
+                    "untested",
+                    w, wall.name.c_str(), m.name.c_str(), q, kWallFiberModulusMax)});
         break;
       }
     }
@@ -188,11 +194,12 @@ std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c
       }
     }
     if (mu * f->radius > 0.5 * lb) {
-      out.push_back({"friction_tipping", mu * f->radius / (0.5 * lb), 1.0,
-                     format("%s = %.3g: mu r = %.3g m exceeds half the element length l_b / 2 = %.3g m "
-                            "(ratio %.3g): a sliding element tips over its end and hops "
-                            "(tests/stability: mu = 10 slides 2.8 x the Coulomb distance)",
-                            which.c_str(), mu, mu * f->radius, 0.5 * lb, mu * f->radius / (0.5 * lb))});
+      out.push_back(
+          {"friction_tipping", mu * f->radius / (0.5 * lb), 1.0,
+           format("%s = %.3g: mu r = %.3g m exceeds half the element length l_b / 2 = %.3g m "
+                  "(ratio %.3g): a sliding element tips over its end and hops "
+                  "(tests/stability: mu = 10 slides 2.8 x the Coulomb distance)",
+                  which.c_str(), mu, mu * f->radius, 0.5 * lb, mu * f->radius / (0.5 * lb))});
       break;
     }
   }

@@ -35,12 +35,12 @@ struct StabilityWarning {
 };
 
 // Limits (tests/stability measure the behaviour on both sides of them).
-inline constexpr double kWarnTimeStepRatio = 0.5;      // dt / dt_c
+inline constexpr double kWarnTimeStepRatio = 0.5;        // dt / dt_c
 inline constexpr double kWarnWallStepOverOverlap = 0.1;  // v dt / impact overlap
-inline constexpr double kWarnImpactOverGuard = 0.5;    // impact overlap / guard
-inline constexpr double kBondContactModulusMin = 1e-2;  // E_b / E_c, verified range
+inline constexpr double kWarnImpactOverGuard = 0.5;      // impact overlap / guard
+inline constexpr double kBondContactModulusMin = 1e-2;   // E_b / E_c, verified range
 inline constexpr double kBondContactModulusMax = 1e3;
-inline constexpr double kWallFiberModulusMax = 1e3;    // E_w / E_c (paper: 504)
+inline constexpr double kWallFiberModulusMax = 1e3;  // E_w / E_c (paper: 504)
 
 // The warnings for `scene` whose critical time step estimate is dt_c
 // (Simulation::critical_time_step). Empty when none applies.
