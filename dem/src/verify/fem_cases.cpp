@@ -20,6 +20,9 @@ constexpr double kFemElasticaTolerance = 0.015;
 constexpr double kDemFemTolerance = 0.015;
 // FEM crossed cylinders vs Hertz at delta/r <= 0.01 (issue acceptance: 5 %).
 constexpr double kFemHertzTolerance = 0.05;
+// The same against Hertz + the finite-body compliance C: refine 2 is within
+// 0.3 % of it for delta/r <= 0.01, refinements within 0.6 % of each other.
+constexpr double kFemFiniteBodyTolerance = 0.02;
 
 // Rows of a reference CSV (comment lines start with '#'), by column name.
 std::vector<std::vector<double>> read_csv(const std::filesystem::path& file,
@@ -102,6 +105,23 @@ std::vector<Row> run_fem_crossed(const Context& ctx) {
     std::ostringstream m;
     m << "FEM F_n vs Hertz delta/r=" << row[0] / r;
     rows.push_back(relative_row("fem_crossed_cylinders", m.str(), row[1], hertz, kFemHertzTolerance));
+  }
+  // The FEM delta is the approach of the axial planes (depth r) of finite
+  // cylinders, Hertz's that of distant half-space points: delta = delta_H(F) +
+  // C F, C read from the CSV (the FEM's prescribed-Hertz-pressure solve, no
+  // contact; fem_reference/crossed_cylinders.md). Hertz written out again here.
+  for (const auto& row : read_csv(file, {"overlap_m", "force_N", "bulk_compliance_m_per_N"})) {
+    if (row[0] > 0.01 * r * (1 + 1e-9)) continue;
+    const double k = 2.0 / 3.0 * e / (1.0 - nu * nu) * std::sqrt(r);
+    double lo = 0.0, hi = 4.0 * k * std::pow(row[0], 1.5);
+    for (int i = 0; i < 200; ++i) {
+      const double f = 0.5 * (lo + hi);
+      (std::pow(f / k, 2.0 / 3.0) + row[2] * f < row[0] ? lo : hi) = f;
+    }
+    std::ostringstream m;
+    m << "FEM F_n vs Hertz + finite-body C delta/r=" << row[0] / r;
+    rows.push_back(relative_row("fem_crossed_cylinders", m.str(), row[1], 0.5 * (lo + hi),
+                                kFemFiniteBodyTolerance));
   }
   return rows;
 }
