@@ -2,7 +2,8 @@
 """Plots of `fiberdem sweep` results like the paper's Figs 7 and 10-14.
 
 Usage: plot_sweep.py KIND SWEEP_DIR [--out DIR] [--prefix NAME]
-  KIND  fig7   F_p vs phi of the contact-model cases (Fig. 7)
+  KIND  fig7   F_p vs phi of the contact-model cases (Fig. 7; for another
+               sweep: one curve per case, replicates pooled)
         mu_ff  F_p and sigma_rr vs phi per mu_ff, F_p at fixed phi vs mu_ff
                (Fig. 10a/c), sigma_rr (Fig. 11a), stress ratio vs mu_ff
                (Fig. 12a), force PDFs (Fig. 13a-b), static fraction (Fig. 14)
@@ -17,6 +18,7 @@ import argparse
 import csv
 import math
 import os
+import re
 import sys
 from collections import OrderedDict
 
@@ -172,7 +174,8 @@ def fig7(sweep_dir, rows, out, prefix, made):
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
     plot_vs_phi(a1, g, "piston_force_N", lambda v, n: f"{v} (n={n})", logy=True, qualitative=True)
     a1.set_ylabel("piston force $F_p$ (N)")
-    a1.set_title("Fig. 7: contact models, first loading")
+    a1.set_title("Fig. 7: contact models, first loading" if prefix.startswith("fig7")
+                 else prefix + ": first loading")
     # F_p at the table's solid fractions, one marker per model.
     cols = fp_phi_columns(rows)
     phis = [float(c.rsplit("_", 1)[1]) for c in cols]
@@ -186,7 +189,7 @@ def fig7(sweep_dir, rows, out, prefix, made):
     a2.set_ylabel("$F_p$ at $\\phi$ (N; sweep.csv)")
     a2.grid(alpha=0.3)
     a2.legend(fontsize=7)
-    save(fig, out, prefix, "fig7_fp_vs_phi", made)
+    save(fig, out, prefix, "fig7_fp_vs_phi" if prefix.startswith("fig7") else "fp_vs_phi", made)
 
 
 def friction(sweep_dir, rows, out, prefix, made, key):
@@ -348,7 +351,9 @@ def main():
     made = []
     if a.kind == "fig7":
         if "cases_name" not in rows[0]:
-            sys.exit("error: fig7 needs a sweep with [[cases]] (column cases_name)")
+            # Any other sweep: one curve per case name without its replicate.
+            for r in rows:
+                r["cases_name"] = re.sub(r"_rep[0-9]+$", "", r["case"])
         fig7(a.sweep_dir, rows, out, prefix, made)
     else:
         key = "contact." + a.kind
