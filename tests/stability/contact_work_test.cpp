@@ -177,8 +177,10 @@ TEST(MindlinWork, LoopAtConstantOverlapDoesNoNetWork) {
 // vibrating, sticking contact this is a steady energy source (probably
 // part of the Mindlin blow-ups of docs/stability.md, finding 1). The usual
 // remedy (Mindlin-Deresiewicz, e.g. Thornton's scaling) scales the stored
-// force by K_t(new) / K_t(old) when the overlap decreases.
-TEST(MindlinWork, DISABLED_LoopThroughAShallowerOverlapGivesNoEnergy) {
+// force by K_t(new) / K_t(old) when the overlap decreases: the kernel does so
+// since 2026-12-15 (contact.tangential_unload_scaling, default true), and
+// this test and the pressed strut below pass (they were DISABLED_ before).
+TEST(MindlinWork, LoopThroughAShallowerOverlapGivesNoEnergy) {
   const LoopResult r = mindlin_loop(0.02 * kR, 0.01 * kR, 5e-6);
   RecordProperty("gain_over_scale", fmt((r.work_on_body + r.stored_end) / r.scale));
   EXPECT_LE(r.work_on_body + r.stored_end, 1e-3 * r.scale)
@@ -230,7 +232,7 @@ TEST(MindlinWork, PressedStrutWithoutOrWithCoulombFrictionGainsNoEnergy) {
   }
 }
 
-TEST(MindlinWork, DISABLED_PressedStrutWithMindlinFrictionGainsNoEnergy) {
+TEST(MindlinWork, PressedStrutWithMindlinFrictionGainsNoEnergy) {
   for (double load : {0.03, 0.1})
     EXPECT_LT(strut_gain(contact::TangentialModel::mindlin, 0.6, load), 0.5) << load;
 }

@@ -284,13 +284,15 @@ TEST(FrictionExtremes, MuTenCoulombStopsNoSoonerThanTheClosedFormAllows) {
   // Coulomb (Eq. 24): |F_t| = mu F_n while sliding and the floor carries the
   // weight on average, so the center of mass cannot stop in less than
   // v0^2 / (2 mu g) = 51.0 um (a rigid block stops exactly there). Measured:
-  // 142.5 um, 2.8 x: with mu r = 12 mm > l_b / 2 = 2.9 mm the friction moment
+  // 186.6 um in 0.03 s, 3.7 x (142.5 um before the wall line contact put its
+  // resultant at the centroid, 2026-12-15; the hops now last longer than the
+  // 0.01 s this test ran before): with mu r = 12 mm > l_b / 2 = 2.9 mm the friction moment
   // tips each element (the block-tipping criterion), the fiber hops and the
   // floor force is intermittent. After the stop Coulomb chatters: the speed
   // stays below 1.5 steps of mu g dt. Expectations: travel >= 0.95 x the
   // closed form, final speed <= 1.5 mu g dt, no energy gain (> 0.1 %).
   const double mu = 10.0, g = 9.81, v0 = 0.1;
-  const SlideResult r = slide(mu, contact::TangentialModel::coulomb, 0.01);
+  const SlideResult r = slide(mu, contact::TangentialModel::coulomb, 0.03);
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
   EXPECT_GE(r.travel, 0.95 * v0 * v0 / (2 * mu * g));
   EXPECT_LE(r.final_speed, 1.5 * mu * g * r.dt);

@@ -70,7 +70,13 @@ ContactResult evaluate_contact(const ContactGeometry& g, const PairParams& p, do
     // elastic increment, then cap at mu F_n (sliding) or add Eq. 28 damping
     // (sticking).
     const double kt = mindlin_stiffness(p.g_star, r, g.delta);
-    Vector3d spring = rotate_into_tangent_plane(h.tangential_force, g.normal) - (kt * dt) * v_t;
+    Vector3d stored = rotate_into_tangent_plane(h.tangential_force, g.normal);
+    // Unloading (smaller overlap, softer spring): the stored force follows
+    // the spring, F_t K_t(new) / K_t(old). Eq. 25 as printed keeps it, and a
+    // load cycle through a shallower overlap then returns more energy than
+    // it stored (docs/stability.md, finding 4).
+    if (p.scale_stored_force && h.stiffness > kt) stored *= kt / h.stiffness;
+    Vector3d spring = stored - (kt * dt) * v_t;
     const double s_norm = spring.norm();
     if (s_norm >= cap) {
       spring = s_norm > 0.0 ? Vector3d((cap / s_norm) * spring) : Vector3d::Zero();
@@ -81,6 +87,7 @@ ContactResult evaluate_contact(const ContactGeometry& g, const PairParams& p, do
       if (f_norm > cap) ft *= cap / f_norm;
     }
     h.tangential_force = spring;
+    h.stiffness = kt;
   }
   res.tangential_force = ft.norm();
   res.sticking = res.tangential_force < cap;

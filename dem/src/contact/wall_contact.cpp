@@ -13,6 +13,11 @@ namespace {
 
 using Eigen::Vector3d;
 
+// Centroid (axis parameter from end 0) of a linear overlap profile p0 -> p1
+// over the element, both > 0: (p0 + 2 p1) / (3 (p0 + p1)); 1/2 when equal,
+// 1/3 when p1 -> 0.
+double trapezoid_centroid(double p0, double p1) { return (p0 + 2.0 * p1) / (3.0 * (p0 + p1)); }
+
 ContactGeometry finish(ContactType type, double delta, const Vector3d& normal,
                        const Vector3d& axis_point, double ra, double s, double theta,
                        double contact_length) {
@@ -42,10 +47,16 @@ std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const 
   const double phi = std::atan2(std::abs(hn), (d - hn * w.normal).norm());
   const bool both_in = ra - h0 > 0.0 && ra - h1 > 0.0;
   if (length > 0.0 && phi <= options.wall_parallel_angle && both_in) {
-    // Eq. 22: L_c is the cylinder length of the element; the overlap is the
-    // one at the middle (the mean over the element: h is linear in s).
-    return finish(ContactType::wall_parallel, ra - 0.5 * (h0 + h1), w.normal,
-                  a.p0 + 0.5 * d, ra, 0.5, phi, length);
+    // Eq. 22: L_c is the cylinder length of the element, the overlap its
+    // mean (h is linear in s), the resultant at the centroid of the
+    // trapezoidal overlap profile (where a line load proportional to the
+    // overlap has it: with it the node forces derive from a potential).
+    const double p0 = ra - h0, p1 = ra - h1;
+    const double sc = trapezoid_centroid(p0, p1);
+    auto g = finish(ContactType::wall_parallel, 0.5 * (p0 + p1), w.normal, a.p0 + sc * d, ra, sc,
+                    phi, length);
+    g.spans_element = true;
+    return g;
   }
   // Eq. 23 at the deeper end (h is linear in s, so its minimum is at an end).
   const bool first = h0 <= h1;
@@ -53,14 +64,16 @@ std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const 
   if (!(delta > 0.0)) return std::nullopt;
   if (length > 0.0 && phi <= options.wall_parallel_angle) {
     // Nearly parallel with one end out: Eq. 22 over the penetrating part
-    // only, L_c = L p_in / (p_in - p_out), at its mean overlap p_in / 2. At
-    // the moment the other end touches this equals the both-ends case, so the
-    // force does not jump there (docs/contact.md, "Partial line contact").
+    // only, L_c = L p_in / (p_in - p_out), at its mean overlap p_in / 2, the
+    // resultant at the centroid of the triangular profile (L_c / 3 from the
+    // deep end). At the moment the other end touches this equals the
+    // both-ends case, so the force and its point do not jump there
+    // (docs/contact.md, "Partial line contact").
     const double p_out = ra - (first ? h1 : h0);
     const double lp = length * delta / (delta - p_out);
-    const double s_mid = first ? 0.5 * lp / length : 1.0 - 0.5 * lp / length;
-    return finish(ContactType::wall_parallel, 0.5 * delta, w.normal, a.p0 + s_mid * d, ra, s_mid,
-                  phi, lp);
+    const double sc = first ? lp / (3.0 * length) : 1.0 - lp / (3.0 * length);
+    return finish(ContactType::wall_parallel, 0.5 * delta, w.normal, a.p0 + sc * d, ra, sc, phi,
+                  lp);
   }
   return finish(ContactType::wall_end, delta, w.normal, first ? a.p0 : a.p1, ra,
                 first ? 0.0 : 1.0, phi, 0.0);
@@ -91,14 +104,16 @@ WallContacts inner_cylinder_contacts(const Segment& a, double ra, const InnerCyl
     return rho > 0.0 ? Vector3d(-wr / rho) : detail::any_perpendicular(u);
   };
   if (length > 0.0 && phi <= options.wall_parallel_angle && delta0 > 0.0 && delta1 > 0.0) {
-    const Vector3d mid = a.p0 + 0.5 * d;
-    const Vector3d wm = radial(mid);
-    const double rho = wm.norm();
     // Overlap: the mean of the two end overlaps. rho is convex along the
     // element, so the overlap at the middle can be negative while both ends
     // penetrate (a chord of the concave wall); the mean is always > 0 here.
-    out.items[0] = finish(ContactType::wall_parallel, 0.5 * (delta0 + delta1), inward(wm, rho), mid,
-                          ra, 0.5, phi, length);
+    // Resultant at the centroid of the (linear) overlap profile, as for planes.
+    const double sc = trapezoid_centroid(delta0, delta1);
+    const Vector3d pc = a.p0 + sc * d;
+    const Vector3d wm = radial(pc);
+    out.items[0] = finish(ContactType::wall_parallel, 0.5 * (delta0 + delta1), inward(wm, wm.norm()),
+                          pc, ra, sc, phi, length);
+    out.items[0].spans_element = true;
     out.count = 1;
     return out;
   }
@@ -108,11 +123,11 @@ WallContacts inner_cylinder_contacts(const Segment& a, double ra, const InnerCyl
     const bool in0 = delta0 > 0.0;
     const double p_in = in0 ? delta0 : delta1, p_out = in0 ? delta1 : delta0;
     const double lp = length * p_in / (p_in - p_out);
-    const double s_mid = in0 ? 0.5 * lp / length : 1.0 - 0.5 * lp / length;
-    const Vector3d mid = a.p0 + s_mid * d;
-    const Vector3d wm = radial(mid);
-    out.items[0] = finish(ContactType::wall_parallel, 0.5 * p_in, inward(wm, wm.norm()), mid, ra,
-                          s_mid, phi, lp);
+    const double sc = in0 ? lp / (3.0 * length) : 1.0 - lp / (3.0 * length);
+    const Vector3d pc = a.p0 + sc * d;
+    const Vector3d wm = radial(pc);
+    out.items[0] = finish(ContactType::wall_parallel, 0.5 * p_in, inward(wm, wm.norm()), pc, ra, sc,
+                          phi, lp);
     out.count = 1;
     return out;
   }

@@ -82,6 +82,7 @@ ContactEngine::ContactEngine(const Scene& scene, const Simulation& sim)
       p.g_star = contact::shear_effective_modulus(ma.youngs, ma.poisson, mb.youngs, mb.poisson);
       p.mu = scene.contact.mu_ff;
       p.beta_c = 0.5 * (ma.contact_damping + mb.contact_damping);
+      p.scale_stored_force = scene.contact.tangential_unload_scaling;
       ff_params_[static_cast<std::size_t>(a * nmat_ + b)] = p;
     }
   for (const auto& w : scene.walls) {
@@ -417,13 +418,13 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
           // (s < 0.5 -> 0, s > 0.5 -> 1): a contact that jumps to the other end
           // starts a new history (carrying a stored spring force to another
           // material point would create energy). A line contact with both
-          // ends in (s = 0.5) stays in the slot that was active, so a rocking
+          // ends in (spans_element) stays in the slot that was active, so a rocking
           // element that goes end 0 -> both -> end 0 keeps its history (else
           // Mindlin let a fiber creep down an incline).
           std::size_t k = g.s < 0.5 ? 0 : 1;
           // (decided from the histories, which a checkpoint holds, not from
           // the active flags, which it does not)
-          if (g.s == 0.5)
+          if (g.spans_element)
             k = wall_hist_[base + 1].tangential_force.squaredNorm() > 0.0 &&
                         wall_hist_[base].tangential_force.squaredNorm() == 0.0
                     ? 1
@@ -438,6 +439,7 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
           p.g_star = contact::shear_effective_modulus(m.youngs, m.poisson, ws.spec.youngs, ws.spec.poisson);
           p.mu = ws.spec.friction.value_or(copt_.mu_fw);
           p.beta_c = m.contact_damping;
+          p.scale_stored_force = copt_.tangential_unload_scaling;
           const Eigen::Vector3d v_rel = point_velocity(sim, e, g.s, g.point) - ws.motion.velocity();
           const auto res = contact::evaluate_contact(g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
           hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type, g.s,

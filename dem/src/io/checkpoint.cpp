@@ -102,6 +102,7 @@ void save_checkpoint(const Simulation& sim, const std::filesystem::path& file) {
         o.pod(p.i);
         o.pod(p.j);
         o.pod(p.history.tangential_force);
+        o.pod(p.history.stiffness);
         o.pod<std::uint8_t>(p.sticking ? 1 : 0);
         o.pod<std::uint8_t>(static_cast<std::uint8_t>(p.type));
         o.pod(p.delta);
@@ -120,7 +121,10 @@ void save_checkpoint(const Simulation& sim, const std::filesystem::path& file) {
     }
     auto& hist = const_cast<ContactEngine*>(ce)->wall_histories();
     o.pod<std::uint64_t>(hist.size());
-    for (const auto& h : hist) o.pod(h);
+    for (const auto& h : hist) {
+      o.pod(h.tangential_force);
+      o.pod(h.stiffness);
+    }
   }
   std::string payload = std::move(o.str());
   Out head;
@@ -179,6 +183,7 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
     p.i = r.pod<std::uint32_t>();
     p.j = r.pod<std::uint32_t>();
     p.history.tangential_force = r.pod<Vec3>();
+    p.history.stiffness = r.pod<double>();
     p.active = true;
     p.sticking = r.pod<std::uint8_t>() != 0;
     const auto type = r.pod<std::uint8_t>();
@@ -206,7 +211,10 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
     }
     const auto nh = r.pod<std::uint64_t>();
     wall_hist.resize(nh);
-    for (auto& h : wall_hist) h = r.pod<contact::ContactHistory>();
+    for (auto& h : wall_hist) {
+      h.tangential_force = r.pod<Vec3>();
+      h.stiffness = r.pod<double>();
+    }
   }
   if (r.pos() != payload.size()) r.fail("trailing data");
   if (mode == RestoreMode::resume) {

@@ -194,7 +194,7 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
   if (const toml::table* t = top.table("contact")) {
     TableReader r(*t, "contact", top.file());
     r.allow({"fiber_fiber", "normal_model", "tangential_model", "kappa", "alpha", "mu_ff",
-             "mu_fw", "skin", "max_overlap_ratio", "history_across_joints"});
+             "mu_fw", "skin", "max_overlap_ratio", "history_across_joints", "tangential_unload_scaling"});
     r.reject_unknown();
     auto& c = s.contact;
     c.fiber_fiber = r.boolean("fiber_fiber", true);
@@ -220,6 +220,7 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
     c.max_overlap_ratio = r.number("max_overlap_ratio", c.max_overlap_ratio);
     r.require(c.max_overlap_ratio > 0.0, "max_overlap_ratio", "must be > 0");
     c.history_across_joints = r.boolean("history_across_joints", c.history_across_joints);
+    c.tangential_unload_scaling = r.boolean("tangential_unload_scaling", c.tangential_unload_scaling);
   }
   for_each_table(top, "walls", [&](TableReader& r, std::size_t i) {
     r.allow({"name", "type", "point", "normal", "axis", "radius", "youngs", "poisson", "friction",

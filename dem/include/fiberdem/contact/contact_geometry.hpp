@@ -35,6 +35,9 @@ struct ContactGeometry {
   double s, t;
   double theta;
   double contact_length;
+  // Wall line contact (wall_parallel) with both element ends penetrating:
+  // the line spans the whole element (the engine keeps its history slot).
+  bool spans_element = false;
 };
 
 struct GeometryOptions {

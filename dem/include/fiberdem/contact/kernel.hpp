@@ -30,6 +30,10 @@ struct PairParams {
   double g_star = 0.0;  // Eq. 26, see shear_effective_modulus [Pa]
   double mu = 0.0;      // friction coefficient of this pair kind (ff or fw)
   double beta_c = 0.0;  // contact damping, Eqs. 27-28
+  // Mindlin: when the overlap shrinks, scale the stored tangential force by
+  // K_t(new) / K_t(old), so that unloading never raises its stored energy
+  // F_t^2 / (2 K_t) (docs/contact.md). false: Eq. 25 as printed.
+  bool scale_stored_force = true;
 
   // Empty when valid, else "contact.<key> = <value>: <rule>".
   std::string validate() const;
@@ -53,6 +57,7 @@ inline double mindlin_stiffness(double g_star, double r, double delta) {
 // force on a (without damping).
 struct ContactHistory {
   Eigen::Vector3d tangential_force = Eigen::Vector3d::Zero();
+  double stiffness = 0.0;  // K_t the stored force was last updated with (0: none yet)
 };
 
 struct ContactResult {

@@ -83,6 +83,9 @@ struct ContactOptions {
   // element of the same fiber keeps its stored tangential force (true), or
   // starts afresh as in the paper (false). docs/contact.md.
   bool history_across_joints = true;
+  // Mindlin: scale the stored tangential force by K_t(new)/K_t(old) when the
+  // overlap shrinks (true), or keep it as Eq. 25 prints (false, the paper).
+  bool tangential_unload_scaling = true;
 };
 
 // One segment of a prescribed wall motion along the wall's travel axis.
