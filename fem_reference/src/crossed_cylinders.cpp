@@ -136,7 +136,9 @@ void declare(ParameterHandler& prm) {
                     Patterns::Integer(), "Graded refinement levels at --refine 0 (+1 per level)");
   prm.declare_entry("Contact zone radius", format_double(d.contact_zone_radius),
                     Patterns::Double(), "Outer radius of the graded zone and of the candidate "
-                                        "contact surface, in units of r");
+                                        "contact surface, in units of r (below 90 deg: "
+                                        "ellipses stretched along the bisector like the "
+                                        "Hertz patch, same area)");
   prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
                     "Degree of elements and mapping");
   prm.leave_subsection();
