@@ -56,6 +56,12 @@ int cmd_run(const std::string& scene_arg, const std::string& out,
   opt.stop_flag = &g_stop;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  if (resume.empty() && !quiet) {
+    // The pre-run warnings of `fiberdem check` (docs/stability.md).
+    const Simulation probe(scene);
+    for (const auto& w : stability_warnings(scene, probe.critical_time_step()))
+      std::fprintf(stderr, "warning: %s\n", w.text.c_str());
+  }
   const RunSummary s = run_scene(scene, opt);
   std::printf("%s: %s (%s), %lld steps, t = %.6g s, wall %.3g s, %.1f ns/node-step\n",
               to_string(s.status).c_str(), s.message.c_str(), s.termination.c_str(),
@@ -76,6 +82,12 @@ int cmd_run(const std::string& scene_arg, const std::string& out,
   }
   return 0;
 }
+
+namespace {
+// Costs measured by `fiberdem bench` (1 thread, docs/performance.md).
+constexpr double kBedNsPerElementStep = 1000.0;
+constexpr double kBondsNsPerNodeStep = 120.0;
+}  // namespace
 
 int cmd_check(const std::string& scene_file, const std::vector<std::string>& sets) {
   const Scene scene = load_scene(scene_file, sets);
@@ -106,9 +118,23 @@ int cmd_check(const std::string& scene_file, const std::vector<std::string>& set
                        static_cast<double>(bonds) * (3 * 24 + 8 + 3 * 24 + 8);
   std::printf("memory estimate: %.3g MB (fibers; contacts add ~200 B per candidate pair)\n",
               bytes / 1e6);
-  // Runtime estimate at the 100 ns per node-step target of a bare fiber.
-  std::printf("runtime estimate: %.3g s at 100 ns/node-step (more with contacts)\n",
-              steps * static_cast<double>(nodes) * 1e-7);
+  // Runtime estimate on one core from measured costs (docs/performance.md,
+  // 2026-12-15, 2-core AMD EPYC): the dense bed of `fiberdem bench bed`
+  // (contacts), the free fibers of `fiberdem bench bonds` (no contacts).
+  {
+    Simulation est(scene);
+    start_fresh(est);  // the packing and the wall placement decide when the program ends
+    const double t_end = planned_end_time(est);
+    const double run_steps = t_end / scene.dt;
+    const bool contacts = scene.contact.fiber_fiber;
+    const double ns = contacts ? kBedNsPerElementStep : kBondsNsPerNodeStep;
+    const double items = contacts ? static_cast<double>(bonds) : static_cast<double>(nodes);
+    const double sec = run_steps * items * ns * 1e-9;
+    std::printf("runtime estimate: %.0f steps to t = %.6g s%s; %.3g s = %.2f h on one core at %.0f ns per %s "
+                "(measured: fiberdem bench %s)\n",
+                run_steps, t_end, t_end < scene.duration ? " (end of the wall program)" : "", sec,
+                sec / 3600.0, ns, contacts ? "element-step" : "node-step", contacts ? "bed" : "bonds");
+  }
   // Pre-run stability warnings (docs/stability.md), each with its number.
   int warnings = 0;
   for (const auto& w : stability_warnings(scene, dtc)) {

@@ -29,6 +29,10 @@ std::vector<double> timeseries_values(const Simulation& sim);
 // loaded, walls with start_gap / cycles are placed, forces recomputed.
 void start_fresh(Simulation& sim);
 
+// Simulated time at which a fresh run of sim (after start_fresh) will end:
+// the scene duration or, earlier, the end of its wall motion programs.
+double planned_end_time(const Simulation& sim);
+
 // Validates (time step), creates the output directory, runs, writes results.
 // Throws InputError for bad input before anything is written.
 RunSummary run_scene(const Scene& scene, const RunOptions& opt);

@@ -77,6 +77,11 @@ void start_fresh(Simulation& sim) {
   }
 }
 
+double planned_end_time(const Simulation& sim) {
+  const double d = sim.scene().duration;
+  return sim.contacts() ? std::min(d, sim.contacts()->motion_end_time()) : d;
+}
+
 RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   namespace fs = std::filesystem;
   Simulation sim(scene);
