@@ -80,9 +80,37 @@ Scene bonds_scene() {
   return s;
 }
 
-Measurement run_bonds(int threads) {
+// The bonds scene with machinery it does not need: the fiber-fiber contact
+// search switched on (no two fibers come within reach: 5 mm apart, r =
+// 1.2 mm), and in addition a floor and a container that no fiber touches.
+// "A scene pays for nothing it does not contain": bonds is the scene without
+// that machinery; these show what switching it on costs.
+Scene bonds_search_scene() {
+  Scene s = bonds_scene();
+  s.source = "bench:bonds+search";
+  s.contact.fiber_fiber = true;
+  return s;
+}
+Scene bonds_walls_scene() {
+  Scene s = bonds_search_scene();
+  s.source = "bench:bonds+search+walls";
+  Wall floor;
+  floor.name = "floor";
+  floor.point = Vec3(0.0, 0.0, -1.0);
+  floor.normal = Vec3::UnitZ();
+  Wall can;
+  can.name = "container";
+  can.kind = Wall::Kind::cylinder;
+  can.point = Vec3(0.0, 0.1, 0.0);
+  can.normal = Vec3::UnitZ();
+  can.radius = 1.0;
+  s.walls = {floor, can};
+  return s;
+}
+
+Measurement run_bonds(int threads, Scene (*make)() = bonds_scene) {
   constexpr int steps = 2000;
-  Simulation sim(bonds_scene());
+  Simulation sim(make());
   sim.set_threads(threads);
   omp_set_num_threads(threads);
   std::mt19937_64 rng(42);
@@ -184,10 +212,11 @@ nlohmann::json phases_json(const PhaseTimes& p) {
 
 int cmd_bench(const std::vector<std::string>& names, const std::string& json, int reps,
               const std::string& cache_dir) {
-  const std::vector<std::string> all = {"bonds", "bed"};
+  const std::vector<std::string> all = {"bonds", "bonds_search", "bonds_walls", "bed"};
   for (const auto& n : names)
     if (std::find(all.begin(), all.end(), n) == all.end()) {
-      std::fprintf(stderr, "error: unknown benchmark case '%s' (cases: bonds, bed)\n", n.c_str());
+      std::fprintf(stderr, "error: unknown benchmark case '%s' (cases: bonds, bonds_search, bonds_walls, bed)\n",
+                   n.c_str());
       return 2;
     }
   // Absolute: packing.from is resolved against the scene file's folder.
@@ -201,12 +230,16 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
     for (int threads : {1, 2}) {
       std::vector<Measurement> v;
       for (int r = 0; r < reps; ++r)
-        v.push_back(name == "bonds" ? run_bonds(threads) : run_bed(cache, threads, 300));
+        v.push_back(name == "bonds"          ? run_bonds(threads)
+                    : name == "bonds_search" ? run_bonds(threads, bonds_search_scene)
+                    : name == "bonds_walls"  ? run_bonds(threads, bonds_walls_scene)
+                                             : run_bed(cache, threads, 300));
       std::sort(v.begin(), v.end(),
                 [](const Measurement& a, const Measurement& b) { return a.ns_per_item < b.ns_per_item; });
       const Measurement& med = v[v.size() / 2];
       medians.push_back(med.ns_per_item);
-      const char* unit = name == "bonds" ? "node-step" : "element-step";
+      const bool bed = name == "bed";
+      const char* unit = bed ? "element-step" : "node-step";
       std::printf("%-6s threads=%d  %.1f ns per %s (median of %d; min %.1f, max %.1f; CPU %.1f)",
                   name.c_str(), threads, med.ns_per_item, unit, reps, v.front().ns_per_item,
                   v.back().ns_per_item, med.cpu_ns_per_item);
@@ -228,13 +261,17 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
                           {"max", v.back().ns_per_item},
                           {"cpu_ns_per_item", med.cpu_ns_per_item},
                           {"phase_share", phases_json(p)}};
-      c[name == "bonds" ? "ns_per_node_step" : "ns_per_element_step"] = med.ns_per_item;
+      c[bed ? "ns_per_element_step" : "ns_per_node_step"] = med.ns_per_item;
       if (name == "bed") {
         c["description"] = "550 fibers x 11 nodes, solid fraction 0.4, piston 5 mm/s, dt 6 us, 300 steps";
         c["ff_contacts_per_element"] = med.contacts_per_element;
         c["bytes_per_element"] = static_cast<double>(med.bytes) / static_cast<double>(med.elements);
-      } else {
+      } else if (name == "bonds") {
         c["description"] = "1000 fibers x 11 nodes, bonds + integration, no contacts, 2000 steps";
+      } else {
+        c["description"] = name == "bonds_search"
+                               ? "bonds scene with the fiber-fiber contact search on (no pair in reach)"
+                               : "bonds scene with contact search and a floor + container no fiber touches";
       }
       j["cases"].push_back(c);
     }
