@@ -250,7 +250,7 @@ def friction(sweep_dir, rows, out, prefix, made, key):
         if x.size >= 2:
             p = np.polyfit(x, m, 1)
             ax.plot(xx, np.polyval(p, xx), ":", color="C1",
-                    label=f"fit {p[0]:.3f} $\\mu_{{fw}}$ + {p[1]:.3f}")
+                    label=f"fit {p[0]:.3f} $\\mu_{{fw}}$ {p[1]:+.3f}")
     ax.set_xlabel(f"${sym}$")
     ax.set_ylabel("wall stress ratio $\\sigma_{ry}/\\sigma_{rr}$")
     ax.set_title(f"Fig. 12{a}")
