@@ -75,7 +75,7 @@ TEST(ElementContact, SideBySideParallelUsesOverlapOfCylinderParts) {
   EXPECT_TRUE(g->normal.isApprox(Vector3d(0, -1, 0), 1e-14));
 }
 
-TEST(ElementContact, SlightlyTiltedStaysParallelWhileWholeOverlapPenetrates) {
+TEST(ElementContact, SlightlyTiltedIsAWholeOrPartialLineContact) {
   const double tilt = 0.005;  // gap varies by len * tilt = 30 um along the overlap
   const Segment a{{0, 0, 0}, {len, 0, 0}};
   const Vector3d dir(std::cos(tilt), std::sin(tilt), 0);
@@ -86,12 +86,26 @@ TEST(ElementContact, SlightlyTiltedStaysParallelWhileWholeOverlapPenetrates) {
   EXPECT_EQ(g->type, ContactType::cylinder_parallel);
   EXPECT_NEAR(g->s, 0.5, 1e-3);
   EXPECT_NEAR(g->delta, 1e-4, 1e-7);  // overlap at the middle = mean overlap
-  // Shallower: the far end leaves contact -> classified by closest points.
+  // Shallower: the far end of the overlap leaves contact -> partial line
+  // contact over the penetrating part. Penetration along a (coplanar axes,
+  // exactly linear): p(x) = 2r - ((x - len/2) sin t + (2r - 10 um) cos t),
+  // 25 um at the overlap start, zero at x0 = 5.006 mm: L_c = x0 - x_lo, the
+  // point at its middle.
   const Vector3d mid2(len / 2, 2 * r - 1e-5, 0);
   const Segment b2{mid2 - 0.5 * len * dir, mid2 + 0.5 * len * dir};
   const auto g2 = element_contact(a, r, b2, r);
   ASSERT_TRUE(g2);
-  EXPECT_NE(g2->type, ContactType::cylinder_parallel);
+  EXPECT_EQ(g2->type, ContactType::cylinder_parallel);
+  const double x_lo = len / 2 - 0.5 * len * std::cos(tilt);
+  const double x0 = len / 2 + (2 * r - (2 * r - 1e-5) * std::cos(tilt)) / std::sin(tilt);
+  const double x_mid = 0.5 * (x_lo + x0);
+  // The engine interpolates the zero from the overlap ends, and at the far
+  // end the nearest point of b is b's end (clamped), a little farther than
+  // the line: 2e-4 relative here.
+  EXPECT_NEAR(g2->contact_length, x0 - x_lo, 2e-6);
+  EXPECT_NEAR(g2->s * len, x_mid, 1e-6);
+  const double xs = g2->s * len;  // the overlap there, exactly
+  EXPECT_NEAR(g2->delta, 2 * r - ((xs - len / 2) * std::sin(tilt) + (2 * r - 1e-5) * std::cos(tilt)), 1e-12);
   // Beyond the parallel angle: never parallel.
   GeometryOptions narrow;
   narrow.parallel_angle = 0.001;

@@ -118,6 +118,14 @@ Scene rail_scene() {
 // angle), shifted by 2.5 element lengths, and slides along x at 0.05 m/s for
 // 0.3 s (15 mm, past 2.6 joints of A). Contact damping 0.3 settles the
 // bouncing of the first contact; the energy is not tested here.
+// Time step 0.25 x the estimate (2026-12-15): with the fiber-fiber partial
+// line contact an element now lands flat on A as a line contact (before, as
+// a point contact that switched type), and at 0.5 x such a stiff impact
+// lasts a few steps, so one step of its rebound (0.74 W) counts as a jump
+// without a type change. Measured: 0.5 x 4 jumps (1 unexplained), max
+// 12.2 W; 0.25 x 37 (0), 6.6 W; 0.1 x 14 (0), 2.7 W: the jumps shrink with
+// dt (impacts being resolved), unlike the law discontinuities this test is
+// for (the old flicker gave 388 jumps and 36.8 W at 0.5 x).
 TEST(NearlyParallelSliding, NormalForceJumpsOnlyAtTypeChanges) {
   Scene s = rail_scene();
   s.materials[0].contact_damping = 0.3;
@@ -126,7 +134,7 @@ TEST(NearlyParallelSliding, NormalForceJumpsOnlyAtTypeChanges) {
   const Eigen::Vector3d d(std::cos(tilt), 0.0, std::sin(tilt));
   s.fibers.push_back(
       fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
-  s.dt = 0.5 * Simulation(s).critical_time_step();
+  s.dt = 0.25 * Simulation(s).critical_time_step();
   s.duration = 0.3;
   const SlideStats st = run_slide(s, Eigen::Vector3d(0.05, 0, 0));
   report("nearly parallel", st);

@@ -82,23 +82,43 @@ std::optional<ContactGeometry> element_contact(const Segment& a, double ra, cons
   bool classified = false;
 
   // Line contact (Eq. 18): nearly parallel, overlapping cylinder parts, and
-  // the whole overlap penetrating. Contact point: middle of the overlap.
+  // the whole overlap (contact point: its middle) or a part of it (below)
+  // penetrating.
   if (!degenerate && theta <= options.parallel_angle) {
     const double aa = la * la;
     const double u0 = (b.p0 - a.p0).dot(da) / aa;
     const double u1 = (b.p1 - a.p0).dot(da) / aa;
     const double lo = std::max(0.0, std::min(u0, u1));
     const double hi = std::min(1.0, std::max(u0, u1));
-    if (hi > lo && distance_to_segment(b, a.p0 + lo * da) < reach &&
-        distance_to_segment(b, a.p0 + hi * da) < reach) {
-      g.s = 0.5 * (lo + hi);
-      pa = a.p0 + g.s * da;
-      g.t = closest_parameter(b, pa);
-      pb = b.p0 + g.t * db;
-      dist = (pa - pb).norm();
-      g.type = ContactType::cylinder_parallel;
-      g.contact_length = (hi - lo) * la;
-      classified = true;
+    if (hi > lo) {
+      const double p_lo = reach - distance_to_segment(b, a.p0 + lo * da);
+      const double p_hi = reach - distance_to_segment(b, a.p0 + hi * da);
+      if (p_lo > 0.0 && p_hi > 0.0) {
+        g.s = 0.5 * (lo + hi);
+        g.contact_length = (hi - lo) * la;
+        classified = true;
+      } else if (p_lo > 0.0 || p_hi > 0.0) {
+        // Partial line contact: one end of the overlap is out. Eq. 18 over
+        // the penetrating part only (its length from the zero of the
+        // penetration, interpolated linearly between the overlap ends), at
+        // the middle of that part, with the overlap there. When the other end
+        // touches this is the whole-overlap case, so neither the law nor the
+        // point jumps (a fiber lying on another no longer flickers between
+        // Eq. 18 and Eq. 17: docs/stability.md, finding 2).
+        const bool lo_in = p_lo > 0.0;
+        const double p_in = lo_in ? p_lo : p_hi, p_out = lo_in ? p_hi : p_lo;
+        const double part = (hi - lo) * p_in / (p_in - p_out);
+        g.s = lo_in ? lo + 0.5 * part : hi - 0.5 * part;
+        g.contact_length = part * la;
+        classified = true;
+      }
+      if (classified) {
+        pa = a.p0 + g.s * da;
+        g.t = closest_parameter(b, pa);
+        pb = b.p0 + g.t * db;
+        dist = (pa - pb).norm();
+        g.type = ContactType::cylinder_parallel;
+      }
     }
   }
   if (!classified) {
