@@ -8,25 +8,7 @@ EXE=$1
 SRC=$2
 WORK=$3
 CASE=$4
-rm -rf "$WORK"
-mkdir -p "$WORK"
-cd "$WORK" || exit 1
-
-fail() {
-  echo "FAIL [$CASE]: $*"
-  echo "--- stdout"; cat out.txt 2>/dev/null
-  echo "--- stderr"; cat err.txt 2>/dev/null
-  exit 1
-}
-# run <args...>: run fiberdem, stdout -> out.txt, stderr -> err.txt, rc -> $RC
-run() {
-  "$EXE" "$@" >out.txt 2>err.txt
-  RC=$?
-}
-expect_rc() { [ "$RC" -eq "$1" ] || fail "exit code $RC, expected $1"; }
-expect_err() { grep -qF -- "$1" err.txt || fail "stderr lacks: $1"; }
-expect_out() { grep -qF -- "$1" out.txt || fail "stdout lacks: $1"; }
-expect_absent() { [ ! -e "$1" ] || fail "$1 was created"; }
+. "$(dirname "$0")/cli_lib.sh"
 
 # A valid small scene (one free 3-node fiber at rest, 10 steps).
 good_scene() {

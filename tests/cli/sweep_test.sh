@@ -7,25 +7,7 @@ set -u
 EXE=$1
 WORK=$2
 CASE=$3
-rm -rf "$WORK"
-mkdir -p "$WORK"
-cd "$WORK" || exit 1
-
-fail() {
-  echo "FAIL [$CASE]: $*"
-  echo "--- stdout"; cat out.txt 2>/dev/null
-  echo "--- stderr"; cat err.txt 2>/dev/null
-  exit 1
-}
-run() {
-  "$EXE" "$@" >out.txt 2>err.txt
-  RC=$?
-}
-expect_rc() { [ "$RC" -eq "$1" ] || fail "exit code $RC, expected $1"; }
-expect_err() { grep -qF -- "$1" err.txt || fail "stderr lacks: $1"; }
-expect_out() { grep -qF -- "$1" out.txt || fail "stdout lacks: $1"; }
-expect_no_out() { ! grep -qF -- "$1" out.txt || fail "stdout has: $1"; }
-expect_absent() { [ ! -e "$1" ] || fail "$1 was created"; }
+. "$(dirname "$0")/cli_lib.sh"
 expect_file() { [ -f "$1" ] || fail "$1 is missing"; }
 
 # The two scenes: a short pour, and a compression that starts from it.

@@ -9,22 +9,7 @@ EXE=$1
 SRC=$2
 WORK=$3
 CASE=$4
-rm -rf "$WORK"
-mkdir -p "$WORK"
-cd "$WORK" || exit 1
-
-fail() {
-  echo "FAIL [$CASE]: $*"
-  echo "--- stdout"; cat out.txt 2>/dev/null
-  echo "--- stderr"; cat err.txt 2>/dev/null
-  exit 1
-}
-run() {
-  "$EXE" "$@" >out.txt 2>err.txt
-  RC=$?
-}
-expect_rc() { [ "$RC" -eq "$1" ] || fail "exit code $RC, expected $1"; }
-expect_out() { grep -qF -- "$1" out.txt || fail "stdout lacks: $1"; }
+. "$(dirname "$0")/../cli/cli_lib.sh"
 expect_no_warning() { ! grep -q "^warning:" out.txt || fail "unexpected warning"; }
 
 # The paper's compression cell in miniature: the paper fiber on the bottom,
