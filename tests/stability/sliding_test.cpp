@@ -112,6 +112,21 @@ Scene rail_scene() {
   return s;
 }
 
+// B on the rail A, tilted 0.005 rad in the vertical plane, sliding at
+// 0.05 m/s for 0.3 s at dt = dt_factor x the critical estimate.
+SlideStats nearly_parallel_slide(double dt_factor) {
+  Scene s = rail_scene();
+  s.materials[0].contact_damping = 0.3;
+  const double lb = (kL - 2 * kR) / 10;
+  const double tilt = 0.005;
+  const Eigen::Vector3d d(std::cos(tilt), 0.0, std::sin(tilt));
+  s.fibers.push_back(
+      fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
+  s.dt = dt_factor * Simulation(s).critical_time_step();
+  s.duration = 0.3;
+  return run_slide(s, Eigen::Vector3d(0.05, 0, 0));
+}
+
 // ---------------------------------------------------------------------------
 // Nearly parallel: B lies on top of A in the same vertical plane (y = 0, so
 // it cannot roll off), tilted by 0.005 rad (inside the 0.02 rad parallel
@@ -127,16 +142,7 @@ Scene rail_scene() {
 // dt (impacts being resolved), unlike the law discontinuities this test is
 // for (the old flicker gave 388 jumps and 36.8 W at 0.5 x).
 TEST(NearlyParallelSliding, NormalForceJumpsOnlyAtTypeChanges) {
-  Scene s = rail_scene();
-  s.materials[0].contact_damping = 0.3;
-  const double lb = (kL - 2 * kR) / 10;
-  const double tilt = 0.005;
-  const Eigen::Vector3d d(std::cos(tilt), 0.0, std::sin(tilt));
-  s.fibers.push_back(
-      fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
-  s.dt = 0.25 * Simulation(s).critical_time_step();
-  s.duration = 0.3;
-  const SlideStats st = run_slide(s, Eigen::Vector3d(0.05, 0, 0));
+  const SlideStats st = nearly_parallel_slide(0.25);
   report("nearly parallel", st);
   EXPECT_EQ(st.summary.status, RunStatus::success) << st.summary.message;
   EXPECT_EQ(st.unexplained_jumps, 0);
@@ -152,22 +158,13 @@ TEST(NearlyParallelSliding, NormalForceJumpsOnlyAtTypeChanges) {
 // pair to the point law, which at this overlap is tens of times softer, and
 // back. Measured in the scene above: 1,684 type changes and 390 jumps in
 // 0.3 s, the largest 36.8 x B's weight (B rests on A: the force should stay
-// near 1 W). The same flicker on walls was removed by the partial line
-// contact (docs/contact.md); fiber-fiber pairs have no such rule. Fix: Eq. 18
-// over the penetrating part of the overlap when one end is out (as for
-// walls, with the resultant at the centroid: contact_work_test.cpp).
+// near 1 W). Since 2026-12-15 fiber pairs have the partial line contact too
+// (Eq. 18 over the penetrating part): 4 jumps, the largest 12.2 x B's weight,
+// from flat impacts resolved in a few steps (they shrink with dt; see the
+// test above). Still to try: the resultant at the centroid, as for walls.
 // Expectation: no step-to-step change above 1 x B's weight.
 TEST(NearlyParallelSliding, DISABLED_NormalForceOfAFiberLyingOnAnotherHasNoJumpAboveItsWeight) {
-  Scene s = rail_scene();
-  s.materials[0].contact_damping = 0.3;
-  const double lb = (kL - 2 * kR) / 10;
-  const double tilt = 0.005;
-  const Eigen::Vector3d d(std::cos(tilt), 0.0, std::sin(tilt));
-  s.fibers.push_back(
-      fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
-  s.dt = 0.5 * Simulation(s).critical_time_step();
-  s.duration = 0.3;
-  const SlideStats st = run_slide(s, Eigen::Vector3d(0.05, 0, 0));
+  const SlideStats st = nearly_parallel_slide(0.5);
   EXPECT_LT(st.max_jump_over_weight, 1.0);
 }
 
