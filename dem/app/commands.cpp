@@ -84,9 +84,12 @@ int cmd_run(const std::string& scene_arg, const std::string& out,
 }
 
 namespace {
-// Costs measured by `fiberdem bench` (1 thread, docs/performance.md).
-constexpr double kBedNsPerElementStep = 1000.0;
-constexpr double kBondsNsPerNodeStep = 120.0;
+// Costs measured on one idle core, 2026-12-15 (docs/performance.md): the
+// quick-preset compression cycle 568 ns per element-step (the dense bed of
+// `fiberdem bench bed`: 492), the free fibers of `fiberdem bench bonds`
+// 66 ns per node-step. A shared machine is up to 2x slower.
+constexpr double kBedNsPerElementStep = 570.0;
+constexpr double kBondsNsPerNodeStep = 66.0;
 }  // namespace
 
 int cmd_check(const std::string& scene_file, const std::vector<std::string>& sets) {
@@ -130,10 +133,10 @@ int cmd_check(const std::string& scene_file, const std::vector<std::string>& set
     const double ns = contacts ? kBedNsPerElementStep : kBondsNsPerNodeStep;
     const double items = contacts ? static_cast<double>(bonds) : static_cast<double>(nodes);
     const double sec = run_steps * items * ns * 1e-9;
-    std::printf("runtime estimate: %.0f steps to t = %.6g s%s; %.3g s = %.2f h on one core at %.0f ns per %s "
-                "(measured: fiberdem bench %s)\n",
+    std::printf("runtime estimate: %.0f steps to t = %.6g s%s; %.3g s = %.2f h on one idle core at %.0f ns per "
+                "%s (measured 2026-12-15, docs/performance.md)\n",
                 run_steps, t_end, t_end < scene.duration ? " (end of the wall program)" : "", sec,
-                sec / 3600.0, ns, contacts ? "element-step" : "node-step", contacts ? "bed" : "bonds");
+                sec / 3600.0, ns, contacts ? "element-step" : "node-step");
   }
   // Pre-run stability warnings (docs/stability.md), each with its number.
   int warnings = 0;
