@@ -115,7 +115,7 @@ void ContactEngine::update_candidates(const Simulation& sim) {
     next.push_back(s);
   }
   pairs_.swap(next);
-  build_incidence(x.size());
+  incidence_valid_ = false;  // made again by the first parallel gather that needs it
 }
 
 void ContactEngine::build_incidence(std::size_t nodes) {
@@ -139,7 +139,7 @@ void ContactEngine::build_incidence(std::size_t nodes) {
   }
 }
 
-void ContactEngine::gather_pairs(Simulation& sim) const {
+void ContactEngine::gather_pairs(Simulation& sim) {
   // Per node, its contributions in ascending pair order: the same additions
   // in the same order as a serial loop over the pairs (bitwise identical for
   // any thread count), with the loads of contact::distribute.
@@ -161,6 +161,10 @@ void ContactEngine::gather_pairs(Simulation& sim) const {
       nd.m[eb.n1] += p.t * p.moment_b;
     }
     return;
+  }
+  if (!incidence_valid_) {
+    build_incidence(nd.size());
+    incidence_valid_ = true;
   }
   const auto nn = static_cast<std::int64_t>(incid_offset_.size()) - 1;
 #pragma omp parallel for schedule(static) num_threads(threads_) if (nn > 2048)

@@ -134,13 +134,15 @@ class ContactEngine final : public ContactSystem {
   neighbor::Options nopt_;
   bool force_rebuild_ = false;
   std::vector<PairSlot> pairs_;
-  // Per-node incidence of the candidate pairs (CSR, rebuilt with the list):
+  // Per-node incidence of the candidate pairs (CSR, for the parallel gather;
+  // made after each rebuild when first needed):
   // entries (pair << 2 | side << 1 | end) in ascending pair order, so the
   // per-node gather adds in the same order as a serial loop over pairs.
   std::vector<std::uint32_t> incid_offset_;
   std::vector<std::uint64_t> incid_;
   void build_incidence(std::size_t nodes);
-  void gather_pairs(Simulation& sim) const;
+  void gather_pairs(Simulation& sim);
+  bool incidence_valid_ = false;  // incid_ matches pairs_ (cleared by every rebuild)
   std::vector<contact::PairParams> ff_params_;  // per material pair (ma * nmat + mb)
   int nmat_ = 1;
   std::vector<WallState> walls_;

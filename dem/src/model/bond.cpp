@@ -25,14 +25,18 @@ BondParams make_bond_params(double youngs, double poisson, double radius, double
   return p;
 }
 
-Vec3 rotate_minimal(const Vec3& a, const Vec3& b, const Vec3& u) {
-  // Rodrigues without normalising the axis: k = a x b (|k| = sin phi),
-  // u' = u + k x u + k x (k x u) / (1 + cos phi). Valid for cos phi > -1;
-  // a bond never flips within one step.
-  const Vec3 k = a.cross(b);
-  const double c = a.dot(b);
+namespace {
+// Rodrigues without normalising the axis: k = a x b (|k| = sin phi),
+// u' = u + k x u + k x (k x u) / (1 + cos phi). Valid for cos phi > -1;
+// a bond never flips within one step.
+[[gnu::always_inline]] inline Vec3 rodrigues(const Vec3& k, double inv_1pc, const Vec3& u) {
   const Vec3 ku = k.cross(u);
-  return u + ku + k.cross(ku) / (1.0 + c);
+  return u + ku + inv_1pc * k.cross(ku);
+}
+}  // namespace
+
+Vec3 rotate_minimal(const Vec3& a, const Vec3& b, const Vec3& u) {
+  return rodrigues(a.cross(b), 1.0 / (1.0 + a.dot(b)), u);
 }
 
 namespace {
@@ -45,8 +49,7 @@ struct FrameRotation {
   Vec3 n;
   double cs, sn;
   [[gnu::always_inline]] Vec3 apply(const Vec3& u) const {
-    const Vec3 ku = k.cross(u);
-    Vec3 r = u + ku + inv_1pc * k.cross(ku);
+    Vec3 r = rodrigues(k, inv_1pc, u);
     r = cs * r + sn * n.cross(r);
     return r - r.dot(n) * n;  // remove the round-off component along n
   }
