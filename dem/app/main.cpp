@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "sweep.hpp"
+#include "tradeoff.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/scene_io.hpp"
 #include "fiberdem/version.hpp"
@@ -82,6 +83,16 @@ int main(int argc, char** argv) {
   sweep->add_flag("--table-only", sw.table_only, "only write DIR/sweep.csv from the case folders");
   sweep->add_flag("--retry-failed", sw.retry_failed, "run failed cases again from the start");
 
+  TradeoffOptions tr;
+  auto* tradeoff = app.add_subcommand(
+      "tradeoff", "run a speed-accuracy study (docs/tradeoffs.md): cost and error of each knob");
+  tradeoff->add_option("study_file", tr.file, "study file (a sweep file with [tradeoff])")->required();
+  tradeoff->add_option("--out,-o", tr.out, "output folder (default: out/tradeoff/<study name>)");
+  tradeoff->add_option("--jobs,-j", tr.jobs, "runs at a time (default: cores / threads per run)")
+      ->check(CLI::PositiveNumber);
+  tradeoff->add_flag("--analyze-only", tr.analyze_only,
+                     "run nothing; tabulate the runs already in the folder");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -100,6 +111,7 @@ int main(int argc, char** argv) {
     if (*verify) return cmd_verify(cases, json, vout, threads > 0 ? threads : 1);
     if (*bench) return cmd_bench(cases, json, reps, bench_cache);
     if (*sweep) return cmd_sweep(sw);
+    if (*tradeoff) return cmd_tradeoff(tr);
   } catch (const fiberdem::CheckpointError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -57,6 +57,9 @@ struct Variant {
   std::string name;
   std::string case_name;  // [[cases]] name (empty for other blocks)
   std::vector<Override> sets;
+  std::vector<Override> pour_sets;  // [[cases]] pour_set: overrides of this case's pour
+  int replicates = 0;               // [[cases]] replicates: only seeds 1..n (0: all)
+  std::string knob;                 // [[cases]] knob: group label (fiberdem tradeoff)
 };
 
 struct Spec {
@@ -84,6 +87,7 @@ struct Job {
   bool is_pour = false;
   int pour_index = -1;  // index of this case's pour job
   std::string case_name;
+  std::string knob;
   fs::path scene;
   std::vector<Override> sets;  // in order; the sweep's own (seed, packing.from) last
   // Scheduling state.
@@ -237,7 +241,7 @@ Spec read_spec(const fs::path& file) {
   const std::string fname = file.string();
   TableReader top(root, "", fname);
   top.allow({"title", "description", "scene", "threads", "replicates", "set", "pour", "cases",
-             "grid", "zip", "one_at_a_time", "metrics"});
+             "grid", "zip", "one_at_a_time", "metrics", "tradeoff"});
   top.reject_unknown();
   s.title = top.string("title", file.stem().string());
   const fs::path base = file.parent_path();
@@ -285,10 +289,21 @@ Spec read_spec(const fs::path& file) {
       const toml::table* t = a->get(i)->as_table();
       if (!t) fail_at(file, *a->get(i), path, "must be a table ([[cases]])");
       TableReader r(*t, path, fname);
-      r.allow({"name", "set"});
+      r.allow({"name", "set", "pour_set", "replicates", "knob"});
       r.reject_unknown();
       Variant v;
       v.sets = read_set_table(file, r, "set", path + ".set", pour);
+      if (r.has("pour_set")) {
+        r.require(pour, "pour_set", "needs a [pour] table (the overrides of this case's pour)");
+        v.pour_sets = read_set_table(file, r, "pour_set", path + ".pour_set", false);
+        for (const auto& o : v.pour_sets)
+          if (o.key == "simulation.seed")
+            throw InputError(o.where + ": set by the sweep (simulation.seed = replicate)");
+      }
+      v.replicates = r.integer("replicates", 0);
+      r.require(v.replicates >= 0 && v.replicates <= s.replicates, "replicates",
+                "must be an integer in [1, replicates] (this case runs seeds 1..n only)");
+      v.knob = r.string("knob", "");
       for (const auto& o : v.sets) note_key(o, "[[cases]]");
       std::string name = r.string("name", "");
       if (name.empty()) {
@@ -352,7 +367,7 @@ Spec read_spec(const fs::path& file) {
       for (std::size_t i = 0; i < a->size(); ++i) {
         Override o = make_override(file, path + "[" + std::to_string(i) + "]", k, *a->get(i));
         note_key(o, "[grid]");
-        block.push_back({short_key(k) + "-" + sanitize(o.label), "", {o}});
+        block.push_back({short_key(k) + "-" + sanitize(o.label), "", {o}, {}, 0, ""});
       }
       s.blocks.push_back(block);
     }
@@ -371,7 +386,7 @@ Spec read_spec(const fs::path& file) {
       for (std::size_t i = 0; i < a->size(); ++i) {
         Override o = make_override(file, path + "[" + std::to_string(i) + "]", k, *a->get(i));
         note_key(o, "[one_at_a_time]");
-        block.push_back({short_key(k) + "-" + sanitize(o.label), "", {o}});
+        block.push_back({short_key(k) + "-" + sanitize(o.label), "", {o}, {}, 0, ""});
       }
     }
     if (!block.empty()) s.blocks.push_back(block);
@@ -455,33 +470,75 @@ void validate(const Spec& s) {
   }
   check(base, s.file.string() + ": scene with [set]");
   for (const auto& block : s.blocks)
-    for (const auto& v : block)
+    for (const auto& v : block) {
+      if (v.pour_sets.empty()) continue;
+      std::vector<std::string> ps;
+      for (const auto& o : s.pour_sets) ps.push_back(o.spec());
+      for (const auto& o : v.pour_sets) ps.push_back(o.spec());
+      try {
+        (void)load_scene(*s.pour, ps);
+      } catch (const InputError& e) {
+        throw InputError(v.pour_sets.front().where + ": pour.scene: " + e.what());
+      }
+    }
+  // A variant's overrides together (keys that constrain each other, e.g. a
+  // piston's lower and upper positions, may only be valid together); when
+  // they fail, the first override that fails alone names the line.
+  for (const auto& block : s.blocks)
+    for (const auto& v : block) {
+      if (v.sets.empty()) continue;
+      std::vector<std::string> all = base;
+      for (const auto& o : v.sets) all.push_back(o.spec());
+      try {
+        (void)load_scene(s.scene, all);
+        continue;
+      } catch (const InputError&) {
+      }
       for (const auto& o : v.sets) {
         std::vector<std::string> sets = base;
         sets.push_back(o.spec());
         check(sets, o.where);
       }
+      check(all, v.sets.front().where);
+    }
 }
 
 // ---------------------------------------------------------------- the cases
 
 std::vector<Job> make_jobs(const Spec& s, const fs::path& dir) {
   std::vector<Job> jobs;
-  std::vector<int> pour_of(static_cast<std::size_t>(s.replicates) + 1, -1);
-  if (s.pour) {
-    for (int k = 1; k <= s.replicates; ++k) {
-      Job j;
-      j.name = "pour/rep" + std::to_string(k);
-      j.dir = dir / "pour" / ("rep" + std::to_string(k));
-      j.replicate = k;
-      j.is_pour = true;
-      j.scene = *s.pour;
-      j.sets = s.pour_sets;
-      j.sets.push_back({"simulation.seed", std::to_string(k), std::to_string(k), "sweep"});
-      pour_of[static_cast<std::size_t>(k)] = static_cast<int>(jobs.size());
-      jobs.push_back(j);
+  // Pours, one per replicate and distinct set of pour overrides (a case's
+  // pour_set gives it a pour of its own: pour/<case>_rep<k>).
+  std::map<std::pair<std::string, int>, int> pour_jobs;
+  const auto pour_for = [&](const std::vector<const Variant*>& c, int k) {
+    std::vector<Override> sets = s.pour_sets;
+    std::string key, name;
+    for (const Variant* v : c) {
+      if (v->pour_sets.empty()) continue;
+      name += (name.empty() ? "" : "_") + v->name;
+      for (const auto& o : v->pour_sets) {
+        sets.push_back(o);
+        key += o.spec() + "\n";
+      }
     }
-  }
+    const auto it = pour_jobs.find({key, k});
+    if (it != pour_jobs.end()) return it->second;
+    Job j;
+    const std::string folder = (name.empty() ? "" : name + "_") + "rep" + std::to_string(k);
+    j.name = "pour/" + folder;
+    j.dir = dir / "pour" / folder;
+    j.replicate = k;
+    j.is_pour = true;
+    j.scene = *s.pour;
+    j.sets = sets;
+    j.sets.push_back({"simulation.seed", std::to_string(k), std::to_string(k), "sweep"});
+    const int idx = static_cast<int>(jobs.size());
+    pour_jobs[{key, k}] = idx;
+    jobs.push_back(j);
+    return idx;
+  };
+  if (s.pour)
+    for (int k = 1; k <= s.replicates; ++k) (void)pour_for({}, k);
   // Cartesian product of the blocks (the first block varies slowest).
   std::vector<std::vector<const Variant*>> combos = {{}};
   for (const auto& block : s.blocks) {
@@ -497,12 +554,17 @@ std::vector<Job> make_jobs(const Spec& s, const fs::path& dir) {
   std::set<std::string> names;
   for (int k = 1; k <= s.replicates; ++k) {
     for (const auto& c : combos) {
+      bool wanted = true;
+      for (const Variant* v : c)
+        if (v->replicates > 0 && k > v->replicates) wanted = false;
+      if (!wanted) continue;
       Job j;
       std::string name;
       j.sets = s.common;
       for (const Variant* v : c) {
         name += (name.empty() ? "" : "_") + v->name;
         if (!v->case_name.empty()) j.case_name = v->case_name;
+        if (!v->knob.empty()) j.knob = v->knob;
         j.sets.insert(j.sets.end(), v->sets.begin(), v->sets.end());
       }
       if (name.empty()) name = "base";
@@ -515,7 +577,7 @@ std::vector<Job> make_jobs(const Spec& s, const fs::path& dir) {
       j.scene = s.scene;
       j.sets.push_back({"simulation.seed", std::to_string(k), std::to_string(k), "sweep"});
       if (s.pour) {
-        j.pour_index = pour_of[static_cast<std::size_t>(k)];
+        j.pour_index = pour_for(c, k);
         const fs::path ck =
             fs::absolute(jobs[static_cast<std::size_t>(j.pour_index)].dir / "checkpoint.bin");
         j.sets.push_back(
@@ -823,6 +885,30 @@ std::string last_error_line(const fs::path& log) {
 
 }  // namespace
 
+SweepPlan sweep_plan(const std::string& file, const std::string& out) {
+  const Spec s = read_spec(fs::path(file));
+  validate(s);
+  SweepPlan plan;
+  plan.title = s.title;
+  plan.piston = s.piston;
+  plan.dir = out.empty() ? (fs::path("out") / "sweeps" / s.file.stem()).string() : out;
+  for (const Job& j : make_jobs(s, fs::path(plan.dir))) {
+    if (j.is_pour) continue;
+    SweepCase c;
+    c.name = j.name;
+    c.case_name = j.case_name;
+    c.knob = j.knob;
+    c.replicate = j.replicate;
+    c.dir = j.dir.string();
+    c.scene = j.scene.string();
+    c.sets = j.specs();
+    for (const auto& o : j.sets)
+      if (o.key != "simulation.seed" && o.key != "packing.from") c.labels.push_back({o.key, o.label});
+    plan.cases.push_back(c);
+  }
+  return plan;
+}
+
 int cmd_sweep(const SweepOptions& opt) {
   const Spec s = read_spec(fs::path(opt.file));
   validate(s);
@@ -834,10 +920,17 @@ int cmd_sweep(const SweepOptions& opt) {
   const int njobs = opt.jobs > 0 ? opt.jobs : std::max(1, hw / s.threads);
   const std::size_t ncases = static_cast<std::size_t>(
       std::count_if(jobs.begin(), jobs.end(), [](const Job& j) { return !j.is_pour; }));
-  std::printf("sweep %s: %zu cases x %d replicate%s%s, %d at a time, %d thread%s each, in %s\n",
-              s.title.c_str(), ncases / static_cast<std::size_t>(s.replicates), s.replicates,
-              s.replicates == 1 ? "" : "s", s.pour ? " (each replicate from its own pour)" : "",
-              njobs, s.threads, s.threads == 1 ? "" : "s", dir.string().c_str());
+  const bool uneven = ncases % static_cast<std::size_t>(s.replicates) != 0;
+  if (uneven)  // [[cases]] with fewer replicates
+    std::printf("sweep %s: %zu case runs (up to %d replicates)%s, %d at a time, %d thread%s each, in %s\n",
+                s.title.c_str(), ncases, s.replicates,
+                s.pour ? " (each replicate from its own pour)" : "", njobs, s.threads,
+                s.threads == 1 ? "" : "s", dir.string().c_str());
+  else
+    std::printf("sweep %s: %zu cases x %d replicate%s%s, %d at a time, %d thread%s each, in %s\n",
+                s.title.c_str(), ncases / static_cast<std::size_t>(s.replicates), s.replicates,
+                s.replicates == 1 ? "" : "s", s.pour ? " (each replicate from its own pour)" : "",
+                njobs, s.threads, s.threads == 1 ? "" : "s", dir.string().c_str());
 
   if (opt.table_only) {
     for (auto& j : jobs) {

@@ -4,6 +4,8 @@
 // processes of this executable, one directory per case, and write a combined
 // table of metrics (DIR/sweep.csv). The file format is docs/sweep.md.
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fiberdem::app {
 
@@ -19,5 +21,25 @@ struct SweepOptions {
 // Exit code: 0 every case finished with success, 1 some case failed or did
 // not run (or the sweep was interrupted), 2 bad sweep file or options.
 int cmd_sweep(const SweepOptions& opt);
+
+// The case runs a sweep file defines (pours left out), for tools that read
+// the sweep's folders afterwards (fiberdem tradeoff). Validates the file.
+struct SweepCase {
+  std::string name;       // folder name, e.g. "reference_rep2"
+  std::string case_name;  // [[cases]] name ("" for other blocks)
+  std::string knob;       // [[cases]] knob ("" if none)
+  int replicate = 1;
+  std::string dir;    // the case folder
+  std::string scene;  // the base scene
+  std::vector<std::string> sets;                            // every --set, in order
+  std::vector<std::pair<std::string, std::string>> labels;  // the case's own overrides: key, value
+};
+struct SweepPlan {
+  std::string title;
+  std::string dir;     // the sweep folder
+  std::string piston;  // [metrics] piston
+  std::vector<SweepCase> cases;
+};
+SweepPlan sweep_plan(const std::string& file, const std::string& out);
 
 }  // namespace fiberdem::app

@@ -18,7 +18,7 @@ foreach(case IN LISTS FIBERDEM_CLI_CASES)
   set_tests_properties(cli_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
 endforeach()
 # fiberdem sweep (tests/cli/sweep_test.sh): a tiny poured-and-pressed study.
-foreach(case IN ITEMS run_skip_fail_table resume bad_file)
+foreach(case IN ITEMS run_skip_fail_table resume bad_file tradeoff tradeoff_bad)
   add_test(NAME cli_sweep_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:fiberdem>
                    ${CMAKE_CURRENT_BINARY_DIR}/work_sweep_${case} ${case})

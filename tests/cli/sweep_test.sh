@@ -1,5 +1,5 @@
 #!/bin/sh
-# Tests of `fiberdem sweep` (docs/sweep.md): sweep_test.sh <fiberdem> <work dir> <case>
+# Tests of `fiberdem sweep` (docs/sweep.md) and `fiberdem tradeoff` (docs/tradeoffs.md): sweep_test.sh <fiberdem> <work dir> <case>
 # A tiny study (6 fibers of 3 nodes poured into a 30 mm cylinder, then
 # pressed by a piston) run as child processes. Exit 0 = pass; a failed check
 # prints "FAIL [case]: ..." with the captured output.
@@ -208,6 +208,134 @@ EOF
     # The resumed time series continues without repeated or missing rows.
     awk -F, 'NR > 2 && !($1 > prev) { bad = 1 } NR > 1 { prev = $1 } END { exit bad }' \
       out/cases/base_rep1/timeseries.csv || fail "time column not increasing after resume"
+    ;;
+  tradeoff)
+    # fiberdem tradeoff (docs/tradeoffs.md): a reference with 2 replicates,
+    # a knob that changes no physics (error exactly 0), a time-step knob
+    # (error > 0), a case with a pour of its own (pour_set) and a
+    # two-key case whose keys are valid only together (lower and upper).
+    scenes
+    cat >study.toml <<'EOF'
+title = "tiny study"
+scene = "compress.toml"
+replicates = 2
+[pour]
+scene = "pour.toml"
+[tradeoff]
+phi = [0.06, 0.12]
+points = 21
+[[cases]]
+name = "reference"
+[[cases]]
+name = "ckpt"
+knob = "checkpoints"
+replicates = 1
+set = { output.checkpoint_interval = 0.02 }
+[[cases]]
+name = "dt-5e-6"
+knob = "time step"
+set = { simulation.dt = 5e-6 }
+[[cases]]
+name = "nodes-4"
+knob = "nodes"
+replicates = 1
+set = { packing.nodes = 4 }
+pour_set = { packing.nodes = 4 }
+[[cases]]
+name = "deep"
+knob = "stroke"
+replicates = 1
+set = { walls.2.cycles.lower = 0.0085, walls.2.cycles.upper = 0.0095 }
+EOF
+    run tradeoff study.toml --out out --jobs 2
+    expect_rc 0
+    for d in pour/rep1 pour/rep2 pour/nodes-4_rep1 cases/reference_rep1 cases/reference_rep2 \
+             cases/ckpt_rep1 cases/dt-5e-6_rep1 cases/dt-5e-6_rep2 cases/nodes-4_rep1 cases/deep_rep1; do
+      expect_file "out/$d/summary.json"
+    done
+    expect_absent out/cases/ckpt_rep2
+    expect_absent out/pour/nodes-4_rep2
+    grep -qF "pour/nodes-4_rep1/checkpoint.bin" out/cases/nodes-4_rep1/run.json || fail "nodes-4 bed"
+    grep -qF "packing.nodes=4" out/pour/nodes-4_rep1/run.json || fail "nodes-4 pour overrides"
+    T=out/tradeoff.csv
+    expect_file $T
+    expect_file out/tradeoff.md
+    ce=$(col $T err_pressure_loading)
+    cu=$(col $T err_pressure_unloading)
+    cc=$(col $T cpu_time_s)
+    [ -n "$ce" ] && [ -n "$cu" ] && [ -n "$cc" ] || fail "tradeoff.csv lacks error or cost columns"
+    field() { awk -F, -v k="$1" -v r="$2" -v c="$3" '$2 == k && $3 == r { print $c }' $T; }
+    # The checkpoint interval changes nothing: the curves are identical.
+    e=$(field ckpt 1 "$ce")
+    [ "$e" = "0" ] || fail "checkpoint knob: loading error '$e', expected exactly 0"
+    [ "$(field ckpt 1 "$cu")" = "0" ] || fail "checkpoint knob: unloading error not 0"
+    # Half the time step moves the curve, by less than the curve itself.
+    e=$(field dt-5e-6 1 "$ce")
+    awk -v e="$e" 'BEGIN { exit !(e > 0 && e < 1) }' || fail "dt knob: loading error '$e' not in (0, 1)"
+    # The replicate scatter: two rows, positive.
+    s=$(awk -F, -v c="$ce" '$1 == "scatter_mean" { print $c }' $T)
+    awk -v e="$s" 'BEGIN { exit !(e > 0) }' || fail "scatter_mean '$s' not > 0"
+    grep -q '^scatter_max,' $T || fail "no scatter_max row"
+    c=$(field reference 1 "$cc")
+    awk -v e="$c" 'BEGIN { exit !(e > 0) }' || fail "reference CPU time '$c' not > 0"
+    for h in "## time step" "## nodes" "## checkpoints" "## stroke" "Replicate scatter"; do
+      grep -qF "$h" out/tradeoff.md || fail "tradeoff.md lacks '$h'"
+    done
+    # --analyze-only rewrites the tables from the folders and runs nothing.
+    rm out/tradeoff.csv
+    run tradeoff study.toml --out out --analyze-only
+    expect_rc 0
+    expect_file $T
+    expect_no_out "[run]"
+    ;;
+  tradeoff_bad)
+    scenes
+    cat >study.toml <<'EOF'
+scene = "compress.toml"
+[pour]
+scene = "pour.toml"
+[[cases]]
+name = "fast"
+set = { simulation.dt = 2e-5 }
+EOF
+    run tradeoff study.toml --out out
+    expect_rc 2
+    expect_err "tradeoff.reference: no [[cases]] entry is named 'reference'"
+    expect_absent out
+    cat >study.toml <<'EOF'
+scene = "compress.toml"
+[pour]
+scene = "pour.toml"
+[tradeoff]
+phi = [0.5, 0.2]
+[[cases]]
+name = "reference"
+EOF
+    run tradeoff study.toml --out out
+    expect_rc 2
+    expect_err "study.toml:5"
+    expect_err "tradeoff.phi"
+    expect_absent out
+    cat >study.toml <<'EOF'
+scene = "compress.toml"
+replicates = 2
+[[cases]]
+name = "reference"
+replicates = 3
+EOF
+    run tradeoff study.toml --out out
+    expect_rc 2
+    expect_err "cases[0].replicates = 3: must be an integer in [1, replicates]"
+    cat >study.toml <<'EOF'
+scene = "compress.toml"
+[[cases]]
+name = "reference"
+pour_set = { packing.nodes = 4 }
+EOF
+    run tradeoff study.toml --out out
+    expect_rc 2
+    expect_err "pour_set: needs a [pour] table"
+    expect_absent out
     ;;
   bad_file)
     scenes

@@ -1,6 +1,7 @@
 #include "fiberdem/runner.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -159,7 +160,17 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     progress.update(s, run_end);
     return true;
   };
+  // Process CPU time of the stepping (user + system, all threads): the cost
+  // figure that survives a shared machine for one-thread runs.
+  const auto cpu_now = [] {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  };
+  const double cpu0 = cpu_now();
   RunSummary sum = sim.run(hook, opt.stop_flag);
+  const double cpu_time = cpu_now() - cpu0;
   progress.done();
   if (!ts_every || sim.step_count() % ts_every != 0) ts.row(timeseries_values(sim));
   ts.flush();
@@ -178,11 +189,16 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   j["steps"] = sum.steps;
   j["simulated_time_s"] = sum.simulated_time;
   j["wall_time_s"] = sum.wall_time;
+  j["cpu_time_s"] = cpu_time;
   j["ns_per_node_step"] = sum.ns_per_node_step;
   j["ns_per_element_step"] = sim.bond_count() > 0
                                  ? sum.ns_per_node_step * static_cast<double>(sim.nodes().size()) /
                                        static_cast<double>(sim.bond_count())
                                  : 0.0;
+  // Steps of this process (a resumed run counts from the resume), as the
+  // wall figure above.
+  j["cpu_ns_per_element_step"] =
+      sum.wall_time > 0.0 ? j["ns_per_element_step"].get<double>() * cpu_time / sum.wall_time : 0.0;
   {
     // Wall-clock share of each phase (of a resumed run: since the resume).
     const PhaseTimes& pt = sim.phase_times();
