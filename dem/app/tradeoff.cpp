@@ -51,6 +51,7 @@ struct StudyOptions {
   std::string reference = "reference";  // [[cases]] name of the reference
   double phi_lo = 0.25, phi_hi = 0.5;   // comparison window
   int points = 51;                      // grid points in the window
+  double smooth = 0.01;                 // phi width of the moving mean (0: interpolate)
 };
 
 StudyOptions read_study_options(const fs::path& file) {
@@ -64,7 +65,7 @@ StudyOptions read_study_options(const fs::path& file) {
   const toml::table* t = root["tradeoff"].as_table();
   if (!t) return o;
   io::TableReader r(*t, "tradeoff", file.string());
-  r.allow({"reference", "phi", "points"});
+  r.allow({"reference", "phi", "points", "smooth"});
   r.reject_unknown();
   o.reference = r.string("reference", o.reference);
   if (r.has("phi")) {
@@ -76,6 +77,9 @@ StudyOptions read_study_options(const fs::path& file) {
   }
   o.points = r.integer("points", o.points);
   r.require(o.points >= 5, "points", "must be an integer >= 5 (grid points in the window)");
+  o.smooth = r.number("smooth", o.smooth);
+  r.require(o.smooth >= 0.0 && o.smooth < 0.2, "smooth",
+            "must lie in [0, 0.2) (phi width of the moving mean; 0: interpolate)");
   return o;
 }
 
@@ -121,6 +125,27 @@ struct Curves {
 // Linear interpolation of y at x = t along the rows [b, e) whose x moves
 // monotonically towards t (the first crossing counts).
 double cross(const std::vector<double>& x, const std::vector<double>& y, std::size_t b,
+             std::size_t e, double t, bool increasing);
+
+// y at x = t on the rows [b, e): the mean over the rows with |x - t| <= w/2
+// (the piston force of a dense bed flickers from row to row; the study
+// compares curves, not flicker), else the interpolation.
+double sample(const std::vector<double>& x, const std::vector<double>& y, std::size_t b,
+              std::size_t e, double t, bool increasing, double w) {
+  if (w > 0.0) {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t i = b; i < e; ++i)
+      if (std::abs(x[i] - t) <= 0.5 * w && std::isfinite(y[i])) {
+        sum += y[i];
+        ++n;
+      }
+    if (n > 0) return sum / n;
+  }
+  return cross(x, y, b, e, t, increasing);
+}
+
+double cross(const std::vector<double>& x, const std::vector<double>& y, std::size_t b,
              std::size_t e, double t, bool increasing) {
   for (std::size_t i = b; i + 1 < e; ++i) {
     const double a = x[i], c = x[i + 1];
@@ -152,7 +177,7 @@ SceneFacts scene_facts(const SweepCase& c) {
 }
 
 Curves curves_of(const Table& ts, const std::vector<double>& grid, const std::string& piston,
-                 const SceneFacts& f, double lo, double hi) {
+                 const SceneFacts& f, double lo, double hi, double w) {
   Curves cv;
   const std::size_t n = grid.size();
   cv.p_load.assign(n, kNaN);
@@ -180,10 +205,17 @@ Curves curves_of(const Table& ts, const std::vector<double>& grid, const std::st
       std::min_element(pos.begin(), pos.end()) - pos.begin());
   cv.phi_max = phi[turn];
   for (std::size_t k = 0; k < n; ++k) {
-    cv.p_load[k] = cross(phi, pressure, 0, turn + 1, grid[k], true);
-    cv.srr_load[k] = cross(phi, srr, 0, turn + 1, grid[k], true);
-    cv.static_load[k] = cross(phi, st, 0, turn + 1, grid[k], true);
-    cv.p_unload[k] = cross(phi, pressure, turn, phi.size(), grid[k], false);
+    // A grid point beyond the branch's reach stays undefined.
+    const bool on_load = grid[k] <= phi[turn];
+    if (on_load) {
+      cv.p_load[k] = sample(phi, pressure, 0, turn + 1, grid[k], true, w);
+      cv.srr_load[k] = sample(phi, srr, 0, turn + 1, grid[k], true, w);
+      cv.static_load[k] = sample(phi, st, 0, turn + 1, grid[k], true, w);
+    }
+    double lowest = phi[turn];
+    for (std::size_t i = turn; i < phi.size(); ++i) lowest = std::min(lowest, phi[i]);
+    if (grid[k] <= phi[turn] && grid[k] >= lowest)
+      cv.p_unload[k] = sample(phi, pressure, turn, phi.size(), grid[k], false, w);
   }
   // Quasi-static indicators over the loading rows in the window.
   std::vector<double> inertial, ratio;
@@ -314,7 +346,7 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
     r.ok = r.status == "SUCCESS";
     if (r.ok)
       r.cv = curves_of(read_csv(d / "timeseries.csv"), grid, plan.piston, scene_facts(c),
-                       so.phi_lo, so.phi_hi);
+                       so.phi_lo, so.phi_hi, so.smooth);
     runs.push_back(std::move(r));
   }
   // The reference run of each replicate.
@@ -394,7 +426,9 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
      << "relative L2 difference against the reference run of the same replicate over solid "
         "fraction "
      << num(so.phi_lo) << "-" << num(so.phi_hi) << " (" << so.points
-     << " points; F_p/A = piston pressure). Scatter: the same difference between reference "
+     << " points; F_p/A = piston pressure; each curve is the moving mean over a solid-fraction "
+        "width of "
+     << num(so.smooth) << "). Scatter: the same difference between reference "
         "replicates (mean of "
      << scatter_n[0] << " ordered pairs). Cost: wall and CPU time of the run (one thread). "
                         "I: median inertial number on loading; KE/E: median (max) ratio of "

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fiberdem/io/scene_io.hpp"
+#include "fiberdem/model/quality.hpp"
 #include "fiberdem/simulation.hpp"
 
 namespace fiberdem {
@@ -371,6 +372,33 @@ TEST(SceneParser, FiberPositionsAreReadOrRejected) {
   } catch (const InputError& e) {
     expect_message(e.what(), 5, "fibers[0].positions", "");
   }
+}
+
+
+// simulation.quality (model/quality.hpp, docs/tradeoffs.md): the preset fills
+// dt and the nodes per fiber where the scene gives none; explicit keys win;
+// an unknown name is an error naming the presets.
+TEST(SceneParser, QualityPresetFillsOnlyWhatTheSceneLeavesOut) {
+  const QualityPreset* fast = find_quality_preset("fast");
+  ASSERT_NE(fast, nullptr);
+  const std::string fibers = "[[fibers]]\nradius = 1.2e-3\n";
+  const Scene a = parse_scene("[simulation]\nquality = \"fast\"\n" + fibers, kFile);
+  EXPECT_DOUBLE_EQ(a.dt, fast->dt);
+  EXPECT_TRUE(a.dt_from_quality);
+  EXPECT_EQ(a.fibers[0].nodes, fast->nodes);
+  const Scene b = parse_scene(
+      "[simulation]\nquality = \"fast\"\ndt = 1e-6\n[[fibers]]\nnodes = 4\n", kFile);
+  EXPECT_DOUBLE_EQ(b.dt, 1e-6);
+  EXPECT_FALSE(b.dt_from_quality);
+  EXPECT_EQ(b.fibers[0].nodes, 4);
+  const Scene c = parse_scene("[simulation]\nquality = \"paper\"\n[packing]\ncount = 3\n", kFile);
+  EXPECT_DOUBLE_EQ(c.dt, 6e-6);
+  EXPECT_EQ(c.packing.nodes, 11);
+  const Scene d = parse_scene(fibers, kFile);  // no preset: the documented defaults
+  EXPECT_TRUE(d.quality.empty());
+  EXPECT_EQ(d.fibers[0].nodes, 11);
+  expect_message(error_of("[simulation]\nquality = \"best\"\n"), 2, "simulation.quality",
+                 "must be one of \"paper\", \"balanced\", \"fast\"");
 }
 
 }  // namespace

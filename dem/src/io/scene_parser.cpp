@@ -122,7 +122,8 @@ void validate_time_step(const Scene& scene, double critical_dt) {
     os << scene.source << ": simulation.dt = " << scene.dt
        << ": exceeds the critical time step estimate " << critical_dt << " s (ratio "
        << scene.dt / critical_dt
-       << "); lower it or set simulation.allow_unstable_dt = true";
+       << ")" << (scene.dt_from_quality ? " (the dt of simulation.quality = \"" + scene.quality + "\")" : "")
+       << "; lower it or set simulation.allow_unstable_dt = true";
     throw InputError(os.str());
   }
 }

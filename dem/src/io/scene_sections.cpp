@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "fiberdem/model/packing.hpp"
+#include "fiberdem/model/quality.hpp"
 
 namespace fiberdem::io {
 namespace {
@@ -61,8 +62,19 @@ void read_simulation(const TableReader& top, Scene& s) {
   if (const toml::table* t = top.table("simulation")) {
     TableReader r(*t, "simulation", top.file());
     r.allow({"dt", "duration", "gravity", "global_damping", "allow_unstable_dt", "node_inertia",
-             "threads", "seed"});
+             "threads", "seed", "quality"});
     r.reject_unknown();
+    if (r.has("quality")) {
+      s.quality = r.string("quality", "");
+      std::string names;
+      for (const auto& q : quality_presets()) names += std::string(names.empty() ? "" : ", ") + "\"" + q.name + "\"";
+      const QualityPreset* q = find_quality_preset(s.quality);
+      r.require(q != nullptr, "quality", "must be one of " + names + " (docs/tradeoffs.md)");
+      if (!r.has("dt")) {
+        s.dt = q->dt;
+        s.dt_from_quality = true;
+      }
+    }
     s.dt = r.number("dt", s.dt);
     r.require(s.dt > 0.0 && std::isfinite(s.dt), "dt", "must be > 0 (s)");
     s.duration = r.number("duration", s.duration);
@@ -155,6 +167,7 @@ void read_fibers(const TableReader& top, Scene& s) {
     f.radius = r.number("radius", f.radius);
     r.require(f.radius > 0.0, "radius", "must be > 0 (m)");
     f.length = r.number("length", f.length);
+    if (const QualityPreset* q = find_quality_preset(s.quality)) f.nodes = q->nodes;
     f.nodes = r.integer("nodes", f.nodes);
     r.require(f.nodes >= 2, "nodes", "must be >= 2");
     r.require(f.length > 2.0 * f.radius, "length",
@@ -332,6 +345,7 @@ void read_packing(const TableReader& top, Scene& s) {
   r.require(p.radius > 0.0, "radius", "must be > 0 (m)");
   p.length = r.number("length", p.length);
   r.require(p.length > 2.0 * p.radius, "length", "must exceed the diameter 2 r (m)");
+  if (const QualityPreset* q = find_quality_preset(s.quality)) p.nodes = q->nodes;
   p.nodes = r.integer("nodes", p.nodes);
   r.require(p.nodes >= 2, "nodes", "must be >= 2");
   p.column_fraction = r.number("column_fraction", p.column_fraction);

@@ -18,8 +18,15 @@ constexpr double kFemElasticaTolerance = 0.015;
 // DEM (N_n = 11, 21) against the finest FEM: both sit within ~0.5 % of the
 // elastica, so 1.5 % leaves room for either discretization error.
 constexpr double kDemFemTolerance = 0.015;
-// FEM crossed cylinders vs Hertz at delta/r <= 0.01 (issue acceptance: 5 %).
+// FEM crossed cylinders vs Hertz (issue acceptance: 5 % at delta/r <= 0.01).
+// Hertz's delta is the approach of distant half-space points, the FEM's that
+// of the axial planes of finite cylinders; the two differ by C F (below), so
+// that F_FEM / F_Hertz = 1 + 0.87 sqrt(delta/r) with the axes' delta. With
+// that delta the 5 % holds to delta/r = 0.0025 (the term is 4.4 % there);
+// up to 0.01 the acceptance is checked with Hertz's own delta (rows "Hertz +
+// finite-body C", 2 %), which is what Hertz's law states.
 constexpr double kFemHertzTolerance = 0.05;
+constexpr double kFemRawHertzMaxOverlap = 0.0025;  // delta/r, axes' approach
 // The same against Hertz + the finite-body compliance C: refine 2 is within
 // 0.3 % of it for delta/r <= 0.01, refinements within 0.6 % of each other.
 constexpr double kFemFiniteBodyTolerance = 0.02;
@@ -100,7 +107,7 @@ std::vector<Row> run_fem_crossed(const Context& ctx) {
   // FEM program and of normal_laws.hpp: F = (2/3) E/(1-nu^2) sqrt(r) delta^1.5.
   const double e = 6.35e6, nu = 0.3, r = 0.01;
   for (const auto& row : read_csv(file, {"overlap_m", "force_N"})) {
-    if (row[0] > 0.01 * r * (1 + 1e-9)) continue;
+    if (row[0] > kFemRawHertzMaxOverlap * r * (1 + 1e-9)) continue;
     const double hertz = 2.0 / 3.0 * e / (1.0 - nu * nu) * std::sqrt(r) * std::pow(row[0], 1.5);
     std::ostringstream m;
     m << "FEM F_n vs Hertz delta/r=" << row[0] / r;

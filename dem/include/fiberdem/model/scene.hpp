@@ -151,6 +151,8 @@ struct Scene {
   PackingSpec packing;
   int threads = 1;
   std::uint64_t seed = 1;
+  std::string quality;  // simulation.quality preset ("" none; model/quality.hpp)
+  bool dt_from_quality = false;  // dt came from the preset (for messages)
   bool has_contacts() const { return contact.fiber_fiber || !walls.empty(); }
 };
 
