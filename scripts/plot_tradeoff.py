@@ -79,6 +79,10 @@ def main():
             scatter = num(r["err_pressure_loading"])
 
     fig, ax = plt.subplots(figsize=(7.5, 5))
+    errs = [num(r["err_pressure_loading"]) for r in rows
+            if r["knob"] not in ("reference", "scatter_mean", "scatter_max")]
+    errs = [e for e in errs if e is not None and e > 0]
+    floor = min(errs + ([scatter] if scatter else [])) / 2 if errs else 1e-3
     pts = []
     for r in rows:
         if r["knob"] in ("reference", "scatter_mean", "scatter_max") or r["status"] != "SUCCESS":
@@ -87,8 +91,8 @@ def main():
         if c is None or e is None:
             continue
         pts.append((c, e, r))
-        ax.scatter(c, max(e, 1e-4), color=colour[r["knob"]], s=36, zorder=3)
-        ax.annotate(r["case"], (c, max(e, 1e-4)), fontsize=7, xytext=(3, 3),
+        ax.scatter(c, max(e, floor), color=colour[r["knob"]], s=36, zorder=3)
+        ax.annotate(r["case"], (c, max(e, floor)), fontsize=7, xytext=(3, 3),
                     textcoords="offset points")
     for k in knobs:
         ax.scatter([], [], color=colour[k], label=k)
@@ -98,16 +102,17 @@ def main():
         m = ref_cost[len(ref_cost) // 2]
         ax.axvline(m, color="k", ls=":", lw=1, label=f"reference cost ({m:.0f} s)")
     if scatter:
-        ax.axhspan(1e-4, scatter, color="0.85", zorder=0,
+        ax.axhspan(floor, scatter, color="0.85", zorder=0,
                    label=f"reference replicate scatter ({100 * scatter:.1f} %)")
     # Pareto front: no other run is both cheaper and more accurate.
     front = sorted(p for p in pts if not any(q[0] <= p[0] and q[1] < p[1] or
                                              q[0] < p[0] and q[1] <= p[1] for q in pts))
     if front:
-        ax.plot([p[0] for p in front], [max(p[1], 1e-4) for p in front], "k-", lw=0.8,
+        ax.plot([p[0] for p in front], [max(p[1], floor) for p in front], "k-", lw=0.8,
                 label="Pareto front")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ax.set_ylim(bottom=floor)
     ax.set_xlabel(("CPU" if a.cost == "cpu" else "wall") + " time of the run (s, one thread)")
     ax.set_ylabel("relative L2 error of F_p/A on loading, phi 0.25-0.5")
     ax.set_title("speed-accuracy trade: one knob at a time from the reference")

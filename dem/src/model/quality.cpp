@@ -8,8 +8,8 @@ namespace fiberdem {
 const std::vector<QualityPreset>& quality_presets() {
   static const std::vector<QualityPreset> presets = {
       {"paper", 6e-6, 11, "the paper's dt = 6 us and N_n = 11 (the study's reference)"},
-      {"balanced", 6e-6, 11, "TBD"},
-      {"fast", 6e-6, 11, "TBD"},
+      {"balanced", 1.2e-5, 11, "TBD"},
+      {"fast", 1.75e-5, 11, "TBD"},
   };
   return presets;
 }
