@@ -69,10 +69,12 @@ int cmd_run(const std::string& scene_arg, const std::string& out,
               static_cast<long long>(s.steps), s.simulated_time, s.wall_time, s.ns_per_node_step);
   std::printf("results: %s (summary.json, timeseries.csv, nodes.csv, fibers.pvd, checkpoint.bin)\n",
               opt.out_dir.string().c_str());
-  if (scene.packing.enabled) {
+  if (scene.packing.enabled && s.status != RunStatus::failure) {
+    // (A blown-up state has no bed: its metrics are null in summary.json.)
     std::ifstream in(opt.out_dir / "summary.json");
     const auto j = nlohmann::json::parse(in);
-    if (j.contains("bed"))
+    if (j.contains("bed") && j["bed"]["height_m"].is_number() &&
+        j["bed"]["solid_fraction"].is_number() && j["bed"]["phi_times_aspect_ratio"].is_number())
       std::printf("bed: height %.4g m, solid fraction %.4f, phi x AR = %.3f (random rod packing: ~5)\n",
                   j["bed"]["height_m"].get<double>(), j["bed"]["solid_fraction"].get<double>(),
                   j["bed"]["phi_times_aspect_ratio"].get<double>());

@@ -94,6 +94,11 @@ EOF
       expect_file "out/$d/summary.json"
     done
     expect_out "[FAILED] unstable_mu_ff-0.5_rep1"
+    # The blown-up case says why, not a JSON error (its bed metrics are null).
+    for l in out/logs/unstable_*.log; do
+      ! grep -q "json.exception" "$l" || fail "$l: a JSON error instead of the diagnostic"
+      grep -q "^error: .*likely cause" "$l" || fail "$l: no diagnostic on stderr"
+    done
     for c in stable_mu_ff-0.5_rep1 stable_mu_ff-1.0_rep1 stable_mu_ff-0.5_rep2 stable_mu_ff-1.0_rep2; do
       expect_out "[done] $c: SUCCESS"
       grep -q '"status": "SUCCESS"' "out/cases/$c/summary.json" || fail "$c did not succeed"
