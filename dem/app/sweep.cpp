@@ -920,7 +920,9 @@ int cmd_sweep(const SweepOptions& opt) {
   const int njobs = opt.jobs > 0 ? opt.jobs : std::max(1, hw / s.threads);
   const std::size_t ncases = static_cast<std::size_t>(
       std::count_if(jobs.begin(), jobs.end(), [](const Job& j) { return !j.is_pour; }));
-  const bool uneven = ncases % static_cast<std::size_t>(s.replicates) != 0;
+  bool uneven = false;  // some [[cases]] run fewer replicates
+  for (const auto& block : s.blocks)
+    for (const auto& v : block) uneven = uneven || (v.replicates > 0 && v.replicates < s.replicates);
   if (uneven)  // [[cases]] with fewer replicates
     std::printf("sweep %s: %zu case runs (up to %d replicates)%s, %d at a time, %d thread%s each, in %s\n",
                 s.title.c_str(), ncases, s.replicates,
