@@ -13,7 +13,7 @@ target_link_libraries(test_stability PRIVATE fiberdem_core GTest::gtest_main fib
 gtest_discover_tests(test_stability DISCOVERY_TIMEOUT 30)
 
 # `fiberdem check` warnings through the executable (one ctest per case).
-foreach(case check_clean check_warn_dt check_warn_piston check_warn_modulus check_warn_friction)
+foreach(case check_clean check_quality check_warn_dt check_warn_piston check_warn_modulus check_warn_friction)
   add_test(NAME stability_cli_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_test.sh $<TARGET_FILE:fiberdem>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${case} ${case})
