@@ -1043,6 +1043,18 @@ int cmd_sweep(const SweepOptions& opt) {
           jobs[static_cast<std::size_t>(j.pour_index)].state != Job::State::done)
         continue;
       const DirState d = inspect(j);  // the pour may have finished meanwhile: fresh state
+      if (d.kind == DirState::finished) {  // finished meanwhile (another process): keep it
+        j.state = Job::State::done;
+        ++skipped;
+        std::printf("[skip] %s: finished\n", j.name.c_str());
+        continue;
+      }
+      if (d.kind == DirState::conflict) {
+        j.state = Job::State::failed;
+        j.note = d.message;
+        std::printf("[FAILED] %s: %s\n", j.name.c_str(), d.message.c_str());
+        continue;
+      }
       const bool resume = d.kind == DirState::resumable;
       std::printf("[%s] %s\n", resume ? "resume" : "run", j.name.c_str());
       std::fflush(stdout);
