@@ -265,8 +265,22 @@ std::array<double, kMetrics> errors(const Curves& a, const Curves& b) {
           rel_l2(a.srr_load, b.srr_load), rel_l2(a.static_load, b.static_load)};
 }
 
+// Mean of a / b over the grid points where both are defined and b > 0: the
+// sign of an error (1.2 = the case's curve 20 % above the reference).
+double mean_ratio(const std::vector<double>& a, const std::vector<double>& b) {
+  double sum = 0.0;
+  int m = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i]) && b[i] > 0.0) {
+      sum += a[i] / b[i];
+      ++m;
+    }
+  return m >= 5 ? sum / m : kNaN;
+}
+
 struct Run {
   const SweepCase* c = nullptr;
+  double ratio_load = kNaN;  // mean ratio of F_p/A on loading to the reference's
   std::string status = "NOT_RUN";
   double wall = kNaN, cpu = kNaN, steps = kNaN, ns = kNaN, cpu_ns = kNaN;
   bool ok = false;
@@ -356,7 +370,10 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
   for (auto& r : runs)
     if (r.ok && r.c->case_name != so.reference) {
       const auto it = ref.find(r.c->replicate);
-      if (it != ref.end()) r.err = errors(r.cv, it->second->cv);
+      if (it != ref.end()) {
+        r.err = errors(r.cv, it->second->cv);
+        r.ratio_load = mean_ratio(r.cv.p_load, it->second->cv.p_load);
+      }
     }
   // Scatter: every pair of reference replicates (each way: both as base).
   std::array<double, kMetrics> scatter_mean{}, scatter_max{};
@@ -382,7 +399,7 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
   csv << "knob,case,replicate,setting,status,wall_time_s,cpu_time_s,steps,ns_per_element_step,"
          "cpu_ns_per_element_step,phi_max,err_pressure_loading,err_pressure_unloading,"
          "err_sigma_rr_loading,err_static_fraction_loading,within_scatter,inertial_number_median,"
-         "ke_over_elastic_median,ke_over_elastic_max\n";
+         "ke_over_elastic_median,ke_over_elastic_max,pressure_ratio_loading\n";
   const auto within = [&](const std::array<double, kMetrics>& e) {
     bool any = false;
     for (std::size_t m = 0; m < kMetrics; ++m) {
@@ -406,7 +423,8 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
         << num(r.ns, 6) << "," << num(r.cpu_ns, 6) << "," << num(r.cv.phi_max) << ",";
     for (std::size_t m = 0; m < kMetrics; ++m) csv << num(r.err[m], 6) << ",";
     csv << (is_ref ? "" : within(r.err)) << "," << num(r.cv.inertial_median, 4) << ","
-        << num(r.cv.ke_ratio_median, 4) << "," << num(r.cv.ke_ratio_max, 4) << "\n";
+        << num(r.cv.ke_ratio_median, 4) << "," << num(r.cv.ke_ratio_max, 4) << ","
+        << num(r.ratio_load, 4) << "\n";
   }
   // The reference's replicate scatter as two rows of the same columns.
   for (int which = 0; which < 2; ++which) {
@@ -414,7 +432,7 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
     csv << (which == 0 ? "scatter_mean" : "scatter_max") << ",,,\"" << scatter_n[0]
         << " ordered pairs of reference replicates\",,,,,,,,";
     for (std::size_t m = 0; m < kMetrics; ++m) csv << num(v[m], 6) << ",";
-    csv << ",,,\n";
+    csv << ",,,,\n";
   }
   fs::create_directories(out);
   write_file_atomic(fs::path(out) / "tradeoff.csv", csv.str());
@@ -431,8 +449,10 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
      << num(so.smooth) << "). Scatter: the same difference between reference "
         "replicates (mean of "
      << scatter_n[0] << " ordered pairs). Cost: wall and CPU time of the run (one thread). "
-                        "I: median inertial number on loading; KE/E: median (max) ratio of "
-                        "kinetic to elastic energy on loading.\n\n";
+                        "F_p/A ratio: mean ratio of the loading "
+                        "curve to the reference's (the sign of the error). I: median inertial number "
+                        "on loading; KE/E: median (max) ratio of kinetic to elastic energy on "
+                        "loading.\n\n";
   md << "## Reference\n\n| replicate | status | wall s | CPU s | steps | ns/element-step (CPU) | "
         "phi max | I | KE/E |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs)
@@ -455,15 +475,16 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
   for (const auto& k : knobs) {
     md << "\n## " << (k.empty() ? "other cases" : k) << "\n\n"
        << "| setting | rep | status | wall s | CPU s | steps | ns/element-step (CPU) | "
-          "F_p/A load | F_p/A unload | sigma_rr | static fraction | within scatter? | I | KE/E "
-          "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "F_p/A load | F_p/A unload | sigma_rr | static fraction | within scatter? | F_p/A ratio | I | "
+          "KE/E |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : runs) {
       if (r.c->case_name == so.reference || r.c->knob != k) continue;
       md << "| " << setting_of(*r.c) << " | " << r.c->replicate << " | " << r.status << " | "
          << num(r.wall, 3) << " | " << num(r.cpu, 3) << " | " << num(r.steps, -1)
          << " | " << num(r.ns, -1) << " (" << num(r.cpu_ns, -1) << ") | ";
       for (std::size_t m = 0; m < kMetrics; ++m) md << pct(r.err[m]) << " | ";
-      md << within(r.err) << " | " << num(r.cv.inertial_median, 2) << " | "
+      md << within(r.err) << " | " << num(r.ratio_load, 3) << " | "
+         << num(r.cv.inertial_median, 2) << " | "
          << num(r.cv.ke_ratio_median, 2) << " (" << num(r.cv.ke_ratio_max, 2)
          << ") |\n";
     }
