@@ -669,30 +669,8 @@ pid_t launch(const std::string& exe, const std::vector<std::string>& args, const
 
 // ---------------------------------------------------------------- the table
 
-struct Series {
-  std::vector<std::string> cols;
-  std::vector<std::vector<double>> rows;
-  int col(const std::string& c) const {
-    auto it = std::find(cols.begin(), cols.end(), c);
-    return it == cols.end() ? -1 : static_cast<int>(it - cols.begin());
-  }
-};
-
-Series read_series(const fs::path& f) {
-  Series s;
-  std::ifstream in(f);
-  std::string line;
-  if (!std::getline(in, line)) return s;
-  std::istringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) s.cols.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> r;
-    std::istringstream is(line);
-    for (std::string c; std::getline(is, c, ',');) r.push_back(std::strtod(c.c_str(), nullptr));
-    if (r.size() == s.cols.size()) s.rows.push_back(r);
-  }
-  return s;
-}
+using Series = TimeSeries;
+Series read_series(const fs::path& f) { return read_timeseries(f.string()); }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -884,6 +862,31 @@ std::string last_error_line(const fs::path& log) {
 }
 
 }  // namespace
+
+TimeSeries read_timeseries(const std::string& file) {
+  TimeSeries s;
+  std::ifstream in(file);
+  std::string line;
+  if (!std::getline(in, line)) return s;
+  std::istringstream h(line);
+  for (std::string c; std::getline(h, c, ',');) s.cols.push_back(c);
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::istringstream is(line);
+    for (std::string c; std::getline(is, c, ',');) {
+      char* end = nullptr;
+      const double v = std::strtod(c.c_str(), &end);
+      r.push_back(end != c.c_str() ? v : std::numeric_limits<double>::quiet_NaN());
+    }
+    if (r.size() == s.cols.size()) s.rows.push_back(std::move(r));
+  }
+  return s;
+}
+
+int TimeSeries::col(const std::string& c) const {
+  auto it = std::find(cols.begin(), cols.end(), c);
+  return it == cols.end() ? -1 : static_cast<int>(it - cols.begin());
+}
 
 SweepPlan sweep_plan(const std::string& file, const std::string& out) {
   const Spec s = read_spec(fs::path(file));

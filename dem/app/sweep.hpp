@@ -42,4 +42,13 @@ struct SweepPlan {
 };
 SweepPlan sweep_plan(const std::string& file, const std::string& out);
 
+// A CSV of numbers with a header row (timeseries.csv); a cell that is not a
+// number reads as NaN, a row of the wrong width is dropped.
+struct TimeSeries {
+  std::vector<std::string> cols;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& c) const;  // -1 when absent
+};
+TimeSeries read_timeseries(const std::string& file);
+
 }  // namespace fiberdem::app

@@ -85,35 +85,7 @@ StudyOptions read_study_options(const fs::path& file) {
 
 // ---------------------------------------------------------------- one run
 
-struct Table {
-  std::vector<std::string> cols;
-  std::vector<std::vector<double>> rows;
-  int col(const std::string& n) const {
-    for (std::size_t i = 0; i < cols.size(); ++i)
-      if (cols[i] == n) return static_cast<int>(i);
-    return -1;
-  }
-};
-
-Table read_csv(const fs::path& f) {
-  Table t;
-  std::ifstream in(f);
-  std::string line;
-  if (!std::getline(in, line)) return t;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) t.cols.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> r;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) {
-      char* end = nullptr;
-      const double v = std::strtod(c.c_str(), &end);
-      r.push_back(end != c.c_str() ? v : kNaN);
-    }
-    if (r.size() == t.cols.size()) t.rows.push_back(std::move(r));
-  }
-  return t;
-}
+using Table = TimeSeries;
 
 // Curves of one run on the comparison grid (NaN where the run has no data).
 struct Curves {
@@ -359,7 +331,7 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
     }
     r.ok = r.status == "SUCCESS";
     if (r.ok)
-      r.cv = curves_of(read_csv(d / "timeseries.csv"), grid, plan.piston, scene_facts(c),
+      r.cv = curves_of(read_timeseries((d / "timeseries.csv").string()), grid, plan.piston, scene_facts(c),
                        so.phi_lo, so.phi_hi, so.smooth);
     runs.push_back(std::move(r));
   }
