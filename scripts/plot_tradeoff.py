@@ -78,7 +78,7 @@ def main():
         if r["knob"] == "scatter_mean":
             scatter = num(r["err_pressure_loading"])
 
-    fig, ax = plt.subplots(figsize=(7.5, 5))
+    fig, ax = plt.subplots(figsize=(10, 5.5))
     errs = [num(r["err_pressure_loading"]) for r in rows
             if r["knob"] not in ("reference", "scatter_mean", "scatter_max")]
     errs = [e for e in errs if e is not None and e > 0]
@@ -114,9 +114,9 @@ def main():
     ax.set_yscale("log")
     ax.set_ylim(bottom=floor)
     ax.set_xlabel(("CPU" if a.cost == "cpu" else "wall") + " time of the run (s, one thread)")
-    ax.set_ylabel("relative L2 error of F_p/A on loading, phi 0.25-0.5")
+    ax.set_ylabel("relative L2 error of F_p/A on loading, phi 0.25-0.5\n(runs with error 0 drawn at the bottom)")
     ax.set_title("speed-accuracy trade: one knob at a time from the reference")
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     p1 = os.path.join(out, f"{prefix}_pareto.png")

@@ -2,14 +2,20 @@
 
 namespace fiberdem {
 
-// Values and figures from the study of 2026-12-15 (docs/tradeoffs.md):
-// 150 fibers at 10 mm/s, errors = relative L2 of F_p/A on loading against
-// the paper settings, the reference replicate scatter beside them.
+// Values and figures from the study of 2026-12-15 (docs/tradeoffs.md,
+// data/tradeoff/study.toml): 150 fibers at 10 mm/s; error = relative L2 of
+// F_p/A on loading against the paper-settings run of the same bed, mean of
+// 3 beds; the replicate scatter (different beds) beside it.
 const std::vector<QualityPreset>& quality_presets() {
   static const std::vector<QualityPreset> presets = {
-      {"paper", 6e-6, 11, "the paper's dt = 6 us and N_n = 11 (the study's reference)"},
-      {"balanced", 1.2e-5, 11, "TBD"},
-      {"fast", 1.75e-5, 11, "TBD"},
+      {"paper", 6e-6, 11,
+       "the paper's settings, the study's reference (369-450 s CPU per run on its 150-fiber bed)"},
+      {"balanced", 1.2e-5, 11,
+       "F_p/A error 12.5 % on loading (3 beds; replicate scatter 10.4 %), mean ratio 0.985, "
+       "236 s CPU (1.6-1.9x cheaper than paper)"},
+      {"fast", 1.75e-5, 11,
+       "F_p/A error 8.6 % on loading (3 beds; replicate scatter 10.4 %), mean ratio 0.977, "
+       "175 s CPU (2.1-2.6x cheaper than paper)"},
   };
   return presets;
 }
