@@ -761,13 +761,6 @@ std::string csv_num(double x) {
   return buf;
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
-}
-
 std::string phi_label(double p) {
   char buf[32];
   auto r = std::to_chars(buf, buf + sizeof buf, p);
@@ -863,6 +856,13 @@ std::string last_error_line(const fs::path& log) {
 
 }  // namespace
 
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
 TimeSeries read_timeseries(const std::string& file) {
   TimeSeries s;
   std::ifstream in(file);
@@ -926,16 +926,13 @@ int cmd_sweep(const SweepOptions& opt) {
   bool uneven = false;  // some [[cases]] run fewer replicates
   for (const auto& block : s.blocks)
     for (const auto& v : block) uneven = uneven || (v.replicates > 0 && v.replicates < s.replicates);
-  if (uneven)  // [[cases]] with fewer replicates
-    std::printf("sweep %s: %zu case runs (up to %d replicates)%s, %d at a time, %d thread%s each, in %s\n",
-                s.title.c_str(), ncases, s.replicates,
-                s.pour ? " (each replicate from its own pour)" : "", njobs, s.threads,
-                s.threads == 1 ? "" : "s", dir.string().c_str());
-  else
-    std::printf("sweep %s: %zu cases x %d replicate%s%s, %d at a time, %d thread%s each, in %s\n",
-                s.title.c_str(), ncases / static_cast<std::size_t>(s.replicates), s.replicates,
-                s.replicates == 1 ? "" : "s", s.pour ? " (each replicate from its own pour)" : "",
-                njobs, s.threads, s.threads == 1 ? "" : "s", dir.string().c_str());
+  const std::string count =
+      uneven ? std::to_string(ncases) + " case runs (up to " + std::to_string(s.replicates) + " replicates)"
+             : std::to_string(ncases / static_cast<std::size_t>(s.replicates)) + " cases x " +
+                   std::to_string(s.replicates) + " replicate" + (s.replicates == 1 ? "" : "s");
+  std::printf("sweep %s: %s%s, %d at a time, %d thread%s each, in %s\n", s.title.c_str(),
+              count.c_str(), s.pour ? " (each replicate from its own pour)" : "", njobs, s.threads,
+              s.threads == 1 ? "" : "s", dir.string().c_str());
 
   if (opt.table_only) {
     for (auto& j : jobs) {

@@ -50,5 +50,7 @@ struct TimeSeries {
   int col(const std::string& c) const;  // -1 when absent
 };
 TimeSeries read_timeseries(const std::string& file);
+// A CSV field, quoted when it holds a comma, a quote or a newline.
+std::string csv_field(const std::string& s);
 
 }  // namespace fiberdem::app

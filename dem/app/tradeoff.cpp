@@ -97,7 +97,17 @@ struct Curves {
 // Linear interpolation of y at x = t along the rows [b, e) whose x moves
 // monotonically towards t (the first crossing counts).
 double cross(const std::vector<double>& x, const std::vector<double>& y, std::size_t b,
-             std::size_t e, double t, bool increasing);
+             std::size_t e, double t, bool increasing) {
+  for (std::size_t i = b; i + 1 < e; ++i) {
+    const double a = x[i], c = x[i + 1];
+    const bool in = increasing ? (a <= t && t <= c && a < c) : (a >= t && t >= c && a > c);
+    if (in) {
+      const double w = (t - a) / (c - a);
+      return (1 - w) * y[i] + w * y[i + 1];
+    }
+  }
+  return kNaN;
+}
 
 // y at x = t on the rows [b, e): the mean over the rows with |x - t| <= w/2
 // (the piston force of a dense bed flickers from row to row; the study
@@ -115,19 +125,6 @@ double sample(const std::vector<double>& x, const std::vector<double>& y, std::s
     if (n > 0) return sum / n;
   }
   return cross(x, y, b, e, t, increasing);
-}
-
-double cross(const std::vector<double>& x, const std::vector<double>& y, std::size_t b,
-             std::size_t e, double t, bool increasing) {
-  for (std::size_t i = b; i + 1 < e; ++i) {
-    const double a = x[i], c = x[i + 1];
-    const bool in = increasing ? (a <= t && t <= c && a < c) : (a >= t && t >= c && a > c);
-    if (in) {
-      const double w = (t - a) / (c - a);
-      return (1 - w) * y[i] + w * y[i + 1];
-    }
-  }
-  return kNaN;
 }
 
 struct SceneFacts {
@@ -176,6 +173,7 @@ Curves curves_of(const Table& ts, const std::vector<double>& grid, const std::st
   const std::size_t turn = static_cast<std::size_t>(
       std::min_element(pos.begin(), pos.end()) - pos.begin());
   cv.phi_max = phi[turn];
+  const double lowest = *std::min_element(phi.begin() + static_cast<std::ptrdiff_t>(turn), phi.end());
   for (std::size_t k = 0; k < n; ++k) {
     // A grid point beyond the branch's reach stays undefined.
     const bool on_load = grid[k] <= phi[turn];
@@ -184,9 +182,7 @@ Curves curves_of(const Table& ts, const std::vector<double>& grid, const std::st
       cv.srr_load[k] = sample(phi, srr, 0, turn + 1, grid[k], true, w);
       cv.static_load[k] = sample(phi, st, 0, turn + 1, grid[k], true, w);
     }
-    double lowest = phi[turn];
-    for (std::size_t i = turn; i < phi.size(); ++i) lowest = std::min(lowest, phi[i]);
-    if (grid[k] <= phi[turn] && grid[k] >= lowest)
+    if (on_load && grid[k] >= lowest)
       cv.p_unload[k] = sample(phi, pressure, turn, phi.size(), grid[k], false, w);
   }
   // Quasi-static indicators over the loading rows in the window.
@@ -381,16 +377,10 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
     }
     return std::string(any ? "yes" : "");
   };
-  const auto quote = [](std::string s) {
-    if (s.find_first_of(",\"") == std::string::npos) return s;
-    std::string o = "\"";
-    for (char ch : s) o += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-    return o + "\"";
-  };
   for (const auto& r : runs) {
     const bool is_ref = r.c->case_name == so.reference;
-    csv << quote(is_ref ? "reference" : r.c->knob) << "," << quote(r.c->case_name) << ","
-        << r.c->replicate << "," << quote(setting_of(*r.c)) << "," << r.status << ","
+    csv << csv_field(is_ref ? "reference" : r.c->knob) << "," << csv_field(r.c->case_name) << ","
+        << r.c->replicate << "," << csv_field(setting_of(*r.c)) << "," << r.status << ","
         << num(r.wall, 6) << "," << num(r.cpu, 6) << "," << num(r.steps, -1) << ","
         << num(r.ns, 6) << "," << num(r.cpu_ns, 6) << "," << num(r.cv.phi_max) << ",";
     for (std::size_t m = 0; m < kMetrics; ++m) csv << num(r.err[m], 6) << ",";
