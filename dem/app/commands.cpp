@@ -142,9 +142,8 @@ int cmd_check(const std::string& scene_file, const std::vector<std::string>& set
                 sec / 3600.0, ns, contacts ? "element-step" : "node-step");
   }
   if (const QualityPreset* q = find_quality_preset(scene.quality))
-    std::printf("quality preset \"%s\": dt = %g s%s, N_n = %d where the scene gives none; measured: %s\n",
-                q->name, q->dt, scene.dt_from_quality ? "" : " (the scene's own dt is used)", q->nodes,
-                q->measured);
+    std::printf("quality preset \"%s\": dt = %g s%s; measured: %s\n", q->name, q->dt,
+                scene.dt_from_quality ? "" : " (the scene's own dt is used)", q->measured);
   // Pre-run stability warnings (docs/stability.md), each with its number.
   int warnings = 0;
   for (const auto& w : stability_warnings(scene, dtc)) {

@@ -376,8 +376,9 @@ TEST(SceneParser, FiberPositionsAreReadOrRejected) {
 
 
 // simulation.quality (model/quality.hpp, docs/tradeoffs.md): the preset fills
-// dt and the nodes per fiber where the scene gives none; explicit keys win;
-// an unknown name is an error naming the presets.
+// dt where the scene gives none (an explicit dt wins) and leaves the nodes
+// per fiber as the scene or the default has them; an unknown name is an
+// error naming the presets.
 TEST(SceneParser, QualityPresetFillsOnlyWhatTheSceneLeavesOut) {
   const QualityPreset* fast = find_quality_preset("fast");
   ASSERT_NE(fast, nullptr);
@@ -385,7 +386,7 @@ TEST(SceneParser, QualityPresetFillsOnlyWhatTheSceneLeavesOut) {
   const Scene a = parse_scene("[simulation]\nquality = \"fast\"\n" + fibers, kFile);
   EXPECT_DOUBLE_EQ(a.dt, fast->dt);
   EXPECT_TRUE(a.dt_from_quality);
-  EXPECT_EQ(a.fibers[0].nodes, fast->nodes);
+  EXPECT_EQ(a.fibers[0].nodes, 11);
   const Scene b = parse_scene(
       "[simulation]\nquality = \"fast\"\ndt = 1e-6\n[[fibers]]\nnodes = 4\n", kFile);
   EXPECT_DOUBLE_EQ(b.dt, 1e-6);

@@ -46,14 +46,14 @@ case "$CASE" in
     expect_out "check: OK (0 warnings)"
     ;;
   check_quality)
-    # simulation.quality = "fast" (dt 1.75e-5 s, N_n = 11, model/quality.cpp):
+    # simulation.quality = "fast" (dt 1.75e-5 s, model/quality.cpp):
     # check says what the preset chose; it stays under the 0.5 x warning on
     # the paper fiber (ratio 0.499); an explicit dt wins and is said so.
     cell cell.toml
     sed -i 's/^dt = 6e-6$/quality = "fast"/' cell.toml
     run check cell.toml
     expect_rc 0
-    expect_out 'quality preset "fast": dt = 1.75e-05 s, N_n = 11 where the scene gives none'
+    expect_out 'quality preset "fast": dt = 1.75e-05 s; measured: F_p/A error'
     expect_out "dt = 1.75e-05 s, critical estimate 3.509e-05 s, ratio 0.499"
     expect_no_warning
     run check cell.toml --set simulation.dt=6e-6

@@ -167,7 +167,6 @@ void read_fibers(const TableReader& top, Scene& s) {
     f.radius = r.number("radius", f.radius);
     r.require(f.radius > 0.0, "radius", "must be > 0 (m)");
     f.length = r.number("length", f.length);
-    if (const QualityPreset* q = find_quality_preset(s.quality)) f.nodes = q->nodes;
     f.nodes = r.integer("nodes", f.nodes);
     r.require(f.nodes >= 2, "nodes", "must be >= 2");
     r.require(f.length > 2.0 * f.radius, "length",
@@ -345,7 +344,6 @@ void read_packing(const TableReader& top, Scene& s) {
   r.require(p.radius > 0.0, "radius", "must be > 0 (m)");
   p.length = r.number("length", p.length);
   r.require(p.length > 2.0 * p.radius, "length", "must exceed the diameter 2 r (m)");
-  if (const QualityPreset* q = find_quality_preset(s.quality)) p.nodes = q->nodes;
   p.nodes = r.integer("nodes", p.nodes);
   r.require(p.nodes >= 2, "nodes", "must be >= 2");
   p.column_fraction = r.number("column_fraction", p.column_fraction);
