@@ -58,5 +58,33 @@ TEST(EngineDeterminism, DensePourIsBitwiseIdenticalOnOneAndTwoThreads) {
   EXPECT_TRUE(same_bytes(one.nodes.f, two.nodes.f)) << "forces differ";
 }
 
+TEST(EngineDeterminism, SwitchingTheThreadCountMidRunKeepsEveryBit) {
+  // The 2-thread path keeps per-node load tables that the 1-thread path does
+  // not update; switching between 1 and 2 threads at every step (mostly
+  // without a list rebuild between) must remake them, or stale loads (of a
+  // contact that opened during a 1-thread step) would enter the sums. Checked
+  // to fail when the 1-thread step leaves the tables marked valid.
+  Scene scene = test::pour_scene(250);
+  scene.contact.skin = 1e-3;
+  constexpr int steps = 2500;
+  const Outcome one = pour(scene, 1, steps);
+  Simulation sim(scene);
+  for (int k = 0; k < steps; ++k) {
+    // Once the bed is dense enough for the parallel pair loop (from step
+    // 1,500 on), odd steps on 2 threads, even steps on 1.
+    const int threads = k < 1500 || k % 2 == 0 ? 1 : 2;
+    omp_set_num_threads(threads);
+    sim.set_threads(threads);
+    sim.step();
+  }
+  omp_set_num_threads(1);
+  const auto* ce = dynamic_cast<const ContactEngine*>(sim.contacts());
+  ASSERT_GT(ce->rebuilds(), 8u) << "too few list rebuilds to mean anything";
+  EXPECT_EQ(one.contacts, ce->stats().fiber_fiber);
+  EXPECT_TRUE(same_bytes(one.nodes.x, sim.nodes().x)) << "positions differ";
+  EXPECT_TRUE(same_bytes(one.nodes.v, sim.nodes().v)) << "velocities differ";
+  EXPECT_TRUE(same_bytes(one.nodes.f, sim.nodes().f)) << "forces differ";
+}
+
 }  // namespace
 }  // namespace fiberdem

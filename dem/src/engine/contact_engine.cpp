@@ -102,20 +102,41 @@ void ContactEngine::update_candidates(const Simulation& sim) {
   nopt_.threads = threads_;
   list_.build(x, nelems_, radius_, nopt_);
   // Carry histories over by pair identity: both lists are sorted by (i, j).
-  std::vector<PairSlot> next;
+  // Each thread merges a contiguous block of the new list, starting from a
+  // binary search in the old one (the same slots for any thread count).
   const auto cand = list_.pairs();
-  next.reserve(cand.size());
-  std::size_t o = 0;
-  for (const auto& [i, j] : cand) {
-    PairSlot s;
-    s.i = i;
-    s.j = j;
-    while (o < pairs_.size() && (pairs_[o].i < i || (pairs_[o].i == i && pairs_[o].j < j))) ++o;
-    if (o < pairs_.size() && pairs_[o].i == i && pairs_[o].j == j) s = pairs_[o];
-    next.push_back(s);
+  const auto nc = static_cast<std::int64_t>(cand.size());
+  merge_next_.resize(cand.size());
+  const auto less = [](const PairSlot& s, const std::pair<std::uint32_t, std::uint32_t>& key) {
+    return s.i < key.first || (s.i == key.first && s.j < key.second);
+  };
+#pragma omp parallel num_threads(threads_) if (nc > 2048 && threads_ > 1)
+  {
+    const auto nt = static_cast<std::int64_t>(omp_get_num_threads());
+    const auto t = static_cast<std::int64_t>(omp_get_thread_num());
+    const std::int64_t c0 = nc * t / nt, c1 = nc * (t + 1) / nt;
+    auto o = c0 < nc ? static_cast<std::size_t>(
+                           std::lower_bound(pairs_.begin(), pairs_.end(),
+                                            std::pair{cand[static_cast<std::size_t>(c0)].first,
+                                                      cand[static_cast<std::size_t>(c0)].second},
+                                            less) -
+                           pairs_.begin())
+                     : pairs_.size();
+    for (std::int64_t c = c0; c < c1; ++c) {
+      const auto [i, j] = cand[static_cast<std::size_t>(c)];
+      while (o < pairs_.size() && (pairs_[o].i < i || (pairs_[o].i == i && pairs_[o].j < j))) ++o;
+      PairSlot& s = merge_next_[static_cast<std::size_t>(c)];
+      if (o < pairs_.size() && pairs_[o].i == i && pairs_[o].j == j) {
+        s = pairs_[o];
+      } else {
+        s = PairSlot{};
+        s.i = i;
+        s.j = j;
+      }
+    }
   }
-  pairs_.swap(next);
-  incidence_valid_ = false;  // made again by the first parallel gather that needs it
+  pairs_.swap(merge_next_);
+  incidence_valid_ = false;  // made again by the first parallel step that needs it
 }
 
 void ContactEngine::build_incidence(std::size_t nodes) {
@@ -126,17 +147,37 @@ void ContactEngine::build_incidence(std::size_t nodes) {
       ++incid_offset_[elems_[e].n1 + 1];
     }
   for (std::size_t n = 0; n < nodes; ++n) incid_offset_[n + 1] += incid_offset_[n];
-  incid_.resize(incid_offset_[nodes]);
-  std::vector<std::uint32_t> fill(incid_offset_.begin(), incid_offset_.end() - 1);
+  pair_entries_.resize(pairs_.size());
+  incid_fill_.assign(incid_offset_.begin(), incid_offset_.end() - 1);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const PairSlot& p = pairs_[k];
-    std::uint64_t side = 0;
-    for (std::uint32_t e : {p.i, p.j}) {
-      incid_[fill[elems_[e].n0]++] = (std::uint64_t{k} << 2) | (side << 1) | 0u;
-      incid_[fill[elems_[e].n1]++] = (std::uint64_t{k} << 2) | (side << 1) | 1u;
-      side = 1;
-    }
+    auto& en = pair_entries_[k];
+    en[0] = incid_fill_[elems_[p.i].n0]++;
+    en[1] = incid_fill_[elems_[p.i].n1]++;
+    en[2] = incid_fill_[elems_[p.j].n0]++;
+    en[3] = incid_fill_[elems_[p.j].n1]++;
   }
+  // Every entry belongs to exactly one pair: written once, in parallel.
+  node_loads_.resize(incid_offset_[nodes]);
+  const auto np = static_cast<std::int64_t>(pairs_.size());
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::int64_t k = 0; k < np; ++k) write_node_loads(static_cast<std::size_t>(k));
+}
+
+void ContactEngine::write_node_loads(std::size_t k) {
+  // The loads of contact::distribute (Eqs. 11-14), as the serial gather
+  // forms them: the same products, so the same bits.
+  const PairSlot& p = pairs_[k];
+  const auto& en = pair_entries_[k];
+  if (!p.active) {
+    for (std::uint32_t q : en) node_loads_[q] = NodeLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    return;
+  }
+  const Eigen::Vector3d fb = -p.force_a;
+  node_loads_[en[0]] = NodeLoad{(1.0 - p.s) * p.force_a, (1.0 - p.s) * p.moment_a};
+  node_loads_[en[1]] = NodeLoad{p.s * p.force_a, p.s * p.moment_a};
+  node_loads_[en[2]] = NodeLoad{(1.0 - p.t) * fb, (1.0 - p.t) * p.moment_b};
+  node_loads_[en[3]] = NodeLoad{p.t * fb, p.t * p.moment_b};
 }
 
 void ContactEngine::gather_pairs(Simulation& sim) {
@@ -144,7 +185,7 @@ void ContactEngine::gather_pairs(Simulation& sim) {
   // in the same order as a serial loop over the pairs (bitwise identical for
   // any thread count), with the loads of contact::distribute.
   auto& nd = sim.nodes();
-  if (threads_ <= 1 || pairs_.size() < 2048) {
+  if (!scatter_) {
     // One thread: the serial loop itself, streaming through the slots.
     for (const PairSlot& p : pairs_) {
       if (!p.active) continue;
@@ -162,31 +203,14 @@ void ContactEngine::gather_pairs(Simulation& sim) {
     }
     return;
   }
-  if (!incidence_valid_) {
-    build_incidence(nd.size());
-    incidence_valid_ = true;
-  }
   const auto nn = static_cast<std::int64_t>(incid_offset_.size()) - 1;
-#pragma omp parallel for schedule(static) num_threads(threads_) if (nn > 2048)
+#pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::int64_t n = 0; n < nn; ++n) {
     const auto nu = static_cast<std::size_t>(n);
     Eigen::Vector3d f = nd.f[nu], m = nd.m[nu];
     for (std::uint32_t q = incid_offset_[nu]; q < incid_offset_[nu + 1]; ++q) {
-      const std::uint64_t entry = incid_[q];
-      const PairSlot& p = pairs_[entry >> 2];
-      if (!p.active) continue;
-      const bool side_b = (entry & 2u) != 0;
-      const bool end1 = (entry & 1u) != 0;
-      const double u = side_b ? p.t : p.s;
-      const double w = end1 ? u : 1.0 - u;
-      if (side_b) {
-        const Eigen::Vector3d fb = -p.force_a;
-        f += w * fb;
-        m += w * p.moment_b;
-      } else {
-        f += w * p.force_a;
-        m += w * p.moment_a;
-      }
+      f += node_loads_[q].f;
+      m += node_loads_[q].m;
     }
     nd.f[nu] = f;
     nd.m[nu] = m;
@@ -214,6 +238,10 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
     keep = contact::owns_joint_contact(*g, sa, ea.radius, an, sb, eb.radius, bn, gopt_);
   }
   if (!keep) {
+    if (scatter_ && slot.active) {
+      slot.active = false;
+      write_node_loads(k);  // zero the entries of the contact that opened
+    }
     slot.active = false;
     // History lives as long as the contact. Kept aside for this step only, in
     // case the contact reappears on a neighbouring element (joint crossing).
@@ -242,6 +270,7 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   const Eigen::Vector3d fb = -res.force_on_a;
   slot.moment_a = (g->point - ca).cross(res.force_on_a);
   slot.moment_b = (g->point - cb).cross(fb);
+  if (scatter_) write_node_loads(k);
   return true;
 }
 
@@ -257,9 +286,22 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
   int by_type[contact::contact_type_count] = {};
   int n_static = 0;
   double max_ratio = 0.0;
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 2048) \
+  const bool parallel = n > 2048 && threads_ > 1;
+  scatter_ = parallel;
+  if (!scatter_) {
+    incidence_valid_ = false;  // node_loads_ is not kept up to date by a serial step
+  } else if (!incidence_valid_) {
+    build_incidence(sim.nodes().size());
+    incidence_valid_ = true;
+  }
+  fresh_thread_.resize(static_cast<std::size_t>(std::max(1, threads_)));
+  for (auto& v : fresh_thread_) v.clear();
+#pragma omp parallel num_threads(threads_) if (parallel) \
     reduction(| : any_fresh) reduction(+ : skipped, n_static, by_type[:contact::contact_type_count]) \
     reduction(max : max_ratio)
+  {
+  auto& fresh_list = fresh_thread_[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
   for (std::int64_t k = 0; k < n; ++k) {
     PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
     // Exact skip: apart by more than twice the travel since measured. Such a
@@ -278,12 +320,14 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
     const bool active = evaluate_pair(sim, static_cast<std::size_t>(k), dt);
     slot.fresh = active && !had_history;
     any_fresh |= static_cast<std::uint8_t>(slot.fresh);
+    if (slot.fresh) fresh_list.push_back(static_cast<std::uint32_t>(k));
     if (active) {
       ++by_type[static_cast<std::size_t>(slot.type)];
       if (slot.sticking) ++n_static;
       max_ratio = std::max(max_ratio, slot.delta / (0.5 * (elems_[slot.i].radius + elems_[slot.j].radius)));
     }
   }
+  }  // omp parallel
   for (std::size_t t = 0; t < stats_.by_type.size(); ++t) {
     stats_.by_type[t] = by_type[t];
     stats_.fiber_fiber += by_type[t];
@@ -313,7 +357,9 @@ void ContactEngine::carry_over_joints(const Simulation& sim, double dt) {
   // slid over the joint onto this element. The pair is evaluated again with
   // the carried tangential force (rotated into the new tangent plane by the
   // kernel, magnitude kept, capped at mu F_n).
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  for (const auto& list : fresh_thread_)
+  for (const std::uint32_t fk : list) {
+    const std::size_t k = fk;
     PairSlot& slot = pairs_[k];
     if (!slot.fresh) continue;
     std::int64_t from = -1;
@@ -356,6 +402,10 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
   // t-th contiguous block of elements, so concatenating the lists in thread
   // order gives the hits in element (slot) order for any thread count.
   const bool parallel = ne > 2048 && threads_ > 1;
+  if (wall_live_stale_ || wall_live_.size() != elems_.size() * nw) {
+    wall_live_.assign(elems_.size() * nw, std::uint8_t{(1u << kWallSlots) - 1u});
+    wall_live_stale_ = false;
+  }
   wall_hits_thread_.resize(static_cast<std::size_t>(std::max(1, threads_)));
   for (auto& v : wall_hits_thread_) v.clear();
 #pragma omp parallel num_threads(threads_) if (parallel)
@@ -453,8 +503,13 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
       // A slot without a contact this step holds no history, whatever the
       // flags say (they are not part of a checkpoint: after a resume they may
       // be stale, and the history must not outlive the contact).
-      for (std::size_t k = 0; k < kWallSlots; ++k)
-        if (!seen[k]) wall_hist_[base + k] = contact::ContactHistory{};
+      std::uint8_t& live = wall_live_[e * nw + w];
+      std::uint8_t now = 0;
+      for (std::size_t k = 0; k < kWallSlots; ++k) {
+        if (seen[k]) now = static_cast<std::uint8_t>(now | (1u << k));
+        else if (live & (1u << k)) wall_hist_[base + k] = contact::ContactHistory{};
+      }
+      if (live != now) live = now;
     }
   }
   }  // omp parallel
@@ -474,8 +529,11 @@ void ContactEngine::compute(Simulation& sim) {
     if (x_prev_.size() != nd.x.size()) {
       x_prev_ = nd.x;  // first call: every slot is new (margin < 0), none is skipped
     } else {
-      double d2 = 0.0;
-      for (std::size_t i = 0; i < nd.x.size(); ++i) {
+      double d2 = 0.0;  // a maximum: the same for any thread count
+      const auto nn = static_cast<std::int64_t>(nd.x.size());
+#pragma omp parallel for schedule(static) num_threads(threads_) if (nn > 4096 && threads_ > 1) reduction(max : d2)
+      for (std::int64_t ii = 0; ii < nn; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
         d2 = std::max(d2, (nd.x[i] - x_prev_[i]).squaredNorm());
         x_prev_[i] = nd.x[i];
       }

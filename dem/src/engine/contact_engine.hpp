@@ -5,6 +5,7 @@
 // wall observables. Per-contact loads are computed in parallel into per-pair
 // slots and gathered into the nodes in a fixed order: results are bitwise
 // identical for any thread count.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -52,7 +53,10 @@ class ContactEngine final : public ContactSystem {
     double delta = 0.0, fn = 0.0, ft = 0.0;
   };
   const std::vector<PairSlot>& pairs() const { return pairs_; }
-  std::vector<PairSlot>& pairs() { return pairs_; }
+  std::vector<PairSlot>& pairs() {
+    incidence_valid_ = false;  // the caller may change the slots: lay out the node loads again
+    return pairs_;
+  }
   const ContactStats& stats() const { return stats_; }
   void force_rebuild() { force_rebuild_ = true; }
   std::size_t rebuilds() const { return list_.builds(); }
@@ -73,7 +77,11 @@ class ContactEngine final : public ContactSystem {
   };
   const std::vector<WallState>& walls() const { return walls_; }
   std::vector<WallState>& walls() { return walls_; }
-  std::vector<contact::ContactHistory>& wall_histories() { return wall_hist_; }
+  const std::vector<contact::ContactHistory>& wall_histories() const { return wall_hist_; }
+  std::vector<contact::ContactHistory>& wall_histories() {
+    wall_live_stale_ = true;  // the caller may change them: look at every slot once more
+    return wall_hist_;
+  }
   bool motion_finished() const override;
   // Start-of-run placement: walls with start_gap move to rest that far above
   // the fibers; cycles without `upper` learn their start position.
@@ -134,20 +142,40 @@ class ContactEngine final : public ContactSystem {
   neighbor::Options nopt_;
   bool force_rebuild_ = false;
   std::vector<PairSlot> pairs_;
-  // Per-node incidence of the candidate pairs (CSR, for the parallel gather;
-  // made after each rebuild when first needed):
-  // entries (pair << 2 | side << 1 | end) in ascending pair order, so the
-  // per-node gather adds in the same order as a serial loop over pairs.
+  // Parallel gather (more than one thread): each pair writes its four node
+  // loads (force and moment at a.n0, a.n1, b.n0, b.n1) into `node_loads_`,
+  // laid out per node (CSR, `incid_offset_`) in ascending pair order, so the
+  // per-node sum adds the same terms in the same order as the serial loop
+  // over pairs (bitwise identical for any thread count) while reading one
+  // contiguous range per node. An inactive pair's entries are zero (adding
+  // +0.0 to a sum that starts at +0.0 changes no bit). Made after each
+  // rebuild by the first parallel step that needs it.
+  struct NodeLoad {
+    Eigen::Vector3d f, m;
+  };
   std::vector<std::uint32_t> incid_offset_;
-  std::vector<std::uint64_t> incid_;
+  std::vector<std::array<std::uint32_t, 4>> pair_entries_;  // per pair: its entries in node_loads_
+  std::vector<NodeLoad> node_loads_;
+  std::vector<std::uint32_t> incid_fill_;  // scratch of build_incidence
+  std::vector<PairSlot> merge_next_;       // scratch of update_candidates (its capacity is kept)
   void build_incidence(std::size_t nodes);
+  void write_node_loads(std::size_t k);  // pair k's entries from its slot
   void gather_pairs(Simulation& sim);
-  bool incidence_valid_ = false;  // incid_ matches pairs_ (cleared by every rebuild)
+  bool incidence_valid_ = false;  // the layout matches pairs_ (cleared by every rebuild)
+  bool scatter_ = false;          // this step writes node_loads_ (parallel gather)
+  // Pairs that became active this step without history, by thread, in pair
+  // order (static schedule: thread t holds the t-th block of pairs).
+  std::vector<std::vector<std::uint32_t>> fresh_thread_;
   std::vector<contact::PairParams> ff_params_;  // per material pair (ma * nmat + mb)
   int nmat_ = 1;
   std::vector<WallState> walls_;
   static constexpr std::size_t kWallSlots = 2;  // per (element, wall): one per element end
   std::vector<contact::ContactHistory> wall_hist_;   // elems x walls x kWallSlots
+  // Per (element, wall): bit k set if slot k may hold a history, so that a
+  // step clears only the slots of contacts that ended instead of writing all
+  // elems x walls x kWallSlots histories (1 MB for the paper's bed).
+  std::vector<std::uint8_t> wall_live_;
+  bool wall_live_stale_ = true;  // set every bit before the next step (conservative)
   std::vector<WallHit> wall_hits_;                   // this step's wall contacts, by slot
   std::vector<std::vector<WallHit>> wall_hits_thread_;
   ContactStats stats_;

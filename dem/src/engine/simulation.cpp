@@ -158,8 +158,10 @@ void Simulation::apply_external() {
   const bool gravity = scene_.gravity.squaredNorm() > 0.0;
   const double c = scene_.global_damping;
   if (gravity || c > 0.0) {
-    const std::size_t n = nd.size();
-    for (std::size_t i = 0; i < n; ++i) {
+    const auto n = static_cast<std::int64_t>(nd.size());
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096 && threads_ > 1)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
       if (gravity) nd.f[i] += nd.mass[i] * scene_.gravity;
       if (c > 0.0) {  // numerical damping for quasi-static solves (documented)
         nd.f[i] -= c * nd.mass[i] * nd.v[i];

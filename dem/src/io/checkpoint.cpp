@@ -119,7 +119,7 @@ void save_checkpoint(const Simulation& sim, const std::filesystem::path& file) {
       o.pod<double>(w.normal_force);
       o.pod<double>(w.motion.start_position());
     }
-    auto& hist = const_cast<ContactEngine*>(ce)->wall_histories();
+    const auto& hist = ce->wall_histories();
     o.pod<std::uint64_t>(hist.size());
     for (const auto& h : hist) {
       o.pod(h.tangential_force);
