@@ -106,7 +106,7 @@ void ContactEngine::update_candidates(const Simulation& sim) {
   // binary search in the old one (the same slots for any thread count).
   const auto cand = list_.pairs();
   const auto nc = static_cast<std::int64_t>(cand.size());
-  merge_next_.resize(cand.size());
+  std::vector<PairSlot> next(cand.size());  // transient: the lists are not kept twice
   const auto less = [](const PairSlot& s, const std::pair<std::uint32_t, std::uint32_t>& key) {
     return s.i < key.first || (s.i == key.first && s.j < key.second);
   };
@@ -125,7 +125,7 @@ void ContactEngine::update_candidates(const Simulation& sim) {
     for (std::int64_t c = c0; c < c1; ++c) {
       const auto [i, j] = cand[static_cast<std::size_t>(c)];
       while (o < pairs_.size() && (pairs_[o].i < i || (pairs_[o].i == i && pairs_[o].j < j))) ++o;
-      PairSlot& s = merge_next_[static_cast<std::size_t>(c)];
+      PairSlot& s = next[static_cast<std::size_t>(c)];
       if (o < pairs_.size() && pairs_[o].i == i && pairs_[o].j == j) {
         s = pairs_[o];
       } else {
@@ -135,7 +135,7 @@ void ContactEngine::update_candidates(const Simulation& sim) {
       }
     }
   }
-  pairs_.swap(merge_next_);
+  pairs_.swap(next);
   incidence_valid_ = false;  // made again by the first parallel step that needs it
 }
 
@@ -147,6 +147,12 @@ void ContactEngine::build_incidence(std::size_t nodes) {
       ++incid_offset_[elems_[e].n1 + 1];
     }
   for (std::size_t n = 0; n < nodes; ++n) incid_offset_[n + 1] += incid_offset_[n];
+  // A little headroom: the list grows and shrinks by a few pairs per
+  // rebuild, and a plain resize would double the capacity.
+  const auto reserve = [](auto& v, std::size_t n) {
+    if (n > v.capacity()) v.reserve(n + n / 16);
+  };
+  reserve(pair_entries_, pairs_.size());
   pair_entries_.resize(pairs_.size());
   incid_fill_.assign(incid_offset_.begin(), incid_offset_.end() - 1);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
@@ -157,54 +163,19 @@ void ContactEngine::build_incidence(std::size_t nodes) {
     en[2] = incid_fill_[elems_[p.j].n0]++;
     en[3] = incid_fill_[elems_[p.j].n1]++;
   }
-  // Every entry belongs to exactly one pair: written once, in parallel.
+  reserve(node_loads_, incid_offset_[nodes]);
   node_loads_.resize(incid_offset_[nodes]);
-  const auto np = static_cast<std::int64_t>(pairs_.size());
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (std::int64_t k = 0; k < np; ++k) write_node_loads(static_cast<std::size_t>(k));
-}
-
-void ContactEngine::write_node_loads(std::size_t k) {
-  // The loads of contact::distribute (Eqs. 11-14), as the serial gather
-  // forms them: the same products, so the same bits.
-  const PairSlot& p = pairs_[k];
-  const auto& en = pair_entries_[k];
-  if (!p.active) {
-    for (std::uint32_t q : en) node_loads_[q] = NodeLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-    return;
-  }
-  const Eigen::Vector3d fb = -p.force_a;
-  node_loads_[en[0]] = NodeLoad{(1.0 - p.s) * p.force_a, (1.0 - p.s) * p.moment_a};
-  node_loads_[en[1]] = NodeLoad{p.s * p.force_a, p.s * p.moment_a};
-  node_loads_[en[2]] = NodeLoad{(1.0 - p.t) * fb, (1.0 - p.t) * p.moment_b};
-  node_loads_[en[3]] = NodeLoad{p.t * fb, p.t * p.moment_b};
+  const auto ne = static_cast<std::int64_t>(node_loads_.size());
+#pragma omp parallel for schedule(static) num_threads(threads_) if (ne > 8192 && threads_ > 1)
+  for (std::int64_t q = 0; q < ne; ++q)
+    node_loads_[static_cast<std::size_t>(q)] = NodeLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 }
 
 void ContactEngine::gather_pairs(Simulation& sim) {
-  // Per node, its contributions in ascending pair order: the same additions
-  // in the same order as a serial loop over the pairs (bitwise identical for
-  // any thread count), with the loads of contact::distribute.
+  // Per node, its entries in ascending pair order (see node_loads_).
   auto& nd = sim.nodes();
-  if (!scatter_) {
-    // One thread: the serial loop itself, streaming through the slots.
-    for (const PairSlot& p : pairs_) {
-      if (!p.active) continue;
-      const Elem& ea = elems_[p.i];
-      const Elem& eb = elems_[p.j];
-      const Eigen::Vector3d fb = -p.force_a;
-      nd.f[ea.n0] += (1.0 - p.s) * p.force_a;
-      nd.m[ea.n0] += (1.0 - p.s) * p.moment_a;
-      nd.f[ea.n1] += p.s * p.force_a;
-      nd.m[ea.n1] += p.s * p.moment_a;
-      nd.f[eb.n0] += (1.0 - p.t) * fb;
-      nd.m[eb.n0] += (1.0 - p.t) * p.moment_b;
-      nd.f[eb.n1] += p.t * fb;
-      nd.m[eb.n1] += p.t * p.moment_b;
-    }
-    return;
-  }
   const auto nn = static_cast<std::int64_t>(incid_offset_.size()) - 1;
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (nn > 2048 && threads_ > 1)
   for (std::int64_t n = 0; n < nn; ++n) {
     const auto nu = static_cast<std::size_t>(n);
     Eigen::Vector3d f = nd.f[nu], m = nd.m[nu];
@@ -217,7 +188,8 @@ void ContactEngine::gather_pairs(Simulation& sim) {
   }
 }
 
-bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double dt) {
+bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double dt,
+                                  std::vector<Released>* released) {
   PairSlot& slot = pairs_[k];
   const Elem& ea = elems_[slot.i];
   const Elem& eb = elems_[slot.j];
@@ -238,14 +210,15 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
     keep = contact::owns_joint_contact(*g, sa, ea.radius, an, sb, eb.radius, bn, gopt_);
   }
   if (!keep) {
-    if (scatter_ && slot.active) {
-      slot.active = false;
-      write_node_loads(k);  // zero the entries of the contact that opened
+    if (slot.active) {  // the contact opened: its loads leave the table
+      for (std::uint32_t q : pair_entries_[k])
+        node_loads_[q] = NodeLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     }
     slot.active = false;
     // History lives as long as the contact. Kept aside for this step only, in
     // case the contact reappears on a neighbouring element (joint crossing).
-    slot.released = slot.history;
+    if (slot.history.tangential_force.squaredNorm() > 0.0)
+      released->push_back(Released{static_cast<std::uint32_t>(k), slot.history});
     slot.history = contact::ContactHistory{};
     return false;
   }
@@ -261,16 +234,21 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   slot.delta = g->delta;
   slot.fn = res.normal_force;
   slot.ft = res.tangential_force;
-  // As contact::distribute (Eqs. 11-14): lever moment about each axis point.
-  slot.force_a = res.force_on_a;
-  slot.s = g->s;
-  slot.t = g->t;
-  const Eigen::Vector3d ca = sa.p0 + g->s * (sa.p1 - sa.p0);
-  const Eigen::Vector3d cb = sb.p0 + g->t * (sb.p1 - sb.p0);
-  const Eigen::Vector3d fb = -res.force_on_a;
-  slot.moment_a = (g->point - ca).cross(res.force_on_a);
-  slot.moment_b = (g->point - cb).cross(fb);
-  if (scatter_) write_node_loads(k);
+  // As contact::distribute (Eqs. 11-14): the force split between each
+  // element's nodes by the axis parameter, with the lever moment of the
+  // force about the axis point.
+  const Eigen::Vector3d& fa = res.force_on_a;
+  const Eigen::Vector3d fb = -fa;
+  const double s = g->s, t = g->t;
+  const Eigen::Vector3d ca = sa.p0 + s * (sa.p1 - sa.p0);
+  const Eigen::Vector3d cb = sb.p0 + t * (sb.p1 - sb.p0);
+  const Eigen::Vector3d ma = (g->point - ca).cross(fa);
+  const Eigen::Vector3d mb = (g->point - cb).cross(fb);
+  const auto& en = pair_entries_[k];
+  node_loads_[en[0]] = NodeLoad{(1.0 - s) * fa, (1.0 - s) * ma};
+  node_loads_[en[1]] = NodeLoad{s * fa, s * ma};
+  node_loads_[en[2]] = NodeLoad{(1.0 - t) * fb, (1.0 - t) * mb};
+  node_loads_[en[3]] = NodeLoad{t * fb, t * mb};
   return true;
 }
 
@@ -287,46 +265,47 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
   int n_static = 0;
   double max_ratio = 0.0;
   const bool parallel = n > 2048 && threads_ > 1;
-  scatter_ = parallel;
-  if (!scatter_) {
-    incidence_valid_ = false;  // node_loads_ is not kept up to date by a serial step
-  } else if (!incidence_valid_) {
+  if (!incidence_valid_) {
     build_incidence(sim.nodes().size());
     incidence_valid_ = true;
   }
-  fresh_thread_.resize(static_cast<std::size_t>(std::max(1, threads_)));
+  const auto team = static_cast<std::size_t>(std::max(1, threads_));
+  fresh_thread_.resize(team);
+  released_thread_.resize(team);
   for (auto& v : fresh_thread_) v.clear();
+  for (auto& v : released_thread_) v.clear();
 #pragma omp parallel num_threads(threads_) if (parallel) \
     reduction(| : any_fresh) reduction(+ : skipped, n_static, by_type[:contact::contact_type_count]) \
     reduction(max : max_ratio)
   {
-  auto& fresh_list = fresh_thread_[static_cast<std::size_t>(omp_get_thread_num())];
+    const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    auto& fresh_list = fresh_thread_[me];
+    auto& released = released_thread_[me];
 #pragma omp for schedule(static)
-  for (std::int64_t k = 0; k < n; ++k) {
-    PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
-    // Exact skip: apart by more than twice the travel since measured. Such a
-    // slot is inactive and holds no history (it had no contact since).
-    // (1e-12 m covers the round-off of the distances themselves.)
-    if (skip && slot.margin > 2.0 * (travel - slot.stamp) + 1e-12) {
-      slot.released = contact::ContactHistory{};
-      slot.fresh = false;
-      ++skipped;
-      continue;
+    for (std::int64_t k = 0; k < n; ++k) {
+      PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
+      // Exact skip: apart by more than twice the travel since measured. Such
+      // a slot is inactive and holds no history (it had no contact since).
+      // (1e-12 m covers the round-off of the distances themselves.)
+      if (skip && slot.margin > 2.0 * (travel - slot.stamp) + 1e-12) {
+        ++skipped;
+        continue;
+      }
+      // A contact is new when it starts the step without history (decided
+      // from the history, which checkpoints hold, not from the active flag).
+      const bool had_history = slot.history.tangential_force.squaredNorm() > 0.0;
+      const bool active = evaluate_pair(sim, static_cast<std::size_t>(k), dt, &released);
+      slot.fresh = active && !had_history;
+      if (slot.fresh) {
+        any_fresh = 1;
+        fresh_list.push_back(static_cast<std::uint32_t>(k));
+      }
+      if (active) {
+        ++by_type[static_cast<std::size_t>(slot.type)];
+        if (slot.sticking) ++n_static;
+        max_ratio = std::max(max_ratio, slot.delta / (0.5 * (elems_[slot.i].radius + elems_[slot.j].radius)));
+      }
     }
-    // A contact is new when it starts the step without history (decided from
-    // the history, which checkpoints hold, not from the active flag).
-    const bool had_history = slot.history.tangential_force.squaredNorm() > 0.0;
-    slot.released = contact::ContactHistory{};
-    const bool active = evaluate_pair(sim, static_cast<std::size_t>(k), dt);
-    slot.fresh = active && !had_history;
-    any_fresh |= static_cast<std::uint8_t>(slot.fresh);
-    if (slot.fresh) fresh_list.push_back(static_cast<std::uint32_t>(k));
-    if (active) {
-      ++by_type[static_cast<std::size_t>(slot.type)];
-      if (slot.sticking) ++n_static;
-      max_ratio = std::max(max_ratio, slot.delta / (0.5 * (elems_[slot.i].radius + elems_[slot.j].radius)));
-    }
-  }
   }  // omp parallel
   for (std::size_t t = 0; t < stats_.by_type.size(); ++t) {
     stats_.by_type[t] = by_type[t];
@@ -336,8 +315,21 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
   stats_.max_overlap_ratio = max_ratio;
   skipped_ += skipped;
   evaluated_ += n - skipped;
-  if (any_fresh && copt_.history_across_joints && copt_.tangential == contact::TangentialModel::mindlin)
+  if (any_fresh && copt_.history_across_joints && copt_.tangential == contact::TangentialModel::mindlin) {
+    released_.clear();
+    for (const auto& v : released_thread_) released_.insert(released_.end(), v.begin(), v.end());
+    released_late_.clear();
     carry_over_joints(sim, dt);
+  }
+}
+
+contact::ContactHistory* ContactEngine::released_of(std::uint32_t pair) {
+  const auto it = std::lower_bound(released_.begin(), released_.end(), pair,
+                                   [](const Released& r, std::uint32_t k) { return r.pair < k; });
+  if (it != released_.end() && it->pair == pair) return &it->history;
+  for (auto& r : released_late_)
+    if (r.pair == pair) return &r.history;
+  return nullptr;
 }
 
 std::int64_t ContactEngine::find_pair(std::uint32_t i, std::uint32_t j) const {
@@ -370,21 +362,22 @@ void ContactEngine::carry_over_joints(const Simulation& sim, double dt) {
       const auto other = static_cast<std::uint32_t>(static_cast<int>(moved_el) + step);
       if (other == keep_el) return;
       const std::int64_t q = find_pair(keep_el, other);
-      if (q >= 0 && pairs_[static_cast<std::size_t>(q)].released.tangential_force.squaredNorm() > 0.0) from = q;
+      if (q < 0) return;
+      const contact::ContactHistory* h = released_of(static_cast<std::uint32_t>(q));
+      if (h && h->tangential_force.squaredNorm() > 0.0) from = q;
     };
     for (int step : {-1, 1}) consider(slot.i, slot.j, step);
     for (int step : {-1, 1}) consider(slot.j, slot.i, step);
     if (from < 0) continue;
-    PairSlot& src = pairs_[static_cast<std::size_t>(from)];
-    slot.history = src.released;
-    src.released = contact::ContactHistory{};
-    slot.released = contact::ContactHistory{};
+    contact::ContactHistory* src = released_of(static_cast<std::uint32_t>(from));
+    slot.history = *src;
+    *src = contact::ContactHistory{};
     slot.fresh = false;
     ++carried_;
     // Re-evaluate with the carried force; keep the counts right.
     --stats_.by_type[static_cast<std::size_t>(slot.type)];
     if (slot.sticking) --stats_.fiber_fiber_static;
-    if (evaluate_pair(sim, k, dt)) {
+    if (evaluate_pair(sim, k, dt, &released_late_)) {
       ++stats_.by_type[static_cast<std::size_t>(slot.type)];
       if (slot.sticking) ++stats_.fiber_fiber_static;
     } else {

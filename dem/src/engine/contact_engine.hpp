@@ -37,20 +37,15 @@ class ContactEngine final : public ContactSystem {
   struct PairSlot {
     std::uint32_t i = 0, j = 0;  // element ids, i < j (stable identity)
     contact::ContactHistory history;
-    contact::ContactHistory released;  // history of a contact that opened this step
-    bool active = false, sticking = false;
-    bool fresh = false;  // became active this step without history
     // Skip bound: the axes were `margin` farther apart than touching when
     // the travel counter stood at `stamp` (see travel_).
     double margin = -1.0, stamp = 0.0;
-    // Loads of an active contact, gathered per node (Eqs. 11-14, as
-    // contact::distribute): force on a (b gets minus it), axis parameters,
-    // lever moments of the force about each axis point.
-    Eigen::Vector3d force_a = Eigen::Vector3d::Zero();
-    Eigen::Vector3d moment_a = Eigen::Vector3d::Zero(), moment_b = Eigen::Vector3d::Zero();
-    double s = 0.0, t = 0.0;
-    contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
     double delta = 0.0, fn = 0.0, ft = 0.0;
+    contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
+    bool active = false, sticking = false;
+    bool fresh = false;  // became active this step without history (valid for listed fresh pairs)
+    // The loads of an active contact are not kept here: they go straight
+    // into the per-node table node_loads_ (see below).
   };
   const std::vector<PairSlot>& pairs() const { return pairs_; }
   std::vector<PairSlot>& pairs() {
@@ -96,6 +91,11 @@ class ContactEngine final : public ContactSystem {
   double solid_fraction(const Simulation& sim) const;
 
  private:
+  // The history of a contact that opened this step.
+  struct Released {
+    std::uint32_t pair;
+    contact::ContactHistory history;
+  };
   struct Elem {
     std::uint32_t n0, n1;
     int fiber, index, count;  // index within fiber, elements in fiber
@@ -112,7 +112,8 @@ class ContactEngine final : public ContactSystem {
   void update_candidates(const Simulation& sim);
   void fiber_pairs(const Simulation& sim);
   // Pair k: geometry, joint rule, laws, loads; false if not in contact.
-  bool evaluate_pair(const Simulation& sim, std::size_t k, double dt);
+  // Opened contacts append their history to *released.
+  bool evaluate_pair(const Simulation& sim, std::size_t k, double dt, std::vector<Released>* released);
   void carry_over_joints(const Simulation& sim, double dt);
   std::int64_t find_pair(std::uint32_t i, std::uint32_t j) const;
   void wall_contacts(const Simulation& sim);
@@ -142,14 +143,16 @@ class ContactEngine final : public ContactSystem {
   neighbor::Options nopt_;
   bool force_rebuild_ = false;
   std::vector<PairSlot> pairs_;
-  // Parallel gather (more than one thread): each pair writes its four node
-  // loads (force and moment at a.n0, a.n1, b.n0, b.n1) into `node_loads_`,
-  // laid out per node (CSR, `incid_offset_`) in ascending pair order, so the
-  // per-node sum adds the same terms in the same order as the serial loop
-  // over pairs (bitwise identical for any thread count) while reading one
-  // contiguous range per node. An inactive pair's entries are zero (adding
-  // +0.0 to a sum that starts at +0.0 changes no bit). Made after each
-  // rebuild by the first parallel step that needs it.
+  // Node loads of the fiber-fiber contacts. Each pair writes its four node
+  // loads (force and moment at a.n0, a.n1, b.n0, b.n1; Eqs. 11-14 as
+  // contact::distribute) into `node_loads_`, laid out per node (CSR,
+  // `incid_offset_`) in ascending pair order; the gather adds each node's
+  // contiguous range. The terms and their order per node do not depend on
+  // the thread count (bitwise identical results), and the gather streams
+  // memory instead of reading pair slots another thread wrote. An inactive
+  // pair's entries are zero (adding +0.0 to a sum that starts at +0.0
+  // changes no bit). Remade, all zero, after each list rebuild: every active
+  // pair is evaluated (never skipped) before the next gather.
   struct NodeLoad {
     Eigen::Vector3d f, m;
   };
@@ -157,15 +160,18 @@ class ContactEngine final : public ContactSystem {
   std::vector<std::array<std::uint32_t, 4>> pair_entries_;  // per pair: its entries in node_loads_
   std::vector<NodeLoad> node_loads_;
   std::vector<std::uint32_t> incid_fill_;  // scratch of build_incidence
-  std::vector<PairSlot> merge_next_;       // scratch of update_candidates (its capacity is kept)
   void build_incidence(std::size_t nodes);
-  void write_node_loads(std::size_t k);  // pair k's entries from its slot
   void gather_pairs(Simulation& sim);
   bool incidence_valid_ = false;  // the layout matches pairs_ (cleared by every rebuild)
-  bool scatter_ = false;          // this step writes node_loads_ (parallel gather)
-  // Pairs that became active this step without history, by thread, in pair
-  // order (static schedule: thread t holds the t-th block of pairs).
+  // This step's contacts that became active without history, and the
+  // histories of contacts that opened (kept for this step only, for a
+  // contact that reappears across a joint), by thread in pair order (static
+  // schedule: thread t holds the t-th block of pairs); then merged.
   std::vector<std::vector<std::uint32_t>> fresh_thread_;
+  std::vector<std::vector<Released>> released_thread_;
+  std::vector<Released> released_;       // merged, ascending pair
+  std::vector<Released> released_late_;  // opened again while carrying over
+  contact::ContactHistory* released_of(std::uint32_t pair);
   std::vector<contact::PairParams> ff_params_;  // per material pair (ma * nmat + mb)
   int nmat_ = 1;
   std::vector<WallState> walls_;
