@@ -214,6 +214,16 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
                         {"integration", share(pt.integration)},
                         {"outside_step", sum.wall_time > 0.0 ? 1.0 - tot / sum.wall_time : 0.0}};
   }
+  if (const auto* eng = dynamic_cast<const ContactEngine*>(sim.contacts())) {
+    // Candidate-pair work of this process: list rebuilds, and how many pair
+    // evaluations the exact travel bound skipped.
+    const double ev = static_cast<double>(eng->evaluated_pairs());
+    const double sk = static_cast<double>(eng->skipped_pairs());
+    j["contact_search"] = {{"list_builds", eng->rebuilds()},
+                           {"pair_evaluations", eng->evaluated_pairs()},
+                           {"pairs_skipped_fraction", ev + sk > 0.0 ? sk / (ev + sk) : 0.0},
+                           {"joint_carry_overs", eng->joint_carry_overs()}};
+  }
   j["dt_s"] = scene.dt;
   j["critical_dt_s"] = sim.critical_time_step();
   j["threads"] = sim.threads();
