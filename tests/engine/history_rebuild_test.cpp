@@ -125,8 +125,8 @@ TEST(ContactHistory, LiftedOffPairHasNoStoredForce) {
 
 TEST(PairSkipping, TravelBoundSkipsOnlyPairsThatCannotTouch) {
   // The engine skips candidate pairs whose axes were farther apart than
-  // touching by more than twice the largest node travel since. That must not
-  // change a single bit of the run, and it must actually skip.
+  // touching by more than the travel of their two elements since. That must
+  // not change a single bit of the run, and it must actually skip.
   const Scene scene = test::pour_scene(60);
   Simulation a(scene), b(scene);
   engine(b).set_pair_skipping(false);

@@ -197,7 +197,7 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   double axis_distance = 0.0;
   auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance);
   slot.margin = axis_distance - (ea.radius + eb.radius);
-  slot.stamp = travel_;
+  slot.stamp = elem_travel_[slot.i] + elem_travel_[slot.j];
   bool keep = g.has_value();
   if (keep) {
     // Joint rule (contact/joints.hpp): a contact on a shared hemisphere counts once.
@@ -257,7 +257,6 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
   const double dt = sim.dt();
   std::uint8_t any_fresh = 0;
   std::int64_t skipped = 0;
-  const double travel = travel_;
   const bool skip = skip_pairs_;
   // Counts and the deepest overlap, reduced over threads (integers and a
   // maximum: independent of the thread count).
@@ -284,10 +283,11 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
-      // Exact skip: apart by more than twice the travel since measured. Such
-      // a slot is inactive and holds no history (it had no contact since).
-      // (1e-12 m covers the round-off of the distances themselves.)
-      if (skip && slot.margin > 2.0 * (travel - slot.stamp) + 1e-12) {
+      // Exact skip: apart by more than the travel of both elements since
+      // measured (the axis distance shrinks by at most that). Such a slot is
+      // inactive and holds no history (it had no contact since). (1e-12 m
+      // covers the round-off of the distances themselves.)
+      if (skip && slot.margin > (elem_travel_[slot.i] + elem_travel_[slot.j]) - slot.stamp + 1e-12) {
         ++skipped;
         continue;
       }
@@ -521,16 +521,32 @@ void ContactEngine::compute(Simulation& sim) {
     // moved them: a step, a restored checkpoint, a test).
     if (x_prev_.size() != nd.x.size()) {
       x_prev_ = nd.x;  // first call: every slot is new (margin < 0), none is skipped
+      node_d2_.assign(nd.x.size(), 0.0);
+      elem_travel_.assign(elems_.size(), 0.0);
     } else {
-      double d2 = 0.0;  // a maximum: the same for any thread count
       const auto nn = static_cast<std::int64_t>(nd.x.size());
-#pragma omp parallel for schedule(static) num_threads(threads_) if (nn > 4096 && threads_ > 1) reduction(max : d2)
-      for (std::int64_t ii = 0; ii < nn; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        d2 = std::max(d2, (nd.x[i] - x_prev_[i]).squaredNorm());
-        x_prev_[i] = nd.x[i];
+      const bool par = nn > 4096 && threads_ > 1;
+#pragma omp parallel num_threads(threads_) if (par)
+      {
+#pragma omp for schedule(static)
+        for (std::int64_t ii = 0; ii < nn; ++ii) {
+          const auto i = static_cast<std::size_t>(ii);
+          node_d2_[i] = (nd.x[i] - x_prev_[i]).squaredNorm();
+          x_prev_[i] = nd.x[i];
+        }
+        // Every point of an element moves by at most the larger of its
+        // nodes' displacements (a convex combination of them). Round-off
+        // allowance: relative to the step and to the sum itself (several
+        // ulps of it), so the sum never falls below the true travel.
+        const auto ne = static_cast<std::int64_t>(elems_.size());
+#pragma omp for schedule(static)
+        for (std::int64_t ei = 0; ei < ne; ++ei) {
+          const auto e = static_cast<std::size_t>(ei);
+          const double d = std::sqrt(std::max(node_d2_[elems_[e].n0], node_d2_[elems_[e].n1]));
+          double& tr = elem_travel_[e];
+          tr += d * (1.0 + 1e-12) + 1e-15 * (1.0 + tr);
+        }
       }
-      travel_ += std::sqrt(d2) * (1.0 + 1e-12) + 1e-15;
     }
     update_candidates(sim);
     times.neighbor += seconds_since(t0);

@@ -38,7 +38,7 @@ class ContactEngine final : public ContactSystem {
     std::uint32_t i = 0, j = 0;  // element ids, i < j (stable identity)
     contact::ContactHistory history;
     // Skip bound: the axes were `margin` farther apart than touching when
-    // the travel counter stood at `stamp` (see travel_).
+    // the travel of the two elements summed to `stamp` (see elem_travel_).
     double margin = -1.0, stamp = 0.0;
     double delta = 0.0, fn = 0.0, ft = 0.0;
     contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
@@ -189,11 +189,14 @@ class ContactEngine final : public ContactSystem {
   double dt_ = 0.0;
   int threads_ = 1;
   std::int64_t carried_ = 0;
-  // Sum over steps of the largest node displacement of the step (plus a
-  // round-off allowance): the distance of two element axes changes by at
-  // most twice its increase, so a pair whose margin exceeds twice the
-  // travel since it was measured cannot touch and is skipped exactly.
-  double travel_ = 0.0;
+  // Per element, the sum over steps of the larger displacement of its two
+  // nodes (plus a round-off allowance): the distance of two element axes
+  // shrinks by at most the sum of both elements' increases, so a pair whose
+  // margin exceeds that since it was measured cannot touch and is skipped
+  // exactly. Per element, not global: one fast fiber end does not force
+  // every pair of a slow bed to be evaluated.
+  std::vector<double> elem_travel_;
+  std::vector<double> node_d2_;          // scratch: squared node displacement of the step
   std::vector<Eigen::Vector3d> x_prev_;  // positions at the last compute
   std::int64_t skipped_ = 0, evaluated_ = 0;
   bool skip_pairs_ = true;
