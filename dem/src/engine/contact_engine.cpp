@@ -152,27 +152,27 @@ void ContactEngine::build_incidence(std::size_t nodes) {
   const auto reserve = [](auto& v, std::size_t n) {
     if (n > v.capacity()) v.reserve(n + n / 16);
   };
-  reserve(pair_entries_, pairs_.size());
-  pair_entries_.resize(pairs_.size());
+  reserve(incid_, incid_offset_[nodes]);
+  incid_.resize(incid_offset_[nodes]);
   incid_fill_.assign(incid_offset_.begin(), incid_offset_.end() - 1);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const PairSlot& p = pairs_[k];
-    auto& en = pair_entries_[k];
-    en[0] = incid_fill_[elems_[p.i].n0]++;
-    en[1] = incid_fill_[elems_[p.i].n1]++;
-    en[2] = incid_fill_[elems_[p.j].n0]++;
-    en[3] = incid_fill_[elems_[p.j].n1]++;
+    const auto ra = static_cast<std::uint32_t>(2 * k), rb = ra + 1;
+    incid_[incid_fill_[elems_[p.i].n0]++] = ra << 1;
+    incid_[incid_fill_[elems_[p.i].n1]++] = (ra << 1) | 1u;
+    incid_[incid_fill_[elems_[p.j].n0]++] = rb << 1;
+    incid_[incid_fill_[elems_[p.j].n1]++] = (rb << 1) | 1u;
   }
-  reserve(node_loads_, incid_offset_[nodes]);
-  node_loads_.resize(incid_offset_[nodes]);
-  const auto ne = static_cast<std::int64_t>(node_loads_.size());
-#pragma omp parallel for schedule(static) num_threads(threads_) if (ne > 8192 && threads_ > 1)
-  for (std::int64_t q = 0; q < ne; ++q)
-    node_loads_[static_cast<std::size_t>(q)] = NodeLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  reserve(side_loads_, 2 * pairs_.size());
+  side_loads_.resize(2 * pairs_.size());
+  const auto nr = static_cast<std::int64_t>(side_loads_.size());
+#pragma omp parallel for schedule(static) num_threads(threads_) if (nr > 8192 && threads_ > 1)
+  for (std::int64_t q = 0; q < nr; ++q)
+    side_loads_[static_cast<std::size_t>(q)] = SideLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
 }
 
 void ContactEngine::gather_pairs(Simulation& sim) {
-  // Per node, its entries in ascending pair order (see node_loads_).
+  // Per node, its incidences in ascending pair order (see side_loads_).
   auto& nd = sim.nodes();
   const auto nn = static_cast<std::int64_t>(incid_offset_.size()) - 1;
 #pragma omp parallel for schedule(static) num_threads(threads_) if (nn > 2048 && threads_ > 1)
@@ -180,8 +180,11 @@ void ContactEngine::gather_pairs(Simulation& sim) {
     const auto nu = static_cast<std::size_t>(n);
     Eigen::Vector3d f = nd.f[nu], m = nd.m[nu];
     for (std::uint32_t q = incid_offset_[nu]; q < incid_offset_[nu + 1]; ++q) {
-      f += node_loads_[q].f;
-      m += node_loads_[q].m;
+      const std::uint32_t entry = incid_[q];
+      const SideLoad& r = side_loads_[entry >> 1];
+      const double w = (entry & 1u) != 0 ? r.u : 1.0 - r.u;
+      f += w * r.f;
+      m += w * r.m;
     }
     nd.f[nu] = f;
     nd.m[nu] = m;
@@ -211,8 +214,8 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   }
   if (!keep) {
     if (slot.active) {  // the contact opened: its loads leave the table
-      for (std::uint32_t q : pair_entries_[k])
-        node_loads_[q] = NodeLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+      side_loads_[2 * k] = SideLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+      side_loads_[2 * k + 1] = SideLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
     }
     slot.active = false;
     // History lives as long as the contact. Kept aside for this step only, in
@@ -244,11 +247,8 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   const Eigen::Vector3d cb = sb.p0 + t * (sb.p1 - sb.p0);
   const Eigen::Vector3d ma = (g->point - ca).cross(fa);
   const Eigen::Vector3d mb = (g->point - cb).cross(fb);
-  const auto& en = pair_entries_[k];
-  node_loads_[en[0]] = NodeLoad{(1.0 - s) * fa, (1.0 - s) * ma};
-  node_loads_[en[1]] = NodeLoad{s * fa, s * ma};
-  node_loads_[en[2]] = NodeLoad{(1.0 - t) * fb, (1.0 - t) * mb};
-  node_loads_[en[3]] = NodeLoad{t * fb, t * mb};
+  side_loads_[2 * k] = SideLoad{fa, ma, s};
+  side_loads_[2 * k + 1] = SideLoad{fb, mb, t};
   return true;
 }
 

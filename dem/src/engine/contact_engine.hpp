@@ -45,7 +45,7 @@ class ContactEngine final : public ContactSystem {
     bool active = false, sticking = false;
     bool fresh = false;  // became active this step without history (valid for listed fresh pairs)
     // The loads of an active contact are not kept here: they go straight
-    // into the per-node table node_loads_ (see below).
+    // into side_loads_ (see below).
   };
   const std::vector<PairSlot>& pairs() const { return pairs_; }
   std::vector<PairSlot>& pairs() {
@@ -143,22 +143,23 @@ class ContactEngine final : public ContactSystem {
   neighbor::Options nopt_;
   bool force_rebuild_ = false;
   std::vector<PairSlot> pairs_;
-  // Node loads of the fiber-fiber contacts. Each pair writes its four node
-  // loads (force and moment at a.n0, a.n1, b.n0, b.n1; Eqs. 11-14 as
-  // contact::distribute) into `node_loads_`, laid out per node (CSR,
-  // `incid_offset_`) in ascending pair order; the gather adds each node's
-  // contiguous range. The terms and their order per node do not depend on
-  // the thread count (bitwise identical results), and the gather streams
-  // memory instead of reading pair slots another thread wrote. An inactive
-  // pair's entries are zero (adding +0.0 to a sum that starts at +0.0
-  // changes no bit). Remade, all zero, after each list rebuild: every active
-  // pair is evaluated (never skipped) before the next gather.
-  struct NodeLoad {
+  // Node loads of the fiber-fiber contacts. Each pair writes one record per
+  // side (force, lever moment, axis parameter: Eqs. 11-14 as
+  // contact::distribute) into `side_loads_` (records 2k and 2k + 1 for pair
+  // k); the gather visits, per node, its incidences (CSR `incid_offset_` /
+  // `incid_`: record << 1 | end) in ascending pair order and adds the
+  // weighted loads. The terms and their order per node do not depend on the
+  // thread count (bitwise identical results). An inactive pair's records are
+  // zero (adding +0.0 to a sum that starts at +0.0 changes no bit). Remade,
+  // all zero, after each list rebuild: every active pair is evaluated (never
+  // skipped) before the next gather.
+  struct SideLoad {
     Eigen::Vector3d f, m;
+    double u;  // axis parameter: node0 gets (1 - u), node1 u
   };
   std::vector<std::uint32_t> incid_offset_;
-  std::vector<std::array<std::uint32_t, 4>> pair_entries_;  // per pair: its entries in node_loads_
-  std::vector<NodeLoad> node_loads_;
+  std::vector<std::uint32_t> incid_;
+  std::vector<SideLoad> side_loads_;
   std::vector<std::uint32_t> incid_fill_;  // scratch of build_incidence
   void build_incidence(std::size_t nodes);
   void gather_pairs(Simulation& sim);
