@@ -280,7 +280,10 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
     const auto me = static_cast<std::size_t>(omp_get_thread_num());
     auto& fresh_list = fresh_thread_[me];
     auto& released = released_thread_[me];
-#pragma omp for schedule(static)
+    // Blocks of 512 pairs dealt round-robin: the same pairs to the same
+    // thread every step (cache), and evenly mixed costs (skipped, touching)
+    // per thread.
+#pragma omp for schedule(static, 512)
     for (std::int64_t k = 0; k < n; ++k) {
       PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
       // Exact skip: apart by more than the travel of both elements since
@@ -316,8 +319,15 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
   skipped_ += skipped;
   evaluated_ += n - skipped;
   if (any_fresh && copt_.history_across_joints && copt_.tangential == contact::TangentialModel::mindlin) {
+    // In pair order (the lists are short: contacts that opened or started
+    // this step).
     released_.clear();
     for (const auto& v : released_thread_) released_.insert(released_.end(), v.begin(), v.end());
+    std::sort(released_.begin(), released_.end(),
+              [](const Released& a, const Released& b) { return a.pair < b.pair; });
+    fresh_.clear();
+    for (const auto& v : fresh_thread_) fresh_.insert(fresh_.end(), v.begin(), v.end());
+    std::sort(fresh_.begin(), fresh_.end());
     released_late_.clear();
     carry_over_joints(sim, dt);
   }
@@ -349,8 +359,7 @@ void ContactEngine::carry_over_joints(const Simulation& sim, double dt) {
   // slid over the joint onto this element. The pair is evaluated again with
   // the carried tangential force (rotated into the new tangent plane by the
   // kernel, magnitude kept, capped at mu F_n).
-  for (const auto& list : fresh_thread_)
-  for (const std::uint32_t fk : list) {
+  for (const std::uint32_t fk : fresh_) {
     const std::size_t k = fk;
     PairSlot& slot = pairs_[k];
     if (!slot.fresh) continue;

@@ -166,9 +166,10 @@ class ContactEngine final : public ContactSystem {
   bool incidence_valid_ = false;  // the layout matches pairs_ (cleared by every rebuild)
   // This step's contacts that became active without history, and the
   // histories of contacts that opened (kept for this step only, for a
-  // contact that reappears across a joint), by thread in pair order (static
-  // schedule: thread t holds the t-th block of pairs); then merged.
+  // contact that reappears across a joint), by thread (static
+  // schedule); then merged and sorted.
   std::vector<std::vector<std::uint32_t>> fresh_thread_;
+  std::vector<std::uint32_t> fresh_;
   std::vector<std::vector<Released>> released_thread_;
   std::vector<Released> released_;       // merged, ascending pair
   std::vector<Released> released_late_;  // opened again while carrying over
