@@ -233,7 +233,7 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
         v.push_back(name == "bonds"          ? run_bonds(threads)
                     : name == "bonds_search" ? run_bonds(threads, bonds_search_scene)
                     : name == "bonds_walls"  ? run_bonds(threads, bonds_walls_scene)
-                                             : run_bed(cache, threads, 300));
+                                             : run_bed(cache, threads, 1500));
       std::sort(v.begin(), v.end(),
                 [](const Measurement& a, const Measurement& b) { return a.ns_per_item < b.ns_per_item; });
       const Measurement& med = v[v.size() / 2];
@@ -263,7 +263,7 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
                           {"phase_share", phases_json(p)}};
       c[bed ? "ns_per_element_step" : "ns_per_node_step"] = med.ns_per_item;
       if (name == "bed") {
-        c["description"] = "550 fibers x 11 nodes, solid fraction 0.4, piston 5 mm/s, dt 6 us, 300 steps";
+        c["description"] = "550 fibers x 11 nodes, solid fraction 0.4, piston 5 mm/s, dt 6 us, 1500 steps";
         c["ff_contacts_per_element"] = med.contacts_per_element;
         c["bytes_per_element"] = static_cast<double>(med.bytes) / static_cast<double>(med.elements);
       } else if (name == "bonds") {
