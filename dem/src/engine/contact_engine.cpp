@@ -124,7 +124,7 @@ void ContactEngine::update_candidates(const Simulation& sim) {
                      : pairs_.size();
     for (std::int64_t c = c0; c < c1; ++c) {
       const auto [i, j] = cand[static_cast<std::size_t>(c)];
-      while (o < pairs_.size() && (pairs_[o].i < i || (pairs_[o].i == i && pairs_[o].j < j))) ++o;
+      while (o < pairs_.size() && less(pairs_[o], {i, j})) ++o;
       PairSlot& s = next[static_cast<std::size_t>(c)];
       if (o < pairs_.size() && pairs_[o].i == i && pairs_[o].j == j) {
         s = pairs_[o];
@@ -168,7 +168,7 @@ void ContactEngine::build_incidence(std::size_t nodes) {
   const auto nr = static_cast<std::int64_t>(side_loads_.size());
 #pragma omp parallel for schedule(static) num_threads(threads_) if (nr > 8192 && threads_ > 1)
   for (std::int64_t q = 0; q < nr; ++q)
-    side_loads_[static_cast<std::size_t>(q)] = SideLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+    side_loads_[static_cast<std::size_t>(q)] = SideLoad::zero();
 }
 
 void ContactEngine::gather_pairs(Simulation& sim) {
@@ -214,8 +214,8 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   }
   if (!keep) {
     if (slot.active) {  // the contact opened: its loads leave the table
-      side_loads_[2 * k] = SideLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
-      side_loads_[2 * k + 1] = SideLoad{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+      side_loads_[2 * k] = SideLoad::zero();
+      side_loads_[2 * k + 1] = SideLoad::zero();
     }
     slot.active = false;
     // History lives as long as the contact. Kept aside for this step only, in

@@ -156,6 +156,7 @@ class ContactEngine final : public ContactSystem {
   struct SideLoad {
     Eigen::Vector3d f, m;
     double u;  // axis parameter: node0 gets (1 - u), node1 u
+    static SideLoad zero() { return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0}; }
   };
   std::vector<std::uint32_t> incid_offset_;
   std::vector<std::uint32_t> incid_;
