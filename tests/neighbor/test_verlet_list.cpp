@@ -160,7 +160,9 @@ TEST(VerletList, StructureOfArraysOverloadGivesSamePairs) {
       std::equal(aos.pairs().begin(), aos.pairs().end(), soa.pairs().begin(), soa.pairs().end()));
   EXPECT_FALSE(soa.needs_rebuild(x, y, z));
   x[3] += 0.26e-3;
-  EXPECT_TRUE(soa.needs_rebuild(x, y, z));
+  EXPECT_FALSE(soa.needs_rebuild(x, y, z));  // one node, 0.52 skin
+  y[7] += 0.25e-3;
+  EXPECT_TRUE(soa.needs_rebuild(x, y, z));  // two nodes, 1.02 skin
 }
 
 TEST(VerletList, OutputIndependentOfThreadCount) {
@@ -199,7 +201,7 @@ TEST(VerletList, OutputIndependentOfThreadCount) {
   EXPECT_GE(one.box_tests(), one.distance_tests());
 }
 
-TEST(VerletList, NeedsRebuildWhenANodeMovesMoreThanHalfTheSkin) {
+TEST(VerletList, NeedsRebuildWhenTheTwoLargestMovesExceedTheSkin) {
   FiberScene s = testing::random_scene(10, kNodes, kLb, kR, 0.04, 0.3, 41);
   VerletList list;
   EXPECT_TRUE(list.needs_rebuild(s.nodes));  // never built
@@ -207,13 +209,53 @@ TEST(VerletList, NeedsRebuildWhenANodeMovesMoreThanHalfTheSkin) {
   build_pairs(list, s, skin);
   EXPECT_FALSE(list.needs_rebuild(s.nodes));
   const Vector3d dir = Vector3d(1, 2, -2) / 3.0;
-  s.nodes[17] += 0.49 * skin * dir;
+  // One node alone may move up to the whole skin (its partner did not move).
+  s.nodes[17] += 0.9 * skin * dir;
   EXPECT_FALSE(list.needs_rebuild(s.nodes));
-  s.nodes[17] += 0.02 * skin * dir;
+  s.nodes[40] -= 0.09 * skin * dir;  // 0.99 skin together
+  EXPECT_FALSE(list.needs_rebuild(s.nodes));
+  s.nodes[40] -= 0.02 * skin * dir;  // 1.01 skin
+  EXPECT_TRUE(list.needs_rebuild(s.nodes));
+  s.nodes[40] += 0.11 * skin * dir;  // back: 0.9 again
+  EXPECT_FALSE(list.needs_rebuild(s.nodes));
+  s.nodes[17] += 0.11 * skin * dir;  // one node alone beyond the skin
   EXPECT_TRUE(list.needs_rebuild(s.nodes));
   s.nodes.pop_back();
   EXPECT_TRUE(list.needs_rebuild(s.nodes));  // node count changed
   EXPECT_EQ(list.builds(), 1U);
+}
+
+// The criterion is tight: two elements just outside the cutoff, each pushed
+// rigidly towards the other by half the skin, touch exactly when the moves
+// sum past the skin, and that is when a rebuild is asked for. Split 0.7 /
+// 0.3 it is conservative (the two largest moves are both nodes of the faster
+// element): the rebuild comes when the gap has closed by skin / 1.4, before
+// any contact.
+TEST(VerletList, TwoElementsClosingTheSkinTogetherForceTheRebuild) {
+  const double skin = 0.6e-3;
+  const double gap = 2 * kR + skin + 1e-9;  // axis distance at the build: not a candidate
+  for (const double share : {0.5, 0.7}) {
+    FiberScene s;
+    s.nodes = {Vector3d(0, 0, 0), Vector3d(kLb, 0, 0), Vector3d(0, gap, 0), Vector3d(kLb, gap, 0)};
+    s.elements = {Element{0, 1}, Element{2, 3}};
+    s.radius = {kR, kR};
+    VerletList list;
+    EXPECT_TRUE(build_pairs(list, s, skin).empty());
+    const auto move = [&](double total) {  // close the gap by `total`, split by share
+      FiberScene m = s;
+      for (const std::size_t k : {std::size_t{0}, std::size_t{1}}) m.nodes[k].y() += share * total;
+      for (const std::size_t k : {std::size_t{2}, std::size_t{3}}) m.nodes[k].y() -= (1 - share) * total;
+      return m;
+    };
+    // The rebuild threshold of the closing distance: skin when both move
+    // alike, skin / (2 share) when the faster element holds d1 and d2.
+    const double threshold = share == 0.5 ? skin : skin / (2 * share);
+    EXPECT_FALSE(list.needs_rebuild(move(threshold - 1e-12).nodes)) << share;
+    EXPECT_TRUE(list.needs_rebuild(move(threshold + 2e-9).nodes)) << share;
+    const FiberScene touching = move(skin + 2e-9);  // now overlapping by 1e-9
+    EXPECT_LT((touching.nodes[2] - touching.nodes[0]).y(), 2 * kR);
+    EXPECT_TRUE(list.needs_rebuild(touching.nodes)) << share;
+  }
 }
 
 TEST(VerletList, EveryContactIsListedUnderRandomMotion) {

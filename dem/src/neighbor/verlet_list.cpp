@@ -247,17 +247,37 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   }
 }
 
+namespace {
+// The two largest squared displacements, d1 >= d2, of distinct nodes.
+struct TopTwo {
+  double d1 = 0.0, d2 = 0.0;
+  void add(double d) {
+    if (d > d2) {
+      if (d > d1) {
+        d2 = d1;
+        d1 = d;
+      } else {
+        d2 = d;
+      }
+    }
+  }
+  // d1 + d2 > skin, compared without square roots while it is clear-cut.
+  bool exceeds(double skin) const {
+    if (d1 > skin * skin) return true;  // d1 alone is beyond the skin
+    return std::sqrt(d1) + std::sqrt(d2) > skin;
+  }
+};
+}  // namespace
+
 bool VerletList::needs_rebuild(std::span<const Eigen::Vector3d> positions) const {
   if (builds_ == 0 || positions.size() != ref_positions_.size()) {
     return true;
   }
-  const double limit2 = 0.25 * skin_ * skin_;  // (skin/2)^2
+  TopTwo top;
   for (std::size_t k = 0; k < positions.size(); ++k) {
-    if ((positions[k] - ref_positions_[k]).squaredNorm() > limit2) {
-      return true;
-    }
+    top.add((positions[k] - ref_positions_[k]).squaredNorm());
   }
-  return false;
+  return top.exceeds(skin_);
 }
 
 bool VerletList::needs_rebuild(std::span<const double> x, std::span<const double> y,
@@ -266,14 +286,11 @@ bool VerletList::needs_rebuild(std::span<const double> x, std::span<const double
   if (builds_ == 0 || x.size() != ref_positions_.size()) {
     return true;
   }
-  const double limit2 = 0.25 * skin_ * skin_;
+  TopTwo top;
   for (std::size_t k = 0; k < x.size(); ++k) {
-    const Eigen::Vector3d d = Eigen::Vector3d(x[k], y[k], z[k]) - ref_positions_[k];
-    if (d.squaredNorm() > limit2) {
-      return true;
-    }
+    top.add((Eigen::Vector3d(x[k], y[k], z[k]) - ref_positions_[k]).squaredNorm());
   }
-  return false;
+  return top.exceeds(skin_);
 }
 
 }  // namespace fiberdem::neighbor
