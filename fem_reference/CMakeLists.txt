@@ -26,6 +26,6 @@ add_executable(fiberdem-fem src/main.cpp)
 target_link_libraries(fiberdem-fem PRIVATE fiberdem_fem CLI11::CLI11 fiberdem_warnings)
 
 # Parameter files next to the binary so `fiberdem fem ...` finds its defaults.
-foreach(prm cantilever.prm crossed_cylinders.prm)
+foreach(prm cantilever.prm cantilever_2d.prm crossed_cylinders.prm)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/${prm} ${CMAKE_BINARY_DIR}/bin/${prm} COPYONLY)
 endforeach()

@@ -1,17 +1,21 @@
 // Large-deflection cantilever, total Lagrangian, in the style of deal.II's
-// step-44 (without the mixed fields): one class, run() -> make_grid,
-// setup_system, assemble_system, solve, output_results.
+// step-44 (without the mixed fields): one class template on dim, run() ->
+// make_grid, setup_system, assemble_system, solve, output_results.
 //
-// Equations. Reference configuration Omega_0 (beam along z, clamp at z = 0),
-// displacement u, F = I + Grad u, C = F^T F, E = (C - I)/2, J = det F.
+// Equations. Reference configuration Omega_0, beam along the axial direction
+// e_a = e_{dim-1}, load along e_t = e_{dim-2} (3D: axial z, load y; 2D plane
+// stress: axial y, load x), clamp at x_a = 0; displacement u, F = I + Grad u,
+// C = F^T F, E = (C - I)/2, J = det F.
 // Weak form: find u with u = 0 on Gamma_clamp such that for all v
 //   int_Omega0 P(F) : Grad v dV = int_Gamma_tip t0 . v dA,
-// P = F S, t0 = (F_tip / A_tip) e_y a dead load (fixed in magnitude and
-// direction), so the total end force is exactly F_tip = alpha E I / L^2.
-// S from Saint Venant-Kirchhoff, S = lambda tr(E) I + 2 mu E, or from the
-// compressible neo-Hookean energy psi = mu/2 (tr C - 3) - mu ln J +
-// lambda/2 (ln J)^2, S = mu (I - C^-1) + lambda ln J C^-1.
-// Newton: K du = -R with the consistent tangent, backtracking on |R|.
+// P = F S, t0 = (F_tip / A_tip) e_t a dead load (fixed in magnitude and
+// direction), so the total end force is exactly F_tip = alpha E I / L^2
+// (2D: per unit depth, I = h^3/12, A_tip = h).
+// S from Saint Venant-Kirchhoff, S = lambda tr(E) I + 2 mu E (2D: lambda ->
+// lambda*, see material_laws.hpp), or from the compressible neo-Hookean energy
+// psi = mu/2 (tr C - 3) - mu ln J + lambda/2 (ln J)^2,
+// S = mu (I - C^-1) + lambda ln J C^-1 (3D only).
+// Newton: K du = -R with the consistent tangent, line search (solve_load_step).
 #include "fiberdem_fem/cantilever.hpp"
 
 #include <deal.II/base/parameter_handler.h>
@@ -55,7 +59,6 @@ namespace fiberdem::fem {
 using namespace dealii;
 
 namespace {
-constexpr unsigned dim = 3;
 constexpr types::boundary_id lateral_id = 0;
 constexpr types::boundary_id clamp_id = 1;
 constexpr types::boundary_id tip_id = 2;
@@ -64,6 +67,9 @@ constexpr types::manifold_id lateral_manifold_id = 1;
 void declare(ParameterHandler& prm) {
   const CantileverParameters d;
   prm.enter_subsection("Geometry");
+  prm.declare_entry("Section", d.section, Patterns::Selection("circle|plane stress rectangle"),
+                    "circle: 3D cylinder of radius r; plane stress rectangle: 2D, height "
+                    "h = 2 r, forces per unit depth, Saint Venant-Kirchhoff only");
   prm.declare_entry("Radius", format_double(d.radius), Patterns::Double(), "Fiber radius r [m]");
   prm.declare_entry("Length", format_double(d.length), Patterns::Double(),
                     "Beam length L from clamp to loaded face [m]");
@@ -81,7 +87,9 @@ void declare(ParameterHandler& prm) {
   prm.declare_entry("Axial cells", std::to_string(d.axial_cells), Patterns::Integer(),
                     "Cells along the axis at refinement 0 (doubled per --refine level)");
   prm.declare_entry("Cross-section refinements", std::to_string(d.cross_section_refinements),
-                    Patterns::Integer(), "Global refinements of the 5-cell disk");
+                    Patterns::Integer(),
+                    "3D: global refinements of the 5-cell disk; 2D: 2^N cells through the "
+                    "height (both at refinement 0)");
   prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
                     "Degree of the Lagrange elements (2 recommended)");
   prm.leave_subsection();
@@ -102,13 +110,15 @@ void declare(ParameterHandler& prm) {
   prm.leave_subsection();
   prm.enter_subsection("Output");
   prm.declare_entry("Write VTU", d.write_vtu ? "true" : "false", Patterns::Bool(),
-                    "Write cantilever_refine<N>_<step>.vtu and a .pvd for ParaView");
+                    "Write <stem>_<step>.vtu and <stem>.pvd for ParaView, stem "
+                    "cantilever_refine<N> (3D) or cantilever_2d_refine<N> (2D)");
   prm.leave_subsection();
 }
 
 CantileverParameters parse(ParameterHandler& prm) {
   CantileverParameters p;
   prm.enter_subsection("Geometry");
+  p.section = prm.get("Section");
   p.radius = prm.get_double("Radius");
   p.length = prm.get_double("Length");
   prm.leave_subsection();
@@ -142,6 +152,12 @@ std::string CantileverParameters::validate() const {
   auto bad = [](const std::string& key, double v, const std::string& rule) {
     return key + " = " + format_double(v) + ": " + rule;
   };
+  if (section != "circle" && !plane_stress())
+    return "Geometry/Section = " + section + ": must be circle or plane stress rectangle";
+  if (plane_stress() && material != "Saint Venant-Kirchhoff")
+    return "Geometry/Section = plane stress rectangle: needs Material/Model = Saint "
+           "Venant-Kirchhoff (plane-stress " +
+           material + " is not implemented)";
   if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
   if (!(length > 2 * radius)) return bad("Geometry/Length", length, "must be > 2 Radius");
   if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
@@ -168,19 +184,39 @@ std::string CantileverParameters::validate() const {
 ParameterList CantileverParameters::as_list() const {
   std::string loads;
   for (double a : output_loads) loads += (loads.empty() ? "" : " ") + format_double(a);
-  return {{"radius", format_double(radius) + " m"},
-          {"length", format_double(length) + " m"},
-          {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
-          {"poisson_ratio", format_double(poisson_ratio)},
-          {"material", material},
-          {"axial_cells_refine0", std::to_string(axial_cells)},
-          {"cross_section_refinements", std::to_string(cross_section_refinements)},
-          {"fe_degree", std::to_string(fe_degree)},
-          {"output_loads_alpha", loads},
-          {"max_load_increment_alpha", format_double(max_load_increment)},
-          {"residual_tolerance", format_double(residual_tolerance)},
-          {"gravity", "off"},
-          {"load", "dead vertical traction F/A on the end face, F = alpha E I / L^2"}};
+  ParameterList list{
+      {"section", plane_stress() ? "plane stress rectangle (2D)" : "circle (3D cylinder)"},
+      {"radius", format_double(radius) + " m"}};
+  if (plane_stress())
+    list.emplace_back("thickness_h",
+                      format_double(2 * radius) + " m (2 radius; forces per unit depth, N/m)");
+  const ParameterList rest{
+      {"length", format_double(length) + " m"},
+      {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
+      {"poisson_ratio", format_double(poisson_ratio)},
+      {"material", material},
+      {"axial_cells_refine0", std::to_string(axial_cells)},
+      {"cross_section_refinements", std::to_string(cross_section_refinements)},
+      {"fe_degree", std::to_string(fe_degree)},
+      {"output_loads_alpha", loads},
+      {"max_load_increment_alpha", format_double(max_load_increment)},
+      {"residual_tolerance", format_double(residual_tolerance)},
+      {"gravity", "off"},
+      {"load", plane_stress() ? "dead transverse traction F/h on the end face, F = alpha E I / "
+                                "L^2 per unit depth, I = h^3/12"
+                              : "dead vertical traction F/A on the end face, F = alpha E I / L^2"}};
+  list.insert(list.end(), rest.begin(), rest.end());
+  return list;
+}
+
+double CantileverParameters::second_moment_of_area() const {
+  if (plane_stress()) return std::pow(2 * radius, 3) / 12.0;
+  return std::numbers::pi * std::pow(radius, 4) / 4.0;
+}
+
+std::string cantilever_stem(const CantileverParameters& params, unsigned refinement) {
+  return (params.plane_stress() ? "cantilever_2d_refine" : "cantilever_refine") +
+         std::to_string(refinement);
 }
 
 CantileverParameters read_cantilever_parameters(const std::string& prm_file) {
@@ -202,6 +238,7 @@ std::string default_cantilever_prm() {
 
 namespace {
 
+template <int dim>
 class CantileverProblem {
  public:
   CantileverProblem(const CantileverParameters& params, unsigned refinement, std::string out_dir);
@@ -216,6 +253,9 @@ class CantileverProblem {
   void solve();  // newton_update = -K^{-1} R
   Tensor<1, dim> tip_average_displacement() const;
   void output_results(unsigned step, double alpha);
+
+  static constexpr unsigned axial = dim - 1;       // beam axis component
+  static constexpr unsigned transverse = dim - 2;  // load component
 
   struct Scratch {
     Scratch(const Mapping<dim>& mapping, const FiniteElement<dim>& fe, const Quadrature<dim>& q,
@@ -242,7 +282,7 @@ class CantileverProblem {
   CantileverParameters params_;
   unsigned refinement_;
   std::string out_dir_;
-  Material material_;
+  Material<dim> material_;
   double tip_force_ = 0.0;
   double tip_area_ = 0.0;
   double current_traction_ = 0.0;
@@ -261,47 +301,60 @@ class CantileverProblem {
   bool verbose_ = std::getenv("FIBERDEM_FEM_VERBOSE") != nullptr;
 };
 
-CantileverProblem::CantileverProblem(const CantileverParameters& params, unsigned refinement,
-                                     std::string out_dir)
+template <int dim>
+CantileverProblem<dim>::CantileverProblem(const CantileverParameters& params, unsigned refinement,
+                                          std::string out_dir)
     : params_(params),
       refinement_(refinement),
       out_dir_(std::move(out_dir)),
-      material_(make_material(params.material, params.youngs_modulus, params.poisson_ratio)),
+      material_(make_material<dim>(params.material, params.youngs_modulus, params.poisson_ratio)),
       fe_(FE_Q<dim>(params.fe_degree), dim),
       mapping_(params.fe_degree),
       dof_handler_(triangulation_) {
-  const double inertia = std::numbers::pi * std::pow(params_.radius, 4) / 4.0;
+  const double inertia = params_.second_moment_of_area();
   tip_force_ = params_.youngs_modulus * inertia / (params_.length * params_.length);  // per alpha
 }
 
-// A 5-cell disk (refined in 2D, then flattened) extruded along z; the lateral
-// surface gets a cylindrical manifold so the Q2 mapping follows the circle.
-void CantileverProblem::make_grid() {
-  Triangulation<2> disk;
-  GridGenerator::hyper_ball(disk, Point<2>(), params_.radius);
-  disk.refine_global(params_.cross_section_refinements);
-  Triangulation<2> flat_disk;
-  GridGenerator::flatten_triangulation(disk, flat_disk);
+// 3D: a 5-cell disk (refined in 2D, then flattened) extruded along z; the
+// lateral surface gets a cylindrical manifold so the Q2 mapping follows the
+// circle. 2D: the rectangle [-r, r] x [0, L], 2^(N_cs + refine) cells through
+// the height h = 2 r and axial_cells 2^refine along y.
+template <int dim>
+void CantileverProblem<dim>::make_grid() {
   const unsigned n_axial = params_.axial_cells << refinement_;
-  GridGenerator::extrude_triangulation(flat_disk, n_axial + 1, params_.length, triangulation_);
+  if constexpr (dim == 3) {
+    Triangulation<2> disk;
+    GridGenerator::hyper_ball(disk, Point<2>(), params_.radius);
+    disk.refine_global(params_.cross_section_refinements);
+    Triangulation<2> flat_disk;
+    GridGenerator::flatten_triangulation(disk, flat_disk);
+    GridGenerator::extrude_triangulation(flat_disk, n_axial + 1, params_.length, triangulation_);
+  } else {
+    const unsigned n_height = 1u << (params_.cross_section_refinements + refinement_);
+    GridGenerator::subdivided_hyper_rectangle(triangulation_, {n_height, n_axial},
+                                              Point<dim>(-params_.radius, 0.0),
+                                              Point<dim>(params_.radius, params_.length));
+  }
   const double tol = 1e-6 * params_.radius;
   for (const auto& cell : triangulation_.active_cell_iterators())
     for (const auto& face : cell->face_iterators()) {
       if (!face->at_boundary()) continue;
       const Point<dim> c = face->center();
-      if (std::abs(c[2]) < tol)
+      if (std::abs(c[axial]) < tol)
         face->set_boundary_id(clamp_id);
-      else if (std::abs(c[2] - params_.length) < tol)
+      else if (std::abs(c[axial] - params_.length) < tol)
         face->set_boundary_id(tip_id);
       else {
         face->set_boundary_id(lateral_id);
-        face->set_all_manifold_ids(lateral_manifold_id);
+        if constexpr (dim == 3) face->set_all_manifold_ids(lateral_manifold_id);
       }
     }
-  triangulation_.set_manifold(lateral_manifold_id, CylindricalManifold<dim>(2));
+  if constexpr (dim == 3)
+    triangulation_.set_manifold(lateral_manifold_id, CylindricalManifold<dim>(axial));
 }
 
-void CantileverProblem::setup_system() {
+template <int dim>
+void CantileverProblem<dim>::setup_system() {
   mapping_.initialize(MappingQ<dim>(params_.fe_degree), triangulation_);
   dof_handler_.distribute_dofs(fe_);
   constraints_.clear();
@@ -328,7 +381,8 @@ void CantileverProblem::setup_system() {
       }
 }
 
-double CantileverProblem::assemble_system(bool with_matrix) {
+template <int dim>
+double CantileverProblem<dim>::assemble_system(bool with_matrix) {
   if (with_matrix) tangent_ = 0;
   rhs_ = 0;
   const QGauss<dim> quad(params_.fe_degree + 1);
@@ -350,7 +404,7 @@ double CantileverProblem::assemble_system(bool with_matrix) {
     for (unsigned i = 0; i < n; ++i) comp[i] = fe_.system_to_component_index(i).first;
     for (unsigned q = 0; q < quad.size(); ++q) {
       const Tensor<2, dim> F = unit_symmetric_tensor<dim>() + s.grad_u[q];
-      const MaterialPoint mp = material_.evaluate(F);
+      const MaterialPoint<dim> mp = material_.evaluate(F);
       const double jxw = s.fe_values.JxW(q);
       for (unsigned i = 0; i < n; ++i) {
         // Grad phi_i = e_c (x) g: dE_i = sym(F^T Grad phi_i) = sym(F_c (x) g).
@@ -381,7 +435,7 @@ double CantileverProblem::assemble_system(bool with_matrix) {
         s.fe_face_values.reinit(cell, f);
         for (unsigned q = 0; q < quad_face.size(); ++q)
           for (unsigned i = 0; i < n; ++i)
-            if (comp[i] == 1)
+            if (comp[i] == transverse)
               c.rhs(i) += current_traction_ * s.fe_face_values.shape_value(i, q) *
                           s.fe_face_values.JxW(q);
       }
@@ -397,7 +451,8 @@ double CantileverProblem::assemble_system(bool with_matrix) {
   return rhs_.l2_norm();
 }
 
-void CantileverProblem::solve() {
+template <int dim>
+void CantileverProblem<dim>::solve() {
   SparseDirectUMFPACK direct;
   direct.initialize(tangent_);
   direct.vmult(newton_update_, rhs_);
@@ -410,7 +465,8 @@ void CantileverProblem::solve() {
 // perfectly good Newton step is dominated by the axial force of the rotation
 // (quadratic in s) and a |R| merit function would stall. Accept s when
 // |g(s)| <= 0.8 |g(0)| (Crisfield), else take the secant root in [0.1, 1].
-bool CantileverProblem::solve_load_step(double alpha, unsigned& iterations) {
+template <int dim>
+bool CantileverProblem<dim>::solve_load_step(double alpha, unsigned& iterations) {
   current_traction_ = alpha * tip_force_ / tip_area_;
   // |R| is judged against max(|F|, F(alpha = 1)): at very small loads the
   // round-off of the internal forces (axial stiffness 1e4 x bending) would
@@ -448,7 +504,8 @@ bool CantileverProblem::solve_load_step(double alpha, unsigned& iterations) {
   return false;
 }
 
-Tensor<1, dim> CantileverProblem::tip_average_displacement() const {
+template <int dim>
+Tensor<1, dim> CantileverProblem<dim>::tip_average_displacement() const {
   const QGauss<dim - 1> qf(params_.fe_degree + 1);
   FEFaceValues<dim> fv(mapping_, fe_, qf, update_values | update_JxW_values);
   std::vector<Tensor<1, dim>> u(qf.size());
@@ -467,7 +524,8 @@ Tensor<1, dim> CantileverProblem::tip_average_displacement() const {
   return sum / area;
 }
 
-void CantileverProblem::output_results(unsigned step, double alpha) {
+template <int dim>
+void CantileverProblem<dim>::output_results(unsigned step, double alpha) {
   if (out_dir_.empty() || !params_.write_vtu) return;
   DataOut<dim> data_out;
   data_out.attach_dof_handler(dof_handler_);
@@ -476,7 +534,7 @@ void CantileverProblem::output_results(unsigned step, double alpha) {
       dim, DataComponentInterpretation::component_is_part_of_vector);
   data_out.add_data_vector(solution_, names, DataOut<dim>::type_dof_data, interp);
   data_out.build_patches(mapping_, params_.fe_degree, DataOut<dim>::curved_inner_cells);
-  const std::string stem = "cantilever_refine" + std::to_string(refinement_);
+  const std::string stem = cantilever_stem(params_, refinement_);
   const std::string name = stem + "_" + Utilities::int_to_string(step, 3) + ".vtu";
   std::ofstream out(out_dir_ + "/" + name);
   data_out.write_vtu(out);
@@ -485,7 +543,8 @@ void CantileverProblem::output_results(unsigned step, double alpha) {
   DataOutBase::write_pvd_record(pvd, pvd_records_);
 }
 
-CantileverResult CantileverProblem::run() {
+template <int dim>
+CantileverResult CantileverProblem<dim>::run() {
   Timer timer;
   CantileverResult res;
   res.refinement = refinement_;
@@ -493,10 +552,13 @@ CantileverResult CantileverProblem::run() {
   setup_system();
   res.n_cells = triangulation_.n_active_cells();
   res.n_dofs = dof_handler_.n_dofs();
-  res.mesh = "extruded disk, " + std::to_string(triangulation_.n_active_cells() /
-                                                (params_.axial_cells << refinement_)) +
-             " cells per cross-section x " + std::to_string(params_.axial_cells << refinement_) +
-             " axial, Q" + std::to_string(params_.fe_degree) + " elements and mapping";
+  const unsigned n_axial = params_.axial_cells << refinement_;
+  const std::string per_section = std::to_string(triangulation_.n_active_cells() / n_axial);
+  res.mesh =
+      (dim == 3 ? "extruded disk, " + per_section + " cells per cross-section x "
+                : "plane-stress rectangle, " + per_section + " cells through the height x ") +
+      std::to_string(n_axial) + " axial, Q" + std::to_string(params_.fe_degree) +
+      " elements and mapping";
   double alpha = 0.0;
   unsigned step = 0;
   unsigned its_since_output = 0;
@@ -519,7 +581,7 @@ CantileverResult CantileverProblem::run() {
     }
     const Tensor<1, dim> u = tip_average_displacement();
     res.points.push_back(
-        {target, u[1] / params_.length, -u[2] / params_.length, its_since_output});
+        {target, u[transverse] / params_.length, -u[axial] / params_.length, its_since_output});
     res.newton_iterations += its_since_output;
     its_since_output = 0;
     output_results(step++, target);
@@ -539,15 +601,30 @@ CantileverResult run_cantilever(const CantileverParameters& params, unsigned ref
     r.message = msg;
     return r;
   }
-  CantileverProblem problem(params, refinement, out_dir);
+  if (params.plane_stress()) {
+    CantileverProblem<2> problem(params, refinement, out_dir);
+    return problem.run();
+  }
+  CantileverProblem<3> problem(params, refinement, out_dir);
   return problem.run();
 }
 
 CsvTable cantilever_table(const CantileverParameters& params, const CantileverResult& result) {
   CsvTable t;
-  t.comments.push_back("fiberdem-fem cantilever: 3D total-Lagrangian large-deflection cantilever");
-  t.comments.push_back("clamp: u = 0 on z = 0; tip: dead vertical traction; y0 and shortening "
-                       "are end-face averages");
+  if (params.plane_stress()) {
+    t.comments.push_back(
+        "fiberdem-fem cantilever: 2D plane-stress total-Lagrangian "
+        "large-deflection cantilever (per unit depth)");
+    t.comments.push_back(
+        "clamp: u = 0 on y = 0; tip: dead transverse (x) traction; y0 "
+        "(x-displacement) and shortening are end-face averages");
+  } else {
+    t.comments.push_back(
+        "fiberdem-fem cantilever: 3D total-Lagrangian large-deflection cantilever");
+    t.comments.push_back(
+        "clamp: u = 0 on z = 0; tip: dead vertical traction; y0 and shortening "
+        "are end-face averages");
+  }
   for (const auto& [k, v] : params.as_list()) t.comments.push_back(k + " = " + v);
   t.comments.push_back("refinement = " + std::to_string(result.refinement));
   t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
@@ -574,9 +651,9 @@ std::string cantilever_summary_json(const CantileverParameters& params,
     << ",\n  \"cells\": " << result.n_cells << ",\n  \"dofs\": " << result.n_dofs
     << ",\n  \"load_steps\": " << result.load_steps
     << ",\n  \"newton_iterations\": " << result.newton_iterations
-    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s)
-    << ",\n  \"material\": \"" << params.material << "\",\n  \"deal_ii\": \"" << dealii_version()
-    << "\",\n  \"points\": [";
+    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s) << ",\n  \"section\": \""
+    << params.section << "\",\n  \"material\": \"" << params.material << "\",\n  \"deal_ii\": \""
+    << dealii_version() << "\",\n  \"points\": [";
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const auto e = fiberdem::elastica_tip_load(p.alpha);

@@ -41,11 +41,13 @@ int run_cantilever_cmd(const Cli& cli) {
       cli.prm.empty() ? CantileverParameters{} : read_cantilever_parameters(cli.prm);
   std::filesystem::create_directories(cli.out);
   const auto r = run_cantilever(p, cli.refine, cli.out);
-  const std::string csv = cli.out + "/cantilever_refine" + std::to_string(cli.refine) + ".csv";
+  // cantilever_refine<N>.csv (3D) or cantilever_2d_refine<N>.csv (plane stress).
+  const std::string csv = cli.out + "/" + cantilever_stem(p, cli.refine) + ".csv";
   write_csv(csv, cantilever_table(p, r));
   write_text(cli.out + "/summary.json", cantilever_summary_json(p, r));
-  std::cout << "cantilever refine " << cli.refine << ": " << r.n_cells << " cells, " << r.n_dofs
-            << " DoFs, " << r.wall_time_s << " s: " << r.message << "\n";
+  std::cout << "cantilever " << (p.plane_stress() ? "2D plane stress " : "") << "refine "
+            << cli.refine << ": " << r.n_cells << " cells, " << r.n_dofs << " DoFs, "
+            << r.wall_time_s << " s: " << r.message << "\n";
   for (const auto& pt : r.points)
     std::cout << "  alpha " << pt.alpha << "  y0/L " << pt.y0_over_L << "  shortening/L "
               << pt.shortening_over_L << "\n";

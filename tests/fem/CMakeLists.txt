@@ -10,3 +10,7 @@ foreach(bad unknown_entry negative_modulus)
     COMMAND sh -c "$<TARGET_FILE:fiberdem-fem> cantilever --prm ${CMAKE_CURRENT_SOURCE_DIR}/bad_${bad}.prm --out ${CMAKE_CURRENT_BINARY_DIR}/bad; test $? -eq 2")
   set_tests_properties(fem_cli_refuses_${bad} PROPERTIES LABELS fem)
 endforeach()
+# 2D plane stress with neo-Hookean: exit code 2 and the message names the entry.
+add_test(NAME fem_cli_refuses_plane_stress_neo_hookean
+  COMMAND sh -c "$<TARGET_FILE:fiberdem-fem> cantilever --prm ${CMAKE_CURRENT_SOURCE_DIR}/bad_plane_stress_neo_hookean.prm --out ${CMAKE_CURRENT_BINARY_DIR}/bad 2> ${CMAKE_CURRENT_BINARY_DIR}/bad_plane_stress.err; test $? -eq 2 && grep -q 'Geometry/Section' ${CMAKE_CURRENT_BINARY_DIR}/bad_plane_stress.err")
+set_tests_properties(fem_cli_refuses_plane_stress_neo_hookean PROPERTIES LABELS fem)

@@ -49,6 +49,58 @@ TEST(FemCantilever, Alpha5MatchesElastica) {
   EXPECT_NEAR(r.points[0].shortening_over_L / e.shortening_over_L, 1.0, 0.05);
 }
 
+// 2D plane-stress cantilever (h = 2 r, L/h = 25, Saint Venant-Kirchhoff) on
+// the shipped refine-0 mesh: 2 x 10 Q2 cells, 210 DoFs, well under 1 s.
+CantileverParameters coarse_plane_stress_cantilever(std::vector<double> loads) {
+  CantileverParameters p;
+  p.section = "plane stress rectangle";
+  p.material = "Saint Venant-Kirchhoff";
+  p.axial_cells = 10;
+  p.cross_section_refinements = 1;  // 2 cells through the height
+  p.output_loads = std::move(loads);
+  p.write_vtu = false;
+  return p;
+}
+
+// Timoshenko's shear term for the rectangle, 3 E I / (k G A L^2) with
+// k = 5/6, A = h, I = h^3/12: E h^2 / (4 k G L^2) = +0.125 % at L/h = 25.
+double plane_stress_shear_correction(const CantileverParameters& p) {
+  const double h = 2 * p.radius;
+  const double g = p.youngs_modulus / (2 * (1 + p.poisson_ratio));
+  return p.youngs_modulus * h * h / (4 * (5.0 / 6.0) * g * p.length * p.length);
+}
+
+// Measured errors of the 2 x 10 mesh in y0/L: -0.41 % at alpha = 0.01 against
+// alpha/3 (1 + shear term), -0.32 % at alpha = 5 against the elastica
+// (shortening -0.47 % and -0.71 %); refine 2 is within 0.11 % / 0.16 %. 1 %
+// bounds the coarse mesh with 2.5x margin and fails for the plane-strain
+// lambda in place of lambda* (checked: -9.7 % at alpha = 0.01, -3.0 % at 5),
+// a wrong I or a load along the axis. Shortening: 2 % (the same bug: -18 %, -7 %).
+constexpr double kCoarsePlaneStressTolerance = 0.01;
+constexpr double kCoarsePlaneStressShorteningTolerance = 0.02;
+
+TEST(FemCantilever2D, SmallLoadMatchesLinearBeamTheory) {
+  const auto p = coarse_plane_stress_cantilever({0.01});
+  const auto r = run_cantilever(p, 0, "");
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.points.size(), 1u);
+  EXPECT_EQ(r.n_cells, 20u);
+  const double linear = 0.01 / 3.0 * (1 + plane_stress_shear_correction(p));
+  EXPECT_NEAR(r.points[0].y0_over_L / linear, 1.0, kCoarsePlaneStressTolerance);
+  EXPECT_NEAR(r.points[0].shortening_over_L / (0.01 * 0.01 / 15.0), 1.0,
+              kCoarsePlaneStressShorteningTolerance);
+}
+
+TEST(FemCantilever2D, Alpha5MatchesElastica) {
+  const auto r = run_cantilever(coarse_plane_stress_cantilever({5.0}), 0, "");
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.points.size(), 1u);
+  const auto e = elastica_tip_load(5.0);
+  EXPECT_NEAR(r.points[0].y0_over_L / e.y0_over_L, 1.0, kCoarsePlaneStressTolerance);
+  EXPECT_NEAR(r.points[0].shortening_over_L / e.shortening_over_L, 1.0,
+              kCoarsePlaneStressShorteningTolerance);
+}
+
 // Coarse crossed cylinders (90 deg, 4 graded levels, 8 s). delta here is the
 // approach of the axial planes at depth r, Hertz's is that of distant points
 // in half-spaces: delta = delta_H(F) + C F with C < 0 (fiberdem_fem's
@@ -122,6 +174,32 @@ TEST(FemParameters, ValidateNamesTheBrokenEntry) {
   CantileverParameters c;
   c.output_loads = {1.0, 0.5};
   EXPECT_NE(c.validate().find("Output loads"), std::string::npos);
+}
+
+// Plane-stress neo-Hookean is not implemented: refused, naming the entries
+// (the CLI's exit code 2 is the ctest fem_cli_refuses_plane_stress_neo_hookean).
+TEST(FemParameters, PlaneStressNeedsSaintVenantKirchhoff) {
+  CantileverParameters c;
+  EXPECT_EQ(c.section, "circle");
+  EXPECT_EQ(c.validate(), "");
+  c.section = "plane stress rectangle";
+  c.material = "neo-Hookean";
+  const std::string msg = c.validate();
+  EXPECT_NE(msg.find("Geometry/Section"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Material/Model"), std::string::npos) << msg;
+  EXPECT_FALSE(run_cantilever(c, 0, "").success);
+  c.material = "Saint Venant-Kirchhoff";
+  EXPECT_EQ(c.validate(), "");
+  c.section = "square";
+  EXPECT_NE(c.validate().find("Geometry/Section = square"), std::string::npos);
+}
+
+TEST(FemParameters, OutputStemNamesTheSection) {
+  CantileverParameters c;
+  EXPECT_EQ(cantilever_stem(c, 2), "cantilever_refine2");
+  c.section = "plane stress rectangle";
+  EXPECT_EQ(cantilever_stem(c, 2), "cantilever_2d_refine2");
+  EXPECT_NEAR(c.second_moment_of_area(), std::pow(2 * c.radius, 3) / 12, 1e-24);
 }
 
 }  // namespace
