@@ -1,6 +1,9 @@
 #!/usr/bin/python3
 """FEM vs elastica tip deflection y0/L(alpha) -> data/reference/fem/cantilever_y0.png.
 
+3D curves: cantilever_refine*.csv; the finest 2D plane-stress curve
+(cantilever_2d_refine*.csv), if present, is overlaid.
+
 Usage: plot_cantilever.py DATA_DIR. The elastica curve is computed here by an
 independent shooting method (RK4 + bisection), not read from the CSV.
 """
@@ -52,10 +55,15 @@ plt.plot(alphas, [elastica_y0(a) for a in alphas], "k-", label="elastica (shooti
 for path in sorted(glob.glob(os.path.join(data_dir, "cantilever_refine*.csv"))):
     d = read(path)
     ref = os.path.basename(path)[len("cantilever_refine"):-4]
-    plt.plot(d["alpha"], d["y0_over_L"], "o", mfc="none", label=f"FEM Q2, refine {ref}")
+    plt.plot(d["alpha"], d["y0_over_L"], "o", mfc="none", label=f"FEM Q2 3D, refine {ref}")
+paths_2d = sorted(glob.glob(os.path.join(data_dir, "cantilever_2d_refine*.csv")))
+if paths_2d:
+    d = read(paths_2d[-1])
+    ref = os.path.basename(paths_2d[-1])[len("cantilever_2d_refine"):-4]
+    plt.plot(d["alpha"], d["y0_over_L"], "x", label=f"FEM Q2 2D plane stress, refine {ref}")
 plt.xlabel(r"$\alpha = F L^2 / (E I)$")
 plt.ylabel(r"$y_0 / L$")
-plt.title("Cantilever, tip load: deal.II 3D FEM vs elastica")
+plt.title("Cantilever, tip load: deal.II FEM (3D, 2D) vs elastica")
 plt.legend()
 plt.grid(alpha=0.3)
 out = os.path.join(data_dir, "cantilever_y0.png")
