@@ -46,6 +46,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -465,6 +466,31 @@ void CantileverProblem<dim>::solve() {
 // perfectly good Newton step is dominated by the axial force of the rotation
 // (quadratic in s) and a |R| merit function would stall. Accept s when
 // |g(s)| <= 0.8 |g(0)| (Crisfield), else take the secant root in [0.1, 1].
+//
+// Convergence: |R| <= tol max(|alpha|, 1) F(alpha = 1), or, once the
+// iterations are used up, stagnation at the round-off floor. That floor is not
+// eps x the internal forces: S comes from E = (F^T F - I)/2 with F = I +
+// Grad u, so E (strains ~1e-3) carries an absolute round-off of ~eps |F|^2
+// (and more from the cancellation in Grad u at large |u|). Measured on 2D
+// refine 3 (10,626 DoFs): |R| stalls at 2.3-2.8e-9 N/m at alpha = 0.5, 4.5e-9
+// at 1, 6.6e-9 at 2, 7.2e-9 at 3 -- 4e4 x eps x sum|P : Grad phi| (no modest
+// factor on that scale would do), 6-18 x eps (lambda + 2 mu) |C| |F| |Grad phi|
+// dV (drifting with alpha), 0.01 x the same with the |u| cancellation term.
+// The Newton update is the better witness: at the floor a full step only
+// redraws noise, |du| = 1-26 eps |u| (refine 0, 1, 3, alpha 0.25-10), while
+// the last quadratic step before it measured >= 300 eps |u|, mostly 5e5-2e8.
+// So after the last iteration a load step whose last step was a full (s = 1)
+// one with |du| <= 100 eps |u| and |R| <= 10 x the tolerance is accepted too:
+// the |R| guard keeps a tiny du along the axis (stiffness 1e4 x bending, so a
+// sizeable |R| gives a small |du| there) from passing and bounds the loosening
+// to one decade, for states Newton cannot improve. Testing it only after the
+// loop, not at every iteration, costs the remaining iterations on a stalled
+// step (refine 3: +4 s) but leaves every step that the residual test accepts
+// untouched (accepting at the first floor iterate moved 2D refine 2 by 3e-15:
+// at alpha = 1, |R| = 2.13e-9 > 2.03e-9, the next iterate passes). 3D refine 0
+// and 2D refine 0-1 are bitwise unchanged; 2D refine 2 formerly failed the
+// alpha = 1 step (30 iterations at 2.2-2.5e-9) and cut back, now it accepts it,
+// and its rows moved by <= 1.3e-15 (5.8e-15 relative).
 template <int dim>
 bool CantileverProblem<dim>::solve_load_step(double alpha, unsigned& iterations) {
   current_traction_ = alpha * tip_force_ / tip_area_;
@@ -472,10 +498,14 @@ bool CantileverProblem<dim>::solve_load_step(double alpha, unsigned& iterations)
   // round-off of the internal forces (axial stiffness 1e4 x bending) would
   // otherwise sit above a purely relative tolerance.
   const double f_norm = std::max(std::abs(alpha), 1.0) * tip_force_;
+  const double r_tol = params_.residual_tolerance * f_norm;
+  constexpr double floor_du = 100 * std::numeric_limits<double>::epsilon();
+  constexpr double floor_r = 10.0;  // x r_tol
   const Vector<double> start = solution_;
+  bool at_floor = false;  // the last Newton step was a full one of round-off size
   double r = assemble_system(true);
   for (unsigned it = 0; it < params_.max_newton_iterations; ++it) {
-    if (r <= params_.residual_tolerance * f_norm) return true;
+    if (r <= r_tol) return true;
     if (verbose_) std::cerr << "  alpha " << alpha << " it " << it << " |R| " << r << "\n";
     solve();
     ++iterations;
@@ -497,9 +527,16 @@ bool CantileverProblem<dim>::solve_load_step(double alpha, unsigned& iterations)
       s = std::clamp(s * g0 / (g0 - g), 0.1 * s, s);
     }
     if (!std::isfinite(r)) break;
+    at_floor = s == 1.0 && newton_update_.l2_norm() <= floor_du * solution_.l2_norm();
     if (!have_matrix || s != 1.0) r = assemble_system(true);
   }
-  if (r <= params_.residual_tolerance * f_norm) return true;
+  if (r <= r_tol) return true;
+  if (at_floor && r <= floor_r * r_tol) {
+    if (verbose_)
+      std::cerr << "  alpha " << alpha << " |R| " << r
+                << " accepted at the round-off floor (|du| <= 100 eps |u|)\n";
+    return true;
+  }
   solution_ = start;
   return false;
 }

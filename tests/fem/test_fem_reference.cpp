@@ -101,6 +101,32 @@ TEST(FemCantilever2D, Alpha5MatchesElastica) {
               kCoarsePlaneStressShorteningTolerance);
 }
 
+// Newton's round-off floor on the 2 x 10 mesh: |R| stalls at 3.9-6.5e-10 N/m
+// at alpha = 1 and 7.0e-10-1.0e-9 at 2 (measured), above a tolerance of 1e-10
+// x max(alpha, 1) F(alpha = 1) = 2.0e-10 / 4.1e-10 N/m, which no iteration can
+// reach. Before the floor acceptance of solve_load_step (full step with
+// |du| <= 100 eps |u|, |R| <= 10 x tolerance) this run failed ("Newton failed
+// at alpha = 0.53 after 6 cutbacks"); now it converges, to the same curve as
+// with the default tolerance.
+TEST(FemCantilever2D, ConvergesAtTheRoundOffFloor) {
+  auto p = coarse_plane_stress_cantilever({1.0, 2.0});
+  p.residual_tolerance = 1e-10;
+  const auto r = run_cantilever(p, 0, "");
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.points.size(), 2u);
+  const auto loose = run_cantilever(coarse_plane_stress_cantilever({1.0, 2.0}), 0, "");
+  ASSERT_TRUE(loose.success) << loose.message;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto e = elastica_tip_load(r.points[i].alpha);
+    EXPECT_NEAR(r.points[i].y0_over_L / e.y0_over_L, 1.0, kCoarsePlaneStressTolerance);
+    EXPECT_NEAR(r.points[i].shortening_over_L / e.shortening_over_L, 1.0,
+                kCoarsePlaneStressShorteningTolerance);
+    // Both are converged to round-off: 1e-10 relative leaves room for the
+    // default tolerance's residual (1e-9 F), which moves y0 by ~1e-11.
+    EXPECT_NEAR(r.points[i].y0_over_L / loose.points[i].y0_over_L, 1.0, 1e-10);
+  }
+}
+
 // Coarse crossed cylinders (90 deg, 4 graded levels, 8 s). delta here is the
 // approach of the axial planes at depth r, Hertz's is that of distant points
 // in half-spaces: delta = delta_H(F) + C F with C < 0 (fiberdem_fem's
