@@ -1,5 +1,5 @@
 // fiberdem-fem: deal.II reference solutions for the DEM fiber model.
-//   fiberdem-fem cantilever|crossed-cylinders [--prm FILE] [--refine N] [--out DIR]
+//   fiberdem-fem cantilever|crossed-cylinders|parallel-cylinders [--prm FILE] [--refine N] [--out DIR]
 // Writes the reference curve (CSV, '#' preamble with every parameter) and
 // summary.json into DIR. Exit codes: 0 ok, 1 solver failure, 2 bad input.
 #include <CLI/CLI.hpp>
@@ -12,6 +12,7 @@
 
 #include "fiberdem_fem/cantilever.hpp"
 #include "fiberdem_fem/crossed_cylinders.hpp"
+#include "fiberdem_fem/parallel_cylinders.hpp"
 
 namespace {
 using namespace fiberdem::fem;
@@ -81,6 +82,31 @@ int run_crossed_cmd(const Cli& cli) {
               << " N  patch area " << pt.patch_area << " m^2\n";
   return r.success ? 0 : 1;
 }
+
+int run_parallel_cmd(const Cli& cli) {
+  if (cli.print_prm) {
+    std::cout << default_parallel_cylinders_prm();
+    return 0;
+  }
+  const ParallelCylindersParameters p = cli.prm.empty()
+                                            ? ParallelCylindersParameters{}
+                                            : read_parallel_cylinders_parameters(cli.prm);
+  std::filesystem::create_directories(cli.out);
+  const auto r = run_parallel_cylinders(p, cli.refine);
+  write_csv(cli.out + "/parallel_cylinders_refine" + std::to_string(cli.refine) + ".csv",
+            parallel_cylinders_table(p, r));
+  write_text(cli.out + "/summary.json", parallel_cylinders_summary_json(p, r));
+  std::cout << "parallel cylinders (plane strain) refine " << cli.refine << ": " << r.n_cells
+            << " cells, " << r.n_dofs << " DoFs, " << r.n_candidates << " candidates, "
+            << r.wall_time_s << " s: " << r.message << "\n";
+  for (const auto& pt : r.points)
+    std::cout << "  delta " << pt.overlap << " m  F' " << pt.force_per_length
+              << " N/m  half-width " << pt.half_width << " m  Hertz "
+              << hertz_2d_half_width(p.radius, p.youngs_modulus, p.poisson_ratio,
+                                     pt.force_per_length)
+              << " m\n";
+  return r.success ? 0 : 1;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,6 +118,9 @@ int main(int argc, char** argv) {
   auto* crossed = app.add_subcommand("crossed-cylinders", "Frictionless crossed-cylinder contact");
   add_common(crossed, cli);
   crossed->add_option("--angle", cli.angle, "Crossing angle [deg], overrides the .prm");
+  auto* parallel = app.add_subcommand(
+      "parallel-cylinders", "Frictionless parallel-cylinder contact, plane strain (Eq. 18)");
+  add_common(parallel, cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -99,7 +128,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    return cant->parsed() ? run_cantilever_cmd(cli) : run_crossed_cmd(cli);
+    if (cant->parsed()) return run_cantilever_cmd(cli);
+    return parallel->parsed() ? run_parallel_cmd(cli) : run_crossed_cmd(cli);
   } catch (const ParameterError& e) {
     std::cerr << "fiberdem-fem: " << e.what() << "\n";
     return 2;

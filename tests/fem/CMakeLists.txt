@@ -14,3 +14,7 @@ endforeach()
 add_test(NAME fem_cli_refuses_plane_stress_neo_hookean
   COMMAND sh -c "$<TARGET_FILE:fiberdem-fem> cantilever --prm ${CMAKE_CURRENT_SOURCE_DIR}/bad_plane_stress_neo_hookean.prm --out ${CMAKE_CURRENT_BINARY_DIR}/bad 2> ${CMAKE_CURRENT_BINARY_DIR}/bad_plane_stress.err; test $? -eq 2 && grep -q 'Geometry/Section' ${CMAKE_CURRENT_BINARY_DIR}/bad_plane_stress.err")
 set_tests_properties(fem_cli_refuses_plane_stress_neo_hookean PROPERTIES LABELS fem)
+# Parallel cylinders: a decreasing overlap list is refused, naming the entry.
+add_test(NAME fem_cli_refuses_parallel_bad_overlaps
+  COMMAND sh -c "$<TARGET_FILE:fiberdem-fem> parallel-cylinders --prm ${CMAKE_CURRENT_SOURCE_DIR}/bad_parallel_overlaps.prm --out ${CMAKE_CURRENT_BINARY_DIR}/bad 2> ${CMAKE_CURRENT_BINARY_DIR}/bad_parallel.err; test $? -eq 2 && grep -q 'Load/Overlaps' ${CMAKE_CURRENT_BINARY_DIR}/bad_parallel.err")
+set_tests_properties(fem_cli_refuses_parallel_bad_overlaps PROPERTIES LABELS fem)

@@ -1,6 +1,7 @@
 // FEM reference checks on coarse meshes against independent references:
 // Euler-Bernoulli linear beam theory, the elastica (shooting method of
-// fiberdem/elastica.hpp) and Hertz for crossed cylinders.
+// fiberdem/elastica.hpp), Hertz for crossed cylinders and 2D
+// Hertz for parallel cylinders (plane strain).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include "fiberdem/elastica.hpp"
 #include "fiberdem_fem/cantilever.hpp"
 #include "fiberdem_fem/crossed_cylinders.hpp"
+#include "fiberdem_fem/parallel_cylinders.hpp"
 
 namespace fiberdem::fem {
 namespace {
@@ -191,6 +193,61 @@ TEST(FemCrossedCylinders, EllipticalHertz) {
     EXPECT_NEAR(h.force / (2.0 / 3.0 * M_PI * h.semi_axis_a * h.semi_axis_b * h.p0), 1.0, 1e-12);
     EXPECT_GT(h.force, c.force) << "a smaller angle is stiffer";
   }
+}
+
+// Parallel cylinders, plane strain, the shipped refine-0 mesh (975 Q2 cells,
+// 8,522 DoFs, 88 candidates, 0.7 s). The pressure-moment half-width
+// 2 sqrt(sum f x^2 / sum f) agrees with 2D Hertz sqrt(4 F' R / (pi E*)),
+// R = r/2, E* = E / (2 (1 - nu^2)), within 0.11 % for delta/r <= 0.005 on this
+// mesh (0.01 % on refine 2). 1 % has 9x margin and fails for a factor 2 in E*
+// or R (41 %) or a half-model force not doubled (29 %). The node bracket:
+// the next node outwards is free beyond b_H, the last loaded node is at most
+// 2 % beyond it (measured: up to +0.63 %, a node just past the edge picks up
+// a small force from the discrete square-root edge; spacing ~ 4 % of b).
+constexpr double kCoarseHalfWidthTolerance = 0.01;
+constexpr double kCoarseEdgeSlack = 0.02;
+
+TEST(FemParallelCylinders, CoarseHalfWidthMatches2DHertz) {
+  ParallelCylindersParameters p;
+  p.overlaps = {0.001, 0.002, 0.005};
+  const auto r = run_parallel_cylinders(p, 0);
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.points.size(), 3u);
+  for (const auto& pt : r.points) {
+    const double bh = hertz_2d_half_width(p.radius, p.youngs_modulus, p.poisson_ratio,
+                                          pt.force_per_length);
+    EXPECT_NEAR(pt.half_width / bh, 1.0, kCoarseHalfWidthTolerance) << "delta = " << pt.overlap;
+    EXPECT_LE(pt.last_active_x, (1 + kCoarseEdgeSlack) * bh) << "delta = " << pt.overlap;
+    EXPECT_GE(pt.first_free_x, bh) << "delta = " << pt.overlap;
+    EXPECT_LT(pt.max_penetration, 1e-9 * pt.overlap);
+  }
+}
+
+// Shape of F'(delta): positive, increasing, and stiffening like Eq. 18's log
+// term (secant F'/delta grows with delta), with the kappa fitted to Eq. 18
+// inside [0.5, 1.2] (measured 0.66-0.85 for delta/r in [0.001, 0.05], all
+// meshes): the log term's constant is what a mesh or BC error would move.
+TEST(FemParallelCylinders, ForcePositiveMonotoneAndStiffening) {
+  ParallelCylindersParameters p;
+  const auto r = run_parallel_cylinders(p, 0);
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.points.size(), p.overlaps.size());
+  double prev_f = 0, prev_secant = 0;
+  for (const auto& pt : r.points) {
+    EXPECT_GT(pt.force_per_length, prev_f) << "delta = " << pt.overlap;
+    const double secant = pt.force_per_length / pt.overlap;
+    EXPECT_GT(secant, prev_secant) << "delta = " << pt.overlap;
+    const double kappa = pt.force_per_length /
+                         eq18_force_per_length(p.radius, p.youngs_modulus, p.poisson_ratio,
+                                               p.eq18_contact_length, 1.0, pt.overlap);
+    EXPECT_GT(kappa, 0.5) << "delta = " << pt.overlap;
+    EXPECT_LT(kappa, 1.2) << "delta = " << pt.overlap;
+    prev_f = pt.force_per_length;
+    prev_secant = secant;
+  }
+  p.overlaps = {0.002, 0.001};
+  EXPECT_NE(p.validate().find("Load/Overlaps"), std::string::npos);
+  EXPECT_FALSE(run_parallel_cylinders(p, 0).success);
 }
 
 TEST(FemParameters, ValidateNamesTheBrokenEntry) {

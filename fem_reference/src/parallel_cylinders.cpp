@@ -1,0 +1,600 @@
+// Frictionless contact of two identical parallel elastic cylinders, plane
+// strain, small-strain linear elasticity (deal.II tutorial style: one class,
+// make_grid, setup_system, assemble_system, contact solve).
+//
+// Reduction: identical bodies, no friction -> the interface is the mid-plane
+// y = 0 and stays flat, so one cylinder on a rigid frictionless flat is exact
+// (unlike crossed cylinders, whose interface is a saddle). The vertical plane
+// x = 0 through both axes is a symmetry plane (u_x = 0). Modeled: the quarter
+// disc below the axis, x >= 0, centre (0, r), contact point at the origin.
+//
+// Loading: the diametral plane y = r (through the axis) moves rigidly by
+// (0, -delta/2): delta is the approach of the two axes, measured at the axes
+// with the whole diameter held rigid (the same BC as the 3D crossed-cylinder
+// model). In 2D the approach of two points depends logarithmically on their
+// distance from the contact, so this choice enters F'(delta) through the
+// constant of the log term (see parallel_cylinders.md).
+//
+// Contact: Signorini at the Q2 surface y-DoFs of the candidate zone x <= zone r:
+// nodal forces f >= 0 (upwards on the disc), gaps g = y0 - delta/2 + G f >= 0,
+// f g = 0, G the compliance of the candidate y-DoFs (one UMFPACK factorization,
+// one back-substitution per candidate). Primal-dual active set, projected
+// Gauss-Seidel if it cycles. F' = 2 sum f (the half model).
+#include "fiberdem_fem/parallel_cylinders.hpp"
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/lapack_full_matrix.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "prm_helpers.hpp"
+
+namespace fiberdem::fem {
+
+using namespace dealii;
+
+double hertz_2d_half_width(double r, double e, double nu, double force_per_length) {
+  const double r_eff = 0.5 * r;                    // 1/R = 1/r + 1/r
+  const double e_star = e / (2 * (1 - nu * nu));   // 1/E* = (1-nu^2)/E + (1-nu^2)/E
+  return std::sqrt(4 * force_per_length * r_eff / (std::numbers::pi * e_star));
+}
+
+double eq18_force_per_length(double r, double e, double nu, double contact_length,
+                             double kappa, double delta) {
+  const double b = std::sqrt(2 * r * delta);
+  return kappa * std::numbers::pi * e / (1 - nu * nu) * delta /
+         (2 * (1.8864 + std::log(contact_length / (2 * b))));
+}
+
+namespace {
+constexpr unsigned dim = 2;
+constexpr types::boundary_id curved_id = 0;
+constexpr types::boundary_id axial_plane_id = 1;
+constexpr types::boundary_id sym_x_id = 2;
+constexpr types::manifold_id curved_manifold_id = 1;
+
+void declare(ParameterHandler& prm) {
+  const ParallelCylindersParameters d;
+  prm.enter_subsection("Geometry");
+  prm.declare_entry("Radius", format_double(d.radius), Patterns::Double(), "Cylinder radius r [m]");
+  prm.declare_entry("Eq. 18 contact length", format_double(d.eq18_contact_length),
+                    Patterns::Double(), "L_c of the Eq. 18 comparison columns [m]");
+  prm.declare_entry("Eq. 18 kappa", format_double(d.eq18_kappa), Patterns::Double(),
+                    "kappa of the eq18_force_per_length column");
+  prm.leave_subsection();
+  prm.enter_subsection("Material");
+  prm.declare_entry("Young's modulus", format_double(d.youngs_modulus), Patterns::Double(),
+                    "E [Pa]");
+  prm.declare_entry("Poisson's ratio", format_double(d.poisson_ratio), Patterns::Double(),
+                    "nu [-], in (-1, 0.5)");
+  prm.leave_subsection();
+  prm.enter_subsection("Mesh");
+  prm.declare_entry("Global refinements", std::to_string(d.global_refinements),
+                    Patterns::Integer(), "Uniform refinements of the 3-cell quarter disc");
+  prm.declare_entry("Contact refinements", std::to_string(d.contact_refinements),
+                    Patterns::Integer(), "Graded levels at --refine 0 (+1 per --refine)");
+  prm.declare_entry("Contact zone", format_double(d.contact_zone), Patterns::Double(),
+                    "Candidate surface x <= zone r and outer graded radius [r]");
+  prm.declare_entry("Inner radius", format_double(d.inner_radius), Patterns::Double(),
+                    "Radius of the innermost graded ring [r]");
+  prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
+                    "Degree of elements and mapping, 1-4");
+  prm.leave_subsection();
+  prm.enter_subsection("Load");
+  prm.declare_entry("Overlaps", "0.001, 0.002, 0.005, 0.01, 0.02, 0.05",
+                    Patterns::List(Patterns::Double()), "delta / r, increasing, <= 0.1");
+  prm.leave_subsection();
+  prm.enter_subsection("Contact");
+  prm.declare_entry("Maximum active-set iterations", std::to_string(d.max_active_set_iterations),
+                    Patterns::Integer(), "Primal-dual active-set iterations per overlap");
+  prm.leave_subsection();
+}
+
+ParallelCylindersParameters parse(ParameterHandler& prm) {
+  ParallelCylindersParameters p;
+  prm.enter_subsection("Geometry");
+  p.radius = prm.get_double("Radius");
+  p.eq18_contact_length = prm.get_double("Eq. 18 contact length");
+  p.eq18_kappa = prm.get_double("Eq. 18 kappa");
+  prm.leave_subsection();
+  prm.enter_subsection("Material");
+  p.youngs_modulus = prm.get_double("Young's modulus");
+  p.poisson_ratio = prm.get_double("Poisson's ratio");
+  prm.leave_subsection();
+  prm.enter_subsection("Mesh");
+  p.global_refinements = get_unsigned(prm, "Mesh", "Global refinements");
+  p.contact_refinements = get_unsigned(prm, "Mesh", "Contact refinements");
+  p.contact_zone = prm.get_double("Contact zone");
+  p.inner_radius = prm.get_double("Inner radius");
+  p.fe_degree = get_unsigned(prm, "Mesh", "Polynomial degree");
+  prm.leave_subsection();
+  prm.enter_subsection("Load");
+  p.overlaps = get_double_list(prm, "Overlaps");
+  prm.leave_subsection();
+  prm.enter_subsection("Contact");
+  p.max_active_set_iterations = get_unsigned(prm, "Contact", "Maximum active-set iterations");
+  prm.leave_subsection();
+  return p;
+}
+}  // namespace
+
+std::string ParallelCylindersParameters::validate() const {
+  auto bad = [](const std::string& key, double v, const std::string& rule) {
+    return key + " = " + format_double(v) + ": " + rule;
+  };
+  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
+  if (!(eq18_contact_length > 0))
+    return bad("Geometry/Eq. 18 contact length", eq18_contact_length, "must be > 0");
+  if (!(eq18_kappa > 0)) return bad("Geometry/Eq. 18 kappa", eq18_kappa, "must be > 0");
+  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+  if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
+    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+  if (global_refinements > 6)
+    return bad("Mesh/Global refinements", global_refinements, "must be <= 6");
+  if (contact_refinements < 1 || contact_refinements > 16)
+    return bad("Mesh/Contact refinements", contact_refinements, "must be in [1, 16]");
+  if (!(contact_zone > 0 && contact_zone <= 0.9))
+    return bad("Mesh/Contact zone", contact_zone, "must be in (0, 0.9]");
+  if (!(inner_radius > 0 && inner_radius < contact_zone))
+    return bad("Mesh/Inner radius", inner_radius, "must be in (0, Contact zone)");
+  if (fe_degree < 1 || fe_degree > 4)
+    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
+  if (overlaps.empty()) return "Load/Overlaps: must not be empty";
+  for (std::size_t i = 0; i < overlaps.size(); ++i) {
+    if (!(overlaps[i] > 0 && overlaps[i] <= 0.1))
+      return bad("Load/Overlaps", overlaps[i], "must be in (0, 0.1]");
+    if (i > 0 && !(overlaps[i] > overlaps[i - 1]))
+      return bad("Load/Overlaps", overlaps[i], "must be increasing");
+  }
+  // The Hertz half-width is about sqrt(2 r delta) / 2 (parallel_cylinders.md):
+  // the candidate zone must hold it with margin.
+  if (!(contact_zone >= 1.25 * std::sqrt(0.5 * overlaps.back())))
+    return bad("Mesh/Contact zone", contact_zone,
+               "must be >= 1.25 sqrt(max overlap / 2) (contact must fit in the zone)");
+  if (max_active_set_iterations < 1)
+    return bad("Contact/Maximum active-set iterations", max_active_set_iterations, "must be >= 1");
+  return "";
+}
+
+ParameterList ParallelCylindersParameters::as_list() const {
+  std::string ov;
+  for (double a : overlaps) {
+    if (!ov.empty()) ov.push_back(' ');
+    ov.append(format_double(a));
+  }
+  return {{"radius", format_double(radius) + " m"},
+          {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
+          {"poisson_ratio", format_double(poisson_ratio)},
+          {"eq18_contact_length", format_double(eq18_contact_length) + " m"},
+          {"eq18_kappa", format_double(eq18_kappa)},
+          {"global_refinements", std::to_string(global_refinements)},
+          {"contact_refinements_refine0", std::to_string(contact_refinements)},
+          {"contact_zone", format_double(contact_zone) + " r"},
+          {"inner_radius", format_double(inner_radius) + " r"},
+          {"fe_degree", std::to_string(fe_degree)},
+          {"overlaps", ov + " (delta / r)"},
+          {"max_active_set_iterations", std::to_string(max_active_set_iterations)},
+          {"friction", "none"},
+          {"kinematics", "plane strain, small strain, gap along y (Hertz-type)"},
+          {"loading", "diametral plane y = r (through the axis) moves rigidly by (0, -delta/2); "
+                      "rigid frictionless flat at the mid-plane y = 0"}};
+}
+
+ParallelCylindersParameters read_parallel_cylinders_parameters(const std::string& prm_file) {
+  ParameterHandler prm;
+  declare(prm);
+  parse_prm_file(prm, prm_file);
+  auto p = parse(prm);
+  if (const auto msg = p.validate(); !msg.empty()) throw ParameterError(prm_file + ": " + msg);
+  return p;
+}
+
+std::string default_parallel_cylinders_prm() {
+  ParameterHandler prm;
+  declare(prm);
+  std::ostringstream s;
+  prm.print_parameters(s, ParameterHandler::PRM);
+  return s.str();
+}
+
+namespace {
+
+class ParallelCylindersProblem {
+ public:
+  ParallelCylindersProblem(const ParallelCylindersParameters& p, unsigned refinement)
+      : params_(p),
+        refinement_(refinement),
+        fe_(FE_Q<dim>(p.fe_degree), dim),
+        mapping_(p.fe_degree),
+        dof_handler_(triangulation_) {}
+  ParallelCylindersResult run();
+
+ private:
+  void make_grid();
+  void setup_system();
+  void assemble_system();
+  void find_contact_candidates();
+  void compute_compliance();
+  bool solve(double delta, ParallelCylindersPoint& point) const;
+
+  struct Candidate {
+    types::global_dof_index dof;  // y-DoF of a surface node
+    Point<dim> position;
+  };
+
+  ParallelCylindersParameters params_;
+  unsigned refinement_;
+  Triangulation<dim> triangulation_;
+  FESystem<dim> fe_;
+  MappingQ<dim> mapping_;
+  DoFHandler<dim> dof_handler_;
+  AffineConstraints<double> constraints_;
+  SparsityPattern sparsity_;
+  SparseMatrix<double> stiffness_;
+  SparseDirectUMFPACK direct_;
+  std::vector<Candidate> candidates_;  // sorted by x
+  FullMatrix<double> compliance_;
+  double min_cell_size_ = 0.0;
+};
+
+// quarter_hyper_ball (first quadrant, centre 0) rotated by -pi/2 and shifted:
+// (a, b) -> (x, y) = (b, r - a), so the disc centre is (0, r) and the lowest
+// point the origin. Global refinements, then graded levels in nested discs
+// around the origin with radii geometric from zone r to inner_radius r.
+void ParallelCylindersProblem::make_grid() {
+  const double r = params_.radius;
+  Triangulation<dim> quarter;
+  GridGenerator::quarter_hyper_ball(quarter, Point<dim>(), r);
+  GridGenerator::flatten_triangulation(quarter, triangulation_);
+  GridTools::transform([&](const Point<dim>& p) { return Point<dim>(p[1], r - p[0]); },
+                       triangulation_);
+  triangulation_.set_all_manifold_ids(numbers::flat_manifold_id);
+  const double tol = 1e-8 * r;
+  const Point<dim> centre(0, r);
+  for (const auto& cell : triangulation_.active_cell_iterators())
+    for (const auto& face : cell->face_iterators()) {
+      if (!face->at_boundary()) continue;
+      const Point<dim> c = face->center();
+      if (std::abs(c[1] - r) < tol)
+        face->set_boundary_id(axial_plane_id);
+      else if (std::abs(c[0]) < tol)
+        face->set_boundary_id(sym_x_id);
+      else {
+        face->set_boundary_id(curved_id);
+        face->set_all_manifold_ids(curved_manifold_id);
+      }
+    }
+  triangulation_.set_manifold(curved_manifold_id, SphericalManifold<dim>(centre));
+  triangulation_.refine_global(params_.global_refinements);
+  const unsigned levels = params_.contact_refinements + refinement_;
+  const double r_out = params_.contact_zone * r, r_in = params_.inner_radius * r;
+  for (unsigned k = 0; k < levels; ++k) {
+    const double radius =
+        levels == 1 ? r_out
+                    : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
+    for (const auto& cell : triangulation_.active_cell_iterators())
+      if (cell->center().norm() - 0.5 * cell->diameter() < radius) cell->set_refine_flag();
+    triangulation_.execute_coarsening_and_refinement();
+  }
+  min_cell_size_ = GridTools::minimal_cell_diameter(triangulation_);
+}
+
+void ParallelCylindersProblem::setup_system() {
+  dof_handler_.distribute_dofs(fe_);
+  constraints_.clear();
+  DoFTools::make_hanging_node_constraints(dof_handler_, constraints_);
+  // Diametral plane: rigid (homogeneous here; the rigid motion -delta/2 is in the gap).
+  VectorTools::interpolate_boundary_values(mapping_, dof_handler_, axial_plane_id,
+                                           Functions::ZeroFunction<dim>(dim), constraints_);
+  VectorTools::interpolate_boundary_values(mapping_, dof_handler_, sym_x_id,
+                                           Functions::ZeroFunction<dim>(dim), constraints_,
+                                           fe_.component_mask(FEValuesExtractors::Scalar(0)));
+  constraints_.close();
+  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
+  sparsity_.copy_from(dsp);
+  stiffness_.reinit(sparsity_);
+}
+
+// Plane strain: K_ij = int (lambda div phi_i div phi_j + 2 mu eps_i : eps_j) dA
+// with the 3D Lame constants (eps_zz = 0).
+void ParallelCylindersProblem::assemble_system() {
+  const double e = params_.youngs_modulus, nu = params_.poisson_ratio;
+  const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
+  const QGauss<dim> quad(params_.fe_degree + 1);
+  FEValues<dim> fv(mapping_, fe_, quad, update_gradients | update_JxW_values);
+  const unsigned n = fe_.n_dofs_per_cell();
+  FullMatrix<double> cell_matrix(n, n);
+  std::vector<types::global_dof_index> dofs(n);
+  const FEValuesExtractors::Vector u(0);
+  std::vector<SymmetricTensor<2, dim>> eps(n);
+  std::vector<double> div(n);
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    fv.reinit(cell);
+    cell_matrix = 0;
+    for (unsigned q = 0; q < quad.size(); ++q) {
+      for (unsigned i = 0; i < n; ++i) {
+        eps[i] = fv[u].symmetric_gradient(i, q);
+        div[i] = trace(eps[i]);
+      }
+      for (unsigned i = 0; i < n; ++i)
+        for (unsigned j = 0; j <= i; ++j)
+          cell_matrix(i, j) += (lambda * div[i] * div[j] + 2 * mu * (eps[i] * eps[j])) * fv.JxW(q);
+    }
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = i + 1; j < n; ++j) cell_matrix(i, j) = cell_matrix(j, i);
+    cell->get_dof_indices(dofs);
+    constraints_.distribute_local_to_global(cell_matrix, dofs, stiffness_);
+  }
+  direct_.initialize(stiffness_);
+}
+
+// Unconstrained y-DoFs of the curved faces with x <= zone r (hanging nodes
+// are interpolated from their parents, which are candidates).
+void ParallelCylindersProblem::find_contact_candidates() {
+  const double zone = params_.contact_zone * params_.radius;
+  std::map<types::global_dof_index, Point<dim>> support;
+  DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support);
+  std::map<types::global_dof_index, Point<dim>> found;
+  std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != curved_id) continue;
+      cell->get_dof_indices(dofs);
+      for (unsigned i = 0; i < dofs.size(); ++i) {
+        if (fe_.system_to_component_index(i).first != 1 || !fe_.has_support_on_face(i, f))
+          continue;
+        if (constraints_.is_constrained(dofs[i])) continue;
+        const Point<dim>& x = support.at(dofs[i]);
+        if (x[0] <= zone) found.emplace(dofs[i], x);
+      }
+    }
+  for (const auto& [d, x] : found) candidates_.push_back({d, x});
+  std::sort(candidates_.begin(), candidates_.end(),
+            [](const Candidate& a, const Candidate& b) { return a.position[0] < b.position[0]; });
+  if (candidates_.empty() || candidates_.front().position.norm() > 1e-9 * params_.radius)
+    throw std::runtime_error("no candidate node at the contact point");
+}
+
+// G(:, j) = candidate y-DoFs of K^-1 e_j, one back-substitution per candidate.
+void ParallelCylindersProblem::compute_compliance() {
+  const unsigned nc = static_cast<unsigned>(candidates_.size());
+  compliance_.reinit(nc, nc);
+  Vector<double> rhs(dof_handler_.n_dofs());
+  for (unsigned j = 0; j < nc; ++j) {
+    rhs = 0;
+    rhs(candidates_[j].dof) = 1.0;
+    direct_.solve(rhs);
+    for (unsigned i = 0; i < nc; ++i) compliance_(i, j) = rhs(candidates_[i].dof);
+  }
+  // G is symmetric up to round-off of the factorization.
+  for (unsigned i = 0; i < nc; ++i)
+    for (unsigned j = 0; j < i; ++j)
+      compliance_(i, j) = compliance_(j, i) = 0.5 * (compliance_(i, j) + compliance_(j, i));
+}
+
+// Primal-dual active set for f >= 0, g = q + G f >= 0, f g = 0, q_i = y_i - delta/2.
+bool ParallelCylindersProblem::solve(double delta, ParallelCylindersPoint& point) const {
+  const unsigned nc = static_cast<unsigned>(candidates_.size());
+  const FullMatrix<double>& m = compliance_;
+  Vector<double> q(nc), f(nc), g(nc);
+  for (unsigned i = 0; i < nc; ++i) q(i) = candidates_[i].position[1] - 0.5 * delta;
+  std::vector<bool> active(nc), previous(nc);
+  for (unsigned i = 0; i < nc; ++i) active[i] = q(i) < 0;
+  const double c = 1.0 / (m.frobenius_norm() / nc);
+  unsigned it = 0;
+  bool converged = false;
+  for (; it < params_.max_active_set_iterations && !converged; ++it) {
+    std::vector<unsigned> ids;
+    for (unsigned i = 0; i < nc; ++i)
+      if (active[i]) ids.push_back(i);
+    const unsigned na = static_cast<unsigned>(ids.size());
+    f = 0;
+    if (na > 0) {
+      LAPACKFullMatrix<double> a(na, na);
+      Vector<double> b(na);
+      for (unsigned i = 0; i < na; ++i) {
+        b(i) = -q(ids[i]);
+        for (unsigned j = 0; j < na; ++j) a(i, j) = m(ids[i], ids[j]);
+      }
+      a.compute_lu_factorization();
+      a.solve(b);
+      for (unsigned i = 0; i < na; ++i) f(ids[i]) = b(i);
+    }
+    g = q;
+    m.vmult_add(g, f);
+    previous = active;
+    for (unsigned i = 0; i < nc; ++i) active[i] = f(i) - c * g(i) > 0;
+    converged = active == previous;
+  }
+  if (!converged) {
+    for (unsigned sweep = 0; sweep < 100000 && !converged; ++sweep) {
+      double change = 0, scale = 0;
+      for (unsigned i = 0; i < nc; ++i) {
+        double gi = q(i);
+        for (unsigned j = 0; j < nc; ++j) gi += m(i, j) * f(j);
+        const double fi = std::max(0.0, f(i) - gi / m(i, i));
+        change = std::max(change, std::abs(fi - f(i)));
+        scale = std::max(scale, fi);
+        f(i) = fi;
+      }
+      converged = change <= 1e-12 * scale;
+      ++it;
+    }
+    g = q;
+    m.vmult_add(g, f);
+  }
+  double force = 0, moment2 = 0, pen = 0;
+  unsigned last = 0;
+  for (unsigned i = 0; i < nc; ++i) {
+    const double x = candidates_[i].position[0];
+    force += f(i);
+    moment2 += f(i) * x * x;
+    pen = std::max(pen, -g(i));
+    if (f(i) > 0) last = i;
+  }
+  point.overlap = delta;
+  point.force_per_length = 2 * force;
+  point.half_width = force > 0 ? 2 * std::sqrt(moment2 / force) : 0.0;
+  point.last_active_x = candidates_[last].position[0];
+  point.first_free_x = last + 1 < nc ? candidates_[last + 1].position[0] : -1.0;
+  point.max_penetration = pen;
+  point.iterations = it;
+  return converged && last + 1 < nc;
+}
+
+ParallelCylindersResult ParallelCylindersProblem::run() {
+  Timer timer;
+  ParallelCylindersResult res;
+  res.refinement = refinement_;
+  make_grid();
+  setup_system();
+  assemble_system();
+  find_contact_candidates();
+  res.setup_time_s = timer.wall_time();
+  compute_compliance();
+  res.compliance_time_s = timer.wall_time() - res.setup_time_s;
+  res.n_cells = triangulation_.n_active_cells();
+  res.n_dofs = dof_handler_.n_dofs();
+  res.n_candidates = static_cast<unsigned>(candidates_.size());
+  res.min_cell_size = min_cell_size_;
+  res.mesh = "quarter disc below the axis (plane strain), " +
+             std::to_string(params_.global_refinements) + " global + " +
+             std::to_string(params_.contact_refinements + refinement_) +
+             " graded contact levels, " + std::to_string(candidates_.size()) +
+             " candidate contact nodes, Q" + std::to_string(params_.fe_degree);
+  for (const double ov : params_.overlaps) {
+    ParallelCylindersPoint pt{};
+    const bool ok = solve(ov * params_.radius, pt);
+    res.points.push_back(pt);
+    if (!ok) {
+      res.message = "active set did not settle or contact reached the zone edge at delta/r = " +
+                    format_double(ov);
+      res.wall_time_s = timer.wall_time();
+      return res;
+    }
+  }
+  res.success = true;
+  res.message = "active set converged at all overlaps";
+  res.wall_time_s = timer.wall_time();
+  res.contact_time_s = res.wall_time_s - res.setup_time_s - res.compliance_time_s;
+  return res;
+}
+
+}  // namespace
+
+ParallelCylindersResult run_parallel_cylinders(const ParallelCylindersParameters& params,
+                                               unsigned refinement) {
+  if (const auto msg = params.validate(); !msg.empty()) {
+    ParallelCylindersResult r;
+    r.message = msg;
+    return r;
+  }
+  ParallelCylindersProblem problem(params, refinement);
+  return problem.run();
+}
+
+CsvTable parallel_cylinders_table(const ParallelCylindersParameters& params,
+                                  const ParallelCylindersResult& result) {
+  CsvTable t;
+  t.comments.push_back("fiberdem-fem parallel-cylinders: two identical parallel elastic "
+                       "cylinders, frictionless, plane strain; one quarter disc on a rigid "
+                       "flat at the mid-plane (exact by symmetry)");
+  for (const auto& [k, v] : params.as_list()) t.comments.push_back(k + " = " + v);
+  t.comments.push_back("refinement = " + std::to_string(result.refinement));
+  t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
+                       " cells, " + std::to_string(result.n_dofs) + " DoFs, smallest cell " +
+                       format_double(result.min_cell_size) + " m");
+  t.comments.push_back("date = " + utc_timestamp());
+  t.comments.push_back("deal.II = " + dealii_version());
+  t.comments.push_back("wall_time = " + format_double(result.wall_time_s) + " s");
+  t.comments.push_back(
+      "overlap_m = delta, approach of the two axes (diametral planes held rigid); "
+      "force_per_length_N_per_m = F'; contact_half_width_m = 2 sqrt(sum f x^2 / sum f) over "
+      "the nodal forces (exact for Hertz's elliptical pressure); last_active_x_m / "
+      "first_free_x_m = outermost node with f > 0 and the next node (bracket of the edge); "
+      "hertz_half_width_m = sqrt(4 F' R / (pi E*)) with R = r/2, E* = E / (2 (1 - nu^2)); "
+      "eq18_force_per_length_N_per_m = kappa pi E/(1-nu^2) delta / (2 (1.8864 + ln(L_c / (2 b)))), "
+      "b = sqrt(2 r delta), kappa = eq18_kappa; eq18_kappa_fit = F' / that at kappa = 1; "
+      "eq18_kappa_local = the kappa of the slope dF'/d(delta) between this and the previous "
+      "point (0 for the first)");
+  t.header = {"overlap_m",          "force_per_length_N_per_m",
+              "contact_half_width_m", "last_active_x_m",
+              "first_free_x_m",     "hertz_half_width_m",
+              "eq18_force_per_length_N_per_m", "eq18_kappa_fit",
+              "eq18_kappa_local",   "max_penetration_m"};
+  const double r = params.radius, e = params.youngs_modulus, nu = params.poisson_ratio,
+               lc = params.eq18_contact_length;
+  for (std::size_t i = 0; i < result.points.size(); ++i) {
+    const auto& p = result.points[i];
+    const double unit = eq18_force_per_length(r, e, nu, lc, 1.0, p.overlap);
+    double local = 0.0;
+    if (i > 0) {
+      const auto& q = result.points[i - 1];
+      local = (p.force_per_length - q.force_per_length) /
+              (unit - eq18_force_per_length(r, e, nu, lc, 1.0, q.overlap));
+    }
+    t.rows.push_back({p.overlap, p.force_per_length, p.half_width, p.last_active_x,
+                      p.first_free_x, hertz_2d_half_width(r, e, nu, p.force_per_length),
+                      eq18_force_per_length(r, e, nu, lc, params.eq18_kappa, p.overlap),
+                      p.force_per_length / unit, local, p.max_penetration});
+  }
+  return t;
+}
+
+std::string parallel_cylinders_summary_json(const ParallelCylindersParameters& params,
+                                            const ParallelCylindersResult& result) {
+  const double r = params.radius, e = params.youngs_modulus, nu = params.poisson_ratio,
+               lc = params.eq18_contact_length;
+  std::ostringstream s;
+  s << "{\n  \"program\": \"parallel-cylinders\",\n  \"success\": "
+    << (result.success ? "true" : "false") << ",\n  \"message\": \"" << result.message
+    << "\",\n  \"refinement\": " << result.refinement << ",\n  \"cells\": " << result.n_cells
+    << ",\n  \"dofs\": " << result.n_dofs
+    << ",\n  \"min_cell_size_m\": " << format_double(result.min_cell_size)
+    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s)
+    << ",\n  \"setup_time_s\": " << format_double(result.setup_time_s)
+    << ",\n  \"compliance_time_s\": " << format_double(result.compliance_time_s)
+    << ",\n  \"contact_time_s\": " << format_double(result.contact_time_s)
+    << ",\n  \"contact_candidates\": " << result.n_candidates
+    << ",\n  \"deal_ii\": \"" << dealii_version() << "\",\n  \"points\": [";
+  for (std::size_t i = 0; i < result.points.size(); ++i) {
+    const auto& p = result.points[i];
+    const double bh = hertz_2d_half_width(r, e, nu, p.force_per_length);
+    s << (i ? "," : "") << "\n    {\"overlap_m\": " << format_double(p.overlap)
+      << ", \"force_per_length_N_per_m\": " << format_double(p.force_per_length)
+      << ", \"contact_half_width_m\": " << format_double(p.half_width)
+      << ", \"half_width_over_hertz\": " << format_double(p.half_width / bh)
+      << ", \"eq18_kappa_fit\": "
+      << format_double(p.force_per_length / eq18_force_per_length(r, e, nu, lc, 1.0, p.overlap))
+      << ", \"max_penetration_m\": " << format_double(p.max_penetration)
+      << ", \"active_set_iterations\": " << p.iterations << "}";
+  }
+  s << "\n  ]\n}\n";
+  return s.str();
+}
+
+}  // namespace fiberdem::fem
