@@ -221,21 +221,10 @@ std::string cantilever_stem(const CantileverParameters& params, unsigned refinem
 }
 
 CantileverParameters read_cantilever_parameters(const std::string& prm_file) {
-  ParameterHandler prm;
-  declare(prm);
-  parse_prm_file(prm, prm_file);
-  auto p = parse(prm);
-  if (const auto msg = p.validate(); !msg.empty()) throw ParameterError(prm_file + ": " + msg);
-  return p;
+  return read_parameters(prm_file, declare, parse);
 }
 
-std::string default_cantilever_prm() {
-  ParameterHandler prm;
-  declare(prm);
-  std::ostringstream s;
-  prm.print_parameters(s, ParameterHandler::PRM);
-  return s.str();
-}
+std::string default_cantilever_prm() { return default_parameters_text(declare); }
 
 namespace {
 

@@ -61,6 +61,7 @@
 #include <sstream>
 
 #include "prm_helpers.hpp"
+#include "signorini.hpp"
 
 namespace fiberdem::fem {
 
@@ -261,21 +262,10 @@ ParameterList CrossedCylindersParameters::as_list() const {
 }
 
 CrossedCylindersParameters read_crossed_cylinders_parameters(const std::string& prm_file) {
-  ParameterHandler prm;
-  declare(prm);
-  parse_prm_file(prm, prm_file);
-  auto p = parse(prm);
-  if (const auto msg = p.validate(); !msg.empty()) throw ParameterError(prm_file + ": " + msg);
-  return p;
+  return read_parameters(prm_file, declare, parse);
 }
 
-std::string default_crossed_cylinders_prm() {
-  ParameterHandler prm;
-  declare(prm);
-  std::ostringstream s;
-  prm.print_parameters(s, ParameterHandler::PRM);
-  return s.str();
-}
+std::string default_crossed_cylinders_prm() { return default_parameters_text(declare); }
 
 namespace {
 
@@ -687,54 +677,11 @@ bool CrossedCylindersProblem::solve(double delta, CrossedCylindersPoint& point) 
   // mapped onto nodes. Use its symmetric part: PDAS and PGS below need it.
   for (unsigned i = 0; i < nc; ++i)
     for (unsigned j = 0; j < i; ++j) m(i, j) = m(j, i) = 0.5 * (m(i, j) + m(j, i));
-  Vector<double> f(nc), g(q);
-  std::vector<bool> active(nc), previous(nc);
-  for (unsigned i = 0; i < nc; ++i) active[i] = q(i) < 0;
-  const double c = 1.0 / (m.frobenius_norm() / nc);  // scale between f and g
-  unsigned it = 0;
-  bool converged = false;
-  for (; it < params_.max_active_set_iterations && !converged; ++it) {
-    std::vector<unsigned> ids;
-    for (unsigned i = 0; i < nc; ++i)
-      if (active[i]) ids.push_back(i);
-    const unsigned na = static_cast<unsigned>(ids.size());
-    f = 0;
-    if (na > 0) {
-      LAPACKFullMatrix<double> a(na, na);
-      Vector<double> b(na);
-      for (unsigned i = 0; i < na; ++i) {
-        b(i) = -q(ids[i]);
-        for (unsigned j = 0; j < na; ++j) a(i, j) = m(ids[i], ids[j]);
-      }
-      a.compute_lu_factorization();
-      a.solve(b);
-      for (unsigned i = 0; i < na; ++i) f(ids[i]) = b(i);
-    }
-    g = q;
-    m.vmult_add(g, f);
-    previous = active;
-    for (unsigned i = 0; i < nc; ++i) active[i] = f(i) - c * g(i) > 0;
-    converged = active == previous;
-  }
-  if (!converged) {
-    // The active set cycles between neighbours of the patch edge: finish with
-    // projected Gauss-Seidel (convergent for symmetric positive definite M).
-    for (unsigned sweep = 0; sweep < 100000 && !converged; ++sweep) {
-      double change = 0, scale = 0;
-      for (unsigned i = 0; i < nc; ++i) {
-        double gi = q(i);
-        for (unsigned j = 0; j < nc; ++j) gi += m(i, j) * f(j);
-        const double fi = std::max(0.0, f(i) - gi / m(i, i));
-        change = std::max(change, std::abs(fi - f(i)));
-        scale = std::max(scale, fi);
-        f(i) = fi;
-      }
-      converged = change <= 1e-12 * scale;
-      ++it;
-    }
-    g = q;
-    m.vmult_add(g, f);
-  }
+  const SignoriniSolution sol = solve_signorini(m, q, params_.max_active_set_iterations);
+  const Vector<double>& f = sol.f;
+  const Vector<double>& g = sol.g;
+  const unsigned it = sol.iterations;
+  const bool converged = sol.converged;
   double force = 0, area = 0, ext_m = 0, ext_p = 0, pen = 0;
   for (unsigned i = 0; i < nc; ++i) {
     force += f(i);

@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,29 @@ inline std::vector<double> get_double_list(dealii::ParameterHandler& prm, const 
   for (const auto& s : dealii::Utilities::split_string_list(prm.get(key)))
     out.push_back(dealii::Utilities::string_to_double(s));
   return out;
+}
+
+// A program's parameters from `file`: declare(prm) declares every entry,
+// parse(prm) reads them into the program's parameter struct, whose
+// validate() names a broken entry (then ParameterError with the file name).
+template <class Declare, class Parse>
+auto read_parameters(const std::string& file, Declare declare, Parse parse) {
+  dealii::ParameterHandler prm;
+  declare(prm);
+  parse_prm_file(prm, file);
+  auto p = parse(prm);
+  if (const auto msg = p.validate(); !msg.empty()) throw ParameterError(file + ": " + msg);
+  return p;
+}
+
+// The documented defaults of a program (what --print-prm shows).
+template <class Declare>
+std::string default_parameters_text(Declare declare) {
+  dealii::ParameterHandler prm;
+  declare(prm);
+  std::ostringstream s;
+  prm.print_parameters(s, dealii::ParameterHandler::PRM);
+  return s.str();
 }
 
 }  // namespace fiberdem::fem
