@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "fiberdem/contact/angle.hpp"
 #include "fiberdem/contact/contact_geometry.hpp"
 
 namespace fiberdem::contact {
@@ -66,13 +67,11 @@ std::optional<ContactGeometry> element_contact(const Segment& a, double ra, cons
   const double lb = db.norm();
   const Vector3d cross = da.cross(db);
   const bool degenerate = cp.kind == SegmentCase::degenerate;
-  // From sin and cos (full accuracy near 0 and pi/2, unlike acos); atan of
-  // the ratio is atan2 for a non-negative cosine, at half its cost.
+  // From sin and cos (full accuracy near 0 and pi/2, unlike acos), as
+  // atan2 of the two (angle.hpp).
   const double sin_part = cross.norm();
   const double cos_part = std::abs(da.dot(db));
-  const double theta = degenerate ? 0.0
-                       : cos_part > 0.0 ? std::atan(sin_part / cos_part)
-                                        : 0.5 * 3.14159265358979323846;
+  const double theta = degenerate ? 0.0 : acute_angle(sin_part, cos_part);
 
   ContactGeometry g{};
   g.theta = theta;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "fiberdem/contact/angle.hpp"
 #include "fiberdem/contact/contact_geometry.hpp"
 
 namespace fiberdem::contact {
@@ -43,8 +44,8 @@ std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const 
   const double h1 = (a.p1 - w.point).dot(w.normal);
   const double hn = d.dot(w.normal);
   const double length = d.norm();
-  // Angle between the axis and the wall surface; atan2 is exact near 0.
-  const double phi = std::atan2(std::abs(hn), (d - hn * w.normal).norm());
+  // Angle between the axis and the wall surface (atan2, exact near 0).
+  const double phi = acute_angle(std::abs(hn), (d - hn * w.normal).norm());
   const bool both_in = ra - h0 > 0.0 && ra - h1 > 0.0;
   if (length > 0.0 && phi <= options.wall_parallel_angle && both_in) {
     // Eq. 22: L_c is the cylinder length of the element, the overlap its
@@ -99,7 +100,7 @@ WallContacts inner_cylinder_contacts(const Segment& a, double ra, const InnerCyl
   const Vector3d d = a.p1 - a.p0;
   const double length = d.norm();
   // Angle between the element axis and the cylinder axis.
-  const double phi = std::atan2(d.cross(u).norm(), std::abs(d.dot(u)));
+  const double phi = acute_angle(d.cross(u).norm(), std::abs(d.dot(u)));
   const auto inward = [&](const Vector3d& wr, double rho) {
     return rho > 0.0 ? Vector3d(-wr / rho) : detail::any_perpendicular(u);
   };
