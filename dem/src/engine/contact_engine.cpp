@@ -51,6 +51,7 @@ ContactEngine::ContactEngine(const Scene& scene, const Simulation& sim)
     fiber_volume_ += fiber_volume(spec.length, spec.radius);
     fiber_len_.push_back(spec.length);
     const int count = static_cast<int>(r.nodes) - 1;
+    fiber_first_elem_.push_back(static_cast<std::uint32_t>(elems_.size()));
     for (int k = 0; k < count; ++k) {
       Elem e;
       e.n0 = r.first_node + static_cast<std::uint32_t>(k);
@@ -66,6 +67,7 @@ ContactEngine::ContactEngine(const Scene& scene, const Simulation& sim)
       radius_.push_back(e.radius);
     }
   }
+  fiber_first_elem_.push_back(static_cast<std::uint32_t>(elems_.size()));
   double rmin = std::numeric_limits<double>::infinity();
   for (double r : radius_) rmin = std::min(rmin, r);
   nopt_.skin = scene.contact.skin > 0.0 ? scene.contact.skin : 0.25 * (std::isfinite(rmin) ? rmin : 0.0);
@@ -139,30 +141,29 @@ void ContactEngine::update_candidates(const Simulation& sim) {
   incidence_valid_ = false;  // made again by the first parallel step that needs it
 }
 
-void ContactEngine::build_incidence(std::size_t nodes) {
-  incid_offset_.assign(nodes + 1, 0);
-  for (const PairSlot& p : pairs_)
-    for (std::uint32_t e : {p.i, p.j}) {
-      ++incid_offset_[elems_[e].n0 + 1];
-      ++incid_offset_[elems_[e].n1 + 1];
-    }
-  for (std::size_t n = 0; n < nodes; ++n) incid_offset_[n + 1] += incid_offset_[n];
+void ContactEngine::build_incidence() {
+  const std::size_t ne = elems_.size();
   // A little headroom: the list grows and shrinks by a few pairs per
   // rebuild, and a plain resize would double the capacity.
   const auto reserve = [](auto& v, std::size_t n) {
     if (n > v.capacity()) v.reserve(n + n / 16);
   };
-  reserve(incid_, incid_offset_[nodes]);
-  incid_.resize(incid_offset_[nodes]);
-  incid_fill_.assign(incid_offset_.begin(), incid_offset_.end() - 1);
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const PairSlot& p = pairs_[k];
-    const auto ra = static_cast<std::uint32_t>(2 * k), rb = ra + 1;
-    incid_[incid_fill_[elems_[p.i].n0]++] = ra << 1;
-    incid_[incid_fill_[elems_[p.i].n1]++] = (ra << 1) | 1u;
-    incid_[incid_fill_[elems_[p.j].n0]++] = rb << 1;
-    incid_[incid_fill_[elems_[p.j].n1]++] = (rb << 1) | 1u;
+  iside_offset_.assign(ne + 1, 0);
+  jside_offset_.assign(ne + 1, 0);
+  for (const PairSlot& p : pairs_) {
+    ++iside_offset_[p.i + 1];
+    ++jside_offset_[p.j + 1];
   }
+  for (std::size_t e = 0; e < ne; ++e) {
+    iside_offset_[e + 1] += iside_offset_[e];
+    jside_offset_[e + 1] += jside_offset_[e];
+  }
+  reserve(jside_, pairs_.size());
+  jside_.resize(pairs_.size());
+  // Filled in ascending k: each element's list comes out sorted.
+  jside_fill_.assign(jside_offset_.begin(), jside_offset_.end() - 1);
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    jside_[jside_fill_[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
   reserve(side_loads_, 2 * pairs_.size());
   side_loads_.resize(2 * pairs_.size());
   const auto nr = static_cast<std::int64_t>(side_loads_.size());
@@ -172,22 +173,32 @@ void ContactEngine::build_incidence(std::size_t nodes) {
 }
 
 void ContactEngine::gather_pairs(Simulation& sim) {
-  // Per node, its incidences in ascending pair order (see side_loads_).
+  // Per element, its records in ascending pair order (see side_loads_);
+  // fibers own disjoint nodes, so a thread per block of fibers.
   auto& nd = sim.nodes();
-  const auto nn = static_cast<std::int64_t>(incid_offset_.size()) - 1;
-#pragma omp parallel for schedule(static) num_threads(threads_) if (nn > 2048 && threads_ > 1)
-  for (std::int64_t n = 0; n < nn; ++n) {
-    const auto nu = static_cast<std::size_t>(n);
-    Eigen::Vector3d f = nd.f[nu], m = nd.m[nu];
-    for (std::uint32_t q = incid_offset_[nu]; q < incid_offset_[nu + 1]; ++q) {
-      const std::uint32_t entry = incid_[q];
-      const SideLoad& r = side_loads_[entry >> 1];
-      const double w = (entry & 1u) != 0 ? r.u : 1.0 - r.u;
-      f += w * r.f;
-      m += w * r.m;
+  const auto nf = static_cast<std::int64_t>(fiber_first_elem_.size()) - 1;
+  const bool parallel = elems_.size() > 2048 && threads_ > 1;
+#pragma omp parallel for schedule(static) num_threads(threads_) if (parallel)
+  for (std::int64_t fi = 0; fi < nf; ++fi) {
+    const auto f = static_cast<std::size_t>(fi);
+    for (std::uint32_t e = fiber_first_elem_[f]; e < fiber_first_elem_[f + 1]; ++e) {
+      Eigen::Vector3d f0 = Eigen::Vector3d::Zero(), m0 = f0, f1 = f0, m1 = f0;
+      const auto add = [&](const SideLoad& r) {
+        const double w0 = 1.0 - r.u;
+        f0 += w0 * r.f;
+        m0 += w0 * r.m;
+        f1 += r.u * r.f;
+        m1 += r.u * r.m;
+      };
+      for (std::uint32_t k = iside_offset_[e]; k < iside_offset_[e + 1]; ++k) add(side_loads_[2 * std::size_t{k}]);
+      for (std::uint32_t q = jside_offset_[e]; q < jside_offset_[e + 1]; ++q)
+        add(side_loads_[2 * std::size_t{jside_[q]} + 1]);
+      const Elem& el = elems_[e];
+      nd.f[el.n0] += f0;
+      nd.m[el.n0] += m0;
+      nd.f[el.n1] += f1;
+      nd.m[el.n1] += m1;
     }
-    nd.f[nu] = f;
-    nd.m[nu] = m;
   }
 }
 
@@ -265,7 +276,7 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
   double max_ratio = 0.0;
   const bool parallel = n > 2048 && threads_ > 1;
   if (!incidence_valid_) {
-    build_incidence(sim.nodes().size());
+    build_incidence();
     incidence_valid_ = true;
   }
   const auto team = static_cast<std::size_t>(std::max(1, threads_));

@@ -146,23 +146,29 @@ class ContactEngine final : public ContactSystem {
   // Node loads of the fiber-fiber contacts. Each pair writes one record per
   // side (force, lever moment, axis parameter: Eqs. 11-14 as
   // contact::distribute) into `side_loads_` (records 2k and 2k + 1 for pair
-  // k); the gather visits, per node, its incidences (CSR `incid_offset_` /
-  // `incid_`: record << 1 | end) in ascending pair order and adds the
-  // weighted loads. The terms and their order per node do not depend on the
-  // thread count (bitwise identical results). An inactive pair's records are
-  // zero (adding +0.0 to a sum that starts at +0.0 changes no bit). Remade,
-  // all zero, after each list rebuild: every active pair is evaluated (never
-  // skipped) before the next gather.
+  // k). The gather then visits the elements fiber by fiber and sums, per
+  // element, the weighted loads of its records in ascending pair order:
+  // first its i-side records (pairs (e, j): a contiguous range of the list,
+  // `iside_offset_`), then its j-side records (pairs (i, e): CSR
+  // `jside_offset_` / `jside_`), and adds the two end sums to its nodes
+  // (node n gets element n-1's end-1 sum, then element n's end-0 sum).
+  // Each record is read once; the terms and their order per node do not
+  // depend on the thread count (bitwise identical results). An inactive
+  // pair's records are zero (adding +0.0 changes no sum except the sign of
+  // a zero). Remade, all zero, after each list rebuild: every active pair is
+  // evaluated (never skipped) before the next gather.
   struct SideLoad {
     Eigen::Vector3d f, m;
     double u;  // axis parameter: node0 gets (1 - u), node1 u
     static SideLoad zero() { return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0}; }
   };
-  std::vector<std::uint32_t> incid_offset_;
-  std::vector<std::uint32_t> incid_;
+  std::vector<std::uint32_t> iside_offset_;  // per element: its pairs (e, j) are [offset[e], offset[e+1])
+  std::vector<std::uint32_t> jside_offset_;  // per element: CSR into jside_
+  std::vector<std::uint32_t> jside_;         // pair indices k of pairs (i, e), ascending
+  std::vector<std::uint32_t> jside_fill_;    // scratch of build_incidence
+  std::vector<std::uint32_t> fiber_first_elem_;  // per fiber, its first element (+ one past the last)
   std::vector<SideLoad> side_loads_;
-  std::vector<std::uint32_t> incid_fill_;  // scratch of build_incidence
-  void build_incidence(std::size_t nodes);
+  void build_incidence();
   void gather_pairs(Simulation& sim);
   bool incidence_valid_ = false;  // the layout matches pairs_ (cleared by every rebuild)
   // This step's contacts that became active without history, and the
