@@ -70,7 +70,7 @@ ContactEngine::ContactEngine(const Scene& scene, const Simulation& sim)
   fiber_first_elem_.push_back(static_cast<std::uint32_t>(elems_.size()));
   double rmin = std::numeric_limits<double>::infinity();
   for (double r : radius_) rmin = std::min(rmin, r);
-  nopt_.skin = scene.contact.skin > 0.0 ? scene.contact.skin : 0.25 * (std::isfinite(rmin) ? rmin : 0.0);
+  nopt_.skin = scene.contact.skin > 0.0 ? scene.contact.skin : 0.375 * (std::isfinite(rmin) ? rmin : 0.0);
   // Fiber-fiber parameters per material pair.
   ff_params_.resize(static_cast<std::size_t>(nmat_ * nmat_));
   for (int a = 0; a < nmat_; ++a)
