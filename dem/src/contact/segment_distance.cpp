@@ -33,31 +33,40 @@ ClosestPoints make(SegmentCase kind, double s, double t, const Vector3d& pa, con
 }
 
 // The minimum over the boundary of the (s, t) square: an end of a against
-// segment b, or an end of b against segment a. Ties keep the first candidate
-// in the fixed order s=0, s=1, t=0, t=1 (deterministic).
+// segment b, or an end of b against segment a. Only the edges in `edges`
+// (bit 0: s = 0, 1: s = 1, 2: t = 0, 3: t = 1) are tried. Ties keep the
+// first candidate in the fixed order s=0, s=1, t=0, t=1 (deterministic).
 ClosestPoints boundary_minimum(const Segment& a, const Segment& b, const Vector3d& da, double aa,
-                               const Vector3d& db, double bb) {
-  const Projection c0 = project(b.p0, db, bb, a.p0);  // s = 0
-  const Projection c1 = project(b.p0, db, bb, a.p1);  // s = 1
-  const Projection c2 = project(a.p0, da, aa, b.p0);  // t = 0
-  const Projection c3 = project(a.p0, da, aa, b.p1);  // t = 1
-  int best = 0;
-  double d2 = c0.dist2;
-  if (c1.dist2 < d2) { best = 1; d2 = c1.dist2; }
-  if (c2.dist2 < d2) { best = 2; d2 = c2.dist2; }
-  if (c3.dist2 < d2) { best = 3; }
+                               const Vector3d& db, double bb, unsigned edges = 0xFu) {
+  int best = -1;
+  double d2 = 0.0;
+  Projection pr{};
+  const auto consider = [&](int edge, const Vector3d& q0, const Vector3d& d, double dd,
+                            const Vector3d& x) {
+    if (!(edges & (1u << edge))) return;
+    const Projection c = project(q0, d, dd, x);
+    if (best < 0 || c.dist2 < d2) {
+      best = edge;
+      d2 = c.dist2;
+      pr = c;
+    }
+  };
+  consider(0, b.p0, db, bb, a.p0);  // s = 0
+  consider(1, b.p0, db, bb, a.p1);  // s = 1
+  consider(2, a.p0, da, aa, b.p0);  // t = 0
+  consider(3, a.p0, da, aa, b.p1);  // t = 1
   switch (best) {
     case 0:
-      return make(at_end(c0.t) ? SegmentCase::end_end : SegmentCase::end_side, 0.0, c0.t, a.p0,
-                  c0.p, 0.0);
+      return make(at_end(pr.t) ? SegmentCase::end_end : SegmentCase::end_side, 0.0, pr.t, a.p0,
+                  pr.p, 0.0);
     case 1:
-      return make(at_end(c1.t) ? SegmentCase::end_end : SegmentCase::end_side, 1.0, c1.t, a.p1,
-                  c1.p, 0.0);
+      return make(at_end(pr.t) ? SegmentCase::end_end : SegmentCase::end_side, 1.0, pr.t, a.p1,
+                  pr.p, 0.0);
     case 2:
-      return make(at_end(c2.t) ? SegmentCase::end_end : SegmentCase::side_end, c2.t, 0.0, c2.p,
+      return make(at_end(pr.t) ? SegmentCase::end_end : SegmentCase::side_end, pr.t, 0.0, pr.p,
                   b.p0, 0.0);
     default:
-      return make(at_end(c3.t) ? SegmentCase::end_end : SegmentCase::side_end, c3.t, 1.0, c3.p,
+      return make(at_end(pr.t) ? SegmentCase::end_end : SegmentCase::side_end, pr.t, 1.0, pr.p,
                   b.p1, 0.0);
   }
 }
@@ -123,8 +132,13 @@ ClosestPoints closest_points(const Segment& a, const Segment& b) {
     return make(kind, s, t, a.p0 + s * da, b.p0 + t * db, 0.0);
   }
   // Case 4: the minimum of a convex function outside the square is on its
-  // boundary.
-  return boundary_minimum(a, b, da, aa, db, bb);
+  // boundary, and on an edge whose constraint the line-line solution
+  // violates (KKT: at a boundary minimum x* on edge E with outward normal
+  // n, grad f(x*) = -lambda n, lambda > 0, and convexity gives
+  // n.(x_line - x*) > 0). At most two edges instead of four.
+  const unsigned edges = (s < 0.0 ? 1u : 0u) | (s > 1.0 ? 2u : 0u) | (t < 0.0 ? 4u : 0u) | (t > 1.0 ? 8u : 0u);
+  // (No bit only for NaN input: then try all four, so the NaN shows.)
+  return boundary_minimum(a, b, da, aa, db, bb, edges != 0u ? edges : 0xFu);
 }
 
 }  // namespace fiberdem::contact
