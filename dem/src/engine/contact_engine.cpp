@@ -92,6 +92,18 @@ ContactEngine::ContactEngine(const Scene& scene, const Simulation& sim)
     ws.spec = w;
     ws.motion = WallMotion(w);
     walls_.push_back(ws);
+    // Fiber-wall parameters per material (wall material, friction).
+    for (const Material& m : scene.materials) {
+      contact::PairParams p;
+      p.normal = scene.contact.normal;
+      p.tangential = scene.contact.tangential;
+      p.e_star = contact::wall_effective_modulus(m.youngs, m.poisson, w.youngs, w.poisson);
+      p.g_star = contact::shear_effective_modulus(m.youngs, m.poisson, w.youngs, w.poisson);
+      p.mu = w.friction.value_or(scene.contact.mu_fw);
+      p.beta_c = m.contact_damping;
+      p.scale_stored_force = scene.contact.tangential_unload_scaling;
+      fw_params_.push_back(p);
+    }
   }
   const std::size_t ns = elems_.size() * walls_.size() * kWallSlots;
   wall_hist_.assign(ns, contact::ContactHistory{});
@@ -410,7 +422,6 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
   const std::size_t nw = walls_.size();
   const auto ne = static_cast<std::int64_t>(elems_.size());
   const double dt = sim.dt();
-  const auto& mats = mats_;
   // Hits go to per-thread lists; with a static schedule thread t owns the
   // t-th contiguous block of elements, so concatenating the lists in thread
   // order gives the hits in element (slot) order for any thread count.
@@ -498,15 +509,8 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
                     : 0;
           const std::size_t slot = base + k;
           seen[k] = true;
-          const Material& m = mats[static_cast<std::size_t>(el.material)];
-          contact::PairParams p;
-          p.normal = copt_.normal;
-          p.tangential = copt_.tangential;
-          p.e_star = contact::wall_effective_modulus(m.youngs, m.poisson, ws.spec.youngs, ws.spec.poisson);
-          p.g_star = contact::shear_effective_modulus(m.youngs, m.poisson, ws.spec.youngs, ws.spec.poisson);
-          p.mu = ws.spec.friction.value_or(copt_.mu_fw);
-          p.beta_c = m.contact_damping;
-          p.scale_stored_force = copt_.tangential_unload_scaling;
+          const contact::PairParams& p = fw_params_[w * static_cast<std::size_t>(nmat_) +
+                                                    static_cast<std::size_t>(el.material)];
           const Eigen::Vector3d v_rel = point_velocity(sim, e, g.s, g.point) - ws.motion.velocity();
           const auto res = contact::evaluate_contact(g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
           hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type, g.s,

@@ -182,6 +182,7 @@ class ContactEngine final : public ContactSystem {
   std::vector<Released> released_late_;  // opened again while carrying over
   contact::ContactHistory* released_of(std::uint32_t pair);
   std::vector<contact::PairParams> ff_params_;  // per material pair (ma * nmat + mb)
+  std::vector<contact::PairParams> fw_params_;  // per wall and material (w * nmat + m)
   int nmat_ = 1;
   std::vector<WallState> walls_;
   static constexpr std::size_t kWallSlots = 2;  // per (element, wall): one per element end
