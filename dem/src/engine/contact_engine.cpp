@@ -276,6 +276,8 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
 }
 
 void ContactEngine::fiber_pairs(const Simulation& sim) {
+  constexpr std::int64_t kPrefetch = 6;
+  const auto& nd = sim.nodes();
   const auto n = static_cast<std::int64_t>(pairs_.size());
   const double dt = sim.dt();
   std::uint8_t any_fresh = 0;
@@ -309,6 +311,14 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
 #pragma omp for schedule(static, 512)
     for (std::int64_t k = 0; k < n; ++k) {
       PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
+      if (k + kPrefetch < n) {
+        // Element j of a pair a few ahead is a random element: ask for its
+        // nodes' state now (element i's come in order).
+        const Elem& ahead = elems_[pairs_[static_cast<std::size_t>(k + kPrefetch)].j];
+        __builtin_prefetch(nd.x[ahead.n0].data());
+        __builtin_prefetch(nd.v[ahead.n0].data());
+        __builtin_prefetch(nd.w[ahead.n0].data());
+      }
       // Exact skip: apart by more than the travel of both elements since
       // measured (the axis distance shrinks by at most that). Such a slot is
       // inactive and holds no history (it had no contact since). (1e-12 m
