@@ -121,6 +121,8 @@ void ContactEngine::update_candidates(const Simulation& sim) {
   const auto cand = list_.pairs();
   const auto nc = static_cast<std::int64_t>(cand.size());
   std::vector<PairSlot> next(cand.size());  // transient: the lists are not kept twice
+  std::vector<PairBound> next_bounds(cand.size());
+  const bool have_bounds = bounds_.size() == pairs_.size();
   const auto less = [](const PairSlot& s, const std::pair<std::uint32_t, std::uint32_t>& key) {
     return s.i < key.first || (s.i == key.first && s.j < key.second);
   };
@@ -140,16 +142,20 @@ void ContactEngine::update_candidates(const Simulation& sim) {
       const auto [i, j] = cand[static_cast<std::size_t>(c)];
       while (o < pairs_.size() && less(pairs_[o], {i, j})) ++o;
       PairSlot& s = next[static_cast<std::size_t>(c)];
+      PairBound& b = next_bounds[static_cast<std::size_t>(c)];
       if (o < pairs_.size() && pairs_[o].i == i && pairs_[o].j == j) {
         s = pairs_[o];
+        b = have_bounds ? bounds_[o] : PairBound{i, j};
       } else {
         s = PairSlot{};
         s.i = i;
         s.j = j;
+        b = PairBound{i, j};
       }
     }
   }
   pairs_.swap(next);
+  bounds_.swap(next_bounds);
   incidence_valid_ = false;  // made again by the first parallel step that needs it
 }
 
@@ -222,8 +228,8 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   const Segment sa = segment(sim, slot.i), sb = segment(sim, slot.j);
   double axis_distance = 0.0;
   auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance);
-  slot.margin = axis_distance - (ea.radius + eb.radius);
-  slot.stamp = elem_travel_[slot.i] + elem_travel_[slot.j];
+  bounds_[k].margin = axis_distance - (ea.radius + eb.radius);
+  bounds_[k].stamp = elem_travel_[slot.i] + elem_travel_[slot.j];
   bool keep = g.has_value();
   if (keep) {
     // Joint rule (contact/joints.hpp): a contact on a shared hemisphere counts once.
@@ -293,6 +299,10 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
     build_incidence();
     incidence_valid_ = true;
   }
+  if (bounds_.size() != pairs_.size()) {
+    bounds_.resize(pairs_.size());
+    for (std::size_t k = 0; k < pairs_.size(); ++k) bounds_[k] = PairBound{pairs_[k].i, pairs_[k].j};
+  }
   const auto team = static_cast<std::size_t>(std::max(1, threads_));
   fresh_thread_.resize(team);
   released_thread_.resize(team);
@@ -310,11 +320,10 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
     // per thread.
 #pragma omp for schedule(static, 512)
     for (std::int64_t k = 0; k < n; ++k) {
-      PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
       if (k + kPrefetch < n) {
         // Element j of a pair a few ahead is a random element: ask for its
         // nodes' state now (element i's come in order).
-        const Elem& ahead = elems_[pairs_[static_cast<std::size_t>(k + kPrefetch)].j];
+        const Elem& ahead = elems_[bounds_[static_cast<std::size_t>(k + kPrefetch)].j];
         __builtin_prefetch(nd.x[ahead.n0].data());
         __builtin_prefetch(nd.v[ahead.n0].data());
         __builtin_prefetch(nd.w[ahead.n0].data());
@@ -323,10 +332,12 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
       // measured (the axis distance shrinks by at most that). Such a slot is
       // inactive and holds no history (it had no contact since). (1e-12 m
       // covers the round-off of the distances themselves.)
-      if (skip && slot.margin > (elem_travel_[slot.i] + elem_travel_[slot.j]) - slot.stamp + 1e-12) {
+      const PairBound& bd = bounds_[static_cast<std::size_t>(k)];
+      if (skip && bd.margin > (elem_travel_[bd.i] + elem_travel_[bd.j]) - bd.stamp + 1e-12) {
         ++skipped;
         continue;
       }
+      PairSlot& slot = pairs_[static_cast<std::size_t>(k)];
       // A contact is new when it starts the step without history (decided
       // from the history, which checkpoints hold, not from the active flag).
       const bool had_history = slot.history.tangential_force.squaredNorm() > 0.0;

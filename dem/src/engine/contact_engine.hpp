@@ -37,9 +37,6 @@ class ContactEngine final : public ContactSystem {
   struct PairSlot {
     std::uint32_t i = 0, j = 0;  // element ids, i < j (stable identity)
     contact::ContactHistory history;
-    // Skip bound: the axes were `margin` farther apart than touching when
-    // the travel of the two elements summed to `stamp` (see elem_travel_).
-    double margin = -1.0, stamp = 0.0;
     double delta = 0.0, fn = 0.0, ft = 0.0;
     contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
     bool active = false, sticking = false;
@@ -50,6 +47,7 @@ class ContactEngine final : public ContactSystem {
   const std::vector<PairSlot>& pairs() const { return pairs_; }
   std::vector<PairSlot>& pairs() {
     incidence_valid_ = false;  // the caller may change the slots: lay out the node loads again
+    bounds_.clear();           // and measure every pair once more
     return pairs_;
   }
   const ContactStats& stats() const { return stats_; }
@@ -143,6 +141,16 @@ class ContactEngine final : public ContactSystem {
   neighbor::Options nopt_;
   bool force_rebuild_ = false;
   std::vector<PairSlot> pairs_;
+  // The part of a slot the skip test reads, kept apart so that skipped pairs
+  // cost 24 bytes of streaming, not a whole slot: the axes were `margin`
+  // farther apart than touching when the travel of the two elements summed
+  // to `stamp` (see elem_travel_). Same order as pairs_; a pair without one
+  // (margin < 0) is evaluated.
+  struct PairBound {
+    std::uint32_t i, j;
+    double margin = -1.0, stamp = 0.0;
+  };
+  std::vector<PairBound> bounds_;
   // Node loads of the fiber-fiber contacts. Each pair writes one record per
   // side (force, lever moment, axis parameter: Eqs. 11-14 as
   // contact::distribute) into `side_loads_` (records 2k and 2k + 1 for pair
