@@ -450,7 +450,20 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
   if (wall_live_stale_ || wall_live_.size() != elems_.size() * nw) {
     wall_live_.assign(elems_.size() * nw, std::uint8_t{(1u << kWallSlots) - 1u});
     wall_live_stale_ = false;
+    wall_gap_.assign(elems_.size(), WallGap{});  // every element looks at every wall once more
   }
+  // The walls' travel since the last call (a motion step, a restored
+  // checkpoint: whatever moved them), summed over walls: a bound on how far
+  // any one wall moved.
+  if (wall_prev_.size() != nw) {
+    wall_prev_.clear();
+    for (const auto& w : walls_) wall_prev_.push_back(w.spec.point);
+  }
+  for (std::size_t w = 0; w < nw; ++w) {
+    wall_travel_ += (walls_[w].spec.point - wall_prev_[w]).norm() * (1.0 + 1e-12) + 1e-15 * (1.0 + wall_travel_);
+    wall_prev_[w] = walls_[w].spec.point;
+  }
+  const bool skip = skip_pairs_ && elem_travel_.size() == elems_.size();
   wall_hits_thread_.resize(static_cast<std::size_t>(std::max(1, threads_)));
   for (auto& v : wall_hits_thread_) v.clear();
 #pragma omp parallel num_threads(threads_) if (parallel)
@@ -459,6 +472,16 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
 #pragma omp for schedule(static)
   for (std::int64_t ei = 0; ei < ne; ++ei) {
     const auto e = static_cast<std::size_t>(ei);
+    // Exact skip, as for fiber pairs: the element was `gap` away from
+    // touching any wall when its travel plus the walls' summed to `stamp`;
+    // the gap (a distance to a plane or to an axis, 1-Lipschitz in the
+    // element's points and the wall's position) shrinks by at most the
+    // travel since. Such an element has no wall contact and holds no wall
+    // history (its last evaluation cleared them).
+    const double budget = skip ? elem_travel_[e] + wall_travel_ : 0.0;
+    WallGap& gap = wall_gap_[e];
+    if (skip && gap.gap > budget - gap.stamp + 1e-12) continue;
+    double gap_min = std::numeric_limits<double>::infinity();
     const Elem& el = elems_[e];
     const Segment sa = segment(sim, e);
     for (std::size_t w = 0; w < nw; ++w) {
@@ -473,6 +496,7 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
         const double d0 = (sa.p0 - ws.spec.point).dot(ws.spec.normal);
         const double d1 = (sa.p1 - ws.spec.point).dot(ws.spec.normal);
         near = std::min(d0, d1) < el.radius;
+        gap_min = std::min(gap_min, std::min(d0, d1) - el.radius);
       } else {
         const Eigen::Vector3d& ax = ws.spec.normal;
         const Eigen::Vector3d c0 = sa.p0 - ws.spec.point, c1 = sa.p1 - ws.spec.point;
@@ -480,6 +504,7 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
         const double r1 = (c1 - c1.dot(ax) * ax).squaredNorm();
         const double lim = ws.spec.radius - el.radius;
         near = lim <= 0.0 || std::max(r0, r1) > lim * lim;
+        gap_min = std::min(gap_min, lim <= 0.0 ? -1.0 : lim - std::sqrt(std::max(r0, r1)));
       }
       // Contacts of an element with this wall: one for a plane, up to two
       // (both ends) for the concave cylinder. Sub-slot by end: s <= 0.5 -> 0.
@@ -549,6 +574,7 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
       }
       if (live != now) live = now;
     }
+    gap = WallGap{gap_min, budget};
   }
   }  // omp parallel
   wall_hits_.clear();
@@ -561,7 +587,8 @@ void ContactEngine::compute(Simulation& sim) {
   stats_ = ContactStats{};
   PhaseTimes& times = sim.phase_times();
   auto t0 = Clock::now();
-  if (fiber_fiber_ && !elems_.empty()) {
+  if ((fiber_fiber_ || !walls_.empty()) && !elems_.empty()) {
+    // (the skip bounds of fiber pairs and of wall tests)
     // Travel since the last call, from the positions themselves (whoever
     // moved them: a step, a restored checkpoint, a test).
     if (x_prev_.size() != nd.x.size()) {
@@ -593,9 +620,11 @@ void ContactEngine::compute(Simulation& sim) {
         }
       }
     }
-    update_candidates(sim);
-    times.neighbor += seconds_since(t0);
-    t0 = Clock::now();
+  }
+  if (fiber_fiber_ && !elems_.empty()) update_candidates(sim);
+  times.neighbor += seconds_since(t0);
+  t0 = Clock::now();
+  if (fiber_fiber_ && !elems_.empty()) {
     fiber_pairs(sim);  // also the counts of stats_
     gather_pairs(sim);
   }

@@ -200,6 +200,13 @@ class ContactEngine final : public ContactSystem {
   // elems x walls x kWallSlots histories (1 MB for the paper's bed).
   std::vector<std::uint8_t> wall_live_;
   bool wall_live_stale_ = true;  // set every bit before the next step (conservative)
+  // Per element, the skip bound of its wall tests (see wall_contacts).
+  struct WallGap {
+    double gap = -1.0, stamp = 0.0;
+  };
+  std::vector<WallGap> wall_gap_;
+  std::vector<Eigen::Vector3d> wall_prev_;  // wall points at the last call
+  double wall_travel_ = 0.0;
   std::vector<WallHit> wall_hits_;                   // this step's wall contacts, by slot
   std::vector<std::vector<WallHit>> wall_hits_thread_;
   ContactStats stats_;
