@@ -3,6 +3,7 @@
 // identity), and a contact that opens must lose its history.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <utility>
@@ -144,6 +145,46 @@ TEST(PairSkipping, TravelBoundSkipsOnlyPairsThatCannotTouch) {
   const auto ha = active_histories(a), hb = active_histories(b);
   ASSERT_EQ(ha.size(), hb.size());
   for (const auto& [key, f] : ha) EXPECT_TRUE(bitwise_equal(f, hb.at(key)));
+}
+
+TEST(WallSkipping, TravelBoundSkipsOnlyElementsThatCannotTouchAWall) {
+  // The wall tests of an element are skipped while its gap to every wall
+  // exceeds its travel plus the walls' since measured. With a piston coming
+  // down onto the column (gravity off: the piston does the moving; the
+  // walls move too), that must not change a single bit, and it must
+  // actually skip.
+  Scene scene = test::pour_scene(60, 7, 0.0);
+  double top = 0.0;
+  {
+    const Simulation probe(scene);
+    for (const auto& x : probe.nodes().x) top = std::max(top, x.z());
+  }
+  Wall piston;
+  piston.name = "piston";
+  piston.point = Eigen::Vector3d(0.0, 0.0, top + 2e-3);  // 1 mm above the highest fiber
+  piston.normal = -Eigen::Vector3d::UnitZ();
+  // Down, reaching the column after ~800 of the 2500 steps, until the run ends.
+  piston.motion = {MotionSegment{-1e-3 / (800.0 * scene.dt), 0.0, {}, {}}};
+  scene.walls.push_back(piston);
+  Simulation a(scene), b(scene);
+  engine(b).set_pair_skipping(false);
+  int touched = 0;
+  for (int k = 0; k < 2500; ++k) {
+    a.step();
+    b.step();
+    touched = std::max(touched, engine(a).walls()[2].contacts);
+  }
+  EXPECT_GT(touched, 0) << "the piston never reached the fibers";
+  EXPECT_EQ(engine(b).skipped_wall_tests(), 0);
+  EXPECT_GT(engine(a).skipped_wall_tests(), 2500 * 60 * 3 / 4)
+      << "skipped " << engine(a).skipped_wall_tests() << " element wall tests";
+  EXPECT_EQ(std::memcmp(a.nodes().x.data(), b.nodes().x.data(), a.nodes().x.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.nodes().v.data(), b.nodes().v.data(), a.nodes().v.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.nodes().w.data(), b.nodes().w.data(), a.nodes().w.size() * sizeof(Vec3)), 0);
+  const auto& wa = engine(a).wall_histories();
+  const auto& wb = engine(b).wall_histories();
+  ASSERT_EQ(wa.size(), wb.size());
+  for (std::size_t k = 0; k < wa.size(); ++k) EXPECT_TRUE(bitwise_equal(wa[k].tangential_force, wb[k].tangential_force));
 }
 
 }  // namespace

@@ -466,7 +466,8 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
   const bool skip = skip_pairs_ && elem_travel_.size() == elems_.size();
   wall_hits_thread_.resize(static_cast<std::size_t>(std::max(1, threads_)));
   for (auto& v : wall_hits_thread_) v.clear();
-#pragma omp parallel num_threads(threads_) if (parallel)
+  std::int64_t skipped_walls = 0;
+#pragma omp parallel num_threads(threads_) if (parallel) reduction(+ : skipped_walls)
   {
   auto& hits = wall_hits_thread_[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
@@ -480,7 +481,10 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
     // history (its last evaluation cleared them).
     const double budget = skip ? elem_travel_[e] + wall_travel_ : 0.0;
     WallGap& gap = wall_gap_[e];
-    if (skip && gap.gap > budget - gap.stamp + 1e-12) continue;
+    if (skip && gap.gap > budget - gap.stamp + 1e-12) {
+      ++skipped_walls;
+      continue;
+    }
     double gap_min = std::numeric_limits<double>::infinity();
     const Elem& el = elems_[e];
     const Segment sa = segment(sim, e);
@@ -577,6 +581,7 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
     gap = WallGap{gap_min, budget};
   }
   }  // omp parallel
+  skipped_walls_ += skipped_walls;
   wall_hits_.clear();
   for (const auto& v : wall_hits_thread_) wall_hits_.insert(wall_hits_.end(), v.begin(), v.end());
 }

@@ -58,6 +58,8 @@ class ContactEngine final : public ContactSystem {
   // Candidate-pair evaluations skipped by the travel bound / done (so far).
   std::int64_t skipped_pairs() const { return skipped_; }
   std::int64_t evaluated_pairs() const { return evaluated_; }
+  // Element wall tests skipped by the travel bound (so far).
+  std::int64_t skipped_wall_tests() const { return skipped_walls_; }
   void set_pair_skipping(bool on) { skip_pairs_ = on; }
   struct WallState {
     Wall spec;
@@ -223,7 +225,7 @@ class ContactEngine final : public ContactSystem {
   std::vector<double> elem_travel_;
   std::vector<double> node_d2_;          // scratch: squared node displacement of the step
   std::vector<Eigen::Vector3d> x_prev_;  // positions at the last compute
-  std::int64_t skipped_ = 0, evaluated_ = 0;
+  std::int64_t skipped_ = 0, evaluated_ = 0, skipped_walls_ = 0;
   bool skip_pairs_ = true;
 };
 
