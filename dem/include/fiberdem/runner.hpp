@@ -15,6 +15,7 @@ struct RunOptions {
   std::filesystem::path out_dir;
   bool force = false;
   int threads = 0;          // 0: the scene's value
+  bool adaptive_threads = true;  // with threads > 1: the faster of 1 and N (and the scene's threads_adaptive)
   bool progress = true;     // progress line(s) on stderr
   const std::atomic<bool>* stop_flag = nullptr;
   bool resume = false;                  // continue from out_dir/checkpoint.bin

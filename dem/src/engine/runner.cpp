@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/contact_engine.hpp"
+#include "engine/thread_governor.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/model/packing.hpp"
@@ -146,7 +147,25 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
         *fs_out << s.time() << "," << phi << "," << static_cast<int>(p.type) << "," << p.fn << ","
                 << p.ft << "," << (p.sticking ? 1 : 0) << "\n";
   };
+  // More than one thread: let the governor keep the run on the faster of 1
+  // and N threads (thread_governor.hpp; results do not depend on it). It is
+  // given the time of the step alone, without this hook's output work.
+  const int max_threads = sim.threads();
+  const bool adaptive = max_threads > 1 && scene.threads_adaptive && opt.adaptive_threads;
+  ThreadGovernor governor(adaptive ? max_threads : 1);
+  auto step_start = std::chrono::steady_clock::now();
+  if (adaptive) {
+    sim.set_threads(governor.threads());
+    omp_set_num_threads(governor.threads());
+  }
   const auto hook = [&](const Simulation& s) {
+    if (adaptive) {
+      governor.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count());
+      if (governor.threads() != sim.threads()) {
+        sim.set_threads(governor.threads());
+        omp_set_num_threads(governor.threads());
+      }
+    }
     if (fs_out && s.step_count() % fs_every == 0) sample_forces(s);
     if (ts_every && s.step_count() % ts_every == 0) ts.row(timeseries_values(s));
     if (vtk_every && s.step_count() % vtk_every == 0) vtk.write(s);
@@ -158,6 +177,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
       save_checkpoint(s, ckpt);
     }
     progress.update(s, run_end);
+    step_start = std::chrono::steady_clock::now();
     return true;
   };
   // Process CPU time of the stepping (user + system, all threads): the cost
@@ -226,7 +246,14 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   }
   j["dt_s"] = scene.dt;
   j["critical_dt_s"] = sim.critical_time_step();
-  j["threads"] = sim.threads();
+  j["threads"] = max_threads;
+  if (adaptive) {
+    j["threads_adaptive"] = {{"probes", governor.probes()},
+                             {"steps_at_1_thread", governor.steps_at_one()},
+                             {"steps_at_max_threads", governor.steps_at_many()},
+                             {"last_measured_speedup", governor.last_speedup()},
+                             {"probe_interval_steps", governor.interval()}};
+  }
   j["scene"] = scene.source;
   j["checkpoint"] = sum.status != RunStatus::failure ? ckpt.string() : "kept the last good one";
   if (scene.packing.enabled) {

@@ -62,7 +62,7 @@ void read_simulation(const TableReader& top, Scene& s) {
   if (const toml::table* t = top.table("simulation")) {
     TableReader r(*t, "simulation", top.file());
     r.allow({"dt", "duration", "gravity", "global_damping", "allow_unstable_dt", "node_inertia",
-             "threads", "seed", "quality"});
+             "threads", "threads_adaptive", "seed", "quality"});
     r.reject_unknown();
     if (r.has("quality")) {
       s.quality = r.string("quality", "");
@@ -89,6 +89,7 @@ void read_simulation(const TableReader& top, Scene& s) {
     s.node_inertia = inertia == "rod" ? NodeInertia::rod : NodeInertia::sphere;
     s.threads = r.integer("threads", 1);
     r.require(s.threads >= 1, "threads", "must be >= 1");
+    s.threads_adaptive = r.boolean("threads_adaptive", true);
     const int seed = r.integer("seed", 1);
     r.require(seed >= 0, "seed", "must be >= 0");
     s.seed = static_cast<std::uint64_t>(seed);

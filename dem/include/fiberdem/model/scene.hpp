@@ -150,6 +150,7 @@ struct Scene {
   std::vector<Wall> walls;
   PackingSpec packing;
   int threads = 1;
+  bool threads_adaptive = true;  // with threads > 1, run on the faster of 1 and threads (measured)
   std::uint64_t seed = 1;
   std::string quality;  // simulation.quality preset ("" none; model/quality.hpp)
   bool dt_from_quality = false;  // dt came from the preset (for messages)
