@@ -564,7 +564,8 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
           const Eigen::Vector3d v_rel = point_velocity(sim, e, g.s, g.point) - ws.motion.velocity();
           const auto res = contact::evaluate_contact(g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
           hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type, g.s,
-                                 res.normal_force, res.tangential_force, g.delta, res.force_on_a, g.point});
+                                 res.normal_force, res.tangential_force, g.delta, res.force_on_a, g.point,
+                                 contact::distribute(sa, g.s, g.point, res.force_on_a)});
         }
       }
       // A slot without a contact this step holds no history, whatever the
@@ -648,7 +649,7 @@ void ContactEngine::compute(Simulation& sim) {
       {
         const std::size_t w = (h.slot / kWallSlots) % nw;
         const Elem& el = elems_[h.element];
-        const auto l = contact::distribute(segment(sim, h.element), h.s, h.point, h.force_on_elem);
+        const auto& l = h.loads;
         nd.f[el.n0] += l.f0; nd.f[el.n1] += l.f1; nd.m[el.n0] += l.m0; nd.m[el.n1] += l.m1;
         WallState& ws = walls_[w];
         const Eigen::Vector3d fw = -h.force_on_elem;  // force on the wall

@@ -12,6 +12,7 @@
 #include "engine/contact_system.hpp"
 #include "engine/wall_motion.hpp"
 #include "fiberdem/contact/contact.hpp"
+#include "fiberdem/contact/distribute.hpp"
 #include "fiberdem/neighbor/verlet_list.hpp"
 
 namespace fiberdem {
@@ -108,6 +109,7 @@ class ContactEngine final : public ContactSystem {
     contact::ContactType type;
     double s, fn, ft, delta;
     Eigen::Vector3d force_on_elem, point;
+    contact::NodeLoads loads;  // on the element's nodes (Eqs. 11-14), made in the parallel loop
   };
   void update_candidates(const Simulation& sim);
   void fiber_pairs(const Simulation& sim);
