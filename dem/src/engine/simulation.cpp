@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/contact_system.hpp"
+#include "model/bond_lanes.hpp"
 #include "fiberdem/model/stability.hpp"
 
 namespace fiberdem {
@@ -126,15 +127,37 @@ std::uint32_t Simulation::node_index(int fiber, int node) const {
 void Simulation::apply_bonds() {
   const auto nb = static_cast<std::int64_t>(bonds_.size());
   auto& nd = nodes_;
-  // Per-bond loads in parallel, gathered per node in a fixed order below, so
-  // the result is bitwise independent of the thread count.
+  // Per-bond loads (Eqs. 3-10) in fixed blocks of 4 consecutive bonds, one
+  // bond per SIMD lane (model/bond_lanes.hpp), the last nb % 4 bonds one at a
+  // time through the same code with N = 1: every lane runs the same IEEE
+  // operations, so the bits are those of update_bond() whatever the block,
+  // lane or thread count. Gathered per node in a fixed order below.
+  const std::int64_t nblocks = nb / 4;
+  const auto lane_refs = [&](auto& ref, std::int64_t b0, std::size_t lanes) {
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const auto bu = static_cast<std::size_t>(b0) + l;
+      const std::uint32_t i = bond_node0_[bu];
+      ref.p[l] = &bond_params_[bond_param_index_[bu]];
+      ref.xi[l] = &nd.x[i];
+      ref.xj[l] = &nd.x[i + 1];
+      ref.vi[l] = &nd.v[i];
+      ref.vj[l] = &nd.v[i + 1];
+      ref.wi[l] = &nd.w[i];
+      ref.wj[l] = &nd.w[i + 1];
+      ref.s[l] = &bonds_[bu];
+      ref.out[l] = &bond_loads_[bu];
+    }
+  };
 #pragma omp parallel for schedule(static) num_threads(threads_) if (nb > 4096)
-  for (std::int64_t b = 0; b < nb; ++b) {
-    const auto bu = static_cast<std::size_t>(b);
-    const std::uint32_t i = bond_node0_[bu];
-    const std::uint32_t j = i + 1;
-    const BondKinematics k{nd.x[i], nd.x[j], nd.v[i], nd.v[j], nd.w[i], nd.w[j]};
-    bond_loads_[bu] = update_bond(bond_params_[bond_param_index_[bu]], k, bonds_[bu], dt_);
+  for (std::int64_t blk = 0; blk < nblocks; ++blk) {
+    bond_lanes::BondLaneRefs<4> ref;
+    lane_refs(ref, 4 * blk, 4);
+    bond_lanes::update_bonds_lanes<4>(ref, dt_);
+  }
+  for (std::int64_t b = 4 * nblocks; b < nb; ++b) {
+    bond_lanes::BondLaneRefs<1> ref;
+    lane_refs(ref, b, 1);
+    bond_lanes::update_bonds_lanes<1>(ref, dt_);
   }
   // Gather per fiber (fibers own disjoint nodes): the same order of
   // additions for any thread count.
