@@ -15,7 +15,7 @@
 #include <random>
 #include <vector>
 
-#include "../../dem/src/model/bond_lanes.hpp"  // internal header (library-private include dir)
+#include "model/bond_lanes.hpp"  // library-internal header (dem/src)
 #include "fiberdem/model/bond.hpp"
 #include "fiberdem/simulation.hpp"
 #include "test_fiber.hpp"
