@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -443,9 +444,8 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
   const std::size_t nw = walls_.size();
   const auto ne = static_cast<std::int64_t>(elems_.size());
   const double dt = sim.dt();
-  // Hits go to per-thread lists; with a static schedule thread t owns the
-  // t-th contiguous block of elements, so concatenating the lists in thread
-  // order gives the hits in element (slot) order for any thread count.
+  // Hits go to per-thread lists, each in element (slot) order; merged by
+  // slot after the loop, they are in slot order for any thread count.
   const bool parallel = ne > 2048 && threads_ > 1;
   if (wall_live_stale_ || wall_live_.size() != elems_.size() * nw) {
     wall_live_.assign(elems_.size() * nw, std::uint8_t{(1u << kWallSlots) - 1u});
@@ -470,7 +470,10 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
 #pragma omp parallel num_threads(threads_) if (parallel) reduction(+ : skipped_walls)
   {
   auto& hits = wall_hits_thread_[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
+  // Chunks of 64 elements dealt round-robin: the wall contacts crowd into
+  // some fibers (the first poured lie on the bottom), and one contiguous
+  // block per thread would give one thread most of them.
+#pragma omp for schedule(static, 64)
   for (std::int64_t ei = 0; ei < ne; ++ei) {
     const auto e = static_cast<std::size_t>(ei);
     // Exact skip, as for fiber pairs: the element was `gap` away from
@@ -583,8 +586,21 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
   }
   }  // omp parallel
   skipped_walls_ += skipped_walls;
+  // Each thread's hits are in element (slot) order; merged, they are in slot
+  // order for any thread count.
   wall_hits_.clear();
-  for (const auto& v : wall_hits_thread_) wall_hits_.insert(wall_hits_.end(), v.begin(), v.end());
+  const auto by_slot = [](const WallHit& a, const WallHit& b) { return a.slot < b.slot; };
+  for (const auto& v : wall_hits_thread_) {
+    if (wall_hits_.empty()) {
+      wall_hits_.insert(wall_hits_.end(), v.begin(), v.end());
+      continue;
+    }
+    if (v.empty()) continue;
+    wall_merge_.clear();
+    wall_merge_.reserve(wall_hits_.size() + v.size());
+    std::merge(wall_hits_.begin(), wall_hits_.end(), v.begin(), v.end(), std::back_inserter(wall_merge_), by_slot);
+    wall_hits_.swap(wall_merge_);
+  }
 }
 
 void ContactEngine::compute(Simulation& sim) {

@@ -213,6 +213,7 @@ class ContactEngine final : public ContactSystem {
   double wall_travel_ = 0.0;
   std::vector<WallHit> wall_hits_;                   // this step's wall contacts, by slot
   std::vector<std::vector<WallHit>> wall_hits_thread_;
+  std::vector<WallHit> wall_merge_;  // scratch of the merge
   ContactStats stats_;
   double fiber_volume_ = 0.0;
   double dt_ = 0.0;
