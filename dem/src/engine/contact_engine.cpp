@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <iterator>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -567,8 +566,7 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
           const Eigen::Vector3d v_rel = point_velocity(sim, e, g.s, g.point) - ws.motion.velocity();
           const auto res = contact::evaluate_contact(g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
           hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type, g.s,
-                                 res.normal_force, res.tangential_force, g.delta, res.force_on_a, g.point,
-                                 contact::distribute(sa, g.s, g.point, res.force_on_a)});
+                                 res.normal_force, res.tangential_force, g.delta, res.force_on_a, g.point});
         }
       }
       // A slot without a contact this step holds no history, whatever the
@@ -591,15 +589,9 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
   wall_hits_.clear();
   const auto by_slot = [](const WallHit& a, const WallHit& b) { return a.slot < b.slot; };
   for (const auto& v : wall_hits_thread_) {
-    if (wall_hits_.empty()) {
-      wall_hits_.insert(wall_hits_.end(), v.begin(), v.end());
-      continue;
-    }
-    if (v.empty()) continue;
-    wall_merge_.clear();
-    wall_merge_.reserve(wall_hits_.size() + v.size());
-    std::merge(wall_hits_.begin(), wall_hits_.end(), v.begin(), v.end(), std::back_inserter(wall_merge_), by_slot);
-    wall_hits_.swap(wall_merge_);
+    const auto mid = static_cast<std::ptrdiff_t>(wall_hits_.size());
+    wall_hits_.insert(wall_hits_.end(), v.begin(), v.end());
+    std::inplace_merge(wall_hits_.begin(), wall_hits_.begin() + mid, wall_hits_.end(), by_slot);
   }
 }
 
@@ -665,7 +657,7 @@ void ContactEngine::compute(Simulation& sim) {
       {
         const std::size_t w = (h.slot / kWallSlots) % nw;
         const Elem& el = elems_[h.element];
-        const auto& l = h.loads;
+        const auto l = contact::distribute(segment(sim, h.element), h.s, h.point, h.force_on_elem);
         nd.f[el.n0] += l.f0; nd.f[el.n1] += l.f1; nd.m[el.n0] += l.m0; nd.m[el.n1] += l.m1;
         WallState& ws = walls_[w];
         const Eigen::Vector3d fw = -h.force_on_elem;  // force on the wall

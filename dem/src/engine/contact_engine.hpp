@@ -12,7 +12,6 @@
 #include "engine/contact_system.hpp"
 #include "engine/wall_motion.hpp"
 #include "fiberdem/contact/contact.hpp"
-#include "fiberdem/contact/distribute.hpp"
 #include "fiberdem/neighbor/verlet_list.hpp"
 
 namespace fiberdem {
@@ -109,7 +108,6 @@ class ContactEngine final : public ContactSystem {
     contact::ContactType type;
     double s, fn, ft, delta;
     Eigen::Vector3d force_on_elem, point;
-    contact::NodeLoads loads;  // on the element's nodes (Eqs. 11-14), made in the parallel loop
   };
   void update_candidates(const Simulation& sim);
   void fiber_pairs(const Simulation& sim);
@@ -213,7 +211,6 @@ class ContactEngine final : public ContactSystem {
   double wall_travel_ = 0.0;
   std::vector<WallHit> wall_hits_;                   // this step's wall contacts, by slot
   std::vector<std::vector<WallHit>> wall_hits_thread_;
-  std::vector<WallHit> wall_merge_;  // scratch of the merge
   ContactStats stats_;
   double fiber_volume_ = 0.0;
   double dt_ = 0.0;
