@@ -315,10 +315,14 @@ void ContactEngine::fiber_pairs(const Simulation& sim) {
     const auto me = static_cast<std::size_t>(omp_get_thread_num());
     auto& fresh_list = fresh_thread_[me];
     auto& released = released_thread_[me];
-    // Blocks of 512 pairs dealt round-robin: the same pairs to the same
-    // thread every step (cache), and evenly mixed costs (skipped, touching)
-    // per thread.
-#pragma omp for schedule(static, 512)
+    // Blocks of 512 pairs, handed out dynamically: a thread the host
+    // slows down takes fewer blocks (2 threads on the shared host: 346 ->
+    // 317 ns per element-step against a fixed round-robin deal, which kept
+    // the same pairs in the same core's cache). Which thread evaluates a
+    // pair changes no bit: each pair writes its own slot and records, the
+    // per-thread lists are sorted by pair after the loop, and the
+    // reductions are integer sums and a maximum.
+#pragma omp for schedule(dynamic, 512)
     for (std::int64_t k = 0; k < n; ++k) {
       if (k + kPrefetch < n) {
         // Element j of a pair a few ahead is a random element: ask for its
