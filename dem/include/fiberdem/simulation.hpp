@@ -107,7 +107,7 @@ class Simulation {
   PhaseTimes& phase_times() { return times_; }
 
  private:
-  void compute_forces();
+  void compute_forces(bool zeroed = false);  // zeroed: f and m are already zero
   void apply_bonds();
   void apply_external();
   bool stop_criterion_met(std::string& which) const;

@@ -148,21 +148,25 @@ void Simulation::apply_bonds() {
       ref.out[l] = &bond_loads_[bu];
     }
   };
-#pragma omp parallel for schedule(static) num_threads(threads_) if (nb > 4096)
+  // One parallel region for the loads and their gather (one fork per step).
+  const auto nf = static_cast<std::int64_t>(fibers_.size());
+#pragma omp parallel num_threads(threads_) if (nb > 4096)
+  {
+#pragma omp for schedule(static) nowait
   for (std::int64_t blk = 0; blk < nblocks; ++blk) {
     bond_lanes::BondLaneRefs<4> ref;
     lane_refs(ref, 4 * blk, 4);
     bond_lanes::update_bonds_lanes<4>(ref, dt_);
   }
+#pragma omp single
   for (std::int64_t b = 4 * nblocks; b < nb; ++b) {
     bond_lanes::BondLaneRefs<1> ref;
     lane_refs(ref, b, 1);
     bond_lanes::update_bonds_lanes<1>(ref, dt_);
-  }
+  }  // (barrier: every load is made before the gather)
   // Gather per fiber (fibers own disjoint nodes): the same order of
   // additions for any thread count.
-  const auto nf = static_cast<std::int64_t>(fibers_.size());
-#pragma omp parallel for schedule(static) num_threads(threads_) if (nb > 4096)
+#pragma omp for schedule(static)
   for (std::int64_t fi = 0; fi < nf; ++fi) {
     const auto& fr = fibers_[static_cast<std::size_t>(fi)];
     for (std::uint32_t k = 0; k + 1 < fr.nodes; ++k) {
@@ -174,6 +178,7 @@ void Simulation::apply_bonds() {
       nd.m[i + 1] += l.moment_j;
     }
   }
+  }  // omp parallel
 }
 
 void Simulation::apply_external() {
@@ -200,10 +205,12 @@ void Simulation::apply_external() {
   }
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(bool zeroed) {
   auto& nd = nodes_;
-  std::fill(nd.f.begin(), nd.f.end(), Vec3::Zero());
-  std::fill(nd.m.begin(), nd.m.end(), Vec3::Zero());
+  if (!zeroed) {
+    std::fill(nd.f.begin(), nd.f.end(), Vec3::Zero());
+    std::fill(nd.m.begin(), nd.m.end(), Vec3::Zero());
+  }
   if (contacts_) contacts_->compute(*this);  // books neighbor / contact times itself
   auto t0 = Clock::now();
   apply_bonds();
@@ -225,12 +232,14 @@ void Simulation::step() {
     nd.v[i] += (h * nd.inv_mass[i]) * nd.f[i];
     nd.w[i] += (h * nd.inv_inertia[i]) * nd.m[i];
     nd.x[i] += dt_ * nd.v[i];
+    nd.f[i].setZero();  // used: cleared for compute_forces (no separate pass)
+    nd.m[i].setZero();
   }
   if (contacts_) contacts_->advance_walls(time_, dt_);
   time_ += dt_;
   ++steps_;
   times_.integration += seconds_since(t0);
-  compute_forces();
+  compute_forces(/*zeroed=*/true);
   t0 = Clock::now();
   double fmax2 = 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads_) if (n > 2048) reduction(max : fmax2)
