@@ -51,6 +51,7 @@
 #include <sstream>
 
 #include "prm_helpers.hpp"
+#include "linear_elasticity.hpp"
 #include "signorini.hpp"
 
 namespace fiberdem::fem {
@@ -309,36 +310,10 @@ void ParallelCylindersProblem::setup_system() {
   stiffness_.reinit(sparsity_);
 }
 
-// Plane strain: K_ij = int (lambda div phi_i div phi_j + 2 mu eps_i : eps_j) dA
-// with the 3D Lame constants (eps_zz = 0).
+// Small-strain elasticity (linear_elasticity.hpp: plane strain in 2D).
 void ParallelCylindersProblem::assemble_system() {
-  const double e = params_.youngs_modulus, nu = params_.poisson_ratio;
-  const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
-  const QGauss<dim> quad(params_.fe_degree + 1);
-  FEValues<dim> fv(mapping_, fe_, quad, update_gradients | update_JxW_values);
-  const unsigned n = fe_.n_dofs_per_cell();
-  FullMatrix<double> cell_matrix(n, n);
-  std::vector<types::global_dof_index> dofs(n);
-  const FEValuesExtractors::Vector u(0);
-  std::vector<SymmetricTensor<2, dim>> eps(n);
-  std::vector<double> div(n);
-  for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    fv.reinit(cell);
-    cell_matrix = 0;
-    for (unsigned q = 0; q < quad.size(); ++q) {
-      for (unsigned i = 0; i < n; ++i) {
-        eps[i] = fv[u].symmetric_gradient(i, q);
-        div[i] = trace(eps[i]);
-      }
-      for (unsigned i = 0; i < n; ++i)
-        for (unsigned j = 0; j <= i; ++j)
-          cell_matrix(i, j) += (lambda * div[i] * div[j] + 2 * mu * (eps[i] * eps[j])) * fv.JxW(q);
-    }
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = i + 1; j < n; ++j) cell_matrix(i, j) = cell_matrix(j, i);
-    cell->get_dof_indices(dofs);
-    constraints_.distribute_local_to_global(cell_matrix, dofs, stiffness_);
-  }
+  assemble_linear_elastic_stiffness(mapping_, dof_handler_, params_.fe_degree, params_.youngs_modulus,
+                                    params_.poisson_ratio, constraints_, stiffness_);
   direct_.initialize(stiffness_);
 }
 
