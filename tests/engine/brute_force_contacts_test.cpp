@@ -39,16 +39,18 @@ std::set<PairKey> brute_force(const Simulation& sim) {
     for (std::size_t j = i + 1; j < el.size(); ++j) {
       const std::uint32_t a0 = el[i].n0, b0 = el[j].n0;
       if (a0 == b0 || a0 + 1 == b0 || b0 + 1 == a0) continue;  // shared node
-      const auto sa = seg(i), sb = seg(j);
-      const auto g = contact::element_contact(sa, el[i].radius, sb, el[j].radius);
-      if (!g) continue;
       contact::Segment ap, an, bp, bn;
-      contact::JointNeighbors na, nb;
-      if (el[i].index > 0) { ap = seg(i - 1); na.prev = &ap; }
-      if (el[i].index + 1 < el[i].count) { an = seg(i + 1); na.next = &an; }
-      if (el[j].index > 0) { bp = seg(j - 1); nb.prev = &bp; }
-      if (el[j].index + 1 < el[j].count) { bn = seg(j + 1); nb.next = &bn; }
-      if (contact::owns_joint_contact(*g, sa, el[i].radius, na, sb, el[j].radius, nb))
+      contact::ChainElement ca, cb;
+      const auto chain = [&](contact::ChainElement& c, std::size_t e, contact::Segment& p,
+                             contact::Segment& n) {
+        c.seg = seg(e);
+        c.radius = el[e].radius;
+        if (el[e].index > 0) { p = seg(e - 1); c.prev = &p; c.prev_has_prev = el[e].index > 1; }
+        if (el[e].index + 1 < el[e].count) { n = seg(e + 1); c.next = &n; c.next_has_next = el[e].index + 2 < el[e].count; }
+      };
+      chain(ca, i, ap, an);
+      chain(cb, j, bp, bn);
+      if (contact::chain_contact(ca, cb))
         out.insert({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
     }
   }

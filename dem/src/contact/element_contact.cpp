@@ -48,14 +48,18 @@ std::string GeometryOptions::validate() const {
   return check_angle("wall_parallel_angle", wall_parallel_angle);
 }
 
-double skewed_contact_length(double s, double length_a, double t, double length_b) {
-  return std::min(s * length_a, t * length_b) +
-         std::min((1.0 - s) * length_a, (1.0 - t) * length_b);
+double skewed_contact_length(double s, double length_a, double t, double length_b, FreeEnds ends) {
+  // Extent of each body on either side of the contact point along its axis.
+  const double a_lo = ends.a0 ? s * length_a : length_a;
+  const double a_hi = ends.a1 ? (1.0 - s) * length_a : length_a;
+  const double b_lo = ends.b0 ? t * length_b : length_b;
+  const double b_hi = ends.b1 ? (1.0 - t) * length_b : length_b;
+  return std::min(a_lo, b_lo) + std::min(a_hi, b_hi);
 }
 
 std::optional<ContactGeometry> element_contact(const Segment& a, double ra, const Segment& b,
                                                double rb, const GeometryOptions& options,
-                                               double* axis_distance) {
+                                               double* axis_distance, FreeEnds ends) {
   const ClosestPoints cp = closest_points(a, b);
   if (axis_distance) *axis_distance = cp.distance;
   const double reach = ra + rb;
@@ -124,18 +128,42 @@ std::optional<ContactGeometry> element_contact(const Segment& a, double ra, cons
     g.s = cp.s;
     g.t = cp.t;
     g.contact_length = 0.0;
+    // A closest point at an end is on a hemisphere only if that end is free
+    // (a fiber end); at an interior joint the fiber is a cylinder there.
+    const bool a_cap = (cp.s == 0.0 && ends.a0) || (cp.s == 1.0 && ends.a1);
+    const bool b_cap = (cp.t == 0.0 && ends.b0) || (cp.t == 1.0 && ends.b1);
+    bool cap_a = false, cap_b = false;
     switch (cp.kind) {
       case SegmentCase::side_side:
       case SegmentCase::parallel:  // parallel but not all of the overlap inside
-        g.type = ContactType::cylinder_skewed;
-        g.contact_length = skewed_contact_length(cp.s, la, cp.t, lb);
         break;
       case SegmentCase::end_side:
+        cap_a = a_cap;
+        break;
       case SegmentCase::side_end:
-        g.type = ContactType::hemisphere_cylinder;
+        cap_b = b_cap;
         break;
       case SegmentCase::end_end:
-        g.type = ContactType::hemisphere_hemisphere;
+        cap_a = a_cap;
+        cap_b = b_cap;
+        break;
+      case SegmentCase::degenerate:
+        break;
+    }
+    switch (cp.kind) {
+      case SegmentCase::side_side:
+      case SegmentCase::parallel:
+      case SegmentCase::end_side:
+      case SegmentCase::side_end:
+      case SegmentCase::end_end:
+        if (cap_a && cap_b) {
+          g.type = ContactType::hemisphere_hemisphere;
+        } else if (cap_a || cap_b) {
+          g.type = ContactType::hemisphere_cylinder;
+        } else {
+          g.type = ContactType::cylinder_skewed;
+          g.contact_length = skewed_contact_length(cp.s, la, cp.t, lb, ends);
+        }
         break;
       case SegmentCase::degenerate: {
         // A point element is a sphere: the other's point decides.

@@ -225,22 +225,35 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   PairSlot& slot = pairs_[k];
   const Elem& ea = elems_[slot.i];
   const Elem& eb = elems_[slot.j];
-  const Segment sa = segment(sim, slot.i), sb = segment(sim, slot.j);
+  // The two elements as parts of their fibers: the joint rule and the kink
+  // blend (contact/joints.hpp) need their neighbours. Pairs are in canonical
+  // order (i < j), as chain_contact requires.
+  contact::ChainElement chain_a, chain_b;
+  Segment pa_prev, pa_next, pb_prev, pb_next;
+  const auto chain = [&](contact::ChainElement& c, std::uint32_t e, const Elem& el, Segment& prev,
+                         Segment& next) {
+    c.seg = segment(sim, e);
+    c.radius = el.radius;
+    if (el.index > 0) {
+      prev = segment(sim, e - 1);
+      c.prev = &prev;
+      c.prev_has_prev = el.index > 1;
+    }
+    if (el.index + 1 < el.count) {
+      next = segment(sim, e + 1);
+      c.next = &next;
+      c.next_has_next = el.index + 2 < el.count;
+    }
+  };
+  chain(chain_a, slot.i, ea, pa_prev, pa_next);
+  chain(chain_b, slot.j, eb, pb_prev, pb_next);
+  const Segment& sa = chain_a.seg;
+  const Segment& sb = chain_b.seg;
   double axis_distance = 0.0;
-  auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance);
+  auto g = contact::chain_contact(chain_a, chain_b, gopt_, &axis_distance);
   bounds_[k].margin = axis_distance - (ea.radius + eb.radius);
   bounds_[k].stamp = elem_travel_[slot.i] + elem_travel_[slot.j];
-  bool keep = g.has_value();
-  if (keep) {
-    // Joint rule (contact/joints.hpp): a contact on a shared hemisphere counts once.
-    Segment pa_prev, pa_next, pb_prev, pb_next;
-    contact::JointNeighbors an, bn;
-    if (ea.index > 0) { pa_prev = segment(sim, slot.i - 1); an.prev = &pa_prev; }
-    if (ea.index + 1 < ea.count) { pa_next = segment(sim, slot.i + 1); an.next = &pa_next; }
-    if (eb.index > 0) { pb_prev = segment(sim, slot.j - 1); bn.prev = &pb_prev; }
-    if (eb.index + 1 < eb.count) { pb_next = segment(sim, slot.j + 1); bn.next = &pb_next; }
-    keep = contact::owns_joint_contact(*g, sa, ea.radius, an, sb, eb.radius, bn, gopt_);
-  }
+  const bool keep = g.has_value();
   if (!keep) {
     if (slot.active) {  // the contact opened: its loads leave the table
       side_loads_[2 * k] = SideLoad::zero();

@@ -58,12 +58,23 @@ struct GeometryOptions {
   std::string validate() const;
 };
 
+// Which ends of the two elements are free, i.e. the end of a fiber: a real
+// hemisphere. An end at an interior joint is covered by the neighbouring
+// element (the fiber continues there), so a contact at it is typed as the
+// cylinder the fiber is there, never as a hemisphere (issue 16), and the
+// skewed L_c (Eq. 20) extends past it (see skewed_contact_length). The
+// default, all free, is an isolated sphero-cylinder.
+struct FreeEnds {
+  bool a0 = true, a1 = true, b0 = true, b1 = true;
+};
+
 // Element a (radius ra) against element b (radius rb); nullopt when delta <= 0.
 // axis_distance (optional): the closest distance of the two axes, also when
 // there is no contact (the engine uses it to skip pairs that cannot touch yet).
 std::optional<ContactGeometry> element_contact(const Segment& a, double ra, const Segment& b,
                                                double rb, const GeometryOptions& options,
-                                               double* axis_distance = nullptr);
+                                               double* axis_distance = nullptr,
+                                               FreeEnds ends = {});
 inline std::optional<ContactGeometry> element_contact(const Segment& a, double ra,
                                                       const Segment& b, double rb) {
   return element_contact(a, ra, b, rb, GeometryOptions{});
@@ -71,8 +82,17 @@ inline std::optional<ContactGeometry> element_contact(const Segment& a, double r
 
 // Skewed L_c (Eq. 20): overlap length after turning b about the contact point
 // parallel to a from the acute side: b then covers [s La - t Lb, s La + (1-t) Lb]
-// of a's axis, so L_c = min(s La, t Lb) + min((1-s) La, (1-t) Lb).
-double skewed_contact_length(double s, double length_a, double t, double length_b);
+// of a's axis, so L_c = min(s La, t Lb) + min((1-s) La, (1-t) Lb) for two
+// isolated sphero-cylinders (the paper's case). Past an end that is a joint
+// the fiber continues: the extent on that side is the arc length to the
+// fiber's end capped at the element's length, i.e. the element length itself
+// (e.g. (1-s) La becomes La when a has a next element). Then L_c is
+// continuous as the contact point moves through a joint (at a joint both
+// elements give the same value), it does not depend on where the element
+// boundaries fall, and it is the paper's value wherever the paper's is
+// unambiguous (an isolated element; the free end of a fiber).
+double skewed_contact_length(double s, double length_a, double t, double length_b,
+                             FreeEnds ends = {});
 
 // Flat wall. normal must be unit length and point into the fiber side.
 struct Plane {

@@ -3,26 +3,45 @@
 //
 // 1. Elements that share a node never contact each other (shares_node); the
 //    engine skips such pairs. Non-adjacent elements of one fiber can contact.
-// 2. A contact on a joint must count once. Rule, applied by the engine per
-//    candidate pair after element_contact / plane_contact, for each side
-//    (a, and b for fiber pairs) whose contact parameter is at an end that is
-//    an interior joint of its fiber:
-//      - at s == 1 (node1) and the element has a next element: DROP. The next
-//        element contains that node, so it touches with delta >= this one and
-//        reports the contact itself.
-//      - at s == 0 (node0) and the element has a previous element: DROP if the
-//        previous element's own contact with the same partner is at an
-//        interior point (0 < s_prev < 1): the shared hemisphere lies inside
-//        the previous cylinder, so this end contact is a phantom of that one.
-//        Otherwise KEEP (it is the joint contact, seen by both elements).
-//    "s == 1" and "s == 0" and "interior" use a tolerance of 1e-9 in the
-//    parameter (a crossing exactly through a joint gives 1 - eps and eps).
-//    A contact is kept when neither side drops it.
-//    Walls: the same rule on a's side. For the concave container wall use
-//    inner_cylinder_contacts (every penetrating end), so that the next
-//    element does report the shared node when this one drops it. At least one element of
-//    every touching chain keeps the contact; a fiber pressed exactly onto a
-//    joint yields one contact, not two (tests/contact/joints_test.cpp).
+// 2. A fiber is one body: a contact near a joint J (the node shared by an
+//    element X and its neighbour C) is one contact, with the force of one
+//    body, continuous as the contact point moves through J (issue 16).
+//    chain_contact applies, for each side (a's fiber, then b's), with the
+//    partner P fixed, the rule below to X and to the neighbour C across the
+//    joint nearest to X's contact parameter:
+//      (i)   both X's and C's closest points are J itself (a joint crossed
+//            exactly, or the outer side of a kink): the element whose
+//            parameter 0 is J keeps it (the later one); exactly one of the two.
+//      (ii)  X's point is inside X, C's is J: C's contact is the phantom of
+//            the shared hemisphere (it lies inside X): X keeps, C drops.
+//      (iii) the reverse of (ii): X drops.
+//      (iv)  both inside (the inner side of a kink, where P touches both
+//            cylinders): one contact, kept by the deeper (ties: the earlier
+//            element); unless either is a line contact (cylinder_parallel):
+//            then both are halves of one line and both stay.
+//    All tests are exact (a parameter is at J when the clamped closest point
+//    is J): no tolerance decides between two laws.
+//    The law: ends at interior joints are not hemispheres (FreeEnds in
+//    element_contact), so a straight fiber's joint is the cylinder it is.
+//    At a kink the kept contact blends theta, L_c and the normal of the two
+//    elements' contacts with a weight w of the other that is continuous:
+//    (ii) 0, (iii) 1, (iv) u_C / (u_X + u_C) with u the distance of each
+//    closest point from J, (i) the position of the normal within the wedge
+//    of the two element normals. So the force is continuous through a joint
+//    at any kink angle. X looks at the joint nearest to its contact point
+//    (s >= 1/2: its next), so every contact near a kinked joint evaluates
+//    its neighbour's contact once; at a straight joint (sin <= 1e-9) only a
+//    point within 1e-6 of the element length of J does. In case (iv) both
+//    points must be on their elements' halves at J; two contacts farther
+//    apart (a shallow crossing lying along both elements) stay two.
+// 3. Call chain_contact with the elements in the engine's canonical order
+//    (lower global index as a): the neighbour contacts are then evaluated in
+//    the order their own pairs are, so every pair sees the same numbers and
+//    exactly one keeps a contact (bitwise).
+//    Walls: owns_joint_wall_contact (the tolerance rule below, on a's side).
+//    For the concave container wall use inner_cylinder_contacts (every
+//    penetrating end), so that the next element does report the shared node
+//    when this one drops it (tests/contact/joints_test.cpp).
 #include <optional>
 
 #include "fiberdem/contact/contact_geometry.hpp"
@@ -38,23 +57,34 @@ constexpr bool shares_node(ElementRef a, ElementRef b) {
   return a.fiber == b.fiber && (a.element - b.element <= 1 && b.element - a.element <= 1);
 }
 
-// The neighbours of an element within its fiber (nullptr at a fiber end).
-struct JointNeighbors {
+// An element as a part of its fiber: its axis and radius, its neighbours
+// (nullptr at a fiber end), and whether those neighbours continue further
+// (their far end is a joint, not the fiber's end).
+struct ChainElement {
+  Segment seg;
+  double radius = 0.0;
   const Segment* prev = nullptr;
   const Segment* next = nullptr;
+  bool prev_has_prev = false;
+  bool next_has_next = false;
 };
+inline FreeEnds free_ends(const ChainElement& a, const ChainElement& b) {
+  return {a.prev == nullptr, a.next == nullptr, b.prev == nullptr, b.next == nullptr};
+}
 
-// Fiber-fiber: g = element_contact(a, ra, b, rb, options). Recomputes at most
-// the two contacts (a.prev, b) and (a, b.prev), only for end contacts at
-// joints.
-bool owns_joint_contact(const ContactGeometry& g, const Segment& a, double ra, JointNeighbors an,
-                        const Segment& b, double rb, JointNeighbors bn,
-                        const GeometryOptions& options = {});
+// Fiber-fiber contact of element a with element b as parts of their fibers
+// (rules 2 and 3 above): nullopt when they do not touch or when another
+// element pair owns the contact. axis_distance as in element_contact.
+std::optional<ContactGeometry> chain_contact(const ChainElement& a, const ChainElement& b,
+                                             const GeometryOptions& options = {},
+                                             double* axis_distance = nullptr);
 
 // Element-wall: g = a contact of a with a wall (plane_contact, or each of
 // inner_cylinder_contacts). prev_has_interior_contact: a's previous element
 // has a contact with the same wall at an interior point (wall_parallel);
-// false if there is no previous element.
+// false if there is no previous element. Rule: at s == 1 with a next
+// element drop; at s == 0 drop if the previous element's contact is
+// interior (a parameter within 1e-9 of an end counts as the end).
 bool owns_joint_wall_contact(const ContactGeometry& g, bool has_next,
                              bool prev_has_interior_contact);
 // Same, with the previous element's single contact (nullopt if none or no
