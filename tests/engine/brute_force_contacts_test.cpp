@@ -1,11 +1,13 @@
 // The engine's active fiber-fiber contacts (Verlet candidates + geometry +
 // joint rule) equal a brute-force evaluation over all element pairs, on a
 // dense random scene, before and after many list rebuilds.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <set>
 #include <utility>
 
+#include "fiberdem/runner.hpp"
 #include "engine/contact_engine.hpp"
 #include "engine_scenes.hpp"
 #include "fiberdem/contact/contact.hpp"
@@ -83,6 +85,28 @@ TEST(ActiveContacts, EqualBruteForceAllPairsThroughManyRebuilds) {
   EXPECT_GT(ce->rebuilds(), 300u);
   EXPECT_GT(max_contacts, 100u) << "scene not dense enough";
   EXPECT_EQ(checked, 24u);
+}
+
+// Issue 17: the time series reports contacts per element, counted here from
+// the brute-force contact set (each fiber-fiber contact on two elements, a
+// wall contact on one), and l_b / lambda = half of it.
+TEST(ActiveContacts, TimeSeriesReportsContactsPerElement) {
+  const Scene scene = test::pour_scene(60, 5);
+  Simulation sim(scene);
+  for (int k = 0; k < 1500; ++k) sim.step();
+  const auto cols = timeseries_columns(sim);
+  const auto vals = timeseries_values(sim);
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    EXPECT_NE(it, cols.end()) << name;
+    return it == cols.end() ? -1.0 : vals[static_cast<std::size_t>(it - cols.begin())];
+  };
+  const double elements = 60.0 * 3.0;
+  const double ff = static_cast<double>(brute_force(sim).size());
+  ASSERT_GT(ff, 20.0) << "scene not dense enough";
+  const double per_element = (2.0 * ff + col("fw_contacts")) / elements;
+  EXPECT_DOUBLE_EQ(col("contacts_per_element"), per_element);
+  EXPECT_DOUBLE_EQ(col("lb_over_lambda"), 0.5 * per_element);
 }
 
 }  // namespace

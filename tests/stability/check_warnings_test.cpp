@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include "fiberdem/contact/normal_laws.hpp"
 #include "fiberdem/model/stability.hpp"
@@ -138,6 +140,68 @@ TEST(CheckWarnings, FrictionThatTipsASlidingElement) {
   EXPECT_NEAR(x->value, 10.0 * kR / (0.5 * (kL - 2 * kR) / 10), 1e-12);
   s.walls[0].friction = 2.3;
   EXPECT_EQ(find(warnings_of(s), "friction_tipping"), nullptr);
+}
+
+// Issue 17: the resolution estimate is the random contact model of long
+// rods, written out here: z = 2 phi L / D contacts per fiber, lambda = D / phi.
+TEST(Resolution, EstimateIsTheRandomContactModel) {
+  const double L = 0.06, r = 1.2e-3, d = 2 * r;
+  for (double phi : {0.2, 0.4, 0.55}) {
+    for (int nodes : {11, 21, 61}) {
+      const ResolutionEstimate e = resolution_estimate(L, r, nodes, phi);
+      EXPECT_DOUBLE_EQ(e.contacts_per_fiber, 2 * phi * L / d);
+      EXPECT_DOUBLE_EQ(e.lambda, d / phi);
+      const double lb = (L - 2 * r) / (nodes - 1);
+      EXPECT_NEAR(e.lb_over_lambda, lb * phi / d, 1e-12);
+      // The smallest N_n with l_b <= lambda / 3, by search.
+      int need = 2;
+      while ((L - 2 * r) / (need - 1) > d / phi / 3 + 1e-15) ++need;
+      EXPECT_EQ(e.nodes_needed, need) << phi << " " << nodes;
+    }
+  }
+  // The paper's bed at phi 0.40: 20 contacts per fiber (measured 20.4),
+  // lambda 6 mm, N_n = 11 has l_b / lambda = 0.96.
+  const ResolutionEstimate p = resolution_estimate(L, r, 11, 0.40);
+  EXPECT_NEAR(p.contacts_per_fiber, 20.0, 1e-12);
+  EXPECT_NEAR(p.lb_over_lambda, 0.96, 1e-12);
+}
+
+// A cell compressed to height H: phi = N V / (pi R^2 H) by hand; the check
+// warns with l_b / lambda = l_b phi / D and names the N_n that fixes it, and
+// is quiet at that N_n.
+TEST(CheckWarnings, LockedBedWarnsAndNamesTheNodesThatFixIt) {
+  Scene s = base_scene();
+  const double R = 0.02, H = 0.01;  // phi 0.43, above the random packing 0.22
+  s.contact.fiber_fiber = true;
+  s.fibers.clear();
+  for (int k = 0; k < 20; ++k) s.fibers.push_back(fiber({-kL / 2, 0, kR + 2.1 * kR * k}, {1, 0, 0}));
+  Wall can;
+  can.name = "container";
+  can.kind = Wall::Kind::cylinder;
+  can.radius = R;
+  s.walls = {plane("bottom", 0.0, 1.0), plane("piston", 0.1, -1.0), can};
+  MotionSegment m;
+  m.velocity = -5e-3;
+  m.until_position = H;
+  s.walls[1].motion = {m};
+  const FiberSpec& f = s.fibers.front();
+  const double v = std::numbers::pi * f.radius * f.radius * (f.length - 2 * f.radius) +
+                   4.0 / 3.0 * std::numbers::pi * std::pow(f.radius, 3);
+  const double phi = 20 * v / (std::numbers::pi * R * R * H);
+  const double lb = (f.length - 2 * f.radius) / (f.nodes - 1);
+  EXPECT_NEAR(densest_solid_fraction(s), phi, 1e-12 * phi);
+  const auto w = warnings_of(s);
+  const StabilityWarning* lock = find(w, "resolution_locking");
+  ASSERT_NE(lock, nullptr) << "phi " << phi << " l_b " << lb;
+  EXPECT_NEAR(lock->value, lb * phi / (2 * f.radius), 1e-9);
+  const int need = resolution_estimate(f.length, f.radius, f.nodes, phi).nodes_needed;
+  EXPECT_NE(lock->text.find("nodes >= " + std::to_string(need)), std::string::npos) << lock->text;
+  for (auto& fib : s.fibers) fib.nodes = need;
+  EXPECT_EQ(find(warnings_of(s), "resolution_locking"), nullptr);
+  // A single fiber has nothing to lock against.
+  s.fibers.resize(1);
+  s.fibers[0].nodes = 5;
+  EXPECT_EQ(find(warnings_of(s), "resolution_locking"), nullptr);
 }
 
 }  // namespace

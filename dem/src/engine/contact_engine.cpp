@@ -863,7 +863,8 @@ std::vector<std::string> ContactEngine::columns() const {
   if (fiber_fiber_) {
     c.insert(c.end(), {"ff_contacts", "ff_hemisphere_hemisphere", "ff_hemisphere_cylinder",
                        "ff_cylinder_parallel", "ff_cylinder_skewed", "ff_static_fraction",
-                       "max_overlap_over_r", "ff_candidate_pairs", "neighbor_rebuilds"});
+                       "max_overlap_over_r", "ff_candidate_pairs", "neighbor_rebuilds",
+                       "contacts_per_element", "lb_over_lambda"});
   }
   if (!walls_.empty()) c.push_back("fw_contacts");
   bool cylinder = false;
@@ -892,6 +893,14 @@ void ContactEngine::values(const Simulation& sim, std::vector<double>& out) cons
                            double(stats_.by_type[2]), double(stats_.by_type[3]),
                            n > 0 ? stats_.fiber_fiber_static / n : 0.0, stats_.max_overlap_ratio,
                            double(pairs_.size()), double(list_.builds())});
+    // Resolution (issue 17, docs/resolution.md): contacts per element c
+    // (each fiber-fiber contact on two elements, a wall contact on one);
+    // the mean contact spacing along a fiber is l_b / c, and the span
+    // between contacts on opposite sides lambda ~ 2 l_b / c, so
+    // l_b / lambda = c / 2. Above 1/3 the rigid elements lock.
+    const double ne = static_cast<double>(elems_.size());
+    const double c = ne > 0.0 ? (2.0 * n + stats_.fiber_wall) / ne : 0.0;
+    out.insert(out.end(), {c, 0.5 * c});
   }
   if (!walls_.empty()) out.push_back(stats_.fiber_wall);
   const WallState* cyl = nullptr;

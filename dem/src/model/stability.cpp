@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <limits>
+#include <numbers>
 
 #include "fiberdem/contact/normal_laws.hpp"
 #include "fiberdem/simulation.hpp"
@@ -203,7 +205,87 @@ std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c
       break;
     }
   }
+  // 5. Resolution: rigid elements lock when they are long against the span
+  //    between contacts (issue 17, docs/resolution.md).
+  if (scene.contact.fiber_fiber && scene.fibers.size() + (scene.packing.enabled ? 1u : 0u) > 1) {
+    const double phi = densest_solid_fraction(scene);
+    double L = scene.packing.length, r = scene.packing.radius;
+    int nodes = scene.packing.nodes;
+    if (!kinds.empty()) {
+      L = kinds.front()->length;
+      r = kinds.front()->radius;
+      nodes = kinds.front()->nodes;
+    }
+    const ResolutionEstimate e = resolution_estimate(L, r, nodes, phi);
+    if (std::isfinite(e.lb_over_lambda) && e.lb_over_lambda > kWarnElementOverContactSpan) {
+      const double q = e.lb_over_lambda;
+      const std::string size =
+          q <= 0.5 ? format("three-rod test: ~+%.0f %%, 3.5 (l_b/lambda)^2", 100.0 * 3.5 * q * q)
+                   : std::string("beyond the 3.5 (l_b/lambda)^2 law (valid below 0.5); the three-rod "
+                                 "test at l_b/lambda ~ 1 carries 1.78x the continuum force, and the "
+                                 "dense bed's F_p at N_n = 11 extrapolates to ~3x its converged "
+                                 "limit (unconfirmed)");
+      out.push_back(
+          {"resolution_locking", q, kWarnElementOverContactSpan,
+           format("fibers of %d nodes (l_b = %.3g m) in a bed reaching phi ~ %.3g carry ~%.0f "
+                  "contacts each, a span between contacts of lambda ~ %.3g m: l_b / lambda = "
+                  "%.3g (> %.2g), so the rigid elements lock between contacts and forces come "
+                  "out too stiff (%s); nodes >= %d keeps l_b <= lambda / 3 (docs/resolution.md)",
+                  nodes, (L - 2.0 * r) / (nodes - 1), phi, e.contacts_per_fiber, e.lambda, q,
+                  kWarnElementOverContactSpan, size.c_str(), e.nodes_needed)});
+    }
+  }
   return out;
+}
+
+ResolutionEstimate resolution_estimate(double length, double radius, int nodes, double phi) {
+  ResolutionEstimate e;
+  e.phi = phi;
+  const double d = 2.0 * radius;
+  e.contacts_per_fiber = 2.0 * phi * length / d;
+  e.lambda = d / phi;
+  const double lb = nodes > 1 ? (length - 2.0 * radius) / (nodes - 1) : length - 2.0 * radius;
+  e.lb_over_lambda = lb / e.lambda;
+  // l_b = (L - 2 r) / (N_n - 1) <= lambda / 3.
+  e.nodes_needed = 1 + static_cast<int>(std::ceil(3.0 * (length - 2.0 * radius) / e.lambda - 1e-9));
+  return e;
+}
+
+double densest_solid_fraction(const Scene& scene) {
+  double vol = 0.0, L = 0.0, r = 0.0;
+  for (const auto& f : scene.fibers) {
+    vol += fiber_volume(f.length, f.radius);
+    L = f.length;
+    r = f.radius;
+  }
+  if (scene.packing.enabled && scene.fibers.empty()) {  // not yet placed
+    vol += scene.packing.count * fiber_volume(scene.packing.length, scene.packing.radius);
+    L = scene.packing.length;
+    r = scene.packing.radius;
+  }
+  if (!(vol > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  // Random dense packing of long rods: phi (L / D) ~ 5.4 (Philipse 1996).
+  const double random_packing = std::min(0.6, 5.4 * 2.0 * r / L);
+  const Wall* can = nullptr;
+  for (const auto& w : scene.walls)
+    if (w.kind == Wall::Kind::cylinder) can = &w;
+  if (can == nullptr) return random_packing;
+  // The lowest target of a downward-facing plane, above an upward-facing one.
+  double bottom = std::numeric_limits<double>::quiet_NaN();
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& w : scene.walls) {
+    if (w.kind != Wall::Kind::plane) continue;
+    const double up = w.normal.dot(Eigen::Vector3d::UnitZ());
+    if (up > 0.5) bottom = w.point.z();
+    // until_position is along the travel axis (position = point . axis).
+    const double az = w.travel_axis.normalized().z();
+    if (up < -0.5 && std::abs(az) > 0.99)
+      for (const auto& m : w.motion)
+        if (m.until_position) lowest = std::min(lowest, *m.until_position * az);
+  }
+  if (!std::isfinite(bottom) || !std::isfinite(lowest) || !(lowest > bottom)) return random_packing;
+  const double phi = vol / (std::numbers::pi * can->radius * can->radius * (lowest - bottom));
+  return std::max(random_packing, std::min(phi, 0.9));
 }
 
 }  // namespace fiberdem

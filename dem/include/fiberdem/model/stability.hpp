@@ -41,6 +41,31 @@ inline constexpr double kWarnImpactOverGuard = 0.5;      // impact overlap / gua
 inline constexpr double kBondContactModulusMin = 1e-2;   // E_b / E_c, verified range
 inline constexpr double kBondContactModulusMax = 1e3;
 inline constexpr double kWallFiberModulusMax = 1e3;  // E_w / E_c (paper: 504)
+// l_b / lambda above which the rigid elements lock between contacts
+// (docs/resolution.md: the three-rod force error is ~3.5 (l_b / lambda)^2,
+// 39 % at 1/3).
+inline constexpr double kWarnElementOverContactSpan = 1.0 / 3.0;
+
+// Resolution estimate for a bed of fibers of length L, radius r, N_n nodes
+// at solid fraction phi (docs/resolution.md): contacts per fiber
+// z = 2 phi L / D (random contact model of long rods, Philipse 1996; 20 at
+// phi 0.40 and aspect ratio 25, measured 20.4), mean spacing along a fiber
+// L / z = D / (2 phi), span between contacts on opposite sides
+// lambda = 2 L / z = D / phi.
+struct ResolutionEstimate {
+  double phi = 0.0;
+  double contacts_per_fiber = 0.0;
+  double lambda = 0.0;          // m
+  double lb_over_lambda = 0.0;  // l_b / lambda
+  int nodes_needed = 0;         // smallest N_n with l_b <= lambda / 3
+};
+ResolutionEstimate resolution_estimate(double length, double radius, int nodes, double phi);
+
+// The densest solid fraction the scene's bed reaches: with a cylinder wall
+// and a plane moving down to a known position (until_position), the fiber
+// volume over the container below it; else the random packing of the
+// fibers (phi L / D = 5.4, Philipse). NaN when the scene has no fibers.
+double densest_solid_fraction(const Scene& scene);
 
 // The warnings for `scene` whose critical time step estimate is dt_c
 // (Simulation::critical_time_step). Empty when none applies.
