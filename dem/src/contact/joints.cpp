@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -16,11 +17,17 @@ using Eigen::Vector3d;
 // come out as 1 - eps on one element and eps on the next; within this
 // tolerance a parameter counts as the end (6e-12 m on a 6 mm element).
 constexpr double joint_parameter_tolerance = 1e-9;
-// Fiber rule: a joint whose element axes are parallel to sin <= 1e-9 is
-// straight: a partner touching both elements there at interior points is
-// within ~ (r_a + r_b) sin / theta of J (theta >= 0.02 rad below the line
-// law), i.e. within 1.2e-7 of a 1 mm element; beyond 1e-6 of X's length
-// from J the neighbour need not be evaluated.
+// Fiber rule. Where the neighbour's contact is worth evaluating: a partner
+// touching both elements of a kink at interior points has its closest point
+// on X within about reach sin(kink) of J in 2D (a partner across the kink
+// plane), more for a partner at a shallow angle theta to X: the band is
+// reach * 2 sin(kink) / max(sin(theta), 0.05), at most half the element
+// (checked by the kink sweeps of tests/contact/joints_test.cpp, overlaps
+// to 0.3 r, angles from 20 degrees). A joint whose axes are parallel to
+// sin <= 1e-9 is straight: then only within 1e-6 of the element length of J
+// (round-off of the line-line closed form, ~1e-16 relative).
+constexpr double kink_band_factor = 2.0;
+constexpr double min_band_sin = 0.05;
 constexpr double straight_sin = 1e-9;
 constexpr double straight_band = 1e-6;
 // Below this the two element normals of a wedge coincide (a straight
@@ -31,48 +38,102 @@ bool at_start(double u) { return u <= joint_parameter_tolerance; }
 bool at_finish(double u) { return u >= 1.0 - joint_parameter_tolerance; }
 bool interior(double u) { return !at_start(u) && !at_finish(u); }
 
-// The other contact of a side and the weight of its geometry in the kept one.
+// The other contact of a side and the weight of its geometry in the kept
+// one (other: valid when has_other).
 struct SideResult {
   bool keep = true;
+  bool has_other = false;
   double w = 0.0;
-  std::optional<ContactGeometry> other;
+  ContactGeometry other;
 };
 
-// One side of the rule. own: the contact of X (this side's element) with
-// the partner; u: X's parameter of it; joint_at_one: J is X's end 1 (the
-// neighbour C is X's next element); d_own, d_nb: axes of X and C (node 0 to
-// node 1); to_partner: +1 if own.normal points from this chain to the
-// partner, -1 if from the partner into it; neighbour(): C's contact with the
-// partner (same argument order as C's own pair); param(): C's parameter.
-template <class Neighbour, class Param>
-SideResult resolve_side(const ContactGeometry& own, double u, bool joint_at_one,
-                        const Vector3d& d_own, const Vector3d& d_nb, double to_partner,
-                        Neighbour&& neighbour, Param&& param) {
-  SideResult r;
-  const double len_own = d_own.norm(), len_nb = d_nb.norm();
-  if (!(len_own > 0.0) || !(len_nb > 0.0)) return r;
-  const bool own_at_j = joint_at_one ? u == 1.0 : u == 0.0;
-  const double dist_own = (joint_at_one ? 1.0 - u : u) * len_own;
-  // A straight joint has no double region beyond round-off: there C's
-  // contact is J itself (case ii) or none, and X keeps without looking.
-  const double sin_kink = d_own.cross(d_nb).norm() / (len_own * len_nb);
-  if (!own_at_j && d_own.dot(d_nb) > 0.0 && sin_kink <= straight_sin &&
-      dist_own > straight_band * len_own)
-    return r;
-  r.other = neighbour();
-  if (!r.other) return r;
-  const double un = param(*r.other);
-  const bool nb_at_j = joint_at_one ? un == 0.0 : un == 1.0;
+// The joint J between X (this side's element, axis d_own) and its neighbour
+// C (axis d_nb), both axes from node 0 to node 1.
+struct Joint {
+  Vector3d at;           // J
+  Vector3d d_own, d_nb;  // element axes
+  bool at_one;           // J is X's end 1 (C is X's next element)
+  double sin2 = 0.0;     // squared sine of the kink angle
+  bool folded = false;   // a kink of more than 90 degrees
+  Joint(const Vector3d& j, const Vector3d& own, const Vector3d& nb, bool one)
+      : at(j), d_own(own), d_nb(nb), at_one(one) {
+    const double l2 = own.squaredNorm() * nb.squaredNorm();
+    sin2 = l2 > 0.0 ? own.cross(nb).squaredNorm() / l2 : 0.0;
+    folded = own.dot(nb) <= 0.0;
+  }
+};
+
+// Whether an element whose contact point is the fraction `frac` of its
+// length `len2` (squared) away from J, at acute angle theta to the partner,
+// evaluates its neighbour's contact (`into`: the neighbour's axis pointing
+// away from J): within the double region a kink can have (joints.hpp), and
+// unless the whole partner lies behind the plane through J normal to the
+// neighbour's axis; then the neighbour's closest point to every point of the
+// partner is J (case ii, or no contact) and the element keeps with w = 0.
+// No square root: the band test is squared.
+bool looks_across(const Joint& jt, double frac, double len2, double theta, double reach,
+                  const Vector3d& into, const Segment& partner) {
+  if (!jt.folded && jt.sin2 <= straight_sin * straight_sin) return frac <= straight_band;
+  if (frac > 0.5 + straight_band) return false;
+  if (!jt.folded) {
+    // frac len <= reach 2 sin(kink) / max(sin theta, 0.05); sin theta >=
+    // 2 theta / pi on [0, pi/2] (a larger band, never a smaller one).
+    const double m = std::max(2.0 / std::numbers::pi * theta, min_band_sin);
+    const double lhs = (frac - straight_band) * m;
+    if (lhs > 0.0 &&
+        lhs * lhs * len2 > kink_band_factor * kink_band_factor * reach * reach * jt.sin2)
+      return false;
+  }
+  return (partner.p0 - jt.at).dot(into) > 0.0 || (partner.p1 - jt.at).dot(into) > 0.0;
+}
+
+// One side of the rule. own: the contact of X with the partner; u: X's
+// parameter of it; to_partner: +1 if own.normal points from this chain to
+// the partner, -1 if from the partner into it; neighbour(out): C's contact
+// with the partner (same argument order as C's own pair), false if none;
+// param(): C's parameter.
+template <class Probe, class ProbeParam, class Neighbour, class Param>
+void resolve_side(const ContactGeometry& own, double u, const Joint& jt, double to_partner,
+                  double reach, double parallel_angle, const Segment& partner, Probe&& probe,
+                  ProbeParam&& probe_param, Neighbour&& neighbour, Param&& param, SideResult& r) {
+  const bool own_at_j = jt.at_one ? u == 1.0 : u == 0.0;
+  const double frac_own = jt.at_one ? 1.0 - u : u;
+  const double len2_own = jt.d_own.squaredNorm();
+  const Vector3d into_c = jt.at_one ? jt.d_nb : Vector3d(-jt.d_nb);
+  if (!own_at_j && !looks_across(jt, frac_own, len2_own, own.theta, reach, into_c, partner)) return;
+  if (!(len2_own > 0.0) || !(jt.d_nb.squaredNorm() > 0.0)) return;
+  // A cheap first look: C's closest points to the partner decide "no
+  // contact", (ii) and (iii) without C's contact geometry, unless C can be
+  // a line contact (its parameter is then the middle of the overlap, not
+  // the closest point): the angle of C to the partner is at least
+  // theta_X - kink.
+  const double kink = jt.folded ? 0.5 * std::numbers::pi : std::asin(std::sqrt(jt.sin2));
+  if (own.theta > parallel_angle + kink + 1e-9) {
+    const ClosestPoints cp = probe();
+    if (!(cp.distance < reach)) return;  // C does not touch the partner
+    const double up = probe_param(cp);
+    const bool probe_at_j = jt.at_one ? up == 0.0 : up == 1.0;
+    if (!own_at_j && probe_at_j) return;  // (ii): X keeps, w = 0
+    if (own_at_j && !probe_at_j) {        // (iii): X drops
+      r.keep = false;
+      return;
+    }
+  }
+  r.has_other = neighbour(r.other);
+  if (!r.has_other) return;
+  const ContactGeometry& o = r.other;
+  const double un = param(o);
+  const bool nb_at_j = jt.at_one ? un == 0.0 : un == 1.0;
   const bool blendable =
-      own.type == ContactType::cylinder_skewed && r.other->type == ContactType::cylinder_skewed;
+      own.type == ContactType::cylinder_skewed && o.type == ContactType::cylinder_skewed;
   if (own_at_j && nb_at_j) {  // (i): the later element keeps
-    r.keep = !joint_at_one;
+    r.keep = !jt.at_one;
     if (r.keep && blendable) {
       // Wedge of the outer side: the normal turns from normal-to-the-earlier
       // (C) to normal-to-the-later (X) element; w is C's share.
       const Vector3d n = to_partner * own.normal;
-      const double a = n.dot(d_nb) / len_nb;     // >= 0 in the wedge
-      const double b = -n.dot(d_own) / len_own;  // >= 0 in the wedge
+      const double a = n.dot(jt.d_nb) / jt.d_nb.norm();     // >= 0 in the wedge
+      const double b = -n.dot(jt.d_own) / jt.d_own.norm();  // >= 0 in the wedge
       r.w = (a + b) > wedge_degenerate ? std::clamp(b / (a + b), 0.0, 1.0) : 0.5;
     }
   } else if (!own_at_j && nb_at_j) {  // (ii): C is the phantom of X
@@ -80,23 +141,25 @@ SideResult resolve_side(const ContactGeometry& own, double u, bool joint_at_one,
   } else if (own_at_j) {  // (iii): X is the phantom of C
     r.keep = false;
   } else {  // (iv): both inside
-    if (own.type == ContactType::cylinder_parallel ||
-        r.other->type == ContactType::cylinder_parallel)
-      return r;
-    const double dist_nb = (joint_at_one ? un : 1.0 - un) * len_nb;
-    // Both are one contact only if C's point is on C's half at J as well
-    // (then C looks at X across J, as X at C): otherwise they are two
-    // separate contacts of the two elements (a shallow crossing lying along
-    // both) and both stay.
-    const bool nb_looks = joint_at_one ? un < 0.5 : un >= 0.5;
-    if (!nb_looks) return r;
-    r.keep = own.delta > r.other->delta || (own.delta == r.other->delta && joint_at_one);
+    if (own.type == ContactType::cylinder_parallel || o.type == ContactType::cylinder_parallel)
+      return;
+    // One contact only if C looks at X across J as X at C (C's point on its
+    // half at J and within its band): otherwise they are two separate
+    // contacts of the two elements and both stay.
+    const double frac_nb = jt.at_one ? un : 1.0 - un;
+    const Vector3d into_x = jt.at_one ? Vector3d(-jt.d_own) : jt.d_own;
+    const bool nb_looks =
+        (jt.at_one ? un < 0.5 : un >= 0.5) &&
+        looks_across(jt, frac_nb, jt.d_nb.squaredNorm(), o.theta, reach, into_x, partner);
+    if (!nb_looks) return;
+    r.keep = own.delta > o.delta || (own.delta == o.delta && jt.at_one);
     if (r.keep && blendable) {
+      const double dist_own = frac_own * std::sqrt(len2_own);
+      const double dist_nb = frac_nb * jt.d_nb.norm();
       r.w = (dist_own + dist_nb) > 0.0 ? dist_nb / (dist_own + dist_nb) : 0.5;
     }
   }
   if (!blendable) r.w = 0.0;
-  return r;
 }
 
 // theta, L_c and the normal of g moved towards those of o by the weight w.
@@ -118,55 +181,71 @@ void blend(ContactGeometry& g, const ContactGeometry& o, double w, double ra) {
 std::optional<ContactGeometry> chain_contact(const ChainElement& a, const ChainElement& b,
                                              const GeometryOptions& options,
                                              double* axis_distance) {
-  const FreeEnds ends = free_ends(a, b);
-  auto g = element_contact(a.seg, a.radius, b.seg, b.radius, options, axis_distance, ends);
+  auto g =
+      element_contact(a.seg, a.radius, b.seg, b.radius, options, axis_distance, free_ends(a, b));
   if (!g) return g;
-  const Vector3d da = a.seg.p1 - a.seg.p0, db = b.seg.p1 - b.seg.p0;
+  return resolve_joints(*g, a, b, options);
+}
+
+std::optional<ContactGeometry> resolve_joints(const ContactGeometry& g0, const ChainElement& a,
+                                              const ChainElement& b,
+                                              const GeometryOptions& options) {
+  const FreeEnds ends = free_ends(a, b);
+  const double reach = a.radius + b.radius;
   SideResult ra_side, rb_side;
   // a's side: C = a's neighbour across the joint nearest to s.
-  const bool a_up = g->s >= 0.5;
+  const bool a_up = g0.s >= 0.5;
   const Segment* c = a_up ? a.next : a.prev;
   if (c != nullptr) {
     FreeEnds ce = ends;
     ce.a0 = a_up ? false : !a.prev_has_prev;
     ce.a1 = a_up ? !a.next_has_next : false;
-    ra_side = resolve_side(
-        *g, g->s, a_up, da, c->p1 - c->p0, -1.0,
-        [&] { return element_contact(*c, a.radius, b.seg, b.radius, options, nullptr, ce); },
-        [](const ContactGeometry& x) { return x.s; });
+    const Joint jt(a_up ? a.seg.p1 : a.seg.p0, a.seg.p1 - a.seg.p0, c->p1 - c->p0, a_up);
+    resolve_side(
+        g0, g0.s, jt, -1.0, reach, options.parallel_angle, b.seg,
+        [&] { return closest_points(*c, b.seg); }, [](const ClosestPoints& x) { return x.s; },
+        [&](ContactGeometry& out) {
+          const auto x = element_contact(*c, a.radius, b.seg, b.radius, options, nullptr, ce);
+          if (x) out = *x;
+          return x.has_value();
+        },
+        [](const ContactGeometry& x) { return x.s; }, ra_side);
     if (!ra_side.keep) return std::nullopt;
   }
   // b's side: D = b's neighbour across the joint nearest to t.
-  const bool b_up = g->t >= 0.5;
+  const bool b_up = g0.t >= 0.5;
   const Segment* d = b_up ? b.next : b.prev;
   if (d != nullptr) {
     FreeEnds de = ends;
     de.b0 = b_up ? false : !b.prev_has_prev;
     de.b1 = b_up ? !b.next_has_next : false;
-    rb_side = resolve_side(
-        *g, g->t, b_up, db, d->p1 - d->p0, 1.0,
-        [&] { return element_contact(a.seg, a.radius, *d, b.radius, options, nullptr, de); },
-        [](const ContactGeometry& x) { return x.t; });
+    const Joint jt(b_up ? b.seg.p1 : b.seg.p0, b.seg.p1 - b.seg.p0, d->p1 - d->p0, b_up);
+    resolve_side(
+        g0, g0.t, jt, 1.0, reach, options.parallel_angle, a.seg,
+        [&] { return closest_points(a.seg, *d); }, [](const ClosestPoints& x) { return x.t; },
+        [&](ContactGeometry& out) {
+          const auto x = element_contact(a.seg, a.radius, *d, b.radius, options, nullptr, de);
+          if (x) out = *x;
+          return x.has_value();
+        },
+        [](const ContactGeometry& x) { return x.t; }, rb_side);
     if (!rb_side.keep) return std::nullopt;
   }
-  const ContactGeometry own = *g;
-  if (ra_side.other) blend(*g, *ra_side.other, ra_side.w, a.radius);
-  if (rb_side.other) {
+  std::optional<ContactGeometry> g = g0;
+  if (ra_side.has_other) blend(*g, ra_side.other, ra_side.w, a.radius);
+  if (rb_side.has_other && rb_side.w > 0.0) {
     // b's blend relative to the unblended contact, added to a's.
-    ContactGeometry gb = own;
-    blend(gb, *rb_side.other, rb_side.w, a.radius);
-    if (rb_side.w > 0.0) {
-      g->theta += gb.theta - own.theta;
-      g->contact_length += gb.contact_length - own.contact_length;
-      if (!(ra_side.w > 0.0)) {
-        g->normal = gb.normal;
-        g->point = gb.point;
-      }
+    ContactGeometry gb = g0;
+    blend(gb, rb_side.other, rb_side.w, a.radius);
+    g->theta += gb.theta - g0.theta;
+    g->contact_length += gb.contact_length - g0.contact_length;
+    if (!(ra_side.w > 0.0)) {
+      g->normal = gb.normal;
+      g->point = gb.point;
     }
   }
   return g;
 }
-
 bool owns_joint_wall_contact(const ContactGeometry& g, bool has_next,
                              bool prev_has_interior_contact) {
   if (at_finish(g.s) && has_next) return false;

@@ -225,34 +225,38 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   PairSlot& slot = pairs_[k];
   const Elem& ea = elems_[slot.i];
   const Elem& eb = elems_[slot.j];
-  // The two elements as parts of their fibers: the joint rule and the kink
-  // blend (contact/joints.hpp) need their neighbours. Pairs are in canonical
-  // order (i < j), as chain_contact requires.
-  contact::ChainElement chain_a, chain_b;
-  Segment pa_prev, pa_next, pb_prev, pb_next;
-  const auto chain = [&](contact::ChainElement& c, std::uint32_t e, const Elem& el, Segment& prev,
-                         Segment& next) {
-    c.seg = segment(sim, e);
-    c.radius = el.radius;
-    if (el.index > 0) {
-      prev = segment(sim, e - 1);
-      c.prev = &prev;
-      c.prev_has_prev = el.index > 1;
-    }
-    if (el.index + 1 < el.count) {
-      next = segment(sim, e + 1);
-      c.next = &next;
-      c.next_has_next = el.index + 2 < el.count;
-    }
-  };
-  chain(chain_a, slot.i, ea, pa_prev, pa_next);
-  chain(chain_b, slot.j, eb, pb_prev, pb_next);
-  const Segment& sa = chain_a.seg;
-  const Segment& sb = chain_b.seg;
+  const Segment sa = segment(sim, slot.i), sb = segment(sim, slot.j);
+  // Ends at interior joints are not hemispheres (contact/joints.hpp).
+  const contact::FreeEnds ends{ea.index == 0, ea.index + 1 == ea.count, eb.index == 0,
+                               eb.index + 1 == eb.count};
   double axis_distance = 0.0;
-  auto g = contact::chain_contact(chain_a, chain_b, gopt_, &axis_distance);
+  auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance, ends);
   bounds_[k].margin = axis_distance - (ea.radius + eb.radius);
   bounds_[k].stamp = elem_travel_[slot.i] + elem_travel_[slot.j];
+  if (g) {
+    // The two elements as parts of their fibers, for the joint rule and the
+    // kink blend; pairs are in canonical order (i < j), as it requires.
+    contact::ChainElement chain_a, chain_b;
+    Segment pa_prev, pa_next, pb_prev, pb_next;
+    const auto chain = [&](contact::ChainElement& c, const Segment& seg, std::uint32_t e,
+                           const Elem& el, Segment& prev, Segment& next) {
+      c.seg = seg;
+      c.radius = el.radius;
+      if (el.index > 0) {
+        prev = segment(sim, e - 1);
+        c.prev = &prev;
+        c.prev_has_prev = el.index > 1;
+      }
+      if (el.index + 1 < el.count) {
+        next = segment(sim, e + 1);
+        c.next = &next;
+        c.next_has_next = el.index + 2 < el.count;
+      }
+    };
+    chain(chain_a, sa, slot.i, ea, pa_prev, pa_next);
+    chain(chain_b, sb, slot.j, eb, pb_prev, pb_next);
+    g = contact::resolve_joints(*g, chain_a, chain_b, gopt_);
+  }
   const bool keep = g.has_value();
   if (!keep) {
     if (slot.active) {  // the contact opened: its loads leave the table

@@ -78,6 +78,12 @@ inline FreeEnds free_ends(const ChainElement& a, const ChainElement& b) {
 std::optional<ContactGeometry> chain_contact(const ChainElement& a, const ChainElement& b,
                                              const GeometryOptions& options = {},
                                              double* axis_distance = nullptr);
+// The same in two steps, for a caller that builds the neighbours only when
+// the elements touch: g = element_contact(a.seg, a.radius, b.seg, b.radius,
+// options, ..., free_ends(a, b)), then this (rules 2 and 3).
+std::optional<ContactGeometry> resolve_joints(const ContactGeometry& g, const ChainElement& a,
+                                              const ChainElement& b,
+                                              const GeometryOptions& options = {});
 
 // Element-wall: g = a contact of a with a wall (plane_contact, or each of
 // inner_cylinder_contacts). prev_has_interior_contact: a's previous element
