@@ -404,3 +404,104 @@ TEST(SceneParser, QualityPresetFillsOnlyWhatTheSceneLeavesOut) {
 
 }  // namespace
 }  // namespace fiberdem
+
+namespace fiberdem {
+namespace {
+
+// --- initial velocities (fibers[].velocity, angular_velocity, node_*) -------
+
+TEST(SceneParserInitialMotion, ReadsFiberAndPerNodeVelocities) {
+  const std::string base(kBase);  // one fiber of 11 nodes; next line is 14
+  std::string nodes_v = "node_velocities = [", nodes_w = "node_angular_velocities = [";
+  for (int i = 0; i < 11; ++i) {
+    nodes_v += (i ? ", " : "") + std::string("[0, 0, ") + std::to_string(i) + "]";
+    nodes_w += (i ? ", " : "") + std::string("[") + std::to_string(i) + ", 0, 0]";
+  }
+  const Scene s = parse_scene(base + "velocity = [0.5, -1, 2]\nangular_velocity = [0, 0, 3]\n" +
+                                  nodes_v + "]\n" + nodes_w + "]\n",
+                              kFile);
+  const FiberSpec& f = s.fibers[0];
+  EXPECT_EQ(f.velocity, Eigen::Vector3d(0.5, -1.0, 2.0));
+  EXPECT_EQ(f.angular_velocity, Eigen::Vector3d(0.0, 0.0, 3.0));
+  ASSERT_EQ(f.node_velocities.size(), 11u);
+  ASSERT_EQ(f.node_angular_velocities.size(), 11u);
+  EXPECT_EQ(f.node_velocities[7], Eigen::Vector3d(0.0, 0.0, 7.0));
+  EXPECT_EQ(f.node_angular_velocities[4], Eigen::Vector3d(4.0, 0.0, 0.0));
+  EXPECT_TRUE(f.has_initial_motion());
+  // Defaults: at rest, no per-node arrays.
+  const Scene d = parse_scene(kBase, kFile);
+  EXPECT_TRUE(d.fibers[0].velocity.isZero(0.0));
+  EXPECT_TRUE(d.fibers[0].angular_velocity.isZero(0.0));
+  EXPECT_TRUE(d.fibers[0].node_velocities.empty());
+  EXPECT_FALSE(d.fibers[0].has_initial_motion());
+}
+
+TEST(SceneParserInitialMotion, BadVectorsAreNamedWithFileLineAndKey) {
+  const std::string base(kBase);
+  expect_message(error_of(base + "velocity = [1, 2]\n"), 14, "fibers[0].velocity",
+                 "must be an array of 3 numbers");
+  expect_message(error_of(base + "velocity = [1, 2, \"x\"]\n"), 14, "fibers[0].velocity",
+                 "must be an array of 3 numbers");
+  expect_message(error_of(base + "velocity = 1.0\n"), 14, "fibers[0].velocity",
+                 "must be an array of 3 numbers");
+  expect_message(error_of(base + "velocity = [1, nan, 0]\n"), 14, "fibers[0].velocity",
+                 "must be finite (m/s)");
+  expect_message(error_of(base + "angular_velocity = [inf, 0, 0]\n"), 14,
+                 "fibers[0].angular_velocity", "must be finite (rad/s)");
+  expect_message(error_of(base + "angular_velocity = [0, 0]\n"), 14, "fibers[0].angular_velocity",
+                 "must be an array of 3 numbers");
+  expect_message(error_of(base + "anglar_velocity = [0, 0, 1]\n"), 14, "fibers[0].anglar_velocity",
+                 "unknown key (did you mean 'angular_velocity'?)");
+}
+
+TEST(SceneParserInitialMotion, PerNodeArraysNeedOneFiniteVectorPerNode) {
+  const std::string base(kBase);
+  expect_message(error_of(base + "node_velocities = [[0, 0, 1], [0, 0, 2]]\n"), 14,
+                 "fibers[0].node_velocities",
+                 "must have one [x, y, z] per node: 11 (nodes), got 2");
+  expect_message(error_of(base + "node_velocities = [0, 0, 1]\n"), 14, "fibers[0].node_velocities",
+                 "must be an array of [x, y, z] arrays");
+  expect_message(error_of(base + "node_angular_velocities = [[0, 1]]\n"), 14,
+                 "fibers[0].node_angular_velocities", "must be an array of [x, y, z] arrays");
+  std::string eleven = "[";
+  for (int i = 0; i < 11; ++i)
+    eleven += (i ? ", " : "") + std::string(i == 3 ? "[0, -inf, 0]" : "[0, 0, 0]");
+  eleven += "]\n";
+  expect_message(error_of(base + "node_velocities = " + eleven), 14, "fibers[0].node_velocities",
+                 "entry 3 must be finite (m/s)");
+  expect_message(error_of(base + "node_angular_velocities = " + eleven), 14,
+                 "fibers[0].node_angular_velocities", "entry 3 must be finite (rad/s)");
+  // The length follows `nodes` whatever the order of the keys.
+  EXPECT_NO_THROW(parse_scene(
+      "[[fibers]]\nnode_velocities = [[1, 0, 0], [0, 0, 0], [0, 0, 0]]\nnodes = 3\n", kFile));
+}
+
+TEST(SceneParserInitialMotion, FixedNodesMustStartAtRest) {
+  const std::string base(kBase);
+  expect_message(error_of(base + "velocity = [0, 0, 1]\n[[fixed]]\nnode = 0\n"), 15,
+                 "fixed[0].translation", "a fixed node must start at rest");
+  expect_message(
+      error_of(base + "angular_velocity = [0, 0, 1]\n[[fixed]]\nnode = 0\ntranslation = false\n"),
+      15, "fixed[0].rotation", "a fixed node must start at rest");
+  std::string tip = "node_velocities = [";
+  for (int i = 0; i < 11; ++i)
+    tip += (i ? ", " : "") + std::string(i == 10 ? "[0, 0, 1]" : "[0, 0, 0]");
+  tip += "]\n";
+  // A plucked cantilever: the clamp at rest, the tip moving.
+  EXPECT_NO_THROW(parse_scene(base + tip + "[[fixed]]\nnode = 0\n", kFile));
+  expect_message(error_of(base + tip + "[[fixed]]\nnode = -1\n"), 15, "fixed[0].translation",
+                 "non-zero fibers[0].node_velocities entry");
+  // Rotation free, translation fixed, spin-only per node: allowed.
+  EXPECT_NO_THROW(parse_scene(base + "[[fixed]]\nnode = 0\nrotation = false\n", kFile));
+}
+
+TEST(SceneParserInitialMotion, SetOverrideIsValidatedLikeTheFile) {
+  const Scene s = parse_scene(kBase, kFile, {"fibers.0.velocity=[0, 0, -0.2]"});
+  EXPECT_EQ(s.fibers[0].velocity, Eigen::Vector3d(0.0, 0.0, -0.2));
+  const std::string msg = error_of(kBase, {"fibers.0.velocity=[0, 0]"});
+  EXPECT_NE(msg.find("fibers[0].velocity"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("must be an array of 3 numbers"), std::string::npos) << msg;
+}
+
+}  // namespace
+}  // namespace fiberdem

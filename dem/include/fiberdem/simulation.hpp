@@ -49,6 +49,7 @@ struct PhaseTimes {
 };
 
 class ContactSystem;  // dem/src/engine: contacts and walls, only when the scene has them
+class HealthGuard;    // dem/src/engine/health_guard.hpp: scene-scaled blow-up guards
 
 class Simulation {
  public:
@@ -85,13 +86,18 @@ class Simulation {
 
   Energies energies() const;
   // Empty when the state is healthy; otherwise a diagnostic (non-finite
-  // values, a wildly stretched bond, an overlap beyond the scene's limit).
-  std::string health_diagnostic() const { return blow_up_diagnostic(); }
+  // values, a wildly stretched bond, an overlap beyond the scene's limit,
+  // mechanical energy or a node speed beyond the scene's own scales:
+  // docs/stability.md, "Blow-up guards").
+  std::string health_diagnostic() const;
   double max_unbalanced_force() const;  // largest |F| on a free node in the last step
   void set_last_max_force(double f) { max_force_ = f; }
   // Recompute the forces of the current state (after replacing it, e.g. from
   // a packing). Not idempotent for incremental springs: never call mid-run.
   void recompute_forces() { compute_forces(); }
+  // Baseline of the energy and speed guards at the current state (run()
+  // calls it at its start; also after construction).
+  void reset_health_baseline();
   // Node index of (fiber, node); node < 0 counts from the end (-1 = last).
   std::uint32_t node_index(int fiber, int node) const;
 
@@ -111,7 +117,8 @@ class Simulation {
   void apply_bonds();
   void apply_external();
   bool stop_criterion_met(std::string& which) const;
-  std::string blow_up_diagnostic() const;
+  std::string blow_up_diagnostic() const;  // state-based checks only
+  void apply_initial_velocities();
 
   Scene scene_;
   NodeArrays nodes_;
@@ -124,6 +131,7 @@ class Simulation {
   std::vector<std::uint8_t> fixed_rot_;  // per node
   std::vector<std::uint8_t> fixed_trans_;
   std::unique_ptr<ContactSystem> contacts_;
+  std::unique_ptr<HealthGuard> guard_;
   double dt_ = 0.0;
   double time_ = 0.0;
   std::int64_t steps_ = 0;

@@ -7,8 +7,9 @@
 #include <sstream>
 
 #include "engine/contact_system.hpp"
-#include "model/bond_lanes.hpp"
+#include "engine/health_guard.hpp"
 #include "fiberdem/model/stability.hpp"
+#include "model/bond_lanes.hpp"
 
 namespace fiberdem {
 namespace {
@@ -115,7 +116,48 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
   }
   bond_loads_.resize(bonds_.size());
   contacts_ = make_contact_system(scene_, *this);
-  compute_forces();  // forces at t = 0 for the first half kick
+  compute_forces();  // forces at t = 0 (at rest) for the first half kick
+  apply_initial_velocities();
+  guard_ = std::make_unique<HealthGuard>();
+  guard_->start(*this);
+}
+
+void Simulation::apply_initial_velocities() {
+  // Rigid-body motion of each fiber about its lumped centre of mass, plus the
+  // per-node additions (FiberSpec). Fixed DOFs stay at rest (the parser
+  // rejects initial motion there). The forces of t = 0 were computed at
+  // rest: no bond or contact increment is made for a displacement that has
+  // not happened, and the first half kick carries no damping force.
+  auto& nd = nodes_;
+  for (std::size_t fi = 0; fi < fibers_.size(); ++fi) {
+    const FiberSpec& f = scene_.fibers[fi];
+    if (!f.has_initial_motion()) continue;
+    const FiberRange& r = fibers_[fi];
+    Vec3 mx = Vec3::Zero();
+    double m = 0.0;
+    for (std::uint32_t k = 0; k < r.nodes; ++k) {
+      mx += nd.mass[r.first_node + k] * nd.x[r.first_node + k];
+      m += nd.mass[r.first_node + k];
+    }
+    const Vec3 cm = mx / m;
+    for (std::uint32_t k = 0; k < r.nodes; ++k) {
+      const std::uint32_t i = r.first_node + k;
+      Vec3 v = f.velocity + f.angular_velocity.cross(nd.x[i] - cm);
+      Vec3 w = f.angular_velocity;
+      if (!f.node_velocities.empty()) v += f.node_velocities[k];
+      if (!f.node_angular_velocities.empty()) w += f.node_angular_velocities[k];
+      nd.v[i] = fixed_trans_[i] ? Vec3::Zero() : v;
+      nd.w[i] = fixed_rot_[i] ? Vec3::Zero() : w;
+    }
+  }
+}
+
+void Simulation::reset_health_baseline() { guard_->start(*this); }
+
+std::string Simulation::health_diagnostic() const {
+  std::string d = blow_up_diagnostic();
+  if (d.empty()) d = guard_->check(*this);
+  return d;
 }
 
 std::uint32_t Simulation::node_index(int fiber, int node) const {
@@ -250,6 +292,7 @@ void Simulation::step() {
     if (nd.inv_mass[i] > 0.0) fmax2 = std::max(fmax2, nd.f[i].squaredNorm());
   }
   max_force_ = std::sqrt(fmax2);
+  guard_->after_step(*this);
   times_.integration += seconds_since(t0);
 }
 
@@ -350,23 +393,13 @@ RunSummary Simulation::run(const StepHook& hook, const std::atomic<bool>* stop_f
   const std::int64_t start_steps = steps_;
   const auto total = static_cast<std::int64_t>(std::llround(scene_.duration / dt_));
   const int check = std::max(1, scene_.stop.check_interval);
-  double ke_ref = -1.0;
+  guard_->start(*this);  // energy and speed scales of this run from its first state
   while (steps_ < total) {
     step();
     const bool check_now = (steps_ % check) == 0 || steps_ == total;
     if (check_now) {
-      std::string diag = blow_up_diagnostic();
-      if (diag.empty()) {
-        // Kinetic energy jumping by orders of magnitude between checks.
-        const double ke = energies().kinetic();
-        if (ke_ref > 0.0 && ke > 1e6 * ke_ref && ke > 1e-6) {
-          diag = "kinetic energy jumped from " + std::to_string(ke_ref) + " J to " +
-                 std::to_string(ke) + " J within " + std::to_string(check) + " steps at step " +
-                 std::to_string(steps_) + "; likely cause: time step too large (critical estimate " +
-                 std::to_string(critical_time_step()) + " s)";
-        }
-        ke_ref = std::max(ke, 1e-300);
-      }
+      // State checks, then the energy and speed guards (docs/stability.md).
+      const std::string diag = health_diagnostic();
       if (!diag.empty()) {
         s.status = RunStatus::failure;
         s.termination = "blow-up";

@@ -111,7 +111,10 @@ void save_checkpoint(const Simulation& sim, const std::filesystem::path& file) {
       }
   // Walls: position, motion state, last normal force, histories.
   o.pod<std::uint64_t>(ce ? ce->walls().size() : 0);
-  if (ce) {
+  // Wall histories follow only when there are walls (as load_checkpoint
+  // reads them): a fiber-fiber scene without walls wrote a stray count here
+  // and its checkpoints were refused ("trailing data").
+  if (ce && !ce->walls().empty()) {
     for (const auto& w : ce->walls()) {
       o.pod(w.spec.point);
       o.pod<std::uint64_t>(w.motion.segment());

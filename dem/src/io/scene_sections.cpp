@@ -56,6 +56,54 @@ void check_fiber_node(const TableReader& r, const Scene& scene, int fiber, int n
             "must index a node of the fiber (0.." + std::to_string(n - 1) + ", or -1 for the last)");
 }
 
+// Initial velocity and spin of a fiber (rigid body about its centre of mass)
+// and the optional per-node additions.
+void read_initial_motion(const TableReader& r, FiberSpec& f) {
+  f.velocity = r.vec3("velocity", f.velocity);
+  r.require(f.velocity.allFinite(), "velocity", "must be finite (m/s)");
+  f.angular_velocity = r.vec3("angular_velocity", f.angular_velocity);
+  r.require(f.angular_velocity.allFinite(), "angular_velocity", "must be finite (rad/s)");
+  const auto per_node = [&](const char* key, const char* unit) {
+    std::vector<Eigen::Vector3d> v = r.vec3_list(key);
+    if (!r.has(key)) return v;
+    r.require(v.size() == static_cast<std::size_t>(f.nodes), key,
+              "must have one [x, y, z] per node: " + std::to_string(f.nodes) + " (nodes), got " +
+                  std::to_string(v.size()));
+    for (std::size_t i = 0; i < v.size(); ++i)
+      r.require(v[i].allFinite(), key,
+                "entry " + std::to_string(i) + " must be finite (" + std::string(unit) + ")");
+    return v;
+  };
+  f.node_velocities = per_node("node_velocities", "m/s");
+  f.node_angular_velocities = per_node("node_angular_velocities", "rad/s");
+}
+
+// A node fixed in translation (rotation) must start at rest: no rigid-body
+// velocity (spin) on its fiber and a zero per-node entry.
+void check_fixed_at_rest(const TableReader& r, const Scene& s, const FixedNode& fx) {
+  const FiberSpec& f = s.fibers[static_cast<std::size_t>(fx.fiber)];
+  const auto k = static_cast<std::size_t>(fx.node < 0 ? f.nodes + fx.node : fx.node);
+  const std::string fib = "fibers[" + std::to_string(fx.fiber) + "]";
+  if (fx.translation) {
+    r.require(f.velocity.isZero(0.0) && f.angular_velocity.isZero(0.0), "translation",
+              "the node is on " + fib +
+                  ", which has an initial velocity or angular_velocity; a fixed "
+                  "node must start at rest (give the other nodes node_velocities instead)");
+    r.require(f.node_velocities.empty() || f.node_velocities[k].isZero(0.0), "translation",
+              "the node has a non-zero " + fib +
+                  ".node_velocities entry; a fixed node must start at rest");
+  }
+  if (fx.rotation) {
+    r.require(f.angular_velocity.isZero(0.0), "rotation",
+              "the node is on " + fib +
+                  ", which has an initial angular_velocity; a fixed node must start at rest");
+    r.require(f.node_angular_velocities.empty() || f.node_angular_velocities[k].isZero(0.0),
+              "rotation",
+              "the node has a non-zero " + fib +
+                  ".node_angular_velocities entry; a fixed node must start at rest");
+  }
+}
+
 }  // namespace
 
 void read_simulation(const TableReader& top, Scene& s) {
@@ -157,7 +205,8 @@ void read_materials(const TableReader& top, Scene& s) {
 
 void read_fibers(const TableReader& top, Scene& s) {
   for_each_table(top, "fibers", [&](TableReader& r, std::size_t) {
-    r.allow({"material", "start", "direction", "length", "radius", "nodes"});
+    r.allow({"material", "start", "direction", "length", "radius", "nodes", "velocity",
+             "angular_velocity", "node_velocities", "node_angular_velocities"});
     r.reject_unknown();
     FiberSpec f;
     f.material = material_index(r, s);
@@ -172,6 +221,7 @@ void read_fibers(const TableReader& top, Scene& s) {
     r.require(f.nodes >= 2, "nodes", "must be >= 2");
     r.require(f.length > 2.0 * f.radius, "length",
               "must exceed the diameter 2 r (L is tip to tip, m)");
+    read_initial_motion(r, f);
     s.fibers.push_back(f);
   });
 }
@@ -186,6 +236,7 @@ void read_constraints(const TableReader& top, Scene& s) {
     check_fiber_node(r, s, fx.fiber, fx.node);
     fx.translation = r.boolean("translation", true);
     fx.rotation = r.boolean("rotation", true);
+    check_fixed_at_rest(r, s, fx);
     s.fixed.push_back(fx);
   });
   for_each_table(top, "loads", [&](TableReader& r, std::size_t) {
@@ -371,6 +422,12 @@ void read_packing(const TableReader& top, Scene& s) {
     if (f.is_relative()) f = fs::path(top.file()).parent_path() / f;
     p.from = f.lexically_normal().string();
     r.require(fs::exists(f), "from", "no such checkpoint file (run the packing scene first)");
+    // The checkpoint's state replaces the fibers and starts them at rest.
+    for (std::size_t i = 0; i < s.fibers.size(); ++i)
+      r.require(
+          !s.fibers[i].has_initial_motion(), "from",
+          "fibers[" + std::to_string(i) +
+              "] has an initial velocity, but a packing checkpoint starts every fiber at rest");
   }
   const auto seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<int>(s.seed)));
   try {

@@ -115,6 +115,27 @@ std::vector<double> TableReader::number_list(const char* key) const {
   return out;
 }
 
+std::vector<Eigen::Vector3d> TableReader::vec3_list(const char* key) const {
+  std::vector<Eigen::Vector3d> out;
+  const toml::node* n = node(key);
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  constexpr const char* expected = "an array of [x, y, z] arrays of 3 numbers, one per node";
+  if (!a) type_error(key, expected);
+  for (const auto& e : *a) {
+    const toml::array* v = e.as_array();
+    if (!v || v->size() != 3) type_error(key, expected);
+    Eigen::Vector3d x;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const toml::node& c = (*v)[i];
+      if (!(c.is_floating_point() || c.is_integer())) type_error(key, expected);
+      x[static_cast<Eigen::Index>(i)] = *c.value<double>();
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
 const toml::table* TableReader::table(const char* key) const {
   const toml::node* n = node(key);
   if (!n) return nullptr;

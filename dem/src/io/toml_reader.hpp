@@ -32,6 +32,8 @@ class TableReader {
   Eigen::Vector3d vec3(const char* key, const Eigen::Vector3d& def) const;
   std::vector<int> int_list(const char* key) const;
   std::vector<double> number_list(const char* key) const;
+  // An array of [x, y, z] arrays (empty when the key is absent).
+  std::vector<Eigen::Vector3d> vec3_list(const char* key) const;
   const toml::table* table(const char* key) const;
   const toml::array* array(const char* key) const;
 

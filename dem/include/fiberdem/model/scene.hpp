@@ -51,6 +51,19 @@ struct FiberSpec {
   // Optional explicit node positions (packings); when set, start/direction/
   // length only describe the rest state: rest bond lengths come from length.
   std::vector<Eigen::Vector3d> positions;
+  // Initial motion at t = 0 (docs/scene-format.md): rigid-body velocity of
+  // the fiber, node velocity v + w x (x_i - x_cm) and node spin w (x_cm the
+  // lumped centre of mass), plus optional per-node additions (empty, or one
+  // entry per node). Applied once by the Simulation constructor; a resumed
+  // run takes its velocities from the checkpoint.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          // m/s
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // rad/s
+  std::vector<Eigen::Vector3d> node_velocities;                // m/s, added
+  std::vector<Eigen::Vector3d> node_angular_velocities;        // rad/s, added
+  bool has_initial_motion() const {
+    return !velocity.isZero(0.0) || !angular_velocity.isZero(0.0) || !node_velocities.empty() ||
+           !node_angular_velocities.empty();
+  }
 };
 
 struct StopCriteria {
