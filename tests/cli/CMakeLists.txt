@@ -3,6 +3,7 @@
 # work directory under the build tree).
 set(FIBERDEM_CLI_CASES
   bad_scene
+  bad_initial_velocity
   syntax_error
   unknown_key
   unstable_dt

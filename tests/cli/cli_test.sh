@@ -34,6 +34,27 @@ case "$CASE" in
     expect_rc 2
     expect_absent "$WORK/out"
     ;;
+  bad_initial_velocity)
+    # Initial velocities are validated like every other key: exit 2, file,
+    # line and key in the message, nothing written.
+    good_scene v.toml
+    printf 'velocity = [0.1, 0]\n' >>v.toml
+    run run v.toml --out "$WORK/out"
+    expect_rc 2
+    expect_err "v.toml:6: fibers[0].velocity: must be an array of 3 numbers [x, y, z]"
+    expect_absent "$WORK/out"
+    good_scene w.toml
+    printf 'node_angular_velocities = [[0, 0, 1], [0, 0, 1]]\n' >>w.toml
+    run run w.toml --out "$WORK/out"
+    expect_rc 2
+    expect_err "w.toml:6: fibers[0].node_angular_velocities: must have one [x, y, z] per node: 3 (nodes), got 2"
+    expect_absent "$WORK/out"
+    good_scene n.toml
+    run run n.toml --set 'fibers.0.velocity=[0, nan, 0]' --out "$WORK/out"
+    expect_rc 2
+    expect_err "fibers[0].velocity: must be finite (m/s)"
+    expect_absent "$WORK/out"
+    ;;
   syntax_error)
     printf '[simulation]\ndt = 1e-5\nduration = = 1\n' >bad.toml
     run run bad.toml --out "$WORK/out"

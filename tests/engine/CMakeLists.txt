@@ -37,3 +37,10 @@ add_test(NAME verify_contact_cases
                  parallel_squeeze oblique_impact incline
                  --out ${CMAKE_CURRENT_BINARY_DIR}/verify_out)
 set_tests_properties(verify_contact_cases PROPERTIES LABELS verify TIMEOUT 120)
+
+# `fiberdem verify` on the shipped example data/scenes/examples/head_on.toml
+# (fibers launched by initial velocities; restitution vs the 1-DOF ODE).
+add_test(NAME verify_head_on_example
+         COMMAND $<TARGET_FILE:fiberdem> verify head_on_example
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/verify_head_on_out)
+set_tests_properties(verify_head_on_example PROPERTIES LABELS verify TIMEOUT 60)

@@ -449,6 +449,9 @@ std::vector<Row> oblique_impact(const Context& ctx) {
 
 }  // namespace
 
+// dem/src/verify/example_cases.cpp: the shipped head_on.toml example.
+Case head_on_example_case();
+
 std::vector<Case> contact_cases() {
   return {
       {"head_on_collision", "two free one-element fibers end to end: duration and restitution vs 1-DOF ODE",
@@ -461,6 +464,7 @@ std::vector<Case> contact_cases() {
        incline_case},
       {"oblique_impact", "element onto a wall over incidence angles: J_t / J_n = mu when sliding",
        oblique_impact},
+      head_on_example_case(),
   };
 }
 
