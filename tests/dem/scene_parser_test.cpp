@@ -2,6 +2,10 @@
 // scene_sections.cpp, toml_reader.cpp) and the --set overrides. Each error
 // test checks that the message names the file, the line, the key and the rule.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include <string>
 #include <vector>
@@ -493,6 +497,19 @@ TEST(SceneParserInitialMotion, FixedNodesMustStartAtRest) {
                  "non-zero fibers[0].node_velocities entry");
   // Rotation free, translation fixed, spin-only per node: allowed.
   EXPECT_NO_THROW(parse_scene(base + "[[fixed]]\nnode = 0\nrotation = false\n", kFile));
+}
+
+TEST(SceneParserInitialMotion, PackingCheckpointStartsAtRestSoInitialVelocitiesAreRefused) {
+  // packing.from only has to exist for the parser.
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("fiberdem_parser_ckpt_" + std::to_string(::getpid()) + ".bin");
+  { std::ofstream(file) << "x"; }
+  const std::string packing = "[packing]\ncount = 1\nfrom = \"" + file.string() + "\"\n";
+  const std::string base(kBase);
+  const std::string msg = error_of(base + "velocity = [0, 0, 1]\n" + packing);
+  expect_message(msg, 17, "packing.from", "fibers[0] has an initial velocity");
+  EXPECT_NO_THROW(parse_scene(base + packing, kFile));
+  std::filesystem::remove(file);
 }
 
 TEST(SceneParserInitialMotion, SetOverrideIsValidatedLikeTheFile) {
