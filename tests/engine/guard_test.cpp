@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <regex>
 
 #include "engine/contact_engine.hpp"
@@ -98,6 +100,7 @@ TEST(BlowUpGuard, UnstableStepOnTheImpactIsCaughtAndKeepsAGoodCheckpoint) {
   scene.dt = 2.2 * dt_c;
   scene.allow_unstable_dt = true;
   scene.output.checkpoint_interval = 20 * scene.dt;
+  scene.duration = 0.1;  // 1296 steps: the default check of step 1000 catches it
   RunOptions opt;
   opt.out_dir = dir;
   opt.progress = false;
@@ -108,6 +111,13 @@ TEST(BlowUpGuard, UnstableStepOnTheImpactIsCaughtAndKeepsAGoodCheckpoint) {
   ASSERT_TRUE(std::regex_search(s.message, m, std::regex("at step ([0-9]+)"))) << s.message;
   EXPECT_EQ(std::stoll(m[1].str()), s.steps) << s.message;
   EXPECT_NE(s.message.find("time step"), std::string::npos) << s.message;
+  EXPECT_EQ(s.steps, 1000) << s.message;
+  {  // summary.json says so too
+    std::ifstream in(dir / "summary.json");
+    const std::string j((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(j.find("\"status\": \"FAILURE\""), std::string::npos) << j;
+    EXPECT_NE(j.find("\"termination\": \"blow-up\""), std::string::npos) << j;
+  }
   // The checkpoint on disk loads, is finite, from before the failure, and
   // its energy is that of a healthy impact: at most the kinetic energy of
   // the whole fiber at 2 v_wall (an elastic bounce off the moving wall).
