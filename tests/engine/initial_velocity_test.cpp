@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <numbers>
 
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/simulation.hpp"
@@ -92,8 +93,9 @@ TEST(InitialVelocity, FixedDegreesOfFreedomStayAtRest) {
 }
 
 TEST(InitialVelocity, FreeFiberTranslatesAndSpinsRigidly) {
-  // No forces: the centre of mass moves at v; a spin about an axis through
-  // the centre keeps the bonds at their rest length and the energy.
+  // No external forces: the centre of mass moves at v; a spin about an axis
+  // through the centre keeps the energy, and the bonds stretch only by the
+  // centrifugal load of the rotation.
   FiberSpec f;
   f.velocity = Vector3d(0.2, -0.1, 0.05);
   f.angular_velocity = Vector3d(0.0, 0.0, 20.0);  // about z, perpendicular to the fiber
@@ -101,23 +103,46 @@ TEST(InitialVelocity, FreeFiberTranslatesAndSpinsRigidly) {
   Simulation sim(s);
   const Vector3d cm0 = centre_of_mass(sim);
   const double e0 = sim.energies().kinetic();
+  // Static centrifugal stretch of bond k: the nodes beyond it need the
+  // inward force w^2 sum_{j>k} m_j r_j (r_j along the fiber from the centre),
+  // carried by K_n = E_b pi r^2 / l_b (Eq. 3).
+  const double l_b = (f.length - 2.0 * f.radius) / (f.nodes - 1);
+  const double k_n = s.materials[0].bond_youngs * std::numbers::pi * f.radius * f.radius / l_b;
+  const double w2 = f.angular_velocity.squaredNorm();
+  double static_stretch = 0.0;
+  for (int k = 0; k + 1 < f.nodes; ++k) {
+    double t = 0.0;
+    for (int j = k + 1; j < f.nodes; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      t += sim.nodes().mass[ju] * w2 * (sim.nodes().x[ju] - cm0).dot(f.direction);
+    }
+    static_stretch = std::max(static_stretch, std::abs(t) / k_n);
+  }
   const int steps = 5000;
-  for (int n = 0; n < steps; ++n) sim.step();
+  double max_stretch = 0.0, max_energy_error = 0.0;
+  for (int n = 0; n < steps; ++n) {
+    sim.step();
+    for (int i = 0; i + 1 < f.nodes; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      max_stretch =
+          std::max(max_stretch, std::abs((sim.nodes().x[iu + 1] - sim.nodes().x[iu]).norm() - l_b));
+    }
+    const Energies e = sim.energies();
+    max_energy_error = std::max(max_energy_error, std::abs(e.kinetic() + e.bond_elastic - e0));
+  }
   const double t = steps * s.dt;
   // Momentum is conserved exactly by the bonds (pairwise forces): only
   // round-off in the sums over 5000 steps.
   EXPECT_LT((centre_of_mass(sim) - (cm0 + f.velocity * t)).norm(), 1e-12);
-  // 20 rad/s x 0.05 s = 1 rad of rotation; the centripetal load stretches
-  // the bonds by m w^2 r / K_n ~ 1e-7 of l_b, and Verlet's energy error is
-  // O((w dt)^2) = 4e-8: both far below 1e-5.
-  const double l_b = (f.length - 2.0 * f.radius) / (f.nodes - 1);
-  for (int i = 0; i + 1 < f.nodes; ++i) {
-    const auto iu = static_cast<std::size_t>(i);
-    EXPECT_NEAR((sim.nodes().x[iu + 1] - sim.nodes().x[iu]).norm(), l_b, 1e-5 * l_b)
-        << "bond " << i;
-  }
-  const Energies e = sim.energies();
-  EXPECT_NEAR(e.kinetic() + e.bond_elastic, e0, 1e-5 * e0);
+  // The centrifugal load acts suddenly on the unstretched fiber: each axial
+  // mode overshoots to twice its static part (undamped), so the peak is
+  // about 2 x static (measured 2.07 x); 3 x bounds it, and a spurious
+  // bond load from the initial spin would exceed it.
+  EXPECT_LT(max_stretch, 3.0 * static_stretch) << "static " << static_stretch;
+  EXPECT_GT(max_stretch, static_stretch);  // the rotation did load the bonds
+  // Verlet's energy error, O((omega dt)^2) of the excited axial modes:
+  // measured 7e-9 of E0; 1e-6 bounds it.
+  EXPECT_LT(max_energy_error, 1e-6 * e0);
 }
 
 TEST(InitialVelocity, ResumeTakesTheCheckpointsVelocitiesNotTheInitialOnes) {
