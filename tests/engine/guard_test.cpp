@@ -211,5 +211,40 @@ TEST(BlowUpGuard, RestingFiberWithRoundOffMotionIsHealthy) {
   EXPECT_EQ(r.status, RunStatus::success) << r.message;
 }
 
+// The budget terms of gravity and dead loads: without them a fiber that
+// falls, or is pushed, for a long time would hold far more than 100 x its
+// initial energy (zero here) and be stopped.
+TEST(BlowUpGuard, FreeFallForTwoSecondsRunsThrough) {
+  Scene s;
+  s.materials.push_back(Material{});
+  s.fibers = {FiberSpec{}};
+  s.gravity = Vector3d(0.0, 0.0, -9.81);
+  const Simulation probe(s);
+  s.dt = 0.5 * probe.critical_time_step();
+  s.duration = 2.0;  // falls 19.6 m, 19.6 m/s: far outside the start extent
+  Simulation sim(s);
+  const RunSummary r = sim.run();
+  EXPECT_EQ(r.status, RunStatus::success) << r.message;
+  EXPECT_NEAR(fiber_speed_z(sim), -9.81 * sim.time(), 1e-9 * 9.81 * sim.time());  // exact for Verlet
+}
+
+TEST(BlowUpGuard, FiberPushedByADeadLoadRunsThrough) {
+  Scene s;
+  s.materials.push_back(Material{});
+  s.fibers = {FiberSpec{}};
+  NodeLoad ld;
+  ld.node = 5;
+  ld.force = Vector3d(0.0, 1e-3, 0.0);  // ~0.3 x the fiber's weight, transverse
+  ld.ramp_time = 0.1;
+  s.loads = {ld};
+  const Simulation probe(s);
+  s.dt = 0.5 * probe.critical_time_step();
+  s.duration = 1.0;
+  Simulation sim(s);
+  const RunSummary r = sim.run();
+  EXPECT_EQ(r.status, RunStatus::success) << r.message;
+  EXPECT_GT(sim.energies().kinetic(), 1e-6);  // it did gain energy from the load
+}
+
 }  // namespace
 }  // namespace fiberdem
