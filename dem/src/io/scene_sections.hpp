@@ -8,4 +8,8 @@ void read_fibers(const TableReader& top, Scene& scene);
 void read_constraints(const TableReader& top, Scene& scene);
 void read_contact_and_walls(const TableReader& top, Scene& scene);
 void read_packing(const TableReader& top, Scene& scene);
+// dem/src/io/fiber_motion.cpp: a fiber's initial motion, and the rule that a
+// fixed node starts at rest.
+void read_initial_motion(const TableReader& r, FiberSpec& f);
+void check_fixed_at_rest(const TableReader& r, const Scene& s, const FixedNode& fx);
 }  // namespace fiberdem::io
