@@ -157,7 +157,8 @@ void read_materials(const TableReader& top, Scene& s) {
 
 void read_fibers(const TableReader& top, Scene& s) {
   for_each_table(top, "fibers", [&](TableReader& r, std::size_t) {
-    r.allow({"material", "start", "direction", "length", "radius", "nodes"});
+    r.allow({"material", "start", "direction", "length", "radius", "nodes", "velocity",
+             "angular_velocity", "node_velocities", "node_angular_velocities"});
     r.reject_unknown();
     FiberSpec f;
     f.material = material_index(r, s);
@@ -172,6 +173,7 @@ void read_fibers(const TableReader& top, Scene& s) {
     r.require(f.nodes >= 2, "nodes", "must be >= 2");
     r.require(f.length > 2.0 * f.radius, "length",
               "must exceed the diameter 2 r (L is tip to tip, m)");
+    read_initial_motion(r, f);
     s.fibers.push_back(f);
   });
 }
@@ -186,6 +188,7 @@ void read_constraints(const TableReader& top, Scene& s) {
     check_fiber_node(r, s, fx.fiber, fx.node);
     fx.translation = r.boolean("translation", true);
     fx.rotation = r.boolean("rotation", true);
+    check_fixed_at_rest(r, s, fx);
     s.fixed.push_back(fx);
   });
   for_each_table(top, "loads", [&](TableReader& r, std::size_t) {
@@ -371,6 +374,12 @@ void read_packing(const TableReader& top, Scene& s) {
     if (f.is_relative()) f = fs::path(top.file()).parent_path() / f;
     p.from = f.lexically_normal().string();
     r.require(fs::exists(f), "from", "no such checkpoint file (run the packing scene first)");
+    // The checkpoint's state replaces the fibers and starts them at rest.
+    for (std::size_t i = 0; i < s.fibers.size(); ++i)
+      r.require(
+          !s.fibers[i].has_initial_motion(), "from",
+          "fibers[" + std::to_string(i) +
+              "] has an initial velocity, but a packing checkpoint starts every fiber at rest");
   }
   const auto seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<int>(s.seed)));
   try {
