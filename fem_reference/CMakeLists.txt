@@ -17,6 +17,8 @@ add_library(fiberdem_fem STATIC
   src/cantilever.cpp
   src/crossed_cylinders.cpp
   src/parallel_cylinders.cpp
+  src/multi_contact_beam.cpp
+  src/multi_contact_beam_parameters.cpp
   src/report.cpp)
 target_include_directories(fiberdem_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${PROJECT_SOURCE_DIR}/dem/include)  # header-only elastica reference
@@ -27,6 +29,7 @@ add_executable(fiberdem-fem src/main.cpp)
 target_link_libraries(fiberdem-fem PRIVATE fiberdem_fem CLI11::CLI11 fiberdem_warnings)
 
 # Parameter files next to the binary so `fiberdem fem ...` finds its defaults.
-foreach(prm cantilever.prm cantilever_2d.prm crossed_cylinders.prm parallel_cylinders.prm)
+foreach(prm cantilever.prm cantilever_2d.prm crossed_cylinders.prm parallel_cylinders.prm
+        multi_contact_beam.prm)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/${prm} ${CMAKE_BINARY_DIR}/bin/${prm} COPYONLY)
 endforeach()

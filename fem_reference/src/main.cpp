@@ -1,5 +1,6 @@
 // fiberdem-fem: deal.II reference solutions for the DEM fiber model.
-//   fiberdem-fem cantilever|crossed-cylinders|parallel-cylinders [--prm FILE] [--refine N] [--out DIR]
+//   fiberdem-fem cantilever|crossed-cylinders|parallel-cylinders|multi-contact-beam
+//                [--prm FILE] [--refine N] [--out DIR]
 // Writes the reference curve (CSV, '#' preamble with every parameter) and
 // summary.json into DIR. Exit codes: 0 ok, 1 solver failure, 2 bad input.
 #include <CLI/CLI.hpp>
@@ -12,6 +13,7 @@
 
 #include "fiberdem_fem/cantilever.hpp"
 #include "fiberdem_fem/crossed_cylinders.hpp"
+#include "fiberdem_fem/multi_contact_beam.hpp"
 #include "fiberdem_fem/parallel_cylinders.hpp"
 
 namespace {
@@ -23,6 +25,7 @@ struct Cli {
   std::string out = ".";
   bool print_prm = false;
   std::optional<double> angle;
+  std::optional<double> span_mm;
 };
 
 void add_common(CLI::App* sub, Cli& cli) {
@@ -107,6 +110,36 @@ int run_parallel_cmd(const Cli& cli) {
               << " m\n";
   return r.success ? 0 : 1;
 }
+int run_multi_contact_cmd(const Cli& cli) {
+  if (cli.print_prm) {
+    std::cout << default_multi_contact_beam_prm();
+    return 0;
+  }
+  MultiContactBeamParameters p = cli.prm.empty() ? MultiContactBeamParameters{}
+                                                 : read_multi_contact_beam_parameters(cli.prm);
+  if (cli.span_mm) {
+    p.span = *cli.span_mm * 1e-3;
+    if (const auto msg = p.validate(); !msg.empty()) throw ParameterError("--span: " + msg);
+  }
+  std::filesystem::create_directories(cli.out);
+  const auto r = run_multi_contact_beam(p, cli.refine, cli.out);
+  write_csv(cli.out + "/" + multi_contact_beam_stem(p, cli.refine) + ".csv",
+            multi_contact_beam_table(p, r));
+  write_text(cli.out + "/summary.json", multi_contact_beam_summary_json(p, r));
+  std::cout << "multi-contact beam lambda " << p.span * 1e3 << " mm refine " << cli.refine
+            << ": " << r.n_cells << " cells, " << r.n_dofs << " DoFs, " << r.n_candidates
+            << " candidates, " << r.wall_time_s << " s: " << r.message << "\n";
+  const double i = p.second_moment_of_area();
+  const double a_rect = (5.0 / 6.0) * p.width() * 2 * p.radius;
+  for (const auto& pt : r.points)
+    std::cout << "  w " << pt.travel << " m  F " << pt.force << " N  axis " << pt.axis_deflection
+              << " m  F/Timoshenko(rect) "
+              << pt.force / three_point_bending_force(p.span, p.youngs_modulus, p.poisson_ratio,
+                                                      i, a_rect, pt.travel)
+              << "  patch " << pt.indenter_half_width << " / " << pt.support_half_width
+              << " m\n";
+  return r.success ? 0 : 1;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -121,6 +154,10 @@ int main(int argc, char** argv) {
   auto* parallel = app.add_subcommand(
       "parallel-cylinders", "Frictionless parallel-cylinder contact, plane strain (Eq. 18)");
   add_common(parallel, cli);
+  auto* multi = app.add_subcommand(
+      "multi-contact-beam", "Fiber between two support rods and an indenter rod, plane stress");
+  add_common(multi, cli);
+  multi->add_option("--span", cli.span_mm, "Support span lambda [mm], overrides the .prm");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -129,6 +166,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (cant->parsed()) return run_cantilever_cmd(cli);
+    if (multi->parsed()) return run_multi_contact_cmd(cli);
     return parallel->parsed() ? run_parallel_cmd(cli) : run_crossed_cmd(cli);
   } catch (const ParameterError& e) {
     std::cerr << "fiberdem-fem: " << e.what() << "\n";

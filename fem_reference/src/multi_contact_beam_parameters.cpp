@@ -1,0 +1,262 @@
+// Parameters of the multi-contact beam (multi_contact_beam.hpp): the .prm
+// declaration, parsing, validation, the CSV and summary.json output.
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "fiberdem_fem/multi_contact_beam.hpp"
+#include "prm_helpers.hpp"
+
+namespace fiberdem::fem {
+
+using namespace dealii;
+
+double MultiContactBeamParameters::width() const { return 3 * std::numbers::pi * radius / 8; }
+
+double MultiContactBeamParameters::second_moment_of_area() const {
+  return std::numbers::pi * std::pow(radius, 4) / 4;
+}
+
+double three_point_bending_force(double span, double e, double nu, double second_moment,
+                                 double shear_area, double travel) {
+  const double g = e / (2 * (1 + nu));
+  double compliance = std::pow(span, 3) / (48 * e * second_moment);
+  if (shear_area > 0) compliance += span / (4 * g * shear_area);
+  return travel / compliance;
+}
+
+namespace {
+void declare(ParameterHandler& prm) {
+  const MultiContactBeamParameters d;
+  prm.enter_subsection("Geometry");
+  prm.declare_entry("Radius", format_double(d.radius), Patterns::Double(),
+                    "Fiber radius r [m]; the plane-stress beam has depth 2 r and width "
+                    "3 pi r / 8 (the circle's E I)");
+  prm.declare_entry("Rod radius", format_double(d.rod_radius), Patterns::Double(),
+                    "Radius of the three rigid rods [m]");
+  prm.declare_entry("Span", format_double(d.span), Patterns::Double(),
+                    "lambda, distance of the two support rods [m] (--span overrides)");
+  prm.declare_entry("Length / span", format_double(d.length_over_span), Patterns::Double(),
+                    "Fiber length L / lambda, free ends beyond the supports, >= 1.5");
+  prm.leave_subsection();
+  prm.enter_subsection("Material");
+  prm.declare_entry("Young's modulus", format_double(d.youngs_modulus), Patterns::Double(),
+                    "E [Pa]");
+  prm.declare_entry("Poisson's ratio", format_double(d.poisson_ratio), Patterns::Double(),
+                    "nu [-], in (-1, 0.5)");
+  prm.leave_subsection();
+  prm.enter_subsection("Mesh");
+  prm.declare_entry("Cells through the depth", std::to_string(d.cells_through_depth),
+                    Patterns::Integer(), "Square cells across 2 r at --refine 0, even, 2-16");
+  prm.declare_entry("Contact refinements", std::to_string(d.contact_refinements),
+                    Patterns::Integer(), "Graded levels around each contact point, 0-10");
+  prm.declare_entry("Contact zone", format_double(d.contact_zone), Patterns::Double(),
+                    "Candidate surface |x - x_c| <= zone r and outer graded radius [r]");
+  prm.declare_entry("Inner radius", format_double(d.inner_radius), Patterns::Double(),
+                    "Radius of the innermost graded disc [r]");
+  prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
+                    "Degree of the elements, 1-4 (Q1 locks in bending)");
+  prm.leave_subsection();
+  prm.enter_subsection("Load");
+  prm.declare_entry("Travels", "0.001, 0.002, 0.005, 0.01, 0.02",
+                    Patterns::List(Patterns::Double()),
+                    "Indenter travel w / lambda, increasing, <= 0.05 (small strain)");
+  prm.leave_subsection();
+  prm.enter_subsection("Contact");
+  prm.declare_entry("Maximum active-set iterations", std::to_string(d.max_active_set_iterations),
+                    Patterns::Integer(), "Primal-dual active-set iterations per LCP solve");
+  prm.leave_subsection();
+  prm.enter_subsection("Output");
+  prm.declare_entry("Write VTU", d.write_vtu ? "true" : "false", Patterns::Bool(),
+                    "Displacement and contact forces for ParaView, one file per travel");
+  prm.leave_subsection();
+}
+
+MultiContactBeamParameters parse(ParameterHandler& prm) {
+  MultiContactBeamParameters p;
+  prm.enter_subsection("Geometry");
+  p.radius = prm.get_double("Radius");
+  p.rod_radius = prm.get_double("Rod radius");
+  p.span = prm.get_double("Span");
+  p.length_over_span = prm.get_double("Length / span");
+  prm.leave_subsection();
+  prm.enter_subsection("Material");
+  p.youngs_modulus = prm.get_double("Young's modulus");
+  p.poisson_ratio = prm.get_double("Poisson's ratio");
+  prm.leave_subsection();
+  prm.enter_subsection("Mesh");
+  p.cells_through_depth = get_unsigned(prm, "Mesh", "Cells through the depth");
+  p.contact_refinements = get_unsigned(prm, "Mesh", "Contact refinements");
+  p.contact_zone = prm.get_double("Contact zone");
+  p.inner_radius = prm.get_double("Inner radius");
+  p.fe_degree = get_unsigned(prm, "Mesh", "Polynomial degree");
+  prm.leave_subsection();
+  prm.enter_subsection("Load");
+  p.travels = get_double_list(prm, "Travels");
+  prm.leave_subsection();
+  prm.enter_subsection("Contact");
+  p.max_active_set_iterations = get_unsigned(prm, "Contact", "Maximum active-set iterations");
+  prm.leave_subsection();
+  prm.enter_subsection("Output");
+  p.write_vtu = prm.get_bool("Write VTU");
+  prm.leave_subsection();
+  return p;
+}
+
+std::string bad(const std::string& key, double v, const std::string& rule) {
+  return key + " = " + format_double(v) + ": " + rule;
+}
+}  // namespace
+
+std::string MultiContactBeamParameters::validate() const {
+  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
+  if (!(rod_radius > 0)) return bad("Geometry/Rod radius", rod_radius, "must be > 0");
+  if (!(span > 0)) return bad("Geometry/Span", span, "must be > 0");
+  // Two contact zones must not overlap: lambda / 2 > 2 zone r.
+  if (!(span > 4 * contact_zone * radius))
+    return bad("Geometry/Span", span, "must be > 4 Contact zone r (separate contact zones)");
+  if (!(length_over_span >= 1.5 && length_over_span <= 20))
+    return bad("Geometry/Length / span", length_over_span, "must be in [1.5, 20]");
+  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+  if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
+    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+  if (cells_through_depth < 2 || cells_through_depth > 16 || cells_through_depth % 2 != 0)
+    return bad("Mesh/Cells through the depth", cells_through_depth, "must be even, in [2, 16]");
+  if (contact_refinements > 10)
+    return bad("Mesh/Contact refinements", contact_refinements, "must be <= 10");
+  if (!(contact_zone > 0 && contact_zone <= 1))
+    return bad("Mesh/Contact zone", contact_zone, "must be in (0, 1]");
+  if (!(inner_radius > 0 && inner_radius < contact_zone))
+    return bad("Mesh/Inner radius", inner_radius, "must be in (0, Contact zone)");
+  if (fe_degree < 1 || fe_degree > 4)
+    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
+  if (travels.empty()) return "Load/Travels: must not be empty";
+  for (std::size_t i = 0; i < travels.size(); ++i) {
+    if (!(travels[i] > 0 && travels[i] <= 0.05))
+      return bad("Load/Travels", travels[i], "must be in (0, 0.05] (small strain)");
+    if (i > 0 && !(travels[i] > travels[i - 1]))
+      return bad("Load/Travels", travels[i], "must be increasing");
+  }
+  if (max_active_set_iterations < 1)
+    return bad("Contact/Maximum active-set iterations", max_active_set_iterations, "must be >= 1");
+  return "";
+}
+
+ParameterList MultiContactBeamParameters::as_list() const {
+  std::string tr;
+  for (double t : travels) {
+    if (!tr.empty()) tr.push_back(' ');
+    tr.append(format_double(t));
+  }
+  return {{"radius", format_double(radius) + " m"},
+          {"rod_radius", format_double(rod_radius) + " m"},
+          {"span", format_double(span) + " m"},
+          {"length_over_span", format_double(length_over_span) + " (fiber length " +
+                                   format_double(length_over_span * span) + " m)"},
+          {"width", format_double(width()) + " m (3 pi r / 8: b h^3 / 12 = pi r^4 / 4)"},
+          {"second_moment_of_area", format_double(second_moment_of_area()) + " m^4"},
+          {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
+          {"poisson_ratio", format_double(poisson_ratio)},
+          {"cells_through_depth_refine0", std::to_string(cells_through_depth)},
+          {"contact_refinements", std::to_string(contact_refinements)},
+          {"contact_zone", format_double(contact_zone) + " r"},
+          {"inner_radius", format_double(inner_radius) + " r"},
+          {"fe_degree", std::to_string(fe_degree)},
+          {"travels", tr + " (w / lambda)"},
+          {"max_active_set_iterations", std::to_string(max_active_set_iterations)},
+          {"friction", "none"},
+          {"kinematics", "2D plane stress, small strain, gaps along y"},
+          {"ends", "free (overhang (L - lambda) / 2 beyond each support)"},
+          {"loading",
+           "supports fixed, indenter lowered by w; the fiber floats (net force "
+           "zero, rigid offset solved for), symmetric about mid-span"}};
+}
+
+MultiContactBeamParameters read_multi_contact_beam_parameters(const std::string& prm_file) {
+  return read_parameters(prm_file, declare, parse);
+}
+
+std::string default_multi_contact_beam_prm() { return default_parameters_text(declare); }
+
+std::string multi_contact_beam_stem(const MultiContactBeamParameters& params, unsigned refinement) {
+  return "multi_contact_beam_lambda" + format_double(params.span * 1e3) + "_refine" +
+         std::to_string(refinement);
+}
+
+CsvTable multi_contact_beam_table(const MultiContactBeamParameters& p,
+                                  const MultiContactBeamResult& result) {
+  CsvTable t;
+  t.comments.push_back(
+      "fiberdem-fem multi-contact-beam: fiber on two rigid support rods a span "
+      "lambda apart, rigid indenter rod at mid-span, frictionless, 2D plane "
+      "stress beam with the circular section's E I (multi_contact_beam.md)");
+  for (const auto& [k, v] : p.as_list()) t.comments.push_back(k + " = " + v);
+  t.comments.push_back("refinement = " + std::to_string(result.refinement));
+  t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
+                       " cells, " + std::to_string(result.n_dofs) + " DoFs, smallest cell " +
+                       format_double(result.min_cell_size) + " m");
+  t.comments.push_back("date = " + utc_timestamp());
+  t.comments.push_back("deal.II = " + dealii_version());
+  t.comments.push_back("wall_time = " + format_double(result.wall_time_s) + " s");
+  t.comments.push_back(
+      "travel_m = w, indenter travel (approach of the indenter and the supports); force_N = "
+      "indenter force F (each support F/2); axis_deflection_m = deflection of the axis "
+      "(mid-depth) at mid-span relative to the axis at the supports (the DEM's node line; no "
+      "contact indentation in it); force_eb_N = 48 E I w / lambda^3; force_timoshenko_rect_N = "
+      "w / (lambda^3/(48 E I) + lambda/(4 k G A)), A = b h, k = 5/6 (this model's section); "
+      "force_timoshenko_circle_N: the same with A = pi r^2, k = 6 (1 + nu)/(7 + 6 nu) (the "
+      "round fiber); indenter_half_width_m / support_half_width_m = extent of the loaded "
+      "nodes; support_centre_offset_m = force-weighted x of the support patch - lambda/2; "
+      "max_penetration_m = largest violation of the Signorini gaps");
+  t.header = {"travel_m",
+              "force_N",
+              "axis_deflection_m",
+              "force_eb_N",
+              "force_timoshenko_rect_N",
+              "force_timoshenko_circle_N",
+              "indenter_half_width_m",
+              "support_half_width_m",
+              "support_centre_offset_m",
+              "max_penetration_m"};
+  const double e = p.youngs_modulus, nu = p.poisson_ratio, i = p.second_moment_of_area();
+  const double a_rect = (5.0 / 6.0) * p.width() * 2 * p.radius;
+  const double a_circ = 6 * (1 + nu) / (7 + 6 * nu) * std::numbers::pi * p.radius * p.radius;
+  for (const auto& pt : result.points)
+    t.rows.push_back({pt.travel, pt.force, pt.axis_deflection,
+                      three_point_bending_force(p.span, e, nu, i, 0.0, pt.travel),
+                      three_point_bending_force(p.span, e, nu, i, a_rect, pt.travel),
+                      three_point_bending_force(p.span, e, nu, i, a_circ, pt.travel),
+                      pt.indenter_half_width, pt.support_half_width, pt.support_centre,
+                      pt.max_penetration});
+  return t;
+}
+
+std::string multi_contact_beam_summary_json(const MultiContactBeamParameters& p,
+                                            const MultiContactBeamResult& result) {
+  const double a_rect = (5.0 / 6.0) * p.width() * 2 * p.radius;
+  std::ostringstream s;
+  s << "{\n  \"program\": \"multi-contact-beam\",\n  \"success\": "
+    << (result.success ? "true" : "false") << ",\n  \"message\": \"" << result.message
+    << "\",\n  \"span_m\": " << format_double(p.span)
+    << ",\n  \"refinement\": " << result.refinement << ",\n  \"cells\": " << result.n_cells
+    << ",\n  \"dofs\": " << result.n_dofs << ",\n  \"contact_candidates\": " << result.n_candidates
+    << ",\n  \"min_cell_size_m\": " << format_double(result.min_cell_size)
+    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s) << ",\n  \"deal_ii\": \""
+    << dealii_version() << "\",\n  \"points\": [";
+  for (std::size_t k = 0; k < result.points.size(); ++k) {
+    const auto& pt = result.points[k];
+    const double ft = three_point_bending_force(p.span, p.youngs_modulus, p.poisson_ratio,
+                                                p.second_moment_of_area(), a_rect, pt.travel);
+    s << (k ? "," : "") << "\n    {\"travel_m\": " << format_double(pt.travel)
+      << ", \"force_N\": " << format_double(pt.force)
+      << ", \"axis_deflection_m\": " << format_double(pt.axis_deflection)
+      << ", \"force_over_timoshenko_rect\": " << format_double(pt.force / ft)
+      << ", \"lcp_solves\": " << pt.iterations << "}";
+  }
+  s << "\n  ]\n}\n";
+  return s.str();
+}
+
+}  // namespace fiberdem::fem
