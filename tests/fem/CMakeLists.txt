@@ -1,6 +1,6 @@
 # deal.II reference tests: ONE test binary (each process pays ~0.8 s of
 # deal.II start-up), coarse meshes, all labelled fem.
-add_executable(test_fem test_fem_reference.cpp)
+add_executable(test_fem test_fem_reference.cpp test_multi_contact_beam.cpp)
 target_link_libraries(test_fem PRIVATE fiberdem_fem GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_fem PROPERTIES LABELS fem DISCOVERY_TIMEOUT 60)
 
@@ -18,3 +18,7 @@ set_tests_properties(fem_cli_refuses_plane_stress_neo_hookean PROPERTIES LABELS 
 add_test(NAME fem_cli_refuses_parallel_bad_overlaps
   COMMAND sh -c "$<TARGET_FILE:fiberdem-fem> parallel-cylinders --prm ${CMAKE_CURRENT_SOURCE_DIR}/bad_parallel_overlaps.prm --out ${CMAKE_CURRENT_BINARY_DIR}/bad 2> ${CMAKE_CURRENT_BINARY_DIR}/bad_parallel.err; test $? -eq 2 && grep -q 'Load/Overlaps' ${CMAKE_CURRENT_BINARY_DIR}/bad_parallel.err")
 set_tests_properties(fem_cli_refuses_parallel_bad_overlaps PROPERTIES LABELS fem)
+# Multi-contact beam: a travel beyond the small-strain range is refused, naming the entry.
+add_test(NAME fem_cli_refuses_multi_contact_bad_travels
+  COMMAND sh -c "$<TARGET_FILE:fiberdem-fem> multi-contact-beam --prm ${CMAKE_CURRENT_SOURCE_DIR}/bad_multi_contact_travels.prm --out ${CMAKE_CURRENT_BINARY_DIR}/bad 2> ${CMAKE_CURRENT_BINARY_DIR}/bad_multi_contact.err; test $? -eq 2 && grep -q 'Load/Travels' ${CMAKE_CURRENT_BINARY_DIR}/bad_multi_contact.err && ! test -e ${CMAKE_CURRENT_BINARY_DIR}/bad/multi_contact_beam_lambda6_refine0.csv")
+set_tests_properties(fem_cli_refuses_multi_contact_bad_travels PROPERTIES LABELS fem)
