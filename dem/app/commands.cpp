@@ -163,7 +163,7 @@ int cmd_check(const std::string& scene_file, const std::vector<std::string>& set
 int cmd_verify(const std::vector<std::string>& names, const std::string& json,
                const std::string& out, int threads) {
   std::vector<verify::Case> all = verify::model_cases();
-  for (auto&& v : {verify::contact_cases(), verify::fem_cases()})
+  for (auto&& v : {verify::contact_cases(), verify::fem_cases(), verify::multi_contact_cases()})
     all.insert(all.end(), v.begin(), v.end());
   for (const auto& n : names) {
     if (std::none_of(all.begin(), all.end(), [&](const auto& c) { return c.name == n; })) {

@@ -22,3 +22,9 @@ set_tests_properties(fem_cli_refuses_parallel_bad_overlaps PROPERTIES LABELS fem
 add_test(NAME fem_cli_refuses_multi_contact_bad_travels
   COMMAND sh -c "$<TARGET_FILE:fiberdem-fem> multi-contact-beam --prm ${CMAKE_CURRENT_SOURCE_DIR}/bad_multi_contact_travels.prm --out ${CMAKE_CURRENT_BINARY_DIR}/bad 2> ${CMAKE_CURRENT_BINARY_DIR}/bad_multi_contact.err; test $? -eq 2 && grep -q 'Load/Travels' ${CMAKE_CURRENT_BINARY_DIR}/bad_multi_contact.err && ! test -e ${CMAKE_CURRENT_BINARY_DIR}/bad/multi_contact_beam_lambda6_refine0.csv")
 set_tests_properties(fem_cli_refuses_multi_contact_bad_travels PROPERTIES LABELS fem)
+# DEM three-rod bending against the shipped multi-contact CSVs (no deal.II in
+# this process; ~3 s): fails when a CSV is missing, a run does not settle, or
+# the converged rows leave their tolerance (docs/verification.md).
+add_test(NAME verify_fem_multi_contact
+  COMMAND $<TARGET_FILE:fiberdem> verify fem_multi_contact --out ${CMAKE_CURRENT_BINARY_DIR}/verify_multi_contact)
+set_tests_properties(verify_fem_multi_contact PROPERTIES LABELS "fem;verify" TIMEOUT 120)

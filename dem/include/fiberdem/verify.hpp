@@ -50,5 +50,6 @@ inline Row absolute_row(std::string c, std::string m, double value, double refer
 std::vector<Case> model_cases();    // dem/src/verify/: cantilever, bonds
 std::vector<Case> contact_cases();  // dem/src/verify/contact_cases.cpp: Section 3 cases
 std::vector<Case> fem_cases();      // dem/src/verify/fem_cases.cpp: DEM vs shipped FEM CSVs
+std::vector<Case> multi_contact_cases();  // dem/src/verify/multi_contact_cases.cpp: three-rod test
 
 }  // namespace fiberdem::verify

@@ -1,0 +1,271 @@
+// `fiberdem verify fem_multi_contact` (issue 17): the DEM's three-rod test
+// against the deal.II multi-contact beam (data/reference/fem/
+// multi_contact_beam_lambda<L>.csv, made by `fiberdem fem multi-contact-beam`;
+// fem_reference/multi_contact_beam.md). The FEM numbers are read, never
+// recomputed.
+//
+// Scene: the paper's fiber (L = 60 mm, r = 1.2 mm, E = 6.35 MPa) of N_n nodes
+// along x on two fixed rigid rods (2-node fibers along z, 1000x stiffer, r_rod
+// = 1.2 mm) at x = +-lambda/2 below it, an indenter rod above it at x = 0
+// lowered at a slow constant speed through the travel w, then held until the
+// fiber is at rest. Frictionless, gravity off, mass-proportional damping. The
+// fiber is shifted by l_b / 2 along x so that the indenter acts mid-element
+// (the on-node kink double count is a separate defect, docs/resolution.md).
+//
+// Compared: the indenter force against the FEM's at the same deflection of
+// the axis (the DEM's node line) at mid-span relative to the supports. The
+// travel itself differs between the models by the contact indentations (3D
+// crossed-cylinder law in the DEM, 2D line contact in the FEM).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "fiberdem/simulation.hpp"
+#include "fiberdem/verify.hpp"
+
+namespace fiberdem::verify {
+
+namespace {
+
+using Eigen::Vector3d;
+
+// Converged DEM against the FEM. The DEM's own continuum limit is a
+// Timoshenko beam with shear area pi r^2 (K_t = G A / l_b, Eq. 4), the FEM a
+// plane-stress rectangle with the circle's E I and k A = 0.625 pi r^2: beam
+// theory puts the DEM limit 1.3 % (lambda = 12 mm) and 4.0 % (6 mm) above the
+// FEM's axis stiffness. Measured (2026-12-18): Richardson limits 1.038 and
+// 1.087, N_n = 81 at 12 mm 1.054; the locked N_n = 11 is 1.87 / 2.0. 10 %
+// separates converged from locked; at 6 mm its margin is small (1.3 %).
+constexpr double kConvergedTolerance = 0.10;
+// Coarser meshes are reported against the FEM with no tolerance yet (issue
+// 17 item 3 sets 5 % at N_n = 11 as the target of a new formulation).
+constexpr double kReportOnly = 1e9;
+// Indenter travel w / lambda: the DEM's axis deflection then falls inside the
+// FEM curve's range (axis deflection 0.0006-0.0139 lambda at lambda = 6, 12 mm).
+constexpr double kTravelOverSpan = 0.015;
+constexpr std::array<int, 4> kNodes{11, 21, 41, 81};
+
+struct ThreeRodResult {
+  double force = 0.0;            // N, on the indenter
+  double slide = 0.0;            // m, axial rigid drift of the fiber (frictionless: free)
+  double axis_deflection = 0.0;  // m, centreline at x = 0 below its mean at +-lambda/2
+  double element_length = 0.0;   // m, l_b
+  std::int64_t steps = 0;
+  bool ok = false;
+  std::string message;
+};
+
+FiberSpec rod(double x, double y, double radius) {
+  FiberSpec f;
+  f.material = 1;
+  f.radius = radius;
+  f.length = 0.02;
+  f.nodes = 2;
+  f.direction = Vector3d::UnitZ();
+  f.start = Vector3d(x, y, -0.01);
+  return f;
+}
+
+// y of the polyline of nodes [first, first + n) at x (linear in the element).
+double centreline_y(const NodeArrays& nd, std::uint32_t first, int n, double x) {
+  for (int k = 0; k + 1 < n; ++k) {
+    const Vector3d& a = nd.x[first + static_cast<std::uint32_t>(k)];
+    const Vector3d& b = nd.x[first + static_cast<std::uint32_t>(k) + 1];
+    if ((a.x() - x) * (b.x() - x) <= 0 && a.x() != b.x())
+      return a.y() + (b.y() - a.y()) * (x - a.x()) / (b.x() - a.x());
+  }
+  return std::nan("");
+}
+
+ThreeRodResult run_three_rod(int nodes, double span, double travel) {
+  const double r = 1.2e-3, rod_r = 1.2e-3, length = 0.06, e = 6.35e6;
+  Scene s;
+  s.source = "three-rod bending (built-in)";
+  Material fiber;
+  fiber.name = "fiber";
+  fiber.youngs = fiber.bond_youngs = e;
+  Material rigid = fiber;
+  rigid.name = "rod";
+  rigid.youngs = rigid.bond_youngs = 1000 * e;
+  s.materials = {fiber, rigid};
+  FiberSpec f;
+  f.radius = r;
+  f.length = length;
+  f.nodes = nodes;
+  const double lb = (length - 2 * r) / (nodes - 1);
+  f.start = Vector3d(-0.5 * length + 0.5 * lb, 0, 0);  // indenter mid-element
+  s.fibers = {f, rod(-0.5 * span, -(r + rod_r), rod_r), rod(0.5 * span, -(r + rod_r), rod_r),
+              rod(0, r + rod_r, rod_r)};
+  for (int k = 1; k <= 3; ++k)
+    for (int n = 0; n < 2; ++n) s.fixed.push_back(FixedNode{k, n, true, true});
+  s.contact.fiber_fiber = true;
+  s.contact.mu_ff = 0.0;
+  s.contact.mu_fw = 0.0;
+  s.output.vtk = false;
+  // Slowest mode: the free overhang as a cantilever, 3.516 sqrt(EI / (rho A)) / L_o^2;
+  // critical damping of it, ramp over 4 of its time constants.
+  const double area = std::numbers::pi * r * r, ei = e * area * r * r / 4;
+  const double overhang = 0.5 * (length - span);
+  const double omega = 3.516 * std::sqrt(ei / (fiber.density * area)) / (overhang * overhang);
+  s.global_damping = 2 * omega;
+  Scene probe_scene = s;  // dt of the bent fiber alone (the rods are fixed)
+  probe_scene.fibers.resize(1);
+  probe_scene.fixed.clear();
+  probe_scene.contact.fiber_fiber = false;
+  s.dt = 0.4 * Simulation(probe_scene).critical_time_step();
+  const double ramp = 4 / omega, speed = travel / ramp;
+  s.duration = 1e9;
+  Simulation sim(s);
+  const std::uint32_t first = sim.node_index(0, 0), ind0 = sim.node_index(3, 0);
+  auto& nd = sim.nodes();
+  nd.v[ind0] = nd.v[ind0 + 1] = Vector3d(0, -speed, 0);
+  ThreeRodResult res;
+  res.element_length = lb;
+  const auto ramp_steps = static_cast<std::int64_t>(std::ceil(ramp / s.dt));
+  auto indenter_force = [&] { return nd.f[ind0].y() + nd.f[ind0 + 1].y(); };  // fiber pushes up
+  double previous = -1;
+  const std::int64_t max_steps = ramp_steps + static_cast<std::int64_t>(200 / omega / s.dt);
+  const std::int64_t window = std::max<std::int64_t>(1000, ramp_steps / 20);
+  for (std::int64_t k = 0; k < max_steps; ++k) {
+    if (k == ramp_steps) {  // travel reached: hold (the last step's overshoot is removed)
+      nd.v[ind0] = nd.v[ind0 + 1] = Vector3d::Zero();
+      const double dy = (r + rod_r - travel) - nd.x[ind0].y();
+      nd.x[ind0].y() += dy, nd.x[ind0 + 1].y() += dy;
+    }
+    sim.step();
+    if (const auto d = sim.health_diagnostic(); !d.empty()) {
+      res.message = d;
+      return res;
+    }
+    if (k > ramp_steps && (k - ramp_steps) % window == 0) {
+      const double fnow = indenter_force();
+      if (std::abs(fnow - previous) < 1e-5 * fnow && sim.max_unbalanced_force() < 1e-4 * fnow) {
+        res.ok = true;
+        break;
+      }
+      previous = fnow;
+    }
+  }
+  res.steps = sim.step_count();
+  res.slide = nd.x[first].x() - (f.start.x() + r);
+  res.force = indenter_force();
+  const double mid = centreline_y(nd, first, nodes, 0.0);
+  const double sup = 0.5 * (centreline_y(nd, first, nodes, -0.5 * span) +
+                            centreline_y(nd, first, nodes, 0.5 * span));
+  res.axis_deflection = sup - mid;
+  if (!res.ok) res.message = "not at rest after " + std::to_string(res.steps) + " steps";
+  if (!(res.force > 0) || !std::isfinite(res.axis_deflection)) {
+    res.ok = false;
+    res.message = "no indenter force or no centreline at the contacts";
+  }
+  return res;
+}
+
+// FEM (axis deflection, force) rows of the shipped CSV; empty when missing.
+std::vector<std::pair<double, double>> read_fem_curve(const std::filesystem::path& file) {
+  std::vector<std::pair<double, double>> rows;
+  std::ifstream in(file);
+  std::string line;
+  int i_axis = -1, i_force = -1;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (i_axis < 0) {
+      for (std::size_t k = 0; k < cells.size(); ++k) {
+        if (cells[k] == "axis_deflection_m") i_axis = static_cast<int>(k);
+        if (cells[k] == "force_N") i_force = static_cast<int>(k);
+      }
+      if (i_axis < 0 || i_force < 0) return {};
+      continue;
+    }
+    rows.emplace_back(std::stod(cells[static_cast<std::size_t>(i_axis)]),
+                      std::stod(cells[static_cast<std::size_t>(i_force)]));
+  }
+  return rows;
+}
+
+// FEM force at axis deflection w: linear in the stiffness F / w between the
+// shipped points (F / w varies by < 2 % over them), held beyond the ends.
+double fem_force_at(const std::vector<std::pair<double, double>>& curve, double w) {
+  auto k = [&](std::size_t i) { return curve[i].second / curve[i].first; };
+  if (w <= curve.front().first) return k(0) * w;
+  for (std::size_t i = 1; i < curve.size(); ++i)
+    if (w <= curve[i].first) {
+      const double t = (w - curve[i - 1].first) / (curve[i].first - curve[i - 1].first);
+      return ((1 - t) * k(i - 1) + t * k(i)) * w;
+    }
+  return k(curve.size() - 1) * w;
+}
+
+std::vector<Row> run_fem_multi_contact(const Context& ctx) {
+  const std::string name = "fem_multi_contact";
+  std::vector<Row> rows;
+  std::ostringstream csv;
+  csv << "# fiberdem verify fem_multi_contact: DEM three-rod bending vs the deal.II "
+         "multi-contact beam at the same axis deflection (docs/resolution.md)\n"
+      << "span_m,nodes,element_length_m,lb_over_span,travel_m,force_N,axis_deflection_m,"
+         "fem_force_N,ratio,slide_m,steps\n"
+      << std::setprecision(10);
+  for (const double span_mm : {6.0, 12.0}) {
+    std::ostringstream stem;
+    stem << "multi_contact_beam_lambda" << span_mm << ".csv";
+    const auto file = ctx.data_dir / "reference" / "fem" / stem.str();
+    const auto curve = read_fem_curve(file);
+    if (curve.size() < 2) {
+      rows.push_back(absolute_row(name, "FEM CSV present: " + stem.str(), 0.0, 1.0, 0.0));
+      continue;
+    }
+    const double span = span_mm * 1e-3, travel = kTravelOverSpan * span;
+    std::vector<double> ratio;
+    for (const int nodes : kNodes) {
+      const auto r = run_three_rod(nodes, span, travel);
+      std::ostringstream m;
+      m << "lambda=" << span_mm << "mm N_n=" << nodes
+        << " F/F_FEM l_b/lambda=" << std::setprecision(3) << r.element_length / span;
+      if (!r.ok) {
+        rows.push_back(absolute_row(name, m.str() + " run: " + r.message, 0.0, 1.0, 0.0));
+        ratio.push_back(std::nan(""));
+        continue;
+      }
+      const double fem = fem_force_at(curve, r.axis_deflection);
+      ratio.push_back(r.force / fem);
+      // The finest mesh at the longer span is the converged check; the rest
+      // are reported (the N_n = 11 row is the locking error).
+      const bool checked = nodes == kNodes.back() && span_mm == 12.0;
+      rows.push_back(relative_row(name, m.str(), r.force / fem, 1.0,
+                                  checked ? kConvergedTolerance : kReportOnly));
+      csv << span << "," << nodes << "," << r.element_length << "," << r.element_length / span
+          << "," << travel << "," << r.force << "," << r.axis_deflection << "," << fem << ","
+          << r.force / fem << "," << r.slide << "," << r.steps << "\n";
+    }
+    // Richardson limit of the two finest (l_b halved, second order: the
+    // observed order of N_n = 21, 41, 81 is 1.9).
+    const std::size_t n = ratio.size();
+    const double limit = ratio[n - 1] + (ratio[n - 1] - ratio[n - 2]) / 3;
+    std::ostringstream m;
+    m << "lambda=" << span_mm << "mm DEM limit (Richardson N_n=41,81)/F_FEM";
+    rows.push_back(relative_row(name, m.str(), limit, 1.0, kConvergedTolerance));
+  }
+  if (!ctx.out_dir.empty()) {
+    std::filesystem::create_directories(ctx.out_dir);
+    std::ofstream(ctx.out_dir / "fem_multi_contact.csv") << csv.str();
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::vector<Case> multi_contact_cases() {
+  return {Case{"fem_multi_contact",
+               "DEM three-rod bending (lambda 6, 12 mm; N_n 11, 21, 41) vs the deal.II "
+               "multi-contact beam",
+               run_fem_multi_contact}};
+}
+
+}  // namespace fiberdem::verify
