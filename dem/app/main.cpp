@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
                ": discrete element simulation of flexible fibers (bonded sphero-cylinders)"};
   app.require_subcommand(1);
   app.footer(
-      "Also: fiberdem calibrate kappa|damping ... (Ceres fits), fiberdem fem cantilever|crossed-cylinders "
-      "... (deal.II reference). Exit codes: 0 success, 1 failed run or verification, 2 bad input.");
+      "Also: fiberdem calibrate kappa|damping ... (Ceres fits), fiberdem fem cantilever|crossed-cylinders"
+      "|parallel-cylinders|multi-contact-beam ... (deal.II reference). Exit codes: 0 success, 1 failed run or verification, 2 bad input.");
 
   std::string scene, out, json, vout = "out/verify", resume;
   std::vector<std::string> sets, cases;

@@ -115,8 +115,8 @@ int run_multi_contact_cmd(const Cli& cli) {
     std::cout << default_multi_contact_beam_prm();
     return 0;
   }
-  MultiContactBeamParameters p = cli.prm.empty() ? MultiContactBeamParameters{}
-                                                 : read_multi_contact_beam_parameters(cli.prm);
+  MultiContactBeamParameters p =
+      cli.prm.empty() ? MultiContactBeamParameters{} : read_multi_contact_beam_parameters(cli.prm);
   if (cli.span_mm) {
     p.span = *cli.span_mm * 1e-3;
     if (const auto msg = p.validate(); !msg.empty()) throw ParameterError("--span: " + msg);
@@ -126,18 +126,17 @@ int run_multi_contact_cmd(const Cli& cli) {
   write_csv(cli.out + "/" + multi_contact_beam_stem(p, cli.refine) + ".csv",
             multi_contact_beam_table(p, r));
   write_text(cli.out + "/summary.json", multi_contact_beam_summary_json(p, r));
-  std::cout << "multi-contact beam lambda " << p.span * 1e3 << " mm refine " << cli.refine
-            << ": " << r.n_cells << " cells, " << r.n_dofs << " DoFs, " << r.n_candidates
-            << " candidates, " << r.wall_time_s << " s: " << r.message << "\n";
+  std::cout << "multi-contact beam lambda " << p.span * 1e3 << " mm refine " << cli.refine << ": "
+            << r.n_cells << " cells, " << r.n_dofs << " DoFs, " << r.n_candidates << " candidates, "
+            << r.wall_time_s << " s: " << r.message << "\n";
   const double i = p.second_moment_of_area();
   const double a_rect = (5.0 / 6.0) * p.width() * 2 * p.radius;
   for (const auto& pt : r.points)
     std::cout << "  w " << pt.travel << " m  F " << pt.force << " N  axis " << pt.axis_deflection
               << " m  F/Timoshenko(rect) "
-              << pt.force / three_point_bending_force(p.span, p.youngs_modulus, p.poisson_ratio,
-                                                      i, a_rect, pt.travel)
-              << "  patch " << pt.indenter_half_width << " / " << pt.support_half_width
-              << " m\n";
+              << pt.force / three_point_bending_force(p.span, p.youngs_modulus, p.poisson_ratio, i,
+                                                      a_rect, pt.travel)
+              << "  patch " << pt.indenter_half_width << " / " << pt.support_half_width << " m\n";
   return r.success ? 0 : 1;
 }
 }  // namespace
