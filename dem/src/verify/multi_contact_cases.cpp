@@ -9,8 +9,8 @@
 // = 1.2 mm) at x = +-lambda/2 below it, an indenter rod above it at x = 0
 // lowered at a slow constant speed through the travel w, then held until the
 // fiber is at rest. Frictionless, gravity off, mass-proportional damping. The
-// fiber is shifted by l_b / 2 along x so that the indenter acts mid-element
-// (the on-node kink double count is a separate defect, docs/resolution.md).
+// fiber is shifted by l_b / 2 along x so that the indenter acts mid-element;
+// a second set of runs puts a node under the indenter (reported only).
 //
 // Compared: the indenter force against the FEM's at the same deflection of
 // the axis (the DEM's node line) at mid-span relative to the supports. The
@@ -41,8 +41,8 @@ using Eigen::Vector3d;
 // 1.087, N_n = 81 at 12 mm 1.054; the locked N_n = 11 is 1.87 / 2.0. 10 %
 // separates converged from locked; at 6 mm its margin is small (1.3 %).
 constexpr double kConvergedTolerance = 0.10;
-// Coarser meshes are reported against the FEM with no tolerance yet (issue
-// 17 item 3 sets 5 % at N_n = 11 as the target of a new formulation).
+// Coarser meshes and the on-node placement are reported against the FEM with no tolerance yet
+// (issue 17 item 3 sets 5 % at N_n = 11 as the target of a new formulation).
 constexpr double kReportOnly = 1e9;
 // Indenter travel w / lambda: the DEM's axis deflection then falls inside the
 // FEM curve's range (axis deflection 0.0006-0.0139 lambda at lambda = 6, 12 mm).
@@ -81,7 +81,7 @@ double centreline_y(const NodeArrays& nd, std::uint32_t first, int n, double x) 
   return std::nan("");
 }
 
-ThreeRodResult run_three_rod(int nodes, double span, double travel) {
+ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node) {
   const double r = 1.2e-3, rod_r = 1.2e-3, length = 0.06, e = 6.35e6;
   Scene s;
   s.source = "three-rod bending (built-in)";
@@ -97,7 +97,8 @@ ThreeRodResult run_three_rod(int nodes, double span, double travel) {
   f.length = length;
   f.nodes = nodes;
   const double lb = (length - 2 * r) / (nodes - 1);
-  f.start = Vector3d(-0.5 * length + 0.5 * lb, 0, 0);  // indenter mid-element
+  // N_n odd: a node at x = 0; shifted by l_b / 2 the indenter acts mid-element.
+  f.start = Vector3d(-0.5 * length + (on_node ? 0.0 : 0.5 * lb), 0, 0);
   s.fibers = {f, rod(-0.5 * span, -(r + rod_r), rod_r), rod(0.5 * span, -(r + rod_r), rod_r),
               rod(0, r + rod_r, rod_r)};
   for (int k = 1; k <= 3; ++k)
@@ -210,7 +211,7 @@ std::vector<Row> run_fem_multi_contact(const Context& ctx) {
   csv << "# fiberdem verify fem_multi_contact: DEM three-rod bending vs the deal.II "
          "multi-contact beam at the same axis deflection (docs/resolution.md)\n"
       << "span_m,nodes,element_length_m,lb_over_span,travel_m,force_N,axis_deflection_m,"
-         "fem_force_N,ratio,slide_m,steps\n"
+         "fem_force_N,ratio,slide_m,steps,indenter_on_node\n"
       << std::setprecision(10);
   for (const double span_mm : {6.0, 12.0}) {
     std::ostringstream stem;
@@ -222,28 +223,30 @@ std::vector<Row> run_fem_multi_contact(const Context& ctx) {
       continue;
     }
     const double span = span_mm * 1e-3, travel = kTravelOverSpan * span;
-    std::vector<double> ratio;
-    for (const int nodes : kNodes) {
-      const auto r = run_three_rod(nodes, span, travel);
-      std::ostringstream m;
-      m << "lambda=" << span_mm << "mm N_n=" << nodes
-        << " F/F_FEM l_b/lambda=" << std::setprecision(3) << r.element_length / span;
-      if (!r.ok) {
-        rows.push_back(absolute_row(name, m.str() + " run: " + r.message, 0.0, 1.0, 0.0));
-        ratio.push_back(std::nan(""));
-        continue;
+    std::vector<double> ratio;  // mid-element placement
+    for (const bool on_node : {false, true})
+      for (const int nodes : kNodes) {
+        const auto r = run_three_rod(nodes, span, travel, on_node);
+        std::ostringstream m;
+        m << "lambda=" << span_mm << "mm N_n=" << nodes << (on_node ? " on node" : "")
+          << " F/F_FEM l_b/lambda=" << std::setprecision(3) << r.element_length / span;
+        if (!r.ok) {
+          rows.push_back(absolute_row(name, m.str() + " run: " + r.message, 0.0, 1.0, 0.0));
+          if (!on_node) ratio.push_back(std::nan(""));
+          continue;
+        }
+        const double fem = fem_force_at(curve, r.axis_deflection);
+        if (!on_node) ratio.push_back(r.force / fem);
+        // The finest mid-element mesh at the longer span is the converged
+        // check; the rest are reported (N_n = 11: the locking error; on a
+        // node: plus the kink double count of docs/contact.md).
+        const bool checked = !on_node && nodes == kNodes.back() && span_mm == 12.0;
+        rows.push_back(relative_row(name, m.str(), r.force / fem, 1.0,
+                                    checked ? kConvergedTolerance : kReportOnly));
+        csv << span << "," << nodes << "," << r.element_length << "," << r.element_length / span
+            << "," << travel << "," << r.force << "," << r.axis_deflection << "," << fem << ","
+            << r.force / fem << "," << r.slide << "," << r.steps << "," << on_node << "\n";
       }
-      const double fem = fem_force_at(curve, r.axis_deflection);
-      ratio.push_back(r.force / fem);
-      // The finest mesh at the longer span is the converged check; the rest
-      // are reported (the N_n = 11 row is the locking error).
-      const bool checked = nodes == kNodes.back() && span_mm == 12.0;
-      rows.push_back(relative_row(name, m.str(), r.force / fem, 1.0,
-                                  checked ? kConvergedTolerance : kReportOnly));
-      csv << span << "," << nodes << "," << r.element_length << "," << r.element_length / span
-          << "," << travel << "," << r.force << "," << r.axis_deflection << "," << fem << ","
-          << r.force / fem << "," << r.slide << "," << r.steps << "\n";
-    }
     // Richardson limit of the two finest (l_b halved, second order: the
     // observed order of N_n = 21, 41, 81 is 1.9).
     const std::size_t n = ratio.size();
