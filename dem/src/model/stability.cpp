@@ -220,11 +220,13 @@ std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c
     if (std::isfinite(e.lb_over_lambda) && e.lb_over_lambda > kWarnElementOverContactSpan) {
       const double q = e.lb_over_lambda;
       const std::string size =
-          q <= 0.5 ? format("three-rod test: ~+%.0f %%, 3.5 (l_b/lambda)^2", 100.0 * 3.5 * q * q)
-                   : std::string("beyond the 3.5 (l_b/lambda)^2 law (valid below 0.5); the three-rod "
-                                 "test at l_b/lambda ~ 1 carries 1.78x the continuum force, and the "
-                                 "dense bed's F_p at N_n = 11 extrapolates to ~3x its converged "
-                                 "limit (unconfirmed)");
+          q <= 0.5
+              ? format("bending error ~+%.0f %%, 4 (l_b/lambda)^2 against the continuum reference",
+                       100.0 * 4.0 * q * q)
+              : std::string("beyond the 4 (l_b/lambda)^2 law (measured to 0.5): the three-rod test "
+                            "at l_b/lambda ~ 1 carries ~1.8x the continuum force, and the dense "
+                            "bed's F_p at N_n = 11 extrapolates to ~3x its converged limit "
+                            "(unconfirmed)");
       out.push_back(
           {"resolution_locking", q, kWarnElementOverContactSpan,
            format("fibers of %d nodes (l_b = %.3g m) in a bed reaching phi ~ %.3g carry ~%.0f "

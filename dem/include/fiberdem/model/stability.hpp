@@ -42,8 +42,8 @@ inline constexpr double kBondContactModulusMin = 1e-2;   // E_b / E_c, verified 
 inline constexpr double kBondContactModulusMax = 1e3;
 inline constexpr double kWallFiberModulusMax = 1e3;  // E_w / E_c (paper: 504)
 // l_b / lambda above which the rigid elements lock between contacts
-// (docs/resolution.md: the three-rod force error is ~3.5 (l_b / lambda)^2,
-// 39 % at 1/3).
+// (docs/resolution.md: against the continuum reference the bending error is
+// ~4 (l_b / lambda)^2, ~45 % at 1/3).
 inline constexpr double kWarnElementOverContactSpan = 1.0 / 3.0;
 
 // Resolution estimate for a bed of fibers of length L, radius r, N_n nodes
