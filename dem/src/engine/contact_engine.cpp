@@ -9,6 +9,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "fiberdem/contact/normal_energy.hpp"
+
 namespace fiberdem {
 
 using contact::ContactGeometry;
@@ -26,15 +28,6 @@ double seconds_since(Clock::time_point t0) {
 // materials E_c / (1 - nu^2) (Eq. 16); in general twice the Hertz E*.
 double pair_modulus(const Material& a, const Material& b) {
   return 2.0 / ((1.0 - a.poisson * a.poisson) / a.youngs + (1.0 - b.poisson * b.poisson) / b.youngs);
-}
-
-// Elastic energy of the normal law at overlap delta: 2/5 F delta for the
-// delta^1.5 laws, 1/2 F delta for the (nearly) linear line laws.
-double normal_energy(ContactType t, double f, double delta, contact::NormalModel model) {
-  const bool fiber = t != ContactType::wall_parallel && t != ContactType::wall_end;
-  const bool power = t == ContactType::hemisphere_hemisphere || t == ContactType::hemisphere_cylinder ||
-                     t == ContactType::wall_end || (fiber && model == contact::NormalModel::simplified);
-  return (power ? 0.4 : 0.5) * f * delta;
 }
 
 }  // namespace
@@ -264,6 +257,8 @@ bool ContactEngine::evaluate_pair(const Simulation& sim, std::size_t k, double d
   slot.sticking = res.sticking;
   slot.type = g->type;
   slot.delta = g->delta;
+  slot.theta = g->theta;
+  slot.contact_length = g->contact_length;
   slot.fn = res.normal_force;
   slot.ft = res.tangential_force;
   // As contact::distribute (Eqs. 11-14): the force split between each
@@ -570,7 +565,8 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
           const Eigen::Vector3d v_rel = point_velocity(sim, e, g.s, g.point) - ws.motion.velocity();
           const auto res = contact::evaluate_contact(g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
           hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type, g.s,
-                                 res.normal_force, res.tangential_force, g.delta, res.force_on_a, g.point});
+                                 res.normal_force, res.tangential_force, g.delta, res.force_on_a, g.point,
+                                 g.theta, g.contact_length});
         }
       }
       // A slot without a contact this step holds no history, whatever the
@@ -687,19 +683,34 @@ void ContactEngine::compute(Simulation& sim) {
 }
 
 double ContactEngine::elastic_energy() const {
-  // On demand (output intervals only), from the state the last step left.
+  // On demand (output intervals only), from the state the last step left:
+  // each normal law's integral over its overlap at the theta and L_c it was
+  // evaluated with (contact/normal_energy.hpp), plus the Mindlin spring
+  // F_t^2 / (2 K_t) with the K_t it was last updated with (kernel.hpp).
+  const auto spring = [](const contact::ContactHistory& h) {
+    return h.stiffness > 0.0 ? 0.5 * h.tangential_force.squaredNorm() / h.stiffness : 0.0;
+  };
   double e = 0.0;
   for (const PairSlot& s : pairs_) {
     if (!s.active) continue;
     const Elem& ea = elems_[s.i];
     const Elem& eb = elems_[s.j];
     const auto& p = ff_params_[static_cast<std::size_t>(ea.material * nmat_ + eb.material)];
-    e += normal_energy(s.type, s.fn, s.delta, p.normal.model);
-    const double kt = contact::mindlin_stiffness(p.g_star, 0.5 * (ea.radius + eb.radius), s.delta);
-    if (kt > 0.0 && p.tangential == contact::TangentialModel::mindlin)
-      e += 0.5 * s.history.tangential_force.squaredNorm() / kt;
+    const double r = 0.5 * (ea.radius + eb.radius);
+    e += contact::normal_energy<double>(s.type, p.normal, r, p.e_star, s.delta, s.theta,
+                                        s.contact_length);
+    if (p.tangential == contact::TangentialModel::mindlin) e += spring(s.history);
   }
-  for (const WallHit& h : wall_hits_) e += normal_energy(h.type, h.fn, h.delta, copt_.normal.model);
+  const std::size_t nw = walls_.size();
+  for (const WallHit& h : wall_hits_) {
+    const Elem& el = elems_[h.element];
+    const std::size_t w = (h.slot / kWallSlots) % nw;
+    const contact::PairParams& p =
+        fw_params_[w * static_cast<std::size_t>(nmat_) + static_cast<std::size_t>(el.material)];
+    e += contact::normal_energy<double>(h.type, p.normal, el.radius, p.e_star, h.delta, h.theta,
+                                        h.contact_length);
+    if (p.tangential == contact::TangentialModel::mindlin) e += spring(wall_hist_[h.slot]);
+  }
   return e;
 }
 

@@ -38,6 +38,8 @@ class ContactEngine final : public ContactSystem {
     std::uint32_t i = 0, j = 0;  // element ids, i < j (stable identity)
     contact::ContactHistory history;
     double delta = 0.0, fn = 0.0, ft = 0.0;
+    // Geometry the law was evaluated with (theta, L_c): for elastic_energy().
+    double theta = 0.0, contact_length = 0.0;
     contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
     bool active = false, sticking = false;
     bool fresh = false;  // became active this step without history (valid for listed fresh pairs)
@@ -108,6 +110,7 @@ class ContactEngine final : public ContactSystem {
     contact::ContactType type;
     double s, fn, ft, delta;
     Eigen::Vector3d force_on_elem, point;
+    double theta, contact_length;  // geometry of the law, for elastic_energy()
   };
   void update_candidates(const Simulation& sim);
   void fiber_pairs(const Simulation& sim);

@@ -81,25 +81,44 @@ template <class T>
 NormalForce<T> hemisphere_cylinder(T r, T e_star, T delta, double alpha) {
   using std::pow;
   using std::sqrt;
-  return detail::power15(sqrt(T(8) * r / T(27)) * T(1.0 / (alpha * std::sqrt(alpha))) * e_star, delta);
+  return detail::power15(sqrt(T(8) * r / T(27)) * T(1.0 / (alpha * std::sqrt(alpha))) * e_star,
+                         delta);
 }
 
 // Eq. 19: F_n^min, crossed (perpendicular) cylinders.
 template <class T>
 NormalForce<T> crossed_cylinders(T r, T e_star, T delta, T kappa, double alpha) {
   using std::sqrt;
-  return detail::power15(T(2) / T(3) * kappa * sqrt(r) * T(1.0 / (alpha * std::sqrt(alpha))) * e_star, delta);
+  return detail::power15(
+      T(2) / T(3) * kappa * sqrt(r) * T(1.0 / (alpha * std::sqrt(alpha))) * e_star, delta);
+}
+
+// The two line laws F = pre L_c delta / D, b = b_factor sqrt(r delta)
+// (detail::line_law): Eqs. 18 / 20 and Eq. 22. One place for their
+// coefficients, shared with normal_energy.hpp.
+template <class T>
+struct LineLawCoefficients {
+  T pre;
+  T b_factor;
+};
+template <class T>
+LineLawCoefficients<T> parallel_line_coefficients(T e_star, T kappa) {  // Eqs. 18, 20
+  using std::sqrt;
+  const T pi = T(3.14159265358979323846);
+  return {kappa * pi / T(2) * e_star, T(sqrt(2.0))};
+}
+template <class T>
+LineLawCoefficients<T> wall_line_coefficients(T e_star_w, T kappa) {  // Eq. 22
+  const T pi = T(3.14159265358979323846);
+  return {kappa * pi * e_star_w, T(2)};
 }
 
 // Eqs. 18 / 20: parallel cylinders over contact length L_c, b = sqrt(2 r delta),
 // with the log-term guard described above (floor: Eq. 19).
 template <class T>
-NormalForce<T> parallel_cylinders(T r, T e_star, T delta, T contact_length, T kappa,
-                                  double alpha) {
-  using std::sqrt;
-  const T pi = T(3.14159265358979323846);
-  const auto line = detail::line_law(kappa * pi / T(2) * e_star, contact_length, T(sqrt(2.0)), r,
-                                     delta);
+NormalForce<T> parallel_cylinders(T r, T e_star, T delta, T contact_length, T kappa, double alpha) {
+  const auto c = parallel_line_coefficients(e_star, kappa);
+  const auto line = detail::line_law(c.pre, contact_length, c.b_factor, r, delta);
   return detail::max_force(line, crossed_cylinders(r, e_star, delta, kappa, alpha));
 }
 
@@ -135,8 +154,8 @@ NormalForce<T> wall_end(T r, T e_star_w, T delta) {
 // element, b = 2 sqrt(r delta); floor: Eq. 23.
 template <class T>
 NormalForce<T> wall_parallel(T r, T e_star_w, T delta, T contact_length, T kappa) {
-  const T pi = T(3.14159265358979323846);
-  const auto line = detail::line_law(kappa * pi * e_star_w, contact_length, T(2), r, delta);
+  const auto c = wall_line_coefficients(e_star_w, kappa);
+  const auto line = detail::line_law(c.pre, contact_length, c.b_factor, r, delta);
   return detail::max_force(line, wall_end(r, e_star_w, delta));
 }
 
