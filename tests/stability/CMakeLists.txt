@@ -7,10 +7,17 @@ add_executable(test_stability
   materials_test.cpp
   sliding_test.cpp
   overlap_test.cpp
+  stick_test.cpp
   check_warnings_test.cpp)
 target_include_directories(test_stability PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 target_link_libraries(test_stability PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_stability DISCOVERY_TIMEOUT 30)
+
+# The whole Mindlin stick matrix of issue 16 (18 runs of 3 s, ~70 s).
+add_executable(test_stick_slow stick_slow_test.cpp)
+target_include_directories(test_stick_slow PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+target_link_libraries(test_stick_slow PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
+gtest_discover_tests(test_stick_slow DISCOVERY_TIMEOUT 30 PROPERTIES LABELS slow TIMEOUT 300)
 
 # `fiberdem check` warnings through the executable (one ctest per case).
 foreach(case check_clean check_quality check_warn_dt check_warn_piston check_warn_modulus check_warn_friction)

@@ -71,23 +71,39 @@ ContactResult evaluate_contact(const ContactGeometry& g, const PairParams& p, do
     // (sticking).
     const double kt = mindlin_stiffness(p.g_star, r, g.delta);
     Vector3d stored = rotate_into_tangent_plane(h.tangential_force, g.normal);
-    // Unloading (smaller overlap, softer spring): the stored force follows
-    // the spring, F_t K_t(new) / K_t(old). Eq. 25 as printed keeps it, and a
-    // load cycle through a shallower overlap then returns more energy than
-    // it stored (docs/stability.md, finding 4).
-    if (p.scale_stored_force && h.stiffness > kt) stored *= kt / h.stiffness;
-    Vector3d spring = stored - (kt * dt) * v_t;
+    // K_t(delta) of the spring (docs/contact.md, "Mindlin stiffness band";
+    // issue 16). While K_t stays within stiffness_band of the K_t the stored
+    // force refers to (h.stiffness), the spring keeps that stiffness: a
+    // linear spring, exactly conservative, whatever the overlap does inside
+    // the band. Any rule that follows every change of K_t makes a sticking
+    // contact whose overlap vibrates either gain energy (Eq. 25 as printed:
+    // unloading keeps F_t, and a loop through a shallower overlap returns
+    // more than it stored) or ratchet (scaling F_t by the K_t ratio on
+    // unloading drains F_t every cycle, so a fiber on a slope creeps). Beyond
+    // the band the spring takes the new K_t without creating energy: the
+    // stored force is scaled by K_t(new) / K_t(old) when K_t drops and kept
+    // when it grows, so F_t^2 / (2 K_t) never rises.
+    double k_ref = h.stiffness > 0.0 ? h.stiffness : kt;
+    if (!p.scale_stored_force) {
+      k_ref = kt;
+    } else if (kt < k_ref * (1.0 - stiffness_band)) {
+      stored *= kt / k_ref;
+      k_ref = kt;
+    } else if (kt > k_ref * (1.0 + stiffness_band)) {
+      k_ref = kt;
+    }
+    Vector3d spring = stored - (k_ref * dt) * v_t;
     const double s_norm = spring.norm();
     if (s_norm >= cap) {
       spring = s_norm > 0.0 ? Vector3d((cap / s_norm) * spring) : Vector3d::Zero();
       ft = spring;
     } else {
-      ft = spring - (p.beta_c * std::sqrt(2.0 * m_eff * kt)) * v_t;  // Eq. 28
+      ft = spring - (p.beta_c * std::sqrt(2.0 * m_eff * k_ref)) * v_t;  // Eq. 28
       const double f_norm = ft.norm();
       if (f_norm > cap) ft *= cap / f_norm;
     }
     h.tangential_force = spring;
-    h.stiffness = kt;
+    h.stiffness = k_ref;
   }
   res.tangential_force = ft.norm();
   res.sticking = res.tangential_force < cap;

@@ -30,9 +30,11 @@ struct PairParams {
   double g_star = 0.0;  // Eq. 26, see shear_effective_modulus [Pa]
   double mu = 0.0;      // friction coefficient of this pair kind (ff or fw)
   double beta_c = 0.0;  // contact damping, Eqs. 27-28
-  // Mindlin: when the overlap shrinks, scale the stored tangential force by
-  // K_t(new) / K_t(old), so that unloading never raises its stored energy
-  // F_t^2 / (2 K_t) (docs/contact.md). false: Eq. 25 as printed.
+  // Mindlin: true: the spring keeps its stiffness while K_t(delta) stays
+  // within stiffness_band of it, and beyond the band takes the new K_t
+  // without raising its energy F_t^2 / (2 K_t) (stored force scaled by
+  // K_t(new) / K_t(old) when K_t drops, kept when it grows); docs/contact.md.
+  // false: Eq. 25 as printed (K_t(delta) every step, F_t kept).
   bool scale_stored_force = true;
 
   // Empty when valid, else "contact.<key> = <value>: <rule>".
@@ -46,6 +48,12 @@ inline double shear_effective_modulus(double e1, double nu1, double e2, double n
   return 1.0 / ((2.0 - nu1) / g1 + (2.0 - nu2) / g2);
 }
 
+// Relative change of K_t(delta) within which a Mindlin spring keeps its
+// stiffness (scale_stored_force = true). 0.2 (overlap within -31 % .. +44 %)
+// holds an undamped 5-node fiber on a slope at 0.9 of the friction angle;
+// 0.1 let the undamped case creep away after 0.6 s (docs/stability.md).
+inline constexpr double stiffness_band = 0.2;
+
 // Mindlin tangential stiffness K_t = 8 G* a with a = sqrt(2 r delta) / 2
 // (Eqs. 25, 28).
 inline double mindlin_stiffness(double g_star, double r, double delta) {
@@ -57,7 +65,7 @@ inline double mindlin_stiffness(double g_star, double r, double delta) {
 // force on a (without damping).
 struct ContactHistory {
   Eigen::Vector3d tangential_force = Eigen::Vector3d::Zero();
-  double stiffness = 0.0;  // K_t the stored force was last updated with (0: none yet)
+  double stiffness = 0.0;  // K_t of the spring, the stored force refers to (0: none yet)
 };
 
 struct ContactResult {

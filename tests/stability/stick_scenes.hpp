@@ -1,0 +1,85 @@
+#pragma once
+// A 5-node fiber (L = 20 mm, verify's incline fiber) on a flat wall with a
+// tilted load, undamped bonds (beta_b = 0): does Mindlin friction hold it
+// (issue 16, item 2)? The load is each node's weight m g (sin a, 0, -cos a)
+// as a dead load ramped from 0 over `ramp` (a slope applied suddenly to an
+// undamped fiber makes the tangential spring overshoot to twice its static
+// force, i.e. a slip at tan(a) > mu / 2 and an oscillation at the friction
+// limit ever after, which is not what is asked). After the ramp the loads
+// are constant: the system is closed, and without damping its energy
+// (kinetic + bond + contact elastic + load potential) must not rise.
+#include <algorithm>
+#include <cmath>
+
+#include "stability_scenes.hpp"
+
+namespace fiberdem::stab {
+
+struct StickRun {
+  double creep = 0.0;        // max |x_com(t) - x_com(t_ramp)| over the hold (m)
+  double energy_rise = 0.0;  // max of E(t) - min_{s <= t} E(s) over the hold (J)
+  double max_kinetic = 0.0;  // max kinetic energy over the hold (J)
+  int min_contacts = 0;      // fewest fiber-wall contacts at any step of the hold
+  RunStatus status = RunStatus::success;
+};
+
+inline Eigen::Vector3d center_of_mass(const Simulation& sim) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double m = 0.0;
+  const auto& nd = sim.nodes();
+  for (std::size_t i = 0; i < nd.size(); ++i) {
+    c += nd.mass[i] * nd.x[i];
+    m += nd.mass[i];
+  }
+  return c / m;
+}
+
+// tilt_fraction: the slope angle as a fraction of the friction angle atan(mu).
+inline StickRun stick_run(double mu, double tilt_fraction, double beta_c, double hold,
+                          double dt_ratio = 0.5, double ramp = 0.1) {
+  Scene s = base_scene();
+  s.materials[0].contact_damping = beta_c;
+  s.materials[0].bond_damping = 0.0;
+  s.contact.tangential = contact::TangentialModel::mindlin;
+  s.contact.mu_fw = mu;
+  s.fibers = {fiber(Eigen::Vector3d(-0.01, 0.0, kR), Eigen::Vector3d::UnitX(), 0.02, kR, 5)};
+  s.walls = {plane("incline", 0.0, 1.0)};
+  s.stop.check_interval = 0;
+  const double tilt = tilt_fraction * std::atan(mu);
+  const Eigen::Vector3d g(9.81 * std::sin(tilt), 0.0, -9.81 * std::cos(tilt));
+  {
+    Simulation probe(s);
+    s.dt = dt_ratio * probe.critical_time_step();
+    for (int k = 0; k < 5; ++k) {
+      NodeLoad l;
+      l.node = k;
+      l.force = probe.nodes().mass[static_cast<std::size_t>(k)] * g;
+      l.ramp_time = ramp;
+      s.loads.push_back(l);
+    }
+  }
+  Simulation sim(s);
+  const auto steps_to = [&](double t) { return static_cast<std::int64_t>(std::llround(t / s.dt)); };
+  while (sim.step_count() < steps_to(ramp)) sim.step();
+  StickRun out;
+  out.min_contacts = engine(sim).stats().fiber_wall;
+  const double x0 = center_of_mass(sim).x();
+  double e_min = mechanical_energy(sim);
+  while (sim.step_count() < steps_to(ramp + hold)) {
+    sim.step();
+    if (!state_finite(sim)) {
+      out.status = RunStatus::failure;
+      break;
+    }
+    out.creep = std::max(out.creep, std::abs(center_of_mass(sim).x() - x0));
+    const Energies e = sim.energies();
+    const double total = e.kinetic() + e.bond_elastic + e.contact_elastic + potential_energy(sim);
+    e_min = std::min(e_min, total);
+    out.energy_rise = std::max(out.energy_rise, total - e_min);
+    out.max_kinetic = std::max(out.max_kinetic, e.kinetic());
+    out.min_contacts = std::min(out.min_contacts, engine(sim).stats().fiber_wall);
+  }
+  return out;
+}
+
+}  // namespace fiberdem::stab

@@ -1,0 +1,41 @@
+// The whole stick matrix of issue 16, item 2 (label `slow`, ~70 s): beta_b = 0,
+// beta_c in {0, 0.016, 0.3}, mu in {0.3, 0.5, 1.4}, slope at 0.65 and 0.9 of
+// atan(mu); each holds for 3 s (creep < 1 um, no contact opens) and gains no
+// energy beyond the Verlet bound (limits and their origin: stick_test.cpp).
+#include <cstdio>
+#include <string>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include "stick_scenes.hpp"
+
+namespace fiberdem::stab {
+namespace {
+
+constexpr double creep_limit = 1e-6;     // issue 16
+constexpr double verlet_fraction = 1.0 / 3.0;  // stick_test.cpp
+constexpr double roundoff_energy = 1e-18;       // stick_test.cpp
+
+class StickMatrix : public ::testing::TestWithParam<std::tuple<double, double, double>> {};
+
+TEST_P(StickMatrix, HoldsForThreeSecondsWithoutEnergyGain) {
+  const auto [beta_c, mu, fraction] = GetParam();
+  const StickRun r = stick_run(mu, fraction, beta_c, 3.0);
+  EXPECT_EQ(r.status, RunStatus::success);
+  EXPECT_LT(r.creep, creep_limit);
+  EXPECT_EQ(r.min_contacts, 4) << "a contact opened";
+  EXPECT_LE(r.energy_rise, verlet_fraction * r.max_kinetic + roundoff_energy);
+  RecordProperty("creep_m", fmt(r.creep));
+  RecordProperty("energy_rise_J", fmt(r.energy_rise));
+  RecordProperty("max_kinetic_J", fmt(r.max_kinetic));
+  std::printf("beta_c %g mu %g tilt %g atan(mu): creep %.3g m, energy rise %.3g J (max KE %.3g J)\n", beta_c,
+              mu, fraction, r.creep, r.energy_rise, r.max_kinetic);
+}
+
+INSTANTIATE_TEST_SUITE_P(Issue16, StickMatrix,
+                         ::testing::Combine(::testing::Values(0.0, 0.016, 0.3), ::testing::Values(0.3, 0.5, 1.4),
+                                            ::testing::Values(0.65, 0.9)));
+
+}  // namespace
+}  // namespace fiberdem::stab
