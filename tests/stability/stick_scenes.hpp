@@ -82,4 +82,39 @@ inline StickRun stick_run(double mu, double tilt_fraction, double beta_c, double
   return out;
 }
 
+// Mean downhill acceleration of the same fiber sliding under gravity tilted
+// by tilt (rad), from rest and touching, between t0 and t1 (velocity of the
+// centre of mass: the difference over the interval, divided by its length).
+inline double slide_acceleration(double mu, double tilt, double beta_c, double dt_ratio,
+                                 double t0 = 0.2, double t1 = 0.4) {
+  Scene s = base_scene();
+  s.materials[0].contact_damping = beta_c;
+  s.materials[0].bond_damping = 0.0;
+  s.contact.tangential = contact::TangentialModel::mindlin;
+  s.contact.mu_fw = mu;
+  s.fibers = {fiber(Eigen::Vector3d(-0.01, 0.0, kR), Eigen::Vector3d::UnitX(), 0.02, kR, 5)};
+  s.walls = {plane("incline", 0.0, 1.0)};
+  s.stop.check_interval = 0;
+  s.gravity = Eigen::Vector3d(9.81 * std::sin(tilt), 0.0, -9.81 * std::cos(tilt));
+  {
+    Simulation probe(s);
+    s.dt = dt_ratio * probe.critical_time_step();
+  }
+  Simulation sim(s);
+  const auto velocity = [&] {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    double m = 0.0;
+    for (std::size_t i = 0; i < sim.nodes().size(); ++i) {
+      p += sim.nodes().mass[i] * sim.nodes().v[i];
+      m += sim.nodes().mass[i];
+    }
+    return p.x() / m;
+  };
+  const auto steps_to = [&](double t) { return static_cast<std::int64_t>(std::llround(t / s.dt)); };
+  while (sim.step_count() < steps_to(t0)) sim.step();
+  const double v0 = velocity(), time0 = sim.time();
+  while (sim.step_count() < steps_to(t1)) sim.step();
+  return (velocity() - v0) / (sim.time() - time0);
+}
+
 }  // namespace fiberdem::stab

@@ -46,8 +46,7 @@ Vector3d rotate_into_tangent_plane(const Vector3d& f, const Vector3d& normal) {
 }
 
 ContactResult evaluate_contact(const ContactGeometry& g, const PairParams& p, double r,
-                               double m_eff, const Vector3d& v_rel, double dt,
-                               ContactHistory& h) {
+                               double m_eff, const Vector3d& v_rel, double dt, ContactHistory& h) {
   assert(g.delta > 0.0 && m_eff > 0.0 && dt > 0.0 && r > 0.0);
   // Eqs. 16-23 (normal_laws.hpp dispatches by type and guards the log term).
   const NormalForce<double> nf =

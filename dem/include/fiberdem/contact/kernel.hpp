@@ -69,11 +69,11 @@ struct ContactHistory {
 };
 
 struct ContactResult {
-  Eigen::Vector3d force_on_a;  // normal + damping + tangential; b gets minus it
-  double normal_force;         // F_n incl. damping, clamped >= 0 (no attraction)
-  double tangential_force;     // |F_t|
-  bool sticking;               // |F_t| < mu F_n (static contact, paper Fig. 14)
-  double elastic_normal_force; // F_n of the law alone (before damping)
+  Eigen::Vector3d force_on_a;   // normal + damping + tangential; b gets minus it
+  double normal_force;          // F_n incl. damping, clamped >= 0 (no attraction)
+  double tangential_force;      // |F_t|
+  bool sticking;                // |F_t| < mu F_n (static contact, paper Fig. 14)
+  double elastic_normal_force;  // F_n of the law alone (before damping)
 };
 
 // Eq. 24. Zero tangential velocity gives zero force (direction undefined).
