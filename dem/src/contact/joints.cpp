@@ -43,7 +43,11 @@ bool interior(double u) { return !at_start(u) && !at_finish(u); }
 struct SideResult {
   bool keep = true;
   bool has_other = false;
-  double w = 0.0;
+  double w = 0.0;            // weight of the other's theta, L_c (both skewed) and normal
+  bool merged = false;       // case (iv): one contact of the two
+  double w_point = 0.0;      // (iv): weight of the other's point; overlap the larger
+  double u_merged = 0.0;     // (iv): X's parameter of the merged point
+  bool w_theta_off = false;  // (iv) with two different laws: X's theta and L_c stay
   ContactGeometry other;
 };
 
@@ -152,24 +156,52 @@ void resolve_side(const ContactGeometry& own, double u, const Joint& jt, double 
         (jt.at_one ? un < 0.5 : un >= 0.5) &&
         looks_across(jt, frac_nb, jt.d_nb.squaredNorm(), o.theta, reach, into_x, partner);
     if (!nb_looks) return;
-    r.keep = own.delta > o.delta || (own.delta == o.delta && jt.at_one);
-    if (r.keep && blendable) {
-      const double dist_own = frac_own * std::sqrt(len2_own);
-      const double dist_nb = frac_nb * jt.d_nb.norm();
-      r.w = (dist_own + dist_nb) > 0.0 ? dist_nb / (dist_own + dist_nb) : 0.5;
+    // The merged contact sits at the weighted mean of the two closest
+    // points along the fiber, x = d_C - d_X from J (d: distance of each
+    // closest point from J): on X when d_X > d_C. So the element holding
+    // that point owns the contact, and at the switch of owner both put it
+    // on J itself (no jump of the load between the elements; with the
+    // deeper as owner, a symmetric kink flipped the load from one side of
+    // the node to the other and never came to rest).
+    const double dist_own = frac_own * std::sqrt(len2_own);
+    const double dist_nb = frac_nb * jt.d_nb.norm();
+    r.keep = dist_own > dist_nb || (dist_own == dist_nb && jt.at_one);
+    if (r.keep) {
+      r.merged = true;
+      const double wsum = dist_own + dist_nb;
+      r.w_point = wsum > 0.0 ? dist_nb / wsum : 0.5;
+      r.w = r.w_point;
+      const double back = len2_own > 0.0 ? (dist_own - dist_nb) / std::sqrt(len2_own) : 0.0;
+      r.u_merged = jt.at_one ? 1.0 - back : back;
     }
+    if (!blendable) {
+      // Different laws: keep X's theta and L_c; the normal still turns.
+      r.w_theta_off = true;
+    }
+    return;
   }
   if (!blendable) r.w = 0.0;
 }
 
-// theta, L_c and the normal of g moved towards those of o by the weight w.
-void blend(ContactGeometry& g, const ContactGeometry& o, double w, double ra) {
-  if (!(w > 0.0)) return;
-  g.theta = (1.0 - w) * g.theta + w * o.theta;
-  g.contact_length = (1.0 - w) * g.contact_length + w * o.contact_length;
+// The kept contact g moved towards the other's geometry by the side's
+// weights: theta and L_c (both skewed), the normal, and in case (iv) the
+// point, the parameter (s on a's side, t on b's) and the larger overlap.
+void blend(ContactGeometry& g, const SideResult& r, double ra, bool a_side) {
+  const ContactGeometry& o = r.other;
+  const double w = r.w;
+  if (w > 0.0 && !r.w_theta_off) {
+    g.theta = (1.0 - w) * g.theta + w * o.theta;
+    g.contact_length = (1.0 - w) * g.contact_length + w * o.contact_length;
+  }
   const Vector3d n = (1.0 - w) * g.normal + w * o.normal;
   const double nn = n.norm();
-  if (nn > 0.5) {  // the two normals are never far apart at a joint
+  const bool turn = w > 0.0 && nn > 0.5;  // the two normals are never far apart at a joint
+  if (r.merged) {
+    g.point = (1.0 - r.w_point) * g.point + r.w_point * o.point;
+    g.delta = std::max(g.delta, o.delta);
+    (a_side ? g.s : g.t) = r.u_merged;
+    if (turn) g.normal = n / nn;
+  } else if (turn) {
     const Vector3d pa = g.point + (ra - 0.5 * g.delta) * g.normal;
     g.normal = n / nn;
     g.point = pa - (ra - 0.5 * g.delta) * g.normal;
@@ -232,16 +264,20 @@ std::optional<ContactGeometry> resolve_joints(const ContactGeometry& g0, const C
     if (!rb_side.keep) return std::nullopt;
   }
   std::optional<ContactGeometry> g = g0;
-  if (ra_side.has_other) blend(*g, ra_side.other, ra_side.w, a.radius);
-  if (rb_side.has_other && rb_side.w > 0.0) {
+  if (ra_side.has_other) blend(*g, ra_side, a.radius, true);
+  if (rb_side.has_other) {
     // b's blend relative to the unblended contact, added to a's.
     ContactGeometry gb = g0;
-    blend(gb, rb_side.other, rb_side.w, a.radius);
+    blend(gb, rb_side, a.radius, false);
     g->theta += gb.theta - g0.theta;
     g->contact_length += gb.contact_length - g0.contact_length;
-    if (!(ra_side.w > 0.0)) {
+    g->t = gb.t;
+    g->delta = std::max(g->delta, gb.delta);
+    if (!(ra_side.w > 0.0) && !ra_side.merged) {
       g->normal = gb.normal;
       g->point = gb.point;
+    } else if (rb_side.merged) {
+      g->point += gb.point - g0.point;
     }
   }
   return g;

@@ -44,8 +44,11 @@ void HealthGuard::start(const Simulation& sim) {
   mass_ = 0.0;
   mx0_.setZero();
   initial_speed_ = 0.0;
+  constrained_.clear();
   for (std::size_t i = 0; i < nd.size(); ++i) {
     if (nd.inv_mass[i] > 0.0) mass_ += nd.mass[i];
+    if (!(nd.inv_mass[i] > 0.0) || !(nd.inv_inertia[i] > 0.0))
+      constrained_.push_back(static_cast<std::uint32_t>(i));
     mx0_ += nd.mass[i] * nd.x[i];
     const double r = sim.fibers()[nd.fiber[i]].radius;
     initial_speed_ = std::max(initial_speed_, nd.v[i].norm() + nd.w[i].norm() * r);
@@ -76,6 +79,14 @@ void HealthGuard::after_step(const Simulation& sim) {
     const double ramp = ld.ramp_time > 0.0 ? std::min(1.0, sim.time() / ld.ramp_time) : 1.0;
     const auto i = sim.node_index(ld.fiber, ld.node);
     load_work_ += ramp * std::abs(ld.force.dot(nd.v[i]) + ld.moment.dot(nd.w[i])) * dt;
+  }
+  // A fixed node that a driver moves (a rod pushed by a verification case,
+  // a clamp turned) does work through its constraint reaction, the opposite
+  // of the load the fibers put on it: bounded by |f . v| + |m . w|.
+  for (const std::uint32_t i : constrained_) {
+    const double p = (nd.inv_mass[i] > 0.0 ? 0.0 : std::abs(nd.f[i].dot(nd.v[i]))) +
+                     (nd.inv_inertia[i] > 0.0 ? 0.0 : std::abs(nd.m[i].dot(nd.w[i])));
+    load_work_ += p * dt;
   }
 }
 

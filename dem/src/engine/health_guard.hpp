@@ -13,6 +13,7 @@
 // [0.2, 2] x its rest length, an overlap above contact.max_overlap_ratio r)
 // stay in Simulation and the contact system; this class holds the part that
 // needs a baseline and the work done since.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,8 @@ class HealthGuard {
   double mass_ = 0.0;                              // total free mass (kg)
   Eigen::Vector3d mx0_ = Eigen::Vector3d::Zero();  // sum m_i x_i at start
   double wall_work_ = 0.0;                         // sum |F_wall . v_wall| dt since start (J)
-  double load_work_ = 0.0;      // sum |F . v + M . w| dt of dead loads since start (J)
+  double load_work_ = 0.0;  // sum |F . v + M . w| dt of dead loads and moved fixed nodes (J)
+  std::vector<std::uint32_t> constrained_;  // nodes with a fixed translation or rotation
   double wall_energy_ = 0.0;    // 2 M V_wall^2: an elastic bounce off the fastest wall
   double floor_ = 0.0;          // floor energy (J)
   double speed_scale_ = 0.0;    // m/s

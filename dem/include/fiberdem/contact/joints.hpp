@@ -16,9 +16,12 @@
 //            the shared hemisphere (it lies inside X): X keeps, C drops.
 //      (iii) the reverse of (ii): X drops.
 //      (iv)  both inside (the inner side of a kink, where P touches both
-//            cylinders): one contact, kept by the deeper (ties: the earlier
-//            element); unless either is a line contact (cylinder_parallel):
-//            then both are halves of one line and both stay.
+//            cylinders): one contact with the larger overlap at the weighted
+//            mean of the two closest points along the fiber, owned by the
+//            element holding that point (ties: the earlier), so that at a
+//            switch of owner the load sits on J for both; unless either is a
+//            line contact (cylinder_parallel): then both are halves of one
+//            line and both stay.
 //    All tests are exact (a parameter is at J when the clamped closest point
 //    is J): no tolerance decides between two laws.
 //    The law: ends at interior joints are not hemispheres (FreeEnds in
