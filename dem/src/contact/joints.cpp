@@ -111,7 +111,10 @@ void resolve_side(const ContactGeometry& own, double u, const Joint& jt, double 
   // a line contact (its parameter is then the middle of the overlap, not
   // the closest point): the angle of C to the partner is at least
   // theta_X - kink.
-  const double kink = jt.folded ? 0.5 * std::numbers::pi : std::asin(std::sqrt(jt.sin2));
+  // (asin x <= pi/2 x on [0, 1]: a bound on the kink angle without asin;
+  // larger than the angle, so the probe is used a little less, never wrongly.)
+  const double kink =
+      jt.folded ? 0.5 * std::numbers::pi : 0.5 * std::numbers::pi * std::sqrt(jt.sin2);
   if (own.theta > parallel_angle + kink + 1e-9) {
     const ClosestPoints cp = probe();
     if (!(cp.distance < reach)) return;  // C does not touch the partner
