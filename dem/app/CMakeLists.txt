@@ -1,4 +1,4 @@
-file(GLOB FIBERDEM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB_RECURSE FIBERDEM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(fiberdem ${FIBERDEM_APP_SOURCES})
 target_link_libraries(fiberdem PRIVATE fiberdem_core fiberdem_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
@@ -6,6 +6,8 @@ if(FIBERDEM_BUILD_CALIBRATION)
   target_link_libraries(fiberdem PRIVATE fiberdem_calibration)
   target_compile_definitions(fiberdem PRIVATE FIBERDEM_HAVE_CALIBRATION=1)
 endif()
+# The sweep's parts (dem/app/sweep/) include each other as "sweep/....hpp".
+target_include_directories(fiberdem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # sweep.cpp reads sweep files with the scene parser's TOML helper (dem/src/io).
 target_include_directories(fiberdem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 target_link_libraries(fiberdem PRIVATE fiberdem_tomlpp)
