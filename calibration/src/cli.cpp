@@ -67,6 +67,38 @@ void add_impact_model(CLI::App* app, ImpactModel& m) {
   app->add_option("--dt", m.dt, "time step of the simulator [s]")->capture_default_str();
 }
 
+// Loads one curve of `calibrate kappa` (cut at --max-overlap) into curves;
+// false (with the message on stderr) on bad input.
+bool add_curve(const KappaArgs& a, const std::string& file, CurveLaw law, double angle_rad,
+               std::optional<double> lc, std::size_t min_points, std::vector<ForceCurve>& curves) {
+  auto c = load_force_curve(file, law, angle_rad, lc, min_points);
+  if (!c.ok()) {
+    std::cerr << "calibrate kappa: " << c.error << '\n';
+    return false;
+  }
+  if (a.max_overlap_opt->count()) {
+    c.curve = truncate_curve(c.curve, a.max_overlap);
+    if (auto m = validate_curve(c.curve, min_points); !m.empty()) {
+      std::cerr << "calibrate kappa: after --max-overlap " << a.max_overlap << ": " << m << '\n';
+      return false;
+    }
+  }
+  curves.push_back(std::move(c.curve));
+  return true;
+}
+
+// The end of a fit command: the files written (or the I/O error).
+int report_written(const char* what, bool ok, const std::string& error, const std::string& out,
+                   bool no_plot) {
+  if (!ok) {
+    std::cerr << "calibrate " << what << ": " << error << '\n';
+    return exit_fit_failed;
+  }
+  std::cout << "wrote " << out << "/result.json, fit.csv, model.csv" << (no_plot ? "" : ", fit.png")
+            << '\n';
+  return exit_ok;
+}
+
 int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
   const auto loss = loss_from_string(a.loss);
   if (!loss) {
@@ -93,35 +125,12 @@ int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
   std::vector<ForceCurve> curves;
   for (std::size_t i = 0; i < a.data.size(); ++i) {
     const double ang = a.angle_deg[a.angle_deg.size() == 1 ? 0 : i];
-    auto c = load_force_curve(a.data[i], CurveLaw::skewed_cylinders, rad(ang), lc, min_points);
-    if (!c.ok()) {
-      std::cerr << "calibrate kappa: " << c.error << '\n';
+    if (!add_curve(a, a.data[i], CurveLaw::skewed_cylinders, rad(ang), lc, min_points, curves))
       return exit_bad_input;
-    }
-    if (a.max_overlap_opt->count()) {
-      c.curve = truncate_curve(c.curve, a.max_overlap);
-      if (auto m = validate_curve(c.curve, min_points); !m.empty()) {
-        std::cerr << "calibrate kappa: after --max-overlap " << a.max_overlap << ": " << m << '\n';
-        return exit_bad_input;
-      }
-    }
-    curves.push_back(std::move(c.curve));
   }
-  for (const auto& f : a.data_sphere) {
-    auto c = load_force_curve(f, CurveLaw::hemisphere_hemisphere, 0.0, std::nullopt, min_points);
-    if (!c.ok()) {
-      std::cerr << "calibrate kappa: " << c.error << '\n';
+  for (const auto& f : a.data_sphere)
+    if (!add_curve(a, f, CurveLaw::hemisphere_hemisphere, 0.0, std::nullopt, min_points, curves))
       return exit_bad_input;
-    }
-    if (a.max_overlap_opt->count()) {
-      c.curve = truncate_curve(c.curve, a.max_overlap);
-      if (auto m = validate_curve(c.curve, min_points); !m.empty()) {
-        std::cerr << "calibrate kappa: after --max-overlap " << a.max_overlap << ": " << m << '\n';
-        return exit_bad_input;
-      }
-    }
-    curves.push_back(std::move(c.curve));
-  }
   const auto r = fit_kappa(curves, o);
   if (!r.success) {
     std::cerr << "calibrate kappa: " << (r.bad_input ? "refused: " : "fit failed: ") << r.message
@@ -130,13 +139,9 @@ int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
   }
   print_kappa_result(std::cout, curves, o, r);
   std::string error;
-  if (!write_kappa_outputs(a.out, curves, o, r, command_line(args), !a.no_plot, std::cerr, error)) {
-    std::cerr << "calibrate kappa: " << error << '\n';
-    return exit_fit_failed;
-  }
-  std::cout << "wrote " << a.out << "/result.json, fit.csv, model.csv"
-            << (a.no_plot ? "" : ", fit.png") << '\n';
-  return exit_ok;
+  const bool ok =
+      write_kappa_outputs(a.out, curves, o, r, command_line(args), !a.no_plot, std::cerr, error);
+  return report_written("kappa", ok, error, a.out, a.no_plot);
 }
 
 int run_damping(const DampingArgs& a, const std::vector<std::string>& args) {
@@ -165,14 +170,9 @@ int run_damping(const DampingArgs& a, const std::vector<std::string>& args) {
   }
   print_damping_result(std::cout, d.data, o, r);
   std::string error;
-  if (!write_damping_outputs(a.out, d.data, o, r, command_line(args), !a.no_plot, std::cerr,
-                             error)) {
-    std::cerr << "calibrate damping: " << error << '\n';
-    return exit_fit_failed;
-  }
-  std::cout << "wrote " << a.out << "/result.json, fit.csv, model.csv"
-            << (a.no_plot ? "" : ", fit.png") << '\n';
-  return exit_ok;
+  const bool ok =
+      write_damping_outputs(a.out, d.data, o, r, command_line(args), !a.no_plot, std::cerr, error);
+  return report_written("damping", ok, error, a.out, a.no_plot);
 }
 
 struct BondArgs {
@@ -211,14 +211,9 @@ int run_bond_damping(const BondArgs& a, const std::vector<std::string>& args) {
   }
   print_bond_damping_result(std::cout, d.data, a.options, r);
   std::string error;
-  if (!write_bond_damping_outputs(a.out, d.data, a.options, r, command_line(args), !a.no_plot,
-                                  std::cerr, error)) {
-    std::cerr << "calibrate bond-damping: " << error << '\n';
-    return exit_fit_failed;
-  }
-  std::cout << "wrote " << a.out << "/result.json, fit.csv, model.csv"
-            << (a.no_plot ? "" : ", fit.png") << '\n';
-  return exit_ok;
+  const bool ok = write_bond_damping_outputs(a.out, d.data, a.options, r, command_line(args),
+                                             !a.no_plot, std::cerr, error);
+  return report_written("bond-damping", ok, error, a.out, a.no_plot);
 }
 
 std::vector<std::string> synthetic_header(const std::string& what, const std::string& truth,
@@ -233,14 +228,28 @@ std::string fmt(double v) {
   return buf;
 }
 
-}  // namespace
+struct KappaSynthArgs {
+  KappaSynthOptions o;
+  std::string out;
+  double angle = 90.0;
+  double lc = 0.0;
+  CLI::Option* lc_opt = nullptr;
+  bool no_std = false;
+  bool sphere = false;
+};
 
-int calibrate_main(const std::vector<std::string>& args) {
-  CLI::App app{"Fit contact-model parameters to force-overlap and restitution data (Ceres)",
-               "fiberdem calibrate"};
-  app.require_subcommand(1);
+struct DampingSynthArgs {
+  DampingSynthOptions o;
+  std::string out;
+  bool no_std = false;
+};
 
-  KappaArgs ka;
+struct RingDownSynthArgs {
+  RingDownSynthOptions o;
+  std::string out;
+};
+
+CLI::App* add_kappa_command(CLI::App& app, KappaArgs& ka) {
   auto* kappa = app.add_subcommand("kappa", "fit kappa (Eqs. 19/21) to force-overlap curves");
   kappa->add_option("--data", ka.data, "CSV overlap_m,force_N[,force_std_N]; repeatable")
       ->required();
@@ -262,8 +271,10 @@ int calibrate_main(const std::vector<std::string>& args) {
                   "fit E_c too (needs a --data-sphere curve: kappa E_c is a product)");
   kappa->add_option("--out", ka.out, "output directory")->capture_default_str();
   kappa->add_flag("--no-plot", ka.no_plot, "skip fit.png");
+  return kappa;
+}
 
-  DampingArgs da;
+CLI::App* add_damping_command(CLI::App& app, DampingArgs& da) {
   auto* damping = app.add_subcommand("damping", "fit beta_c (Eq. 27) to restitution data");
   damping->add_option("--data", da.data, "CSV impact_speed_m_s,restitution[,restitution_std]")
       ->required();
@@ -272,8 +283,10 @@ int calibrate_main(const std::vector<std::string>& args) {
       ->capture_default_str();
   damping->add_option("--out", da.out, "output directory")->capture_default_str();
   damping->add_flag("--no-plot", da.no_plot, "skip fit.png");
+  return damping;
+}
 
-  BondArgs ba;
+CLI::App* add_bond_command(CLI::App& app, BondArgs& ba) {
   auto* bond = app.add_subcommand("bond-damping",
                                   "fit beta_b (Eqs. 7-10) to a cantilever ring-down (simulator)");
   bond->add_option("--data", ba.data, "CSV time_s,tip_displacement_m (t = 0 at a zero crossing)")
@@ -283,59 +296,165 @@ int calibrate_main(const std::vector<std::string>& args) {
       ->capture_default_str();
   bond->add_option("--out", ba.out, "output directory")->capture_default_str();
   bond->add_flag("--no-plot", ba.no_plot, "skip fit.png");
+  return bond;
+}
 
+CLI::App* add_synth_kappa(CLI::App* synth, KappaSynthArgs& a) {
+  auto* sk = synth->add_subcommand("kappa", "force-overlap curve of Eq. 19/21 (or Eq. 16)");
+  sk->add_option("--kappa", a.o.kappa, "true kappa")->capture_default_str();
+  add_material(sk, a.o.material, true);
+  sk->add_option("--angle", a.angle, "axis angle [deg]")->capture_default_str();
+  a.lc_opt = sk->add_option("--contact-length", a.lc, "L_c [m]");
+  sk->add_option("--max-overlap", a.o.max_overlap, "largest overlap [m]")->capture_default_str();
+  sk->add_option("--points", a.o.points, "number of points")->capture_default_str();
+  sk->add_option("--noise", a.o.noise, "relative force noise (std / force)")->capture_default_str();
+  sk->add_option("--noise-floor", a.o.noise_floor, "absolute force noise [N]")
+      ->capture_default_str();
+  sk->add_option("--seed", a.o.seed, "random seed")->capture_default_str();
+  sk->add_option("--outliers", a.o.outlier_fraction, "fraction of outliers")->capture_default_str();
+  sk->add_option("--outlier-factor", a.o.outlier_factor, "outlier force multiplier")
+      ->capture_default_str();
+  sk->add_flag("--no-std", a.no_std, "omit the force_std_N column");
+  sk->add_flag("--sphere", a.sphere, "hemisphere-hemisphere law (Eq. 16) instead");
+  sk->add_option("--out", a.out, "output CSV")->required();
+  return sk;
+}
+
+CLI::App* add_synth_damping(CLI::App* synth, DampingSynthArgs& a) {
+  auto* sd = synth->add_subcommand("damping", "restitution of end-to-end impacts");
+  sd->add_option("--beta", a.o.beta_c, "true beta_c")->capture_default_str();
+  add_impact_model(sd, a.o.model);
+  sd->add_option("--speed-min", a.o.speed_min, "smallest impact speed [m/s]")
+      ->capture_default_str();
+  sd->add_option("--speed-max", a.o.speed_max, "largest impact speed [m/s]")->capture_default_str();
+  sd->add_option("--points", a.o.points, "number of speeds")->capture_default_str();
+  sd->add_option("--noise", a.o.noise, "absolute restitution noise (std)")->capture_default_str();
+  sd->add_option("--seed", a.o.seed, "random seed")->capture_default_str();
+  sd->add_flag("--no-std", a.no_std, "omit the restitution_std column");
+  sd->add_option("--out", a.out, "output CSV")->required();
+  return sd;
+}
+
+CLI::App* add_synth_bond(CLI::App* synth, RingDownSynthArgs& a) {
+  auto* sb = synth->add_subcommand("bond-damping", "cantilever ring-down from the simulator");
+  sb->add_option("--beta", a.o.beta_b, "true beta_b")->capture_default_str();
+  add_decay_model(sb, a.o.model);
+  sb->add_option("--tip-speed", a.o.tip_speed, "initial tip speed v0 [m/s]")->capture_default_str();
+  sb->add_option("--periods", a.o.periods, "record length [first-mode periods]")
+      ->capture_default_str();
+  sb->add_option("--points", a.o.points, "number of samples")->capture_default_str();
+  sb->add_option("--noise", a.o.noise, "absolute displacement noise [m]")->capture_default_str();
+  sb->add_option("--seed", a.o.seed, "random seed")->capture_default_str();
+  sb->add_option("--out", a.out, "output CSV")->required();
+  return sb;
+}
+
+int run_synth_kappa(KappaSynthArgs& a, const std::vector<std::string>& args) {
+  a.o.angle_rad = rad(a.angle);
+  if (a.lc_opt->count()) a.o.contact_length = a.lc;
+  a.o.write_std = !a.no_std;
+  if (a.sphere) a.o.law = CurveLaw::hemisphere_hemisphere;
+  if (auto m = a.o.validate(); !m.empty()) {
+    std::cerr << "calibrate synth kappa: " << m << '\n';
+    return exit_bad_input;
+  }
+  const auto c = synth_force_curve(a.o);
+  const std::string law = a.sphere          ? "hemisphere-hemisphere, Eq. 16"
+                          : a.angle == 90.0 ? "crossed cylinders, Eq. 19"
+                                            : "skewed cylinders, Eq. 21";
+  std::string truth =
+      (a.sphere ? std::string("(Eq. 16 has no kappa)") : "kappa=" + fmt(a.o.kappa)) +
+      " E_c=" + fmt(a.o.material.youngs * a.o.modulus_factor) +
+      " Pa nu=" + fmt(a.o.material.poisson) + " r=" + fmt(a.o.material.radius) +
+      " m alpha=" + fmt(a.o.material.alpha) + (a.sphere ? "" : " angle=" + fmt(a.angle) + " deg") +
+      " noise=" + fmt(a.o.noise) + " noise_floor=" + fmt(a.o.noise_floor) +
+      " N outliers=" + fmt(a.o.outlier_fraction) + " seed=" + std::to_string(a.o.seed);
+  if (a.o.contact_length) truth += " L_c=" + fmt(*a.o.contact_length) + " m";
+  std::string error;
+  if (!write_force_curve_csv(a.out, c, synthetic_header(law, truth, args), error)) {
+    std::cerr << "calibrate synth kappa: " << error << '\n';
+    return exit_fit_failed;
+  }
+  std::cout << "wrote " << a.out << " (" << c.size() << " SYNTHETIC points)\n";
+  return exit_ok;
+}
+
+int run_synth_damping(DampingSynthArgs& a, const std::vector<std::string>& args) {
+  a.o.write_std = !a.no_std;
+  if (auto m = a.o.validate(); !m.empty()) {
+    std::cerr << "calibrate synth damping: " << m << '\n';
+    return exit_bad_input;
+  }
+  const auto s = synth_restitution(a.o);
+  if (!s.error.empty()) {
+    std::cerr << "calibrate synth damping: " << s.error << '\n';
+    return exit_fit_failed;
+  }
+  const auto& m = a.o.model;
+  const std::string truth = "beta_c=" + fmt(a.o.beta_c) + " r=" + fmt(m.radius) +
+                            " m L=" + fmt(m.length) + " m rho=" + fmt(m.density) +
+                            " kg/m^3 nodes=" + std::to_string(m.nodes) + " E_c=" + fmt(m.youngs) +
+                            " Pa nu=" + fmt(m.poisson) + " dt=" + fmt(m.dt) +
+                            " s noise=" + fmt(a.o.noise) + " seed=" + std::to_string(a.o.seed);
+  std::string error;
+  if (!write_restitution_csv(a.out, s.data,
+                             synthetic_header("end-to-end impacts, Eqs. 16 + 27", truth, args),
+                             error)) {
+    std::cerr << "calibrate synth damping: " << error << '\n';
+    return exit_fit_failed;
+  }
+  std::cout << "wrote " << a.out << " (" << s.data.size() << " SYNTHETIC points)\n";
+  return exit_ok;
+}
+
+int run_synth_bond(const RingDownSynthArgs& a, const std::vector<std::string>& args) {
+  if (auto m = a.o.validate(); !m.empty()) {
+    std::cerr << "calibrate synth bond-damping: " << m << '\n';
+    return exit_bad_input;
+  }
+  const auto s = synth_ring_down(a.o);
+  if (!s.error.empty()) {
+    std::cerr << "calibrate synth bond-damping: " << s.error << '\n';
+    return exit_fit_failed;
+  }
+  const auto& m = a.o.model;
+  const std::string truth = "beta_b=" + fmt(a.o.beta_b) + " v0=" + fmt(a.o.tip_speed) +
+                            " m/s r=" + fmt(m.radius) + " m L=" + fmt(m.length) +
+                            " m rho=" + fmt(m.density) + " nodes=" + std::to_string(m.nodes) +
+                            " E_b=" + fmt(m.youngs) + " nu=" + fmt(m.poisson) +
+                            " dt=" + (m.dt > 0.0 ? fmt(m.dt) : std::string("auto")) +
+                            " noise=" + fmt(a.o.noise) + " m seed=" + std::to_string(a.o.seed);
+  std::string error;
+  if (!write_decay_csv(a.out, s.data,
+                       synthetic_header("cantilever ring-down, fiberdem simulator", truth, args),
+                       error)) {
+    std::cerr << "calibrate synth bond-damping: " << error << '\n';
+    return exit_fit_failed;
+  }
+  std::cout << "wrote " << a.out << " (" << s.data.size() << " SYNTHETIC points)\n";
+  return exit_ok;
+}
+
+}  // namespace
+
+int calibrate_main(const std::vector<std::string>& args) {
+  CLI::App app{"Fit contact-model parameters to force-overlap and restitution data (Ceres)",
+               "fiberdem calibrate"};
+  app.require_subcommand(1);
+  KappaArgs ka;
+  auto* kappa = add_kappa_command(app, ka);
+  DampingArgs da;
+  auto* damping = add_damping_command(app, da);
+  BondArgs ba;
+  auto* bond = add_bond_command(app, ba);
   auto* synth = app.add_subcommand("synth", "write SYNTHETIC data from known parameters");
   synth->require_subcommand(1);
-  KappaSynthOptions ks;
-  std::string ks_out;
-  double ks_angle = 90.0;
-  double ks_lc = 0.0;
-  bool ks_no_std = false;
-  bool ks_sphere = false;
-  auto* sk = synth->add_subcommand("kappa", "force-overlap curve of Eq. 19/21 (or Eq. 16)");
-  sk->add_option("--kappa", ks.kappa, "true kappa")->capture_default_str();
-  add_material(sk, ks.material, true);
-  sk->add_option("--angle", ks_angle, "axis angle [deg]")->capture_default_str();
-  auto* ks_lc_opt = sk->add_option("--contact-length", ks_lc, "L_c [m]");
-  sk->add_option("--max-overlap", ks.max_overlap, "largest overlap [m]")->capture_default_str();
-  sk->add_option("--points", ks.points, "number of points")->capture_default_str();
-  sk->add_option("--noise", ks.noise, "relative force noise (std / force)")->capture_default_str();
-  sk->add_option("--noise-floor", ks.noise_floor, "absolute force noise [N]")
-      ->capture_default_str();
-  sk->add_option("--seed", ks.seed, "random seed")->capture_default_str();
-  sk->add_option("--outliers", ks.outlier_fraction, "fraction of outliers")->capture_default_str();
-  sk->add_option("--outlier-factor", ks.outlier_factor, "outlier force multiplier")
-      ->capture_default_str();
-  sk->add_flag("--no-std", ks_no_std, "omit the force_std_N column");
-  sk->add_flag("--sphere", ks_sphere, "hemisphere-hemisphere law (Eq. 16) instead");
-  sk->add_option("--out", ks_out, "output CSV")->required();
-
-  DampingSynthOptions ds;
-  std::string ds_out;
-  bool ds_no_std = false;
-  auto* sd = synth->add_subcommand("damping", "restitution of end-to-end impacts");
-  sd->add_option("--beta", ds.beta_c, "true beta_c")->capture_default_str();
-  add_impact_model(sd, ds.model);
-  sd->add_option("--speed-min", ds.speed_min, "smallest impact speed [m/s]")->capture_default_str();
-  sd->add_option("--speed-max", ds.speed_max, "largest impact speed [m/s]")->capture_default_str();
-  sd->add_option("--points", ds.points, "number of speeds")->capture_default_str();
-  sd->add_option("--noise", ds.noise, "absolute restitution noise (std)")->capture_default_str();
-  sd->add_option("--seed", ds.seed, "random seed")->capture_default_str();
-  sd->add_flag("--no-std", ds_no_std, "omit the restitution_std column");
-  sd->add_option("--out", ds_out, "output CSV")->required();
-
-  RingDownSynthOptions rs;
-  std::string rs_out;
-  auto* sb = synth->add_subcommand("bond-damping", "cantilever ring-down from the simulator");
-  sb->add_option("--beta", rs.beta_b, "true beta_b")->capture_default_str();
-  add_decay_model(sb, rs.model);
-  sb->add_option("--tip-speed", rs.tip_speed, "initial tip speed v0 [m/s]")->capture_default_str();
-  sb->add_option("--periods", rs.periods, "record length [first-mode periods]")
-      ->capture_default_str();
-  sb->add_option("--points", rs.points, "number of samples")->capture_default_str();
-  sb->add_option("--noise", rs.noise, "absolute displacement noise [m]")->capture_default_str();
-  sb->add_option("--seed", rs.seed, "random seed")->capture_default_str();
-  sb->add_option("--out", rs_out, "output CSV")->required();
+  KappaSynthArgs ksa;
+  auto* sk = add_synth_kappa(synth, ksa);
+  DampingSynthArgs dsa;
+  auto* sd = add_synth_damping(synth, dsa);
+  RingDownSynthArgs rsa;
+  auto* sb = add_synth_bond(synth, rsa);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses from the back
@@ -349,90 +468,9 @@ int calibrate_main(const std::vector<std::string>& args) {
     if (kappa->parsed()) return run_kappa(ka, args);
     if (damping->parsed()) return run_damping(da, args);
     if (bond->parsed()) return run_bond_damping(ba, args);
-    if (sb->parsed()) {
-      if (auto m = rs.validate(); !m.empty()) {
-        std::cerr << "calibrate synth bond-damping: " << m << '\n';
-        return exit_bad_input;
-      }
-      const auto s = synth_ring_down(rs);
-      if (!s.error.empty()) {
-        std::cerr << "calibrate synth bond-damping: " << s.error << '\n';
-        return exit_fit_failed;
-      }
-      const auto& m = rs.model;
-      const std::string truth = "beta_b=" + fmt(rs.beta_b) + " v0=" + fmt(rs.tip_speed) +
-                                " m/s r=" + fmt(m.radius) + " m L=" + fmt(m.length) +
-                                " m rho=" + fmt(m.density) + " nodes=" + std::to_string(m.nodes) +
-                                " E_b=" + fmt(m.youngs) + " nu=" + fmt(m.poisson) +
-                                " dt=" + (m.dt > 0.0 ? fmt(m.dt) : std::string("auto")) +
-                                " noise=" + fmt(rs.noise) + " m seed=" + std::to_string(rs.seed);
-      std::string error;
-      if (!write_decay_csv(
-              rs_out, s.data,
-              synthetic_header("cantilever ring-down, fiberdem simulator", truth, args), error)) {
-        std::cerr << "calibrate synth bond-damping: " << error << '\n';
-        return exit_fit_failed;
-      }
-      std::cout << "wrote " << rs_out << " (" << s.data.size() << " SYNTHETIC points)\n";
-      return exit_ok;
-    }
-    if (sk->parsed()) {
-      ks.angle_rad = rad(ks_angle);
-      if (ks_lc_opt->count()) ks.contact_length = ks_lc;
-      ks.write_std = !ks_no_std;
-      if (ks_sphere) ks.law = CurveLaw::hemisphere_hemisphere;
-      if (auto m = ks.validate(); !m.empty()) {
-        std::cerr << "calibrate synth kappa: " << m << '\n';
-        return exit_bad_input;
-      }
-      const auto c = synth_force_curve(ks);
-      const std::string law = ks_sphere          ? "hemisphere-hemisphere, Eq. 16"
-                              : ks_angle == 90.0 ? "crossed cylinders, Eq. 19"
-                                                 : "skewed cylinders, Eq. 21";
-      std::string truth =
-          (ks_sphere ? std::string("(Eq. 16 has no kappa)") : "kappa=" + fmt(ks.kappa)) +
-          " E_c=" + fmt(ks.material.youngs * ks.modulus_factor) +
-          " Pa nu=" + fmt(ks.material.poisson) + " r=" + fmt(ks.material.radius) +
-          " m alpha=" + fmt(ks.material.alpha) +
-          (ks_sphere ? "" : " angle=" + fmt(ks_angle) + " deg") + " noise=" + fmt(ks.noise) +
-          " noise_floor=" + fmt(ks.noise_floor) + " N outliers=" + fmt(ks.outlier_fraction) +
-          " seed=" + std::to_string(ks.seed);
-      if (ks.contact_length) truth += " L_c=" + fmt(*ks.contact_length) + " m";
-      std::string error;
-      if (!write_force_curve_csv(ks_out, c, synthetic_header(law, truth, args), error)) {
-        std::cerr << "calibrate synth kappa: " << error << '\n';
-        return exit_fit_failed;
-      }
-      std::cout << "wrote " << ks_out << " (" << c.size() << " SYNTHETIC points)\n";
-      return exit_ok;
-    }
-    if (sd->parsed()) {
-      ds.write_std = !ds_no_std;
-      if (auto m = ds.validate(); !m.empty()) {
-        std::cerr << "calibrate synth damping: " << m << '\n';
-        return exit_bad_input;
-      }
-      const auto s = synth_restitution(ds);
-      if (!s.error.empty()) {
-        std::cerr << "calibrate synth damping: " << s.error << '\n';
-        return exit_fit_failed;
-      }
-      const auto& m = ds.model;
-      const std::string truth =
-          "beta_c=" + fmt(ds.beta_c) + " r=" + fmt(m.radius) + " m L=" + fmt(m.length) +
-          " m rho=" + fmt(m.density) + " kg/m^3 nodes=" + std::to_string(m.nodes) +
-          " E_c=" + fmt(m.youngs) + " Pa nu=" + fmt(m.poisson) + " dt=" + fmt(m.dt) +
-          " s noise=" + fmt(ds.noise) + " seed=" + std::to_string(ds.seed);
-      std::string error;
-      if (!write_restitution_csv(ds_out, s.data,
-                                 synthetic_header("end-to-end impacts, Eqs. 16 + 27", truth, args),
-                                 error)) {
-        std::cerr << "calibrate synth damping: " << error << '\n';
-        return exit_fit_failed;
-      }
-      std::cout << "wrote " << ds_out << " (" << s.data.size() << " SYNTHETIC points)\n";
-      return exit_ok;
-    }
+    if (sb->parsed()) return run_synth_bond(rsa, args);
+    if (sk->parsed()) return run_synth_kappa(ksa, args);
+    if (sd->parsed()) return run_synth_damping(dsa, args);
   } catch (const std::exception& e) {  // I/O tier
     std::cerr << "calibrate: " << e.what() << '\n';
     return exit_fit_failed;

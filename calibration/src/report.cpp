@@ -2,11 +2,14 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <utility>
 
 namespace fiberdem::calibration {
 namespace {
@@ -55,17 +58,69 @@ void run_plot(const std::string& kind, const std::string& dir, const std::string
   }
 }
 
-bool open_out(const std::string& path, std::ofstream& out, std::string& error) {
-  out.open(path);
-  if (!out) error = path + ": cannot open for writing";
-  return static_cast<bool>(out);
+// What one fit writes: result.json, fit.csv (data, fit, residual per point),
+// model.csv (the model curve) and the title of fit.png.
+struct FitFiles {
+  nlohmann::json result;
+  std::ostringstream fit, model;
+  std::string plot_kind, plot_title;
+};
+
+// The Ceres summary, the data file and the command line of result.json.
+void add_run_info(nlohmann::json& j, const std::string& brief, int iterations, double solve_time_s,
+                  const std::string* data, const std::string& command) {
+  j["ceres"] = {{"brief", brief}, {"iterations", iterations}, {"solve_time_s", solve_time_s}};
+  if (data) j["data"] = *data;
+  j["command"] = command;
 }
 
-bool make_dir(const std::string& dir, std::string& error) {
+// "<name> = v +- std (<n> <what>)", the title of fit.png.
+std::string plot_title(const std::string& name, double v, double std_error, int n,
+                       const std::string& what) {
+  return name + " = " + fmt(v, 4) + " +- " + fmt(std_error, 2) + " (" + std::to_string(n) + " " +
+         what + ")";
+}
+
+// Writes the files of f into dir (created if needed), then fit.png if plot.
+bool write_fit_files(const std::string& dir, const FitFiles& f, bool plot, std::ostream& warn,
+                     std::string& error) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) error = dir + ": cannot create directory: " + ec.message();
-  return !ec;
+  if (ec) {
+    error = dir + ": cannot create directory: " + ec.message();
+    return false;
+  }
+  const std::pair<const char*, std::string> files[] = {{"result.json", f.result.dump(2) + '\n'},
+                                                       {"fit.csv", f.fit.str()},
+                                                       {"model.csv", f.model.str()}};
+  std::ofstream out[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string path = dir + "/" + files[i].first;
+    out[i].open(path);
+    if (!out[i]) {
+      error = path + ": cannot open for writing";
+      return false;
+    }
+    out[i] << files[i].second;
+  }
+  if (!out[0] || !out[1] || !out[2]) {
+    error = dir + ": write failed";
+    return false;
+  }
+  for (auto& o : out) o.close();
+  if (plot) run_plot(f.plot_kind, dir, f.plot_title, warn);
+  return true;
+}
+
+// "  95% interval = [lo, hi] (Student t, <dof> dof" (the caller ends the line).
+void print_interval(std::ostream& out, const std::array<double, 2>& ci, int dof) {
+  out << "  95% interval = [" << fmt(ci[0], 6) << ", " << fmt(ci[1], 6) << "] (Student t, " << dof
+      << " dof";
+}
+
+// "  <name> = v +- std (std error)".
+void print_estimate(std::ostream& out, const char* name, double v, double std_error) {
+  out << "  " << name << " = " << fmt(v, 6) << " +- " << fmt(std_error, 3) << " (std error)\n";
 }
 
 }  // namespace
@@ -76,11 +131,9 @@ void print_kappa_result(std::ostream& out, const std::vector<ForceCurve>& curves
       << r.n_parameters << " parameter(s), loss " << to_string(o.loss) << '\n';
   for (const auto& c : curves)
     out << "  " << c.source << ": " << curve_label(c) << ", " << c.size() << " points\n";
-  out << "  kappa        = " << fmt(r.kappa, 6) << " +- " << fmt(r.kappa_std, 3)
-      << " (std error)\n";
-  out << "  95% interval = [" << fmt(r.kappa_ci95[0], 6) << ", " << fmt(r.kappa_ci95[1], 6)
-      << "] (Student t, " << r.n_points - r.n_parameters
-      << " dof, t = " << fmt(r.t_quantile, 4, true) << ")\n";
+  print_estimate(out, "kappa       ", r.kappa, r.kappa_std);
+  print_interval(out, r.kappa_ci95, r.n_points - r.n_parameters);
+  out << ", t = " << fmt(r.t_quantile, 4, true) << ")\n";
   if (r.correlation) {
     out << "  E_c          = " << fmt(r.youngs, 6) << " +- " << fmt(r.youngs_std, 3)
         << " Pa, corr(kappa, E_c) = " << fmt(*r.correlation, 4, true) << '\n';
@@ -101,10 +154,9 @@ void print_damping_result(std::ostream& out, const RestitutionData& d, const Dam
   out << "beta_c fit: " << r.n_points << " impacts from " << d.source
       << " (hemisphere-hemisphere, Eqs. 16 + 27, velocity Verlet dt = " << fmt(o.model.dt, 3)
       << " s, m* = " << fmt(o.model.effective_mass(), 4) << " kg)\n";
-  out << "  beta_c       = " << fmt(r.beta_c, 6) << " +- " << fmt(r.beta_std, 3)
-      << " (std error)\n";
-  out << "  95% interval = [" << fmt(r.beta_ci95[0], 6) << ", " << fmt(r.beta_ci95[1], 6)
-      << "] (Student t, " << r.n_points - 1 << " dof)\n";
+  print_estimate(out, "beta_c      ", r.beta_c, r.beta_std);
+  print_interval(out, r.beta_ci95, r.n_points - 1);
+  out << ")\n";
   out << "  residual RMS = " << fmt(r.rms_residual, 4);
   if (r.weighted) out << ", reduced chi^2 = " << fmt(r.reduced_chi2, 3, true);
   out << '\n';
@@ -113,12 +165,27 @@ void print_damping_result(std::ostream& out, const RestitutionData& d, const Dam
       << fmt(r.solve_time_s, 3) << " s\n";
 }
 
+void print_bond_damping_result(std::ostream& out, const DecayData& d,
+                               const BondDampingFitOptions& o, const BondDampingFitResult& r) {
+  out << "beta_b fit: " << r.n_points << " tip displacements from " << d.source
+      << " (cantilever ring-down, Eqs. 3-10, " << o.model.nodes << " nodes, dt = " << fmt(r.dt, 3)
+      << " s)\n";
+  print_estimate(out, "beta_b      ", r.beta_b, r.beta_std);
+  print_interval(out, r.beta_ci95, r.n_points - 2);
+  out << ")\n";
+  out << "  v0 (tip)     = " << fmt(r.tip_speed, 6) << " +- " << fmt(r.tip_speed_std, 3)
+      << " m/s, corr(beta_b, v0) = " << fmt(r.correlation, 4, true) << '\n';
+  out << "  residual RMS = " << fmt(r.rms_residual_m, 4) << " m\n";
+  out << "  Ceres: " << r.ceres_brief << ", " << r.forward_simulations << " forward simulations, "
+      << fmt(r.solve_time_s, 3) << " s\n";
+}
+
 bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& curves,
                          const KappaFitOptions& o, const KappaFitResult& r,
                          const std::string& command, bool plot, std::ostream& warn,
                          std::string& error) {
-  if (!make_dir(dir, error)) return false;
-  nlohmann::json j;
+  FitFiles f;
+  nlohmann::json& j = f.result;
   j["kappa"] = r.kappa;
   j["kappa_std"] = r.kappa_std;
   j["kappa_ci95"] = {r.kappa_ci95[0], r.kappa_ci95[1]};
@@ -147,28 +214,18 @@ bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& 
     if (c.contact_length) cj["contact_length_m"] = *c.contact_length;
     j["curves"].push_back(cj);
   }
-  j["ceres"] = {
-      {"brief", r.ceres_brief}, {"iterations", r.iterations}, {"solve_time_s", r.solve_time_s}};
-  j["command"] = command;
-  std::ofstream jf;
-  if (!open_out(dir + "/result.json", jf, error)) return false;
-  jf << j.dump(2) << '\n';
-
-  std::ofstream fit;
-  if (!open_out(dir + "/fit.csv", fit, error)) return false;
-  fit << "curve,overlap_m,force_N,force_std_N,fit_N,residual_N\n";
+  add_run_info(j, r.ceres_brief, r.iterations, r.solve_time_s, nullptr, command);
+  f.fit << "curve,overlap_m,force_N,force_std_N,fit_N,residual_N\n";
   std::size_t k = 0;
   for (std::size_t ci = 0; ci < curves.size(); ++ci) {
     const auto& c = curves[ci];
     for (std::size_t i = 0; i < c.size(); ++i, ++k) {
-      fit << ci << ',' << fmt(c.overlap_m[i], 10) << ',' << fmt(c.force_n[i], 10) << ','
-          << fmt(c.weighted() ? c.force_std_n[i] : 0.0, 6) << ',' << fmt(r.fitted_n[k], 10) << ','
-          << fmt(r.residual_n[k], 6) << '\n';
+      f.fit << ci << ',' << fmt(c.overlap_m[i], 10) << ',' << fmt(c.force_n[i], 10) << ','
+            << fmt(c.weighted() ? c.force_std_n[i] : 0.0, 6) << ',' << fmt(r.fitted_n[k], 10) << ','
+            << fmt(r.residual_n[k], 6) << '\n';
     }
   }
-  std::ofstream model;
-  if (!open_out(dir + "/model.csv", model, error)) return false;
-  model << "curve,label,overlap_m,fit_N\n";
+  f.model << "curve,label,overlap_m,fit_N\n";
   constexpr int dense_points = 200;
   const double q = r.youngs / o.material.youngs;
   for (std::size_t ci = 0; ci < curves.size(); ++ci) {
@@ -177,32 +234,21 @@ bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& 
     for (double d : c.overlap_m) dmax = std::max(dmax, d);
     for (int i = 0; i <= dense_points; ++i) {
       const double d = dmax * i / dense_points;
-      model << ci << ",\"" << curve_label(c) << "\"," << fmt(d, 10) << ','
-            << fmt(model_force(c, o.material, r.kappa, q, d), 10) << '\n';
+      f.model << ci << ",\"" << curve_label(c) << "\"," << fmt(d, 10) << ','
+              << fmt(model_force(c, o.material, r.kappa, q, d), 10) << '\n';
     }
   }
-  if (!jf || !fit || !model) {
-    error = dir + ": write failed";
-    return false;
-  }
-  jf.close();
-  fit.close();
-  model.close();
-  if (plot) {
-    run_plot("kappa", dir,
-             "kappa = " + fmt(r.kappa, 4) + " +- " + fmt(r.kappa_std, 2) + " (" +
-                 std::to_string(r.n_points) + " points)",
-             warn);
-  }
-  return true;
+  f.plot_kind = "kappa";
+  f.plot_title = plot_title("kappa", r.kappa, r.kappa_std, r.n_points, "points");
+  return write_fit_files(dir, f, plot, warn, error);
 }
 
 bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
                            const DampingFitOptions& o, const DampingFitResult& r,
                            const std::string& command, bool plot, std::ostream& warn,
                            std::string& error) {
-  if (!make_dir(dir, error)) return false;
-  nlohmann::json j;
+  FitFiles f;
+  nlohmann::json& j = f.result;
   j["beta_c"] = r.beta_c;
   j["beta_c_std"] = r.beta_std;
   j["beta_c_ci95"] = {r.beta_ci95[0], r.beta_ci95[1]};
@@ -224,71 +270,34 @@ bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
                 {"dt_s", m.dt},
                 {"element_mass_kg", m.element_mass()},
                 {"effective_mass_kg", m.effective_mass()}};
-  j["ceres"] = {
-      {"brief", r.ceres_brief}, {"iterations", r.iterations}, {"solve_time_s", r.solve_time_s}};
-  j["data"] = d.source;
-  j["command"] = command;
-  std::ofstream jf;
-  if (!open_out(dir + "/result.json", jf, error)) return false;
-  jf << j.dump(2) << '\n';
-  std::ofstream fit;
-  if (!open_out(dir + "/fit.csv", fit, error)) return false;
-  fit << "curve,impact_speed_m_s,restitution,restitution_std,fit,residual\n";
+  add_run_info(j, r.ceres_brief, r.iterations, r.solve_time_s, &d.source, command);
+  f.fit << "curve,impact_speed_m_s,restitution,restitution_std,fit,residual\n";
   double vmax = 0.0;
   for (std::size_t i = 0; i < d.size(); ++i) {
     vmax = std::max(vmax, d.impact_speed_m_s[i]);
-    fit << "0," << fmt(d.impact_speed_m_s[i], 10) << ',' << fmt(d.restitution[i], 10) << ','
-        << fmt(d.weighted() ? d.restitution_std[i] : 0.0, 6) << ',' << fmt(r.fitted[i], 10) << ','
-        << fmt(r.residual[i], 6) << '\n';
+    f.fit << "0," << fmt(d.impact_speed_m_s[i], 10) << ',' << fmt(d.restitution[i], 10) << ','
+          << fmt(d.weighted() ? d.restitution_std[i] : 0.0, 6) << ',' << fmt(r.fitted[i], 10) << ','
+          << fmt(r.residual[i], 6) << '\n';
   }
-  std::ofstream model;
-  if (!open_out(dir + "/model.csv", model, error)) return false;
-  model << "curve,label,impact_speed_m_s,fit\n";
+  f.model << "curve,label,impact_speed_m_s,fit\n";
   constexpr int dense_points = 60;
   for (int i = 1; i <= dense_points; ++i) {
     const double v = vmax * i / dense_points;
     const auto sim = simulate_impact(o.model, r.beta_c, v);
     if (sim.ok)
-      model << "0,\"Eqs. 16 + 27\"," << fmt(v, 10) << ',' << fmt(sim.restitution, 10) << '\n';
+      f.model << "0,\"Eqs. 16 + 27\"," << fmt(v, 10) << ',' << fmt(sim.restitution, 10) << '\n';
   }
-  if (!jf || !fit || !model) {
-    error = dir + ": write failed";
-    return false;
-  }
-  jf.close();
-  fit.close();
-  model.close();
-  if (plot) {
-    run_plot("damping", dir,
-             "beta_c = " + fmt(r.beta_c, 4) + " +- " + fmt(r.beta_std, 2) + " (" +
-                 std::to_string(r.n_points) + " impacts)",
-             warn);
-  }
-  return true;
-}
-
-void print_bond_damping_result(std::ostream& out, const DecayData& d,
-                               const BondDampingFitOptions& o, const BondDampingFitResult& r) {
-  out << "beta_b fit: " << r.n_points << " tip displacements from " << d.source
-      << " (cantilever ring-down, Eqs. 3-10, " << o.model.nodes << " nodes, dt = " << fmt(r.dt, 3)
-      << " s)\n";
-  out << "  beta_b       = " << fmt(r.beta_b, 6) << " +- " << fmt(r.beta_std, 3)
-      << " (std error)\n";
-  out << "  95% interval = [" << fmt(r.beta_ci95[0], 6) << ", " << fmt(r.beta_ci95[1], 6)
-      << "] (Student t, " << r.n_points - 2 << " dof)\n";
-  out << "  v0 (tip)     = " << fmt(r.tip_speed, 6) << " +- " << fmt(r.tip_speed_std, 3)
-      << " m/s, corr(beta_b, v0) = " << fmt(r.correlation, 4, true) << '\n';
-  out << "  residual RMS = " << fmt(r.rms_residual_m, 4) << " m\n";
-  out << "  Ceres: " << r.ceres_brief << ", " << r.forward_simulations << " forward simulations, "
-      << fmt(r.solve_time_s, 3) << " s\n";
+  f.plot_kind = "damping";
+  f.plot_title = plot_title("beta_c", r.beta_c, r.beta_std, r.n_points, "impacts");
+  return write_fit_files(dir, f, plot, warn, error);
 }
 
 bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
                                 const BondDampingFitOptions& o, const BondDampingFitResult& r,
                                 const std::string& command, bool plot, std::ostream& warn,
                                 std::string& error) {
-  if (!make_dir(dir, error)) return false;
-  nlohmann::json j;
+  FitFiles f;
+  nlohmann::json& j = f.result;
   j["beta_b"] = r.beta_b;
   j["beta_b_std"] = r.beta_std;
   j["beta_b_ci95"] = {r.beta_ci95[0], r.beta_ci95[1]};
@@ -304,41 +313,20 @@ bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
   j["model"] = {{"radius_m", m.radius}, {"length_m", m.length},  {"density_kg_m3", m.density},
                 {"nodes", m.nodes},     {"youngs_Pa", m.youngs}, {"poisson", m.poisson},
                 {"dt_s", r.dt}};
-  j["ceres"] = {
-      {"brief", r.ceres_brief}, {"iterations", r.iterations}, {"solve_time_s", r.solve_time_s}};
-  j["data"] = d.source;
-  j["command"] = command;
-  std::ofstream jf;
-  if (!open_out(dir + "/result.json", jf, error)) return false;
-  jf << j.dump(2) << '\n';
-  std::ofstream fit;
-  if (!open_out(dir + "/fit.csv", fit, error)) return false;
-  fit << "curve,time_s,tip_displacement_m,std,fit,residual\n";
+  add_run_info(j, r.ceres_brief, r.iterations, r.solve_time_s, &d.source, command);
+  f.fit << "curve,time_s,tip_displacement_m,std,fit,residual\n";
   for (std::size_t i = 0; i < d.size(); ++i) {
-    fit << "0," << fmt(d.time_s[i], 10) << ',' << fmt(d.tip_displacement_m[i], 10) << ",0,"
-        << fmt(r.fitted_m[i], 10) << ',' << fmt(r.residual_m[i], 6) << '\n';
+    f.fit << "0," << fmt(d.time_s[i], 10) << ',' << fmt(d.tip_displacement_m[i], 10) << ",0,"
+          << fmt(r.fitted_m[i], 10) << ',' << fmt(r.residual_m[i], 6) << '\n';
   }
-  std::ofstream model;
-  if (!open_out(dir + "/model.csv", model, error)) return false;
-  model << "curve,label,time_s,fit\n";
+  f.model << "curve,label,time_s,fit\n";
   for (std::size_t i = 0; i < d.size(); ++i) {
-    model << "0,\"Eqs. 3-10 ring-down\"," << fmt(d.time_s[i], 10) << ',' << fmt(r.fitted_m[i], 10)
-          << '\n';
+    f.model << "0,\"Eqs. 3-10 ring-down\"," << fmt(d.time_s[i], 10) << ',' << fmt(r.fitted_m[i], 10)
+            << '\n';
   }
-  if (!jf || !fit || !model) {
-    error = dir + ": write failed";
-    return false;
-  }
-  jf.close();
-  fit.close();
-  model.close();
-  if (plot) {
-    run_plot("bond-damping", dir,
-             "beta_b = " + fmt(r.beta_b, 4) + " +- " + fmt(r.beta_std, 2) + " (" +
-                 std::to_string(r.n_points) + " points)",
-             warn);
-  }
-  return true;
+  f.plot_kind = "bond-damping";
+  f.plot_title = plot_title("beta_b", r.beta_b, r.beta_std, r.n_points, "points");
+  return write_fit_files(dir, f, plot, warn, error);
 }
 
 }  // namespace fiberdem::calibration
