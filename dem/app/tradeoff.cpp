@@ -165,15 +165,15 @@ Curves curves_of(const Table& ts, const std::vector<double>& grid, const std::st
     return v;
   };
   const auto pos = column(ip), force = column(iF), phi = column(iphi), srr = column(isrr),
-             st = column(ist), t = column(it), ke = column(ike), eb = column(ib),
-             ec = column(ic);
+             st = column(ist), t = column(it), ke = column(ike), eb = column(ib), ec = column(ic);
   std::vector<double> pressure(force.size());
   for (std::size_t i = 0; i < force.size(); ++i) pressure[i] = force[i] / f.area;
   // Loading: up to the lowest piston position; unloading: after it.
-  const std::size_t turn = static_cast<std::size_t>(
-      std::min_element(pos.begin(), pos.end()) - pos.begin());
+  const std::size_t turn =
+      static_cast<std::size_t>(std::min_element(pos.begin(), pos.end()) - pos.begin());
   cv.phi_max = phi[turn];
-  const double lowest = *std::min_element(phi.begin() + static_cast<std::ptrdiff_t>(turn), phi.end());
+  const double lowest =
+      *std::min_element(phi.begin() + static_cast<std::ptrdiff_t>(turn), phi.end());
   for (std::size_t k = 0; k < n; ++k) {
     // A grid point beyond the branch's reach stays undefined.
     const bool on_load = grid[k] <= phi[turn];
@@ -280,6 +280,181 @@ std::string setting_of(const SweepCase& c) {
   return s.empty() ? "(reference)" : s;
 }
 
+// The reference's replicate-to-replicate scatter of each metric.
+struct Scatter {
+  std::array<double, kMetrics> mean{}, max{};
+  std::array<int, kMetrics> n{};
+};
+
+// "yes" when every finite error is within the reference's mean scatter,
+// "no" when one is not, "" when nothing compares.
+std::string within(const std::array<double, kMetrics>& e, const Scatter& sc) {
+  bool any = false;
+  for (std::size_t m = 0; m < kMetrics; ++m) {
+    if (!std::isfinite(e[m]) || !std::isfinite(sc.mean[m])) continue;
+    any = true;
+    if (e[m] > sc.mean[m]) return std::string("no");
+  }
+  return std::string(any ? "yes" : "");
+}
+
+// Every case of the plan: its summary.json and, when it succeeded, its curves.
+std::vector<Run> load_runs(const SweepPlan& plan, const std::vector<double>& grid,
+                           const StudyOptions& so) {
+  std::vector<Run> runs;
+  for (const auto& c : plan.cases) {
+    Run r;
+    r.c = &c;
+    const fs::path d(c.dir);
+    if (fs::exists(d / "summary.json")) {
+      try {
+        std::ifstream in(d / "summary.json");
+        const auto js = nlohmann::json::parse(in);
+        r.status = js.value("status", "UNKNOWN");
+        r.wall = js.value("wall_time_s", kNaN);
+        r.cpu = js.value("cpu_time_s", kNaN);
+        r.steps = js.value("steps", kNaN);
+        r.ns = js.value("ns_per_element_step", kNaN);
+        r.cpu_ns = js.value("cpu_ns_per_element_step", kNaN);
+      } catch (const std::exception&) {
+        r.status = "UNREADABLE";
+      }
+    }
+    r.ok = r.status == "SUCCESS";
+    if (r.ok)
+      r.cv = curves_of(read_timeseries((d / "timeseries.csv").string()), grid, plan.piston,
+                       scene_facts(c), so.phi_lo, so.phi_hi, so.smooth);
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
+// Each run's errors against the reference run of its replicate; returns the
+// reference runs by replicate.
+std::map<int, const Run*> compare_with_reference(std::vector<Run>& runs, const StudyOptions& so) {
+  // The reference run of each replicate.
+  std::map<int, const Run*> ref;
+  for (const auto& r : runs)
+    if (r.ok && r.c->case_name == so.reference) ref[r.c->replicate] = &r;
+  for (auto& r : runs)
+    if (r.ok && r.c->case_name != so.reference) {
+      const auto it = ref.find(r.c->replicate);
+      if (it != ref.end()) {
+        r.err = errors(r.cv, it->second->cv);
+        r.ratio_load = mean_ratio(r.cv.p_load, it->second->cv.p_load);
+      }
+    }
+  return ref;
+}
+
+// Scatter: every pair of reference replicates (each way: both as base).
+Scatter reference_scatter(const std::map<int, const Run*>& ref) {
+  Scatter sc;
+  for (const auto& [ka, a] : ref)
+    for (const auto& [kb, b] : ref) {
+      if (ka == kb) continue;
+      const auto e = errors(a->cv, b->cv);
+      for (std::size_t m = 0; m < kMetrics; ++m)
+        if (std::isfinite(e[m])) {
+          sc.mean[m] += e[m];
+          sc.max[m] = std::max(sc.max[m], e[m]);
+          ++sc.n[m];
+        }
+    }
+  for (std::size_t m = 0; m < kMetrics; ++m) sc.mean[m] = sc.n[m] ? sc.mean[m] / sc.n[m] : kNaN;
+  if (!sc.n[0])
+    for (std::size_t m = 0; m < kMetrics; ++m) sc.max[m] = kNaN;
+  return sc;
+}
+
+// tradeoff.csv: one row per run, then the scatter rows.
+std::string tradeoff_csv(const std::vector<Run>& runs, const StudyOptions& so, const Scatter& sc) {
+  std::ostringstream csv;
+  csv << "knob,case,replicate,setting,status,wall_time_s,cpu_time_s,steps,ns_per_element_step,"
+         "cpu_ns_per_element_step,phi_max,err_pressure_loading,err_pressure_unloading,"
+         "err_sigma_rr_loading,err_static_fraction_loading,within_scatter,inertial_number_median,"
+         "ke_over_elastic_median,ke_over_elastic_max,pressure_ratio_loading\n";
+  for (const auto& r : runs) {
+    const bool is_ref = r.c->case_name == so.reference;
+    csv << csv_field(is_ref ? "reference" : r.c->knob) << "," << csv_field(r.c->case_name) << ","
+        << r.c->replicate << "," << csv_field(setting_of(*r.c)) << "," << r.status << ","
+        << num(r.wall, 6) << "," << num(r.cpu, 6) << "," << num(r.steps, -1) << "," << num(r.ns, 6)
+        << "," << num(r.cpu_ns, 6) << "," << num(r.cv.phi_max) << ",";
+    for (std::size_t m = 0; m < kMetrics; ++m) csv << num(r.err[m], 6) << ",";
+    csv << (is_ref ? "" : within(r.err, sc)) << "," << num(r.cv.inertial_median, 4) << ","
+        << num(r.cv.ke_ratio_median, 4) << "," << num(r.cv.ke_ratio_max, 4) << ","
+        << num(r.ratio_load, 4) << "\n";
+  }
+  // The reference's replicate scatter as two rows of the same columns.
+  for (int which = 0; which < 2; ++which) {
+    const auto& v = which == 0 ? sc.mean : sc.max;
+    csv << (which == 0 ? "scatter_mean" : "scatter_max") << ",,,\"" << sc.n[0]
+        << " ordered pairs of reference replicates\",,,,,,,,";
+    for (std::size_t m = 0; m < kMetrics; ++m) csv << num(v[m], 6) << ",";
+    csv << ",,,,\n";
+  }
+  return csv.str();
+}
+
+// tradeoff.md: the reference table, then one table per knob.
+std::string tradeoff_md(const TradeoffOptions& opt, const std::string& out, const SweepPlan& plan,
+                        const StudyOptions& so, const std::vector<Run>& runs, const Scatter& sc) {
+  std::ostringstream md;
+  md << "# Speed-accuracy study: " << plan.title << "\n\n"
+     << "Written by `fiberdem tradeoff " << opt.file << "` (folder `" << out << "`). Errors: "
+     << "relative L2 difference against the reference run of the same replicate over solid "
+        "fraction "
+     << num(so.phi_lo) << "-" << num(so.phi_hi) << " (" << so.points
+     << " points; F_p/A = piston pressure; each curve is the moving mean over a solid-fraction "
+        "width of "
+     << num(so.smooth)
+     << "). Scatter: the same difference between reference "
+        "replicates (mean of "
+     << sc.n[0]
+     << " ordered pairs). Cost: wall and CPU time of the run (one thread). "
+        "F_p/A ratio: mean ratio of the loading "
+        "curve to the reference's (the sign of the error). I: median inertial number "
+        "on loading; KE/E: median (max) ratio of kinetic to elastic energy on "
+        "loading.\n\n";
+  md << "## Reference\n\n| replicate | status | wall s | CPU s | steps | ns/element-step (CPU) | "
+        "phi max | I | KE/E |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs)
+    if (r.c->case_name == so.reference)
+      md << "| " << r.c->replicate << " | " << r.status << " | " << num(r.wall, 3) << " | "
+         << num(r.cpu, 3) << " | " << num(r.steps, -1) << " | " << num(r.ns, -1) << " ("
+         << num(r.cpu_ns, -1) << ") | " << num(r.cv.phi_max, -4) << " | "
+         << num(r.cv.inertial_median, 2) << " | " << num(r.cv.ke_ratio_median, 2) << " ("
+         << num(r.cv.ke_ratio_max, 2) << ") |\n";
+  md << "\nReplicate scatter (mean / max):";
+  for (std::size_t m = 0; m < kMetrics; ++m)
+    md << (m ? ";" : "") << " " << kMetricNames[m] << " " << pct(sc.mean[m]) << " / "
+       << pct(sc.max[m]);
+  md << ".\n";
+  std::vector<std::string> knobs;
+  for (const auto& r : runs)
+    if (r.c->case_name != so.reference &&
+        std::find(knobs.begin(), knobs.end(), r.c->knob) == knobs.end())
+      knobs.push_back(r.c->knob);
+  for (const auto& k : knobs) {
+    md << "\n## " << (k.empty() ? "other cases" : k) << "\n\n"
+       << "| setting | rep | status | wall s | CPU s | steps | ns/element-step (CPU) | "
+          "F_p/A load | F_p/A unload | sigma_rr | static fraction | within scatter? | F_p/A ratio "
+          "| I | "
+          "KE/E |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : runs) {
+      if (r.c->case_name == so.reference || r.c->knob != k) continue;
+      md << "| " << setting_of(*r.c) << " | " << r.c->replicate << " | " << r.status << " | "
+         << num(r.wall, 3) << " | " << num(r.cpu, 3) << " | " << num(r.steps, -1) << " | "
+         << num(r.ns, -1) << " (" << num(r.cpu_ns, -1) << ") | ";
+      for (std::size_t m = 0; m < kMetrics; ++m) md << pct(r.err[m]) << " | ";
+      md << within(r.err, sc) << " | " << num(r.ratio_load, 3) << " | "
+         << num(r.cv.inertial_median, 2) << " | " << num(r.cv.ke_ratio_median, 2) << " ("
+         << num(r.cv.ke_ratio_max, 2) << ") |\n";
+    }
+  }
+  return md.str();
+}
+
 }  // namespace
 
 int cmd_tradeoff(const TradeoffOptions& opt) {
@@ -306,152 +481,12 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
   std::vector<double> grid;
   for (int i = 0; i < so.points; ++i)
     grid.push_back(so.phi_lo + (so.phi_hi - so.phi_lo) * i / (so.points - 1));
-  std::vector<Run> runs;
-  for (const auto& c : plan.cases) {
-    Run r;
-    r.c = &c;
-    const fs::path d(c.dir);
-    if (fs::exists(d / "summary.json")) {
-      try {
-        std::ifstream in(d / "summary.json");
-        const auto js = nlohmann::json::parse(in);
-        r.status = js.value("status", "UNKNOWN");
-        r.wall = js.value("wall_time_s", kNaN);
-        r.cpu = js.value("cpu_time_s", kNaN);
-        r.steps = js.value("steps", kNaN);
-        r.ns = js.value("ns_per_element_step", kNaN);
-        r.cpu_ns = js.value("cpu_ns_per_element_step", kNaN);
-      } catch (const std::exception&) {
-        r.status = "UNREADABLE";
-      }
-    }
-    r.ok = r.status == "SUCCESS";
-    if (r.ok)
-      r.cv = curves_of(read_timeseries((d / "timeseries.csv").string()), grid, plan.piston, scene_facts(c),
-                       so.phi_lo, so.phi_hi, so.smooth);
-    runs.push_back(std::move(r));
-  }
-  // The reference run of each replicate.
-  std::map<int, const Run*> ref;
-  for (const auto& r : runs)
-    if (r.ok && r.c->case_name == so.reference) ref[r.c->replicate] = &r;
-  for (auto& r : runs)
-    if (r.ok && r.c->case_name != so.reference) {
-      const auto it = ref.find(r.c->replicate);
-      if (it != ref.end()) {
-        r.err = errors(r.cv, it->second->cv);
-        r.ratio_load = mean_ratio(r.cv.p_load, it->second->cv.p_load);
-      }
-    }
-  // Scatter: every pair of reference replicates (each way: both as base).
-  std::array<double, kMetrics> scatter_mean{}, scatter_max{};
-  std::array<int, kMetrics> scatter_n{};
-  for (const auto& [ka, a] : ref)
-    for (const auto& [kb, b] : ref) {
-      if (ka == kb) continue;
-      const auto e = errors(a->cv, b->cv);
-      for (std::size_t m = 0; m < kMetrics; ++m)
-        if (std::isfinite(e[m])) {
-          scatter_mean[m] += e[m];
-          scatter_max[m] = std::max(scatter_max[m], e[m]);
-          ++scatter_n[m];
-        }
-    }
-  for (std::size_t m = 0; m < kMetrics; ++m)
-    scatter_mean[m] = scatter_n[m] ? scatter_mean[m] / scatter_n[m] : kNaN;
-  if (!scatter_n[0])
-    for (std::size_t m = 0; m < kMetrics; ++m) scatter_max[m] = kNaN;
-
-  // ------------------------------------------------------------ tradeoff.csv
-  std::ostringstream csv;
-  csv << "knob,case,replicate,setting,status,wall_time_s,cpu_time_s,steps,ns_per_element_step,"
-         "cpu_ns_per_element_step,phi_max,err_pressure_loading,err_pressure_unloading,"
-         "err_sigma_rr_loading,err_static_fraction_loading,within_scatter,inertial_number_median,"
-         "ke_over_elastic_median,ke_over_elastic_max,pressure_ratio_loading\n";
-  const auto within = [&](const std::array<double, kMetrics>& e) {
-    bool any = false;
-    for (std::size_t m = 0; m < kMetrics; ++m) {
-      if (!std::isfinite(e[m]) || !std::isfinite(scatter_mean[m])) continue;
-      any = true;
-      if (e[m] > scatter_mean[m]) return std::string("no");
-    }
-    return std::string(any ? "yes" : "");
-  };
-  for (const auto& r : runs) {
-    const bool is_ref = r.c->case_name == so.reference;
-    csv << csv_field(is_ref ? "reference" : r.c->knob) << "," << csv_field(r.c->case_name) << ","
-        << r.c->replicate << "," << csv_field(setting_of(*r.c)) << "," << r.status << ","
-        << num(r.wall, 6) << "," << num(r.cpu, 6) << "," << num(r.steps, -1) << ","
-        << num(r.ns, 6) << "," << num(r.cpu_ns, 6) << "," << num(r.cv.phi_max) << ",";
-    for (std::size_t m = 0; m < kMetrics; ++m) csv << num(r.err[m], 6) << ",";
-    csv << (is_ref ? "" : within(r.err)) << "," << num(r.cv.inertial_median, 4) << ","
-        << num(r.cv.ke_ratio_median, 4) << "," << num(r.cv.ke_ratio_max, 4) << ","
-        << num(r.ratio_load, 4) << "\n";
-  }
-  // The reference's replicate scatter as two rows of the same columns.
-  for (int which = 0; which < 2; ++which) {
-    const auto& v = which == 0 ? scatter_mean : scatter_max;
-    csv << (which == 0 ? "scatter_mean" : "scatter_max") << ",,,\"" << scatter_n[0]
-        << " ordered pairs of reference replicates\",,,,,,,,";
-    for (std::size_t m = 0; m < kMetrics; ++m) csv << num(v[m], 6) << ",";
-    csv << ",,,,\n";
-  }
+  std::vector<Run> runs = load_runs(plan, grid, so);
+  const Scatter sc = reference_scatter(compare_with_reference(runs, so));
+  const std::string csv = tradeoff_csv(runs, so, sc);
   fs::create_directories(out);
-  write_file_atomic(fs::path(out) / "tradeoff.csv", csv.str());
-
-  // ------------------------------------------------------------ tradeoff.md
-  std::ostringstream md;
-  md << "# Speed-accuracy study: " << plan.title << "\n\n"
-     << "Written by `fiberdem tradeoff " << opt.file << "` (folder `" << out << "`). Errors: "
-     << "relative L2 difference against the reference run of the same replicate over solid "
-        "fraction "
-     << num(so.phi_lo) << "-" << num(so.phi_hi) << " (" << so.points
-     << " points; F_p/A = piston pressure; each curve is the moving mean over a solid-fraction "
-        "width of "
-     << num(so.smooth) << "). Scatter: the same difference between reference "
-        "replicates (mean of "
-     << scatter_n[0] << " ordered pairs). Cost: wall and CPU time of the run (one thread). "
-                        "F_p/A ratio: mean ratio of the loading "
-                        "curve to the reference's (the sign of the error). I: median inertial number "
-                        "on loading; KE/E: median (max) ratio of kinetic to elastic energy on "
-                        "loading.\n\n";
-  md << "## Reference\n\n| replicate | status | wall s | CPU s | steps | ns/element-step (CPU) | "
-        "phi max | I | KE/E |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& r : runs)
-    if (r.c->case_name == so.reference)
-      md << "| " << r.c->replicate << " | " << r.status << " | " << num(r.wall, 3) << " | "
-         << num(r.cpu, 3) << " | " << num(r.steps, -1) << " | " << num(r.ns, -1)
-         << " (" << num(r.cpu_ns, -1) << ") | " << num(r.cv.phi_max, -4) << " | "
-         << num(r.cv.inertial_median, 2) << " | " << num(r.cv.ke_ratio_median, 2) << " ("
-         << num(r.cv.ke_ratio_max, 2) << ") |\n";
-  md << "\nReplicate scatter (mean / max):";
-  for (std::size_t m = 0; m < kMetrics; ++m)
-    md << (m ? ";" : "") << " " << kMetricNames[m] << " " << pct(scatter_mean[m]) << " / "
-       << pct(scatter_max[m]);
-  md << ".\n";
-  std::vector<std::string> knobs;
-  for (const auto& r : runs)
-    if (r.c->case_name != so.reference &&
-        std::find(knobs.begin(), knobs.end(), r.c->knob) == knobs.end())
-      knobs.push_back(r.c->knob);
-  for (const auto& k : knobs) {
-    md << "\n## " << (k.empty() ? "other cases" : k) << "\n\n"
-       << "| setting | rep | status | wall s | CPU s | steps | ns/element-step (CPU) | "
-          "F_p/A load | F_p/A unload | sigma_rr | static fraction | within scatter? | F_p/A ratio | I | "
-          "KE/E |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& r : runs) {
-      if (r.c->case_name == so.reference || r.c->knob != k) continue;
-      md << "| " << setting_of(*r.c) << " | " << r.c->replicate << " | " << r.status << " | "
-         << num(r.wall, 3) << " | " << num(r.cpu, 3) << " | " << num(r.steps, -1)
-         << " | " << num(r.ns, -1) << " (" << num(r.cpu_ns, -1) << ") | ";
-      for (std::size_t m = 0; m < kMetrics; ++m) md << pct(r.err[m]) << " | ";
-      md << within(r.err) << " | " << num(r.ratio_load, 3) << " | "
-         << num(r.cv.inertial_median, 2) << " | "
-         << num(r.cv.ke_ratio_median, 2) << " (" << num(r.cv.ke_ratio_max, 2)
-         << ") |\n";
-    }
-  }
-  write_file_atomic(fs::path(out) / "tradeoff.md", md.str());
+  write_file_atomic(fs::path(out) / "tradeoff.csv", csv);
+  write_file_atomic(fs::path(out) / "tradeoff.md", tradeoff_md(opt, out, plan, so, runs, sc));
   std::printf("tradeoff: %s, %s\n", (fs::path(out) / "tradeoff.csv").string().c_str(),
               (fs::path(out) / "tradeoff.md").string().c_str());
   int missing = 0;
