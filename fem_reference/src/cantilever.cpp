@@ -45,9 +45,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <limits>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 
@@ -65,88 +65,44 @@ constexpr types::boundary_id clamp_id = 1;
 constexpr types::boundary_id tip_id = 2;
 constexpr types::manifold_id lateral_manifold_id = 1;
 
-void declare(ParameterHandler& prm) {
-  const CantileverParameters d;
-  prm.enter_subsection("Geometry");
-  prm.declare_entry("Section", d.section, Patterns::Selection("circle|plane stress rectangle"),
-                    "circle: 3D cylinder of radius r; plane stress rectangle: 2D, height "
-                    "h = 2 r, forces per unit depth, Saint Venant-Kirchhoff only");
-  prm.declare_entry("Radius", format_double(d.radius), Patterns::Double(), "Fiber radius r [m]");
-  prm.declare_entry("Length", format_double(d.length), Patterns::Double(),
-                    "Beam length L from clamp to loaded face [m]");
-  prm.leave_subsection();
-  prm.enter_subsection("Material");
-  prm.declare_entry("Young's modulus", format_double(d.youngs_modulus), Patterns::Double(),
-                    "E [Pa]");
-  prm.declare_entry("Poisson's ratio", format_double(d.poisson_ratio), Patterns::Double(),
-                    "nu [-], in (-1, 0.5)");
-  prm.declare_entry("Model", d.material,
-                    Patterns::Selection("neo-Hookean|Saint Venant-Kirchhoff"),
-                    "Hyperelastic law (both reduce to Hooke's law for small strain)");
-  prm.leave_subsection();
-  prm.enter_subsection("Mesh");
-  prm.declare_entry("Axial cells", std::to_string(d.axial_cells), Patterns::Integer(),
-                    "Cells along the axis at refinement 0 (doubled per --refine level)");
-  prm.declare_entry("Cross-section refinements", std::to_string(d.cross_section_refinements),
-                    Patterns::Integer(),
-                    "3D: global refinements of the 5-cell disk; 2D: 2^N cells through the "
-                    "height (both at refinement 0)");
-  prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
-                    "Degree of the Lagrange elements (2 recommended)");
-  prm.leave_subsection();
-  prm.enter_subsection("Load");
-  prm.declare_entry("Output loads", "0.25, 0.5, 1, 2, 5, 10",
-                    Patterns::List(Patterns::Double()),
-                    "Values of alpha = F L^2/(E I) at which the tip is recorded, increasing");
-  prm.declare_entry("Maximum load increment", format_double(d.max_load_increment),
-                    Patterns::Double(), "Largest step in alpha");
-  prm.declare_entry("Maximum cutbacks", std::to_string(d.max_cutbacks), Patterns::Integer(),
-                    "Times a failed load step may be halved");
-  prm.leave_subsection();
-  prm.enter_subsection("Solver");
-  prm.declare_entry("Maximum Newton iterations", std::to_string(d.max_newton_iterations),
-                    Patterns::Integer(), "Per load step");
-  prm.declare_entry("Residual tolerance", format_double(d.residual_tolerance),
-                    Patterns::Double(), "|R| / |F_ext| at convergence");
-  prm.leave_subsection();
-  prm.enter_subsection("Output");
-  prm.declare_entry("Write VTU", d.write_vtu ? "true" : "false", Patterns::Bool(),
-                    "Write <stem>_<step>.vtu and <stem>.pvd for ParaView, stem "
-                    "cantilever_refine<N> (3D) or cantilever_2d_refine<N> (2D)");
-  prm.leave_subsection();
-}
-
-CantileverParameters parse(ParameterHandler& prm) {
-  CantileverParameters p;
-  prm.enter_subsection("Geometry");
-  p.section = prm.get("Section");
-  p.radius = prm.get_double("Radius");
-  p.length = prm.get_double("Length");
-  prm.leave_subsection();
-  prm.enter_subsection("Material");
-  p.youngs_modulus = prm.get_double("Young's modulus");
-  p.poisson_ratio = prm.get_double("Poisson's ratio");
-  p.material = prm.get("Model");
-  prm.leave_subsection();
-  prm.enter_subsection("Mesh");
-  p.axial_cells = get_unsigned(prm, "Mesh", "Axial cells");
-  p.cross_section_refinements = get_unsigned(prm, "Mesh", "Cross-section refinements");
-  p.fe_degree = get_unsigned(prm, "Mesh", "Polynomial degree");
-  prm.leave_subsection();
-  prm.enter_subsection("Load");
-  p.output_loads = get_double_list(prm, "Output loads");
-  p.max_load_increment = prm.get_double("Maximum load increment");
-  p.max_cutbacks = get_unsigned(prm, "Load", "Maximum cutbacks");
-  prm.leave_subsection();
-  prm.enter_subsection("Solver");
-  p.max_newton_iterations = get_unsigned(prm, "Solver", "Maximum Newton iterations");
-  p.residual_tolerance = prm.get_double("Residual tolerance");
-  prm.leave_subsection();
-  prm.enter_subsection("Output");
-  p.write_vtu = prm.get_bool("Write VTU");
-  prm.leave_subsection();
-  return p;
-}
+// The .prm entries (declared with their defaults and parsed by one list).
+const auto entries = [](auto& v, CantileverParameters& p) {
+  v.enter("Geometry");
+  v.entry("Section", p.section, "circle|plane stress rectangle",
+          "circle: 3D cylinder of radius r; plane stress rectangle: 2D, height "
+          "h = 2 r, forces per unit depth, Saint Venant-Kirchhoff only");
+  v.entry("Radius", p.radius, "Fiber radius r [m]");
+  v.entry("Length", p.length, "Beam length L from clamp to loaded face [m]");
+  v.leave();
+  v.enter("Material");
+  material_entries(v, p.youngs_modulus, p.poisson_ratio);
+  v.entry("Model", p.material, "neo-Hookean|Saint Venant-Kirchhoff",
+          "Hyperelastic law (both reduce to Hooke's law for small strain)");
+  v.leave();
+  v.enter("Mesh");
+  v.entry("Axial cells", p.axial_cells,
+          "Cells along the axis at refinement 0 (doubled per --refine level)");
+  v.entry("Cross-section refinements", p.cross_section_refinements,
+          "3D: global refinements of the 5-cell disk; 2D: 2^N cells through the "
+          "height (both at refinement 0)");
+  v.entry("Polynomial degree", p.fe_degree, "Degree of the Lagrange elements (2 recommended)");
+  v.leave();
+  v.enter("Load");
+  v.entry("Output loads", p.output_loads,
+          "Values of alpha = F L^2/(E I) at which the tip is recorded, increasing");
+  v.entry("Maximum load increment", p.max_load_increment, "Largest step in alpha");
+  v.entry("Maximum cutbacks", p.max_cutbacks, "Times a failed load step may be halved");
+  v.leave();
+  v.enter("Solver");
+  v.entry("Maximum Newton iterations", p.max_newton_iterations, "Per load step");
+  v.entry("Residual tolerance", p.residual_tolerance, "|R| / |F_ext| at convergence");
+  v.leave();
+  v.enter("Output");
+  v.entry("Write VTU", p.write_vtu,
+          "Write <stem>_<step>.vtu and <stem>.pvd for ParaView, stem "
+          "cantilever_refine<N> (3D) or cantilever_2d_refine<N> (2D)");
+  v.leave();
+};
 }  // namespace
 
 std::string CantileverParameters::validate() const {
@@ -221,10 +177,12 @@ std::string cantilever_stem(const CantileverParameters& params, unsigned refinem
 }
 
 CantileverParameters read_cantilever_parameters(const std::string& prm_file) {
-  return read_parameters(prm_file, declare, parse);
+  return read_parameters<CantileverParameters>(prm_file, entries);
 }
 
-std::string default_cantilever_prm() { return default_parameters_text(declare); }
+std::string default_cantilever_prm() {
+  return default_parameters_text<CantileverParameters>(entries);
+}
 
 namespace {
 
@@ -254,8 +212,8 @@ class CantileverProblem {
           fe_face_values(mapping, fe, qf, update_values | update_JxW_values),
           grad_u(q.size()) {}
     Scratch(const Scratch& o)
-        : fe_values(o.fe_values.get_mapping(), o.fe_values.get_fe(),
-                    o.fe_values.get_quadrature(), o.fe_values.get_update_flags()),
+        : fe_values(o.fe_values.get_mapping(), o.fe_values.get_fe(), o.fe_values.get_quadrature(),
+                    o.fe_values.get_update_flags()),
           fe_face_values(o.fe_face_values.get_mapping(), o.fe_face_values.get_fe(),
                          o.fe_face_values.get_quadrature(), o.fe_face_values.get_update_flags()),
           grad_u(o.grad_u.size()) {}
@@ -288,7 +246,6 @@ class CantileverProblem {
   Vector<double> newton_update_;
   Vector<double> rhs_;  // -R
   std::vector<std::pair<double, std::string>> pvd_records_;
-  bool verbose_ = std::getenv("FIBERDEM_FEM_VERBOSE") != nullptr;
 };
 
 template <int dim>
@@ -426,8 +383,8 @@ double CantileverProblem<dim>::assemble_system(bool with_matrix) {
         for (unsigned q = 0; q < quad_face.size(); ++q)
           for (unsigned i = 0; i < n; ++i)
             if (comp[i] == transverse)
-              c.rhs(i) += current_traction_ * s.fe_face_values.shape_value(i, q) *
-                          s.fe_face_values.JxW(q);
+              c.rhs(i) +=
+                  current_traction_ * s.fe_face_values.shape_value(i, q) * s.fe_face_values.JxW(q);
       }
   };
   auto copier = [&](const Copy& c) {
@@ -495,7 +452,7 @@ bool CantileverProblem<dim>::solve_load_step(double alpha, unsigned& iterations)
   double r = assemble_system(true);
   for (unsigned it = 0; it < params_.max_newton_iterations; ++it) {
     if (r <= r_tol) return true;
-    if (verbose_) std::cerr << "  alpha " << alpha << " it " << it << " |R| " << r << "\n";
+    if (params_.verbose) std::cerr << "  alpha " << alpha << " it " << it << " |R| " << r << "\n";
     solve();
     ++iterations;
     const Vector<double> base = solution_;
@@ -521,7 +478,7 @@ bool CantileverProblem<dim>::solve_load_step(double alpha, unsigned& iterations)
   }
   if (r <= r_tol) return true;
   if (at_floor && r <= floor_r * r_tol) {
-    if (verbose_)
+    if (params_.verbose)
       std::cerr << "  alpha " << alpha << " |R| " << r
                 << " accepted at the round-off floor (|du| <= 100 eps |u|)\n";
     return true;
@@ -657,14 +614,14 @@ CsvTable cantilever_table(const CantileverParameters& params, const CantileverRe
                        " cells, " + std::to_string(result.n_dofs) + " DoFs");
   t.comments.push_back("date = " + utc_timestamp());
   t.comments.push_back("deal.II = " + dealii_version());
-  t.comments.push_back("elastica_y0_over_L = inextensible Euler-Bernoulli reference "
-                       "(fiberdem/elastica.hpp)");
+  t.comments.push_back(
+      "elastica_y0_over_L = inextensible Euler-Bernoulli reference "
+      "(fiberdem/elastica.hpp)");
   t.header = {"alpha", "y0_over_L", "shortening_over_L", "elastica_y0_over_L",
               "elastica_shortening_over_L"};
   for (const auto& p : result.points) {
     const auto e = fiberdem::elastica_tip_load(p.alpha);
-    t.rows.push_back({p.alpha, p.y0_over_L, p.shortening_over_L, e.y0_over_L,
-                      e.shortening_over_L});
+    t.rows.push_back({p.alpha, p.y0_over_L, p.shortening_over_L, e.y0_over_L, e.shortening_over_L});
   }
   return t;
 }

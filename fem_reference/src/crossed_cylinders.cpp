@@ -60,8 +60,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "prm_helpers.hpp"
 #include "linear_elasticity.hpp"
+#include "prm_helpers.hpp"
 #include "signorini.hpp"
 
 namespace fiberdem::fem {
@@ -117,79 +117,43 @@ constexpr types::boundary_id sym_x_id = 3;  // x = 0, u_x = 0 (quarter model)
 constexpr types::boundary_id end_id = 4;
 constexpr types::manifold_id curved_manifold_id = 1;
 
-void declare(ParameterHandler& prm) {
-  const CrossedCylindersParameters d;
-  prm.enter_subsection("Geometry");
-  prm.declare_entry("Radius", format_double(d.radius), Patterns::Double(), "Cylinder radius r [m]");
-  prm.declare_entry("Length", format_double(d.length), Patterns::Double(), "Cylinder length [m]");
-  prm.declare_entry("Crossing angle", format_double(d.crossing_angle_deg), Patterns::Double(),
-                    "Angle between the two axes [deg], in [10, 90]");
-  prm.leave_subsection();
-  prm.enter_subsection("Material");
-  prm.declare_entry("Young's modulus", format_double(d.youngs_modulus), Patterns::Double(),
-                    "E [Pa]");
-  prm.declare_entry("Poisson's ratio", format_double(d.poisson_ratio), Patterns::Double(),
-                    "nu [-], in (-1, 0.5); Q2 elements do not lock up to 0.49");
-  prm.leave_subsection();
-  prm.enter_subsection("Mesh");
-  prm.declare_entry("Axial cells", std::to_string(d.axial_cells), Patterns::Integer(),
-                    "Coarse cells along the modeled half length");
-  prm.declare_entry("Contact refinements", std::to_string(d.contact_refinements),
-                    Patterns::Integer(), "Graded refinement levels at --refine 0 (+1 per level)");
-  prm.declare_entry("Contact zone radius", format_double(d.contact_zone_radius),
-                    Patterns::Double(), "Outer radius of the graded zone and of the candidate "
-                                        "contact surface, in units of r (below 90 deg: "
-                                        "ellipses stretched along the bisector like the "
-                                        "Hertz patch, same area)");
-  prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
-                    "Degree of elements and mapping");
-  prm.leave_subsection();
-  prm.enter_subsection("Load");
-  prm.declare_entry("Overlaps", "0.001, 0.0025, 0.005, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2",
-                    Patterns::List(Patterns::Double()),
-                    "Approach of the axes delta_n / r at which F_n is recorded, increasing");
-  prm.leave_subsection();
-  prm.enter_subsection("Contact");
-  prm.declare_entry("Maximum active-set iterations", std::to_string(d.max_active_set_iterations),
-                    Patterns::Integer(), "Primal-dual active-set iterations per overlap");
-  prm.declare_entry("Rigid partner", d.rigid_partner ? "true" : "false", Patterns::Bool(),
-                    "Verification mode: B rigid (Hertz with E/(1-nu^2) applies)");
-  prm.leave_subsection();
-  prm.enter_subsection("Output");
-  prm.declare_entry("Write VTU", d.write_vtu ? "true" : "false", Patterns::Bool(),
-                    "Write crossed_cylinders_<angle>deg_refine<N>_<k>.vtu and a .pvd");
-  prm.leave_subsection();
-}
-
-CrossedCylindersParameters parse(ParameterHandler& prm) {
-  CrossedCylindersParameters p;
-  prm.enter_subsection("Geometry");
-  p.radius = prm.get_double("Radius");
-  p.length = prm.get_double("Length");
-  p.crossing_angle_deg = prm.get_double("Crossing angle");
-  prm.leave_subsection();
-  prm.enter_subsection("Material");
-  p.youngs_modulus = prm.get_double("Young's modulus");
-  p.poisson_ratio = prm.get_double("Poisson's ratio");
-  prm.leave_subsection();
-  prm.enter_subsection("Mesh");
-  p.axial_cells = get_unsigned(prm, "Mesh", "Axial cells");
-  p.contact_refinements = get_unsigned(prm, "Mesh", "Contact refinements");
-  p.contact_zone_radius = prm.get_double("Contact zone radius");
-  p.fe_degree = get_unsigned(prm, "Mesh", "Polynomial degree");
-  prm.leave_subsection();
-  prm.enter_subsection("Load");
-  p.overlaps = get_double_list(prm, "Overlaps");
-  prm.leave_subsection();
-  prm.enter_subsection("Contact");
-  p.max_active_set_iterations = get_unsigned(prm, "Contact", "Maximum active-set iterations");
-  p.rigid_partner = prm.get_bool("Rigid partner");
-  prm.leave_subsection();
-  prm.enter_subsection("Output");
-  p.write_vtu = prm.get_bool("Write VTU");
-  prm.leave_subsection();
-  return p;
-}
+// The .prm entries (declared with their defaults and parsed by one list).
+const auto entries = [](auto& v, CrossedCylindersParameters& p) {
+  v.enter("Geometry");
+  v.entry("Radius", p.radius, "Cylinder radius r [m]");
+  v.entry("Length", p.length, "Cylinder length [m]");
+  v.entry("Crossing angle", p.crossing_angle_deg, "Angle between the two axes [deg], in [10, 90]");
+  v.leave();
+  v.enter("Material");
+  material_entries(v, p.youngs_modulus, p.poisson_ratio,
+                   "nu [-], in (-1, 0.5); Q2 elements do not lock up to 0.49");
+  v.leave();
+  v.enter("Mesh");
+  v.entry("Axial cells", p.axial_cells, "Coarse cells along the modeled half length");
+  v.entry("Contact refinements", p.contact_refinements,
+          "Graded refinement levels at --refine 0 (+1 per level)");
+  v.entry("Contact zone radius", p.contact_zone_radius,
+          "Outer radius of the graded zone and of the candidate "
+          "contact surface, in units of r (below 90 deg: "
+          "ellipses stretched along the bisector like the "
+          "Hertz patch, same area)");
+  v.entry("Polynomial degree", p.fe_degree, "Degree of elements and mapping");
+  v.leave();
+  v.enter("Load");
+  v.entry("Overlaps", p.overlaps,
+          "Approach of the axes delta_n / r at which F_n is recorded, increasing");
+  v.leave();
+  v.enter("Contact");
+  v.entry("Maximum active-set iterations", p.max_active_set_iterations,
+          "Primal-dual active-set iterations per overlap");
+  v.entry("Rigid partner", p.rigid_partner,
+          "Verification mode: B rigid (Hertz with E/(1-nu^2) applies)");
+  v.leave();
+  v.enter("Output");
+  v.entry("Write VTU", p.write_vtu,
+          "Write crossed_cylinders_<angle>deg_refine<N>_<k>.vtu and a .pvd");
+  v.leave();
+};
 }  // namespace
 
 namespace {
@@ -263,10 +227,12 @@ ParameterList CrossedCylindersParameters::as_list() const {
 }
 
 CrossedCylindersParameters read_crossed_cylinders_parameters(const std::string& prm_file) {
-  return read_parameters(prm_file, declare, parse);
+  return read_parameters<CrossedCylindersParameters>(prm_file, entries);
 }
 
-std::string default_crossed_cylinders_prm() { return default_parameters_text(declare); }
+std::string default_crossed_cylinders_prm() {
+  return default_parameters_text<CrossedCylindersParameters>(entries);
+}
 
 namespace {
 
@@ -292,15 +258,15 @@ class CrossedCylindersProblem {
   // Distance from the contact point in the metric of the zone (the plan
   // stretched by zone_stretch along the bisector; z unscaled). 90 deg: |p|.
   double zone_distance(const Point<dim>& p, bool with_depth) const {
-    const double d = quarter_ ? std::hypot(p[0], p[1])
-                              : std::hypot(along(p) / stretch_, across(p) * stretch_);
+    const double d =
+        quarter_ ? std::hypot(p[0], p[1]) : std::hypot(along(p) / stretch_, across(p) * stretch_);
     return with_depth ? std::hypot(d, p[2]) : d;
   }
 
   struct Candidate {
     types::global_dof_index dof;  // z-DoF of a surface node
     Point<dim> position;
-    double area;  // tributary area int N_i dA
+    double area;                                     // tributary area int N_i dA
     std::vector<std::pair<unsigned, double>> image;  // candidate index, weight
   };
 
@@ -460,8 +426,9 @@ void CrossedCylindersProblem::setup_system() {
 
 // Small-strain elasticity (linear_elasticity.hpp).
 void CrossedCylindersProblem::assemble_system() {
-  assemble_linear_elastic_stiffness(mapping_, dof_handler_, params_.fe_degree, params_.youngs_modulus,
-                                    params_.poisson_ratio, constraints_, stiffness_);
+  assemble_linear_elastic_stiffness(mapping_, dof_handler_, params_.fe_degree,
+                                    params_.youngs_modulus, params_.poisson_ratio, constraints_,
+                                    stiffness_);
   direct_.initialize(stiffness_);
 }
 
@@ -567,9 +534,9 @@ void CrossedCylindersProblem::find_contact_candidates() {
   }
   if (best_centre > 1e-9 * r) throw std::runtime_error("no candidate node at the contact point");
   const QGauss<dim - 1> qload(2 * params_.fe_degree + 4);
-  FEFaceValues<dim> fl(mapping_, fe_, qload,
-                       update_values | update_JxW_values | update_normal_vectors |
-                           update_quadrature_points);
+  FEFaceValues<dim> fl(
+      mapping_, fe_, qload,
+      update_values | update_JxW_values | update_normal_vectors | update_quadrature_points);
   for (const auto& cell : dof_handler_.active_cell_iterators())
     for (const auto f : cell->face_indices()) {
       if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != curved_id) continue;
@@ -770,7 +737,7 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
   res.setup_time_s = timer.wall_time();
   compute_compliance();
   res.compliance_time_s = timer.wall_time() - res.setup_time_s;
-  if (std::getenv("FIBERDEM_FEM_VERBOSE")) {
+  if (params_.verbose) {
     std::vector<std::vector<std::pair<unsigned, double>>> imgs;
     for (const auto& c : candidates_) imgs.push_back(c.image);
     debug_weights(imgs);
@@ -819,8 +786,9 @@ CrossedCylindersResult run_crossed_cylinders(const CrossedCylindersParameters& p
 CsvTable crossed_cylinders_table(const CrossedCylindersParameters& params,
                                  const CrossedCylindersResult& result) {
   CsvTable t;
-  t.comments.push_back("fiberdem-fem crossed-cylinders: two identical elastic cylinders, "
-                       "frictionless, R-symmetric reduction (both bodies deform)");
+  t.comments.push_back(
+      "fiberdem-fem crossed-cylinders: two identical elastic cylinders, "
+      "frictionless, R-symmetric reduction (both bodies deform)");
   for (const auto& [k, v] : params.as_list()) t.comments.push_back(k + " = " + v);
   t.comments.push_back("refinement = " + std::to_string(result.refinement));
   t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
@@ -829,19 +797,25 @@ CsvTable crossed_cylinders_table(const CrossedCylindersParameters& params,
   t.comments.push_back("date = " + utc_timestamp());
   t.comments.push_back("deal.II = " + dealii_version());
   t.comments.push_back("wall_time = " + format_double(result.wall_time_s) + " s");
-  t.comments.push_back("hertz_N = (2/3) E/(1-nu^2) sqrt(r) delta^1.5 (90 deg formula, "
-                       "delta as Hertz's approach of distant points); hertz_angle_N = Hertz for "
-                       "the elliptical contact at this angle (Johnson 4.2); patch_area_m2 = area "
-                       "with positive nodal force; patch_extent_* = half extents along / across "
-                       "the bisector of the axes; bulk_compliance_m_per_N = C in "
-                       "delta = delta_Hertz(F) + C F (finite body: axial planes at depth r, "
-                       "from a prescribed-Hertz-pressure solve, no contact); "
-                       "hertz_finite_body_N = F solving that equation");
-  t.header = {"overlap_m",         "force_N",
-              "hertz_N",           "hertz_angle_N",
-              "patch_area_m2",     "patch_extent_bisector_m",
-              "patch_extent_cross_m", "max_penetration_m",
-              "bulk_compliance_m_per_N", "hertz_finite_body_N"};
+  t.comments.push_back(
+      "hertz_N = (2/3) E/(1-nu^2) sqrt(r) delta^1.5 (90 deg formula, "
+      "delta as Hertz's approach of distant points); hertz_angle_N = Hertz for "
+      "the elliptical contact at this angle (Johnson 4.2); patch_area_m2 = area "
+      "with positive nodal force; patch_extent_* = half extents along / across "
+      "the bisector of the axes; bulk_compliance_m_per_N = C in "
+      "delta = delta_Hertz(F) + C F (finite body: axial planes at depth r, "
+      "from a prescribed-Hertz-pressure solve, no contact); "
+      "hertz_finite_body_N = F solving that equation");
+  t.header = {"overlap_m",
+              "force_N",
+              "hertz_N",
+              "hertz_angle_N",
+              "patch_area_m2",
+              "patch_extent_bisector_m",
+              "patch_extent_cross_m",
+              "max_penetration_m",
+              "bulk_compliance_m_per_N",
+              "hertz_finite_body_N"};
   const double theta = params.crossing_angle_deg * std::numbers::pi / 180.0;
   for (const auto& p : result.points)
     t.rows.push_back({p.overlap, p.force,
@@ -868,8 +842,8 @@ std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& par
     << ",\n  \"setup_time_s\": " << format_double(result.setup_time_s)
     << ",\n  \"compliance_time_s\": " << format_double(result.compliance_time_s)
     << ",\n  \"contact_time_s\": " << format_double(result.contact_time_s)
-    << ",\n  \"contact_candidates\": " << result.n_candidates
-    << ",\n  \"deal_ii\": \"" << dealii_version() << "\",\n  \"points\": [";
+    << ",\n  \"contact_candidates\": " << result.n_candidates << ",\n  \"deal_ii\": \""
+    << dealii_version() << "\",\n  \"points\": [";
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const double h = hertz_crossed_cylinders(params.radius, params.youngs_modulus,

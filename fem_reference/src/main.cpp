@@ -1,6 +1,6 @@
 // fiberdem-fem: deal.II reference solutions for the DEM fiber model.
 //   fiberdem-fem cantilever|crossed-cylinders|parallel-cylinders|multi-contact-beam
-//                [--prm FILE] [--refine N] [--out DIR]
+//                [--prm FILE] [--refine N] [--out DIR] [--verbose]
 // Writes the reference curve (CSV, '#' preamble with every parameter) and
 // summary.json into DIR. Exit codes: 0 ok, 1 solver failure, 2 bad input.
 #include <CLI/CLI.hpp>
@@ -26,6 +26,7 @@ struct Cli {
   bool print_prm = false;
   std::optional<double> angle;
   std::optional<double> span_mm;
+  bool verbose = false;
 };
 
 void add_common(CLI::App* sub, Cli& cli) {
@@ -41,8 +42,9 @@ int run_cantilever_cmd(const Cli& cli) {
     std::cout << default_cantilever_prm();
     return 0;
   }
-  const CantileverParameters p =
+  CantileverParameters p =
       cli.prm.empty() ? CantileverParameters{} : read_cantilever_parameters(cli.prm);
+  p.verbose = cli.verbose;
   std::filesystem::create_directories(cli.out);
   const auto r = run_cantilever(p, cli.refine, cli.out);
   // cantilever_refine<N>.csv (3D) or cantilever_2d_refine<N>.csv (plane stress).
@@ -63,21 +65,21 @@ int run_crossed_cmd(const Cli& cli) {
     std::cout << default_crossed_cylinders_prm();
     return 0;
   }
-  CrossedCylindersParameters p = cli.prm.empty() ? CrossedCylindersParameters{}
-                                                 : read_crossed_cylinders_parameters(cli.prm);
+  CrossedCylindersParameters p =
+      cli.prm.empty() ? CrossedCylindersParameters{} : read_crossed_cylinders_parameters(cli.prm);
+  p.verbose = cli.verbose;
   if (cli.angle) {
     p.crossing_angle_deg = *cli.angle;
     if (const auto msg = p.validate(); !msg.empty()) throw ParameterError("--angle: " + msg);
   }
   std::filesystem::create_directories(cli.out);
   const auto r = run_crossed_cylinders(p, cli.refine, cli.out);
-  const std::string stem = cli.out + "/crossed_cylinders_" +
-                           format_double(p.crossing_angle_deg) + "deg_refine" +
-                           std::to_string(cli.refine);
+  const std::string stem = cli.out + "/crossed_cylinders_" + format_double(p.crossing_angle_deg) +
+                           "deg_refine" + std::to_string(cli.refine);
   write_csv(stem + ".csv", crossed_cylinders_table(p, r));
   write_text(cli.out + "/summary.json", crossed_cylinders_summary_json(p, r));
-  std::cout << "crossed cylinders " << p.crossing_angle_deg << " deg refine " << cli.refine
-            << ": " << r.n_cells << " cells, " << r.n_dofs << " DoFs, " << r.wall_time_s
+  std::cout << "crossed cylinders " << p.crossing_angle_deg << " deg refine " << cli.refine << ": "
+            << r.n_cells << " cells, " << r.n_dofs << " DoFs, " << r.wall_time_s
             << " s: " << r.message << "\n";
   for (const auto& pt : r.points)
     std::cout << "  delta " << pt.overlap << " m  F " << pt.force << " N  Hertz "
@@ -91,9 +93,8 @@ int run_parallel_cmd(const Cli& cli) {
     std::cout << default_parallel_cylinders_prm();
     return 0;
   }
-  const ParallelCylindersParameters p = cli.prm.empty()
-                                            ? ParallelCylindersParameters{}
-                                            : read_parallel_cylinders_parameters(cli.prm);
+  const ParallelCylindersParameters p =
+      cli.prm.empty() ? ParallelCylindersParameters{} : read_parallel_cylinders_parameters(cli.prm);
   std::filesystem::create_directories(cli.out);
   const auto r = run_parallel_cylinders(p, cli.refine);
   write_csv(cli.out + "/parallel_cylinders_refine" + std::to_string(cli.refine) + ".csv",
@@ -103,8 +104,8 @@ int run_parallel_cmd(const Cli& cli) {
             << " cells, " << r.n_dofs << " DoFs, " << r.n_candidates << " candidates, "
             << r.wall_time_s << " s: " << r.message << "\n";
   for (const auto& pt : r.points)
-    std::cout << "  delta " << pt.overlap << " m  F' " << pt.force_per_length
-              << " N/m  half-width " << pt.half_width << " m  Hertz "
+    std::cout << "  delta " << pt.overlap << " m  F' " << pt.force_per_length << " N/m  half-width "
+              << pt.half_width << " m  Hertz "
               << hertz_2d_half_width(p.radius, p.youngs_modulus, p.poisson_ratio,
                                      pt.force_per_length)
               << " m\n";
@@ -147,9 +148,13 @@ int main(int argc, char** argv) {
   Cli cli;
   auto* cant = app.add_subcommand("cantilever", "Large-deflection cantilever, tip load");
   add_common(cant, cli);
+  cant->add_flag("--verbose", cli.verbose,
+                 "Newton history on stderr (diagnostics; results unchanged)");
   auto* crossed = app.add_subcommand("crossed-cylinders", "Frictionless crossed-cylinder contact");
   add_common(crossed, cli);
   crossed->add_option("--angle", cli.angle, "Crossing angle [deg], overrides the .prm");
+  crossed->add_flag("--verbose", cli.verbose,
+                    "Image-weight check on stderr (diagnostics; results unchanged)");
   auto* parallel = app.add_subcommand(
       "parallel-cylinders", "Frictionless parallel-cylinder contact, plane strain (Eq. 18)");
   add_common(parallel, cli);

@@ -28,82 +28,42 @@ double three_point_bending_force(double span, double e, double nu, double second
 }
 
 namespace {
-void declare(ParameterHandler& prm) {
-  const MultiContactBeamParameters d;
-  prm.enter_subsection("Geometry");
-  prm.declare_entry("Radius", format_double(d.radius), Patterns::Double(),
-                    "Fiber radius r [m]; the plane-stress beam has depth 2 r and width "
-                    "3 pi r / 8 (the circle's E I)");
-  prm.declare_entry("Rod radius", format_double(d.rod_radius), Patterns::Double(),
-                    "Radius of the three rigid rods [m]");
-  prm.declare_entry("Span", format_double(d.span), Patterns::Double(),
-                    "lambda, distance of the two support rods [m] (--span overrides)");
-  prm.declare_entry("Length / span", format_double(d.length_over_span), Patterns::Double(),
-                    "Fiber length L / lambda, free ends beyond the supports, >= 1.5");
-  prm.leave_subsection();
-  prm.enter_subsection("Material");
-  prm.declare_entry("Young's modulus", format_double(d.youngs_modulus), Patterns::Double(),
-                    "E [Pa]");
-  prm.declare_entry("Poisson's ratio", format_double(d.poisson_ratio), Patterns::Double(),
-                    "nu [-], in (-1, 0.5)");
-  prm.leave_subsection();
-  prm.enter_subsection("Mesh");
-  prm.declare_entry("Cells through the depth", std::to_string(d.cells_through_depth),
-                    Patterns::Integer(), "Square cells across 2 r at --refine 0, even, 2-16");
-  prm.declare_entry("Contact refinements", std::to_string(d.contact_refinements),
-                    Patterns::Integer(), "Graded levels around each contact point, 0-10");
-  prm.declare_entry("Contact zone", format_double(d.contact_zone), Patterns::Double(),
-                    "Candidate surface |x - x_c| <= zone r and outer graded radius [r]");
-  prm.declare_entry("Inner radius", format_double(d.inner_radius), Patterns::Double(),
-                    "Radius of the innermost graded disc [r]");
-  prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
-                    "Degree of the elements, 1-4 (Q1 locks in bending)");
-  prm.leave_subsection();
-  prm.enter_subsection("Load");
-  prm.declare_entry("Travels", "0.001, 0.002, 0.005, 0.01, 0.02",
-                    Patterns::List(Patterns::Double()),
-                    "Indenter travel w / lambda, increasing, <= 0.05 (small strain)");
-  prm.leave_subsection();
-  prm.enter_subsection("Contact");
-  prm.declare_entry("Maximum active-set iterations", std::to_string(d.max_active_set_iterations),
-                    Patterns::Integer(), "Primal-dual active-set iterations per LCP solve");
-  prm.leave_subsection();
-  prm.enter_subsection("Output");
-  prm.declare_entry("Write VTU", d.write_vtu ? "true" : "false", Patterns::Bool(),
-                    "Displacement and contact forces for ParaView, one file per travel");
-  prm.leave_subsection();
-}
-
-MultiContactBeamParameters parse(ParameterHandler& prm) {
-  MultiContactBeamParameters p;
-  prm.enter_subsection("Geometry");
-  p.radius = prm.get_double("Radius");
-  p.rod_radius = prm.get_double("Rod radius");
-  p.span = prm.get_double("Span");
-  p.length_over_span = prm.get_double("Length / span");
-  prm.leave_subsection();
-  prm.enter_subsection("Material");
-  p.youngs_modulus = prm.get_double("Young's modulus");
-  p.poisson_ratio = prm.get_double("Poisson's ratio");
-  prm.leave_subsection();
-  prm.enter_subsection("Mesh");
-  p.cells_through_depth = get_unsigned(prm, "Mesh", "Cells through the depth");
-  p.contact_refinements = get_unsigned(prm, "Mesh", "Contact refinements");
-  p.contact_zone = prm.get_double("Contact zone");
-  p.inner_radius = prm.get_double("Inner radius");
-  p.fe_degree = get_unsigned(prm, "Mesh", "Polynomial degree");
-  prm.leave_subsection();
-  prm.enter_subsection("Load");
-  p.travels = get_double_list(prm, "Travels");
-  prm.leave_subsection();
-  prm.enter_subsection("Contact");
-  p.max_active_set_iterations = get_unsigned(prm, "Contact", "Maximum active-set iterations");
-  prm.leave_subsection();
-  prm.enter_subsection("Output");
-  p.write_vtu = prm.get_bool("Write VTU");
-  prm.leave_subsection();
-  return p;
-}
+// The .prm entries (declared with their defaults and parsed by one list).
+const auto entries = [](auto& v, MultiContactBeamParameters& p) {
+  v.enter("Geometry");
+  v.entry("Radius", p.radius,
+          "Fiber radius r [m]; the plane-stress beam has depth 2 r and width "
+          "3 pi r / 8 (the circle's E I)");
+  v.entry("Rod radius", p.rod_radius, "Radius of the three rigid rods [m]");
+  v.entry("Span", p.span, "lambda, distance of the two support rods [m] (--span overrides)");
+  v.entry("Length / span", p.length_over_span,
+          "Fiber length L / lambda, free ends beyond the supports, >= 1.5");
+  v.leave();
+  v.enter("Material");
+  material_entries(v, p.youngs_modulus, p.poisson_ratio);
+  v.leave();
+  v.enter("Mesh");
+  v.entry("Cells through the depth", p.cells_through_depth,
+          "Square cells across 2 r at --refine 0, even, 2-16");
+  v.entry("Contact refinements", p.contact_refinements,
+          "Graded levels around each contact point, 0-10");
+  v.entry("Contact zone", p.contact_zone,
+          "Candidate surface |x - x_c| <= zone r and outer graded radius [r]");
+  v.entry("Inner radius", p.inner_radius, "Radius of the innermost graded disc [r]");
+  v.entry("Polynomial degree", p.fe_degree, "Degree of the elements, 1-4 (Q1 locks in bending)");
+  v.leave();
+  v.enter("Load");
+  v.entry("Travels", p.travels, "Indenter travel w / lambda, increasing, <= 0.05 (small strain)");
+  v.leave();
+  v.enter("Contact");
+  v.entry("Maximum active-set iterations", p.max_active_set_iterations,
+          "Primal-dual active-set iterations per LCP solve");
+  v.leave();
+  v.enter("Output");
+  v.entry("Write VTU", p.write_vtu,
+          "Displacement and contact forces for ParaView, one file per travel");
+  v.leave();
+};
 
 std::string bad(const std::string& key, double v, const std::string& rule) {
   return key + " = " + format_double(v) + ": " + rule;
@@ -175,10 +135,12 @@ ParameterList MultiContactBeamParameters::as_list() const {
 }
 
 MultiContactBeamParameters read_multi_contact_beam_parameters(const std::string& prm_file) {
-  return read_parameters(prm_file, declare, parse);
+  return read_parameters<MultiContactBeamParameters>(prm_file, entries);
 }
 
-std::string default_multi_contact_beam_prm() { return default_parameters_text(declare); }
+std::string default_multi_contact_beam_prm() {
+  return default_parameters_text<MultiContactBeamParameters>(entries);
+}
 
 std::string multi_contact_beam_stem(const MultiContactBeamParameters& params, unsigned refinement) {
   return "multi_contact_beam_lambda" + format_double(params.span * 1e3) + "_refine" +

@@ -50,8 +50,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "prm_helpers.hpp"
 #include "linear_elasticity.hpp"
+#include "prm_helpers.hpp"
 #include "signorini.hpp"
 
 namespace fiberdem::fem {
@@ -59,13 +59,13 @@ namespace fiberdem::fem {
 using namespace dealii;
 
 double hertz_2d_half_width(double r, double e, double nu, double force_per_length) {
-  const double r_eff = 0.5 * r;                    // 1/R = 1/r + 1/r
-  const double e_star = e / (2 * (1 - nu * nu));   // 1/E* = (1-nu^2)/E + (1-nu^2)/E
+  const double r_eff = 0.5 * r;                   // 1/R = 1/r + 1/r
+  const double e_star = e / (2 * (1 - nu * nu));  // 1/E* = (1-nu^2)/E + (1-nu^2)/E
   return std::sqrt(4 * force_per_length * r_eff / (std::numbers::pi * e_star));
 }
 
-double eq18_force_per_length(double r, double e, double nu, double contact_length,
-                             double kappa, double delta) {
+double eq18_force_per_length(double r, double e, double nu, double contact_length, double kappa,
+                             double delta) {
   const double b = std::sqrt(2 * r * delta);
   return kappa * std::numbers::pi * e / (1 - nu * nu) * delta /
          (2 * (1.8864 + std::log(contact_length / (2 * b))));
@@ -78,69 +78,35 @@ constexpr types::boundary_id axial_plane_id = 1;
 constexpr types::boundary_id sym_x_id = 2;
 constexpr types::manifold_id curved_manifold_id = 1;
 
-void declare(ParameterHandler& prm) {
-  const ParallelCylindersParameters d;
-  prm.enter_subsection("Geometry");
-  prm.declare_entry("Radius", format_double(d.radius), Patterns::Double(), "Cylinder radius r [m]");
-  prm.declare_entry("Eq. 18 contact length", format_double(d.eq18_contact_length),
-                    Patterns::Double(), "L_c of the Eq. 18 comparison columns [m]");
-  prm.declare_entry("Eq. 18 kappa", format_double(d.eq18_kappa), Patterns::Double(),
-                    "kappa of the eq18_force_per_length column");
-  prm.leave_subsection();
-  prm.enter_subsection("Material");
-  prm.declare_entry("Young's modulus", format_double(d.youngs_modulus), Patterns::Double(),
-                    "E [Pa]");
-  prm.declare_entry("Poisson's ratio", format_double(d.poisson_ratio), Patterns::Double(),
-                    "nu [-], in (-1, 0.5)");
-  prm.leave_subsection();
-  prm.enter_subsection("Mesh");
-  prm.declare_entry("Global refinements", std::to_string(d.global_refinements),
-                    Patterns::Integer(), "Uniform refinements of the 3-cell quarter disc");
-  prm.declare_entry("Contact refinements", std::to_string(d.contact_refinements),
-                    Patterns::Integer(), "Graded levels at --refine 0 (+1 per --refine)");
-  prm.declare_entry("Contact zone", format_double(d.contact_zone), Patterns::Double(),
-                    "Candidate surface x <= zone r and outer graded radius [r]");
-  prm.declare_entry("Inner radius", format_double(d.inner_radius), Patterns::Double(),
-                    "Radius of the innermost graded ring [r]");
-  prm.declare_entry("Polynomial degree", std::to_string(d.fe_degree), Patterns::Integer(),
-                    "Degree of elements and mapping, 1-4");
-  prm.leave_subsection();
-  prm.enter_subsection("Load");
-  prm.declare_entry("Overlaps", "0.001, 0.002, 0.005, 0.01, 0.02, 0.05",
-                    Patterns::List(Patterns::Double()), "delta / r, increasing, <= 0.1");
-  prm.leave_subsection();
-  prm.enter_subsection("Contact");
-  prm.declare_entry("Maximum active-set iterations", std::to_string(d.max_active_set_iterations),
-                    Patterns::Integer(), "Primal-dual active-set iterations per overlap");
-  prm.leave_subsection();
-}
-
-ParallelCylindersParameters parse(ParameterHandler& prm) {
-  ParallelCylindersParameters p;
-  prm.enter_subsection("Geometry");
-  p.radius = prm.get_double("Radius");
-  p.eq18_contact_length = prm.get_double("Eq. 18 contact length");
-  p.eq18_kappa = prm.get_double("Eq. 18 kappa");
-  prm.leave_subsection();
-  prm.enter_subsection("Material");
-  p.youngs_modulus = prm.get_double("Young's modulus");
-  p.poisson_ratio = prm.get_double("Poisson's ratio");
-  prm.leave_subsection();
-  prm.enter_subsection("Mesh");
-  p.global_refinements = get_unsigned(prm, "Mesh", "Global refinements");
-  p.contact_refinements = get_unsigned(prm, "Mesh", "Contact refinements");
-  p.contact_zone = prm.get_double("Contact zone");
-  p.inner_radius = prm.get_double("Inner radius");
-  p.fe_degree = get_unsigned(prm, "Mesh", "Polynomial degree");
-  prm.leave_subsection();
-  prm.enter_subsection("Load");
-  p.overlaps = get_double_list(prm, "Overlaps");
-  prm.leave_subsection();
-  prm.enter_subsection("Contact");
-  p.max_active_set_iterations = get_unsigned(prm, "Contact", "Maximum active-set iterations");
-  prm.leave_subsection();
-  return p;
-}
+// The .prm entries (declared with their defaults and parsed by one list).
+const auto entries = [](auto& v, ParallelCylindersParameters& p) {
+  v.enter("Geometry");
+  v.entry("Radius", p.radius, "Cylinder radius r [m]");
+  v.entry("Eq. 18 contact length", p.eq18_contact_length,
+          "L_c of the Eq. 18 comparison columns [m]");
+  v.entry("Eq. 18 kappa", p.eq18_kappa, "kappa of the eq18_force_per_length column");
+  v.leave();
+  v.enter("Material");
+  material_entries(v, p.youngs_modulus, p.poisson_ratio);
+  v.leave();
+  v.enter("Mesh");
+  v.entry("Global refinements", p.global_refinements,
+          "Uniform refinements of the 3-cell quarter disc");
+  v.entry("Contact refinements", p.contact_refinements,
+          "Graded levels at --refine 0 (+1 per --refine)");
+  v.entry("Contact zone", p.contact_zone,
+          "Candidate surface x <= zone r and outer graded radius [r]");
+  v.entry("Inner radius", p.inner_radius, "Radius of the innermost graded ring [r]");
+  v.entry("Polynomial degree", p.fe_degree, "Degree of elements and mapping, 1-4");
+  v.leave();
+  v.enter("Load");
+  v.entry("Overlaps", p.overlaps, "delta / r, increasing, <= 0.1");
+  v.leave();
+  v.enter("Contact");
+  v.entry("Maximum active-set iterations", p.max_active_set_iterations,
+          "Primal-dual active-set iterations per overlap");
+  v.leave();
+};
 }  // namespace
 
 std::string ParallelCylindersParameters::validate() const {
@@ -201,15 +167,18 @@ ParameterList ParallelCylindersParameters::as_list() const {
           {"max_active_set_iterations", std::to_string(max_active_set_iterations)},
           {"friction", "none"},
           {"kinematics", "plane strain, small strain, gap along y (Hertz-type)"},
-          {"loading", "diametral plane y = r (through the axis) moves rigidly by (0, -delta/2); "
-                      "rigid frictionless flat at the mid-plane y = 0"}};
+          {"loading",
+           "diametral plane y = r (through the axis) moves rigidly by (0, -delta/2); "
+           "rigid frictionless flat at the mid-plane y = 0"}};
 }
 
 ParallelCylindersParameters read_parallel_cylinders_parameters(const std::string& prm_file) {
-  return read_parameters(prm_file, declare, parse);
+  return read_parameters<ParallelCylindersParameters>(prm_file, entries);
 }
 
-std::string default_parallel_cylinders_prm() { return default_parameters_text(declare); }
+std::string default_parallel_cylinders_prm() {
+  return default_parameters_text<ParallelCylindersParameters>(entries);
+}
 
 namespace {
 
@@ -284,8 +253,7 @@ void ParallelCylindersProblem::make_grid() {
   const double r_out = params_.contact_zone * r, r_in = params_.inner_radius * r;
   for (unsigned k = 0; k < levels; ++k) {
     const double radius =
-        levels == 1 ? r_out
-                    : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
+        levels == 1 ? r_out : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
     for (const auto& cell : triangulation_.active_cell_iterators())
       if (cell->center().norm() - 0.5 * cell->diameter() < radius) cell->set_refine_flag();
     triangulation_.execute_coarsening_and_refinement();
@@ -312,8 +280,9 @@ void ParallelCylindersProblem::setup_system() {
 
 // Small-strain elasticity (linear_elasticity.hpp: plane strain in 2D).
 void ParallelCylindersProblem::assemble_system() {
-  assemble_linear_elastic_stiffness(mapping_, dof_handler_, params_.fe_degree, params_.youngs_modulus,
-                                    params_.poisson_ratio, constraints_, stiffness_);
+  assemble_linear_elastic_stiffness(mapping_, dof_handler_, params_.fe_degree,
+                                    params_.youngs_modulus, params_.poisson_ratio, constraints_,
+                                    stiffness_);
   direct_.initialize(stiffness_);
 }
 
@@ -330,8 +299,7 @@ void ParallelCylindersProblem::find_contact_candidates() {
       if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != curved_id) continue;
       cell->get_dof_indices(dofs);
       for (unsigned i = 0; i < dofs.size(); ++i) {
-        if (fe_.system_to_component_index(i).first != 1 || !fe_.has_support_on_face(i, f))
-          continue;
+        if (fe_.system_to_component_index(i).first != 1 || !fe_.has_support_on_face(i, f)) continue;
         if (constraints_.is_constrained(dofs[i])) continue;
         const Point<dim>& x = support.at(dofs[i]);
         if (x[0] <= zone) found.emplace(dofs[i], x);
@@ -445,9 +413,10 @@ ParallelCylindersResult run_parallel_cylinders(const ParallelCylindersParameters
 CsvTable parallel_cylinders_table(const ParallelCylindersParameters& params,
                                   const ParallelCylindersResult& result) {
   CsvTable t;
-  t.comments.push_back("fiberdem-fem parallel-cylinders: two identical parallel elastic "
-                       "cylinders, frictionless, plane strain; one quarter disc on a rigid "
-                       "flat at the mid-plane (exact by symmetry)");
+  t.comments.push_back(
+      "fiberdem-fem parallel-cylinders: two identical parallel elastic "
+      "cylinders, frictionless, plane strain; one quarter disc on a rigid "
+      "flat at the mid-plane (exact by symmetry)");
   for (const auto& [k, v] : params.as_list()) t.comments.push_back(k + " = " + v);
   t.comments.push_back("refinement = " + std::to_string(result.refinement));
   t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
@@ -466,11 +435,16 @@ CsvTable parallel_cylinders_table(const ParallelCylindersParameters& params,
       "b = sqrt(2 r delta), kappa = eq18_kappa; eq18_kappa_fit = F' / that at kappa = 1; "
       "eq18_kappa_local = the kappa of the slope dF'/d(delta) between this and the previous "
       "point (0 for the first)");
-  t.header = {"overlap_m",          "force_per_length_N_per_m",
-              "contact_half_width_m", "last_active_x_m",
-              "first_free_x_m",     "hertz_half_width_m",
-              "eq18_force_per_length_N_per_m", "eq18_kappa_fit",
-              "eq18_kappa_local",   "max_penetration_m"};
+  t.header = {"overlap_m",
+              "force_per_length_N_per_m",
+              "contact_half_width_m",
+              "last_active_x_m",
+              "first_free_x_m",
+              "hertz_half_width_m",
+              "eq18_force_per_length_N_per_m",
+              "eq18_kappa_fit",
+              "eq18_kappa_local",
+              "max_penetration_m"};
   const double r = params.radius, e = params.youngs_modulus, nu = params.poisson_ratio,
                lc = params.eq18_contact_length;
   for (std::size_t i = 0; i < result.points.size(); ++i) {
@@ -482,8 +456,8 @@ CsvTable parallel_cylinders_table(const ParallelCylindersParameters& params,
       local = (p.force_per_length - q.force_per_length) /
               (unit - eq18_force_per_length(r, e, nu, lc, 1.0, q.overlap));
     }
-    t.rows.push_back({p.overlap, p.force_per_length, p.half_width, p.last_active_x,
-                      p.first_free_x, hertz_2d_half_width(r, e, nu, p.force_per_length),
+    t.rows.push_back({p.overlap, p.force_per_length, p.half_width, p.last_active_x, p.first_free_x,
+                      hertz_2d_half_width(r, e, nu, p.force_per_length),
                       eq18_force_per_length(r, e, nu, lc, params.eq18_kappa, p.overlap),
                       p.force_per_length / unit, local, p.max_penetration});
   }
@@ -504,8 +478,8 @@ std::string parallel_cylinders_summary_json(const ParallelCylindersParameters& p
     << ",\n  \"setup_time_s\": " << format_double(result.setup_time_s)
     << ",\n  \"compliance_time_s\": " << format_double(result.compliance_time_s)
     << ",\n  \"contact_time_s\": " << format_double(result.contact_time_s)
-    << ",\n  \"contact_candidates\": " << result.n_candidates
-    << ",\n  \"deal_ii\": \"" << dealii_version() << "\",\n  \"points\": [";
+    << ",\n  \"contact_candidates\": " << result.n_candidates << ",\n  \"deal_ii\": \""
+    << dealii_version() << "\",\n  \"points\": [";
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const double bh = hertz_2d_half_width(r, e, nu, p.force_per_length);

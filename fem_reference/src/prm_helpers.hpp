@@ -45,24 +45,97 @@ inline std::vector<double> get_double_list(dealii::ParameterHandler& prm, const 
   return out;
 }
 
-// A program's parameters from `file`: declare(prm) declares every entry,
-// parse(prm) reads them into the program's parameter struct, whose
-// validate() names a broken entry (then ParameterError with the file name).
-template <class Declare, class Parse>
-auto read_parameters(const std::string& file, Declare declare, Parse parse) {
+// One list of entries per program serves the declaration and the parsing:
+// entries(v, p) calls v.enter(section), v.entry(key, p.member, doc), ...,
+// v.leave() once; v is a PrmDeclarer (declares each entry with the value in
+// p as its default) or a PrmReader (reads each entry into p).
+class PrmDeclarer {
+ public:
+  explicit PrmDeclarer(dealii::ParameterHandler& prm) : prm_(prm) {}
+  void enter(const std::string& section) { prm_.enter_subsection(section); }
+  void leave() { prm_.leave_subsection(); }
+  void entry(const std::string& key, double& v, const std::string& doc) {
+    prm_.declare_entry(key, format_double(v), dealii::Patterns::Double(), doc);
+  }
+  void entry(const std::string& key, unsigned& v, const std::string& doc) {
+    prm_.declare_entry(key, std::to_string(v), dealii::Patterns::Integer(), doc);
+  }
+  void entry(const std::string& key, bool& v, const std::string& doc) {
+    prm_.declare_entry(key, v ? "true" : "false", dealii::Patterns::Bool(), doc);
+  }
+  // A comma-separated list of numbers.
+  void entry(const std::string& key, std::vector<double>& v, const std::string& doc) {
+    std::string text;
+    for (const double x : v) text += (text.empty() ? "" : ", ") + format_double(x);
+    prm_.declare_entry(key, text, dealii::Patterns::List(dealii::Patterns::Double()), doc);
+  }
+  // One of the '|'-separated choices.
+  void entry(const std::string& key, std::string& v, const std::string& choices,
+             const std::string& doc) {
+    prm_.declare_entry(key, v, dealii::Patterns::Selection(choices), doc);
+  }
+
+ private:
+  dealii::ParameterHandler& prm_;
+};
+
+class PrmReader {
+ public:
+  explicit PrmReader(dealii::ParameterHandler& prm) : prm_(prm) {}
+  void enter(const std::string& section) {
+    section_ = section;
+    prm_.enter_subsection(section);
+  }
+  void leave() { prm_.leave_subsection(); }
+  void entry(const std::string& key, double& v, const std::string&) { v = prm_.get_double(key); }
+  void entry(const std::string& key, unsigned& v, const std::string&) {
+    v = get_unsigned(prm_, section_, key);
+  }
+  void entry(const std::string& key, bool& v, const std::string&) { v = prm_.get_bool(key); }
+  void entry(const std::string& key, std::vector<double>& v, const std::string&) {
+    v = get_double_list(prm_, key);
+  }
+  void entry(const std::string& key, std::string& v, const std::string&, const std::string&) {
+    v = prm_.get(key);
+  }
+
+ private:
+  dealii::ParameterHandler& prm_;
+  std::string section_;
+};
+
+// The Material section every program has: E and nu.
+template <class V>
+void material_entries(V& v, double& youngs_modulus, double& poisson_ratio,
+                      const std::string& nu_doc = "nu [-], in (-1, 0.5)") {
+  v.entry("Young's modulus", youngs_modulus, "E [Pa]");
+  v.entry("Poisson's ratio", poisson_ratio, nu_doc);
+}
+
+// A program's parameters from `file` (entries: see PrmDeclarer); the
+// parameter struct's validate() names a broken entry (then ParameterError
+// with the file name).
+template <class P, class Entries>
+P read_parameters(const std::string& file, Entries entries) {
   dealii::ParameterHandler prm;
-  declare(prm);
+  P defaults;
+  PrmDeclarer declarer(prm);
+  entries(declarer, defaults);
   parse_prm_file(prm, file);
-  auto p = parse(prm);
+  P p;
+  PrmReader reader(prm);
+  entries(reader, p);
   if (const auto msg = p.validate(); !msg.empty()) throw ParameterError(file + ": " + msg);
   return p;
 }
 
 // The documented defaults of a program (what --print-prm shows).
-template <class Declare>
-std::string default_parameters_text(Declare declare) {
+template <class P, class Entries>
+std::string default_parameters_text(Entries entries) {
   dealii::ParameterHandler prm;
-  declare(prm);
+  P defaults;
+  PrmDeclarer declarer(prm);
+  entries(declarer, defaults);
   std::ostringstream s;
   prm.print_parameters(s, dealii::ParameterHandler::PRM);
   return s.str();

@@ -26,7 +26,7 @@ struct CantileverParameters {
   // 3D: 0: 5-cell disk, 1: 20 cells, ...; 2D: 2^N cells through the height
   // (doubled per --refine level too).
   unsigned cross_section_refinements = 1;
-  unsigned fe_degree = 2;                  // Q1 locks in bending
+  unsigned fe_degree = 2;  // Q1 locks in bending
   // Load stepping in alpha = F L^2 / (E I).
   std::vector<double> output_loads{0.25, 0.5, 1.0, 2.0, 5.0, 10.0};
   double max_load_increment = 1.0;
@@ -35,6 +35,9 @@ struct CantileverParameters {
   unsigned max_newton_iterations = 30;
   double residual_tolerance = 1e-9;  // relative to the external force norm
   bool write_vtu = true;
+  // Diagnostics: the Newton history on stderr (fiberdem-fem --verbose; not a
+  // .prm entry, results unchanged).
+  bool verbose = false;
 
   bool plane_stress() const { return section == "plane stress rectangle"; }
   // Second moment of area (2D: per unit depth, h^3 / 12 with h = 2 r).
@@ -47,8 +50,8 @@ struct CantileverParameters {
 
 struct CantileverPoint {
   double alpha;
-  double y0_over_L;          // average end-face displacement along the load / L
-  double shortening_over_L;  // -average end-face axial displacement / L
+  double y0_over_L;            // average end-face displacement along the load / L
+  double shortening_over_L;    // -average end-face axial displacement / L
   unsigned newton_iterations;  // accumulated since the previous output load
 };
 

@@ -17,9 +17,9 @@ struct CrossedCylindersParameters {
   double poisson_ratio = 0.3;
   double crossing_angle_deg = 90.0;  // angle between the axes, (0, 90]
   // Mesh at refinement 0; --refine N adds N refinements of the contact zone.
-  unsigned axial_cells = 8;             // over the modeled length
-  unsigned contact_refinements = 5;     // graded levels towards the contact point
-  double contact_zone_radius = 0.8;     // / radius: zone refined by --refine
+  unsigned axial_cells = 8;          // over the modeled length
+  unsigned contact_refinements = 5;  // graded levels towards the contact point
+  double contact_zone_radius = 0.8;  // / radius: zone refined by --refine
   unsigned fe_degree = 2;
   // Overlaps delta_n / r at which F_n is recorded, increasing.
   std::vector<double> overlaps{0.001, 0.0025, 0.005, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15, 0.2};
@@ -29,24 +29,27 @@ struct CrossedCylindersParameters {
   bool rigid_partner = false;  // verification: B rigid, W = 0
 
   bool write_vtu = true;
+  // Diagnostics: the image-weight check on stderr (fiberdem-fem --verbose;
+  // not a .prm entry, results unchanged).
+  bool verbose = false;
 
   std::string validate() const;
   ParameterList as_list() const;
 };
 
 struct CrossedCylindersPoint {
-  double overlap;              // m, delta_n
-  double force;                // N, F_n
-  double patch_area;           // m^2, area with positive pressure
-  double patch_radius_x;       // m, extent of the patch along the bisector of the axes
-  double patch_radius_y;       // m, extent across it
-  double max_penetration;      // m, largest violation of g >= 0 after the LCP solve
-  unsigned iterations;         // active-set iterations + projected Gauss-Seidel sweeps
+  double overlap;          // m, delta_n
+  double force;            // N, F_n
+  double patch_area;       // m^2, area with positive pressure
+  double patch_radius_x;   // m, extent of the patch along the bisector of the axes
+  double patch_radius_y;   // m, extent across it
+  double max_penetration;  // m, largest violation of g >= 0 after the LCP solve
+  unsigned iterations;     // active-set iterations + projected Gauss-Seidel sweeps
   // Finite-body check (see crossed_cylinders.md): C = 2 (w_FEM(0) - w_halfspace(0)) / F
   // for A loaded by the Hertz pressure of this overlap, and the Hertz force
   // corrected by it, delta = delta_Hertz(F) + C F.
-  double bulk_compliance;      // m/N, C (negative: the fixed axial plane stiffens)
-  double hertz_finite_body;    // N
+  double bulk_compliance;    // m/N, C (negative: the fixed axial plane stiffens)
+  double hertz_finite_body;  // N
 };
 
 struct CrossedCylindersResult {
@@ -82,11 +85,11 @@ double hertz_crossed_cylinders(double r, double e, double nu, double delta);
 // A = sin^2(theta/2)/r along the bisector, B = cos^2(theta/2)/r across it,
 // E* = E / (2 (1 - nu^2)). Equals hertz_crossed_cylinders at 90 deg.
 struct HertzEllipse {
-  double force;         // N
-  double semi_axis_a;   // m, along the bisector of the axes (the longer one)
-  double semi_axis_b;   // m, across it
-  double p0;            // Pa, peak pressure
-  double k_e;           // complete elliptic integral K(e), e^2 = 1 - b^2/a^2
+  double force;        // N
+  double semi_axis_a;  // m, along the bisector of the axes (the longer one)
+  double semi_axis_b;  // m, across it
+  double p0;           // Pa, peak pressure
+  double k_e;          // complete elliptic integral K(e), e^2 = 1 - b^2/a^2
 };
 HertzEllipse hertz_crossed_cylinders_angle(double r, double e, double nu, double theta_rad,
                                            double delta);
