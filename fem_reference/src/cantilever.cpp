@@ -67,41 +67,34 @@ constexpr types::manifold_id lateral_manifold_id = 1;
 
 // The .prm entries (declared with their defaults and parsed by one list).
 const auto entries = [](auto& v, CantileverParameters& p) {
-  v.enter("Geometry");
+  v.section("Geometry");
   v.entry("Section", p.section, "circle|plane stress rectangle",
           "circle: 3D cylinder of radius r; plane stress rectangle: 2D, height "
           "h = 2 r, forces per unit depth, Saint Venant-Kirchhoff only");
   v.entry("Radius", p.radius, "Fiber radius r [m]");
   v.entry("Length", p.length, "Beam length L from clamp to loaded face [m]");
-  v.leave();
-  v.enter("Material");
-  material_entries(v, p.youngs_modulus, p.poisson_ratio);
+  material_section(v, p.youngs_modulus, p.poisson_ratio);
   v.entry("Model", p.material, "neo-Hookean|Saint Venant-Kirchhoff",
           "Hyperelastic law (both reduce to Hooke's law for small strain)");
-  v.leave();
-  v.enter("Mesh");
+  v.section("Mesh");
   v.entry("Axial cells", p.axial_cells,
           "Cells along the axis at refinement 0 (doubled per --refine level)");
   v.entry("Cross-section refinements", p.cross_section_refinements,
           "3D: global refinements of the 5-cell disk; 2D: 2^N cells through the "
           "height (both at refinement 0)");
   v.entry("Polynomial degree", p.fe_degree, "Degree of the Lagrange elements (2 recommended)");
-  v.leave();
-  v.enter("Load");
+  v.section("Load");
   v.entry("Output loads", p.output_loads,
           "Values of alpha = F L^2/(E I) at which the tip is recorded, increasing");
   v.entry("Maximum load increment", p.max_load_increment, "Largest step in alpha");
   v.entry("Maximum cutbacks", p.max_cutbacks, "Times a failed load step may be halved");
-  v.leave();
-  v.enter("Solver");
+  v.section("Solver");
   v.entry("Maximum Newton iterations", p.max_newton_iterations, "Per load step");
   v.entry("Residual tolerance", p.residual_tolerance, "|R| / |F_ext| at convergence");
-  v.leave();
-  v.enter("Output");
+  v.section("Output");
   v.entry("Write VTU", p.write_vtu,
           "Write <stem>_<step>.vtu and <stem>.pvd for ParaView, stem "
           "cantilever_refine<N> (3D) or cantilever_2d_refine<N> (2D)");
-  v.leave();
 };
 }  // namespace
 

@@ -119,16 +119,13 @@ constexpr types::manifold_id curved_manifold_id = 1;
 
 // The .prm entries (declared with their defaults and parsed by one list).
 const auto entries = [](auto& v, CrossedCylindersParameters& p) {
-  v.enter("Geometry");
+  v.section("Geometry");
   v.entry("Radius", p.radius, "Cylinder radius r [m]");
   v.entry("Length", p.length, "Cylinder length [m]");
   v.entry("Crossing angle", p.crossing_angle_deg, "Angle between the two axes [deg], in [10, 90]");
-  v.leave();
-  v.enter("Material");
-  material_entries(v, p.youngs_modulus, p.poisson_ratio,
+  material_section(v, p.youngs_modulus, p.poisson_ratio,
                    "nu [-], in (-1, 0.5); Q2 elements do not lock up to 0.49");
-  v.leave();
-  v.enter("Mesh");
+  v.section("Mesh");
   v.entry("Axial cells", p.axial_cells, "Coarse cells along the modeled half length");
   v.entry("Contact refinements", p.contact_refinements,
           "Graded refinement levels at --refine 0 (+1 per level)");
@@ -138,21 +135,17 @@ const auto entries = [](auto& v, CrossedCylindersParameters& p) {
           "ellipses stretched along the bisector like the "
           "Hertz patch, same area)");
   v.entry("Polynomial degree", p.fe_degree, "Degree of elements and mapping");
-  v.leave();
-  v.enter("Load");
+  v.section("Load");
   v.entry("Overlaps", p.overlaps,
           "Approach of the axes delta_n / r at which F_n is recorded, increasing");
-  v.leave();
-  v.enter("Contact");
+  v.section("Contact");
   v.entry("Maximum active-set iterations", p.max_active_set_iterations,
           "Primal-dual active-set iterations per overlap");
   v.entry("Rigid partner", p.rigid_partner,
           "Verification mode: B rigid (Hertz with E/(1-nu^2) applies)");
-  v.leave();
-  v.enter("Output");
+  v.section("Output");
   v.entry("Write VTU", p.write_vtu,
           "Write crossed_cylinders_<angle>deg_refine<N>_<k>.vtu and a .pvd");
-  v.leave();
 };
 }  // namespace
 

@@ -37,13 +37,21 @@ void add_common(CLI::App* sub, Cli& cli) {
   sub->add_flag("--print-prm", cli.print_prm, "Print the documented default parameters");
 }
 
+// --print-prm: prints the program's documented defaults; true when asked.
+bool print_defaults(const Cli& cli, std::string (*defaults)()) {
+  if (cli.print_prm) std::cout << defaults();
+  return cli.print_prm;
+}
+
+// The parameters of a run: the --prm file's, or the built-in defaults.
+template <class P>
+P parameters_of(const Cli& cli, P (*read)(const std::string&)) {
+  return cli.prm.empty() ? P{} : read(cli.prm);
+}
+
 int run_cantilever_cmd(const Cli& cli) {
-  if (cli.print_prm) {
-    std::cout << default_cantilever_prm();
-    return 0;
-  }
-  CantileverParameters p =
-      cli.prm.empty() ? CantileverParameters{} : read_cantilever_parameters(cli.prm);
+  if (print_defaults(cli, default_cantilever_prm)) return 0;
+  CantileverParameters p = parameters_of(cli, read_cantilever_parameters);
   p.verbose = cli.verbose;
   std::filesystem::create_directories(cli.out);
   const auto r = run_cantilever(p, cli.refine, cli.out);
@@ -61,12 +69,8 @@ int run_cantilever_cmd(const Cli& cli) {
 }
 
 int run_crossed_cmd(const Cli& cli) {
-  if (cli.print_prm) {
-    std::cout << default_crossed_cylinders_prm();
-    return 0;
-  }
-  CrossedCylindersParameters p =
-      cli.prm.empty() ? CrossedCylindersParameters{} : read_crossed_cylinders_parameters(cli.prm);
+  if (print_defaults(cli, default_crossed_cylinders_prm)) return 0;
+  CrossedCylindersParameters p = parameters_of(cli, read_crossed_cylinders_parameters);
   p.verbose = cli.verbose;
   if (cli.angle) {
     p.crossing_angle_deg = *cli.angle;
@@ -89,12 +93,8 @@ int run_crossed_cmd(const Cli& cli) {
 }
 
 int run_parallel_cmd(const Cli& cli) {
-  if (cli.print_prm) {
-    std::cout << default_parallel_cylinders_prm();
-    return 0;
-  }
-  const ParallelCylindersParameters p =
-      cli.prm.empty() ? ParallelCylindersParameters{} : read_parallel_cylinders_parameters(cli.prm);
+  if (print_defaults(cli, default_parallel_cylinders_prm)) return 0;
+  const ParallelCylindersParameters p = parameters_of(cli, read_parallel_cylinders_parameters);
   std::filesystem::create_directories(cli.out);
   const auto r = run_parallel_cylinders(p, cli.refine);
   write_csv(cli.out + "/parallel_cylinders_refine" + std::to_string(cli.refine) + ".csv",
@@ -112,12 +112,8 @@ int run_parallel_cmd(const Cli& cli) {
   return r.success ? 0 : 1;
 }
 int run_multi_contact_cmd(const Cli& cli) {
-  if (cli.print_prm) {
-    std::cout << default_multi_contact_beam_prm();
-    return 0;
-  }
-  MultiContactBeamParameters p =
-      cli.prm.empty() ? MultiContactBeamParameters{} : read_multi_contact_beam_parameters(cli.prm);
+  if (print_defaults(cli, default_multi_contact_beam_prm)) return 0;
+  MultiContactBeamParameters p = parameters_of(cli, read_multi_contact_beam_parameters);
   if (cli.span_mm) {
     p.span = *cli.span_mm * 1e-3;
     if (const auto msg = p.validate(); !msg.empty()) throw ParameterError("--span: " + msg);

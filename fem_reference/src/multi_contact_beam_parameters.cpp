@@ -30,7 +30,7 @@ double three_point_bending_force(double span, double e, double nu, double second
 namespace {
 // The .prm entries (declared with their defaults and parsed by one list).
 const auto entries = [](auto& v, MultiContactBeamParameters& p) {
-  v.enter("Geometry");
+  v.section("Geometry");
   v.entry("Radius", p.radius,
           "Fiber radius r [m]; the plane-stress beam has depth 2 r and width "
           "3 pi r / 8 (the circle's E I)");
@@ -38,11 +38,8 @@ const auto entries = [](auto& v, MultiContactBeamParameters& p) {
   v.entry("Span", p.span, "lambda, distance of the two support rods [m] (--span overrides)");
   v.entry("Length / span", p.length_over_span,
           "Fiber length L / lambda, free ends beyond the supports, >= 1.5");
-  v.leave();
-  v.enter("Material");
-  material_entries(v, p.youngs_modulus, p.poisson_ratio);
-  v.leave();
-  v.enter("Mesh");
+  material_section(v, p.youngs_modulus, p.poisson_ratio);
+  v.section("Mesh");
   v.entry("Cells through the depth", p.cells_through_depth,
           "Square cells across 2 r at --refine 0, even, 2-16");
   v.entry("Contact refinements", p.contact_refinements,
@@ -51,18 +48,14 @@ const auto entries = [](auto& v, MultiContactBeamParameters& p) {
           "Candidate surface |x - x_c| <= zone r and outer graded radius [r]");
   v.entry("Inner radius", p.inner_radius, "Radius of the innermost graded disc [r]");
   v.entry("Polynomial degree", p.fe_degree, "Degree of the elements, 1-4 (Q1 locks in bending)");
-  v.leave();
-  v.enter("Load");
+  v.section("Load");
   v.entry("Travels", p.travels, "Indenter travel w / lambda, increasing, <= 0.05 (small strain)");
-  v.leave();
-  v.enter("Contact");
+  v.section("Contact");
   v.entry("Maximum active-set iterations", p.max_active_set_iterations,
           "Primal-dual active-set iterations per LCP solve");
-  v.leave();
-  v.enter("Output");
+  v.section("Output");
   v.entry("Write VTU", p.write_vtu,
           "Displacement and contact forces for ParaView, one file per travel");
-  v.leave();
 };
 
 std::string bad(const std::string& key, double v, const std::string& rule) {

@@ -80,16 +80,13 @@ constexpr types::manifold_id curved_manifold_id = 1;
 
 // The .prm entries (declared with their defaults and parsed by one list).
 const auto entries = [](auto& v, ParallelCylindersParameters& p) {
-  v.enter("Geometry");
+  v.section("Geometry");
   v.entry("Radius", p.radius, "Cylinder radius r [m]");
   v.entry("Eq. 18 contact length", p.eq18_contact_length,
           "L_c of the Eq. 18 comparison columns [m]");
   v.entry("Eq. 18 kappa", p.eq18_kappa, "kappa of the eq18_force_per_length column");
-  v.leave();
-  v.enter("Material");
-  material_entries(v, p.youngs_modulus, p.poisson_ratio);
-  v.leave();
-  v.enter("Mesh");
+  material_section(v, p.youngs_modulus, p.poisson_ratio);
+  v.section("Mesh");
   v.entry("Global refinements", p.global_refinements,
           "Uniform refinements of the 3-cell quarter disc");
   v.entry("Contact refinements", p.contact_refinements,
@@ -98,14 +95,11 @@ const auto entries = [](auto& v, ParallelCylindersParameters& p) {
           "Candidate surface x <= zone r and outer graded radius [r]");
   v.entry("Inner radius", p.inner_radius, "Radius of the innermost graded ring [r]");
   v.entry("Polynomial degree", p.fe_degree, "Degree of elements and mapping, 1-4");
-  v.leave();
-  v.enter("Load");
+  v.section("Load");
   v.entry("Overlaps", p.overlaps, "delta / r, increasing, <= 0.1");
-  v.leave();
-  v.enter("Contact");
+  v.section("Contact");
   v.entry("Maximum active-set iterations", p.max_active_set_iterations,
           "Primal-dual active-set iterations per overlap");
-  v.leave();
 };
 }  // namespace
 

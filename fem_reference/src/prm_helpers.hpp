@@ -46,14 +46,22 @@ inline std::vector<double> get_double_list(dealii::ParameterHandler& prm, const 
 }
 
 // One list of entries per program serves the declaration and the parsing:
-// entries(v, p) calls v.enter(section), v.entry(key, p.member, doc), ...,
-// v.leave() once; v is a PrmDeclarer (declares each entry with the value in
-// p as its default) or a PrmReader (reads each entry into p).
+// entries(v, p) calls v.section(name) before the entries of each section and
+// v.entry(key, p.member, doc) for each entry; v is a PrmDeclarer (declares
+// each entry with the value in p as its default) or a PrmReader (reads each
+// entry into p). close() leaves the last section.
 class PrmDeclarer {
  public:
   explicit PrmDeclarer(dealii::ParameterHandler& prm) : prm_(prm) {}
-  void enter(const std::string& section) { prm_.enter_subsection(section); }
-  void leave() { prm_.leave_subsection(); }
+  void section(const std::string& name) {
+    close();
+    prm_.enter_subsection(name);
+    open_ = true;
+  }
+  void close() {
+    if (open_) prm_.leave_subsection();
+    open_ = false;
+  }
   void entry(const std::string& key, double& v, const std::string& doc) {
     prm_.declare_entry(key, format_double(v), dealii::Patterns::Double(), doc);
   }
@@ -77,16 +85,21 @@ class PrmDeclarer {
 
  private:
   dealii::ParameterHandler& prm_;
+  bool open_ = false;
 };
 
 class PrmReader {
  public:
   explicit PrmReader(dealii::ParameterHandler& prm) : prm_(prm) {}
-  void enter(const std::string& section) {
-    section_ = section;
-    prm_.enter_subsection(section);
+  void section(const std::string& name) {
+    close();
+    section_ = name;
+    prm_.enter_subsection(name);
   }
-  void leave() { prm_.leave_subsection(); }
+  void close() {
+    if (!section_.empty()) prm_.leave_subsection();
+    section_.clear();
+  }
   void entry(const std::string& key, double& v, const std::string&) { v = prm_.get_double(key); }
   void entry(const std::string& key, unsigned& v, const std::string&) {
     v = get_unsigned(prm_, section_, key);
@@ -106,8 +119,9 @@ class PrmReader {
 
 // The Material section every program has: E and nu.
 template <class V>
-void material_entries(V& v, double& youngs_modulus, double& poisson_ratio,
+void material_section(V& v, double& youngs_modulus, double& poisson_ratio,
                       const std::string& nu_doc = "nu [-], in (-1, 0.5)") {
+  v.section("Material");
   v.entry("Young's modulus", youngs_modulus, "E [Pa]");
   v.entry("Poisson's ratio", poisson_ratio, nu_doc);
 }
@@ -121,10 +135,12 @@ P read_parameters(const std::string& file, Entries entries) {
   P defaults;
   PrmDeclarer declarer(prm);
   entries(declarer, defaults);
+  declarer.close();
   parse_prm_file(prm, file);
   P p;
   PrmReader reader(prm);
   entries(reader, p);
+  reader.close();
   if (const auto msg = p.validate(); !msg.empty()) throw ParameterError(file + ": " + msg);
   return p;
 }
@@ -136,6 +152,7 @@ std::string default_parameters_text(Entries entries) {
   P defaults;
   PrmDeclarer declarer(prm);
   entries(declarer, defaults);
+  declarer.close();
   std::ostringstream s;
   prm.print_parameters(s, dealii::ParameterHandler::PRM);
   return s.str();
