@@ -782,14 +782,7 @@ CsvTable crossed_cylinders_table(const CrossedCylindersParameters& params,
   t.comments.push_back(
       "fiberdem-fem crossed-cylinders: two identical elastic cylinders, "
       "frictionless, R-symmetric reduction (both bodies deform)");
-  for (const auto& [k, v] : params.as_list()) t.comments.push_back(k + " = " + v);
-  t.comments.push_back("refinement = " + std::to_string(result.refinement));
-  t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
-                       " cells, " + std::to_string(result.n_dofs) + " DoFs, smallest cell " +
-                       format_double(result.min_cell_size) + " m");
-  t.comments.push_back("date = " + utc_timestamp());
-  t.comments.push_back("deal.II = " + dealii_version());
-  t.comments.push_back("wall_time = " + format_double(result.wall_time_s) + " s");
+  add_run_comments(t, params.as_list(), result);
   t.comments.push_back(
       "hertz_N = (2/3) E/(1-nu^2) sqrt(r) delta^1.5 (90 deg formula, "
       "delta as Hertz's approach of distant points); hertz_angle_N = Hertz for "

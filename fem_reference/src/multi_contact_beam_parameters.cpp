@@ -147,14 +147,7 @@ CsvTable multi_contact_beam_table(const MultiContactBeamParameters& p,
       "fiberdem-fem multi-contact-beam: fiber on two rigid support rods a span "
       "lambda apart, rigid indenter rod at mid-span, frictionless, 2D plane "
       "stress beam with the circular section's E I (multi_contact_beam.md)");
-  for (const auto& [k, v] : p.as_list()) t.comments.push_back(k + " = " + v);
-  t.comments.push_back("refinement = " + std::to_string(result.refinement));
-  t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
-                       " cells, " + std::to_string(result.n_dofs) + " DoFs, smallest cell " +
-                       format_double(result.min_cell_size) + " m");
-  t.comments.push_back("date = " + utc_timestamp());
-  t.comments.push_back("deal.II = " + dealii_version());
-  t.comments.push_back("wall_time = " + format_double(result.wall_time_s) + " s");
+  add_run_comments(t, p.as_list(), result);
   t.comments.push_back(
       "travel_m = w, indenter travel (approach of the indenter and the supports); force_N = "
       "indenter force F (each support F/2); axis_deflection_m = deflection of the axis "

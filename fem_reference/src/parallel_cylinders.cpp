@@ -411,14 +411,7 @@ CsvTable parallel_cylinders_table(const ParallelCylindersParameters& params,
       "fiberdem-fem parallel-cylinders: two identical parallel elastic "
       "cylinders, frictionless, plane strain; one quarter disc on a rigid "
       "flat at the mid-plane (exact by symmetry)");
-  for (const auto& [k, v] : params.as_list()) t.comments.push_back(k + " = " + v);
-  t.comments.push_back("refinement = " + std::to_string(result.refinement));
-  t.comments.push_back("mesh = " + result.mesh + ", " + std::to_string(result.n_cells) +
-                       " cells, " + std::to_string(result.n_dofs) + " DoFs, smallest cell " +
-                       format_double(result.min_cell_size) + " m");
-  t.comments.push_back("date = " + utc_timestamp());
-  t.comments.push_back("deal.II = " + dealii_version());
-  t.comments.push_back("wall_time = " + format_double(result.wall_time_s) + " s");
+  add_run_comments(t, params.as_list(), result);
   t.comments.push_back(
       "overlap_m = delta, approach of the two axes (diametral planes held rigid); "
       "force_per_length_N_per_m = F'; contact_half_width_m = 2 sqrt(sum f x^2 / sum f) over "
