@@ -25,13 +25,13 @@
 namespace fiberdem::app {
 
 namespace fs = std::filesystem;
+using sweep::describe_exit;
 using sweep::DirState;
 using sweep::Job;
-using sweep::Spec;
-using sweep::describe_exit;
 using sweep::last_error_line;
 using sweep::launch;
 using sweep::self_exe;
+using sweep::Spec;
 
 namespace {
 

@@ -22,8 +22,8 @@ struct CsvTable {
   std::vector<std::vector<double>> rows;
 };
 
-std::string utc_timestamp();     // ISO 8601, e.g. 2026-12-14T03:10:00Z
-std::string dealii_version();    // "9.4.1"
+std::string utc_timestamp();          // ISO 8601, e.g. 2026-12-14T03:10:00Z
+std::string dealii_version();         // "9.4.1"
 std::string format_double(double v);  // shortest round-trip representation
 
 // The preamble lines the contact programs' CSVs share after their title: the
