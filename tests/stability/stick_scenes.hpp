@@ -16,10 +16,11 @@
 namespace fiberdem::stab {
 
 struct StickRun {
-  double creep = 0.0;        // max |x_com(t) - x_com(t_ramp)| over the hold (m)
-  double energy_rise = 0.0;  // max of E(t) - min_{s <= t} E(s) over the hold (J)
-  double max_kinetic = 0.0;  // max kinetic energy over the hold (J)
-  int min_contacts = 0;      // fewest fiber-wall contacts at any step of the hold
+  double creep = 0.0;         // max |x_com(t) - x_com(t_ramp)| over the hold (m)
+  double energy_rise = 0.0;   // max of E(t) - min_{s <= t} E(s) over the hold (J)
+  double max_kinetic = 0.0;   // max kinetic energy over the hold (J)
+  double late_kinetic = 0.0;  // max kinetic energy over the last 0.1 s of the hold (J)
+  int min_contacts = 0;       // fewest fiber-wall contacts at any step of the hold
   RunStatus status = RunStatus::success;
 };
 
@@ -77,6 +78,8 @@ inline StickRun stick_run(double mu, double tilt_fraction, double beta_c, double
     e_min = std::min(e_min, total);
     out.energy_rise = std::max(out.energy_rise, total - e_min);
     out.max_kinetic = std::max(out.max_kinetic, e.kinetic());
+    if (sim.step_count() > steps_to(ramp + hold - 0.1))
+      out.late_kinetic = std::max(out.late_kinetic, e.kinetic());
     out.min_contacts = std::min(out.min_contacts, engine(sim).stats().fiber_wall);
   }
   return out;

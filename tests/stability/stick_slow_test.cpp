@@ -35,22 +35,23 @@ TEST_P(StickMatrix, HoldsForThreeSecondsWithoutEnergyGain) {
 }
 
 using std::make_tuple;
-// (beta_c, mu, tilt / atan(mu)). Held after issue 16 (creep 0.02-0.61 um).
+// (beta_c, mu, tilt / atan(mu)). The first 9 held after the stiffness band
+// (creep 0.02-0.61 um); the next 6 since the friction acts at its material
+// point and the one wall contact of an element keeps its history
+// (docs/stability.md, issue 16: "the flutter").
 INSTANTIATE_TEST_SUITE_P(Issue16, StickMatrix,
                          ::testing::Values(make_tuple(0.0, 0.3, 0.65), make_tuple(0.0, 0.5, 0.65),
                                            make_tuple(0.0, 1.4, 0.65), make_tuple(0.016, 0.3, 0.65),
                                            make_tuple(0.016, 0.3, 0.9),
                                            make_tuple(0.016, 0.5, 0.65), make_tuple(0.3, 0.3, 0.65),
-                                           make_tuple(0.3, 0.3, 0.9), make_tuple(0.3, 0.5, 0.65)));
-// Still failing: a flutter of the sticking fiber outside the spring rule
-// (moving line-contact resultant, tipping elements at mu 1.4, a rear element
-// past the friction limit at 0.9 atan(mu)); docs/stability.md, issue 16.
-INSTANTIATE_TEST_SUITE_P(DISABLED_Issue16Open, StickMatrix,
-                         ::testing::Values(make_tuple(0.0, 0.3, 0.9), make_tuple(0.0, 0.5, 0.9),
-                                           make_tuple(0.0, 1.4, 0.9), make_tuple(0.016, 0.5, 0.9),
-                                           make_tuple(0.016, 1.4, 0.65),
-                                           make_tuple(0.016, 1.4, 0.9), make_tuple(0.3, 0.5, 0.9),
+                                           make_tuple(0.3, 0.3, 0.9), make_tuple(0.3, 0.5, 0.65),
+                                           make_tuple(0.0, 0.5, 0.9), make_tuple(0.016, 0.5, 0.9),
+                                           make_tuple(0.016, 1.4, 0.65), make_tuple(0.3, 0.5, 0.9),
                                            make_tuple(0.3, 1.4, 0.65), make_tuple(0.3, 1.4, 0.9)));
+// Still failing (docs/stability.md, issue 16).
+INSTANTIATE_TEST_SUITE_P(DISABLED_Issue16Open, StickMatrix,
+                         ::testing::Values(make_tuple(0.0, 0.3, 0.9), make_tuple(0.0, 1.4, 0.9),
+                                           make_tuple(0.016, 1.4, 0.9)));
 
 }  // namespace
 }  // namespace fiberdem::stab

@@ -54,6 +54,25 @@ TEST(MindlinStick, LightlyDampedFiberHoldsOnTheIssueSlope) {
   expect_holds(0.5, (18.0 * std::numbers::pi / 180.0) / std::atan(0.5), 0.016);
 }
 
+TEST(MindlinStick, DampedFiberAtNinetyPercentOfTheFrictionAngleDoesNotFlutter) {
+  // Issue 16: beta_c 0.3, mu 0.5, 0.9 atan(mu), every element on a full
+  // line contact. With the friction at the moving centroid of the normal
+  // force the kinetic energy grew e-fold every ~70 ms from the end of the
+  // ramp (3.6e-15 J at 0.15-0.2 s, 6.8e-13 J at 0.45-0.5 s, the same at dt/2
+  // and dt/4), the fiber later crept uphill and the energy rose by 1e-9 J.
+  // Reference: contact and bond damping are passive, so after the ramp the
+  // vibration of a sticking fiber can only decay: the largest kinetic energy
+  // of the last 0.1 s of a 0.5 s hold must not exceed that of the first.
+  const StickRun early = stick_run(0.5, 0.9, 0.3, 0.1);
+  const StickRun whole = stick_run(0.5, 0.9, 0.3, 0.5);
+  const double late = whole.late_kinetic;
+  EXPECT_EQ(whole.status, RunStatus::success);
+  EXPECT_LE(late, early.max_kinetic);
+  EXPECT_LT(whole.creep, creep_limit);
+  std::printf("beta_c 0.3 mu 0.5 0.9 atan(mu): max KE first 0.1 s %.3g J, last 0.1 s %.3g J\n",
+              early.max_kinetic, late);
+}
+
 TEST(MindlinSlide, DampedFiberSlidesWithTheRigidBlockAcceleration) {
   // Above the friction angle: a = g (sin a - mu cos a) (rigid block, contact
   // always closed). 34 deg, mu 0.6, beta_c 0.3 (verify's damping): measured

@@ -104,10 +104,28 @@ ContactResult evaluate_contact(const ContactGeometry& g, const PairParams& p, do
     h.tangential_force = spring;
     h.stiffness = k_ref;
   }
+  res.tangential = ft;
   res.tangential_force = ft.norm();
   res.sticking = res.tangential_force < cap;
   res.force_on_a = fn * g.normal + ft;
   return res;
+}
+
+double wall_friction_point(const ContactGeometry& g, double element_length,
+                           const ContactHistory& h) {
+  if (!(h.stiffness > 0.0) || !(h.anchor_s >= 0.0)) return g.s;  // no spring yet
+  // The part of the element in contact: all of it (both ends in), the
+  // penetrating part of a partial line contact (L_c from the deep end), or
+  // the end of a wall_end contact.
+  double lo = g.s, hi = g.s;
+  if (g.type == ContactType::wall_parallel) {
+    const double f = g.spans_element || !(element_length > 0.0)
+                         ? 1.0
+                         : std::min(1.0, g.contact_length / element_length);
+    lo = g.s < 0.5 ? 0.0 : 1.0 - f;
+    hi = g.s < 0.5 ? f : 1.0;
+  }
+  return std::clamp(h.anchor_s, lo, hi);
 }
 
 }  // namespace fiberdem::contact

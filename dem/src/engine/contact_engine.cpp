@@ -560,30 +560,46 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
         for (int q = 0; q < wc.count; ++q) {
           const ContactGeometry& g = wc.items[static_cast<std::size_t>(q)];
           if (!contact::owns_joint_wall_contact(g, el.index + 1 < el.count, prev_interior)) continue;
-          // History slot = the element end the contact is anchored at
-          // (s < 0.5 -> 0, s > 0.5 -> 1): a contact that jumps to the other end
-          // starts a new history (carrying a stored spring force to another
-          // material point would create energy). A line contact with both
-          // ends in (spans_element) stays in the slot that was active, so a rocking
-          // element that goes end 0 -> both -> end 0 keeps its history (else
-          // Mindlin let a fiber creep down an incline).
+          // History slot: by element end (s < 0.5 -> 0, s > 0.5 -> 1) where
+          // the element has two contacts with this wall (a chord in the
+          // container touches with both ends). The one contact of an element
+          // (always, for a plane) stays in the slot that holds a history,
+          // whatever its type and s: the spring remembers the material point
+          // its friction acts at (ContactHistory::anchor_s, clamped into the
+          // part in contact), so an element that rocks end 0 -> both -> end 1
+          // keeps its stored force. (Until issue 16 only both-ends line
+          // contacts kept it; an element tipping onto its other end dropped
+          // the spring, slid until it had rebuilt it, and a fiber at mu 1.4
+          // on a slope at 0.9 of the friction angle walked off.)
           std::size_t k = g.s < 0.5 ? 0 : 1;
           // (decided from the histories, which a checkpoint holds, not from
           // the active flags, which it does not)
-          if (g.spans_element)
-            k = wall_hist_[base + 1].tangential_force.squaredNorm() > 0.0 &&
-                        wall_hist_[base].tangential_force.squaredNorm() == 0.0
-                    ? 1
-                    : 0;
+          const bool h0 = wall_hist_[base].tangential_force.squaredNorm() > 0.0;
+          const bool h1 = wall_hist_[base + 1].tangential_force.squaredNorm() > 0.0;
+          if ((g.spans_element || wc.count == 1) && h0 != h1) k = h1 ? 1 : 0;
           const std::size_t slot = base + k;
           seen[k] = true;
           const contact::PairParams& p = fw_params_[w * static_cast<std::size_t>(nmat_) +
                                                     static_cast<std::size_t>(el.material)];
-          const Eigen::Vector3d v_rel = point_velocity(sim, e, g.s, g.point) - ws.motion.velocity();
-          const auto res = contact::evaluate_contact(g, p, el.radius, el.mass, v_rel, dt, wall_hist_[slot]);
-          hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type, g.s,
-                                 res.normal_force, res.tangential_force, g.delta, res.force_on_a, g.point,
-                                 g.theta, g.contact_length});
+          // Normal force at g.s, friction at its material point st
+          // (contact::wall_friction_point); v_rel takes each part's velocity
+          // from its own point, so both forces do the power of their node
+          // loads (distribute / point_velocity duality).
+          contact::ContactHistory& hist = wall_hist_[slot];
+          const Eigen::Vector3d d = sa.p1 - sa.p0;
+          const double st = contact::wall_friction_point(g, d.norm(), hist);
+          const Eigen::Vector3d pt = g.point + (st - g.s) * d;
+          Eigen::Vector3d v_rel = point_velocity(sim, e, g.s, g.point) - ws.motion.velocity();
+          if (st != g.s) {
+            const Eigen::Vector3d vt = point_velocity(sim, e, st, pt) - ws.motion.velocity();
+            v_rel = v_rel.dot(g.normal) * g.normal + (vt - vt.dot(g.normal) * g.normal);
+          }
+          const auto res = contact::evaluate_contact(g, p, el.radius, el.mass, v_rel, dt, hist);
+          hist.anchor_s = res.sticking ? st : g.s;  // a sliding contact's friction follows g.s
+          hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot),
+                                 g.type, g.s, res.normal_force, res.tangential_force, g.delta,
+                                 res.force_on_a, g.point, g.theta, g.contact_length, st,
+                                 res.tangential});
         }
       }
       // A slot without a contact this step holds no history, whatever the
@@ -674,8 +690,22 @@ void ContactEngine::compute(Simulation& sim) {
       {
         const std::size_t w = (h.slot / kWallSlots) % nw;
         const Elem& el = elems_[h.element];
-        const auto l = contact::distribute(segment(sim, h.element), h.s, h.point, h.force_on_elem);
-        nd.f[el.n0] += l.f0; nd.f[el.n1] += l.f1; nd.m[el.n0] += l.m0; nd.m[el.n1] += l.m1;
+        const Segment sg = segment(sim, h.element);
+        if (h.friction_s == h.s) {
+          const auto l = contact::distribute(sg, h.s, h.point, h.force_on_elem);
+          nd.f[el.n0] += l.f0;
+          nd.f[el.n1] += l.f1;
+          nd.m[el.n0] += l.m0;
+          nd.m[el.n1] += l.m1;
+        } else {  // friction at its own material point (wall_contacts)
+          const auto l = contact::distribute(sg, h.s, h.point, h.force_on_elem - h.friction);
+          const Eigen::Vector3d pt = h.point + (h.friction_s - h.s) * (sg.p1 - sg.p0);
+          const auto lt = contact::distribute(sg, h.friction_s, pt, h.friction);
+          nd.f[el.n0] += l.f0 + lt.f0;
+          nd.f[el.n1] += l.f1 + lt.f1;
+          nd.m[el.n0] += l.m0 + lt.m0;
+          nd.m[el.n1] += l.m1 + lt.m1;
+        }
         WallState& ws = walls_[w];
         const Eigen::Vector3d fw = -h.force_on_elem;  // force on the wall
         ws.force += fw;

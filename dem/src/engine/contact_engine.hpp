@@ -111,6 +111,8 @@ class ContactEngine final : public ContactSystem {
     double s, fn, ft, delta;
     Eigen::Vector3d force_on_elem, point;
     double theta, contact_length;  // geometry of the law, for elastic_energy()
+    double friction_s;             // where the friction acts (contact::wall_friction_point)
+    Eigen::Vector3d friction;      // the tangential part of force_on_elem
   };
   void update_candidates(const Simulation& sim);
   void fiber_pairs(const Simulation& sim);

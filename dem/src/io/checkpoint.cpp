@@ -127,6 +127,7 @@ void save_checkpoint(const Simulation& sim, const std::filesystem::path& file) {
     for (const auto& h : hist) {
       o.pod(h.tangential_force);
       o.pod(h.stiffness);
+      o.pod(h.anchor_s);
     }
   }
   std::string payload = std::move(o.str());
@@ -217,6 +218,7 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
     for (auto& h : wall_hist) {
       h.tangential_force = r.pod<Vec3>();
       h.stiffness = r.pod<double>();
+      h.anchor_s = r.pod<double>();
     }
   }
   if (r.pos() != payload.size()) r.fail("trailing data");

@@ -66,10 +66,14 @@ inline double mindlin_stiffness(double g_star, double r, double delta) {
 struct ContactHistory {
   Eigen::Vector3d tangential_force = Eigen::Vector3d::Zero();
   double stiffness = 0.0;  // K_t of the spring, the stored force refers to (0: none yet)
+  // Wall contacts: axis parameter s of the element's material point the
+  // friction acts at while the contact sticks (wall_friction_point; < 0: none).
+  double anchor_s = -1.0;
 };
 
 struct ContactResult {
   Eigen::Vector3d force_on_a;   // normal + damping + tangential; b gets minus it
+  Eigen::Vector3d tangential;   // its tangential part (friction incl. Eq. 28 damping)
   double normal_force;          // F_n incl. damping, clamped >= 0 (no attraction)
   double tangential_force;      // |F_t|
   bool sticking;                // |F_t| < mu F_n (static contact, paper Fig. 14)
@@ -82,6 +86,25 @@ Eigen::Vector3d coulomb_force(double mu, double normal_force, const Eigen::Vecto
 // The stored force carried into the plane perpendicular to normal with its
 // magnitude kept (zero if it is parallel to the normal).
 Eigen::Vector3d rotate_into_tangent_plane(const Eigen::Vector3d& f, const Eigen::Vector3d& normal);
+
+// Where the friction of a wall contact acts along the element (axis
+// parameter; docs/contact.md, "Friction point of a wall contact"). The
+// normal force acts at g.s (the centroid of the overlap profile for a line
+// contact), which moves along the element whenever the element pitches.
+// Friction applied there, with the spring integrating the velocity of the
+// material point under it, is a follower force: its preload F_t does work
+// F_t . (loop integral of s d(e)) on every closed loop of pitch and of the
+// relative motion e of the element's two surface points (stretch, bending),
+// so a sticking fiber on undamped bonds flutters and the springs feed it
+// (issue 16). Instead the friction of a sticking contact stays at the
+// material point h.anchor_s (a spring anchored to the element: holonomic,
+// its force is the gradient of F_t^2 / (2 K_t)), clamped into the part of
+// the element that is in contact [lo, hi]. A new spring starts at g.s; while
+// the contact slides, the anchor follows g.s (Coulomb's q_t = mu q_n has its
+// resultant at the normal force's centroid). Coulomb friction (no stored
+// force) always acts at g.s.
+double wall_friction_point(const ContactGeometry& g, double element_length,
+                           const ContactHistory& h);
 
 // r: fiber radius used by the laws (equal radii, as in the paper); m_eff: the
 // effective mass m* = m_a m_b / (m_a + m_b) of the two elements (m_a for a
