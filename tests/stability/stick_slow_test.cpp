@@ -47,11 +47,11 @@ INSTANTIATE_TEST_SUITE_P(Issue16, StickMatrix,
                                            make_tuple(0.3, 0.3, 0.9), make_tuple(0.3, 0.5, 0.65),
                                            make_tuple(0.0, 0.5, 0.9), make_tuple(0.016, 0.5, 0.9),
                                            make_tuple(0.016, 1.4, 0.65), make_tuple(0.3, 0.5, 0.9),
-                                           make_tuple(0.3, 1.4, 0.65), make_tuple(0.3, 1.4, 0.9)));
+                                           make_tuple(0.3, 1.4, 0.65), make_tuple(0.3, 1.4, 0.9),
+                                           make_tuple(0.0, 0.3, 0.9)));
 // Still failing (docs/stability.md, issue 16).
 INSTANTIATE_TEST_SUITE_P(DISABLED_Issue16Open, StickMatrix,
-                         ::testing::Values(make_tuple(0.0, 0.3, 0.9), make_tuple(0.0, 1.4, 0.9),
-                                           make_tuple(0.016, 1.4, 0.9)));
+                         ::testing::Values(make_tuple(0.0, 1.4, 0.9), make_tuple(0.016, 1.4, 0.9)));
 
 }  // namespace
 }  // namespace fiberdem::stab

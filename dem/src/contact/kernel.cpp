@@ -128,4 +128,11 @@ double wall_friction_point(const ContactGeometry& g, double element_length,
   return std::clamp(h.anchor_s, lo, hi);
 }
 
+double wall_profile_energy(const ContactGeometry& g, double elastic_normal_force) {
+  if (g.type != ContactType::wall_parallel) return 0.0;
+  const double s_part = g.spans_element ? g.s : 1.0 / 3.0;
+  const double ds = s_part - 0.5;
+  return 6.0 * elastic_normal_force * g.delta * ds * ds;
+}
+
 }  // namespace fiberdem::contact

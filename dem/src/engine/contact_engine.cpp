@@ -599,7 +599,8 @@ void ContactEngine::wall_contacts(const Simulation& sim) {
           hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot),
                                  g.type, g.s, res.normal_force, res.tangential_force, g.delta,
                                  res.force_on_a, g.point, g.theta, g.contact_length, st,
-                                 res.tangential});
+                                 res.tangential,
+                                 contact::wall_profile_energy(g, res.elastic_normal_force)});
         }
       }
       // A slot without a contact this step holds no history, whatever the
@@ -755,7 +756,8 @@ double ContactEngine::elastic_energy() const {
     const contact::PairParams& p =
         fw_params_[w * static_cast<std::size_t>(nmat_) + static_cast<std::size_t>(el.material)];
     e += contact::normal_energy<double>(h.type, p.normal, el.radius, p.e_star, h.delta, h.theta,
-                                        h.contact_length);
+                                        h.contact_length) +
+         h.profile_energy;
     if (p.tangential == contact::TangentialModel::mindlin) e += spring(wall_hist_[h.slot]);
   }
   return e;

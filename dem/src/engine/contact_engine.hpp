@@ -113,6 +113,7 @@ class ContactEngine final : public ContactSystem {
     double theta, contact_length;  // geometry of the law, for elastic_energy()
     double friction_s;             // where the friction acts (contact::wall_friction_point)
     Eigen::Vector3d friction;      // the tangential part of force_on_elem
+    double profile_energy;         // contact::wall_profile_energy, for elastic_energy()
   };
   void update_candidates(const Simulation& sim);
   void fiber_pairs(const Simulation& sim);

@@ -106,6 +106,21 @@ Eigen::Vector3d rotate_into_tangent_plane(const Eigen::Vector3d& f, const Eigen:
 double wall_friction_point(const ContactGeometry& g, double element_length,
                            const ContactHistory& h);
 
+// Elastic energy of a wall line contact's overlap profile beyond the law's
+// integral over its mean overlap (normal_energy): Eq. 22 acts at the
+// centroid of the linear overlap profile, which is where a line load
+// q = c p(x) has its resultant; that force is the gradient of
+// U = integral c p(x)^2 / 2 dx = c L_c (delta^2 / 2 + (p1 - p0)^2 / 24), and
+// the second term, written with the centroid's place s_part within the part
+// in contact ((p1 - p0) = 12 delta (s_part - 1/2)), is 6 F delta
+// (s_part - 1/2)^2 with F = c L_c delta. s_part = g.s for both ends in, 1/3
+// for a partial line contact (a triangular profile): continuous where the
+// other end touches. Exact for a linear law; for the log term of Eq. 22 the
+// secant F / delta stands for c (the law has no exact potential there).
+// Zero for point contacts. Issue 16: without it a pitching element's energy
+// was not booked and a vibrating fiber's total energy seemed to rise.
+double wall_profile_energy(const ContactGeometry& g, double elastic_normal_force);
+
 // r: fiber radius used by the laws (equal radii, as in the paper); m_eff: the
 // effective mass m* = m_a m_b / (m_a + m_b) of the two elements (m_a for a
 // wall), used in Eqs. 27 and 28; dt: time step.
