@@ -1,4 +1,4 @@
-// The whole stick matrix of issue 16, item 2 (label `slow`, ~25 s): beta_b = 0,
+// The whole stick matrix of issue 16, item 2 (label `slow`, ~50 s): beta_b = 0,
 // beta_c in {0, 0.016, 0.3}, mu in {0.3, 0.5, 1.4}, slope at 0.65 and 0.9 of
 // atan(mu); each holds for 3 s (creep < 1 um, no contact opens) and gains no
 // energy beyond the Verlet bound (limits and their origin: stick_test.cpp).
@@ -37,8 +37,9 @@ TEST_P(StickMatrix, HoldsForThreeSecondsWithoutEnergyGain) {
 using std::make_tuple;
 // (beta_c, mu, tilt / atan(mu)). The first 9 held after the stiffness band
 // (creep 0.02-0.61 um); the next 6 since the friction acts at its material
-// point and the one wall contact of an element keeps its history
-// (docs/stability.md, issue 16: "the flutter").
+// point and the one wall contact of an element keeps its history, the last
+// since the line contacts' profile energy is booked (docs/stability.md,
+// issue 16, "The flutter").
 INSTANTIATE_TEST_SUITE_P(Issue16, StickMatrix,
                          ::testing::Values(make_tuple(0.0, 0.3, 0.65), make_tuple(0.0, 0.5, 0.65),
                                            make_tuple(0.0, 1.4, 0.65), make_tuple(0.016, 0.3, 0.65),
@@ -49,7 +50,9 @@ INSTANTIATE_TEST_SUITE_P(Issue16, StickMatrix,
                                            make_tuple(0.016, 1.4, 0.65), make_tuple(0.3, 0.5, 0.9),
                                            make_tuple(0.3, 1.4, 0.65), make_tuple(0.3, 1.4, 0.9),
                                            make_tuple(0.0, 0.3, 0.9)));
-// Still failing (docs/stability.md, issue 16).
+// Still failing: mu 1.4 at 0.9 atan(mu) with little damping slides from the
+// start of the ramp (K_t ~ sqrt(delta) starts at zero), then hops and blows
+// up (docs/stability.md, issue 16, "Not fixed").
 INSTANTIATE_TEST_SUITE_P(DISABLED_Issue16Open, StickMatrix,
                          ::testing::Values(make_tuple(0.0, 1.4, 0.9), make_tuple(0.016, 1.4, 0.9)));
 
