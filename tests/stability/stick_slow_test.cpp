@@ -51,8 +51,9 @@ INSTANTIATE_TEST_SUITE_P(Issue16, StickMatrix,
                                            make_tuple(0.3, 1.4, 0.65), make_tuple(0.3, 1.4, 0.9),
                                            make_tuple(0.0, 0.3, 0.9)));
 // Still failing: mu 1.4 at 0.9 atan(mu) with little damping slides from the
-// start of the ramp (K_t ~ sqrt(delta) starts at zero), then hops and blows
-// up (docs/stability.md, issue 16, "Not fixed").
+// start of the ramp (K_t ~ sqrt(delta) starts at zero), and with a gentler
+// loading its rear element is past the friction limit and the slip
+// cascades; then it hops and blows up (docs/stability.md, issue 16, "Not fixed").
 INSTANTIATE_TEST_SUITE_P(DISABLED_Issue16Open, StickMatrix,
                          ::testing::Values(make_tuple(0.0, 1.4, 0.9), make_tuple(0.016, 1.4, 0.9)));
 
