@@ -66,10 +66,14 @@ inline double mindlin_stiffness(double g_star, double r, double delta) {
 struct ContactHistory {
   Eigen::Vector3d tangential_force = Eigen::Vector3d::Zero();
   double stiffness = 0.0;  // K_t of the spring, the stored force refers to (0: none yet)
+  // Wall contacts: axis parameter s of the element's material point the
+  // friction acts at while the contact sticks (wall_friction_point; < 0: none).
+  double anchor_s = -1.0;
 };
 
 struct ContactResult {
   Eigen::Vector3d force_on_a;   // normal + damping + tangential; b gets minus it
+  Eigen::Vector3d tangential;   // its tangential part (friction incl. Eq. 28 damping)
   double normal_force;          // F_n incl. damping, clamped >= 0 (no attraction)
   double tangential_force;      // |F_t|
   bool sticking;                // |F_t| < mu F_n (static contact, paper Fig. 14)
@@ -82,6 +86,40 @@ Eigen::Vector3d coulomb_force(double mu, double normal_force, const Eigen::Vecto
 // The stored force carried into the plane perpendicular to normal with its
 // magnitude kept (zero if it is parallel to the normal).
 Eigen::Vector3d rotate_into_tangent_plane(const Eigen::Vector3d& f, const Eigen::Vector3d& normal);
+
+// Where the friction of a wall contact acts along the element (axis
+// parameter; docs/contact.md, "Friction point of a wall contact"). The
+// normal force acts at g.s (the centroid of the overlap profile for a line
+// contact), which moves along the element whenever the element pitches.
+// Friction applied there, with the spring integrating the velocity of the
+// material point under it, is a follower force: its preload F_t does work
+// F_t . (loop integral of s d(e)) on every closed loop of pitch and of the
+// relative motion e of the element's two surface points (stretch, bending),
+// so a sticking fiber on undamped bonds flutters and the springs feed it
+// (issue 16). Instead the friction of a sticking contact stays at the
+// material point h.anchor_s (a spring anchored to the element: holonomic,
+// its force is the gradient of F_t^2 / (2 K_t)), clamped into the part of
+// the element that is in contact [lo, hi]. A new spring starts at g.s; while
+// the contact slides, the anchor follows g.s (Coulomb's q_t = mu q_n has its
+// resultant at the normal force's centroid). Coulomb friction (no stored
+// force) always acts at g.s.
+double wall_friction_point(const ContactGeometry& g, double element_length,
+                           const ContactHistory& h);
+
+// Elastic energy of a wall line contact's overlap profile beyond the law's
+// integral over its mean overlap (normal_energy): Eq. 22 acts at the
+// centroid of the linear overlap profile, which is where a line load
+// q = c p(x) has its resultant; that force is the gradient of
+// U = integral c p(x)^2 / 2 dx = c L_c (delta^2 / 2 + (p1 - p0)^2 / 24), and
+// the second term, written with the centroid's place s_part within the part
+// in contact ((p1 - p0) = 12 delta (s_part - 1/2)), is 6 F delta
+// (s_part - 1/2)^2 with F = c L_c delta. s_part = g.s for both ends in, 1/3
+// for a partial line contact (a triangular profile): continuous where the
+// other end touches. Exact for a linear law; for the log term of Eq. 22 the
+// secant F / delta stands for c (the law has no exact potential there).
+// Zero for point contacts. Issue 16: without it a pitching element's energy
+// was not booked and a vibrating fiber's total energy seemed to rise.
+double wall_profile_energy(const ContactGeometry& g, double elastic_normal_force);
 
 // r: fiber radius used by the laws (equal radii, as in the paper); m_eff: the
 // effective mass m* = m_a m_b / (m_a + m_b) of the two elements (m_a for a
