@@ -26,6 +26,9 @@ constexpr double joint_parameter_tolerance = 1e-9;
 // to 0.3 r, angles from 20 degrees). A joint whose axes are parallel to
 // sin <= 1e-9 is straight: then only within 1e-6 of the element length of J
 // (round-off of the line-line closed form, ~1e-16 relative).
+// The cheap test of C's closest point (resolve_side) decides only when the
+// cosine of the angle between q - J and C's axis is beyond this.
+constexpr double cheap_test_margin = 1e-9;
 constexpr double kink_band_factor = 2.0;
 constexpr double min_band_sin = 0.05;
 constexpr double straight_sin = 1e-9;
@@ -116,6 +119,28 @@ void resolve_side(const ContactGeometry& own, double u, const Joint& jt, double 
   const double kink =
       jt.folded ? 0.5 * std::numbers::pi : 0.5 * std::numbers::pi * std::sqrt(jt.sin2);
   if (own.theta > parallel_angle + kink + 1e-9) {
+    // Cheapest first: C's closest point to the partner is J itself exactly
+    // when the partner's closest point q to J lies behind the plane through
+    // J normal to C's axis ((q - J) . d_C <= 0: the squared distance is
+    // convex in both parameters and does not fall into C from (J, q)). Then
+    // C's contact is case (ii) for an interior X (X keeps, w = 0), or, for
+    // X at J, case (i) (evaluated below) or none.
+    const Vector3d pd = partner.p1 - partner.p0;
+    const double pl2 = pd.squaredNorm();
+    const double tq = pl2 > 0.0 ? std::clamp((jt.at - partner.p0).dot(pd) / pl2, 0.0, 1.0) : 0.0;
+    const Vector3d q = partner.p0 + tq * pd;
+    // Decided here only when the sign is clear of round-off (a partner
+    // over J exactly gives +-1e-21 with opposite signs in X's and C's
+    // views); otherwise by the exact evaluation below.
+    const double side = (q - jt.at).dot(into_c);
+    const double clear = cheap_test_margin * (q - jt.at).norm() * std::sqrt(jt.d_nb.squaredNorm());
+    if (side < -clear) {
+      if (!own_at_j) return;                                     // (ii)
+      if (!((q - jt.at).squaredNorm() < reach * reach)) return;  // C does not touch
+    } else if (side > clear && own_at_j) {  // (iii): C's closest point is inside C
+      r.keep = false;
+      return;
+    }
     const ClosestPoints cp = probe();
     if (!(cp.distance < reach)) return;  // C does not touch the partner
     const double up = probe_param(cp);
