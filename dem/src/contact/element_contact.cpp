@@ -128,50 +128,26 @@ std::optional<ContactGeometry> element_contact(const Segment& a, double ra, cons
     g.s = cp.s;
     g.t = cp.t;
     g.contact_length = 0.0;
-    // A closest point at an end is on a hemisphere only if that end is free
-    // (a fiber end); at an interior joint the fiber is a cylinder there.
-    const bool a_cap = (cp.s == 0.0 && ends.a0) || (cp.s == 1.0 && ends.a1);
-    const bool b_cap = (cp.t == 0.0 && ends.b0) || (cp.t == 1.0 && ends.b1);
-    bool cap_a = false, cap_b = false;
-    switch (cp.kind) {
-      case SegmentCase::side_side:
-      case SegmentCase::parallel:  // parallel but not all of the overlap inside
-        break;
-      case SegmentCase::end_side:
-        cap_a = a_cap;
-        break;
-      case SegmentCase::side_end:
-        cap_b = b_cap;
-        break;
-      case SegmentCase::end_end:
-        cap_a = a_cap;
-        cap_b = b_cap;
-        break;
-      case SegmentCase::degenerate:
-        break;
-    }
-    switch (cp.kind) {
-      case SegmentCase::side_side:
-      case SegmentCase::parallel:
-      case SegmentCase::end_side:
-      case SegmentCase::side_end:
-      case SegmentCase::end_end:
-        if (cap_a && cap_b) {
-          g.type = ContactType::hemisphere_hemisphere;
-        } else if (cap_a || cap_b) {
-          g.type = ContactType::hemisphere_cylinder;
-        } else {
-          g.type = ContactType::cylinder_skewed;
-          g.contact_length = skewed_contact_length(cp.s, la, cp.t, lb, ends);
-        }
-        break;
-      case SegmentCase::degenerate: {
-        // A point element is a sphere: the other's point decides.
-        const bool a_point = la <= lb;
-        const double other = a_point ? cp.t : cp.s;
-        g.type = (other == 0.0 || other == 1.0) ? ContactType::hemisphere_hemisphere
-                                                : ContactType::hemisphere_cylinder;
-        break;
+    if (cp.kind == SegmentCase::degenerate) {
+      // A point element is a sphere: the other's point decides.
+      const bool a_point = la <= lb;
+      const double other = a_point ? cp.t : cp.s;
+      g.type = (other == 0.0 || other == 1.0) ? ContactType::hemisphere_hemisphere
+                                              : ContactType::hemisphere_cylinder;
+    } else {
+      // A closest point at an end is on a hemisphere only if that end is
+      // free (a fiber end); at an interior joint the fiber is a cylinder.
+      const bool a_end = cp.kind == SegmentCase::end_side || cp.kind == SegmentCase::end_end;
+      const bool b_end = cp.kind == SegmentCase::side_end || cp.kind == SegmentCase::end_end;
+      const bool cap_a = a_end && ((cp.s == 0.0 && ends.a0) || (cp.s == 1.0 && ends.a1));
+      const bool cap_b = b_end && ((cp.t == 0.0 && ends.b0) || (cp.t == 1.0 && ends.b1));
+      if (cap_a && cap_b) {
+        g.type = ContactType::hemisphere_hemisphere;
+      } else if (cap_a || cap_b) {
+        g.type = ContactType::hemisphere_cylinder;
+      } else {  // side_side, parallel (not all of the overlap inside), or ends at joints
+        g.type = ContactType::cylinder_skewed;
+        g.contact_length = skewed_contact_length(cp.s, la, cp.t, lb, ends);
       }
     }
   }

@@ -247,6 +247,24 @@ std::optional<ContactGeometry> chain_contact(const ChainElement& a, const ChainE
   return resolve_joints(*g, a, b, options);
 }
 
+namespace {
+// The neighbour of x across the joint nearest to its contact parameter u,
+// the joint, and whether the neighbour's ends are free (its end at the
+// joint never is).
+struct Across {
+  const Segment* seg;
+  bool up;  // the joint is x's end 1 (the neighbour is x's next)
+  bool end0_free, end1_free;
+};
+Across across(const ChainElement& x, double u) {
+  const bool up = u >= 0.5;
+  return {up ? x.next : x.prev, up, up ? false : !x.prev_has_prev, up ? !x.next_has_next : false};
+}
+Joint joint_of(const ChainElement& x, const Across& n) {
+  return Joint(n.up ? x.seg.p1 : x.seg.p0, x.seg.p1 - x.seg.p0, n.seg->p1 - n.seg->p0, n.up);
+}
+}  // namespace
+
 std::optional<ContactGeometry> resolve_joints(const ContactGeometry& g0, const ChainElement& a,
                                               const ChainElement& b,
                                               const GeometryOptions& options) {
@@ -254,15 +272,13 @@ std::optional<ContactGeometry> resolve_joints(const ContactGeometry& g0, const C
   const double reach = a.radius + b.radius;
   SideResult ra_side, rb_side;
   // a's side: C = a's neighbour across the joint nearest to s.
-  const bool a_up = g0.s >= 0.5;
-  const Segment* c = a_up ? a.next : a.prev;
-  if (c != nullptr) {
+  const Across ac = across(a, g0.s);
+  if (const Segment* c = ac.seg) {
     FreeEnds ce = ends;
-    ce.a0 = a_up ? false : !a.prev_has_prev;
-    ce.a1 = a_up ? !a.next_has_next : false;
-    const Joint jt(a_up ? a.seg.p1 : a.seg.p0, a.seg.p1 - a.seg.p0, c->p1 - c->p0, a_up);
+    ce.a0 = ac.end0_free;
+    ce.a1 = ac.end1_free;
     resolve_side(
-        g0, g0.s, jt, -1.0, reach, options.parallel_angle, b.seg,
+        g0, g0.s, joint_of(a, ac), -1.0, reach, options.parallel_angle, b.seg,
         [&] { return closest_points(*c, b.seg); }, [](const ClosestPoints& x) { return x.s; },
         [&](ContactGeometry& out) {
           const auto x = element_contact(*c, a.radius, b.seg, b.radius, options, nullptr, ce);
@@ -273,15 +289,13 @@ std::optional<ContactGeometry> resolve_joints(const ContactGeometry& g0, const C
     if (!ra_side.keep) return std::nullopt;
   }
   // b's side: D = b's neighbour across the joint nearest to t.
-  const bool b_up = g0.t >= 0.5;
-  const Segment* d = b_up ? b.next : b.prev;
-  if (d != nullptr) {
+  const Across bd = across(b, g0.t);
+  if (const Segment* d = bd.seg) {
     FreeEnds de = ends;
-    de.b0 = b_up ? false : !b.prev_has_prev;
-    de.b1 = b_up ? !b.next_has_next : false;
-    const Joint jt(b_up ? b.seg.p1 : b.seg.p0, b.seg.p1 - b.seg.p0, d->p1 - d->p0, b_up);
+    de.b0 = bd.end0_free;
+    de.b1 = bd.end1_free;
     resolve_side(
-        g0, g0.t, jt, 1.0, reach, options.parallel_angle, a.seg,
+        g0, g0.t, joint_of(b, bd), 1.0, reach, options.parallel_angle, a.seg,
         [&] { return closest_points(a.seg, *d); }, [](const ClosestPoints& x) { return x.t; },
         [&](ContactGeometry& out) {
           const auto x = element_contact(a.seg, a.radius, *d, b.radius, options, nullptr, de);
