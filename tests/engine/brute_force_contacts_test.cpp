@@ -61,7 +61,7 @@ std::set<PairKey> brute_force(const Simulation& sim) {
 
 std::set<PairKey> engine_active(const Simulation& sim) {
   std::set<PairKey> out;
-  for (const auto& p : dynamic_cast<const ContactEngine*>(sim.contacts())->pairs())
+  for (const auto& p : sim.contacts()->pairs())
     if (p.active) out.insert({p.i, p.j});
   return out;
 }
@@ -69,7 +69,7 @@ std::set<PairKey> engine_active(const Simulation& sim) {
 TEST(ActiveContacts, EqualBruteForceAllPairsThroughManyRebuilds) {
   const Scene scene = test::pour_scene(80, 11);
   Simulation sim(scene);
-  auto* ce = dynamic_cast<ContactEngine*>(sim.contacts());
+  auto* ce = sim.contacts();
   std::size_t checked = 0, max_contacts = 0;
   for (int k = 1; k <= 2400; ++k) {
     if (k % 7 == 0) ce->force_rebuild();

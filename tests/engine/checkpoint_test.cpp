@@ -48,7 +48,7 @@ struct Snapshot {
     for (const auto& b : sim.bond_states()) bond_shear.push_back(b.shear_force);
     time = sim.time();
     steps = sim.step_count();
-    auto* ce = dynamic_cast<ContactEngine*>(sim.contacts());
+    auto* ce = sim.contacts();
     for (const auto& p : ce->pairs()) histories.push_back(p.history.tangential_force);
     for (const auto& h : ce->wall_histories()) histories.push_back(h.tangential_force);
     for (const auto& wl : ce->walls()) wall_points.push_back(wl.spec.point);

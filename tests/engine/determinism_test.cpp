@@ -30,7 +30,7 @@ Outcome pour(const Scene& scene, int threads, int steps) {
   Simulation sim(scene);
   sim.set_threads(threads);
   for (int k = 0; k < steps; ++k) sim.step();
-  const auto* ce = dynamic_cast<const ContactEngine*>(sim.contacts());
+  const auto* ce = sim.contacts();
   Outcome o;
   o.nodes = sim.nodes();
   o.candidates = ce->pairs().size();
@@ -78,7 +78,7 @@ TEST(EngineDeterminism, SwitchingTheThreadCountMidRunKeepsEveryBit) {
     sim.step();
   }
   omp_set_num_threads(1);
-  const auto* ce = dynamic_cast<const ContactEngine*>(sim.contacts());
+  const auto* ce = sim.contacts();
   ASSERT_GT(ce->rebuilds(), 8u) << "too few list rebuilds to mean anything";
   EXPECT_EQ(one.contacts, ce->stats().fiber_fiber);
   EXPECT_TRUE(same_bytes(one.nodes.x, sim.nodes().x)) << "positions differ";

@@ -17,9 +17,9 @@ namespace {
 using PairKey = std::pair<std::uint32_t, std::uint32_t>;
 
 const ContactEngine& engine(const Simulation& s) {
-  return *dynamic_cast<const ContactEngine*>(s.contacts());
+  return *s.contacts();
 }
-ContactEngine& engine(Simulation& s) { return *dynamic_cast<ContactEngine*>(s.contacts()); }
+ContactEngine& engine(Simulation& s) { return *s.contacts(); }
 
 std::map<PairKey, Eigen::Vector3d> active_histories(const Simulation& s) {
   std::map<PairKey, Eigen::Vector3d> out;

@@ -45,7 +45,7 @@ Trace slide_over_joint(bool carry) {
   s.fixed = {{0, 0, true, true}, {0, 1, true, true}, {0, 2, true, true}};
   s.dt = 1e-7;
   Simulation sim(s);
-  auto& engine = *dynamic_cast<ContactEngine*>(sim.contacts());
+  auto& engine = *sim.contacts();
   auto& nd = sim.nodes();
   const double v = 0.05;
   Trace tr;

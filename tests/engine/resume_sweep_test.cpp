@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "engine/contact_system.hpp"
+#include "engine/contact_engine.hpp"
 #include "engine_scenes.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 

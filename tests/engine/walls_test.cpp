@@ -15,7 +15,7 @@
 namespace fiberdem {
 namespace {
 
-ContactEngine& engine(Simulation& s) { return *dynamic_cast<ContactEngine*>(s.contacts()); }
+ContactEngine& engine(Simulation& s) { return *s.contacts(); }
 
 TEST(WallMotionProgram, CyclesReachTheirLowerAndUpperPositions) {
   const Scene scene = parse_scene(R"(

@@ -52,9 +52,9 @@ inline Wall plane(const std::string& name, double z, double nz, double youngs = 
   return w;
 }
 
-inline ContactEngine& engine(Simulation& s) { return *dynamic_cast<ContactEngine*>(s.contacts()); }
+inline ContactEngine& engine(Simulation& s) { return *s.contacts(); }
 inline const ContactEngine& engine(const Simulation& s) {
-  return *dynamic_cast<const ContactEngine*>(s.contacts());
+  return *s.contacts();
 }
 
 // Potential energy of gravity and of the dead loads (ramp_time = 0 only):

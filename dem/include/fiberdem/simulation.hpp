@@ -48,7 +48,7 @@ struct PhaseTimes {
   double total() const { return neighbor + fiber_contacts + wall_contacts + bonds + integration; }
 };
 
-class ContactSystem;  // dem/src/engine: contacts and walls, only when the scene has them
+class ContactEngine;  // dem/src/engine: contacts and walls, only when the scene has them
 class HealthGuard;    // dem/src/engine/health_guard.hpp: scene-scaled blow-up guards
 
 class Simulation {
@@ -105,8 +105,8 @@ class Simulation {
   // linearized straight-fiber system, per fiber type), and of contacts when present.
   double critical_time_step() const;
 
-  ContactSystem* contacts() { return contacts_.get(); }
-  const ContactSystem* contacts() const { return contacts_.get(); }
+  ContactEngine* contacts() { return contacts_.get(); }
+  const ContactEngine* contacts() const { return contacts_.get(); }
   void set_threads(int n) { threads_ = n; }
   int threads() const { return threads_; }
   const PhaseTimes& phase_times() const { return times_; }
@@ -130,7 +130,7 @@ class Simulation {
   std::vector<BondLoad> bond_loads_;
   std::vector<std::uint8_t> fixed_rot_;  // per node
   std::vector<std::uint8_t> fixed_trans_;
-  std::unique_ptr<ContactSystem> contacts_;
+  std::unique_ptr<ContactEngine> contacts_;
   std::unique_ptr<HealthGuard> guard_;
   double dt_ = 0.0;
   double time_ = 0.0;

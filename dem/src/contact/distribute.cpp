@@ -7,9 +7,7 @@ namespace fiberdem::contact {
 
 NodeLoads distribute(const Segment& a, double s, const Eigen::Vector3d& point,
                      const Eigen::Vector3d& force) {
-  const Eigen::Vector3d c = a.p0 + s * (a.p1 - a.p0);  // axis point of the contact
-  const Eigen::Vector3d moment = (point - c).cross(force);
-  return {(1.0 - s) * force, s * force, (1.0 - s) * moment, s * moment};
+  return split(lever_load(a, s, point, force));
 }
 
 Eigen::Vector3d point_velocity(const Segment& a, double s, const Eigen::Vector3d& point,

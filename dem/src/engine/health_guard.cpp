@@ -71,7 +71,7 @@ void HealthGuard::start(const Simulation& sim) {
 void HealthGuard::after_step(const Simulation& sim) {
   if (!started_) return;
   const double dt = sim.dt();
-  if (const auto* ce = dynamic_cast<const ContactEngine*>(sim.contacts())) {
+  if (const ContactEngine* ce = sim.contacts()) {
     for (const auto& w : ce->walls()) wall_work_ += std::abs(w.force.dot(w.motion.velocity())) * dt;
   }
   const auto& nd = sim.nodes();

@@ -131,7 +131,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   // solid fraction lies in the chosen window.
   const std::int64_t fs_every = every(scene.output.force_sample_interval);
   std::unique_ptr<std::ofstream> fs_out;
-  const auto* ce = dynamic_cast<const ContactEngine*>(sim.contacts());
+  const ContactEngine* ce = sim.contacts();
   if (fs_every && ce) {
     fs_out = std::make_unique<std::ofstream>(opt.out_dir / "contact_forces.csv",
                                              append ? std::ios::app : std::ios::trunc);
@@ -234,7 +234,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
                         {"integration", share(pt.integration)},
                         {"outside_step", sum.wall_time > 0.0 ? 1.0 - tot / sum.wall_time : 0.0}};
   }
-  if (const auto* eng = dynamic_cast<const ContactEngine*>(sim.contacts())) {
+  if (const ContactEngine* eng = sim.contacts()) {
     // Candidate-pair work of this process: list rebuilds, and how many pair
     // evaluations the exact travel bound skipped.
     const double ev = static_cast<double>(eng->evaluated_pairs());

@@ -6,7 +6,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "engine/contact_system.hpp"
+#include "engine/assembly.hpp"
+#include "engine/contact_engine.hpp"
 #include "engine/health_guard.hpp"
 #include "fiberdem/model/stability.hpp"
 #include "model/bond_lanes.hpp"
@@ -115,7 +116,8 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
     nd.inv_inertia[i] = fixed_rot_[i] ? 0.0 : 1.0 / nd.inertia[i];
   }
   bond_loads_.resize(bonds_.size());
-  contacts_ = make_contact_system(scene_, *this);
+  // A scene pays nothing for contacts it lacks.
+  if (scene_.has_contacts()) contacts_ = std::make_unique<ContactEngine>(scene_, fibers_);
   compute_forces();  // forces at t = 0 (at rest) for the first half kick
   apply_initial_velocities();
   guard_ = std::make_unique<HealthGuard>();
@@ -210,15 +212,7 @@ void Simulation::apply_bonds() {
   // additions for any thread count.
 #pragma omp for schedule(static)
   for (std::int64_t fi = 0; fi < nf; ++fi) {
-    const auto& fr = fibers_[static_cast<std::size_t>(fi)];
-    for (std::uint32_t k = 0; k + 1 < fr.nodes; ++k) {
-      const auto& l = bond_loads_[fr.first_bond + k];
-      const std::uint32_t i = fr.first_node + k;
-      nd.f[i] -= l.force_j;
-      nd.m[i] += l.moment_i;
-      nd.f[i + 1] += l.force_j;
-      nd.m[i + 1] += l.moment_j;
-    }
+    assemble_bonds_of_fiber(nd, fibers_[static_cast<std::size_t>(fi)], bond_loads_);
   }
   }  // omp parallel
 }
@@ -253,7 +247,7 @@ void Simulation::compute_forces(bool zeroed) {
     std::fill(nd.f.begin(), nd.f.end(), Vec3::Zero());
     std::fill(nd.m.begin(), nd.m.end(), Vec3::Zero());
   }
-  if (contacts_) contacts_->compute(*this);  // books neighbor / contact times itself
+  if (contacts_) contacts_->compute(nodes_, dt_, threads_, times_);  // books neighbor / contact times itself
   auto t0 = Clock::now();
   apply_bonds();
   times_.bonds += seconds_since(t0);
@@ -277,7 +271,7 @@ void Simulation::step() {
     nd.f[i].setZero();  // used: cleared for compute_forces (no separate pass)
     nd.m[i].setZero();
   }
-  if (contacts_) contacts_->advance_walls(time_, dt_);
+  if (contacts_) contacts_->advance_walls(dt_);
   time_ += dt_;
   ++steps_;
   times_.integration += seconds_since(t0);
@@ -340,7 +334,7 @@ double Simulation::critical_time_step() const {
     const double w = fiber_max_frequency(bond_params_[bond_param_index_[fr.first_bond]], m, j, ft, fr_);
     if (w > 0.0) dt_c = std::min(dt_c, 2.0 / w);
   }
-  if (contacts_) dt_c = std::min(dt_c, contacts_->critical_time_step(*this));
+  if (contacts_) dt_c = std::min(dt_c, contacts_->critical_time_step());
   return dt_c;
 }
 
@@ -383,7 +377,7 @@ std::string Simulation::blow_up_diagnostic() const {
       return os.str();
     }
   }
-  if (contacts_) return contacts_->check_health(*this);
+  if (contacts_) return contacts_->check_health(steps_, time_);
   return {};
 }
 

@@ -90,41 +90,38 @@ void save_checkpoint(const Simulation& sim, const std::filesystem::path& file) {
     o.pod(b.bend_moment);
     o.pod(b.axis);
   }
-  const auto* ce = dynamic_cast<const ContactEngine*>(sim.contacts());
+  // The contact stages' state (ContactEngine::export_state), field by field:
+  // no padding bytes in the file.
+  const ContactEngine* ce = sim.contacts();
+  const ContactState cs = ce ? ce->export_state() : ContactState{};
   // Fiber-fiber histories of active contacts, keyed by element pair.
-  std::uint64_t n_active = 0;
-  if (ce)
-    for (const auto& p : ce->pairs()) n_active += p.active ? 1 : 0;
-  o.pod<std::uint64_t>(n_active);
-  if (ce)
-    for (const auto& p : ce->pairs())
-      if (p.active) {  // field by field: no padding bytes in the file
-        o.pod(p.i);
-        o.pod(p.j);
-        o.pod(p.history.tangential_force);
-        o.pod(p.history.stiffness);
-        o.pod<std::uint8_t>(p.sticking ? 1 : 0);
-        o.pod<std::uint8_t>(static_cast<std::uint8_t>(p.type));
-        o.pod(p.delta);
-        o.pod(p.fn);
-        o.pod(p.ft);
-      }
+  o.pod<std::uint64_t>(cs.pairs.size());
+  for (const auto& p : cs.pairs) {
+    o.pod(p.i);
+    o.pod(p.j);
+    o.pod(p.history.tangential_force);
+    o.pod(p.history.stiffness);
+    o.pod<std::uint8_t>(p.sticking ? 1 : 0);
+    o.pod<std::uint8_t>(static_cast<std::uint8_t>(p.type));
+    o.pod(p.delta);
+    o.pod(p.fn);
+    o.pod(p.ft);
+  }
   // Walls: position, motion state, last normal force, histories.
-  o.pod<std::uint64_t>(ce ? ce->walls().size() : 0);
+  o.pod<std::uint64_t>(cs.walls.size());
   // Wall histories follow only when there are walls (as load_checkpoint
   // reads them): a fiber-fiber scene without walls wrote a stray count here
   // and its checkpoints were refused ("trailing data").
-  if (ce && !ce->walls().empty()) {
-    for (const auto& w : ce->walls()) {
-      o.pod(w.spec.point);
-      o.pod<std::uint64_t>(w.motion.segment());
-      o.pod<double>(w.motion.segment_time());
+  if (!cs.walls.empty()) {
+    for (const auto& w : cs.walls) {
+      o.pod(w.point);
+      o.pod<std::uint64_t>(w.segment);
+      o.pod<double>(w.segment_time);
       o.pod<double>(w.normal_force);
-      o.pod<double>(w.motion.start_position());
+      o.pod<double>(w.start_position);
     }
-    const auto& hist = ce->wall_histories();
-    o.pod<std::uint64_t>(hist.size());
-    for (const auto& h : hist) {
+    o.pod<std::uint64_t>(cs.wall_histories.size());
+    for (const auto& h : cs.wall_histories) {
       o.pod(h.tangential_force);
       o.pod(h.stiffness);
       o.pod(h.anchor_s);
@@ -180,10 +177,11 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
     b.bend_moment = r.pod<Vec3>();
     b.axis = r.pod<Vec3>();
   }
-  auto* ce = dynamic_cast<ContactEngine*>(sim.contacts());
+  ContactEngine* ce = sim.contacts();
+  ContactState cs;
   const auto np = r.pod<std::uint64_t>();
-  std::vector<ContactEngine::PairSlot> pairs(np);
-  for (auto& p : pairs) {
+  cs.pairs.resize(np);
+  for (auto& p : cs.pairs) {
     p.i = r.pod<std::uint32_t>();
     p.j = r.pod<std::uint32_t>();
     p.history.tangential_force = r.pod<Vec3>();
@@ -198,24 +196,18 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
     p.ft = r.pod<double>();
   }
   const auto nw = r.pod<std::uint64_t>();
-  struct WallSnap {
-    Vec3 point;
-    std::uint64_t seg;
-    double seg_time, fn, start;
-  };
-  std::vector<WallSnap> walls(nw);
-  std::vector<contact::ContactHistory> wall_hist;
+  cs.walls.resize(nw);
   if (nw > 0) {
-    for (auto& ws : walls) {
+    for (auto& ws : cs.walls) {
       ws.point = r.pod<Vec3>();
-      ws.seg = r.pod<std::uint64_t>();
-      ws.seg_time = r.pod<double>();
-      ws.fn = r.pod<double>();
-      ws.start = r.pod<double>();
+      ws.segment = r.pod<std::uint64_t>();
+      ws.segment_time = r.pod<double>();
+      ws.normal_force = r.pod<double>();
+      ws.start_position = r.pod<double>();
     }
     const auto nh = r.pod<std::uint64_t>();
-    wall_hist.resize(nh);
-    for (auto& h : wall_hist) {
+    cs.wall_histories.resize(nh);
+    for (auto& h : cs.wall_histories) {
       h.tangential_force = r.pod<Vec3>();
       h.stiffness = r.pod<double>();
       h.anchor_s = r.pod<double>();
@@ -225,7 +217,7 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
   if (mode == RestoreMode::resume) {
     if (dt != sim.dt()) r.fail("time step " + std::to_string(dt) + " differs from the scene's " + std::to_string(sim.dt()));
     if (nw != (ce ? ce->walls().size() : 0)) r.fail("wall count differs from the scene's");
-    if (ce && wall_hist.size() != ce->wall_histories().size()) r.fail("wall contact slots differ");
+    if (ce && cs.wall_histories.size() != ce->wall_histories().size()) r.fail("wall contact slots differ");
   }
   if (np > 0 && !ce) r.fail("holds fiber contacts but the scene has no contacts");
 
@@ -245,19 +237,7 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
     for (auto& q : nd.w) q.setZero();
     sim.set_time(0.0, 0);
   }
-  if (ce) {
-    ce->pairs() = std::move(pairs);  // merged by identity at the forced rebuild
-    ce->force_rebuild();
-    if (mode == RestoreMode::resume) {
-      for (std::size_t i = 0; i < nw; ++i) {
-        ce->walls()[i].spec.point = walls[i].point;
-        ce->walls()[i].motion.restore(walls[i].seg, walls[i].seg_time);
-        ce->walls()[i].normal_force = walls[i].fn;
-        if (std::isfinite(walls[i].start)) ce->walls()[i].motion.resolve_start(walls[i].start);
-      }
-      ce->wall_histories() = std::move(wall_hist);
-    }
-  }
+  if (ce) ce->restore_state(std::move(cs), mode == RestoreMode::resume);
   if (mode == RestoreMode::packing) sim.recompute_forces();
 }
 

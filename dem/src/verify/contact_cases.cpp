@@ -55,7 +55,7 @@ Wall plane(const std::string& name, const Vector3d& point, const Vector3d& norma
   return w;
 }
 
-ContactEngine& engine(Simulation& s) { return *dynamic_cast<ContactEngine*>(s.contacts()); }
+ContactEngine& engine(Simulation& s) { return *s.contacts(); }
 
 Vector3d fiber_velocity(const Simulation& s, std::size_t f) {
   const auto& r = s.fibers()[f];

@@ -103,7 +103,7 @@ std::vector<Row> head_on_example(const Context& ctx) {
     throw std::runtime_error(file.string() + ": expected two fibers with fiber-fiber contacts");
   Simulation sim(scene);  // applies the initial velocities of the file
   sim.set_threads(ctx.threads);
-  auto& ce = *dynamic_cast<ContactEngine*>(sim.contacts());
+  auto& ce = *sim.contacts();
 
   // The 1-DOF model from the scene's own parameters.
   const Body a0 = body(sim, 0), b0 = body(sim, 1);

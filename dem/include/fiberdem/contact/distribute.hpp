@@ -11,6 +11,7 @@
 // torque about any point are preserved.
 // For the partner b of a fiber pair call distribute(b, g.t, g.point, -force).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "fiberdem/contact/segment_distance.hpp"
 
@@ -19,6 +20,26 @@ namespace fiberdem::contact {
 struct NodeLoads {
   Eigen::Vector3d f0, f1, m0, m1;
 };
+
+// The load of F at `point` on a before the split: F, its moment about the
+// axis point c = p0 + s (p1 - p0) and s. The fiber-pair loop keeps these
+// records (one per side) and sums their splits per element in a fixed order;
+// distribute() is split(lever_load(...)). Inline: the pair loop calls it.
+struct LeverLoad {
+  Eigen::Vector3d f, m;
+  double s;
+  static LeverLoad zero() { return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0}; }
+};
+inline LeverLoad lever_load(const Segment& a, double s, const Eigen::Vector3d& point,
+                            const Eigen::Vector3d& force) {
+  const Eigen::Vector3d c = a.p0 + s * (a.p1 - a.p0);  // axis point of the contact
+  return {force, (point - c).cross(force), s};
+}
+// Eqs. 11-14: f0 = (1 - s) F, f1 = s F, m0 = (1 - s) M, m1 = s M.
+inline NodeLoads split(const LeverLoad& l) {
+  const double w0 = 1.0 - l.s;
+  return {w0 * l.f, l.s * l.f, w0 * l.m, l.s * l.m};
+}
 
 NodeLoads distribute(const Segment& a, double s, const Eigen::Vector3d& point,
                      const Eigen::Vector3d& force);

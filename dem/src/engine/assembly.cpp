@@ -1,0 +1,65 @@
+#include "engine/assembly.hpp"
+
+#include <cstdint>
+
+namespace fiberdem {
+
+void assemble_pairs(NodeArrays& nd, const ElementTable& el, const FiberPairContacts& pairs,
+                    int threads) {
+  const auto& rec = pairs.side_loads();
+  const PairIncidence& inc = pairs.incidence();
+  const auto nf = static_cast<std::int64_t>(el.fiber_first.size()) - 1;
+  const bool parallel = el.size() > 2048 && threads > 1;
+#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
+  for (std::int64_t fi = 0; fi < nf; ++fi) {
+    const auto f = static_cast<std::size_t>(fi);
+    for (std::uint32_t e = el.fiber_first[f]; e < el.fiber_first[f + 1]; ++e) {
+      Eigen::Vector3d f0 = Eigen::Vector3d::Zero(), m0 = f0, f1 = f0, m1 = f0;
+      const auto add = [&](const contact::LeverLoad& r) {
+        const contact::NodeLoads l = contact::split(r);
+        f0 += l.f0;
+        m0 += l.m0;
+        f1 += l.f1;
+        m1 += l.m1;
+      };
+      for (std::uint32_t k = inc.iside_offset[e]; k < inc.iside_offset[e + 1]; ++k)
+        add(rec[2 * std::size_t{k}]);
+      for (std::uint32_t q = inc.jside_offset[e]; q < inc.jside_offset[e + 1]; ++q)
+        add(rec[2 * std::size_t{inc.jside[q]} + 1]);
+      const ContactElement& ce = el.elems[e];
+      nd.f[ce.n0] += f0;
+      nd.m[ce.n0] += m0;
+      nd.f[ce.n1] += f1;
+      nd.m[ce.n1] += m1;
+    }
+  }
+}
+
+void assemble_walls(NodeArrays& nd, const ElementTable& el, const FiberWallContacts& contacts,
+                    WallSet& walls, ContactStats& stats) {
+  walls.clear_force_sums();
+  const std::size_t nw = walls.size();
+  for (const WallHit& h : contacts.hits()) {
+    const ContactElement& ce = el.elems[h.element];
+    const contact::Segment sg = el.segment(nd, h.element);
+    if (h.friction_s == h.s) {
+      const auto l = contact::distribute(sg, h.s, h.point, h.force_on_elem);
+      nd.f[ce.n0] += l.f0;
+      nd.f[ce.n1] += l.f1;
+      nd.m[ce.n0] += l.m0;
+      nd.m[ce.n1] += l.m1;
+    } else {  // friction at its own material point (FiberWallContacts::run)
+      const auto l = contact::distribute(sg, h.s, h.point, h.force_on_elem - h.friction);
+      const Eigen::Vector3d pt = h.point + (h.friction_s - h.s) * (sg.p1 - sg.p0);
+      const auto lt = contact::distribute(sg, h.friction_s, pt, h.friction);
+      nd.f[ce.n0] += l.f0 + lt.f0;
+      nd.f[ce.n1] += l.f1 + lt.f1;
+      nd.m[ce.n0] += l.m0 + lt.m0;
+      nd.m[ce.n1] += l.m1 + lt.m1;
+    }
+    walls.add_contact_force(contacts.wall_of(h, nw), -h.force_on_elem, h.point);
+    ++stats.fiber_wall;
+  }
+}
+
+}  // namespace fiberdem

@@ -1,0 +1,35 @@
+#include "engine/elements.hpp"
+
+#include "fiberdem/simulation.hpp"
+
+namespace fiberdem {
+
+ElementTable::ElementTable(const Scene& scene, const std::vector<FiberRange>& fibers) {
+  for (std::size_t f = 0; f < fibers.size(); ++f) {
+    const auto& r = fibers[f];
+    const auto& spec = scene.fibers[f];
+    const double mass = scene.materials[static_cast<std::size_t>(r.material)].density *
+                        fiberdem::fiber_volume(spec.length, spec.radius);
+    fiber_volume += fiberdem::fiber_volume(spec.length, spec.radius);
+    fiber_length.push_back(spec.length);
+    const int count = static_cast<int>(r.nodes) - 1;
+    fiber_first.push_back(static_cast<std::uint32_t>(elems.size()));
+    for (int k = 0; k < count; ++k) {
+      ContactElement e;
+      e.n0 = r.first_node + static_cast<std::uint32_t>(k);
+      e.n1 = e.n0 + 1;
+      e.fiber = static_cast<int>(f);
+      e.index = k;
+      e.count = count;
+      e.radius = r.radius;
+      e.mass = mass / count;  // element mass (docs/model.md)
+      e.material = r.material;
+      elems.push_back(e);
+      nelems.push_back({e.n0, e.n1});
+      radius.push_back(e.radius);
+    }
+  }
+  fiber_first.push_back(static_cast<std::uint32_t>(elems.size()));
+}
+
+}  // namespace fiberdem

@@ -1,0 +1,64 @@
+#pragma once
+// The elements of a scene as the contact stages see them (read-only after
+// construction): per element its two nodes, its place in its fiber, radius,
+// mass and material; per fiber its first element. Every contact stage reads
+// this table; none owns or changes it.
+#include <cstdint>
+#include <vector>
+
+#include "fiberdem/contact/contact.hpp"
+#include "fiberdem/model/fiber_state.hpp"
+#include "fiberdem/model/scene.hpp"
+#include "fiberdem/neighbor/verlet_list.hpp"
+
+namespace fiberdem {
+
+struct ContactElement {
+  std::uint32_t n0, n1;
+  int fiber, index, count;  // index within fiber, elements in fiber
+  double radius, mass;
+  int material;
+};
+
+struct ElementTable {
+  ElementTable() = default;
+  ElementTable(const Scene& scene, const std::vector<FiberRange>& fibers);
+
+  std::vector<ContactElement> elems;
+  std::vector<neighbor::Element> nelems;  // the same, for the candidate list
+  std::vector<double> radius;
+  std::vector<std::uint32_t> fiber_first;  // per fiber, its first element (+ one past the last)
+  std::vector<double> fiber_length;        // per fiber, L
+  double fiber_volume = 0.0;               // sum over fibers
+
+  std::size_t size() const { return elems.size(); }
+  bool empty() const { return elems.empty(); }
+  contact::Segment segment(const NodeArrays& nd, std::size_t e) const {
+    return contact::Segment{nd.x[elems[e].n0], nd.x[elems[e].n1]};
+  }
+  // Velocity of element e's material point at p (axis parameter s).
+  Eigen::Vector3d point_velocity(const NodeArrays& nd, std::size_t e, double s,
+                                 const Eigen::Vector3d& p) const {
+    const ContactElement& el = elems[e];
+    const Eigen::Vector3d axis_pt = (1.0 - s) * nd.x[el.n0] + s * nd.x[el.n1];
+    const Eigen::Vector3d v = (1.0 - s) * nd.v[el.n0] + s * nd.v[el.n1];
+    const Eigen::Vector3d w = (1.0 - s) * nd.w[el.n0] + s * nd.w[el.n1];
+    return v + w.cross(p - axis_pt);
+  }
+};
+
+// The Mindlin spring's energy F_t^2 / (2 K_t) with the K_t it was last
+// updated with (contact/kernel.hpp), for the contact stages' energies.
+inline double spring_energy(const contact::ContactHistory& h) {
+  return h.stiffness > 0.0 ? 0.5 * h.tangential_force.squaredNorm() / h.stiffness : 0.0;
+}
+
+// The state a contact stage receives each step: node state, dt and the
+// thread count, explicitly (no stage reads them from elsewhere).
+struct StepInput {
+  const NodeArrays& nodes;
+  double dt;
+  int threads;
+};
+
+}  // namespace fiberdem

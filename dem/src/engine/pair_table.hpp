@@ -1,0 +1,69 @@
+#pragma once
+// The fiber-pair table: the Verlet candidate list over elements and, per
+// candidate pair, its slot (contact history carried by pair identity through
+// list rebuilds, and the state of the last evaluation) and its skip bound.
+// It owns the slots; the fiber-contact stage writes into them each step.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/elements.hpp"
+
+namespace fiberdem {
+
+struct PairSlot {
+  std::uint32_t i = 0, j = 0;  // element ids, i < j (stable identity)
+  contact::ContactHistory history;
+  double delta = 0.0, fn = 0.0, ft = 0.0;
+  // Geometry the law was evaluated with (theta, L_c): for the elastic energy.
+  double theta = 0.0, contact_length = 0.0;
+  contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
+  bool active = false, sticking = false;
+  bool fresh = false;  // became active this step without history (valid for listed fresh pairs)
+  // The loads of an active contact are not kept here: they go straight into
+  // the fiber-contact stage's side loads.
+};
+
+// The part of a slot the skip test reads, kept apart so that skipped pairs
+// cost 24 bytes of streaming, not a whole slot: the axes were `margin`
+// farther apart than touching when the travel of the two elements summed to
+// `stamp` (TravelBounds). Same order as the slots; a pair without one
+// (margin < 0) is evaluated.
+struct PairBound {
+  std::uint32_t i, j;
+  double margin = -1.0, stamp = 0.0;
+};
+
+class PairTable {
+ public:
+  PairTable() = default;
+  PairTable(const ElementTable& el, double skin);
+
+  // Rebuild the candidate list when the positions require it (or a rebuild
+  // was forced), carrying histories over by pair identity.
+  void update(const StepInput& in, const ElementTable& el);
+  void force_rebuild() { force_rebuild_ = true; }
+  // Replace the slots (a restored checkpoint: sorted by (i, j)); merged by
+  // identity into the list at the next update, which rebuilds it.
+  void restore(std::vector<PairSlot> slots);
+
+  const std::vector<PairSlot>& slots() const { return pairs_; }
+  std::vector<PairSlot>& slots() { return pairs_; }
+  std::vector<PairBound>& bounds() { return bounds_; }
+  // Changes whenever the slots are laid out anew (rebuild, restore): the
+  // fiber-contact stage lays out its node loads again.
+  std::uint64_t layout() const { return layout_; }
+  std::size_t rebuilds() const { return list_.builds(); }
+  // Slot index of pair (i, j) in either order, -1 if not a candidate.
+  std::int64_t find(std::uint32_t i, std::uint32_t j) const;
+
+ private:
+  neighbor::VerletList list_;
+  neighbor::Options nopt_;
+  bool force_rebuild_ = false;
+  std::vector<PairSlot> pairs_;
+  std::vector<PairBound> bounds_;
+  std::uint64_t layout_ = 0;
+};
+
+}  // namespace fiberdem

@@ -1,0 +1,239 @@
+#include "engine/wall_contacts.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "fiberdem/contact/normal_energy.hpp"
+
+namespace fiberdem {
+
+using contact::ContactGeometry;
+using contact::ContactType;
+using contact::Segment;
+
+FiberWallContacts::FiberWallContacts(const ElementTable& el, const WallSet& walls,
+                                     double max_overlap_ratio)
+    : max_overlap_ratio_(max_overlap_ratio) {
+  hist_.assign(el.size() * walls.size() * kWallSlots, contact::ContactHistory{});
+}
+
+void FiberWallContacts::restore_histories(std::vector<contact::ContactHistory> h) {
+  hist_ = std::move(h);
+  live_stale_ = true;  // look at every slot once more
+}
+
+void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet& walls,
+                            const TravelBounds& travel) {
+  const auto& nd = in.nodes;
+  const int threads = in.threads;
+  const std::size_t nw = walls.size();
+  const auto ne = static_cast<std::int64_t>(el.size());
+  // Hits go to per-thread lists, each in element (slot) order; merged by
+  // slot after the loop, they are in slot order for any thread count.
+  const bool parallel = ne > 2048 && threads > 1;
+  if (live_stale_ || live_.size() != el.size() * nw) {
+    live_.assign(el.size() * nw, std::uint8_t{(1u << kWallSlots) - 1u});
+    live_stale_ = false;
+    gap_.assign(el.size(), WallGap{});  // every element looks at every wall once more
+  }
+  // The walls' travel since the last call (a motion step, a restored
+  // checkpoint: whatever moved them), summed over walls: a bound on how far
+  // any one wall moved.
+  const double wall_travel = walls.update_travel();
+  const auto& elem_travel = travel.element_travel();
+  const bool skip = skip_ && elem_travel.size() == el.size();
+  hits_thread_.resize(static_cast<std::size_t>(std::max(1, threads)));
+  for (auto& v : hits_thread_) v.clear();
+  std::int64_t skipped_walls = 0;
+#pragma omp parallel num_threads(threads) if (parallel) reduction(+ : skipped_walls)
+  {
+    auto& hits = hits_thread_[static_cast<std::size_t>(omp_get_thread_num())];
+    // Chunks of 64 elements dealt round-robin: the wall contacts crowd into
+    // some fibers (the first poured lie on the bottom), and one contiguous
+    // block per thread would give one thread most of them.
+#pragma omp for schedule(static, 64)
+    for (std::int64_t ei = 0; ei < ne; ++ei) {
+      const auto e = static_cast<std::size_t>(ei);
+      // Exact skip, as for fiber pairs: the element was `gap` away from
+      // touching any wall when its travel plus the walls' summed to `stamp`;
+      // the gap (a distance to a plane or to an axis, 1-Lipschitz in the
+      // element's points and the wall's position) shrinks by at most the
+      // travel since. Such an element has no wall contact and holds no wall
+      // history (its last evaluation cleared them).
+      const double budget = skip ? elem_travel[e] + wall_travel : 0.0;
+      WallGap& gap = gap_[e];
+      if (skip && gap.gap > budget - gap.stamp + 1e-12) {
+        ++skipped_walls;
+        continue;
+      }
+      double gap_min = std::numeric_limits<double>::infinity();
+      const ContactElement& elm = el.elems[e];
+      const Segment sa = el.segment(nd, e);
+      for (std::size_t w = 0; w < nw; ++w) {
+        const std::size_t base = (e * nw + w) * kWallSlots;
+        const WallState& ws = walls.walls()[w];
+        // Cheap exact rejection before the full geometry: a plane is touched
+        // only if an end is closer than r; the inside of a cylinder only if an
+        // end is farther than R - r from the axis (rho^2 is convex along the
+        // element, so its maximum is at an end).
+        bool near = true;
+        if (ws.spec.kind == Wall::Kind::plane) {
+          const double d0 = (sa.p0 - ws.spec.point).dot(ws.spec.normal);
+          const double d1 = (sa.p1 - ws.spec.point).dot(ws.spec.normal);
+          near = std::min(d0, d1) < elm.radius;
+          gap_min = std::min(gap_min, std::min(d0, d1) - elm.radius);
+        } else {
+          const Eigen::Vector3d& ax = ws.spec.normal;
+          const Eigen::Vector3d c0 = sa.p0 - ws.spec.point, c1 = sa.p1 - ws.spec.point;
+          const double r0 = (c0 - c0.dot(ax) * ax).squaredNorm();
+          const double r1 = (c1 - c1.dot(ax) * ax).squaredNorm();
+          const double lim = ws.spec.radius - elm.radius;
+          near = lim <= 0.0 || std::max(r0, r1) > lim * lim;
+          gap_min = std::min(gap_min, lim <= 0.0 ? -1.0 : lim - std::sqrt(std::max(r0, r1)));
+        }
+        // Contacts of an element with this wall: one for a plane, up to two
+        // (both ends) for the concave cylinder. Sub-slot by end: s <= 0.5 -> 0.
+        auto contacts_of = [&](const Segment& sg) {
+          contact::WallContacts wc;
+          if (ws.spec.kind == Wall::Kind::plane) {
+            if (auto g = contact::plane_contact(
+                    sg, elm.radius, contact::Plane{ws.spec.point, ws.spec.normal}, gopt_)) {
+              wc.items[0] = *g;
+              wc.count = 1;
+            }
+          } else {
+            wc = contact::inner_cylinder_contacts(
+                sg, elm.radius,
+                contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt_);
+          }
+          return wc;
+        };
+        std::array<bool, kWallSlots> seen{false, false};
+        if (near) {
+          const contact::WallContacts wc = contacts_of(sa);
+          bool prev_interior = false;
+          // Only a contact at this element's start node (s = 0, the joint with
+          // the previous element) asks whether the previous element claims it
+          // (joints.hpp); 1e-6 is a superset of the rule's 1e-9 tolerance.
+          bool at_start = false;
+          for (int q = 0; q < wc.count; ++q)
+            at_start = at_start || wc.items[static_cast<std::size_t>(q)].s <= 1e-6;
+          if (at_start && elm.index > 0) {
+            const contact::WallContacts pc = contacts_of(el.segment(nd, e - 1));
+            for (int q = 0; q < pc.count; ++q)
+              prev_interior = prev_interior || pc.items[static_cast<std::size_t>(q)].type ==
+                                                   ContactType::wall_parallel;
+          }
+          for (int q = 0; q < wc.count; ++q) {
+            const ContactGeometry& g = wc.items[static_cast<std::size_t>(q)];
+            if (!contact::owns_joint_wall_contact(g, elm.index + 1 < elm.count, prev_interior))
+              continue;
+            // History slot: by element end (s < 0.5 -> 0, s > 0.5 -> 1) where
+            // the element has two contacts with this wall (a chord in the
+            // container touches with both ends). The one contact of an element
+            // (always, for a plane) stays in the slot that holds a history,
+            // whatever its type and s: the spring remembers the material point
+            // its friction acts at (ContactHistory::anchor_s, clamped into the
+            // part in contact), so an element that rocks end 0 -> both -> end 1
+            // keeps its stored force. (Until issue 16 only both-ends line
+            // contacts kept it; an element tipping onto its other end dropped
+            // the spring, slid until it had rebuilt it, and a fiber at mu 1.4
+            // on a slope at 0.9 of the friction angle walked off.)
+            std::size_t k = g.s < 0.5 ? 0 : 1;
+            // (decided from the histories, which a checkpoint holds, not from
+            // the active flags, which it does not)
+            const bool h0 = hist_[base].tangential_force.squaredNorm() > 0.0;
+            const bool h1 = hist_[base + 1].tangential_force.squaredNorm() > 0.0;
+            if ((g.spans_element || wc.count == 1) && h0 != h1) k = h1 ? 1 : 0;
+            const std::size_t slot = base + k;
+            seen[k] = true;
+            const contact::PairParams& p = walls.params(w, elm.material);
+            // Normal force at g.s, friction at its material point st
+            // (contact::wall_friction_point); v_rel takes each part's velocity
+            // from its own point, so both forces do the power of their node
+            // loads (distribute / point_velocity duality).
+            contact::ContactHistory& hist = hist_[slot];
+            const Eigen::Vector3d d = sa.p1 - sa.p0;
+            const double st = contact::wall_friction_point(g, d.norm(), hist);
+            const Eigen::Vector3d pt = g.point + (st - g.s) * d;
+            Eigen::Vector3d v_rel = el.point_velocity(nd, e, g.s, g.point) - ws.motion.velocity();
+            if (st != g.s) {
+              const Eigen::Vector3d vt = el.point_velocity(nd, e, st, pt) - ws.motion.velocity();
+              v_rel = v_rel.dot(g.normal) * g.normal + (vt - vt.dot(g.normal) * g.normal);
+            }
+            const auto res =
+                contact::evaluate_contact(g, p, elm.radius, elm.mass, v_rel, in.dt, hist);
+            hist.anchor_s = res.sticking ? st : g.s;  // a sliding contact's friction follows g.s
+            hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot),
+                                   g.type, g.s, res.normal_force, res.tangential_force, g.delta,
+                                   res.force_on_a, g.point, g.theta, g.contact_length, st,
+                                   res.tangential,
+                                   contact::wall_profile_energy(g, res.elastic_normal_force)});
+          }
+        }
+        // A slot without a contact this step holds no history, whatever the
+        // flags say (they are not part of a checkpoint: after a resume they may
+        // be stale, and the history must not outlive the contact).
+        std::uint8_t& live = live_[e * nw + w];
+        std::uint8_t now = 0;
+        for (std::size_t k = 0; k < kWallSlots; ++k) {
+          if (seen[k])
+            now = static_cast<std::uint8_t>(now | (1u << k));
+          else if (live & (1u << k))
+            hist_[base + k] = contact::ContactHistory{};
+        }
+        if (live != now) live = now;
+      }
+      gap = WallGap{gap_min, budget};
+    }
+  }  // omp parallel
+  skipped_ += skipped_walls;
+  // Each thread's hits are in element (slot) order; merged, they are in slot
+  // order for any thread count.
+  hits_.clear();
+  const auto by_slot = [](const WallHit& a, const WallHit& b) { return a.slot < b.slot; };
+  for (const auto& v : hits_thread_) {
+    const auto mid = static_cast<std::ptrdiff_t>(hits_.size());
+    hits_.insert(hits_.end(), v.begin(), v.end());
+    std::inplace_merge(hits_.begin(), hits_.begin() + mid, hits_.end(), by_slot);
+  }
+}
+
+double FiberWallContacts::add_elastic_energy(double e, const ElementTable& el,
+                                             const WallSet& walls) const {
+  const std::size_t nw = walls.size();
+  for (const WallHit& h : hits_) {
+    const ContactElement& elm = el.elems[h.element];
+    const contact::PairParams& p = walls.params(wall_of(h, nw), elm.material);
+    e += contact::normal_energy<double>(h.type, p.normal, elm.radius, p.e_star, h.delta, h.theta,
+                                        h.contact_length) +
+         h.profile_energy;
+    if (p.tangential == contact::TangentialModel::mindlin) e += spring_energy(hist_[h.slot]);
+  }
+  return e;
+}
+
+std::string FiberWallContacts::check_health(const ElementTable& el, const WallSet& walls,
+                                            std::int64_t step) const {
+  const double limit = max_overlap_ratio_;
+  for (const WallHit& h : hits_) {
+    const std::size_t e = h.element;
+    const WallState& ws = walls.walls()[wall_of(h, walls.size())];
+    if (h.delta > limit * el.elems[e].radius) {
+      std::ostringstream os;
+      os << "wall '" << ws.spec.name << "' overlap " << h.delta / el.elems[e].radius
+         << " r exceeds contact.max_overlap_ratio = " << limit << " at step " << step
+         << ": element " << e << " (fiber " << el.elems[e].fiber
+         << "); likely cause: wall too fast or time step too large";
+      return os.str();
+    }
+  }
+  return {};
+}
+
+}  // namespace fiberdem

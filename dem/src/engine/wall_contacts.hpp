@@ -1,0 +1,75 @@
+#pragma once
+// Fiber-wall contacts: per element and wall, the contact geometry (plane or
+// inside of the cylinder), the joint ownership rule and the laws; the
+// step's contacts as a list of hits in slot order for the assembly pass.
+// Owns the wall contact histories (elements x walls x kWallSlots) and the
+// per-element skip bounds of the wall tests.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/travel_bounds.hpp"
+#include "engine/wall_set.hpp"
+
+namespace fiberdem {
+
+// An active element-wall contact of this step.
+struct WallHit {
+  std::uint32_t element, slot;  // slot: (element * walls + wall) * kWallSlots + end
+  contact::ContactType type;
+  double s, fn, ft, delta;
+  Eigen::Vector3d force_on_elem, point;
+  double theta, contact_length;  // geometry of the law, for the elastic energy
+  double friction_s;             // where the friction acts (contact::wall_friction_point)
+  Eigen::Vector3d friction;      // the tangential part of force_on_elem
+  double profile_energy;         // contact::wall_profile_energy, for the elastic energy
+};
+
+class FiberWallContacts {
+ public:
+  static constexpr std::size_t kWallSlots = 2;  // per (element, wall): one per element end
+
+  FiberWallContacts() = default;
+  FiberWallContacts(const ElementTable& el, const WallSet& walls, double max_overlap_ratio);
+
+  // This step's contacts into hits() (slot order for any thread count).
+  void run(const StepInput& in, const ElementTable& el, WallSet& walls, const TravelBounds& travel);
+  const std::vector<WallHit>& hits() const { return hits_; }
+  std::size_t wall_of(const WallHit& h, std::size_t walls) const {
+    return (h.slot / kWallSlots) % walls;
+  }
+
+  const std::vector<contact::ContactHistory>& histories() const { return hist_; }
+  // Replace the histories (a restored checkpoint): every slot is looked at
+  // once more at the next run.
+  void restore_histories(std::vector<contact::ContactHistory> h);
+
+  // e plus the normal law energies, profile energies and Mindlin springs of
+  // this step's wall contacts.
+  double add_elastic_energy(double e, const ElementTable& el, const WallSet& walls) const;
+  std::string check_health(const ElementTable& el, const WallSet& walls, std::int64_t step) const;
+
+  void set_skipping(bool on) { skip_ = on; }
+  std::int64_t skipped_wall_tests() const { return skipped_; }
+
+ private:
+  double max_overlap_ratio_ = 0.5;
+  contact::GeometryOptions gopt_;
+  std::vector<contact::ContactHistory> hist_;  // elems x walls x kWallSlots
+  // Per (element, wall): bit k set if slot k may hold a history, so that a
+  // step clears only the slots of contacts that ended instead of writing all
+  // elems x walls x kWallSlots histories (1 MB for the paper's bed).
+  std::vector<std::uint8_t> live_;
+  bool live_stale_ = true;  // set every bit before the next step (conservative)
+  // Per element, the skip bound of its wall tests (see run).
+  struct WallGap {
+    double gap = -1.0, stamp = 0.0;
+  };
+  std::vector<WallGap> gap_;
+  std::vector<WallHit> hits_;  // this step's wall contacts, by slot
+  std::vector<std::vector<WallHit>> hits_thread_;
+  std::int64_t skipped_ = 0;
+  bool skip_ = true;
+};
+
+}  // namespace fiberdem
