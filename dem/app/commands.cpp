@@ -64,9 +64,7 @@ int cmd_run(const std::string& scene_arg, const std::string& out,
       std::fprintf(stderr, "warning: %s\n", w.text.c_str());
   }
   const RunSummary s = run_scene(scene, opt);
-  std::printf("%s: %s (%s), %lld steps, t = %.6g s, wall %.3g s, %.1f ns/node-step\n",
-              to_string(s.status).c_str(), s.message.c_str(), s.termination.c_str(),
-              static_cast<long long>(s.steps), s.simulated_time, s.wall_time, s.ns_per_node_step);
+  std::printf("%s\n", s.brief_report().c_str());
   std::printf("results: %s (summary.json, timeseries.csv, nodes.csv, fibers.pvd, checkpoint.bin)\n",
               opt.out_dir.string().c_str());
   if (scene.packing.enabled && s.status != RunStatus::failure) {

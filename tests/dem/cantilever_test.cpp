@@ -24,7 +24,7 @@ TEST_P(CantileverAlphaOne, TipDeflectionMatchesTheElastica) {
   const auto res = verify::solve_cantilever(c);
   const auto ref = elastica_tip_load(1.0);
   EXPECT_EQ(res.summary.status, RunStatus::success) << res.summary.message;
-  EXPECT_EQ(res.summary.termination, "max_force") << "not converged to equilibrium";
+  EXPECT_EQ(res.summary.termination, Termination::max_force) << "not converged to equilibrium";
   EXPECT_NEAR(res.y0_over_L, ref.y0_over_L, kCantileverTolerance * ref.y0_over_L);
   // The shortening is a second-order quantity; 5 % is far above the
   // discretization error of a correct clamp (model-notes: a fraction of a
@@ -44,7 +44,7 @@ TEST(Cantilever, SmallLoadMatchesLinearTheory) {
   c.nodes = 11;
   c.alpha = 0.01;
   const auto res = verify::solve_cantilever(c);
-  EXPECT_EQ(res.summary.termination, "max_force");
+  EXPECT_EQ(res.summary.termination, Termination::max_force);
   EXPECT_NEAR(res.y0_over_L, c.alpha / 3.0, kCantileverTolerance * c.alpha / 3.0);
   RecordProperty("rel_error", test::fmt(res.y0_over_L / (c.alpha / 3.0) - 1.0));
 }

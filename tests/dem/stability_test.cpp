@@ -142,7 +142,7 @@ TEST(CriticalTimeStep, RunsAtNinetyPercentOfTheEstimateStayBounded) {
 TEST(CriticalTimeStep, RunAboveTheEstimateFailsNamingTheTimeStep) {
   const Trial t = run_at(1.1);
   EXPECT_EQ(t.summary.status, RunStatus::failure);
-  EXPECT_EQ(t.summary.termination, "blow-up");
+  EXPECT_EQ(t.summary.termination, Termination::blow_up);
   EXPECT_NE(t.summary.message.find("time step"), std::string::npos) << t.summary.message;
   EXPECT_LT(t.summary.steps, 20000);
   RecordProperty("failed_at_step", std::to_string(t.summary.steps));

@@ -44,7 +44,7 @@ TEST(BlowUp, UnstableStepFailsWithDiagnosticNamingTheStep) {
   const Scene scene = cantilever(1.1);
   const RunSummary s = run_scene(scene, opt);
   ASSERT_EQ(s.status, RunStatus::failure) << s.message;
-  EXPECT_EQ(s.termination, "blow-up");
+  EXPECT_EQ(s.termination, Termination::blow_up);
   std::smatch m;
   ASSERT_TRUE(std::regex_search(s.message, m, std::regex("at step ([0-9]+)"))) << s.message;
   EXPECT_EQ(std::stoll(m[1].str()), s.steps) << "diagnostic names another step: " << s.message;

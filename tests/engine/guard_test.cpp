@@ -81,7 +81,7 @@ TEST(BlowUpGuard, PlaneStrikingARestingFiberRunsThrough) {
   };
   const RunSummary r = sim.run(hook);
   EXPECT_EQ(r.status, RunStatus::success) << r.message;
-  EXPECT_EQ(r.termination, "duration") << r.message;
+  EXPECT_EQ(r.termination, Termination::duration) << r.message;
   EXPECT_TRUE(old_rule_fires) << "the scene no longer reproduces the false positive";
   // The impact happened: the fiber leaves faster than the wall (an elastic
   // bounce off a moving wall gives up to 2 v_wall).
@@ -106,7 +106,7 @@ TEST(BlowUpGuard, UnstableStepOnTheImpactIsCaughtAndKeepsAGoodCheckpoint) {
   opt.progress = false;
   const RunSummary s = run_scene(scene, opt);
   ASSERT_EQ(s.status, RunStatus::failure) << s.message;
-  EXPECT_EQ(s.termination, "blow-up");
+  EXPECT_EQ(s.termination, Termination::blow_up);
   std::smatch m;
   ASSERT_TRUE(std::regex_search(s.message, m, std::regex("at step ([0-9]+)"))) << s.message;
   EXPECT_EQ(std::stoll(m[1].str()), s.steps) << s.message;
@@ -162,7 +162,7 @@ TEST(BlowUpGuard, EnergyGuardFiresFirstOnASlightlyUnstableStep) {
   // reaches 2 x its rest length or a value overflows.
   const RunSummary r = Simulation(free_fiber(1.05, 1)).run();
   ASSERT_EQ(r.status, RunStatus::failure);
-  EXPECT_EQ(r.termination, "blow-up");
+  EXPECT_EQ(r.termination, Termination::blow_up);
   EXPECT_NE(r.message.find("mechanical energy"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("energy budget"), std::string::npos) << r.message;
   EXPECT_LT(r.steps, 200) << r.message;

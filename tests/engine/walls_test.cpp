@@ -55,7 +55,7 @@ upper = 0.04
     return true;
   };
   const RunSummary s = sim.run(hook);
-  EXPECT_EQ(s.termination, "motion_done");
+  EXPECT_EQ(s.termination, Termination::motion_done);
   ASSERT_EQ(switch_positions.size(), 4u);
   // A segment ends on the first step that passes its target: at most one
   // step of travel (v dt = 1e-6 m) beyond it.
@@ -111,7 +111,7 @@ TEST(WallMotionProgram, UntilForceEndsTheSegmentAtTheFirstStepPastTheLimit) {
     return true;
   };
   const RunSummary r = sim.run(hook);
-  EXPECT_EQ(r.termination, "motion_done");
+  EXPECT_EQ(r.termination, Termination::motion_done);
   EXPECT_GE(switch_force, limit);
   EXPECT_LT(force_before, limit) << "the segment should have ended one step earlier";
   EXPECT_TRUE(held_still) << "the piston moved during the hold";

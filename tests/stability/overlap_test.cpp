@@ -176,7 +176,7 @@ TEST_P(PinchSpeed, RunStopsWithADiagnosticNamingThePistonAndNoNaN) {
   Simulation sim(pinch(GetParam(), std::nullopt));
   const RunSummary s = sim.run();
   EXPECT_EQ(s.status, RunStatus::failure);
-  EXPECT_EQ(s.termination, "blow-up");
+  EXPECT_EQ(s.termination, Termination::blow_up);
   EXPECT_NE(s.message.find("wall '"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("overlap"), std::string::npos) << s.message;
   EXPECT_TRUE(state_finite(sim)) << s.message;
@@ -193,7 +193,7 @@ TEST_P(PinchSpeed, UntilForceStopsThePistonWithFiniteState) {
     return true;
   });
   EXPECT_EQ(s.status, RunStatus::success) << s.message;
-  EXPECT_EQ(s.termination, "motion_done") << s.message;
+  EXPECT_EQ(s.termination, Termination::motion_done) << s.message;
   EXPECT_GE(max_force, 2.0);
   EXPECT_TRUE(state_finite(sim));
   RecordProperty("max_piston_force_N", fmt(max_force));

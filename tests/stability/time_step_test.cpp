@@ -83,7 +83,7 @@ Scene crossed_on_floor() {
 
 void expect_stopped_with_message(const Outcome& o) {
   EXPECT_EQ(o.summary.status, RunStatus::failure);
-  EXPECT_EQ(o.summary.termination, "blow-up");
+  EXPECT_EQ(o.summary.termination, Termination::blow_up);
   const auto& m = o.summary.message;
   EXPECT_TRUE(m.find("time step") != std::string::npos || m.find("overlap") != std::string::npos)
       << m;

@@ -27,14 +27,31 @@ struct Energies {
 
 enum class RunStatus { success, failure, interrupted };
 
+// Why a run ended. In files (summary.json) as the strings of to_string.
+enum class Termination {
+  duration,        // reached the scene duration
+  kinetic_energy,  // stop criterion stop.kinetic_energy_below
+  max_force,       // stop criterion stop.max_force_below
+  motion_done,     // every wall motion program has completed
+  blow_up,         // a health check failed (status failure)
+  hook,            // the step hook asked to stop (status interrupted)
+  signal,          // the stop flag was set, e.g. by SIGINT (status interrupted)
+};
+// The one conversion table: "duration", "kinetic_energy", "max_force",
+// "motion_done", "blow-up", "hook", "signal".
+std::string to_string(Termination t);
+
 struct RunSummary {
   RunStatus status = RunStatus::success;
-  std::string termination;  // "duration", "kinetic_energy", "max_force", "blow-up", "signal"
+  Termination termination = Termination::duration;
   std::string message;
   std::int64_t steps = 0;
   double simulated_time = 0.0;
   double wall_time = 0.0;
   double ns_per_node_step = 0.0;
+  // One line: "SUCCESS: reached the scene duration (duration), 1000 steps,
+  // t = 0.1 s, wall 2.5 s, 410.2 ns/node-step".
+  std::string brief_report() const;
 };
 
 // Wall-clock seconds spent per phase of the step (always on: a few
@@ -116,7 +133,7 @@ class Simulation {
   void compute_forces(bool zeroed = false);  // zeroed: f and m are already zero
   void apply_bonds();
   void apply_external();
-  bool stop_criterion_met(std::string& which) const;
+  bool stop_criterion_met(Termination& which) const;
   std::string blow_up_diagnostic() const;  // state-based checks only
   void apply_initial_velocities();
 

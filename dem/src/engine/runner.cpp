@@ -1,13 +1,9 @@
 #include "fiberdem/runner.hpp"
 
-#include <omp.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -15,8 +11,9 @@
 #include "engine/thread_governor.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
-#include "fiberdem/model/packing.hpp"
 #include "fiberdem/io/scene_io.hpp"
+#include "fiberdem/model/packing.hpp"
+#include "observe/observers.hpp"
 
 namespace fiberdem {
 
@@ -38,38 +35,6 @@ std::vector<double> timeseries_values(const Simulation& sim) {
   return v;
 }
 
-namespace {
-
-class Progress {
- public:
-  explicit Progress(bool on) : on_(on), tty_(isatty(2) != 0) {}
-  void update(const Simulation& sim, double duration) {
-    if (!on_) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (since < (tty_ ? 0.5 : 5.0)) return;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double frac = duration > 0 ? sim.time() / duration : 0.0;
-    const double rate = static_cast<double>(sim.step_count() - steps0_) / std::max(elapsed, 1e-9);
-    const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
-    std::fprintf(stderr, "%s%5.1f%%  t = %.4g s  %.3g steps/s  ETA %.0f s%s", tty_ ? "\r" : "",
-                 100.0 * frac, sim.time(), rate, eta, tty_ ? "   " : "\n");
-    last_ = now;
-  }
-  void done() {
-    if (on_ && tty_) std::fprintf(stderr, "\n");
-  }
-  void mark(const Simulation& sim) { steps0_ = sim.step_count(); }
-
- private:
-  bool on_, tty_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_ = start_;
-  std::int64_t steps0_ = 0;
-};
-
-}  // namespace
-
 void start_fresh(Simulation& sim) {
   const Scene& scene = sim.scene();
   if (!scene.packing.from.empty()) load_checkpoint(sim, scene.packing.from, RestoreMode::packing);
@@ -84,127 +49,62 @@ double planned_end_time(const Simulation& sim) {
   return sim.contacts() ? std::min(d, sim.contacts()->motion_end_time()) : d;
 }
 
-RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
-  namespace fs = std::filesystem;
-  Simulation sim(scene);
-  sim.set_threads(opt.threads > 0 ? opt.threads : scene.threads);
-  // Every OpenMP region of the run (including library code such as the
-  // neighbor search) uses this many threads; with 1 no worker thread exists
-  // that could spin-wait and steal the core on a shared machine.
-  omp_set_num_threads(sim.threads());
-  const fs::path ckpt = opt.out_dir / "checkpoint.bin";
-  if (opt.resume) {
-    load_checkpoint(sim, ckpt, RestoreMode::resume);
-  } else {
-    validate_time_step(scene, sim.critical_time_step());
-    start_fresh(sim);
-    prepare_output_dir(opt.out_dir, opt.force);
-    nlohmann::json run;
-    run["scene"] = scene.source.empty() ? std::string() : fs::absolute(scene.source).string();
-    run["overrides"] = opt.overrides;
-    run["threads"] = sim.threads();
-    write_file_atomic(opt.out_dir / "run.json", run.dump(2) + "\n");
-  }
+namespace {
 
-  const bool append = opt.resume;
-  if (append) truncate_timeseries(opt.out_dir / "timeseries.csv", sim.time());
-  TimeSeriesWriter ts(opt.out_dir / "timeseries.csv", timeseries_columns(sim), append);
-  VtkSeries vtk(opt.out_dir, "fibers", append);
-  const auto every = [&](double interval) {
-    return interval > 0.0 ? std::max<std::int64_t>(1, std::llround(interval / scene.dt)) : 0;
-  };
-  const std::int64_t ts_every = every(scene.output.interval);
-  const std::int64_t vtk_every = scene.output.vtk ? every(scene.output.vtk_interval) : 0;
-  const std::int64_t ck_every = every(scene.output.checkpoint_interval);
-  if (!append) {
-    ts.row(timeseries_values(sim));
-    if (scene.output.vtk) vtk.write(sim);
-    save_checkpoint(sim, ckpt);  // a good state to return to exists from the start
+// Process CPU time (user + system, all threads): the cost figure that
+// survives a shared machine for one-thread runs.
+double process_cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+// The observers of a run, in the order they see each step.
+struct RunObservers {
+  std::unique_ptr<ForceSampleObserver> forces;
+  std::unique_ptr<TimeSeriesObserver> series;
+  std::unique_ptr<VtkObserver> vtk;
+  std::unique_ptr<CheckpointObserver> checkpoint;
+  std::unique_ptr<ProgressObserver> progress;
+  std::vector<Observer*> all() const {
+    std::vector<Observer*> v;
+    for (Observer* o : std::initializer_list<Observer*>{forces.get(), series.get(), vtk.get(), checkpoint.get(),
+                                                        progress.get()})
+      if (o) v.push_back(o);
+    return v;
   }
-  // The run ends at the scene duration or, earlier, when the wall programs
-  // complete (progress and ETA use the earlier of the two).
-  const double run_end =
-      sim.contacts() ? std::min(scene.duration, sim.contacts()->motion_end_time()) : scene.duration;
-  Progress progress(opt.progress);
-  progress.mark(sim);
+};
+
+RunObservers make_observers(const Simulation& sim, const RunOptions& opt, const std::filesystem::path& ckpt) {
+  const Scene& scene = sim.scene();
+  const auto& out = scene.output;
+  const double dt = sim.dt();
+  const bool append = opt.resume;
+  RunObservers o;
   // Fiber-fiber contact force samples for PDFs (paper Fig. 13) while the
   // solid fraction lies in the chosen window.
-  const std::int64_t fs_every = every(scene.output.force_sample_interval);
-  std::unique_ptr<std::ofstream> fs_out;
-  const ContactEngine* ce = sim.contacts();
-  if (fs_every && ce) {
-    fs_out = std::make_unique<std::ofstream>(opt.out_dir / "contact_forces.csv",
-                                             append ? std::ios::app : std::ios::trunc);
-    if (!append) *fs_out << "time_s,solid_fraction,type,normal_force_N,tangential_force_N,static\n";
-  }
-  const auto sample_forces = [&](const Simulation& s) {
-    // Only the solid fraction is needed, not the whole time-series row.
-    const double phi = ce->solid_fraction(s);
-    if (!std::isfinite(phi)) return;
-    if (phi < scene.output.force_sample_phi_min || phi > scene.output.force_sample_phi_max) return;
-    for (const auto& p : ce->pairs())
-      if (p.active)
-        *fs_out << s.time() << "," << phi << "," << static_cast<int>(p.type) << "," << p.fn << ","
-                << p.ft << "," << (p.sticking ? 1 : 0) << "\n";
-  };
-  // More than one thread: let the governor keep the run on the faster of 1
-  // and N threads (thread_governor.hpp; results do not depend on it). It is
-  // given the time of the step alone, without this hook's output work.
-  const int max_threads = sim.threads();
-  const bool adaptive = max_threads > 1 && scene.threads_adaptive && opt.adaptive_threads;
-  ThreadGovernor governor(adaptive ? max_threads : 1);
-  auto step_start = std::chrono::steady_clock::now();
-  if (adaptive) {
-    sim.set_threads(governor.threads());
-    omp_set_num_threads(governor.threads());
-  }
-  const auto hook = [&](const Simulation& s) {
-    if (adaptive) {
-      governor.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count());
-      if (governor.threads() != sim.threads()) {
-        sim.set_threads(governor.threads());
-        omp_set_num_threads(governor.threads());
-      }
-    }
-    if (fs_out && s.step_count() % fs_every == 0) sample_forces(s);
-    if (ts_every && s.step_count() % ts_every == 0) ts.row(timeseries_values(s));
-    if (vtk_every && s.step_count() % vtk_every == 0) vtk.write(s);
-    // Never checkpoint an unhealthy state: the run's own check (every
-    // stop.check_interval steps) may not have seen it yet, and a blown-up run
-    // must keep its last good checkpoint.
-    if (ck_every && s.step_count() % ck_every == 0 && s.health_diagnostic().empty()) {
-      ts.flush();
-      save_checkpoint(s, ckpt);
-    }
-    progress.update(s, run_end);
-    step_start = std::chrono::steady_clock::now();
-    return true;
-  };
-  // Process CPU time of the stepping (user + system, all threads): the cost
-  // figure that survives a shared machine for one-thread runs.
-  const auto cpu_now = [] {
-    rusage ru{};
-    getrusage(RUSAGE_SELF, &ru);
-    return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-           1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  };
-  const double cpu0 = cpu_now();
-  RunSummary sum = sim.run(hook, opt.stop_flag);
-  const double cpu_time = cpu_now() - cpu0;
-  progress.done();
-  if (!ts_every || sim.step_count() % ts_every != 0) ts.row(timeseries_values(sim));
-  ts.flush();
-  // A blown-up run keeps its last good checkpoint; otherwise save the end
-  // state (also on SIGINT/SIGTERM, so the run can be resumed).
-  if (sum.status != RunStatus::failure) {
-    save_checkpoint(sim, ckpt);
-    if (scene.output.vtk) vtk.write(sim);
-  }
-  write_nodes_csv(sim, opt.out_dir / "nodes.csv");
+  if (const auto every = steps_per_interval(out.force_sample_interval, dt); every && sim.contacts())
+    o.forces = std::make_unique<ForceSampleObserver>(opt.out_dir / "contact_forces.csv", every,
+                                                     out.force_sample_phi_min, out.force_sample_phi_max, append);
+  o.series = std::make_unique<TimeSeriesObserver>(opt.out_dir / "timeseries.csv", sim,
+                                                  steps_per_interval(out.interval, dt), append);
+  o.vtk = std::make_unique<VtkObserver>(opt.out_dir, out.vtk ? steps_per_interval(out.vtk_interval, dt) : 0,
+                                        out.vtk, append);
+  o.checkpoint =
+      std::make_unique<CheckpointObserver>(ckpt, steps_per_interval(out.checkpoint_interval, dt), o.series.get());
+  // The run ends at the scene duration or, earlier, when the wall programs
+  // complete (progress and ETA use the earlier of the two).
+  o.progress = std::make_unique<ProgressObserver>(opt.progress, planned_end_time(sim));
+  return o;
+}
 
+nlohmann::json summary_json(const Simulation& sim, const RunSummary& sum, double cpu_time,
+                            const ThreadGovernor* governor, int max_threads, const std::filesystem::path& ckpt) {
+  const Scene& scene = sim.scene();
   nlohmann::json j;
   j["status"] = to_string(sum.status);
-  j["termination"] = sum.termination;
+  j["termination"] = to_string(sum.termination);
   j["message"] = sum.message;
   j["steps"] = sum.steps;
   j["simulated_time_s"] = sum.simulated_time;
@@ -244,15 +144,15 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
                            {"pairs_skipped_fraction", ev + sk > 0.0 ? sk / (ev + sk) : 0.0},
                            {"joint_carry_overs", eng->joint_carry_overs()}};
   }
-  j["dt_s"] = scene.dt;
+  j["dt_s"] = sim.dt();
   j["critical_dt_s"] = sim.critical_time_step();
   j["threads"] = max_threads;
-  if (adaptive) {
-    j["threads_adaptive"] = {{"probes", governor.probes()},
-                             {"steps_at_1_thread", governor.steps_at_one()},
-                             {"steps_at_max_threads", governor.steps_at_many()},
-                             {"last_measured_speedup", governor.last_speedup()},
-                             {"probe_interval_steps", governor.interval()}};
+  if (governor) {
+    j["threads_adaptive"] = {{"probes", governor->probes()},
+                             {"steps_at_1_thread", governor->steps_at_one()},
+                             {"steps_at_max_threads", governor->steps_at_many()},
+                             {"last_measured_speedup", governor->last_speedup()},
+                             {"probe_interval_steps", governor->interval()}};
   }
   j["scene"] = scene.source;
   j["checkpoint"] = sum.status != RunStatus::failure ? ckpt.string() : "kept the last good one";
@@ -269,6 +169,59 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   for (std::size_t i = 0; i < cols.size(); ++i)
     fin[cols[i]] = std::isfinite(vals[i]) ? nlohmann::json(vals[i]) : nlohmann::json(nullptr);
   j["final"] = fin;
+  return j;
+}
+
+}  // namespace
+
+RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
+  namespace fs = std::filesystem;
+  Simulation sim(scene);
+  // Every parallel region of the run takes its thread count from sim (each
+  // has a num_threads clause): nothing process-wide is set, so simulations
+  // in one process (calibration) do not see each other's setting.
+  sim.set_threads(opt.threads > 0 ? opt.threads : scene.threads);
+  const fs::path ckpt = opt.out_dir / "checkpoint.bin";
+  if (opt.resume) {
+    load_checkpoint(sim, ckpt, RestoreMode::resume);
+    truncate_timeseries(opt.out_dir / "timeseries.csv", sim.time());
+  } else {
+    validate_time_step(scene, sim.critical_time_step());
+    start_fresh(sim);
+    prepare_output_dir(opt.out_dir, opt.force);
+    nlohmann::json run;
+    run["scene"] = scene.source.empty() ? std::string() : fs::absolute(scene.source).string();
+    run["overrides"] = opt.overrides;
+    run["threads"] = sim.threads();
+    write_file_atomic(opt.out_dir / "run.json", run.dump(2) + "\n");
+  }
+  RunObservers observers = make_observers(sim, opt, ckpt);
+  const std::vector<Observer*> all = observers.all();
+  for (Observer* o : all) o->start(sim, !opt.resume);
+
+  // More than one thread: let the governor keep the run on the faster of 1
+  // and N threads (thread_governor.hpp; results do not depend on it). It is
+  // given the time of the step alone, without the observers' output work.
+  const int max_threads = sim.threads();
+  const bool adaptive = max_threads > 1 && scene.threads_adaptive && opt.adaptive_threads;
+  ThreadGovernor governor(adaptive ? max_threads : 1);
+  if (adaptive) sim.set_threads(governor.threads());
+  auto step_start = std::chrono::steady_clock::now();
+  const auto hook = [&](const Simulation& s) {
+    if (adaptive) {
+      governor.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count());
+      if (governor.threads() != sim.threads()) sim.set_threads(governor.threads());
+    }
+    for (Observer* o : all) o->after_step(s);
+    step_start = std::chrono::steady_clock::now();
+    return true;
+  };
+  const double cpu0 = process_cpu_seconds();
+  RunSummary sum = sim.run(hook, opt.stop_flag);
+  const double cpu_time = process_cpu_seconds() - cpu0;
+  for (Observer* o : all) o->finish(sim, sum);
+  write_nodes_csv(sim, opt.out_dir / "nodes.csv");
+  const nlohmann::json j = summary_json(sim, sum, cpu_time, adaptive ? &governor : nullptr, max_threads, ckpt);
   write_file_atomic(opt.out_dir / "summary.json", j.dump(2) + "\n");
   return sum;
 }

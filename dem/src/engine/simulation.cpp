@@ -338,15 +338,15 @@ double Simulation::critical_time_step() const {
   return dt_c;
 }
 
-bool Simulation::stop_criterion_met(std::string& which) const {
+bool Simulation::stop_criterion_met(Termination& which) const {
   const auto& st = scene_.stop;
   if (time_ < st.min_time) return false;
   if (st.kinetic_energy_below > 0.0 && energies().kinetic() < st.kinetic_energy_below) {
-    which = "kinetic_energy";
+    which = Termination::kinetic_energy;
     return true;
   }
   if (st.max_force_below > 0.0 && max_force_ < st.max_force_below) {
-    which = "max_force";
+    which = Termination::max_force;
     return true;
   }
   return false;
@@ -383,6 +383,7 @@ std::string Simulation::blow_up_diagnostic() const {
 
 RunSummary Simulation::run(const StepHook& hook, const std::atomic<bool>* stop_flag) {
   RunSummary s;
+  bool ended = false;
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t start_steps = steps_;
   const auto total = static_cast<std::int64_t>(std::llround(scene_.duration / dt_));
@@ -396,37 +397,42 @@ RunSummary Simulation::run(const StepHook& hook, const std::atomic<bool>* stop_f
       const std::string diag = health_diagnostic();
       if (!diag.empty()) {
         s.status = RunStatus::failure;
-        s.termination = "blow-up";
+        s.termination = Termination::blow_up;
         s.message = diag;
+        ended = true;
         break;
       }
-      std::string which;
+      Termination which = Termination::duration;
       if (contacts_ && contacts_->motion_finished()) {
-        s.termination = "motion_done";
+        s.termination = Termination::motion_done;
         s.message = "every wall motion program has completed";
+        ended = true;
         break;
       }
       if (stop_criterion_met(which)) {
         s.termination = which;
-        s.message = "stop criterion " + which + " met";
+        s.message = "stop criterion " + to_string(which) + " met";
+        ended = true;
         break;
       }
     }
     if (hook && !hook(*this)) {
       s.status = RunStatus::interrupted;
-      s.termination = "hook";
+      s.termination = Termination::hook;
       s.message = "stopped by observer";
+      ended = true;
       break;
     }
     if (stop_flag && stop_flag->load(std::memory_order_relaxed)) {
       s.status = RunStatus::interrupted;
-      s.termination = "signal";
+      s.termination = Termination::signal;
       s.message = "interrupted by signal";
+      ended = true;
       break;
     }
   }
-  if (s.termination.empty()) {
-    s.termination = "duration";
+  if (!ended) {
+    s.termination = Termination::duration;
     s.message = "reached the scene duration";
   }
   s.steps = steps_;

@@ -1,0 +1,36 @@
+// RunSummary: the termination strings (one table) and the brief report.
+#include <array>
+#include <cstdio>
+#include <utility>
+
+#include "fiberdem/io/output.hpp"
+#include "fiberdem/simulation.hpp"
+
+namespace fiberdem {
+
+namespace {
+constexpr std::array<std::pair<Termination, const char*>, 7> kTerminationNames{{
+    {Termination::duration, "duration"},
+    {Termination::kinetic_energy, "kinetic_energy"},
+    {Termination::max_force, "max_force"},
+    {Termination::motion_done, "motion_done"},
+    {Termination::blow_up, "blow-up"},
+    {Termination::hook, "hook"},
+    {Termination::signal, "signal"},
+}};
+}  // namespace
+
+std::string to_string(Termination t) {
+  for (const auto& [value, name] : kTerminationNames)
+    if (value == t) return name;
+  return "unknown";
+}
+
+std::string RunSummary::brief_report() const {
+  char tail[160];
+  std::snprintf(tail, sizeof tail, "), %lld steps, t = %.6g s, wall %.3g s, %.1f ns/node-step",
+                static_cast<long long>(steps), simulated_time, wall_time, ns_per_node_step);
+  return to_string(status) + ": " + message + " (" + to_string(termination) + tail;
+}
+
+}  // namespace fiberdem
