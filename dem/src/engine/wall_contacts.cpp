@@ -16,6 +16,49 @@ using contact::ContactGeometry;
 using contact::ContactType;
 using contact::Segment;
 
+namespace {
+
+// Cheap exact rejection before the full geometry: a plane is touched only if
+// an end is closer than r; the inside of a cylinder only if an end is farther
+// than R - r from the axis (rho^2 is convex along the element, so its
+// maximum is at an end). Returns whether the element may touch the wall and
+// lowers gap_min to its distance from touching.
+bool near_wall(const WallState& ws, const Segment& sa, double radius, double& gap_min) {
+  if (ws.spec.kind == Wall::Kind::plane) {
+    const double d0 = (sa.p0 - ws.spec.point).dot(ws.spec.normal);
+    const double d1 = (sa.p1 - ws.spec.point).dot(ws.spec.normal);
+    gap_min = std::min(gap_min, std::min(d0, d1) - radius);
+    return std::min(d0, d1) < radius;
+  }
+  const Eigen::Vector3d& ax = ws.spec.normal;
+  const Eigen::Vector3d c0 = sa.p0 - ws.spec.point, c1 = sa.p1 - ws.spec.point;
+  const double r0 = (c0 - c0.dot(ax) * ax).squaredNorm();
+  const double r1 = (c1 - c1.dot(ax) * ax).squaredNorm();
+  const double lim = ws.spec.radius - radius;
+  gap_min = std::min(gap_min, lim <= 0.0 ? -1.0 : lim - std::sqrt(std::max(r0, r1)));
+  return lim <= 0.0 || std::max(r0, r1) > lim * lim;
+}
+
+// Contacts of an element with a wall: one for a plane, up to two (both ends)
+// for the concave cylinder.
+contact::WallContacts contacts_with(const WallState& ws, const Segment& sg, double radius,
+                                    const contact::GeometryOptions& gopt) {
+  contact::WallContacts wc;
+  if (ws.spec.kind == Wall::Kind::plane) {
+    if (auto g = contact::plane_contact(sg, radius, contact::Plane{ws.spec.point, ws.spec.normal},
+                                        gopt)) {
+      wc.items[0] = *g;
+      wc.count = 1;
+    }
+  } else {
+    wc = contact::inner_cylinder_contacts(
+        sg, radius, contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt);
+  }
+  return wc;
+}
+
+}  // namespace
+
 FiberWallContacts::FiberWallContacts(const ElementTable& el, const WallSet& walls,
                                      double max_overlap_ratio)
     : max_overlap_ratio_(max_overlap_ratio) {
@@ -75,56 +118,20 @@ void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet
       const ContactElement& elm = el.elems[e];
       const Segment sa = el.segment(nd, e);
       for (std::size_t w = 0; w < nw; ++w) {
-        const std::size_t base = (e * nw + w) * kWallSlots;
         const WallState& ws = walls.walls()[w];
-        // Cheap exact rejection before the full geometry: a plane is touched
-        // only if an end is closer than r; the inside of a cylinder only if an
-        // end is farther than R - r from the axis (rho^2 is convex along the
-        // element, so its maximum is at an end).
-        bool near = true;
-        if (ws.spec.kind == Wall::Kind::plane) {
-          const double d0 = (sa.p0 - ws.spec.point).dot(ws.spec.normal);
-          const double d1 = (sa.p1 - ws.spec.point).dot(ws.spec.normal);
-          near = std::min(d0, d1) < elm.radius;
-          gap_min = std::min(gap_min, std::min(d0, d1) - elm.radius);
-        } else {
-          const Eigen::Vector3d& ax = ws.spec.normal;
-          const Eigen::Vector3d c0 = sa.p0 - ws.spec.point, c1 = sa.p1 - ws.spec.point;
-          const double r0 = (c0 - c0.dot(ax) * ax).squaredNorm();
-          const double r1 = (c1 - c1.dot(ax) * ax).squaredNorm();
-          const double lim = ws.spec.radius - elm.radius;
-          near = lim <= 0.0 || std::max(r0, r1) > lim * lim;
-          gap_min = std::min(gap_min, lim <= 0.0 ? -1.0 : lim - std::sqrt(std::max(r0, r1)));
-        }
-        // Contacts of an element with this wall: one for a plane, up to two
-        // (both ends) for the concave cylinder. Sub-slot by end: s <= 0.5 -> 0.
-        auto contacts_of = [&](const Segment& sg) {
-          contact::WallContacts wc;
-          if (ws.spec.kind == Wall::Kind::plane) {
-            if (auto g = contact::plane_contact(
-                    sg, elm.radius, contact::Plane{ws.spec.point, ws.spec.normal}, gopt_)) {
-              wc.items[0] = *g;
-              wc.count = 1;
-            }
-          } else {
-            wc = contact::inner_cylinder_contacts(
-                sg, elm.radius,
-                contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt_);
-          }
-          return wc;
-        };
         std::array<bool, kWallSlots> seen{false, false};
-        if (near) {
-          const contact::WallContacts wc = contacts_of(sa);
-          bool prev_interior = false;
+        if (near_wall(ws, sa, elm.radius, gap_min)) {
+          const contact::WallContacts wc = contacts_with(ws, sa, elm.radius, gopt_);
           // Only a contact at this element's start node (s = 0, the joint with
           // the previous element) asks whether the previous element claims it
           // (joints.hpp); 1e-6 is a superset of the rule's 1e-9 tolerance.
           bool at_start = false;
           for (int q = 0; q < wc.count; ++q)
             at_start = at_start || wc.items[static_cast<std::size_t>(q)].s <= 1e-6;
+          bool prev_interior = false;
           if (at_start && elm.index > 0) {
-            const contact::WallContacts pc = contacts_of(el.segment(nd, e - 1));
+            const contact::WallContacts pc =
+                contacts_with(ws, el.segment(nd, e - 1), elm.radius, gopt_);
             for (int q = 0; q < pc.count; ++q)
               prev_interior = prev_interior || pc.items[static_cast<std::size_t>(q)].type ==
                                                    ContactType::wall_parallel;
@@ -133,61 +140,10 @@ void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet
             const ContactGeometry& g = wc.items[static_cast<std::size_t>(q)];
             if (!contact::owns_joint_wall_contact(g, elm.index + 1 < elm.count, prev_interior))
               continue;
-            // History slot: by element end (s < 0.5 -> 0, s > 0.5 -> 1) where
-            // the element has two contacts with this wall (a chord in the
-            // container touches with both ends). The one contact of an element
-            // (always, for a plane) stays in the slot that holds a history,
-            // whatever its type and s: the spring remembers the material point
-            // its friction acts at (ContactHistory::anchor_s, clamped into the
-            // part in contact), so an element that rocks end 0 -> both -> end 1
-            // keeps its stored force. (Until issue 16 only both-ends line
-            // contacts kept it; an element tipping onto its other end dropped
-            // the spring, slid until it had rebuilt it, and a fiber at mu 1.4
-            // on a slope at 0.9 of the friction angle walked off.)
-            std::size_t k = g.s < 0.5 ? 0 : 1;
-            // (decided from the histories, which a checkpoint holds, not from
-            // the active flags, which it does not)
-            const bool h0 = hist_[base].tangential_force.squaredNorm() > 0.0;
-            const bool h1 = hist_[base + 1].tangential_force.squaredNorm() > 0.0;
-            if ((g.spans_element || wc.count == 1) && h0 != h1) k = h1 ? 1 : 0;
-            const std::size_t slot = base + k;
-            seen[k] = true;
-            const contact::PairParams& p = walls.params(w, elm.material);
-            // Normal force at g.s, friction at its material point st
-            // (contact::wall_friction_point); v_rel takes each part's velocity
-            // from its own point, so both forces do the power of their node
-            // loads (distribute / point_velocity duality).
-            contact::ContactHistory& hist = hist_[slot];
-            const Eigen::Vector3d d = sa.p1 - sa.p0;
-            const double st = contact::wall_friction_point(g, d.norm(), hist);
-            const Eigen::Vector3d pt = g.point + (st - g.s) * d;
-            Eigen::Vector3d v_rel = el.point_velocity(nd, e, g.s, g.point) - ws.motion.velocity();
-            if (st != g.s) {
-              const Eigen::Vector3d vt = el.point_velocity(nd, e, st, pt) - ws.motion.velocity();
-              v_rel = v_rel.dot(g.normal) * g.normal + (vt - vt.dot(g.normal) * g.normal);
-            }
-            const auto res =
-                contact::evaluate_contact(g, p, elm.radius, elm.mass, v_rel, in.dt, hist);
-            hist.anchor_s = res.sticking ? st : g.s;  // a sliding contact's friction follows g.s
-            hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot),
-                                   g.type, g.s, res.normal_force, res.tangential_force, g.delta,
-                                   res.force_on_a, g.point, g.theta, g.contact_length, st,
-                                   res.tangential,
-                                   contact::wall_profile_energy(g, res.elastic_normal_force)});
+            evaluate(in, el, walls, e, w, sa, g, wc.count, seen, hits);
           }
         }
-        // A slot without a contact this step holds no history, whatever the
-        // flags say (they are not part of a checkpoint: after a resume they may
-        // be stale, and the history must not outlive the contact).
-        std::uint8_t& live = live_[e * nw + w];
-        std::uint8_t now = 0;
-        for (std::size_t k = 0; k < kWallSlots; ++k) {
-          if (seen[k])
-            now = static_cast<std::uint8_t>(now | (1u << k));
-          else if (live & (1u << k))
-            hist_[base + k] = contact::ContactHistory{};
-        }
-        if (live != now) live = now;
+        clear_ended(e * nw + w, (e * nw + w) * kWallSlots, seen);
       }
       gap = WallGap{gap_min, budget};
     }
@@ -202,6 +158,70 @@ void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet
     hits_.insert(hits_.end(), v.begin(), v.end());
     std::inplace_merge(hits_.begin(), hits_.begin() + mid, hits_.end(), by_slot);
   }
+}
+
+void FiberWallContacts::evaluate(const StepInput& in, const ElementTable& el, const WallSet& walls,
+                                 std::size_t e, std::size_t w, const Segment& sa,
+                                 const ContactGeometry& g, int count,
+                                 std::array<bool, kWallSlots>& seen, std::vector<WallHit>& hits) {
+  const ContactElement& elm = el.elems[e];
+  const WallState& ws = walls.walls()[w];
+  const std::size_t base = (e * walls.size() + w) * kWallSlots;
+  // History slot: by element end (s < 0.5 -> 0, s > 0.5 -> 1) where the
+  // element has two contacts with this wall (a chord in the container
+  // touches with both ends). The one contact of an element (always, for a
+  // plane) stays in the slot that holds a history, whatever its type and s:
+  // the spring remembers the material point its friction acts at
+  // (ContactHistory::anchor_s, clamped into the part in contact), so an
+  // element that rocks end 0 -> both -> end 1 keeps its stored force. (Until
+  // issue 16 only both-ends line contacts kept it; an element tipping onto
+  // its other end dropped the spring, slid until it had rebuilt it, and a
+  // fiber at mu 1.4 on a slope at 0.9 of the friction angle walked off.)
+  std::size_t k = g.s < 0.5 ? 0 : 1;
+  // (decided from the histories, which a checkpoint holds, not from the
+  // active flags, which it does not)
+  const bool h0 = hist_[base].tangential_force.squaredNorm() > 0.0;
+  const bool h1 = hist_[base + 1].tangential_force.squaredNorm() > 0.0;
+  if ((g.spans_element || count == 1) && h0 != h1) k = h1 ? 1 : 0;
+  const std::size_t slot = base + k;
+  seen[k] = true;
+  const contact::PairParams& p = walls.params(w, elm.material);
+  // Normal force at g.s, friction at its material point st
+  // (contact::wall_friction_point); v_rel takes each part's velocity from its
+  // own point, so both forces do the power of their node loads (distribute /
+  // point_velocity duality).
+  const auto& nd = in.nodes;
+  contact::ContactHistory& hist = hist_[slot];
+  const Eigen::Vector3d d = sa.p1 - sa.p0;
+  const double st = contact::wall_friction_point(g, d.norm(), hist);
+  const Eigen::Vector3d pt = g.point + (st - g.s) * d;
+  Eigen::Vector3d v_rel = el.point_velocity(nd, e, g.s, g.point) - ws.motion.velocity();
+  if (st != g.s) {
+    const Eigen::Vector3d vt = el.point_velocity(nd, e, st, pt) - ws.motion.velocity();
+    v_rel = v_rel.dot(g.normal) * g.normal + (vt - vt.dot(g.normal) * g.normal);
+  }
+  const auto res = contact::evaluate_contact(g, p, elm.radius, elm.mass, v_rel, in.dt, hist);
+  hist.anchor_s = res.sticking ? st : g.s;  // a sliding contact's friction follows g.s
+  hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type,
+                         g.s, res.normal_force, res.tangential_force, g.delta, res.force_on_a,
+                         g.point, g.theta, g.contact_length, st, res.tangential,
+                         contact::wall_profile_energy(g, res.elastic_normal_force)});
+}
+
+void FiberWallContacts::clear_ended(std::size_t pair, std::size_t base,
+                                    const std::array<bool, kWallSlots>& seen) {
+  // A slot without a contact this step holds no history, whatever the flags
+  // say (they are not part of a checkpoint: after a resume they may be
+  // stale, and the history must not outlive the contact).
+  std::uint8_t& live = live_[pair];
+  std::uint8_t now = 0;
+  for (std::size_t k = 0; k < kWallSlots; ++k) {
+    if (seen[k])
+      now = static_cast<std::uint8_t>(now | (1u << k));
+    else if (live & (1u << k))
+      hist_[base + k] = contact::ContactHistory{};
+  }
+  if (live != now) live = now;
 }
 
 double FiberWallContacts::add_elastic_energy(double e, const ElementTable& el,

@@ -4,6 +4,7 @@
 // step's contacts as a list of hits in slot order for the assembly pass.
 // Owns the wall contact histories (elements x walls x kWallSlots) and the
 // per-element skip bounds of the wall tests.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -53,6 +54,14 @@ class FiberWallContacts {
   std::int64_t skipped_wall_tests() const { return skipped_; }
 
  private:
+  // One contact g of element e (segment sa) with wall w (`count` contacts
+  // of the pair this step): its history slot, laws and hit.
+  void evaluate(const StepInput& in, const ElementTable& el, const WallSet& walls, std::size_t e,
+                std::size_t w, const contact::Segment& sa, const contact::ContactGeometry& g,
+                int count, std::array<bool, kWallSlots>& seen, std::vector<WallHit>& hits);
+  // Clear the histories of the (element, wall) slots without a contact now.
+  void clear_ended(std::size_t pair, std::size_t base, const std::array<bool, kWallSlots>& seen);
+
   double max_overlap_ratio_ = 0.5;
   contact::GeometryOptions gopt_;
   std::vector<contact::ContactHistory> hist_;  // elems x walls x kWallSlots
