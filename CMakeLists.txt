@@ -27,6 +27,19 @@ if(FIBERDEM_BUILD_FEM)
   add_subdirectory(fem_reference)
 endif()
 add_subdirectory(dem/app)
+
+# `cmake --install build --prefix DIR`: a relocatable tree. The executables
+# find the shipped files in DIR/share/fiberdem from their own location
+# (fiberdem/resources.hpp); nothing refers to the source tree.
+install(TARGETS fiberdem RUNTIME DESTINATION bin)
+if(FIBERDEM_BUILD_CALIBRATION)
+  install(TARGETS fiberdem-calibrate RUNTIME DESTINATION bin)
+endif()
+install(PROGRAMS scripts/demo DESTINATION bin RENAME fiberdem-demo)
+install(DIRECTORY data/ DESTINATION share/fiberdem/data)
+install(FILES scripts/plot_cantilever.py scripts/plot_compression.py scripts/plot_sweep.py
+              scripts/plot_tradeoff.py DESTINATION share/fiberdem/scripts)
+install(DIRECTORY calibration/scripts/ DESTINATION share/fiberdem/calibration/scripts)
 if(FIBERDEM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -31,7 +31,16 @@ target_include_directories(fiberdem_core
 target_link_libraries(fiberdem_core
   PUBLIC fiberdem_contact fiberdem_neighbor Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE fiberdem_warnings fiberdem_tomlpp nlohmann_json::nlohmann_json)
-target_compile_definitions(fiberdem_core PUBLIC
-  FIBERDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FIBERDEM_PYTHON="${FIBERDEM_PYTHON}")
+# No source-tree path is compiled in: the shipped files are found from the
+# executable (fiberdem/resources.hpp).
+target_compile_definitions(fiberdem_core PUBLIC FIBERDEM_PYTHON="${FIBERDEM_PYTHON}")
+
+# The build tree's resource folder (build/share/fiberdem), laid out as an
+# installed tree's, linking to the source tree.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/fiberdem/calibration)
+foreach(res data scripts calibration/scripts)
+  if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/fiberdem/${res})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${res} ${PROJECT_BINARY_DIR}/share/fiberdem/${res} SYMBOLIC)
+  endif()
+endforeach()
 set_target_properties(fiberdem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <utility>
 
+#include "fiberdem/resources.hpp"
+
 namespace fiberdem::calibration {
 namespace {
 
@@ -41,7 +43,7 @@ std::string curve_label(const ForceCurve& c) {
 void run_plot(const std::string& kind, const std::string& dir, const std::string& title,
               std::ostream& warn) {
   const std::string python = FIBERDEM_PYTHON;
-  const std::string script = std::string(FIBERDEM_SOURCE_DIR) + "/calibration/scripts/plot_fit.py";
+  const std::string script = (find_resources().calibration_scripts() / "plot_fit.py").string();
   if (python.empty() || access(python.c_str(), X_OK) != 0) {
     warn << "warning: python3 (" << (python.empty() ? "not found at configure time" : python)
          << ") is not available: fit.png skipped\n";

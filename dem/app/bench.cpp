@@ -27,6 +27,7 @@
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/io/scene_io.hpp"
+#include "fiberdem/resources.hpp"
 #include "fiberdem/runner.hpp"
 #include "fiberdem/simulation.hpp"
 
@@ -130,7 +131,7 @@ Measurement run_bonds(int threads, Scene (*make)() = bonds_scene) {
   return m;
 }
 
-fs::path scene_dir() { return fs::path(FIBERDEM_SOURCE_DIR) / "data" / "scenes" / "bench"; }
+fs::path scene_dir() { return find_resources().data() / "scenes" / "bench"; }
 
 // Runs a preparation stage unless its checkpoint exists and loads into the
 // stage's scene (a stale cache after a format change is made again).

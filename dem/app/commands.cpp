@@ -17,6 +17,7 @@
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/io/scene_io.hpp"
 #include "fiberdem/model/stability.hpp"
+#include "fiberdem/resources.hpp"
 #include "fiberdem/runner.hpp"
 #include "fiberdem/simulation.hpp"
 #include "fiberdem/verify.hpp"
@@ -173,7 +174,8 @@ int cmd_verify(const std::vector<std::string>& names, const std::string& json,
   }
   verify::Context ctx;
   ctx.out_dir = out;
-  ctx.data_dir = fs::path(FIBERDEM_SOURCE_DIR) / "data";
+  const Resources res = find_resources();
+  ctx.data_dir = res.data();
   ctx.threads = threads;
   std::vector<verify::Row> rows;
   for (const auto& c : all) {
@@ -203,9 +205,9 @@ int cmd_verify(const std::vector<std::string>& names, const std::string& json,
   if (!json.empty()) write_file_atomic(json, j.dump(2) + "\n");
   // Plot of the cantilever case (paper Fig. 2b) when its CSV exists.
   const fs::path csv = fs::path(out) / "cantilever.csv";
-  if (fs::exists(csv) && fs::exists(FIBERDEM_PYTHON)) {
-    std::string cmd = std::string(FIBERDEM_PYTHON) + " " + FIBERDEM_SOURCE_DIR +
-                      "/scripts/plot_cantilever.py " + csv.string() + " " +
+  if (fs::exists(csv) && fs::exists(python_interpreter())) {
+    std::string cmd = python_interpreter() + " " + (res.scripts() / "plot_cantilever.py").string() + " " +
+                      csv.string() + " " +
                       (fs::path(out) / "cantilever.png").string();
     // Overlay the finest shipped FEM curve (issue "FEM reference").
     for (int k = 9; k >= 0; --k) {
