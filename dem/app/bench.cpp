@@ -112,8 +112,7 @@ Scene bonds_walls_scene() {
 Measurement run_bonds(int threads, Scene (*make)() = bonds_scene) {
   constexpr int steps = 2000;
   Simulation sim(make());
-  sim.set_threads(threads);
-  omp_set_num_threads(threads);
+  sim.set_threads(threads);  // every parallel region takes it (num_threads clauses)
   std::mt19937_64 rng(42);
   std::normal_distribution<double> nd(0.0, 0.01);
   for (auto& v : sim.nodes().v) v = Vec3(nd(rng), nd(rng), nd(rng));
@@ -179,8 +178,7 @@ Measurement run_bed(const fs::path& cache, int threads, int steps) {
   Measurement m;
   const std::size_t heap0 = heap_bytes();
   Simulation sim(scene);
-  sim.set_threads(threads);
-  omp_set_num_threads(threads);
+  sim.set_threads(threads);  // every parallel region takes it (num_threads clauses)
   start_fresh(sim);
   // Let the restored bed meet the piston before timing (and fill the lists).
   for (int i = 0; i < 200; ++i) sim.step();
