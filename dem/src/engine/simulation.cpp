@@ -6,7 +6,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "engine/contact_system.hpp"
+#include "engine/assembly.hpp"
+#include "engine/contact_engine.hpp"
 #include "engine/health_guard.hpp"
 #include "fiberdem/model/stability.hpp"
 #include "model/bond_lanes.hpp"
@@ -115,7 +116,8 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
     nd.inv_inertia[i] = fixed_rot_[i] ? 0.0 : 1.0 / nd.inertia[i];
   }
   bond_loads_.resize(bonds_.size());
-  contacts_ = make_contact_system(scene_, *this);
+  // A scene pays nothing for contacts it lacks.
+  if (scene_.has_contacts()) contacts_ = std::make_unique<ContactEngine>(scene_, fibers_);
   compute_forces();  // forces at t = 0 (at rest) for the first half kick
   apply_initial_velocities();
   guard_ = std::make_unique<HealthGuard>();
@@ -210,15 +212,7 @@ void Simulation::apply_bonds() {
   // additions for any thread count.
 #pragma omp for schedule(static)
   for (std::int64_t fi = 0; fi < nf; ++fi) {
-    const auto& fr = fibers_[static_cast<std::size_t>(fi)];
-    for (std::uint32_t k = 0; k + 1 < fr.nodes; ++k) {
-      const auto& l = bond_loads_[fr.first_bond + k];
-      const std::uint32_t i = fr.first_node + k;
-      nd.f[i] -= l.force_j;
-      nd.m[i] += l.moment_i;
-      nd.f[i + 1] += l.force_j;
-      nd.m[i + 1] += l.moment_j;
-    }
+    assemble_bonds_of_fiber(nd, fibers_[static_cast<std::size_t>(fi)], bond_loads_);
   }
   }  // omp parallel
 }
@@ -253,7 +247,7 @@ void Simulation::compute_forces(bool zeroed) {
     std::fill(nd.f.begin(), nd.f.end(), Vec3::Zero());
     std::fill(nd.m.begin(), nd.m.end(), Vec3::Zero());
   }
-  if (contacts_) contacts_->compute(*this);  // books neighbor / contact times itself
+  if (contacts_) contacts_->compute(nodes_, dt_, threads_, times_);  // books neighbor / contact times itself
   auto t0 = Clock::now();
   apply_bonds();
   times_.bonds += seconds_since(t0);
@@ -277,7 +271,7 @@ void Simulation::step() {
     nd.f[i].setZero();  // used: cleared for compute_forces (no separate pass)
     nd.m[i].setZero();
   }
-  if (contacts_) contacts_->advance_walls(time_, dt_);
+  if (contacts_) contacts_->advance_walls(dt_);
   time_ += dt_;
   ++steps_;
   times_.integration += seconds_since(t0);
@@ -340,19 +334,19 @@ double Simulation::critical_time_step() const {
     const double w = fiber_max_frequency(bond_params_[bond_param_index_[fr.first_bond]], m, j, ft, fr_);
     if (w > 0.0) dt_c = std::min(dt_c, 2.0 / w);
   }
-  if (contacts_) dt_c = std::min(dt_c, contacts_->critical_time_step(*this));
+  if (contacts_) dt_c = std::min(dt_c, contacts_->critical_time_step());
   return dt_c;
 }
 
-bool Simulation::stop_criterion_met(std::string& which) const {
+bool Simulation::stop_criterion_met(Termination& which) const {
   const auto& st = scene_.stop;
   if (time_ < st.min_time) return false;
   if (st.kinetic_energy_below > 0.0 && energies().kinetic() < st.kinetic_energy_below) {
-    which = "kinetic_energy";
+    which = Termination::kinetic_energy;
     return true;
   }
   if (st.max_force_below > 0.0 && max_force_ < st.max_force_below) {
-    which = "max_force";
+    which = Termination::max_force;
     return true;
   }
   return false;
@@ -383,12 +377,13 @@ std::string Simulation::blow_up_diagnostic() const {
       return os.str();
     }
   }
-  if (contacts_) return contacts_->check_health(*this);
+  if (contacts_) return contacts_->check_health(steps_, time_);
   return {};
 }
 
 RunSummary Simulation::run(const StepHook& hook, const std::atomic<bool>* stop_flag) {
   RunSummary s;
+  bool ended = false;
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t start_steps = steps_;
   const auto total = static_cast<std::int64_t>(std::llround(scene_.duration / dt_));
@@ -402,37 +397,42 @@ RunSummary Simulation::run(const StepHook& hook, const std::atomic<bool>* stop_f
       const std::string diag = health_diagnostic();
       if (!diag.empty()) {
         s.status = RunStatus::failure;
-        s.termination = "blow-up";
+        s.termination = Termination::blow_up;
         s.message = diag;
+        ended = true;
         break;
       }
-      std::string which;
+      Termination which = Termination::duration;
       if (contacts_ && contacts_->motion_finished()) {
-        s.termination = "motion_done";
+        s.termination = Termination::motion_done;
         s.message = "every wall motion program has completed";
+        ended = true;
         break;
       }
       if (stop_criterion_met(which)) {
         s.termination = which;
-        s.message = "stop criterion " + which + " met";
+        s.message = "stop criterion " + to_string(which) + " met";
+        ended = true;
         break;
       }
     }
     if (hook && !hook(*this)) {
       s.status = RunStatus::interrupted;
-      s.termination = "hook";
+      s.termination = Termination::hook;
       s.message = "stopped by observer";
+      ended = true;
       break;
     }
     if (stop_flag && stop_flag->load(std::memory_order_relaxed)) {
       s.status = RunStatus::interrupted;
-      s.termination = "signal";
+      s.termination = Termination::signal;
       s.message = "interrupted by signal";
+      ended = true;
       break;
     }
   }
-  if (s.termination.empty()) {
-    s.termination = "duration";
+  if (!ended) {
+    s.termination = Termination::duration;
     s.message = "reached the scene duration";
   }
   s.steps = steps_;
