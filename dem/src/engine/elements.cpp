@@ -1,5 +1,7 @@
 #include "engine/elements.hpp"
 
+#include <numbers>
+
 #include "fiberdem/simulation.hpp"
 
 namespace fiberdem {
@@ -24,6 +26,11 @@ ElementTable::ElementTable(const Scene& scene, const std::vector<FiberRange>& fi
       e.radius = r.radius;
       e.mass = mass / count;  // element mass (docs/model.md)
       e.material = r.material;
+      {
+        const Material& mat = scene.materials[static_cast<std::size_t>(r.material)];
+        e.line_density = mat.density * std::numbers::pi * r.radius * r.radius;
+        e.damping_length = mat.damping_length;
+      }
       elems.push_back(e);
       nelems.push_back({e.n0, e.n1});
       radius.push_back(e.radius);

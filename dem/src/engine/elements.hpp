@@ -3,6 +3,7 @@
 // construction): per element its two nodes, its place in its fiber, radius,
 // mass and material; per fiber its first element. Every contact stage reads
 // this table; none owns or changes it.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -18,7 +19,26 @@ struct ContactElement {
   int fiber, index, count;  // index within fiber, elements in fiber
   double radius, mass;
   int material;
+  double line_density;    // rho pi r^2 (kg/m)
+  double damping_length;  // Material::damping_length (0: the paper's element mass)
 };
+
+// The mass m_i of Eqs. 27-28 for a contact of this element (docs/model.md,
+// "Damping and the mesh"): the element's mass (paper), or with
+// damping_length > 0 the mass of the contact length for the line laws
+// (Eqs. 18, 22: their stiffness grows with L_c, so the damping of a fiber
+// lying on a wall or along another is the same at any N_n) and of
+// damping_length for the point laws.
+inline double damping_mass(const ContactElement& e, contact::ContactType type,
+                           double contact_length) {
+  if (!(e.damping_length > 0.0)) return e.mass;
+  const bool line =
+      type == contact::ContactType::cylinder_parallel || type == contact::ContactType::wall_parallel;
+  // (A vanishing partial line contact keeps a positive mass: 1e-6 of the
+  // point length, so m* stays defined while its damping fades with L_c.)
+  return e.line_density *
+         (line ? std::max(contact_length, 1e-6 * e.damping_length) : e.damping_length);
+}
 
 struct ElementTable {
   ElementTable() = default;

@@ -136,7 +136,9 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   const auto& p = params(ea.material, eb.material);
   const Eigen::Vector3d v_rel =
       el.point_velocity(nd, slot.i, g->s, g->point) - el.point_velocity(nd, slot.j, g->t, g->point);
-  const double m_eff = ea.mass * eb.mass / (ea.mass + eb.mass);
+  const double mda = damping_mass(ea, g->type, g->contact_length);
+  const double mdb = damping_mass(eb, g->type, g->contact_length);
+  const double m_eff = mda * mdb / (mda + mdb);
   const double r = 0.5 * (ea.radius + eb.radius);
   const auto res = contact::evaluate_contact(*g, p, r, m_eff, v_rel, in.dt, slot.history);
   slot.active = true;

@@ -82,8 +82,20 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
     const double m_int = lf.mass[std::min<std::size_t>(1, lf.mass.size() - 1)];
     const double j_int = lf.inertia[std::min<std::size_t>(1, lf.inertia.size() - 1)];
     const auto pidx = static_cast<std::uint32_t>(bond_params_.size());
-    bond_params_.push_back(make_bond_params(mat.bond_youngs, mat.poisson, f.radius, lf.rest_length,
-                                            mat.bond_damping, 0.5 * m_int, 0.5 * j_int));
+    BondParams bp = make_bond_params(mat.bond_youngs, mat.poisson, f.radius, lf.rest_length,
+                                     mat.bond_damping, 0.5 * m_int, 0.5 * j_int);
+    if (mat.damping_length > 0.0) {
+      // The paper's bond (Eqs. 7-10) at element length damping_length: an
+      // interior node of that fiber (lump_fiber's rule) as m*, J* = half.
+      const double l = mat.damping_length;
+      const double m_ref = lf.total_mass * l / f.length;
+      const double j_ref = scene.node_inertia == NodeInertia::rod
+                               ? m_ref * (l * l / 12.0 + f.radius * f.radius / 4.0)
+                               : 0.4 * m_ref * f.radius * f.radius;
+      bp = with_retardation_of(bp, make_bond_params(mat.bond_youngs, mat.poisson, f.radius, l,
+                                                    mat.bond_damping, 0.5 * m_ref, 0.5 * j_ref));
+    }
+    bond_params_.push_back(bp);
     for (int i = 0; i + 1 < f.nodes; ++i) {
       const std::uint32_t n0 = range.first_node + static_cast<std::uint32_t>(i);
       bond_node0_.push_back(n0);
@@ -331,8 +343,16 @@ double Simulation::critical_time_step() const {
       fr_[k] = fixed_rot_[fr.first_node + k] != 0;
     }
     if (fr.nodes < 2) continue;
-    const double w = fiber_max_frequency(bond_params_[bond_param_index_[fr.first_bond]], m, j, ft, fr_);
-    if (w > 0.0) dt_c = std::min(dt_c, 2.0 / w);
+    const BondParams& bp = bond_params_[bond_param_index_[fr.first_bond]];
+    const double w = fiber_max_frequency(bp, m, j, ft, fr_);
+    if (!(w > 0.0)) continue;
+    // Kelvin-Voigt bonds (Material::damping_length > 0) damp the highest mode
+    // at zeta = tau w / 2, which grows as l_b shrinks; the explicit step is
+    // then stable below 2 / w (sqrt(1 + zeta^2) - zeta). The paper's bonds
+    // keep the undamped estimate (their zeta is beta_b, the same at any l_b).
+    const auto& mat = scene_.materials[static_cast<std::size_t>(fr.material)];
+    const double zeta = mat.damping_length > 0.0 ? 0.5 * max_retardation_time(bp) * w : 0.0;
+    dt_c = std::min(dt_c, 2.0 / w * (std::sqrt(1.0 + zeta * zeta) - zeta));
   }
   if (contacts_) dt_c = std::min(dt_c, contacts_->critical_time_step());
   return dt_c;

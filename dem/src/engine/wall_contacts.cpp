@@ -200,7 +200,9 @@ void FiberWallContacts::evaluate(const StepInput& in, const ElementTable& el, co
     const Eigen::Vector3d vt = el.point_velocity(nd, e, st, pt) - ws.motion.velocity();
     v_rel = v_rel.dot(g.normal) * g.normal + (vt - vt.dot(g.normal) * g.normal);
   }
-  const auto res = contact::evaluate_contact(g, p, elm.radius, elm.mass, v_rel, in.dt, hist);
+  const auto res = contact::evaluate_contact(g, p, elm.radius,
+                                               damping_mass(elm, g.type, g.contact_length), v_rel,
+                                               in.dt, hist);
   hist.anchor_s = res.sticking ? st : g.s;  // a sliding contact's friction follows g.s
   hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type,
                          g.s, res.normal_force, res.tangential_force, g.delta, res.force_on_a,

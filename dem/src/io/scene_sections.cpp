@@ -131,7 +131,7 @@ void read_simulation(const TableReader& top, Scene& s) {
 void read_materials(const TableReader& top, Scene& s) {
   for_each_table(top, "materials", [&](TableReader& r, std::size_t i) {
     r.allow({"name", "density", "youngs", "bond_youngs", "poisson", "bond_damping",
-             "contact_damping"});
+             "contact_damping", "damping_length"});
     r.reject_unknown();
     Material m;
     m.name = r.string("name", "material" + std::to_string(i));
@@ -148,6 +148,9 @@ void read_materials(const TableReader& top, Scene& s) {
     m.contact_damping = r.number("contact_damping", 0.0);
     r.require(m.contact_damping >= 0.0 && m.contact_damping < 1.0, "contact_damping",
               "must lie in [0, 1)");
+    m.damping_length = r.number("damping_length", 0.0);
+    r.require(std::isfinite(m.damping_length) && m.damping_length >= 0.0, "damping_length",
+              "must be finite and >= 0 (m; 0 = the paper's element-length damping)");
     for (const auto& o : s.materials)
       r.require(o.name != m.name, "name", "duplicates an earlier material name");
     s.materials.push_back(m);

@@ -2,6 +2,7 @@
 
 #include "model/bond_lanes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -25,6 +26,18 @@ BondParams make_bond_params(double youngs, double poisson, double radius, double
   p.cbend = beta_b * std::sqrt(2.0 * j_eff * p.kbend);    // Eq. 10
   p.rest_length = rest_length;
   return p;
+}
+
+BondParams with_retardation_of(BondParams p, const BondParams& reference) {
+  p.cn = reference.cn / reference.kn * p.kn;
+  p.ct = reference.ct / reference.kt * p.kt;
+  p.ctwist = reference.ctwist / reference.ktwist * p.ktwist;
+  p.cbend = reference.cbend / reference.kbend * p.kbend;
+  return p;
+}
+
+double max_retardation_time(const BondParams& p) {
+  return std::max({p.cn / p.kn, p.ct / p.kt, p.ctwist / p.ktwist, p.cbend / p.kbend});
 }
 
 namespace {

@@ -31,6 +31,18 @@ struct BondLoad {
 BondParams make_bond_params(double youngs, double poisson, double radius, double rest_length,
                             double beta_b, double m_eff, double j_eff);
 
+// Mesh-independent bond damping (Material::damping_length, issue 17): each
+// spring of p gets the retardation time tau = c / k its spring has in
+// `reference` (the bond of the same fiber at element length damping_length,
+// Eqs. 7-10 there), c = tau k. A Kelvin-Voigt rod: the linear chain's
+// damping matrix is then tau_x K_x per spring type, so every mode decays at
+// zeta_j omega_j = tau omega_j^2 / 2 whatever the element length, and at
+// l_b = damping_length the bond is the paper's.
+BondParams with_retardation_of(BondParams p, const BondParams& reference);
+
+// The longest retardation time c / k of the four springs (0 if undamped).
+double max_retardation_time(const BondParams& p);
+
 // Rotate the stored incremental vectors into the current bond frame (minimal
 // rotation from the old axis to the new one, then the spin about the axis by
 // the mean axial angular velocity times dt), add the increments of Eqs. 4-6

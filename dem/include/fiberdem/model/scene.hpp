@@ -21,6 +21,14 @@ struct Material {
   double poisson = 0.3;              // nu (also nu_b of the bonds)
   double bond_damping = 0.0;         // beta_b, Eqs. 7-10
   double contact_damping = 0.0;      // beta_c, Eqs. 27-28
+  // Damping that does not depend on N_n (issue 17, docs/model.md "Damping
+  // and the mesh"). 0: the paper's, Eqs. 7-10 and 27 with the element's own
+  // length and mass (so a fiber's decay and restitution change with N_n).
+  // > 0 (m): the damping the paper's formulas give at element length
+  // damping_length, carried to any element length as a Kelvin-Voigt bond
+  // (c = tau k) and, in contacts, the mass of damping_length of fiber for
+  // point laws and of the contact length for line laws.
+  double damping_length = 0.0;
 };
 
 // How a node's rotational inertia is chosen (docs/model.md).
