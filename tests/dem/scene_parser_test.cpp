@@ -227,6 +227,10 @@ TEST(SceneParser, MaterialModuliAndDensityMustBePositive) {
                  "materials[0].bond_damping", "must be >= 0");
   expect_message(error_of("[[materials]]\ncontact_damping = 1.0\n"), 2,
                  "materials[0].contact_damping", "must lie in [0, 1)");
+  expect_message(error_of("[[materials]]\ndamping_length = -1e-3\n"), 2,
+                 "materials[0].damping_length", "must be finite and >= 0");
+  expect_message(error_of("[[materials]]\ndamping_length = inf\n"), 2,
+                 "materials[0].damping_length", "must be finite and >= 0");
 }
 
 TEST(SceneParser, TimeStepMustBePositive) {
