@@ -13,6 +13,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(FIBERDEM_BUILD_FEM "Build the deal.II FEM reference (fem_reference/)" ON)
 option(FIBERDEM_BUILD_CALIBRATION "Build the Ceres calibration (calibration/)" ON)
 option(FIBERDEM_BUILD_TESTS "Build the tests" ON)
+option(FIBERDEM_BUILD_PYTHON "Build the Python module (dem/python, needs pybind11-dev)" ON)
 
 include(cmake/Toolchain.cmake)
 include(cmake/Warnings.cmake)
@@ -27,6 +28,9 @@ if(FIBERDEM_BUILD_FEM)
   add_subdirectory(fem_reference)
 endif()
 add_subdirectory(dem/app)
+if(FIBERDEM_BUILD_PYTHON AND FIBERDEM_BUILD_CALIBRATION)
+  add_subdirectory(dem/python)
+endif()
 
 # `cmake --install build --prefix DIR`: a relocatable tree. The executables
 # find the shipped files in DIR/share/fiberdem from their own location

@@ -182,12 +182,10 @@ void print_bond_damping_result(std::ostream& out, const DecayData& d,
       << fmt(r.solve_time_s, 3) << " s\n";
 }
 
-bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& curves,
-                         const KappaFitOptions& o, const KappaFitResult& r,
-                         const std::string& command, bool plot, std::ostream& warn,
-                         std::string& error) {
-  FitFiles f;
-  nlohmann::json& j = f.result;
+namespace {
+nlohmann::json kappa_json(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
+                          const KappaFitResult& r, const std::string& command) {
+  nlohmann::json j;
   j["kappa"] = r.kappa;
   j["kappa_std"] = r.kappa_std;
   j["kappa_ci95"] = {r.kappa_ci95[0], r.kappa_ci95[1]};
@@ -217,6 +215,21 @@ bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& 
     j["curves"].push_back(cj);
   }
   add_run_info(j, r.ceres_brief, r.iterations, r.solve_time_s, nullptr, command);
+  return j;
+}
+}  // namespace
+
+std::string kappa_result_json(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
+                              const KappaFitResult& r, const std::string& command) {
+  return kappa_json(curves, o, r, command).dump(2);
+}
+
+bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& curves,
+                         const KappaFitOptions& o, const KappaFitResult& r,
+                         const std::string& command, bool plot, std::ostream& warn,
+                         std::string& error) {
+  FitFiles f;
+  f.result = kappa_json(curves, o, r, command);
   f.fit << "curve,overlap_m,force_N,force_std_N,fit_N,residual_N\n";
   std::size_t k = 0;
   for (std::size_t ci = 0; ci < curves.size(); ++ci) {
@@ -245,12 +258,10 @@ bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& 
   return write_fit_files(dir, f, plot, warn, error);
 }
 
-bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
-                           const DampingFitOptions& o, const DampingFitResult& r,
-                           const std::string& command, bool plot, std::ostream& warn,
-                           std::string& error) {
-  FitFiles f;
-  nlohmann::json& j = f.result;
+namespace {
+nlohmann::json damping_json(const RestitutionData& d, const DampingFitOptions& o,
+                            const DampingFitResult& r, const std::string& command) {
+  nlohmann::json j;
   j["beta_c"] = r.beta_c;
   j["beta_c_std"] = r.beta_std;
   j["beta_c_ci95"] = {r.beta_ci95[0], r.beta_ci95[1]};
@@ -273,6 +284,21 @@ bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
                 {"element_mass_kg", m.element_mass()},
                 {"effective_mass_kg", m.effective_mass()}};
   add_run_info(j, r.ceres_brief, r.iterations, r.solve_time_s, &d.source, command);
+  return j;
+}
+}  // namespace
+
+std::string damping_result_json(const RestitutionData& d, const DampingFitOptions& o,
+                                const DampingFitResult& r, const std::string& command) {
+  return damping_json(d, o, r, command).dump(2);
+}
+
+bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
+                           const DampingFitOptions& o, const DampingFitResult& r,
+                           const std::string& command, bool plot, std::ostream& warn,
+                           std::string& error) {
+  FitFiles f;
+  f.result = damping_json(d, o, r, command);
   f.fit << "curve,impact_speed_m_s,restitution,restitution_std,fit,residual\n";
   double vmax = 0.0;
   for (std::size_t i = 0; i < d.size(); ++i) {

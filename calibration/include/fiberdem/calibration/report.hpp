@@ -19,6 +19,13 @@ void print_damping_result(std::ostream& out, const RestitutionData& d, const Dam
 
 // Write the files into dir (created if needed). A missing python/matplotlib
 // only warns on `warn` and skips the plot. Returns false on I/O failure.
+// The result.json object of a fit (the text write_*_outputs writes), for
+// the Python module and anyone who wants it without files.
+std::string kappa_result_json(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
+                              const KappaFitResult& r, const std::string& command);
+std::string damping_result_json(const RestitutionData& d, const DampingFitOptions& o,
+                                const DampingFitResult& r, const std::string& command);
+
 bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& curves,
                          const KappaFitOptions& o, const KappaFitResult& r,
                          const std::string& command, bool plot, std::ostream& warn,

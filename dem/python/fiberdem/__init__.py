@@ -1,0 +1,374 @@
+"""fiberdem: DEM of flexible fibers (Guo et al.) from Python.
+
+Scenes are dicts with the keys of the TOML scene format (docs/scene-format.md)
+and go through the same reader and validation as the command line, so a scene
+built here runs bit for bit like the TOML file it mirrors. See docs/python.md.
+
+    import fiberdem
+    scene = fiberdem.Scene.load("data/scenes/examples/head_on.toml")
+    scene.set("simulation.duration", 1e-3)
+    sim = fiberdem.Simulation(scene, threads=1)
+    sim.run(observers=[(100, lambda s: print(s.time, s.energies()["kinetic"]))])
+    print(sim.positions[:3])
+"""
+from __future__ import annotations
+
+import copy
+import csv
+import json
+import math
+import os
+import tomllib
+from typing import Any, Callable, Iterable
+
+from . import _fiberdem
+from ._fiberdem import CheckpointError, SceneError
+
+__all__ = [
+    "Scene", "Simulation", "SceneError", "CheckpointError", "read_output", "run",
+    "calibrate", "elastica", "__version__",
+]
+__version__ = _fiberdem.__version__
+
+
+# --------------------------------------------------------------------------
+# TOML text from a dict (the scene format's subset: tables, arrays of tables,
+# strings, booleans, integers, floats incl. inf/nan, arrays of those).
+
+def _toml_value(v: Any, key: str) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)  # a JSON string is a valid TOML basic string
+    if hasattr(v, "tolist"):  # numpy arrays and scalars
+        return _toml_value(v.tolist(), key)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x, key) for x in v) + "]"
+    raise SceneError(f"{key}: a value of type {type(v).__name__} has no TOML form")
+
+
+def _is_table_array(v: Any) -> bool:
+    return isinstance(v, (list, tuple)) and len(v) > 0 and all(isinstance(x, dict) for x in v)
+
+
+def _toml_table(d: dict, path: str, out: list[str]) -> None:
+    for k, v in d.items():
+        if not isinstance(k, str):
+            raise SceneError(f"{path + '.' if path else ''}{k!r}: keys must be strings")
+        if not isinstance(v, dict) and not _is_table_array(v):
+            out.append(f"{json.dumps(k) if not k.replace('_', '').isalnum() else k} = "
+                       f"{_toml_value(v, path + '.' + k if path else k)}")
+    for k, v in d.items():
+        sub = f"{path}.{k}" if path else k
+        if isinstance(v, dict):
+            out.append("")
+            out.append(f"[{sub}]")
+            _toml_table(v, sub, out)
+        elif _is_table_array(v):
+            for item in v:
+                out.append("")
+                out.append(f"[[{sub}]]")
+                _toml_table(item, sub, out)
+
+
+def to_toml(d: dict) -> str:
+    """TOML text of a scene dict (the inverse of tomllib.loads for scenes)."""
+    out: list[str] = []
+    _toml_table(d, "", out)
+    return "\n".join(out) + "\n"
+
+
+# --------------------------------------------------------------------------
+
+class Scene:
+    """A scene: a dict with the TOML keys, validated by the C++ reader.
+
+    Scene.load(path) reads a file; Scene.from_dict(d) takes a dict. set()
+    changes one key ("section.key" or "fibers[0].nodes" paths like `--set`);
+    validate() raises SceneError naming the key, value and rule."""
+
+    def __init__(self, data: dict, source: str = "<dict>"):
+        if not isinstance(data, dict):
+            raise SceneError(f"{source}: a scene is a dict of tables, not {type(data).__name__}")
+        self._data = copy.deepcopy(data)
+        self._source = source
+        self._path: str | None = None       # set by load(): parsed from the file itself
+        self._overrides: list[str] = []     # set() on a loaded scene: the CLI's --set
+        self._cpp = None
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> "Scene":
+        path = os.fspath(path)
+        try:
+            with open(path, "rb") as f:
+                data = tomllib.load(f)
+        except FileNotFoundError:
+            raise SceneError(f"{path}: no such scene file") from None
+        except IsADirectoryError:
+            raise SceneError(f"{path}: is a directory, not a scene file") from None
+        except tomllib.TOMLDecodeError as e:
+            raise SceneError(f"{path}: not valid TOML: {e}") from None
+        s = cls(data, source=path)
+        s._path = path
+        s._cpp = _fiberdem._load_scene(path)  # validates with file:line messages
+        return s
+
+    @classmethod
+    def from_dict(cls, d: dict, source: str = "<dict>") -> "Scene":
+        s = cls(d, source=source)
+        s.validate()
+        return s
+
+    def to_dict(self) -> dict:
+        return copy.deepcopy(self._data)
+
+    def to_toml(self) -> str:
+        return to_toml(self._data)
+
+    @property
+    def source(self) -> str:
+        return self._source
+
+    def set(self, key: str, value: Any) -> "Scene":
+        """Set one key, e.g. set("contact.mu_ff", 0.6) or set("fibers[0].nodes", 21);
+        the scene is validated again (SceneError on a broken rule, unchanged then)."""
+        data = copy.deepcopy(self._data)
+        node = data
+        # "fibers[0].nodes" or the CLI's "fibers.0.nodes".
+        parts: list[str] = []
+        for seg in key.split("."):
+            if parts and seg.isdigit():
+                parts[-1] += f"[{seg}]"
+            else:
+                parts.append(seg)
+        cli_key = ".".join(p.replace("[", ".").replace("]", "") for p in parts)
+        for i, part in enumerate(parts):
+            name, index = part, None
+            if part.endswith("]") and "[" in part:
+                name, idx = part[:-1].split("[", 1)
+                try:
+                    index = int(idx)
+                except ValueError:
+                    raise SceneError(f"{key}: '{idx}' is not an index") from None
+            last = i == len(parts) - 1
+            if index is None:
+                if last:
+                    node[name] = value
+                else:
+                    node = node.setdefault(name, {})
+                    if not isinstance(node, dict):
+                        raise SceneError(f"{key}: '{name}' is not a table")
+            else:
+                arr = node.get(name)
+                if not isinstance(arr, list) or not -len(arr) <= index < len(arr):
+                    raise SceneError(f"{key}: '{name}' has no entry {index}")
+                if last:
+                    arr[index] = value
+                else:
+                    node = arr[index]
+        if self._path is not None:
+            # A loaded scene keeps its file: the change is the CLI's --set, so
+            # errors name the file and the override exactly as `fiberdem run` would.
+            overrides = self._overrides + [f"{cli_key}={_toml_value(value, key)}"]
+            self._cpp = _fiberdem._load_scene(self._path, overrides)
+            self._overrides = overrides
+            self._data = data
+            return self
+        candidate = Scene(data, self._source)
+        candidate.validate()
+        self._data, self._cpp = candidate._data, candidate._cpp
+        return self
+
+    def _parse(self):
+        if self._path is not None:
+            return _fiberdem._load_scene(self._path, self._overrides)
+        # Relative paths (packing.from) resolve against the scene file's folder.
+        return _fiberdem._parse_scene(to_toml(self._data), self._source)
+
+    def validate(self) -> None:
+        """Raise SceneError (key, value, rule) unless the scene is valid."""
+        self._cpp = self._parse()
+
+    def cpp(self):
+        if self._cpp is None:
+            self.validate()
+        return self._cpp
+
+    def check(self) -> dict:
+        """The derived quantities of `fiberdem check` as a dict."""
+        sim = _fiberdem._Simulation(self.cpp(), 1, True)
+        dtc = sim.critical_time_step()
+        warnings = _fiberdem._check(self.cpp(), dtc)
+        masses = sim.masses
+        ranges = sim.fiber_ranges
+        fibers = []
+        for f, (first, nodes, first_bond) in enumerate(ranges):
+            fibers.append({"nodes": int(nodes), "mass_kg": float(masses[first:first + nodes].sum())})
+        end = sim.planned_end_time()
+        return {
+            "fibers": len(fibers),
+            "nodes": int(len(masses)),
+            "elements": int(sum(f["nodes"] - 1 for f in fibers)),
+            "total_mass_kg": float(masses.sum()),
+            "dt": sim.dt,
+            "critical_dt": dtc,
+            "dt_ratio": sim.dt / dtc,
+            "duration": self.cpp().duration,
+            "planned_end_time": end,
+            "steps": int(round(end / sim.dt)),
+            "warnings": warnings,
+            "per_fiber": fibers,
+        }
+
+
+# --------------------------------------------------------------------------
+
+Observer = Callable[["Simulation"], Any]
+
+
+class Simulation:
+    """A running simulation of a Scene.
+
+    State arrays (positions, velocities, ...) are read-only numpy views of the
+    C++ arrays: zero-copy, always current (they reflect every step)."""
+
+    def __init__(self, scene: Scene, threads: int = 1, start: bool = True):
+        if not isinstance(scene, Scene):
+            raise TypeError("Simulation(scene): scene must be a fiberdem.Scene")
+        self.scene = scene
+        self._sim = _fiberdem._Simulation(scene.cpp(), int(threads), bool(start))
+
+    @classmethod
+    def resume(cls, scene: Scene, path: str | os.PathLike, threads: int = 1) -> "Simulation":
+        """The simulation of `scene` continued from a checkpoint written by save() or
+        `fiberdem run` (bitwise the same continuation)."""
+        s = cls(scene, threads=threads, start=False)
+        s._sim._restore(os.fspath(path))
+        return s
+
+    # stepping ----------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        """Advance n steps (the GIL is released while stepping)."""
+        self._sim.step(int(n))
+
+    def run(self, until: float | None = None, steps: int | None = None,
+            observers: Iterable[tuple[int, Observer]] = ()) -> None:
+        """Step to simulated time `until` (default: the end the CLI would use), or
+        `steps` steps, calling each observer (every_n_steps, callback(sim)) at every
+        multiple of its interval, and once at the start."""
+        obs = []
+        for o in observers:
+            every, fn = o
+            every = int(every)
+            if every < 1:
+                raise ValueError(f"observer interval {every}: must be >= 1 step")
+            obs.append((every, fn))
+        if steps is None:
+            end_t = self._sim.planned_end_time() if until is None else float(until)
+            target = int(round(end_t / self.dt))
+        else:
+            target = self.step_count + int(steps)
+        for every, fn in obs:
+            if self.step_count % every == 0:
+                fn(self)
+        while self.step_count < target:
+            nxt = target
+            for every, _ in obs:
+                nxt = min(nxt, (self.step_count // every + 1) * every)
+            self._sim.step(nxt - self.step_count)
+            for every, fn in obs:
+                if self.step_count % every == 0:
+                    fn(self)
+
+    # state ---------------------------------------------------------------
+    time = property(lambda self: self._sim.time, doc="simulated time (s)")
+    step_count = property(lambda self: self._sim.step_count, doc="steps taken")
+    dt = property(lambda self: self._sim.dt, doc="time step (s)")
+    threads = property(lambda self: self._sim.threads)
+    positions = property(lambda self: self._sim.positions, doc="node positions (N, 3) m")
+    velocities = property(lambda self: self._sim.velocities, doc="node velocities (N, 3) m/s")
+    angular_velocities = property(lambda self: self._sim.angular_velocities,
+                                  doc="node angular velocities (N, 3) rad/s")
+    forces = property(lambda self: self._sim.forces, doc="node forces of the last step (N, 3) N")
+    moments = property(lambda self: self._sim.moments, doc="node moments of the last step (N, 3) N m")
+    masses = property(lambda self: self._sim.masses, doc="node masses (N,) kg")
+    inertias = property(lambda self: self._sim.inertias, doc="node inertias (N,) kg m^2")
+    fiber_ranges = property(lambda self: self._sim.fiber_ranges,
+                            doc="(F, 3) int: first node, node count, first element per fiber")
+    element_radii = property(lambda self: self._sim.element_radii, doc="radius per element (m)")
+
+    def energies(self) -> dict:
+        return self._sim.energies()
+
+    def observables(self) -> dict:
+        """The current time-series row (wall forces and positions, phi, contact counts, ...)."""
+        return self._sim.observables()
+
+    def critical_time_step(self) -> float:
+        return self._sim.critical_time_step()
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write a checkpoint (the CLI's format)."""
+        self._sim.save(os.fspath(path))
+
+
+def run(scene: Scene, out: str | os.PathLike, threads: int = 1, force: bool = False,
+        progress: bool = False) -> dict:
+    """`fiberdem run`: the whole run with its output folder; returns the summary."""
+    return _fiberdem._run(scene.cpp(), os.fspath(out), int(threads), bool(force), bool(progress))
+
+
+# --------------------------------------------------------------------------
+
+def _read_csv_columns(path: str) -> dict:
+    import numpy as np
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        return {}
+    header, body = rows[0], rows[1:]
+    cols = {}
+    for j, name in enumerate(header):
+        vals = [r[j] if j < len(r) else "" for r in body]
+        try:
+            cols[name] = np.array([float(v) for v in vals], dtype=float)
+        except ValueError:
+            cols[name] = np.array(vals, dtype=object)
+    return cols
+
+
+def read_output(directory: str | os.PathLike, pandas: bool = False) -> dict:
+    """A run's output folder: {"timeseries": columns (dict of numpy arrays, or a
+    pandas DataFrame with pandas=True), "summary": summary.json, "contact_forces":
+    columns of contact_forces.csv if present, "run": run.json}."""
+    d = os.fspath(directory)
+    if not os.path.isdir(d):
+        raise FileNotFoundError(f"{d}: no such output folder")
+    out: dict = {}
+    ts = os.path.join(d, "timeseries.csv")
+    if os.path.exists(ts):
+        cols = _read_csv_columns(ts)
+        if pandas:
+            import pandas as pd  # optional
+            cols = pd.DataFrame(cols)
+        out["timeseries"] = cols
+    for name in ("summary", "run"):
+        p = os.path.join(d, name + ".json")
+        if os.path.exists(p):
+            with open(p) as f:
+                out[name] = json.load(f)
+    cf = os.path.join(d, "contact_forces.csv")
+    if os.path.exists(cf):
+        out["contact_forces"] = _read_csv_columns(cf)
+    return out
+
+
+from . import calibrate, elastica  # noqa: E402  (submodules use the names above)
