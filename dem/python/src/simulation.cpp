@@ -1,6 +1,5 @@
 // fiberdem.Simulation: stepping, state as numpy arrays, checkpoints, and
 // the command line's run (docs/python.md).
-#include <omp.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -50,7 +49,6 @@ py::array scalar_view(const std::vector<double>& v, py::handle owner) {
 void step_n(PySimulation& p, std::int64_t n) {
   if (n < 0) throw py::value_error("step(n): n = " + std::to_string(n) + ": must be >= 0");
   py::gil_scoped_release release;
-  omp_set_num_threads(p.threads);
   for (std::int64_t k = 0; k < n; ++k) p.sim->step();
 }
 
@@ -88,7 +86,8 @@ const char* status_name(RunStatus s) {
 py::dict summary_dict(const RunSummary& r) {
   py::dict d;
   d["status"] = status_name(r.status);
-  d["termination"] = r.termination;
+  d["termination"] = to_string(r.termination);
+  d["brief"] = r.brief_report();
   d["message"] = r.message;
   d["steps"] = r.steps;
   d["simulated_time"] = r.simulated_time;
