@@ -31,7 +31,7 @@ for alpha in alphas:
     scene = fiberdem.Scene.load(SCENE)
     f = [c * alpha for c in force1]
     scene.set("loads[0].force", f)
-    scene.set("stop.max_force_below", 1e-7 * alpha * math.hypot(*f) / alpha)
+    scene.set("stop.max_force_below", 1e-7 * math.hypot(*f))  # static: 1e-7 of the load
     sim = fiberdem.Simulation(scene)
     sim.run()
     x = sim.positions

@@ -24,8 +24,12 @@ from typing import Any, Callable, Iterable
 from . import _fiberdem
 from ._fiberdem import CheckpointError, SceneError
 
+
+class SimulationError(RuntimeError):
+    """A run stopped by a blow-up (the diagnostic of docs/stability.md)."""
+
 __all__ = [
-    "Scene", "Simulation", "SceneError", "CheckpointError", "read_output", "run",
+    "Scene", "Simulation", "SceneError", "CheckpointError", "SimulationError", "read_output", "run",
     "calibrate", "elastica", "__version__",
 ]
 __version__ = _fiberdem.__version__
@@ -260,10 +264,14 @@ class Simulation:
         self._sim.step(int(n))
 
     def run(self, until: float | None = None, steps: int | None = None,
-            observers: Iterable[tuple[int, Observer]] = ()) -> None:
-        """Step to simulated time `until` (default: the end the CLI would use), or
-        `steps` steps, calling each observer (every_n_steps, callback(sim)) at every
-        multiple of its interval, and once at the start."""
+            observers: Iterable[tuple[int, Observer]] = ()) -> dict:
+        """Run as `fiberdem run` does (health checks every stop.check_interval
+        steps, the scene's stop criteria, the end of the wall program), up to
+        simulated time `until` or `steps` more steps if given. Each observer
+        (every_n_steps, callback(sim)) is called at step multiples of its
+        interval, including the current step. Never past the scene's duration
+        (as the CLI; step() has no such limit). Returns the run summary; raises
+        SimulationError on a blow-up (the state stays as it was found)."""
         obs = []
         for o in observers:
             every, fn = o
@@ -271,22 +279,19 @@ class Simulation:
             if every < 1:
                 raise ValueError(f"observer interval {every}: must be >= 1 step")
             obs.append((every, fn))
-        if steps is None:
-            end_t = self._sim.planned_end_time() if until is None else float(until)
-            target = int(round(end_t / self.dt))
-        else:
+        if steps is not None:
             target = self.step_count + int(steps)
+        elif until is not None:
+            target = int(round(float(until) / self.dt))
+        else:
+            target = 2 ** 62  # the scene's own end
         for every, fn in obs:
             if self.step_count % every == 0:
                 fn(self)
-        while self.step_count < target:
-            nxt = target
-            for every, _ in obs:
-                nxt = min(nxt, (self.step_count // every + 1) * every)
-            self._sim.step(nxt - self.step_count)
-            for every, fn in obs:
-                if self.step_count % every == 0:
-                    fn(self)
+        summary = self._sim._run_until(target, [(e, (lambda f: (lambda _s: f(self)))(fn)) for e, fn in obs])
+        if summary["status"] == "failure":
+            raise SimulationError(summary["message"])
+        return summary
 
     # state ---------------------------------------------------------------
     time = property(lambda self: self._sim.time, doc="simulated time (s)")
@@ -311,6 +316,10 @@ class Simulation:
     def observables(self) -> dict:
         """The current time-series row (wall forces and positions, phi, contact counts, ...)."""
         return self._sim.observables()
+
+    def health(self) -> str:
+        """Empty when healthy, else the blow-up diagnostic."""
+        return self._sim.health()
 
     def critical_time_step(self) -> float:
         return self._sim.critical_time_step()

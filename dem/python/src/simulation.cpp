@@ -96,6 +96,56 @@ py::dict summary_dict(const RunSummary& r) {
   return d;
 }
 
+// Simulation::run (the CLI's loop: health checks, stop criteria, the end of
+// the wall program) up to `target` steps, with Python observers called at
+// every multiple of their interval. The GIL is held only inside observers and
+// for a signal check every 2000 steps; an exception in an observer stops the
+// run and is re-raised.
+py::dict run_until(PySimulation& p, std::int64_t target, const py::list& observers) {
+  std::vector<std::pair<std::int64_t, py::object>> obs;
+  for (const auto& o : observers) {
+    const auto t = o.cast<py::tuple>();
+    obs.emplace_back(t[0].cast<std::int64_t>(), py::reinterpret_borrow<py::object>(t[1]));
+  }
+  bool reached = false;
+  std::exception_ptr error;
+  py::object self = py::cast(&p, py::return_value_policy::reference);
+  const Simulation::StepHook hook = [&](const Simulation& sim) {
+    const std::int64_t k = sim.step_count();
+    bool any = false;
+    for (const auto& [every, fn] : obs) any = any || k % every == 0;
+    if (any || k % 2000 == 0) {
+      py::gil_scoped_acquire gil;
+      try {
+        for (const auto& [every, fn] : obs)
+          if (k % every == 0) fn(self);
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      } catch (...) {
+        error = std::current_exception();
+        return false;
+      }
+    }
+    if (k >= target) {
+      reached = true;
+      return false;
+    }
+    return true;
+  };
+  RunSummary r;
+  if (p.sim->step_count() < target) {
+    py::gil_scoped_release release;
+    r = p.sim->run(hook);
+  }
+  if (error) std::rethrow_exception(error);
+  py::dict d = summary_dict(r);
+  if (reached) {
+    d["status"] = "success";
+    d["termination"] = "until";
+    d["message"] = "reached the requested time or step count";
+  }
+  return d;
+}
+
 void check_threads(int threads) {
   if (threads < 1) throw py::value_error("threads = " + std::to_string(threads) + ": must be >= 1");
 }
@@ -117,6 +167,9 @@ void bind_simulation(py::module_& m) {
            "Build the simulation of a scene; start=True does what `fiberdem run` does first (load "
            "packing.from, place the walls).")
       .def("step", &step_n, py::arg("n") = 1, "Advance n steps (the GIL is released meanwhile).")
+      .def("_run_until", &run_until, py::arg("target"), py::arg("observers"))
+      .def("health", [](const PySimulation& p) { return p.sim->health_diagnostic(); },
+           "Empty when the state is healthy, else the blow-up diagnostic (docs/stability.md).")
       .def_property_readonly("time", [](const PySimulation& p) { return p.sim->time(); }, "simulated time (s)")
       .def_property_readonly("step_count", [](const PySimulation& p) { return p.sim->step_count(); })
       .def_property_readonly("dt", [](const PySimulation& p) { return p.sim->dt(); }, "time step (s)")

@@ -37,7 +37,10 @@ def test_callbacks_run_at_every_multiple_of_their_interval():
     assert a == [0, 100, 200, 300, 400, 500]
     assert [k for k, _ in b] == [0, 333]
     assert b[1][1] == pytest.approx(333 * 2e-6, rel=1e-12)
-    sim.run(steps=7)
+    # run() ends at the scene's duration as `fiberdem run` does; step() goes on.
+    summary = sim.run(steps=7)
+    assert sim.step_count == 500 and summary["termination"] == "duration"
+    sim.step(7)
     assert sim.step_count == 507
     with pytest.raises(ValueError):
         sim.run(steps=1, observers=[(0, print)])
