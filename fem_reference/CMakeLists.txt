@@ -16,6 +16,8 @@ target_link_libraries(fiberdem_dealii INTERFACE $<IF:$<CONFIG:Debug>,deal.ii.g,d
 add_library(fiberdem_fem STATIC
   src/cantilever.cpp
   src/crossed_cylinders.cpp
+  src/crossed_cylinders_geometry.cpp
+  src/crossed_cylinders_mpi.cpp
   src/parallel_cylinders.cpp
   src/multi_contact_beam.cpp
   src/multi_contact_beam_parameters.cpp
@@ -33,3 +35,8 @@ foreach(prm cantilever.prm cantilever_2d.prm crossed_cylinders.prm parallel_cyli
         multi_contact_beam.prm)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/${prm} ${CMAKE_BINARY_DIR}/bin/${prm} COPYONLY)
 endforeach()
+
+# Utilities::MPI::all_gather packs through boost::iostreams' gzip filter,
+# where GCC 12 reports a false -Wrestrict (a memcpy of "2^63 bytes") once it
+# is inlined into this file.
+set_source_files_properties(src/crossed_cylinders_mpi.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)

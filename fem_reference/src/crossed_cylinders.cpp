@@ -60,6 +60,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "crossed_cylinders_geometry.hpp"
 #include "linear_elasticity.hpp"
 #include "prm_helpers.hpp"
 #include "signorini.hpp"
@@ -109,13 +110,12 @@ HertzEllipse hertz_crossed_cylinders_angle(double r, double e, double nu, double
 }
 
 namespace {
-constexpr unsigned dim = 3;
-constexpr types::boundary_id curved_id = 0;
-constexpr types::boundary_id axial_plane_id = 1;
-constexpr types::boundary_id sym_y_id = 2;  // y = 0, u_y = 0 (quarter model)
-constexpr types::boundary_id sym_x_id = 3;  // x = 0, u_x = 0 (quarter model)
-constexpr types::boundary_id end_id = 4;
-constexpr types::manifold_id curved_manifold_id = 1;
+using crossed::axial_plane_id;
+using crossed::curved_id;
+using crossed::dim;
+using crossed::sym_x_id;
+using crossed::sym_y_id;
+using crossed::zone_stretch;
 
 // The .prm entries (declared with their defaults and parsed by one list).
 const auto entries = [](auto& v, CrossedCylindersParameters& p) {
@@ -149,16 +149,6 @@ const auto entries = [](auto& v, CrossedCylindersParameters& p) {
 };
 }  // namespace
 
-namespace {
-// Stretch of the graded zone and of the candidate surface along the bisector
-// (and 1/stretch across it): sqrt(a/b) of the Hertz ellipse, so that the zone
-// has the shape of the patch and the area of the 90 deg circle.
-double zone_stretch(double theta_rad) {
-  if (std::abs(theta_rad - 0.5 * std::numbers::pi) < 1e-12) return 1.0;
-  const auto h = hertz_crossed_cylinders_angle(1.0, 1.0, 0.0, theta_rad, 1e-4);
-  return std::sqrt(h.semi_axis_a / h.semi_axis_b);
-}
-}  // namespace
 
 std::string CrossedCylindersParameters::validate() const {
   auto bad = [](const std::string& key, double v, const std::string& rule) {
@@ -203,7 +193,7 @@ ParameterList CrossedCylindersParameters::as_list() const {
     if (!ov.empty()) ov.push_back(' ');
     ov.append(format_double(a));
   }
-  return {{"radius", format_double(radius) + " m"},
+  ParameterList l{{"radius", format_double(radius) + " m"},
           {"length", format_double(length) + " m"},
           {"crossing_angle", format_double(crossing_angle_deg) + " deg"},
           {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
@@ -217,6 +207,11 @@ ParameterList CrossedCylindersParameters::as_list() const {
           {"rigid_partner", rigid_partner ? "true (verification mode)" : "false"},
           {"kinematics", "small strain, gap along the common normal z (Hertz-type)"},
           {"loading", "axial plane of each cylinder moves rigidly by delta/2"}};
+  if (distributed)
+    l.push_back({"contact_solver",
+                 "distributed primal-dual active set (p4est, Trilinos AMG-CG), gap rows on one "
+                 "side of the bisector, no compliance matrix"});
+  return l;
 }
 
 CrossedCylindersParameters read_crossed_cylinders_parameters(const std::string& prm_file) {
@@ -314,79 +309,9 @@ CrossedCylindersProblem::CrossedCylindersProblem(const CrossedCylindersParameter
       mapping_(p.fe_degree),
       dof_handler_(triangulation_) {}
 
-// Cross-section of the lower half of A (quarter disk for theta = 90 deg, half
-// disk otherwise) extruded along the axis, then refined in nested balls around
-// the contact point with radii graded geometrically from the zone radius to
-// 0.05 r: more levels (--refine) make every ring finer, not only the centre.
-// For theta < 90 deg the "balls" are ellipsoids stretched along the bisector
-// like the Hertz patch (zone_distance), with the same plan area.
+// The graded mesh (crossed_cylinders_geometry.cpp).
 void CrossedCylindersProblem::make_grid() {
-  const double r = params_.radius;
-  Triangulation<2> section;
-  if (quarter_)
-    GridGenerator::quarter_hyper_ball(section, Point<2>(), r);
-  else
-    GridGenerator::half_hyper_ball(section, Point<2>(), r);
-  bool flip = false;  // half_hyper_ball must be a >= 0; rotate by pi if not
-  for (const auto& v : section.get_vertices()) flip = flip || v[0] < -1e-12 * r;
-  Triangulation<2> flat;
-  GridGenerator::flatten_triangulation(section, flat);
-  const double half = 0.5 * params_.length;
-  std::vector<double> slices;
-  const unsigned n = params_.axial_cells;
-  for (unsigned i = 0; i <= n; ++i) {
-    const double t = static_cast<double>(i) / n;
-    slices.push_back(quarter_ ? half * t : half * (2 * t - 1));
-  }
-  GridGenerator::extrude_triangulation(flat, slices, triangulation_);
-  // (a, b, s) -> (x, y, z) = (s, b, r - a): orientation preserving.
-  GridTools::transform(
-      [&](const Point<dim>& p) {
-        const double a = flip ? -p[0] : p[0];
-        const double b = flip ? -p[1] : p[1];
-        return Point<dim>(p[2], b, r - a);
-      },
-      triangulation_);
-  const double tol = 1e-8 * r;
-  const Point<dim> axis_point(0, 0, r);
-  auto set_ids = [&]() {
-    for (const auto& cell : triangulation_.active_cell_iterators())
-      for (const auto& face : cell->face_iterators()) {
-        if (!face->at_boundary()) continue;
-        bool on_circle = true;
-        for (const auto v : face->vertex_indices()) {
-          const Point<dim>& x = face->vertex(v);
-          on_circle = on_circle && std::abs(std::hypot(x[1], x[2] - r) - r) < 1e-6 * r;
-        }
-        const Point<dim> c = face->center();
-        if (std::abs(c[2] - r) < tol)
-          face->set_boundary_id(axial_plane_id);
-        else if (quarter_ && std::abs(c[1]) < tol)
-          face->set_boundary_id(sym_y_id);
-        else if (quarter_ && std::abs(c[0]) < tol)
-          face->set_boundary_id(sym_x_id);
-        else if (std::abs(std::abs(c[0]) - half) < tol)
-          face->set_boundary_id(end_id);
-        else if (on_circle) {
-          face->set_boundary_id(curved_id);
-          face->set_all_manifold_ids(curved_manifold_id);
-        }
-      }
-  };
-  set_ids();
-  triangulation_.set_manifold(curved_manifold_id,
-                              CylindricalManifold<dim>(Tensor<1, dim>({1., 0., 0.}), axis_point));
-  const unsigned levels = params_.contact_refinements + refinement_;
-  const double r_out = params_.contact_zone_radius * r;
-  const double r_in = 0.05 * r;
-  for (unsigned k = 0; k < levels; ++k) {
-    const double radius =
-        levels == 1 ? r_out : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
-    for (const auto& cell : triangulation_.active_cell_iterators())
-      if (zone_distance(cell->center(), true) - 0.5 * cell->diameter() * stretch_ < radius)
-        cell->set_refine_flag();
-    triangulation_.execute_coarsening_and_refinement();
-  }
+  crossed::make_grid(params_, crossed::Geometry(params_), refinement_, triangulation_);
   min_cell_size_ = GridTools::minimal_cell_diameter(triangulation_);
 }
 
@@ -828,7 +753,12 @@ std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& par
     << ",\n  \"setup_time_s\": " << format_double(result.setup_time_s)
     << ",\n  \"compliance_time_s\": " << format_double(result.compliance_time_s)
     << ",\n  \"contact_time_s\": " << format_double(result.contact_time_s)
-    << ",\n  \"contact_candidates\": " << result.n_candidates << ",\n  \"deal_ii\": \""
+    << ",\n  \"contact_candidates\": " << result.n_candidates;
+  if (params.distributed)
+    s << ",\n  \"contact_solver\": \"distributed\",\n  \"mpi_ranks\": " << result.n_ranks
+      << ",\n  \"cg_iterations\": " << result.linear_iterations
+      << ",\n  \"amg_setup_time_s\": " << format_double(result.amg_setup_time_s);
+  s << ",\n  \"deal_ii\": \""
     << dealii_version() << "\",\n  \"points\": [";
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];

@@ -17,6 +17,28 @@
 
 namespace fiberdem::fem {
 
+// The element matrix of one cell (fv reinit'ed on it), lambda and mu the Lame
+// constants; eps and div are scratch of n_dofs_per_cell entries.
+template <int dim>
+void linear_elastic_cell_matrix(const dealii::FEValues<dim>& fv, double lambda, double mu,
+                                std::vector<dealii::SymmetricTensor<2, dim>>& eps,
+                                std::vector<double>& div, dealii::FullMatrix<double>& cell_matrix) {
+  const dealii::FEValuesExtractors::Vector u(0);
+  const unsigned n = fv.get_fe().n_dofs_per_cell();
+  cell_matrix = 0;
+  for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
+    for (unsigned i = 0; i < n; ++i) {
+      eps[i] = fv[u].symmetric_gradient(i, q);
+      div[i] = trace(eps[i]);
+    }
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j <= i; ++j)
+        cell_matrix(i, j) += (lambda * div[i] * div[j] + 2 * mu * (eps[i] * eps[j])) * fv.JxW(q);
+  }
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = i + 1; j < n; ++j) cell_matrix(i, j) = cell_matrix(j, i);
+}
+
 // Adds the element matrices into `stiffness` (already sized on the sparsity
 // pattern of `constraints`) with Gauss quadrature of degree + 1 points.
 template <int dim>
@@ -34,23 +56,11 @@ void assemble_linear_elastic_stiffness(const dealii::Mapping<dim>& mapping,
   const unsigned n = fe.n_dofs_per_cell();
   FullMatrix<double> cell_matrix(n, n);
   std::vector<types::global_dof_index> dofs(n);
-  const FEValuesExtractors::Vector u(0);
   std::vector<SymmetricTensor<2, dim>> eps(n);
   std::vector<double> div(n);
   for (const auto& cell : dof_handler.active_cell_iterators()) {
     fv.reinit(cell);
-    cell_matrix = 0;
-    for (unsigned q = 0; q < quad.size(); ++q) {
-      for (unsigned i = 0; i < n; ++i) {
-        eps[i] = fv[u].symmetric_gradient(i, q);
-        div[i] = trace(eps[i]);
-      }
-      for (unsigned i = 0; i < n; ++i)
-        for (unsigned j = 0; j <= i; ++j)
-          cell_matrix(i, j) += (lambda * div[i] * div[j] + 2 * mu * (eps[i] * eps[j])) * fv.JxW(q);
-    }
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = i + 1; j < n; ++j) cell_matrix(i, j) = cell_matrix(j, i);
+    linear_elastic_cell_matrix(fv, lambda, mu, eps, div, cell_matrix);
     cell->get_dof_indices(dofs);
     constraints.distribute_local_to_global(cell_matrix, dofs, stiffness);
   }

@@ -1,9 +1,14 @@
 // fiberdem-fem: deal.II reference solutions for the DEM fiber model.
 //   fiberdem-fem cantilever|crossed-cylinders|parallel-cylinders|multi-contact-beam
 //                [--prm FILE] [--refine N] [--out DIR] [--verbose]
+//   mpirun -np N fiberdem-fem crossed-cylinders [--solver distributed] ...
+// MPI is initialised always (a run without mpirun is one rank); only the
+// crossed-cylinder distributed solver uses more than one rank, and only rank
+// 0 writes files and prints.
 // Writes the reference curve (CSV, '#' preamble with every parameter) and
 // summary.json into DIR. Exit codes: 0 ok, 1 solver failure, 2 bad input.
 #include <CLI/CLI.hpp>
+#include <deal.II/base/mpi.h>
 
 #include <exception>
 #include <filesystem>
@@ -27,7 +32,19 @@ struct Cli {
   std::optional<double> angle;
   std::optional<double> span_mm;
   bool verbose = false;
+  std::string solver = "auto";  // crossed-cylinders: auto | dense | distributed
 };
+
+unsigned n_ranks() { return dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD); }
+bool is_root() { return dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0; }
+
+// The programs other than the distributed crossed cylinders are serial.
+void require_one_rank(const char* program) {
+  if (n_ranks() > 1)
+    throw ParameterError(std::string(program) + " runs on one MPI rank (got " +
+                         std::to_string(n_ranks()) +
+                         "); only crossed-cylinders --solver distributed is distributed");
+}
 
 void add_common(CLI::App* sub, Cli& cli) {
   sub->add_option("--prm", cli.prm, "Parameter file (defaults: built-in, see --print-prm)")
@@ -51,6 +68,7 @@ P parameters_of(const Cli& cli, P (*read)(const std::string&)) {
 
 int run_cantilever_cmd(const Cli& cli) {
   if (print_defaults(cli, default_cantilever_prm)) return 0;
+  require_one_rank("cantilever");
   CantileverParameters p = parameters_of(cli, read_cantilever_parameters);
   p.verbose = cli.verbose;
   std::filesystem::create_directories(cli.out);
@@ -69,15 +87,21 @@ int run_cantilever_cmd(const Cli& cli) {
 }
 
 int run_crossed_cmd(const Cli& cli) {
-  if (print_defaults(cli, default_crossed_cylinders_prm)) return 0;
+  if (is_root() && print_defaults(cli, default_crossed_cylinders_prm)) return 0;
+  if (cli.print_prm) return 0;
   CrossedCylindersParameters p = parameters_of(cli, read_crossed_cylinders_parameters);
   p.verbose = cli.verbose;
   if (cli.angle) {
     p.crossing_angle_deg = *cli.angle;
     if (const auto msg = p.validate(); !msg.empty()) throw ParameterError("--angle: " + msg);
   }
-  std::filesystem::create_directories(cli.out);
-  const auto r = run_crossed_cylinders(p, cli.refine, cli.out);
+  // auto: the distributed solver when started on more than one rank.
+  p.distributed = cli.solver == "distributed" || (cli.solver == "auto" && n_ranks() > 1);
+  if (!p.distributed) require_one_rank("crossed-cylinders --solver dense");
+  if (is_root()) std::filesystem::create_directories(cli.out);
+  const auto r = p.distributed ? run_crossed_cylinders_distributed(p, cli.refine)
+                               : run_crossed_cylinders(p, cli.refine, cli.out);
+  if (!is_root()) return r.success ? 0 : 1;
   const std::string stem = cli.out + "/crossed_cylinders_" + format_double(p.crossing_angle_deg) +
                            "deg_refine" + std::to_string(cli.refine);
   write_csv(stem + ".csv", crossed_cylinders_table(p, r));
@@ -94,6 +118,7 @@ int run_crossed_cmd(const Cli& cli) {
 
 int run_parallel_cmd(const Cli& cli) {
   if (print_defaults(cli, default_parallel_cylinders_prm)) return 0;
+  require_one_rank("parallel-cylinders");
   const ParallelCylindersParameters p = parameters_of(cli, read_parallel_cylinders_parameters);
   std::filesystem::create_directories(cli.out);
   const auto r = run_parallel_cylinders(p, cli.refine);
@@ -113,6 +138,7 @@ int run_parallel_cmd(const Cli& cli) {
 }
 int run_multi_contact_cmd(const Cli& cli) {
   if (print_defaults(cli, default_multi_contact_beam_prm)) return 0;
+  require_one_rank("multi-contact-beam");
   MultiContactBeamParameters p = parameters_of(cli, read_multi_contact_beam_parameters);
   if (cli.span_mm) {
     p.span = *cli.span_mm * 1e-3;
@@ -139,6 +165,9 @@ int run_multi_contact_cmd(const Cli& cli) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One thread per rank under mpirun; a run without mpirun keeps deal.II's
+  // threads (the dense compliance uses them; DEAL_II_NUM_THREADS limits them).
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
   CLI::App app{"fiberdem-fem: deal.II FEM reference curves for fiberdem"};
   app.require_subcommand(1);
   Cli cli;
@@ -151,6 +180,11 @@ int main(int argc, char** argv) {
   crossed->add_option("--angle", cli.angle, "Crossing angle [deg], overrides the .prm");
   crossed->add_flag("--verbose", cli.verbose,
                     "Image-weight check on stderr (diagnostics; results unchanged)");
+  crossed
+      ->add_option("--solver", cli.solver,
+                   "dense: compliance matrix + LCP (one rank); distributed: p4est/Trilinos "
+                   "active set (any number of ranks); auto: distributed when started on > 1 rank")
+      ->check(CLI::IsMember({"auto", "dense", "distributed"}));
   auto* parallel = app.add_subcommand(
       "parallel-cylinders", "Frictionless parallel-cylinder contact, plane strain (Eq. 18)");
   add_common(parallel, cli);

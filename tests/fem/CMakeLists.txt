@@ -28,3 +28,33 @@ set_tests_properties(fem_cli_refuses_multi_contact_bad_travels PROPERTIES LABELS
 add_test(NAME verify_fem_multi_contact
   COMMAND $<TARGET_FILE:fiberdem> verify fem_multi_contact --out ${CMAKE_CURRENT_BINARY_DIR}/verify_multi_contact)
 set_tests_properties(verify_fem_multi_contact PROPERTIES LABELS "fem;verify" TIMEOUT 120)
+
+# The distributed crossed-cylinder solver (issue 21) under mpirun, label mpi.
+# Root in CI: OpenMPI refuses to run as root unless told by these variables.
+# Cheap: refine-0 / 3-level meshes, three overlaps, ~10-30 s each on 2 cores.
+find_program(FIBERDEM_MPIEXEC NAMES mpiexec mpirun)
+find_program(FIBERDEM_SYS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(FIBERDEM_MPIEXEC AND FIBERDEM_SYS_PYTHON)
+  set(mpi_driver ${FIBERDEM_SYS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_crossed_cylinders.py
+      --fem $<TARGET_FILE:fiberdem-fem> --mpiexec ${FIBERDEM_MPIEXEC})
+  # B rigid: the same LCP as the dense solver (M = G), so the same numbers to
+  # the CG tolerance (measured 2e-11); 1e-6 is the issue's agreement target.
+  # Also the distributed solver without mpirun (one rank) against 2 ranks.
+  add_test(NAME fem_mpi_rigid_90deg_matches_dense
+    COMMAND ${mpi_driver} --prm ${CMAKE_CURRENT_SOURCE_DIR}/mpi_coarse_90deg_rigid.prm
+            --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_rigid_90 --rtol 1e-6 --one-rank)
+  # The half model (60 deg, no symmetry planes), B rigid: same LCP, 1e-6.
+  add_test(NAME fem_mpi_rigid_60deg_matches_dense
+    COMMAND ${mpi_driver} --prm ${CMAKE_CURRENT_SOURCE_DIR}/mpi_coarse_60deg_rigid.prm
+            --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_rigid_60 --rtol 1e-6)
+  # Both deforming: gap rows on one side of the bisector (consistent
+  # formulation) against the dense sym((I+W)G) LCP on the refine-0 mesh:
+  # measured -0.15 % / -0.96 % / -0.90 %; 2 % is the difference of two
+  # discretizations of the image coupling at this mesh (docs/verification.md).
+  add_test(NAME fem_mpi_deformable_90deg_near_dense
+    COMMAND ${mpi_driver} --prm ${CMAKE_CURRENT_SOURCE_DIR}/mpi_coarse_90deg.prm
+            --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_def_90 --rtol 0.02)
+  set_tests_properties(fem_mpi_rigid_90deg_matches_dense fem_mpi_rigid_60deg_matches_dense
+    fem_mpi_deformable_90deg_near_dense PROPERTIES LABELS "mpi;fem" TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endif()

@@ -32,6 +32,11 @@ struct CrossedCylindersParameters {
   // Diagnostics: the image-weight check on stderr (fiberdem-fem --verbose;
   // not a .prm entry, results unchanged).
   bool verbose = false;
+  // Which solver produced the run (not a .prm entry; fiberdem-fem --solver):
+  // false: dense compliance + LCP (run_crossed_cylinders), true: the
+  // distributed active set (run_crossed_cylinders_distributed). Only adds a
+  // preamble line to the CSV.
+  bool distributed = false;
 
   std::string validate() const;
   ParameterList as_list() const;
@@ -66,12 +71,23 @@ struct CrossedCylindersResult {
   // (one back-substitution per candidate), contact solves + finite-body checks.
   double setup_time_s = 0.0, compliance_time_s = 0.0, contact_time_s = 0.0;
   unsigned n_candidates = 0;
+  // Distributed solver only: MPI ranks, CG iterations over all overlaps, AMG
+  // set-up time (slowest rank).
+  unsigned n_ranks = 1;
+  unsigned linear_iterations = 0;
+  double amg_setup_time_s = 0.0;
 };
 
 CrossedCylindersParameters read_crossed_cylinders_parameters(const std::string& prm_file);
 std::string default_crossed_cylinders_prm();
 CrossedCylindersResult run_crossed_cylinders(const CrossedCylindersParameters& params,
                                              unsigned refinement, const std::string& out_dir);
+// The distributed solver (crossed_cylinders_mpi.cpp, issue 21): p4est mesh,
+// Trilinos, AMG-preconditioned CG, primal-dual active set on the full system,
+// no compliance matrix. Runs on all ranks of MPI_COMM_WORLD (MPI must be
+// initialised); every rank returns the same result.
+CrossedCylindersResult run_crossed_cylinders_distributed(const CrossedCylindersParameters& params,
+                                                         unsigned refinement);
 CsvTable crossed_cylinders_table(const CrossedCylindersParameters& params,
                                  const CrossedCylindersResult& result);
 std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& params,
