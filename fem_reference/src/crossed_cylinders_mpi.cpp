@@ -3,9 +3,11 @@
 // A p4est triangulation, Trilinos matrices and vectors, CG with algebraic
 // multigrid, and the contact as a primal-dual active set on the full
 // displacement system (the method of deal.II's step-41): for a given active
-// set the gap rows are imposed as affine constraints, one linear solve gives
-// the displacement, the condensed residual gives the contact multipliers, and
-// the set is updated from the multipliers and gaps until it stops changing.
+// set the gap rows are solved for their own DoFs and eliminated (u = P z + h,
+// applied matrix-free around the one assembled K, so neither K nor its AMG
+// is rebuilt), one CG solve gives the displacement, the residual K u gives
+// the contact multipliers, and the set is updated from the multipliers and
+// gaps until it stops changing.
 //
 // Which gap rows. The gap at plan point P is g(P) = q(P) - delta + u_z(P) +
 // u_z(SP), and g(SP) = g(P) (S is an involution and q is S-symmetric): the
@@ -46,6 +48,8 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <iostream>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -67,7 +71,10 @@ using Dof = types::global_dof_index;
 
 // CG tolerance relative to the right-hand side: 1e-11 keeps the force
 // within ~1e-9 relative of the exact discrete solution on the meshes used.
+// While the active set is still moving a looser solve decides it as well;
+// the set is accepted only after a tight solve has confirmed it.
 constexpr double cg_relative_tolerance = 1e-11;
+constexpr double cg_search_tolerance = 1e-7;
 
 // Candidate z-DoF of A's curved surface in the zone (every rank holds all).
 struct Candidate {
@@ -206,7 +213,8 @@ class DistributedCrossedCylinders {
   void find_contact_candidates();
   void find_gap_rows();
   void centre_response();
-  unsigned solve_contact(const std::vector<ContactLine>& lines, TrilinosWrappers::MPI::Vector& u);
+  unsigned solve_contact(const std::vector<ContactLine>& lines, TrilinosWrappers::MPI::Vector& u,
+                         double tolerance);
   bool solve(double delta, CrossedCylindersPoint& point, unsigned& linear_iterations);
   void finite_body_check(CrossedCylindersPoint& point) const;
 
@@ -483,7 +491,8 @@ void DistributedCrossedCylinders::find_gap_rows() {
 // (ConstrainedOperator), warm-started from u; u = P z + h, hanging nodes
 // distributed. Returns the CG iterations.
 unsigned DistributedCrossedCylinders::solve_contact(const std::vector<ContactLine>& lines,
-                                                    TrilinosWrappers::MPI::Vector& u) {
+                                                    TrilinosWrappers::MPI::Vector& u,
+                                                    double tolerance) {
   const ConstrainedOperator a(matrix_, lines, contact_);
   const ConstrainedPreconditioner prec(amg_, lines, contact_);
   TrilinosWrappers::MPI::Vector h(owned_, comm_), y(owned_, comm_), b(owned_, comm_),
@@ -497,7 +506,7 @@ unsigned DistributedCrossedCylinders::solve_contact(const std::vector<ContactLin
   for (const auto& l : lines)
     if (owned_.is_element(l.dof)) z[l.dof] = 0.0;
   z.compress(VectorOperation::insert);
-  SolverControl control(5000, cg_relative_tolerance * std::max(b.l2_norm(), 1e-300));
+  SolverControl control(5000, tolerance * std::max(b.l2_norm(), 1e-300));
   SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
   cg.solve(a, z, b, prec);
   a.expand(z, u, true);
@@ -557,7 +566,7 @@ bool DistributedCrossedCylinders::solve(double delta, CrossedCylindersPoint& poi
   std::vector<double> lambda(nr, 0.0), gap(nr, 0.0);
   std::vector<double> uc, rc;  // u and residual at the contact DoFs
   unsigned it = 0;
-  bool converged = false;
+  bool converged = false, tight = false;
   linear_iterations = 0;
   for (; it < params_.max_active_set_iterations && !converged; ++it) {
     // Components of active rows coupled through their stencils.
@@ -609,7 +618,14 @@ bool DistributedCrossedCylinders::solve(double delta, CrossedCylindersPoint& poi
       }
       inverses.emplace_back(rows, std::move(inv));
     }
-    linear_iterations += solve_contact(lines, u_);
+    Timer cg_timer;
+    const unsigned steps =
+        solve_contact(lines, u_, tight ? cg_relative_tolerance : cg_search_tolerance);
+    linear_iterations += steps;
+    if (params_.verbose && Utilities::MPI::this_mpi_process(comm_) == 0)
+      std::cerr << "  delta " << delta << " m, active-set iteration " << it << ": " << lines.size()
+                << " active rows in " << components.size() << " components, CG " << steps
+                << " its, " << cg_timer.wall_time() << " s\n";
     uc = contact_.gather(u_);
     // Residual K u at the contact DoFs (the rows of the condensed K are the
     // forces conjugate to the free DoFs, hanging nodes included).
@@ -636,6 +652,10 @@ bool DistributedCrossedCylinders::solve(double delta, CrossedCylindersPoint& poi
       const char next = active_[j] ? lambda[j] > 0 : gap[j] < -gap_tol;
       converged = converged && next == active_[j];
       active_[j] = next;
+    }
+    if (converged && !tight) {  // confirm the set with a tight solve
+      converged = false;
+      tight = true;
     }
   }
   // Force on A = beta sum_j lambda_j sum_k b_jk (its total contact force).
@@ -706,11 +726,22 @@ CrossedCylindersResult DistributedCrossedCylinders::run() {
   res.refinement = refinement_;
   make_grid();
   setup_system();
+  const bool talk = params_.verbose && Utilities::MPI::this_mpi_process(comm_) == 0;
+  const auto phase = [&](const char* what) {
+    if (talk) std::cerr << what << " done at " << timer.wall_time() << " s\n";
+  };
+  phase("mesh and DoFs");
   find_contact_candidates();
   find_gap_rows();
+  phase("candidates and image stencils");
   assemble_system();
+  phase("assembly and AMG");
   centre_response();
   res.setup_time_s = timer.wall_time();
+  if (talk)
+    std::cerr << triangulation_.n_global_active_cells() << " cells, " << dof_handler_.n_dofs()
+              << " DoFs, " << candidates_.size() << " candidates, " << rows_.size()
+              << " gap rows; set-up " << res.setup_time_s << " s\n";
   res.n_cells = triangulation_.n_global_active_cells();
   res.n_dofs = dof_handler_.n_dofs();
   res.n_candidates = static_cast<unsigned>(candidates_.size());

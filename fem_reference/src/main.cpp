@@ -179,7 +179,8 @@ int main(int argc, char** argv) {
   add_common(crossed, cli);
   crossed->add_option("--angle", cli.angle, "Crossing angle [deg], overrides the .prm");
   crossed->add_flag("--verbose", cli.verbose,
-                    "Image-weight check on stderr (diagnostics; results unchanged)");
+                    "Image-weight check (dense) or phase and active-set progress (distributed) on "
+                    "stderr (diagnostics; results unchanged)");
   crossed
       ->add_option("--solver", cli.solver,
                    "dense: compliance matrix + LCP (one rank); distributed: p4est/Trilinos "
