@@ -149,7 +149,6 @@ const auto entries = [](auto& v, CrossedCylindersParameters& p) {
 };
 }  // namespace
 
-
 std::string CrossedCylindersParameters::validate() const {
   auto bad = [](const std::string& key, double v, const std::string& rule) {
     return key + " = " + format_double(v) + ": " + rule;
@@ -194,19 +193,19 @@ ParameterList CrossedCylindersParameters::as_list() const {
     ov.append(format_double(a));
   }
   ParameterList l{{"radius", format_double(radius) + " m"},
-          {"length", format_double(length) + " m"},
-          {"crossing_angle", format_double(crossing_angle_deg) + " deg"},
-          {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
-          {"poisson_ratio", format_double(poisson_ratio)},
-          {"axial_cells", std::to_string(axial_cells)},
-          {"contact_refinements_refine0", std::to_string(contact_refinements)},
-          {"contact_zone_radius", format_double(contact_zone_radius) + " r"},
-          {"fe_degree", std::to_string(fe_degree)},
-          {"overlaps", ov + " (delta_n / r)"},
-          {"friction", "none"},
-          {"rigid_partner", rigid_partner ? "true (verification mode)" : "false"},
-          {"kinematics", "small strain, gap along the common normal z (Hertz-type)"},
-          {"loading", "axial plane of each cylinder moves rigidly by delta/2"}};
+                  {"length", format_double(length) + " m"},
+                  {"crossing_angle", format_double(crossing_angle_deg) + " deg"},
+                  {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
+                  {"poisson_ratio", format_double(poisson_ratio)},
+                  {"axial_cells", std::to_string(axial_cells)},
+                  {"contact_refinements_refine0", std::to_string(contact_refinements)},
+                  {"contact_zone_radius", format_double(contact_zone_radius) + " r"},
+                  {"fe_degree", std::to_string(fe_degree)},
+                  {"overlaps", ov + " (delta_n / r)"},
+                  {"friction", "none"},
+                  {"rigid_partner", rigid_partner ? "true (verification mode)" : "false"},
+                  {"kinematics", "small strain, gap along the common normal z (Hertz-type)"},
+                  {"loading", "axial plane of each cylinder moves rigidly by delta/2"}};
   if (distributed)
     l.push_back({"contact_solver",
                  "distributed primal-dual active set (p4est, Trilinos AMG-CG), gap rows on one "
@@ -758,8 +757,7 @@ std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& par
     s << ",\n  \"contact_solver\": \"distributed\",\n  \"mpi_ranks\": " << result.n_ranks
       << ",\n  \"cg_iterations\": " << result.linear_iterations
       << ",\n  \"amg_setup_time_s\": " << format_double(result.amg_setup_time_s);
-  s << ",\n  \"deal_ii\": \""
-    << dealii_version() << "\",\n  \"points\": [";
+  s << ",\n  \"deal_ii\": \"" << dealii_version() << "\",\n  \"points\": [";
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const double h = hertz_crossed_cylinders(params.radius, params.youngs_modulus,

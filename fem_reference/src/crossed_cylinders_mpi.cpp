@@ -128,8 +128,8 @@ struct ContactLine {
 // one all-reduce each way per product.
 class ConstrainedOperator {
  public:
-  ConstrainedOperator(const TrilinosWrappers::SparseMatrix& k, const std::vector<ContactLine>& lines,
-                      const ContactDofs& cd)
+  ConstrainedOperator(const TrilinosWrappers::SparseMatrix& k,
+                      const std::vector<ContactLine>& lines, const ContactDofs& cd)
       : k_(k), lines_(lines), cd_(cd), x_(cd.owned, cd.comm), y_(cd.owned, cd.comm) {}
 
   // x = P z (+ h with inhomogeneities).
@@ -218,7 +218,6 @@ class DistributedCrossedCylinders {
   bool solve(double delta, CrossedCylindersPoint& point, unsigned& linear_iterations);
   void finite_body_check(CrossedCylindersPoint& point) const;
 
-
   CrossedCylindersParameters params_;
   unsigned refinement_;
   MPI_Comm comm_;
@@ -230,14 +229,14 @@ class DistributedCrossedCylinders {
   MappingQCache<dim> mapping_;
   DoFHandler<dim> dof_handler_;
   IndexSet owned_, relevant_;
-  AffineConstraints<double> base_;  // hanging nodes + clamped axial plane
+  AffineConstraints<double> base_;         // hanging nodes + clamped axial plane
   TrilinosWrappers::SparseMatrix matrix_;  // K, condensed for base_ only
-  TrilinosWrappers::PreconditionAMG amg_;   // of K, built once
+  TrilinosWrappers::PreconditionAMG amg_;  // of K, built once
   TrilinosWrappers::MPI::Vector u_;
 
   std::vector<Candidate> candidates_;
   std::vector<GapRow> rows_;
-  unsigned centre_ = 0;                   // candidate at the contact point
+  unsigned centre_ = 0;  // candidate at the contact point
   ContactDofs contact_;  // candidates and stencils
   // Hertz-load quadrature of finite_body_check: plan point, projected JxW,
   // and u_z there of the response to a unit load at the centre.
@@ -402,8 +401,8 @@ void DistributedCrossedCylinders::find_gap_rows() {
       for (unsigned level = 0; level < nudges.size(); ++level) {
         std::pair<DoFHandler<dim>::active_cell_iterator, Point<dim>> found{dof_handler_.end(), {}};
         try {
-          found = GridTools::find_active_cell_around_point(
-              mapping_, dof_handler_, img + nudges[level] * to_axis, {}, 1e-6);
+          found = GridTools::find_active_cell_around_point(mapping_, dof_handler_,
+                                                           img + nudges[level] * to_axis, {}, 1e-6);
         } catch (const std::exception&) {
           found.first = dof_handler_.end();
         }
@@ -443,10 +442,9 @@ void DistributedCrossedCylinders::find_gap_rows() {
     std::vector<double> mine;
     for (unsigned m = 0; m < members.size(); ++m) {
       if (winner[m] == std::numeric_limits<unsigned>::max())
-        throw std::runtime_error("image point of candidate (" +
-                                 format_double(candidates_[members[m]].position[0]) + ", " +
-                                 format_double(candidates_[members[m]].position[1]) +
-                                 ") not found in the mesh");
+        throw std::runtime_error(
+            "image point of candidate (" + format_double(candidates_[members[m]].position[0]) +
+            ", " + format_double(candidates_[members[m]].position[1]) + ") not found in the mesh");
       if (winner[m] != claim[m]) continue;
       mine.push_back(m);
       mine.push_back(static_cast<double>(stencil[m].size()));
@@ -579,7 +577,8 @@ bool DistributedCrossedCylinders::solve(double delta, CrossedCylindersPoint& poi
     for (unsigned j = 0; j < nr; ++j) {
       if (!active_[j]) continue;
       for (std::size_t k = 1; k < rows_[j].b.size(); ++k)
-        if (const auto o = row_of.find(rows_[j].b[k].first); o != row_of.end() && active_[o->second])
+        if (const auto o = row_of.find(rows_[j].b[k].first);
+            o != row_of.end() && active_[o->second])
           parent[find(j)] = find(o->second);
     }
     std::map<unsigned, std::vector<unsigned>> components;
@@ -608,7 +607,8 @@ bool DistributedCrossedCylinders::solve(double delta, CrossedCylindersPoint& poi
       inv.invert(bcc);
       for (unsigned a = 0; a < m; ++a) {
         ContactLine line{rows_[rows[a]].b.front().first, 0.0, {}};
-        for (unsigned b = 0; b < m; ++b) line.inhomogeneity += inv(a, b) * (delta - rows_[rows[b]].q);
+        for (unsigned b = 0; b < m; ++b)
+          line.inhomogeneity += inv(a, b) * (delta - rows_[rows[b]].q);
         for (const auto& [d, col] : bcf) {
           double v = 0;
           for (unsigned b = 0; b < m; ++b) v -= inv(a, b) * col[b];
@@ -681,8 +681,8 @@ bool DistributedCrossedCylinders::solve(double delta, CrossedCylindersPoint& poi
       ext_p = std::max({ext_p, std::abs(geo_.across(pa)), std::abs(geo_.across(pb))});
     }
   }
-  point = {delta, geo_.multiplicity * force, geo_.multiplicity * area, ext_m, ext_p, pen, it,
-           0.0, 0.0};
+  point = {delta, geo_.multiplicity * force, geo_.multiplicity * area, ext_m, ext_p, pen, it, 0.0,
+           0.0};
   return converged;
 }
 

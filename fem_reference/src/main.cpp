@@ -7,8 +7,8 @@
 // 0 writes files and prints.
 // Writes the reference curve (CSV, '#' preamble with every parameter) and
 // summary.json into DIR. Exit codes: 0 ok, 1 solver failure, 2 bad input.
-#include <CLI/CLI.hpp>
 #include <deal.II/base/mpi.h>
+#include <CLI/CLI.hpp>
 
 #include <exception>
 #include <filesystem>
