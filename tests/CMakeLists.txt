@@ -1,5 +1,5 @@
 # Each area keeps its tests in its own folder with its own CMakeLists.txt.
-foreach(area dem contact neighbor engine calibration fem cli stability)
+foreach(area dem contact neighbor engine calibration fem cli stability io)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     if(area STREQUAL "calibration" AND NOT FIBERDEM_BUILD_CALIBRATION)
       continue()

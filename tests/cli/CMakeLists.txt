@@ -25,3 +25,11 @@ foreach(case IN ITEMS run_skip_fail_table resume bad_file tradeoff tradeoff_bad)
                    ${CMAKE_CURRENT_BINARY_DIR}/work_sweep_${case} ${case})
   set_tests_properties(cli_sweep_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
 endforeach()
+# Bad inputs by category (issue 18, tests/cli/hardening_test.sh): exit 2, the
+# message with file:line and key, untouched output folders.
+foreach(case IN ITEMS finite integers steps files sizes initial library commands)
+  add_test(NAME cli_hardening_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hardening_test.sh $<TARGET_FILE:fiberdem>
+                   ${CMAKE_CURRENT_BINARY_DIR}/work_hardening_${case} ${case})
+  set_tests_properties(cli_hardening_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
+endforeach()

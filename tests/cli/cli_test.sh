@@ -49,10 +49,10 @@ case "$CASE" in
     expect_rc 2
     expect_err "w.toml:6: fibers[0].node_angular_velocities: must have one [x, y, z] per node: 3 (nodes), got 2"
     expect_absent "$WORK/out"
-    good_scene n.toml
-    run run n.toml --set 'fibers.0.velocity=[0, nan, 0]' --out "$WORK/out"
+    good_scene v.toml
+    run run v.toml --set 'fibers.0.velocity=[0, nan, 0]' --out "$WORK/out"
     expect_rc 2
-    expect_err "fibers[0].velocity: must be finite (m/s)"
+    expect_err "v.toml (--set): fibers[0].velocity = [0, nan, 0]: every component must be finite (m/s)"
     expect_absent "$WORK/out"
     ;;
   syntax_error)

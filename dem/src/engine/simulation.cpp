@@ -50,6 +50,8 @@ Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
+  // The one entry of every scene, from a file or built in code (issue 18).
+  if (const auto issue = scene.validate()) throw InputError((scene.source.empty() ? "scene" : scene.source) + ": " + issue->text());
   std::size_t total_nodes = 0;
   for (const auto& f : scene.fibers) total_nodes += static_cast<std::size_t>(f.nodes);
   auto& nd = nodes_;

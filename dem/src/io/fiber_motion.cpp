@@ -1,6 +1,7 @@
 // Initial motion of [[fibers]] (velocity, angular_velocity, node_velocities,
-// node_angular_velocities) and its rule for fixed nodes. Rules are stated in
-// the messages and in docs/scene-format.md ("Initial velocities").
+// node_angular_velocities). The rules (finite, one entry per node, a fixed
+// node starts at rest) are Scene::validate()'s (docs/scene-format.md,
+// "Initial velocities").
 #include <string>
 
 #include "io/scene_sections.hpp"
@@ -11,22 +12,9 @@ namespace fiberdem::io {
 // and the optional per-node additions.
 void read_initial_motion(const TableReader& r, FiberSpec& f) {
   f.velocity = r.vec3("velocity", f.velocity);
-  r.require(f.velocity.allFinite(), "velocity", "must be finite (m/s)");
   f.angular_velocity = r.vec3("angular_velocity", f.angular_velocity);
-  r.require(f.angular_velocity.allFinite(), "angular_velocity", "must be finite (rad/s)");
-  const auto per_node = [&](const char* key, const char* unit) {
-    std::vector<Eigen::Vector3d> v = r.vec3_list(key);
-    if (!r.has(key)) return v;
-    r.require(v.size() == static_cast<std::size_t>(f.nodes), key,
-              "must have one [x, y, z] per node: " + std::to_string(f.nodes) + " (nodes), got " +
-                  std::to_string(v.size()));
-    for (std::size_t i = 0; i < v.size(); ++i)
-      r.require(v[i].allFinite(), key,
-                "entry " + std::to_string(i) + " must be finite (" + std::string(unit) + ")");
-    return v;
-  };
-  f.node_velocities = per_node("node_velocities", "m/s");
-  f.node_angular_velocities = per_node("node_angular_velocities", "rad/s");
+  f.node_velocities = r.vec3_list("node_velocities");
+  f.node_angular_velocities = r.vec3_list("node_angular_velocities");
 }
 
 // A node fixed in translation (rotation) must start at rest: no rigid-body
@@ -40,16 +28,13 @@ void check_fixed_at_rest(const TableReader& r, const Scene& s, const FixedNode& 
               "the node is on " + fib +
                   ", which has an initial velocity or angular_velocity; a fixed "
                   "node must start at rest (give the other nodes node_velocities instead)");
-    r.require(f.node_velocities.empty() || f.node_velocities[k].isZero(0.0), "translation",
-              "the node has a non-zero " + fib +
-                  ".node_velocities entry; a fixed node must start at rest");
+    r.require(f.node_velocities.size() <= k || f.node_velocities[k].isZero(0.0), "translation",
+              "the node has a non-zero " + fib + ".node_velocities entry; a fixed node must start at rest");
   }
   if (fx.rotation) {
     r.require(f.angular_velocity.isZero(0.0), "rotation",
-              "the node is on " + fib +
-                  ", which has an initial angular_velocity; a fixed node must start at rest");
-    r.require(f.node_angular_velocities.empty() || f.node_angular_velocities[k].isZero(0.0),
-              "rotation",
+              "the node is on " + fib + ", which has an initial angular_velocity; a fixed node must start at rest");
+    r.require(f.node_angular_velocities.size() <= k || f.node_angular_velocities[k].isZero(0.0), "rotation",
               "the node has a non-zero " + fib +
                   ".node_angular_velocities entry; a fixed node must start at rest");
   }

@@ -1,4 +1,5 @@
 // Scene file (TOML) -> Scene. Every key is documented in docs/scene-format.md.
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -43,8 +44,14 @@ void apply_override(toml::table& root, const std::string& spec, const std::strin
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
-    parsed = toml::parse("v = \"" + value + "\"");  // bare word: a string
+  } catch (const toml::parse_error& e) {
+    // A bare word is a string; anything else that is not a TOML value (an
+    // unbalanced quote, a stray bracket) is refused with toml++'s reason.
+    const bool bare = value.find_first_of("\"'[]{}\\\n\r#=,") == std::string::npos;
+    if (!bare)
+      throw InputError("--set " + spec + ": the value is not a TOML value (" + std::string(e.description()) +
+                       "); quote strings as key=\"text\"");
+    parsed = toml::parse("v = \"" + value + "\"");
   }
   // Walk the path; numeric segments index arrays of tables.
   toml::node* cur = &root;
@@ -77,6 +84,43 @@ void apply_override(toml::table& root, const std::string& spec, const std::strin
   t->insert_or_assign(segs.back(), *parsed.get("v"));
 }
 
+// file:line of the value a SceneIssue key path ("walls[0].motion[1].duration")
+// names, or of the nearest enclosing table or array that the file holds. A
+// value set by --set has no line: "file (--set)".
+std::string locate(const toml::table& root, const std::string& key, const std::string& file) {
+  const toml::node* cur = &root;
+  const toml::node* found = nullptr;
+  std::istringstream is(key);
+  std::string seg;
+  while (cur && std::getline(is, seg, '.')) {
+    const auto br = seg.find('[');
+    const std::string name = seg.substr(0, br);
+    const toml::table* t = cur->as_table();
+    cur = t ? t->get(name) : nullptr;
+    if (cur) found = cur;
+    std::size_t pos = br;
+    while (cur && pos != std::string::npos) {
+      const std::size_t close = seg.find(']', pos);
+      const std::size_t idx = std::stoul(seg.substr(pos + 1, close - pos - 1));
+      const toml::array* a = cur->as_array();
+      cur = a && idx < a->size() ? a->get(idx) : nullptr;
+      if (cur) found = cur;
+      pos = seg.find('[', close);
+    }
+  }
+  // Fibers past the file's [[fibers]] were placed by [packing].
+  if (!found || (found == root.get("fibers") && key.rfind("fibers[", 0) == 0))
+    if (const toml::node* p = root.get("packing"); p && key.rfind("fibers[", 0) == 0) found = p;
+  if (!found) return file;
+  const auto& src = found->source();
+  if (!src.path || *src.path != file || src.begin.line == 0) return file + " (--set)";
+  return file + ":" + std::to_string(src.begin.line);
+}
+
+[[noreturn]] void throw_issue(const toml::table& root, const SceneIssue& issue, const std::string& file) {
+  throw InputError(locate(root, issue.key, file) + ": " + issue.text());
+}
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& source_name,
@@ -104,15 +148,35 @@ Scene parse_scene(const std::string& text, const std::string& source_name,
   io::read_constraints(top, scene);
   io::read_contact_and_walls(top, scene);
   io::read_packing(top, scene);
+  // The rules of every scene (also those built in code), with file:line added.
+  if (const auto issue = scene.validate()) throw_issue(root, *issue, source_name);
+  io::place_packing(top, scene);
+  if (const auto issue = scene.check_initial_state()) throw_issue(root, *issue, source_name);
   return scene;
 }
 
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto st = fs::status(file, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw InputError(file.string() + ": not a scene file (" +
+                     (fs::is_directory(st) ? "a directory" : "not a regular file") + ")");
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot open scene file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_scene(ss.str(), file.string(), overrides);
+  const std::string text = ss.str();
+  // An empty or comment-only file (a truncated copy, the wrong file) is not a
+  // scene, even though every key has a default.
+  bool has_content = false;
+  std::istringstream lines(text);
+  for (std::string l; !has_content && std::getline(lines, l);) {
+    const auto b = l.find_first_not_of(" \t\r\xef\xbb\xbf");
+    has_content = b != std::string::npos && l[b] != '#';
+  }
+  if (!has_content) throw InputError(file.string() + ": empty scene file (no keys, only comments or blanks)");
+  return parse_scene(text, file.string(), overrides);
 }
 
 void validate_time_step(const Scene& scene, double critical_dt) {

@@ -47,13 +47,8 @@ int material_index(const TableReader& r, const Scene& scene) {
                          (near.empty() ? std::string() : " (did you mean '" + near + "'?)"));
 }
 
-void check_fiber_node(const TableReader& r, const Scene& scene, int fiber, int node) {
-  r.require(fiber >= 0 && static_cast<std::size_t>(fiber) < scene.fibers.size(), "fiber",
-            scene.fibers.empty() ? std::string("must index a fiber, but the scene has none")
-                                 : "must index a fiber (0.." + std::to_string(scene.fibers.size() - 1) + ")");
-  const int n = scene.fibers[static_cast<std::size_t>(fiber)].nodes;
-  r.require(node >= -n && node < n, "node",
-            "must index a node of the fiber (0.." + std::to_string(n - 1) + ", or -1 for the last)");
+void normalize_if_valid(Eigen::Vector3d& v) {
+  if (v.allFinite() && v.norm() > 0.0) v.normalize();
 }
 
 }  // namespace
@@ -76,21 +71,18 @@ void read_simulation(const TableReader& top, Scene& s) {
       }
     }
     s.dt = r.number("dt", s.dt);
-    r.require(s.dt > 0.0 && std::isfinite(s.dt), "dt", "must be > 0 (s)");
     s.duration = r.number("duration", s.duration);
-    r.require(s.duration >= 0.0, "duration", "must be >= 0 (s)");
     s.gravity = r.vec3("gravity", s.gravity);
     s.global_damping = r.number("global_damping", 0.0);
-    r.require(s.global_damping >= 0.0, "global_damping", "must be >= 0 (1/s)");
     s.allow_unstable_dt = r.boolean("allow_unstable_dt", false);
     const std::string inertia = r.string("node_inertia", "rod");
     r.require(inertia == "rod" || inertia == "sphere", "node_inertia",
               "must be \"rod\" or \"sphere\"");
     s.node_inertia = inertia == "rod" ? NodeInertia::rod : NodeInertia::sphere;
     s.threads = r.integer("threads", 1);
-    r.require(s.threads >= 1, "threads", "must be >= 1");
     s.threads_adaptive = r.boolean("threads_adaptive", true);
-    const int seed = r.integer("seed", 1);
+    // 64-bit: any seed in [0, 2^63 - 1] (validate() cannot see a negative one).
+    const std::int64_t seed = r.integer64("seed", 1);
     r.require(seed >= 0, "seed", "must be >= 0");
     s.seed = static_cast<std::uint64_t>(seed);
   }
@@ -99,11 +91,8 @@ void read_simulation(const TableReader& top, Scene& s) {
     r.allow({"kinetic_energy_below", "max_force_below", "min_time", "check_interval"});
     r.reject_unknown();
     s.stop.kinetic_energy_below = r.number("kinetic_energy_below", 0.0);
-    r.require(s.stop.kinetic_energy_below >= 0.0, "kinetic_energy_below", "must be >= 0 (J)");
     s.stop.max_force_below = r.number("max_force_below", 0.0);
-    r.require(s.stop.max_force_below >= 0.0, "max_force_below", "must be >= 0 (N)");
     s.stop.min_time = r.number("min_time", 0.0);
-    r.require(s.stop.min_time >= 0.0, "min_time", "must be >= 0 (s)");
     s.stop.check_interval = r.integer("check_interval", 1000);
     r.require(s.stop.check_interval >= 1, "check_interval", "must be >= 1 (steps)");
   }
@@ -113,18 +102,12 @@ void read_simulation(const TableReader& top, Scene& s) {
              "force_sample_phi_min", "force_sample_phi_max"});
     r.reject_unknown();
     s.output.interval = r.number("interval", 0.0);
-    r.require(s.output.interval >= 0.0, "interval", "must be >= 0 (s)");
     s.output.vtk_interval = r.number("vtk_interval", 0.0);
-    r.require(s.output.vtk_interval >= 0.0, "vtk_interval", "must be >= 0 (s)");
     s.output.checkpoint_interval = r.number("checkpoint_interval", 0.0);
-    r.require(s.output.checkpoint_interval >= 0.0, "checkpoint_interval", "must be >= 0 (s)");
     s.output.vtk = r.boolean("vtk", true);
     s.output.force_sample_interval = r.number("force_sample_interval", 0.0);
-    r.require(s.output.force_sample_interval >= 0.0, "force_sample_interval", "must be >= 0 (s)");
     s.output.force_sample_phi_min = r.number("force_sample_phi_min", 0.2);
     s.output.force_sample_phi_max = r.number("force_sample_phi_max", 0.55);
-    r.require(s.output.force_sample_phi_max > s.output.force_sample_phi_min, "force_sample_phi_max",
-              "must exceed force_sample_phi_min");
   }
 }
 
@@ -136,18 +119,11 @@ void read_materials(const TableReader& top, Scene& s) {
     Material m;
     m.name = r.string("name", "material" + std::to_string(i));
     m.density = r.number("density", m.density);
-    r.require(m.density > 0.0, "density", "must be > 0 (kg/m^3)");
     m.youngs = r.number("youngs", m.youngs);
-    r.require(m.youngs > 0.0, "youngs", "must be > 0 (Pa)");
     m.bond_youngs = r.number("bond_youngs", m.youngs);
-    r.require(m.bond_youngs > 0.0, "bond_youngs", "must be > 0 (Pa)");
     m.poisson = r.number("poisson", m.poisson);
-    r.require(m.poisson > -1.0 && m.poisson < 0.5, "poisson", "must lie in (-1, 0.5)");
     m.bond_damping = r.number("bond_damping", 0.0);
-    r.require(m.bond_damping >= 0.0, "bond_damping", "must be >= 0");
     m.contact_damping = r.number("contact_damping", 0.0);
-    r.require(m.contact_damping >= 0.0 && m.contact_damping < 1.0, "contact_damping",
-              "must lie in [0, 1)");
     for (const auto& o : s.materials)
       r.require(o.name != m.name, "name", "duplicates an earlier material name");
     s.materials.push_back(m);
@@ -164,15 +140,10 @@ void read_fibers(const TableReader& top, Scene& s) {
     f.material = material_index(r, s);
     f.start = r.vec3("start", f.start);
     f.direction = r.vec3("direction", f.direction);
-    r.require(f.direction.norm() > 0.0, "direction", "must be a non-zero vector");
-    f.direction.normalize();
+    normalize_if_valid(f.direction);  // Scene::validate() reports a zero or non-finite one
     f.radius = r.number("radius", f.radius);
-    r.require(f.radius > 0.0, "radius", "must be > 0 (m)");
     f.length = r.number("length", f.length);
     f.nodes = r.integer("nodes", f.nodes);
-    r.require(f.nodes >= 2, "nodes", "must be >= 2");
-    r.require(f.length > 2.0 * f.radius, "length",
-              "must exceed the diameter 2 r (L is tip to tip, m)");
     read_initial_motion(r, f);
     s.fibers.push_back(f);
   });
@@ -185,10 +156,13 @@ void read_constraints(const TableReader& top, Scene& s) {
     FixedNode fx;
     fx.fiber = r.integer("fiber", 0);
     fx.node = r.integer("node", 0);
-    check_fiber_node(r, s, fx.fiber, fx.node);
     fx.translation = r.boolean("translation", true);
     fx.rotation = r.boolean("rotation", true);
-    check_fixed_at_rest(r, s, fx);
+    // File rule (code may fix a moving fiber's node): a fixed node starts at rest.
+    if (fx.fiber >= 0 && static_cast<std::size_t>(fx.fiber) < s.fibers.size()) {
+      const int n = s.fibers[static_cast<std::size_t>(fx.fiber)].nodes;
+      if (fx.node >= -n && fx.node < n) check_fixed_at_rest(r, s, fx);
+    }
     s.fixed.push_back(fx);
   });
   for_each_table(top, "loads", [&](TableReader& r, std::size_t) {
@@ -197,11 +171,9 @@ void read_constraints(const TableReader& top, Scene& s) {
     NodeLoad ld;
     ld.fiber = r.integer("fiber", 0);
     ld.node = r.integer("node", -1);
-    check_fiber_node(r, s, ld.fiber, ld.node);
     ld.force = r.vec3("force", ld.force);
     ld.moment = r.vec3("moment", ld.moment);
     ld.ramp_time = r.number("ramp_time", 0.0);
-    r.require(ld.ramp_time >= 0.0, "ramp_time", "must be >= 0 (s)");
     s.loads.push_back(ld);
   });
 }
@@ -224,17 +196,11 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
     r.require(tme.has_value(), "tangential_model", "must be \"mindlin\" or \"coulomb\"");
     c.tangential = *tme;
     c.normal.kappa = r.number("kappa", c.normal.kappa);
-    r.require(c.normal.kappa > 0.0, "kappa", "must be > 0");
     c.normal.alpha = r.number("alpha", c.normal.alpha);
-    r.require(c.normal.alpha > 0.0, "alpha", "must be > 0");
     c.mu_ff = r.number("mu_ff", c.mu_ff);
-    r.require(c.mu_ff >= 0.0, "mu_ff", "must be >= 0");
     c.mu_fw = r.number("mu_fw", c.mu_fw);
-    r.require(c.mu_fw >= 0.0, "mu_fw", "must be >= 0");
     c.skin = r.number("skin", 0.0);
-    r.require(c.skin >= 0.0, "skin", "must be >= 0 (m)");
     c.max_overlap_ratio = r.number("max_overlap_ratio", c.max_overlap_ratio);
-    r.require(c.max_overlap_ratio > 0.0, "max_overlap_ratio", "must be > 0");
     c.history_across_joints = r.boolean("history_across_joints", c.history_across_joints);
     c.tangential_unload_scaling = r.boolean("tangential_unload_scaling", c.tangential_unload_scaling);
   }
@@ -250,45 +216,34 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
     w.point = r.vec3("point", w.point);
     if (w.kind == Wall::Kind::plane) {
       w.normal = r.vec3("normal", w.normal);
-      r.require(w.normal.norm() > 0.0, "normal", "must be a non-zero vector");
     } else {
       w.normal = r.vec3("axis", w.normal);
-      r.require(w.normal.norm() > 0.0, "axis", "must be a non-zero vector");
       w.radius = r.number_required("radius");
-      r.require(w.radius > 0.0, "radius", "must be > 0 (m)");
     }
-    w.normal.normalize();
+    normalize_if_valid(w.normal);
     w.youngs = r.number("youngs", w.youngs);
-    r.require(w.youngs > 0.0, "youngs", "must be > 0 (Pa)");
     w.poisson = r.number("poisson", w.poisson);
-    r.require(w.poisson > -1.0 && w.poisson < 0.5, "poisson", "must lie in (-1, 0.5)");
     if (r.has("friction")) {
       w.friction = r.number("friction", 0.0);
-      r.require(*w.friction >= 0.0, "friction", "must be >= 0");
     }
     if (r.has("start_gap")) {
       w.start_gap = r.number("start_gap", 0.0);
-      r.require(*w.start_gap >= 0.0, "start_gap", "must be >= 0 (m)");
     }
     w.travel_axis = r.vec3("travel_axis", w.travel_axis);
-    r.require(w.travel_axis.norm() > 0.0, "travel_axis", "must be a non-zero vector");
-    w.travel_axis.normalize();
+    normalize_if_valid(w.travel_axis);
     for_each_table(r, "motion", [&](TableReader& m, std::size_t) {
       m.allow({"velocity", "duration", "until_position", "until_force"});
       m.reject_unknown();
       MotionSegment seg;
       seg.velocity = m.number("velocity", 0.0);
       seg.duration = m.number("duration", 0.0);
-      m.require(seg.duration >= 0.0, "duration", "must be >= 0 (s)");
       if (m.has("until_position")) seg.until_position = m.number("until_position", 0.0);
       if (m.has("until_force")) {
         seg.until_force = m.number("until_force", 0.0);
-        m.require(*seg.until_force > 0.0, "until_force", "must be > 0 (N)");
       }
+      // File rule (code may hold a wall with no limit): every segment ends.
       m.require(seg.duration > 0.0 || seg.until_position || seg.until_force, "duration",
                 "a motion segment needs duration, until_position or until_force");
-      m.require(!seg.until_position || seg.velocity != 0.0, "velocity",
-                "must be non-zero with until_position");
       w.motion.push_back(seg);
     });
     if (const toml::table* ct = r.table("cycles")) {
@@ -296,21 +251,29 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
       c.allow({"count", "speed", "lower", "upper", "force_limit", "unload_from", "hold"});
       c.reject_unknown();
       const int count = c.integer("count", 1);
-      c.require(count >= 1, "count", "must be >= 1");
+      // Bounded before the cycles are expanded into motion segments.
+      c.require(count >= 1 && count <= kMaxCycles, "count",
+                "must lie in [1, " + std::to_string(kMaxCycles) + "] (" + std::to_string(count) +
+                    " cycles would be " + std::to_string(3.0 * count * sizeof(MotionSegment) / 1e9) +
+                    " GB of motion segments)");
       const double speed = c.number_required("speed");
-      c.require(speed > 0.0, "speed", "must be > 0 (m/s)");
+      c.require(speed > 0.0 && std::isfinite(speed), "speed", "must be finite and > 0 (m/s)");
       // Without `upper` the wall returns to where it started (start_gap or point).
       const bool to_start = !c.has("upper");
       const double upper = to_start ? std::numeric_limits<double>::infinity() : c.number("upper", 0.0);
+      c.require(to_start || std::isfinite(upper), "upper", "must be finite (m); leave it out to return to the start");
       w.cycles_return_to_start = to_start;
       std::vector<double> lowers = c.number_list("unload_from");
       if (lowers.empty()) lowers.assign(static_cast<std::size_t>(count), c.number_required("lower"));
       c.require(lowers.size() == static_cast<std::size_t>(count), "unload_from",
                 "must list one position per cycle (count = " + std::to_string(count) + ")");
+      for (double lo : lowers)
+        c.require(std::isfinite(lo), c.has("unload_from") ? "unload_from" : "lower", "must be finite (m)");
       for (double lo : lowers) c.require(lo < upper, "unload_from", "each lower position must be below upper");
       const double flimit = c.number("force_limit", 0.0);
+      c.require(std::isfinite(flimit) && flimit >= 0.0, "force_limit", "must be finite and >= 0 (N; 0: none)");
       const double hold = c.number("hold", 0.0);
-      c.require(hold >= 0.0, "hold", "must be >= 0 (s)");
+      c.require(std::isfinite(hold) && hold >= 0.0, "hold", "must be finite and >= 0 (s)");
       for (double lo : lowers) {
         MotionSegment down;
         down.velocity = -speed;
@@ -342,21 +305,13 @@ void read_packing(const TableReader& top, Scene& s) {
   p.count = r.integer("count", p.count);
   r.require(p.count >= 1, "count", "must be >= 1");
   p.batch = r.integer("batch", p.batch);
-  r.require(p.batch >= 1, "batch", "must be >= 1");
   p.material = material_index(r, s);
   p.radius = r.number("radius", p.radius);
-  r.require(p.radius > 0.0, "radius", "must be > 0 (m)");
   p.length = r.number("length", p.length);
-  r.require(p.length > 2.0 * p.radius, "length", "must exceed the diameter 2 r (m)");
   p.nodes = r.integer("nodes", p.nodes);
-  r.require(p.nodes >= 2, "nodes", "must be >= 2");
   p.column_fraction = r.number("column_fraction", p.column_fraction);
-  r.require(p.column_fraction > 0.0 && p.column_fraction < 0.3, "column_fraction",
-            "must lie in (0, 0.3)");
   p.max_tilt_deg = r.number("max_tilt_deg", p.max_tilt_deg);
-  r.require(p.max_tilt_deg >= 0.0 && p.max_tilt_deg <= 90.0, "max_tilt_deg", "must lie in [0, 90]");
   p.gap = r.number("gap", p.gap);
-  r.require(p.gap >= 0.0, "gap", "must be >= 0 (m)");
   // Container from the walls unless given.
   for (const auto& w : s.walls) {
     if (w.kind == Wall::Kind::cylinder) p.container_radius = w.radius;
@@ -364,9 +319,6 @@ void read_packing(const TableReader& top, Scene& s) {
   }
   p.bottom = r.number("bottom", p.bottom);
   p.container_radius = r.number("container_radius", p.container_radius);
-  r.require(p.container_radius > p.radius, "container_radius", "must exceed the fiber radius (m)");
-  r.require(p.length - 2.0 * p.radius < 2.0 * (p.container_radius - p.radius) || p.max_tilt_deg > 0.0,
-            "length", "horizontal fibers longer than the container diameter cannot be placed");
   p.from = r.string("from", "");
   if (!p.from.empty()) {
     namespace fs = std::filesystem;
@@ -381,9 +333,17 @@ void read_packing(const TableReader& top, Scene& s) {
           "fibers[" + std::to_string(i) +
               "] has an initial velocity, but a packing checkpoint starts every fiber at rest");
   }
-  const auto seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<int>(s.seed)));
+}
+
+void place_packing(const TableReader& top, Scene& s) {
+  const toml::table* t = top.table("packing");
+  if (!t) return;
+  TableReader r(*t, "packing", top.file());
+  const PackingSpec& p = s.packing;
+  const std::int64_t seed = r.integer64("seed", static_cast<std::int64_t>(s.seed & INT64_MAX));
+  r.require(seed >= 0, "seed", "must be >= 0");
   try {
-    auto fibers = place_fibers(p, seed);
+    auto fibers = place_fibers(p, static_cast<std::uint64_t>(seed));
     s.fibers.insert(s.fibers.end(), fibers.begin(), fibers.end());
   } catch (const std::runtime_error& e) {
     r.fail("count", e.what());

@@ -1,6 +1,7 @@
 #include "io/toml_reader.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 
 namespace fiberdem::io {
@@ -54,11 +55,19 @@ double TableReader::number_required(const char* key) const {
   return number(key, 0.0);
 }
 
-int TableReader::integer(const char* key, int def) const {
+std::int64_t TableReader::integer64(const char* key, std::int64_t def) const {
   const toml::node* n = node(key);
   if (!n) return def;
-  if (n->is_integer()) return static_cast<int>(*n->value<std::int64_t>());
+  if (n->is_integer()) return *n->value<std::int64_t>();
   type_error(key, "an integer");
+}
+
+int TableReader::integer(const char* key, int def) const {
+  const std::int64_t v = integer64(key, def);
+  require(v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max(), key,
+          "is out of range: an integer in [" + std::to_string(std::numeric_limits<int>::min()) + ", " +
+              std::to_string(std::numeric_limits<int>::max()) + "]");
+  return static_cast<int>(v);
 }
 
 bool TableReader::boolean(const char* key, bool def) const {
@@ -97,7 +106,10 @@ std::vector<int> TableReader::int_list(const char* key) const {
   if (!a) type_error(key, "an array of integers");
   for (const auto& e : *a) {
     if (!e.is_integer()) type_error(key, "an array of integers");
-    out.push_back(static_cast<int>(*e.value<std::int64_t>()));
+    const std::int64_t v = *e.value<std::int64_t>();
+    require(v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max(), key,
+            "holds an integer out of range (at most " + std::to_string(std::numeric_limits<int>::max()) + ")");
+    out.push_back(static_cast<int>(v));
   }
   return out;
 }

@@ -26,7 +26,9 @@ class TableReader {
   bool has(const char* key) const { return t_.contains(key); }
   double number(const char* key, double def) const;
   double number_required(const char* key) const;
+  // An integer that fits an int (refused, never wrapped, otherwise).
   int integer(const char* key, int def) const;
+  std::int64_t integer64(const char* key, std::int64_t def) const;
   bool boolean(const char* key, bool def) const;
   std::string string(const char* key, const std::string& def) const;
   Eigen::Vector3d vec3(const char* key, const Eigen::Vector3d& def) const;

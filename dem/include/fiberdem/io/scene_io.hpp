@@ -11,9 +11,7 @@
 
 namespace fiberdem {
 
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// InputError is declared in fiberdem/model/scene.hpp.
 
 // overrides: "key.path=value" strings from --set (value in TOML syntax, e.g.
 // simulation.dt=1e-5, fibers.0.nodes=21, contact.tangential_model="coulomb";

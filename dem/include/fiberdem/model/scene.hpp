@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,23 @@
 #include "fiberdem/contact/types.hpp"
 
 namespace fiberdem {
+
+// Bad user input (a scene, an override, a data file): the message names the
+// file, line, key, value and broken rule where they exist. Exit code 2.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// One broken rule of Scene::validate(): the key path as written in scene files
+// ("fibers[2].radius", "walls[0].motion[1].duration"), the value as the scene
+// holds it (empty when the key is not one value) and the rule
+// ("must be > 0 (m)"). The TOML layer adds file:line (io/scene_parser.cpp).
+struct SceneIssue {
+  std::string key;
+  std::string value;
+  std::string rule;
+  std::string text() const { return key + (value.empty() ? "" : " = " + value) + ": " + rule; }
+};
 
 struct Material {
   std::string name;
@@ -168,6 +186,38 @@ struct Scene {
   std::string quality;  // simulation.quality preset ("" none; model/quality.hpp)
   bool dt_from_quality = false;  // dt came from the preset (for messages)
   bool has_contacts() const { return contact.fiber_fiber || !walls.empty(); }
+
+  // Every rule a scene must satisfy, for scenes read from files and built in
+  // code alike (docs/scene-format.md, "Validation"): finite numbers, ranges,
+  // indices, step counts and output intervals, sizes against the memory of
+  // the machine. Returns the first broken rule, or nothing. Cheap (linear in
+  // fibers and nodes); the Simulation constructor runs it.
+  std::optional<SceneIssue> validate() const;
+  // The state at t = 0 (explicit fibers and placed packings): no two fibers
+  // of a scene with fiber-fiber contact overlap by more than
+  // kInitialOverlapTolerance times the smaller radius, no fiber crosses a wall
+  // (a floor below it, a container around it) by more than that. Run by
+  // `fiberdem check` and `fiberdem run` before step 1 (io/scene_parser.cpp).
+  std::optional<SceneIssue> check_initial_state() const;
 };
+
+// Largest step count of a run and of an output interval (duration / dt,
+// interval / dt): far inside int64 (9.2e18), and 1e15 steps are 30 years at
+// 1 us per step. Code-built scenes use durations like 1e9 s as "until a stop
+// criterion" (3.5e13 steps), which stays allowed.
+inline constexpr double kMaxSteps = 1e15;
+// Initial overlap allowed between two fibers or a fiber and a wall, as a
+// fraction of the (smaller) radius: 5 % of r is the order of a settled
+// contact's overlap in the poured beds (docs/scene-format.md).
+inline constexpr double kInitialOverlapTolerance = 0.05;
+// Upper bounds of counts whose work is not linear (docs/scene-format.md).
+inline constexpr std::int64_t kMaxPackingCount = 100000;  // placement is quadratic
+inline constexpr std::int64_t kMaxCycles = 1000000;       // 3 motion segments each
+// Memory estimate of a simulation of this many nodes and bonds (bytes): the
+// node and bond state of the engine plus ~200 B per contact candidate pair at
+// about 2 pairs per element (what `fiberdem check` prints).
+double memory_estimate_bytes(double nodes, double bonds);
+// Physical memory of this machine (bytes), the limit of memory_estimate_bytes.
+double physical_memory_bytes();
 
 }  // namespace fiberdem
