@@ -210,6 +210,14 @@ nlohmann::json phases_json(const PhaseTimes& p) {
 
 }  // namespace
 
+int cmd_bench_list() {
+  std::printf("bonds          free bonded fibers, no contact search (ns per node-step)\n"
+              "bonds_search   the same fibers with the fiber-fiber contact search on\n"
+              "bonds_walls    the same fibers with walls\n"
+              "bed            a dense poured bed under compression (ns per element-step; prepared once in --cache)\n");
+  return 0;
+}
+
 int cmd_bench(const std::vector<std::string>& names, const std::string& json, int reps,
               const std::string& cache_dir) {
   const std::vector<std::string> all = {"bonds", "bonds_search", "bonds_walls", "bed"};

@@ -39,10 +39,15 @@ int cmd_run(const std::string& scene_arg, const std::string& out,
     // The run's own record says which scene and overrides it used.
     std::ifstream in(fs::path(resume) / "run.json");
     if (!in) throw InputError(resume + ": not a run directory (no run.json)");
-    const auto j = nlohmann::json::parse(in);
-    scene_file = j.at("scene").get<std::string>();
-    sets = j.at("overrides").get<std::vector<std::string>>();
-    if (threads <= 0) threads = j.value("threads", 0);
+    try {
+      const auto j = nlohmann::json::parse(in);
+      scene_file = j.at("scene").get<std::string>();
+      sets = j.at("overrides").get<std::vector<std::string>>();
+      if (threads <= 0) threads = j.value("threads", 0);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError((fs::path(resume) / "run.json").string() +
+                       ": not a valid run record (corrupt or edited: " + e.what() + ")");
+    }
   }
   const Scene scene = load_scene(scene_file, sets);
   RunOptions opt;
@@ -160,11 +165,23 @@ int cmd_check(const std::string& scene_file, const std::vector<std::string>& set
   return 0;
 }
 
-int cmd_verify(const std::vector<std::string>& names, const std::string& json,
-               const std::string& out, int threads) {
+namespace {
+std::vector<verify::Case> all_verify_cases() {
   std::vector<verify::Case> all = verify::model_cases();
   for (auto&& v : {verify::contact_cases(), verify::fem_cases(), verify::multi_contact_cases()})
     all.insert(all.end(), v.begin(), v.end());
+  return all;
+}
+}  // namespace
+
+int cmd_verify_list() {
+  for (const auto& c : all_verify_cases()) std::printf("%-24s %s\n", c.name.c_str(), c.description.c_str());
+  return 0;
+}
+
+int cmd_verify(const std::vector<std::string>& names, const std::string& json,
+               const std::string& out, int threads) {
+  const std::vector<verify::Case> all = all_verify_cases();
   for (const auto& n : names) {
     if (std::none_of(all.begin(), all.end(), [&](const auto& c) { return c.name == n; })) {
       std::fprintf(stderr, "error: unknown verification case '%s'; known:", n.c_str());

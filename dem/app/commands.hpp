@@ -14,4 +14,7 @@ int cmd_verify(const std::vector<std::string>& cases, const std::string& json,
 int cmd_bench(const std::vector<std::string>& cases, const std::string& json, int reps,
               const std::string& cache_dir);
 int cmd_fem(int argc, char** argv);
+// verify --list, bench --list: the case names (and descriptions), exit 0.
+int cmd_verify_list();
+int cmd_bench_list();
 }  // namespace fiberdem::app

@@ -2,6 +2,9 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
+#include <filesystem>
+#include <new>
 #include <exception>
 #include <string>
 #include <vector>
@@ -16,8 +19,27 @@
 #include "fiberdem/calibration/cli.hpp"
 #endif
 
+namespace {
+constexpr const char* kSubcommands[] = {"run", "check", "verify", "bench", "sweep", "tradeoff", "calibrate", "fem"};
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace fiberdem::app;
+  if (argc == 2 && (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "-V") == 0)) {
+    std::printf("fiberdem %s\n", std::string(fiberdem::version()).c_str());
+    return 0;
+  }
+  // An unknown subcommand is named as such, with the nearest one suggested.
+  if (argc >= 2 && argv[1][0] != '-') {
+    const std::vector<std::string> known(std::begin(kSubcommands), std::end(kSubcommands));
+    if (std::find(known.begin(), known.end(), argv[1]) == known.end()) {
+      const std::string near = fiberdem::nearest_key(argv[1], known);
+      std::fprintf(stderr, "error: unknown subcommand '%s'%s; subcommands: run, check, verify, bench, sweep, "
+                   "tradeoff, calibrate, fem (fiberdem --help)\n",
+                   argv[1], near.empty() ? "" : (" (did you mean '" + near + "'?)").c_str());
+      return 2;
+    }
+  }
   // Pass-through subcommands with their own parsers.
   if (argc >= 2 && std::strcmp(argv[1], "fem") == 0) return cmd_fem(argc - 1, argv + 1);
   if (argc >= 2 && std::strcmp(argv[1], "calibrate") == 0) {
@@ -45,14 +67,14 @@ int main(int argc, char** argv) {
   std::string scene, out, json, vout = "out/verify", resume;
   std::vector<std::string> sets, cases;
   int threads = 0, reps = 5;
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, list = false;
 
   auto* run = app.add_subcommand("run", "run a scene file");
   run->add_option("scene", scene, "scene file (TOML)");
   run->add_option("--resume", resume, "continue the run in this output directory from its checkpoint");
   run->add_option("--out,-o", out, "output directory (default: out/<scene name>)");
   run->add_option("--set", sets, "override a scene key: key.path=value (repeatable)");
-  run->add_option("--threads,-j", threads, "OpenMP threads (default: the scene's)");
+  run->add_option("--threads,-j", threads, "OpenMP threads (default: the scene's)")->check(CLI::Range(1, 1024));
   run->add_flag("--force", force, "overwrite an existing output directory");
   run->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
@@ -64,12 +86,14 @@ int main(int argc, char** argv) {
   verify->add_option("cases", cases, "case names (default: all)");
   verify->add_option("--json", json, "write results as JSON");
   verify->add_option("--out", vout, "folder for case outputs (CSV, PNG)");
-  verify->add_option("--threads,-j", threads, "OpenMP threads");
+  verify->add_option("--threads,-j", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  verify->add_flag("--list", list, "print the case names and descriptions; run nothing");
 
   auto* bench = app.add_subcommand("bench", "performance benchmarks (median of repetitions)");
   bench->add_option("cases", cases, "benchmark cases (default: all)");
   bench->add_option("--json", json, "write results as JSON");
   bench->add_option("--reps", reps, "repetitions per case")->check(CLI::PositiveNumber);
+  bench->add_flag("--list", list, "print the benchmark cases; run nothing");
   std::string bench_cache;
   bench->add_option("--cache", bench_cache, "folder for the prepared bed of case 'bed' (default out/bench)");
 
@@ -108,8 +132,8 @@ int main(int argc, char** argv) {
       return cmd_run(scene, out, sets, threads, force, quiet, resume);
     }
     if (*check) return cmd_check(scene, sets);
-    if (*verify) return cmd_verify(cases, json, vout, threads > 0 ? threads : 1);
-    if (*bench) return cmd_bench(cases, json, reps, bench_cache);
+    if (*verify) return list ? cmd_verify_list() : cmd_verify(cases, json, vout, threads > 0 ? threads : 1);
+    if (*bench) return list ? cmd_bench_list() : cmd_bench(cases, json, reps, bench_cache);
     if (*sweep) return cmd_sweep(sw);
     if (*tradeoff) return cmd_tradeoff(tr);
   } catch (const fiberdem::CheckpointError& e) {
@@ -117,6 +141,16 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const fiberdem::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // Scene::validate() refuses sizes beyond the machine's memory; what is
+    // left is a scene that needs more than is free right now.
+    std::fprintf(stderr, "error: out of memory: the input needs more memory than is available "
+                         "(fiberdem check prints the estimate)\n");
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "error: %s%s%s: %s\n", e.path1().string().c_str(), e.path2().empty() ? "" : " -> ",
+                 e.path2().string().c_str(), e.code().message().c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
