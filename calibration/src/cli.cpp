@@ -2,10 +2,13 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "fiberdem/calibration/report.hpp"
+#include "fiberdem/calibration/table.hpp"
 #include "fiberdem/calibration/synthetic.hpp"
 
 namespace fiberdem::calibration {
@@ -27,6 +30,7 @@ struct KappaArgs {
   std::vector<std::string> data;
   std::vector<std::string> data_sphere;
   std::vector<double> angle_deg{90.0};
+  CLI::Option* angle_opt = nullptr;
   double contact_length = 0.0;
   CLI::Option* contact_length_opt = nullptr;
   double max_overlap = 0.0;
@@ -124,7 +128,26 @@ int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
   if (a.contact_length_opt->count()) lc = a.contact_length;
   std::vector<ForceCurve> curves;
   for (std::size_t i = 0; i < a.data.size(); ++i) {
-    const double ang = a.angle_deg[a.angle_deg.size() == 1 ? 0 : i];
+    double ang = a.angle_deg[a.angle_deg.size() == 1 ? 0 : i];
+    // The file's own header (angle=45 of the generator, or a user's
+    // "# angle = 45") is used; a different --angle is a conflict.
+    const auto t = read_table(a.data[i], {});
+    if (const Table::Meta* m = t.table.find_meta("angle")) {
+      double file_angle = 0.0;
+      const auto [ptr, ec] = std::from_chars(m->value.data(), m->value.data() + m->value.size(), file_angle);
+      if (ec != std::errc() || ptr != m->value.data() + m->value.size() || !std::isfinite(file_angle)) {
+        std::cerr << "calibrate kappa: " << a.data[i] << ":" << m->line << ": angle = " << m->value
+                  << ": not a number (the header's axis angle, deg)\n";
+        return exit_bad_input;
+      }
+      if (a.angle_opt && a.angle_opt->count() && std::abs(file_angle - ang) > 1e-9 * std::max(1.0, file_angle)) {
+        std::cerr << "calibrate kappa: " << a.data[i] << ":" << m->line << ": angle = " << m->value
+                  << " (the file's header) conflicts with --angle " << ang
+                  << "; drop --angle or fix the header\n";
+        return exit_bad_input;
+      }
+      ang = file_angle;
+    }
     if (!add_curve(a, a.data[i], CurveLaw::skewed_cylinders, rad(ang), lc, min_points, curves))
       return exit_bad_input;
   }
@@ -255,9 +278,10 @@ CLI::App* add_kappa_command(CLI::App& app, KappaArgs& ka) {
       ->required();
   kappa->add_option("--data-sphere", ka.data_sphere,
                     "CSV of a hemisphere-hemisphere curve (Eq. 16, no kappa); repeatable");
-  kappa
+  ka.angle_opt = kappa
       ->add_option("--angle", ka.angle_deg,
-                   "acute angle between the cylinder axes [deg], one or one per --data")
+                   "acute angle between the cylinder axes [deg], one or one per --data "
+                   "(default: the file's header 'angle=', else 90)")
       ->capture_default_str();
   ka.contact_length_opt = kappa->add_option("--contact-length", ka.contact_length,
                                             "contact length L_c [m] (needed below 18 deg)");

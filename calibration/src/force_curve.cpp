@@ -60,6 +60,27 @@ std::string validate_curve(const ForceCurve& c, std::size_t min_points) {
     }
     if (c.force_n[i] != 0.0) any_force = true;
   }
+  // The contact force rises with the overlap (Eqs. 16-21): a curve whose
+  // least-squares slope is <= 0 has its columns swapped, its sign flipped or
+  // is not a loading curve.
+  if (any_force && c.size() >= 2) {
+    double mx = 0.0, my = 0.0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      mx += c.overlap_m[i];
+      my += c.force_n[i];
+    }
+    mx /= static_cast<double>(c.size());
+    my /= static_cast<double>(c.size());
+    double sxy = 0.0, sxx = 0.0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      sxy += (c.overlap_m[i] - mx) * (c.force_n[i] - my);
+      sxx += (c.overlap_m[i] - mx) * (c.overlap_m[i] - mx);
+    }
+    if (sxx > 0.0 && !(sxy / sxx > 0.0))
+      return where(0) + "-" + (c.lines.empty() ? "?" : std::to_string(c.lines.back())) +
+             ": force_N falls with overlap_m (least-squares slope " + num(sxy / sxx) +
+             " N/m): a contact force rises with the overlap; are the columns swapped or the sign flipped?";
+  }
   if (!any_force) {
     return where(0) + "-" + (c.lines.empty() ? "?" : std::to_string(c.lines.back())) +
            ": all force_N values are zero: the curve carries no information on kappa";

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <system_error>
 
@@ -68,12 +69,20 @@ TableResult parse_table(const std::string& text, const std::string& path,
   TableResult res;
   Table& t = res.table;
   t.path = path;
-  std::istringstream in(text);
+  // A UTF-8 byte order mark (spreadsheet exports) is not part of the header.
+  const bool bom = text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0;
+  std::istringstream in(bom ? text.substr(3) : text);
   std::string raw;
   int line_no = 0;
+  static const std::regex kv(R"(([A-Za-z_][A-Za-z0-9_]*)\s*=\s*([^\s,;]+))");
   while (std::getline(in, raw)) {
     ++line_no;
     const std::string line = trim(raw);
+    if (!line.empty() && line.front() == '#' && t.columns.empty()) {
+      for (std::sregex_iterator it(line.begin(), line.end(), kv), end; it != end; ++it)
+        t.meta.push_back({(*it)[1].str(), (*it)[2].str(), line_no});
+      continue;
+    }
     if (line.empty() || line.front() == '#') continue;
     const auto cells = split_cells(line);
     const std::string where = path + ":" + std::to_string(line_no) + ": ";

@@ -171,3 +171,41 @@ TEST(CalibrateCli, WritesPlotWhenPythonIsAvailable) {
   if (r.err.find("warning") != std::string::npos) GTEST_SKIP() << r.err;  // no matplotlib
   EXPECT_GT(fs::file_size(dir + "/out/fit.png"), 1000u);
 }
+
+// Issue 18: a data file's header says its axis angle (angle=45 of the
+// generator, "# angle = 45" by hand); it is used without --angle, and a
+// different --angle is refused rather than fitted (the 45-degree file fitted
+// as 90 degrees gave kappa 4.09 for a truth of 2.5).
+TEST(CalibrateCli, HeaderAngleIsUsedAndAConflictIsRefused) {
+  const auto dir = test_dir();
+  const std::string src = std::string(FIBERDEM_SOURCE_DIR) + "/data/calibration/kappa_skewed_45deg_synthetic.csv";
+  auto with_flag = kappa_args(src, dir + "/flag");
+  with_flag.insert(with_flag.end(), {"--angle", "45"});
+  ASSERT_EQ(run(with_flag).code, 0);
+  ASSERT_EQ(run(kappa_args(src, dir + "/header")).code, 0);
+  EXPECT_EQ(read_json(dir + "/flag/result.json")["kappa"], read_json(dir + "/header/result.json")["kappa"]);
+  auto conflict = kappa_args(src, dir + "/conflict");
+  conflict.insert(conflict.end(), {"--angle", "90"});
+  const auto r = run(conflict);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("kappa_skewed_45deg_synthetic.csv:2: angle = 45 (the file's header) conflicts with --angle 90"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/conflict"));
+  const auto bad = write(dir, "bad_angle.csv", "# angle = wide\noverlap_m,force_N\n1e-4,1\n2e-4,3\n3e-4,5\n");
+  const auto rb = run(kappa_args(bad, dir + "/bad"));
+  EXPECT_EQ(rb.code, 2);
+  EXPECT_NE(rb.err.find("bad_angle.csv:1: angle = wide: not a number"), std::string::npos) << rb.err;
+}
+
+TEST(CalibrateCli, ByteOrderMarkIsAcceptedAndFallingForceRefused) {
+  const auto dir = test_dir();
+  const std::string rows = "overlap_m,force_N\n1e-4,1\n2e-4,3\n3e-4,5\n4e-4,7.5\n";
+  const auto bom = write(dir, "bom.csv", "\xEF\xBB\xBF" + rows);
+  EXPECT_EQ(run(kappa_args(bom, dir + "/bom")).code, 0);
+  const auto falling = write(dir, "falling.csv", "overlap_m,force_N\n1e-4,7.5\n2e-4,5\n3e-4,3\n4e-4,1\n");
+  const auto r = run(kappa_args(falling, dir + "/falling"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("falling.csv:2-5: force_N falls with overlap_m"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/falling"));
+}

@@ -15,6 +15,19 @@ struct Table {
   int header_line = 0;                    // 1-based line number of the header
   std::vector<std::vector<double>> rows;  // rows[i][j]: row i, column j
   std::vector<int> row_lines;             // 1-based file line of each row
+  // key=value pairs of the '#' comment lines before the header (the
+  // generator's "true values: kappa=2.5 ... angle=45 deg", or "angle = 45"):
+  // what a file says about itself, e.g. the axis angle of `calibrate kappa`.
+  struct Meta {
+    std::string key, value;
+    int line = 0;
+  };
+  std::vector<Meta> meta;
+  const Meta* find_meta(const std::string& key) const {
+    for (const auto& m : meta)
+      if (m.key == key) return &m;
+    return nullptr;
+  }
 
   std::optional<std::size_t> column_index(const std::string& name) const;
   // Values of one column (must exist: check with column_index first).
@@ -29,7 +42,8 @@ struct TableResult {
 };
 
 // Reads a CSV file. Blank lines and lines whose first non-blank character is
-// '#' are skipped; the first other line is the header. Cells are trimmed;
+// '#' are skipped (their key=value pairs kept in Table::meta); the first
+// other line is the header. A UTF-8 byte order mark is skipped. Cells are trimmed;
 // every data cell must be a finite number. `required` columns must be present.
 TableResult read_table(const std::string& path, const std::vector<std::string>& required);
 
