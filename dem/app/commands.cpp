@@ -100,6 +100,22 @@ constexpr double kBedNsPerElementStep = 570.0;
 constexpr double kBondsNsPerNodeStep = 66.0;
 }  // namespace
 
+// Runtime estimate on one core from measured costs (docs/performance.md,
+// 2026-12-15, 2-core AMD EPYC): the dense bed of `fiberdem bench bed`
+// (contacts), the free fibers of `fiberdem bench bonds` (no contacts).
+RunEstimate estimate_run(const Scene& scene) {
+  Simulation est(scene);
+  start_fresh(est);  // the packing and the wall placement decide when the program ends
+  RunEstimate e;
+  e.t_end = planned_end_time(est);
+  e.steps = e.t_end / scene.dt;
+  e.contacts = scene.contact.fiber_fiber;
+  e.ns = e.contacts ? kBedNsPerElementStep : kBondsNsPerNodeStep;
+  const double items = e.contacts ? static_cast<double>(est.bond_count()) : static_cast<double>(est.nodes().size());
+  e.seconds = e.steps * items * e.ns * 1e-9;
+  return e;
+}
+
 int cmd_check(const std::string& scene_file, const std::vector<std::string>& sets) {
   const Scene scene = load_scene(scene_file, sets);
   Simulation sim(scene);
@@ -129,22 +145,12 @@ int cmd_check(const std::string& scene_file, const std::vector<std::string>& set
                        static_cast<double>(bonds) * (3 * 24 + 8 + 3 * 24 + 8);
   std::printf("memory estimate: %.3g MB (fibers; contacts add ~200 B per candidate pair)\n",
               bytes / 1e6);
-  // Runtime estimate on one core from measured costs (docs/performance.md,
-  // 2026-12-15, 2-core AMD EPYC): the dense bed of `fiberdem bench bed`
-  // (contacts), the free fibers of `fiberdem bench bonds` (no contacts).
   {
-    Simulation est(scene);
-    start_fresh(est);  // the packing and the wall placement decide when the program ends
-    const double t_end = planned_end_time(est);
-    const double run_steps = t_end / scene.dt;
-    const bool contacts = scene.contact.fiber_fiber;
-    const double ns = contacts ? kBedNsPerElementStep : kBondsNsPerNodeStep;
-    const double items = contacts ? static_cast<double>(bonds) : static_cast<double>(nodes);
-    const double sec = run_steps * items * ns * 1e-9;
+    const RunEstimate e = estimate_run(scene);
     std::printf("runtime estimate: %.0f steps to t = %.6g s%s; %.3g s = %.2f h on one idle core at %.0f ns per "
                 "%s (measured 2026-12-15, docs/performance.md)\n",
-                run_steps, t_end, t_end < scene.duration ? " (end of the wall program)" : "", sec,
-                sec / 3600.0, ns, contacts ? "element-step" : "node-step");
+                e.steps, e.t_end, e.t_end < scene.duration ? " (end of the wall program)" : "", e.seconds,
+                e.seconds / 3600.0, e.ns, e.contacts ? "element-step" : "node-step");
   }
   if (const QualityPreset* q = find_quality_preset(scene.quality))
     std::printf("quality preset \"%s\": dt = %g s%s; measured: %s\n", q->name, q->dt,

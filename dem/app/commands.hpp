@@ -4,7 +4,19 @@
 #include <string>
 #include <vector>
 
+namespace fiberdem {
+struct Scene;
+}
+
 namespace fiberdem::app {
+// What `fiberdem check` prints as the runtime estimate (and `sweep --dry-run`
+// per case): steps to the planned end, seconds on one idle core.
+struct RunEstimate {
+  double t_end = 0.0, steps = 0.0, seconds = 0.0, ns = 0.0;
+  bool contacts = false;
+};
+RunEstimate estimate_run(const Scene& scene);
+
 int cmd_run(const std::string& scene, const std::string& out, const std::vector<std::string>& sets,
             int threads, bool force, bool quiet, const std::string& resume = {});
 int cmd_check(const std::string& scene, const std::vector<std::string>& sets);

@@ -13,10 +13,12 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "commands.hpp"
 #include "fiberdem/io/scene_io.hpp"
 #include "sweep/jobs.hpp"
 #include "sweep/spec.hpp"
@@ -67,7 +69,40 @@ std::vector<std::string> args_of(const Job& j, const DirState& d, int threads) {
   return a;
 }
 
+// The estimated cost of a job (estimate_run of `fiberdem check`). A case
+// that starts from its pour's bed is estimated on a freshly placed packing
+// (the bed does not exist before the sweep runs).
+std::optional<RunEstimate> job_cost(const Job& j) {
+  std::vector<std::string> specs = j.specs();
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    try {
+      return estimate_run(load_scene(j.scene, specs));
+    } catch (const std::exception&) {
+      std::erase_if(specs, [](const std::string& sp) { return sp.rfind("packing.from=", 0) == 0; });
+    }
+  }
+  return std::nullopt;
+}
+
 void print_dry_run(const std::vector<Job>& jobs, const std::vector<DirState>& states, int threads) {
+  double total = 0.0;
+  std::size_t unknown = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const auto& j = jobs[i];
+    const auto& d = states[i];
+    if (d.kind == DirState::finished || d.kind == DirState::failed || d.kind == DirState::conflict) continue;
+    if (const auto c = job_cost(j)) {
+      total += c->seconds;
+      std::printf("%-40s cost: %.0f steps to t = %.4g s, ~%.3g s on one idle core\n", j.name.c_str(), c->steps,
+                  c->t_end, c->seconds);
+    } else {
+      ++unknown;
+    }
+  }
+  std::printf("estimated cost: %.3g s = %.2f core-hours on idle cores%s (docs/performance.md; a shared machine "
+              "is up to 2x slower)\n",
+              total, total / 3600.0,
+              unknown ? (", " + std::to_string(unknown) + " job(s) not estimated").c_str() : "");
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const auto& j = jobs[i];
     const auto& d = states[i];

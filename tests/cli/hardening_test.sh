@@ -151,10 +151,10 @@ force_sample_interval = 1e200'
     expect_err "GB of memory; this machine has"
     scene b.toml '' 'nodes = 3' '[packing]
 count = 1000000000'
-    refused b.toml "b.toml:8: packing.count = 1000000000: must lie in [1, 100000] (the placement is quadratic in count)"
+    refused b.toml "b.toml:8: packing.count = 1000000000: must lie in [1, 20000] (the placement is quadratic in count)"
     scene c.toml '' 'nodes = 3' '[packing]
 count = 200000'
-    refused c.toml "c.toml:8: packing.count = 200000: must lie in [1, 100000]"
+    refused c.toml "c.toml:8: packing.count = 200000: must lie in [1, 20000]"
     scene d.toml '' 'nodes = 3' "$WALL
 [walls.cycles]
 count = 1000000000
@@ -162,9 +162,9 @@ speed = 0.01
 lower = 0.05"
     refused d.toml "d.toml:12: walls[0].cycles.count = 1000000000: must lie in [1, 1000000] (1000000000 cycles would be"
     scene e.toml '' 'nodes = 3' '[packing]
-count = 90000
+count = 20000
 nodes = 20000'
-    refused e.toml "e.toml:8: packing.count = 90000: the scene has 1800000003 nodes, an estimated"
+    refused e.toml "e.toml:8: packing.count = 20000: the scene has 400000003 nodes, an estimated"
     scene f.toml '' 'nodes = 2000000000'
     refused f.toml "f.toml:6: fibers[0].nodes = 2000000000: the scene has 2e+09 nodes"
     done_case
@@ -216,6 +216,8 @@ nodes = 3'
     refused a.toml "--set contact.tangential_model=\"coulomb: the value is not a TOML value" --set 'contact.tangential_model="coulomb'
     refused a.toml "--set simulation.gravity=[0,0: the value is not a TOML value" --set 'simulation.gravity=[0,0'
     refused a.toml "--set x={a: the value is not a TOML value" --set 'x={a'
+    # Invalid UTF-8 in a bare --set value (found by tests/fuzz/scene_fuzz.cpp).
+    refused a.toml ": the value is not a TOML value (" --set "$(printf 'simulation.dt=1e\3304')"
     mkdir r1 r2 r3
     printf '{bad' >r1/run.json
     printf '{}' >r2/run.json
@@ -261,6 +263,13 @@ nodes = 3'
     run bench --list
     expect_rc 0
     expect_out "bed "
+    # sweep --dry-run prints each job's estimated cost and the total; writes nothing.
+    printf 'scene = "a.toml"\n[grid]\n"contact.mu_ff" = [0.5, 1.0]\n' >sw.toml
+    run sweep sw.toml --dry-run
+    expect_rc 0
+    expect_out "cost: 10 steps to t = 0.0001 s"
+    expect_out "estimated cost: "
+    expect_absent "$WORK/out"
     N=$((N + 2))
     done_case
     ;;

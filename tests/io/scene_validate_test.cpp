@@ -104,7 +104,7 @@ TEST(SceneValidate, IndicesAndSizesAreChecked) {
   s = one_fiber();
   s.packing.enabled = true;
   s.packing.count = 1000000000;
-  expect_issue(s, "packing.count", "1000000000", "must lie in [1, 100000]");
+  expect_issue(s, "packing.count", "1000000000", "must lie in [1, 20000]");
   s = one_fiber();
   s.threads = 0;
   expect_issue(s, "simulation.threads", "0", "must be >= 1 (and <= 1024)");

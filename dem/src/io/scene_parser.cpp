@@ -51,7 +51,11 @@ void apply_override(toml::table& root, const std::string& spec, const std::strin
     if (!bare)
       throw InputError("--set " + spec + ": the value is not a TOML value (" + std::string(e.description()) +
                        "); quote strings as key=\"text\"");
-    parsed = toml::parse("v = \"" + value + "\"");
+    try {
+      parsed = toml::parse("v = \"" + value + "\"");
+    } catch (const toml::parse_error& e2) {  // e.g. invalid UTF-8 (found by scene_fuzz)
+      throw InputError("--set " + spec + ": the value is not a TOML value (" + std::string(e2.description()) + ")");
+    }
   }
   // Walk the path; numeric segments index arrays of tables.
   toml::node* cur = &root;

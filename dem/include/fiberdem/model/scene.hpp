@@ -211,7 +211,7 @@ inline constexpr double kMaxSteps = 1e15;
 // contact's overlap in the poured beds (docs/scene-format.md).
 inline constexpr double kInitialOverlapTolerance = 0.05;
 // Upper bounds of counts whose work is not linear (docs/scene-format.md).
-inline constexpr std::int64_t kMaxPackingCount = 100000;  // placement is quadratic
+inline constexpr std::int64_t kMaxPackingCount = 20000;  // placement is quadratic: 3.7 s for 20000
 inline constexpr std::int64_t kMaxCycles = 1000000;       // 3 motion segments each
 // Memory estimate of a simulation of this many nodes and bonds (bytes): the
 // node and bond state of the engine plus ~200 B per contact candidate pair at
