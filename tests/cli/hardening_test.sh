@@ -139,6 +139,9 @@ force_sample_interval = 1e200'
     refused folder.toml "folder.toml: not a scene file (a directory)"
     refused /dev/null "/dev/null: not a scene file (not a regular file)"
     refused nosuch.toml "nosuch.toml: cannot open scene file"
+    # A NUL byte in a table header (toml++ asserted on it; found by scene_fuzz).
+    printf '[simulation]\ndt = 1e-5\n[[\000zx]]\n' >nul.toml
+    refused nul.toml "nul.toml:3: TOML syntax error: a NUL byte (U+0000) is not allowed"
     # A UTF-8 byte order mark before real keys is fine.
     printf '\357\273\277[simulation]\ndt = 1e-5\nduration = 1e-4\n[[fibers]]\nnodes = 3\n' >bom_ok.toml
     accepted bom_ok.toml

@@ -1,4 +1,5 @@
 // Scene file (TOML) -> Scene. Every key is documented in docs/scene-format.md.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -36,6 +37,7 @@ namespace {
 using io::TableReader;
 
 void apply_override(toml::table& root, const std::string& spec, const std::string& file) {
+  if (spec.find('\0') != std::string::npos) throw InputError("--set: a NUL byte is not allowed");
   const auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set " + spec + ": expected key.path=value");
@@ -129,6 +131,12 @@ std::string locate(const toml::table& root, const std::string& key, const std::s
 
 Scene parse_scene(const std::string& text, const std::string& source_name,
                   const std::vector<std::string>& overrides) {
+  // A NUL byte is never valid TOML, and toml++ 3.3 asserts on one inside a
+  // table header (found by scene_fuzz): refuse it first, with its line.
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+    throw InputError(source_name + ":" + std::to_string(line) + ": TOML syntax error: a NUL byte (U+0000) is not allowed");
+  }
   toml::table root;
   try {
     root = toml::parse(text, source_name);
