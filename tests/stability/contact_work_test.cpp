@@ -23,21 +23,25 @@ using Eigen::Vector3d;
 
 constexpr double kLb = (kL - 2.0 * kR) / 10.0;  // paper element, 5.76 mm
 
-// z-forces on node 0 and node 1 at penetrations (p0, p1).
+// z-forces on node 0 and node 1 at penetrations (p0, p1), as the engine
+// applies a flat wall: the elastic node loads of plane_line_contact plus the
+// rest of the kernel's force (damping, friction: zero here) by distribute.
 std::array<double, 2> node_forces(double p0, double p1) {
   const contact::Segment seg{Vector3d(0.0, 0.0, kR - p0), Vector3d(kLb, 0.0, kR - p1)};
-  const auto g =
-      contact::plane_contact(seg, kR, contact::Plane{Vector3d::Zero(), Vector3d::UnitZ()});
-  if (!g) return {0.0, 0.0};
   contact::PairParams p;
   p.e_star = contact::wall_effective_modulus(6.35e6, 0.3, kEw, 0.3);
   p.g_star = contact::shear_effective_modulus(6.35e6, 0.3, kEw, 0.3);
   p.mu = 0.0;
   p.beta_c = 0.0;
+  const contact::WallLineParams lp{kR, p.e_star, p.normal.kappa, kLb, 0.02};
+  const auto c =
+      contact::plane_line_contact(seg, contact::Plane{Vector3d::Zero(), Vector3d::UnitZ()}, lp);
+  if (!c) return {0.0, 0.0};
   contact::ContactHistory h;
-  const auto res = contact::evaluate_contact(*g, p, kR, 1e-4, Vector3d::Zero(), 1e-6, h);
-  const auto l = contact::distribute(seg, g->s, g->point, res.force_on_a);
-  return {l.f0.z(), l.f1.z()};
+  const auto res = contact::evaluate_contact(c->g, c->nf, p, kR, 1e-4, Vector3d::Zero(), 1e-6, h);
+  const auto l =
+      contact::distribute(seg, c->g.s, c->g.point, res.force_on_a - c->elastic.f0 - c->elastic.f1);
+  return {l.f0.z() + c->elastic.f0.z(), l.f1.z() + c->elastic.f1.z()};
 }
 
 // Work done BY the contact on the nodes around the rectangle
@@ -78,27 +82,32 @@ TEST(WallContactWork, LoopWithBothEndsInsideDoesNoWork) {
       << "loop work " << w << " J, scale " << scale << " J";
 }
 
-TEST(WallContactWork, DISABLED_LoopWithOneEndInsideDoesNoWork) {
-  // Exposes a model bug (dem/src/contact, partial line contact of
-  // docs/contact.md): with one end in (p0 > 0 > p1) Eq. 22 acts over the
-  // penetrating part L_c = L p0 / (p0 - p1) at the mean overlap p0 / 2, with
-  // the resultant at the MIDDLE of that part. A linear line law integrated
-  // over the triangular penetration profile has the same resultant but at
-  // its CENTROID, L_c / 3 from the deep end; at the middle the node forces
-  // are not the gradient of any potential (mixed partials differ by
-  // c L p0^2 / (4 (p0 - p1)^2)), so the loop work is not zero. Measured: the
-  // loop below does -2.16e-8 J = -15.6 % of the scale (run the other way
-  // round it gives the element +2.16e-8 J per cycle), and a fiber pressed on
-  // the floor without friction gains energy steadily
-  // (DISABLED_PressedFiberOnFrictionlessFloorKeepsItsEnergy). Fix: put the
-  // resultant at the centroid of the penetration profile (for both ends in,
-  // the trapezoid's centroid) and keep the magnitude.
+TEST(WallContactWork, LoopWithOneEndInsideDoesNoWork) {
+  // One end in (p0 > 0 > p1): until the flat-wall contact became the
+  // gradient of one energy (contact/wall_line.hpp) Eq. 22 over the
+  // penetrating part L_c = L p0 / (p0 - p1) at the mean overlap p0 / 2 was
+  // not a gradient (the log term makes F depend on L_c and delta
+  // non-linearly): this loop did -5.6e-9 J = -4 % of the scale per cycle.
   const double a0 = 1e-6, a1 = 3e-6, b0 = -3e-6, b1 = -1e-6;
   const double w = loop_work(a0, a1, b0, b1);
   const double scale = work_scale(a1, b1, a1 - a0);
   RecordProperty("loop_work_over_scale", fmt(w / scale));
   EXPECT_LT(std::abs(w), kLoopTolerance * scale)
       << "loop work " << w << " J, scale " << scale << " J";
+}
+
+TEST(WallContactWork, LoopThroughFullPartialAndTiltBandDoesNoWork) {
+  // The loop crosses p1 = 0 (full <-> partial line contact) and, with
+  // |p0 - p1| / L up to 3.5e-4 ... 0.1 of a 5.76 mm element, the blend band
+  // sin(0.02) .. sin(0.04) between Eq. 22 and Eq. 23 (wall_line.hpp).
+  for (const auto& box : {std::array<double, 4>{1e-6, 3e-6, -2e-6, 2e-6},
+                          std::array<double, 4>{60e-6, 300e-6, -10e-6, 40e-6}}) {
+    const double w = loop_work(box[0], box[1], box[2], box[3]);
+    const double scale = work_scale(box[1], box[3], box[1] - box[0]);
+    EXPECT_LT(std::abs(w), kLoopTolerance * scale)
+        << "box " << box[0] << " " << box[1] << " " << box[2] << " " << box[3] << ": loop work "
+        << w << " J, scale " << scale << " J";
+  }
 }
 
 }  // namespace

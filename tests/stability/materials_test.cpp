@@ -4,9 +4,10 @@
 // mu = 10. Each case at dt = 0.5 x the critical estimate unless it says
 // otherwise, with an explicit physical expectation (conservation laws or a
 // closed form).
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
 
 #include "stability_scenes.hpp"
 
@@ -214,14 +215,15 @@ TEST(StiffWallFlatDrop, EnergyErrorOfAFlatBounceIsBoundedUpToHalfTheEstimate) {
   }
 }
 
-// Exposes the energy source of the partial line contact
-// (contact_work_test.cpp, DISABLED_LoopWithOneEndInsideDoesNoWork): at the
-// paper's dt the flat bounce returns +1.22 % energy, +1.14 % at 0.056 x the
-// estimate (converged in dt: the model, not the step); friction off gives
-// the same +1.22 %. 12 of the 122 element-steps in contact are partial line
+// The flat bounce at the paper's dt. Until the flat-wall contact was the
+// gradient of one energy (contact/wall_line.hpp) it returned +1.22 % energy
+// (+1.14 % at 0.056 x the estimate: the model, not the step; 1.5e-3 just
+// before): 12 of the 122 element-steps in contact were partial line
 // contacts (one end in), the only non-gradient force of the scene.
-TEST(StiffWallFlatDrop, DISABLED_PaperTimeStepBouncesWithoutEnergyGain) {
+TEST(StiffWallFlatDrop, PaperTimeStepBouncesWithoutEnergyGain) {
   const DropResult r = drop(0.0, 6e-6);
+  RecordProperty("flight_energy_gain", fmt(r.flight_gain));
+  std::printf("flat drop at 6 us: flight energy gain %.3g\n", r.flight_gain);
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
   EXPECT_LT(r.flight_gain, 1e-3);
 }

@@ -7,9 +7,11 @@
 // checks run every 100 steps. Expectation: 0.5 and 0.9 run through; 1.1 ends
 // with RunStatus::failure and a diagnostic that names the time step or the
 // overlap guard.
-#include <gtest/gtest.h>
-
+#include <cstdio>
 #include <random>
+#include <string>
+
+#include <gtest/gtest.h>
 
 #include "stability_scenes.hpp"
 
@@ -177,22 +179,21 @@ TEST(TimeStepExtremeElements, LongFiberOnTheFloorRunsAtNinetyPercent) {
   EXPECT_EQ(o.summary.status, RunStatus::success) << o.summary.message;
 }
 
-// Exposes the non-conservative partial line contact (contact_work_test.cpp):
-// without friction nothing dissipates, so the mechanical energy (kinetic +
+// Without friction nothing dissipates, so the mechanical energy (kinetic +
 // bond + contact + potential of the loads) must stay within the integrator's
-// bounded error of its start value. Measured at 0.3 x the estimate with
-// 0.03 N per node: the gain reaches 2.0e4 x the initial kinetic energy in
-// 12,000 steps (0.126 s; 5.8e4 x after a705ae8, the growth is chaotic); at
-// 0.15 x it grows at the same rate per second (a model effect, not the
-// step). With friction on (Mindlin, mu = 0.6; see also MindlinWork) the same
-// scene blows up above 0.58 x the estimate, with 0.1 N per node above 0.38 x.
-TEST(TimeStepWithContacts, DISABLED_PressedFiberOnFrictionlessFloorKeepsItsEnergy) {
+// bounded error of its start value. Until the flat-wall contact was the
+// gradient of one energy (contact/wall_line.hpp) the partial line contact
+// fed it: at 0.3 x the estimate with 0.03 N per node the gain reached
+// 2.0e4 x the initial kinetic energy in 12,000 steps (0.62 x just before).
+TEST(TimeStepWithContacts, PressedFiberOnFrictionlessFloorKeepsItsEnergy) {
   Scene s = pressed_fiber();
   s.contact.tangential = contact::TangentialModel::mindlin;
   s.contact.mu_fw = 0.0;
   s.gravity.setZero();
   for (auto& l : s.loads) l.force = Eigen::Vector3d(0, 0, -0.03);
   const Outcome o = run_at(s, 0.3, 12000);
+  RecordProperty("energy_gain", fmt(o.energy_gain));
+  std::printf("pressed frictionless fiber: energy gain %.3g x the initial KE\n", o.energy_gain);
   EXPECT_EQ(o.summary.status, RunStatus::success) << o.summary.message;
   EXPECT_LT(o.energy_gain, 0.5) << "energy gained: " << o.energy_gain
                                 << " x the initial kinetic energy";

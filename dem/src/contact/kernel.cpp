@@ -47,10 +47,16 @@ Vector3d rotate_into_tangent_plane(const Vector3d& f, const Vector3d& normal) {
 
 ContactResult evaluate_contact(const ContactGeometry& g, const PairParams& p, double r,
                                double m_eff, const Vector3d& v_rel, double dt, ContactHistory& h) {
-  assert(g.delta > 0.0 && m_eff > 0.0 && dt > 0.0 && r > 0.0);
   // Eqs. 16-23 (normal_laws.hpp dispatches by type and guards the log term).
   const NormalForce<double> nf =
       normal_force<double>(g.type, p.normal, r, p.e_star, g.delta, g.theta, g.contact_length);
+  return evaluate_contact(g, nf, p, r, m_eff, v_rel, dt, h);
+}
+
+ContactResult evaluate_contact(const ContactGeometry& g, const NormalForce<double>& nf,
+                               const PairParams& p, double r, double m_eff, const Vector3d& v_rel,
+                               double dt, ContactHistory& h) {
+  assert(g.delta > 0.0 && m_eff > 0.0 && dt > 0.0 && r > 0.0);
   const double v_n = v_rel.dot(g.normal);
   // Eq. 27; the net normal force never attracts.
   const double fn = std::max(0.0, nf.force + normal_damping_force(p.beta_c, nf, m_eff, v_n));

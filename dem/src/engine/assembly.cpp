@@ -42,14 +42,22 @@ void assemble_walls(NodeArrays& nd, const ElementTable& el, const FiberWallConta
   for (const WallHit& h : contacts.hits()) {
     const ContactElement& ce = el.elems[h.element];
     const contact::Segment sg = el.segment(nd, h.element);
+    // A flat wall's elastic normal force goes to the nodes as -grad U
+    // (contact::plane_line_contact); the rest (damping, friction) as before.
+    Eigen::Vector3d f_rest = h.force_on_elem;
+    if (h.line) {
+      nd.f[ce.n0] += h.line_f0;
+      nd.f[ce.n1] += h.line_f1;
+      f_rest -= h.line_f0 + h.line_f1;
+    }
     if (h.friction_s == h.s) {
-      const auto l = contact::distribute(sg, h.s, h.point, h.force_on_elem);
+      const auto l = contact::distribute(sg, h.s, h.point, f_rest);
       nd.f[ce.n0] += l.f0;
       nd.f[ce.n1] += l.f1;
       nd.m[ce.n0] += l.m0;
       nd.m[ce.n1] += l.m1;
     } else {  // friction at its own material point (FiberWallContacts::run)
-      const auto l = contact::distribute(sg, h.s, h.point, h.force_on_elem - h.friction);
+      const auto l = contact::distribute(sg, h.s, h.point, f_rest - h.friction);
       const Eigen::Vector3d pt = h.point + (h.friction_s - h.s) * (sg.p1 - sg.p0);
       const auto lt = contact::distribute(sg, h.friction_s, pt, h.friction);
       nd.f[ce.n0] += l.f0 + lt.f0;

@@ -26,6 +26,7 @@ ElementTable::ElementTable(const Scene& scene, const std::vector<FiberRange>& fi
       e.radius = r.radius;
       e.mass = mass / count;  // element mass (docs/model.md)
       e.material = r.material;
+      e.rest_length = r.rest_length;
       {
         const Material& mat = scene.materials[static_cast<std::size_t>(r.material)];
         e.line_density = mat.density * std::numbers::pi * r.radius * r.radius;

@@ -19,6 +19,7 @@ struct ContactElement {
   int fiber, index, count;  // index within fiber, elements in fiber
   double radius, mass;
   int material;
+  double rest_length;     // bond rest length l_b (the flat-wall contact's L0)
   double line_density;    // rho pi r^2 (kg/m)
   double damping_length;  // Material::damping_length (0: the paper's element mass)
 };

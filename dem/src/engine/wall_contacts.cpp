@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "fiberdem/contact/normal_energy.hpp"
@@ -39,17 +40,35 @@ bool near_wall(const WallState& ws, const Segment& sa, double radius, double& ga
   return lim <= 0.0 || std::max(r0, r1) > lim * lim;
 }
 
+contact::WallLineParams wall_line_params(const contact::PairParams& p, const ContactElement& el,
+                                         const contact::GeometryOptions& gopt) {
+  return {el.radius, p.e_star, p.normal.kappa, el.rest_length, gopt.wall_parallel_angle};
+}
+
 // Contacts of an element with a wall: one for a plane, up to two (both ends)
-// for the concave cylinder.
-contact::WallContacts contacts_with(const WallState& ws, const Segment& sg, double radius,
-                                    const contact::GeometryOptions& gopt) {
+// for the concave cylinder. Flat walls: one energy for Eqs. 22-23
+// (contact/wall_line.hpp), returned in `line` when asked for; a point
+// element (no cylinder part) keeps Eq. 23 of plane_contact.
+contact::WallContacts contacts_with(const WallState& ws, const Segment& sg, const ContactElement& el,
+                                    const contact::PairParams& p,
+                                    const contact::GeometryOptions& gopt,
+                                    std::optional<contact::WallLineContact>* line) {
   contact::WallContacts wc;
-  if (ws.spec.kind == Wall::Kind::plane) {
+  const double radius = el.radius;
+  if (ws.spec.kind == Wall::Kind::plane && !(el.rest_length > 0.0)) {
     if (auto g = contact::plane_contact(sg, radius, contact::Plane{ws.spec.point, ws.spec.normal},
                                         gopt)) {
       wc.items[0] = *g;
       wc.count = 1;
     }
+  } else if (ws.spec.kind == Wall::Kind::plane) {
+    auto lc = contact::plane_line_contact(sg, contact::Plane{ws.spec.point, ws.spec.normal},
+                                          wall_line_params(p, el, gopt));
+    if (lc) {
+      wc.items[0] = lc->g;
+      wc.count = 1;
+    }
+    if (line) *line = lc;
   } else {
     wc = contact::inner_cylinder_contacts(
         sg, radius, contact::InnerCylinder{ws.spec.point, ws.spec.normal, ws.spec.radius}, gopt);
@@ -121,7 +140,10 @@ void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet
         const WallState& ws = walls.walls()[w];
         std::array<bool, kWallSlots> seen{false, false};
         if (near_wall(ws, sa, elm.radius, gap_min)) {
-          const contact::WallContacts wc = contacts_with(ws, sa, elm.radius, gopt_);
+          const contact::PairParams& p = walls.params(w, elm.material);
+          // (the previous element is of the same fiber: same radius, rest length)
+          std::optional<contact::WallLineContact> line;
+          const contact::WallContacts wc = contacts_with(ws, sa, elm, p, gopt_, &line);
           // Only a contact at this element's start node (s = 0, the joint with
           // the previous element) asks whether the previous element claims it
           // (joints.hpp); 1e-6 is a superset of the rule's 1e-9 tolerance.
@@ -131,16 +153,21 @@ void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet
           bool prev_interior = false;
           if (at_start && elm.index > 0) {
             const contact::WallContacts pc =
-                contacts_with(ws, el.segment(nd, e - 1), elm.radius, gopt_);
+                contacts_with(ws, el.segment(nd, e - 1), elm, p, gopt_, nullptr);
             for (int q = 0; q < pc.count; ++q)
               prev_interior = prev_interior || pc.items[static_cast<std::size_t>(q)].type ==
                                                    ContactType::wall_parallel;
           }
           for (int q = 0; q < wc.count; ++q) {
             const ContactGeometry& g = wc.items[static_cast<std::size_t>(q)];
-            if (!contact::owns_joint_wall_contact(g, elm.index + 1 < elm.count, prev_interior))
+            // (A flat wall's line contact is an integral over this element's
+            // own stations: never a duplicate of the neighbour's, so the joint
+            // rule is for its end contacts only; contact/wall_line.hpp.)
+            const bool own_line = line && g.type == ContactType::wall_parallel;
+            if (!own_line &&
+                !contact::owns_joint_wall_contact(g, elm.index + 1 < elm.count, prev_interior))
               continue;
-            evaluate(in, el, walls, e, w, sa, g, wc.count, seen, hits);
+            evaluate(in, el, walls, e, w, sa, g, line ? &*line : nullptr, wc.count, seen, hits);
           }
         }
         clear_ended(e * nw + w, (e * nw + w) * kWallSlots, seen);
@@ -162,8 +189,9 @@ void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet
 
 void FiberWallContacts::evaluate(const StepInput& in, const ElementTable& el, const WallSet& walls,
                                  std::size_t e, std::size_t w, const Segment& sa,
-                                 const ContactGeometry& g, int count,
-                                 std::array<bool, kWallSlots>& seen, std::vector<WallHit>& hits) {
+                                 const ContactGeometry& g, const contact::WallLineContact* line,
+                                 int count, std::array<bool, kWallSlots>& seen,
+                                 std::vector<WallHit>& hits) {
   const ContactElement& elm = el.elems[e];
   const WallState& ws = walls.walls()[w];
   const std::size_t base = (e * walls.size() + w) * kWallSlots;
@@ -200,14 +228,24 @@ void FiberWallContacts::evaluate(const StepInput& in, const ElementTable& el, co
     const Eigen::Vector3d vt = el.point_velocity(nd, e, st, pt) - ws.motion.velocity();
     v_rel = v_rel.dot(g.normal) * g.normal + (vt - vt.dot(g.normal) * g.normal);
   }
-  const auto res = contact::evaluate_contact(g, p, elm.radius,
-                                               damping_mass(elm, g.type, g.contact_length), v_rel,
-                                               in.dt, hist);
+  const double m_damp = damping_mass(elm, g.type, g.contact_length);
+  // (flat wall: the elastic normal force of U(p0, p1), its node loads applied as they are)
+  const auto res = line ? contact::evaluate_contact(g, line->nf, p, elm.radius, m_damp, v_rel,
+                                                    in.dt, hist)
+                        : contact::evaluate_contact(g, p, elm.radius, m_damp, v_rel, in.dt, hist);
   hist.anchor_s = res.sticking ? st : g.s;  // a sliding contact's friction follows g.s
-  hits.push_back(WallHit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type,
-                         g.s, res.normal_force, res.tangential_force, g.delta, res.force_on_a,
-                         g.point, g.theta, g.contact_length, st, res.tangential,
-                         contact::wall_profile_energy(g, res.elastic_normal_force)});
+  WallHit hit{static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(slot), g.type,
+              g.s, res.normal_force, res.tangential_force, g.delta, res.force_on_a,
+              g.point, g.theta, g.contact_length, st, res.tangential,
+              line ? 0.0 : contact::wall_profile_energy(g, res.elastic_normal_force)};
+  if (line) {
+    hit.line_f0 = line->elastic.f0;
+    hit.line_f1 = line->elastic.f1;
+    hit.line_p0 = line->p0;
+    hit.line_p1 = line->p1;
+    hit.line = true;
+  }
+  hits.push_back(hit);
 }
 
 void FiberWallContacts::clear_ended(std::size_t pair, std::size_t base,
@@ -232,9 +270,12 @@ double FiberWallContacts::add_elastic_energy(double e, const ElementTable& el,
   for (const WallHit& h : hits_) {
     const ContactElement& elm = el.elems[h.element];
     const contact::PairParams& p = walls.params(wall_of(h, nw), elm.material);
-    e += contact::normal_energy<double>(h.type, p.normal, elm.radius, p.e_star, h.delta, h.theta,
-                                        h.contact_length) +
-         h.profile_energy;
+    if (h.line)
+      e += contact::wall_line_energy(h.line_p0, h.line_p1, wall_line_params(p, elm, gopt_));
+    else
+      e += contact::normal_energy<double>(h.type, p.normal, elm.radius, p.e_star, h.delta,
+                                          h.theta, h.contact_length) +
+           h.profile_energy;
     if (p.tangential == contact::TangentialModel::mindlin) e += spring_energy(hist_[h.slot]);
   }
   return e;

@@ -6,6 +6,7 @@
 // per-element skip bounds of the wall tests.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ struct WallHit {
   double friction_s;             // where the friction acts (contact::wall_friction_point)
   Eigen::Vector3d friction;      // the tangential part of force_on_elem
   double profile_energy;         // contact::wall_profile_energy, for the elastic energy
+  // Flat walls (contact::plane_line_contact): the elastic normal force as
+  // node loads (-grad U) and the node overlaps U(p0, p1) is evaluated from.
+  Eigen::Vector3d line_f0 = Eigen::Vector3d::Zero(), line_f1 = Eigen::Vector3d::Zero();
+  double line_p0 = 0.0, line_p1 = 0.0;
+  bool line = false;
 };
 
 class FiberWallContacts {
@@ -58,7 +64,8 @@ class FiberWallContacts {
   // of the pair this step): its history slot, laws and hit.
   void evaluate(const StepInput& in, const ElementTable& el, const WallSet& walls, std::size_t e,
                 std::size_t w, const contact::Segment& sa, const contact::ContactGeometry& g,
-                int count, std::array<bool, kWallSlots>& seen, std::vector<WallHit>& hits);
+                const contact::WallLineContact* line, int count,
+                std::array<bool, kWallSlots>& seen, std::vector<WallHit>& hits);
   // Clear the histories of the (element, wall) slots without a contact now.
   void clear_ended(std::size_t pair, std::size_t base, const std::array<bool, kWallSlots>& seen);
 

@@ -8,3 +8,4 @@
 #include "fiberdem/contact/normal_laws.hpp"
 #include "fiberdem/contact/segment_distance.hpp"
 #include "fiberdem/contact/types.hpp"
+#include "fiberdem/contact/wall_line.hpp"

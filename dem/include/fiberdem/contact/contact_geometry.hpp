@@ -98,6 +98,10 @@ double skewed_contact_length(double s, double length_a, double t, double length_
 struct Plane {
   Eigen::Vector3d point, normal;
 };
+// The former classification of an element on a flat wall (Eq. 22 at the
+// mean overlap of the penetrating part, angle switch to Eq. 23). The engine
+// uses plane_line_contact (wall_line.hpp, Eqs. 22-23 from one energy) for
+// elements with a cylinder part, this only for a point element.
 std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const Plane& w,
                                              const GeometryOptions& options);
 inline std::optional<ContactGeometry> plane_contact(const Segment& a, double ra, const Plane& w) {

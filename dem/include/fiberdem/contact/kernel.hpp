@@ -106,6 +106,7 @@ Eigen::Vector3d rotate_into_tangent_plane(const Eigen::Vector3d& f, const Eigen:
 double wall_friction_point(const ContactGeometry& g, double element_length,
                            const ContactHistory& h);
 
+// (Container wall; a flat wall's contact books wall_line_energy instead.)
 // Elastic energy of a wall line contact's overlap profile beyond the law's
 // integral over its mean overlap (normal_energy): Eq. 22 acts at the
 // centroid of the linear overlap profile, which is where a line load
@@ -127,5 +128,11 @@ double wall_profile_energy(const ContactGeometry& g, double elastic_normal_force
 ContactResult evaluate_contact(const ContactGeometry& g, const PairParams& p, double r,
                                double m_eff, const Eigen::Vector3d& v_rel, double dt,
                                ContactHistory& h);
+// The same with the elastic normal force given (force, stiffness for Eq. 27,
+// damping factor): for contacts whose normal force is not one law at g.delta
+// (the flat-wall contact of wall_line.hpp). p.normal is then unused.
+ContactResult evaluate_contact(const ContactGeometry& g, const NormalForce<double>& nf,
+                               const PairParams& p, double r, double m_eff,
+                               const Eigen::Vector3d& v_rel, double dt, ContactHistory& h);
 
 }  // namespace fiberdem::contact
