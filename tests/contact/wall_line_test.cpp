@@ -4,6 +4,7 @@
 // node forces' work along paths (from no contact, and across full <->
 // partial); -dU/dp = f by central differences.
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
 
@@ -187,6 +188,67 @@ TEST(WallLine, ForceIsContinuousWhereTheShallowEndLeaves) {
   EXPECT_NEAR(in->nf.force, out->nf.force, 1e-6 * in->nf.force);
   EXPECT_NEAR(in->g.s, out->g.s, 1e-6);
   EXPECT_NEAR(in->g.delta, out->g.delta, 2.0 * eps);
+}
+
+
+// Stiffness of the contact: the largest eigenvalue of the Hessian
+// d2U/dp_j dp_k (central differences of the node forces, which are the exact
+// gradient: NodeForcesAreTheGradientOfTheEnergy) against the Eq. 22 normal
+// stiffness dF_22/d(delta) at the same (deeper) overlap with L = L0, written
+// out here from eq22. An explicit step that is stable for the Eq. 22 contact
+// stays stable if no tilt adds more than a few times that stiffness
+// (docs/stability.md, "Flat-wall contact stiffness"). Grid: deep overlaps
+// 1e-3 r .. 0.5 r, tilts |p0 - p1| / L0 from 0 through the blend band to
+// past its end (partial contacts included), both orientations.
+double eq22_stiffness(double delta) {
+  const double h = 1e-6 * delta;
+  return (eq22(delta + h, l0) - eq22(delta - h, l0)) / (2.0 * h);
+}
+// The two eigenvalues of the symmetrised Hessian, largest first.
+std::array<double, 2> hessian_eigenvalues(double p0, double p1, double h) {
+  const auto fp0 = forces(p0 + h, p1), fm0 = forces(p0 - h, p1);
+  const auto fp1 = forces(p0, p1 + h), fm1 = forces(p0, p1 - h);
+  const double k00 = (fp0[0] - fm0[0]) / (2.0 * h), k11 = (fp1[1] - fm1[1]) / (2.0 * h);
+  const double k01 = 0.5 * ((fp1[0] - fm1[0]) + (fp0[1] - fm0[1])) / (2.0 * h);
+  const double m = 0.5 * (k00 + k11), q = 0.5 * (k00 - k11);
+  const double rad = std::sqrt(q * q + k01 * k01);
+  return {m + rad, m - rad};
+}
+// Stated bound: 4 x the Eq. 22 normal stiffness (the uniform profile's own
+// largest eigenvalue is k_22 / 2: the trapezoid's [1/3 1/6; 1/6 1/3] k_22).
+constexpr double kStiffnessBound = 4.0;
+
+TEST(WallLine, StiffnessStaysWithinAFewTimesTheNormalStiffness) {
+  const double u_end_band = 0.2;  // past the band's end for every overlap
+  double worst = 0.0;
+  for (double frac : {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.2, 0.3, 0.5}) {
+    const double pd = frac * r;
+    const double k22 = eq22_stiffness(pd);
+    double hi = 0.0, lo = 0.0, u_hi = 0.0, u_lo = 0.0;
+    for (int i = 0; i <= 2000; ++i) {
+      const double u = u_end_band * i / 2000.0;
+      for (const bool deep0 : {true, false}) {
+        const double ps = pd - u * l0;
+        const double p0 = deep0 ? pd : ps, p1 = deep0 ? ps : pd;
+        const auto ev = hessian_eigenvalues(p0, p1, 1e-4 * pd);
+        if (ev[0] / k22 > hi) {
+          hi = ev[0] / k22;
+          u_hi = u;
+        }
+        if (ev[1] / k22 < lo) {
+          lo = ev[1] / k22;
+          u_lo = u;
+        }
+      }
+    }
+    std::printf("p_deep/r %-6g  eig(H)/k22: max %-9.4g (u %.4f)  min %-9.4g (u %.4f)\n", frac, hi,
+                u_hi, lo, u_lo);
+    // Neither a stiffer spring nor a softening one of more than the bound.
+    EXPECT_LE(hi, kStiffnessBound) << "p_deep/r " << frac << " u " << u_hi;
+    EXPECT_GE(lo, -kStiffnessBound) << "p_deep/r " << frac << " u " << u_lo;
+    worst = std::max(worst, hi);
+  }
+  EXPECT_GT(worst, 0.3);  // the grid reaches the uniform profile's k22/2
 }
 
 }  // namespace

@@ -26,3 +26,13 @@ foreach(case check_clean check_quality check_warn_dt check_warn_piston check_war
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${case} ${case})
   set_tests_properties(stability_cli_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
 endforeach()
+
+# A compression to phi 0.4 from a settled pour (30 fibers, piston at 80 mm/s,
+# wall overlaps up to ~0.5 r; ~3 s): blew up at step 28000 while the flat-wall
+# blend band had a fixed width (docs/stability.md, "Flat-wall contact stiffness").
+add_test(NAME stability_deep_compress_runs
+         COMMAND $<TARGET_FILE:fiberdem> run ${CMAKE_CURRENT_SOURCE_DIR}/data/deep_compress.toml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/work_deep_compress --threads 1 --force)
+set_tests_properties(stability_deep_compress_runs PROPERTIES TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "SUCCESS: every wall motion program has completed"
+                     FAIL_REGULAR_EXPRESSION "FAILURE")

@@ -20,16 +20,32 @@ constexpr double kInterval = 1.0 / (kStations - 1);
 double station(int i) { return i * kInterval; }
 double weight(int i) { return (i == 0 || i == kStations - 1) ? 0.5 * kInterval : kInterval; }
 
-// w(u) and dw/du: 0 up to ua, 1 from ub, 3 t^2 - 2 t^3 between (C1).
+// w and its gradient dw/dp_k. d = |p0 - p1| (= u L0, u the sine of the tilt),
+// t = (d - a) / b with a = L0 sin(phi_w) and the band's width
+// b = L0 (sin(2 phi_w) - sin(phi_w)) + c_w max(p0, p1), w = 3 t^2 - 2 t^3 on
+// [0, 1] (C1). The width grows with the overlap so that the blend's couple
+// (U_end - U_line) dw/dp, U ~ k p^2, adds a stiffness of order k / c_w^2 only
+// (docs/stability.md, "Flat-wall contact stiffness").
 struct Blend {
-  double w, dw;
+  double w, dw0, dw1;
 };
-Blend blend(double u, const WallLineParams& p) {
-  const double ua = std::sin(p.parallel_angle), ub = std::sin(2.0 * p.parallel_angle);
-  if (!(u > ua)) return {0.0, 0.0};
-  if (!(u < ub)) return {1.0, 0.0};
-  const double t = (u - ua) / (ub - ua);
-  return {t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t) / (ub - ua)};
+Blend blend(double p0, double p1, const WallLineParams& p) {
+  const double a = p.rest_length * std::sin(p.parallel_angle);
+  const bool deep0 = p0 >= p1;
+  const double p_deep = std::max(deep0 ? p0 : p1, 0.0);
+  const double b = p.rest_length * (std::sin(2.0 * p.parallel_angle) - a / p.rest_length) +
+                   wall_line_band_overlap_factor * p_deep;
+  const double d = std::abs(p0 - p1);
+  const double t = (d - a) / b;
+  if (!(t > 0.0)) return {0.0, 0.0, 0.0};
+  if (!(t < 1.0)) return {1.0, 0.0, 0.0};
+  const double dw_dt = 6.0 * t * (1.0 - t);
+  // dt/dp_k = (dd/dp_k - t db/dp_k) / b; dd/dp_deep = 1, dd/dp_shallow = -1,
+  // db/dp_deep = c_w (p_deep > 0 inside the band: d > a > 0 and p_deep >= d / 2).
+  const double dt_deep = (1.0 - t * wall_line_band_overlap_factor) / b, dt_shallow = -1.0 / b;
+  const double w = t * t * (3.0 - 2.0 * t);
+  return deep0 ? Blend{w, dw_dt * dt_deep, dw_dt * dt_shallow}
+               : Blend{w, dw_dt * dt_shallow, dw_dt * dt_deep};
 }
 
 double line_energy(double p0, double p1, const WallLineParams& p) {
@@ -50,7 +66,7 @@ double end_energy(double p_deep, const WallLineParams& p) {
 }  // namespace
 
 double wall_line_energy(double p0, double p1, const WallLineParams& p) {
-  const Blend b = blend(std::abs(p0 - p1) / p.rest_length, p);
+  const Blend b = blend(p0, p1, p);
   double e = 0.0;
   if (b.w < 1.0) e += (1.0 - b.w) * line_energy(p0, p1, p);
   if (b.w > 0.0) e += b.w * end_energy(std::max(p0, p1), p);
@@ -65,8 +81,7 @@ std::optional<WallLineContact> plane_line_contact(const Segment& a, const Plane&
   const double p0 = p.r - (a.p0 - w.point).dot(w.normal);  // node overlaps
   const double p1 = p.r - (a.p1 - w.point).dot(w.normal);
   if (!(p0 > 0.0) && !(p1 > 0.0)) return std::nullopt;
-  const double sign = p0 >= p1 ? 1.0 : -1.0;  // du/dp0 * L0
-  const Blend b = blend(std::abs(p0 - p1) / p.rest_length, p);
+  const Blend b = blend(p0, p1, p);
   const bool deep0 = p0 >= p1;
   const double p_deep = deep0 ? p0 : p1;
 
@@ -91,10 +106,10 @@ std::optional<WallLineContact> plane_line_contact(const Segment& a, const Plane&
     fe = wall_end(p.r, p.e_star, p_deep);
     u_end = end_energy(p_deep, p);
   }
-  // dU/dp_k = (1 - w) dU_line/dp_k + w dU_end/dp_k + (U_end - U_line) dw/du du/dp_k.
-  const double couple = (u_end - u_line) * b.dw * sign / p.rest_length;
-  const double d0 = (1.0 - b.w) * g0 + b.w * (deep0 ? fe.force : 0.0) + couple;
-  const double d1 = (1.0 - b.w) * g1 + b.w * (deep0 ? 0.0 : fe.force) - couple;
+  // dU/dp_k = (1 - w) dU_line/dp_k + w dU_end/dp_k + (U_end - U_line) dw/dp_k.
+  const double du = u_end - u_line;
+  const double d0 = (1.0 - b.w) * g0 + b.w * (deep0 ? fe.force : 0.0) + du * b.dw0;
+  const double d1 = (1.0 - b.w) * g1 + b.w * (deep0 ? 0.0 : fe.force) + du * b.dw1;
 
   WallLineContact out{};
   out.p0 = p0;

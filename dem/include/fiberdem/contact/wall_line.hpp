@@ -16,9 +16,18 @@
 // a set of point springs fixed to the element, exactly conservative, C1 as
 // stations enter and leave (E_22 and F_22 vanish at p = 0), no switch between
 // full and partial contact. End part: U_end = E_23(max(p0, p1)).
-// Blend by u = |p0 - p1| / L0 (the sine of the tilt):
-//   U = (1 - w(u)) U_line + w(u) U_end, w = 0 up to sin(phi_w), 1 from
-//   sin(2 phi_w), C1 smoothstep between (phi_w = wall_parallel_angle).
+// Blend by the tilt, with a band that widens with the overlap:
+//   U = (1 - w) U_line + w U_end, w = 3 t^2 - 2 t^3 for t in [0, 1] (C1),
+//   t = (|p0 - p1| - L0 sin(phi_w)) / (L0 (sin(2 phi_w) - sin(phi_w)) + c_w max(p0, p1)),
+//   phi_w = wall_parallel_angle, c_w = wall_line_band_overlap_factor = 2:
+//   pure Eq. 22 up to the tilt phi_w, pure Eq. 23 from the sine
+//   sin(2 phi_w) + c_w p_deep / L0 (2 phi_w for shallow overlaps). With a
+//   fixed band (c_w = 0) the couple (U_end - U_line) dw/dp, U ~ k p^2 over a
+//   band L0 (sin 2 phi_w - sin phi_w) wide in p, was a tilt spring up to 72 x
+//   the Eq. 22 stiffness at p = 0.5 r and an explicit step blew up; with a
+//   width >= c_w p it adds O(k / c_w^2) (measured: the Hessian's eigenvalues
+//   stay within [-0.54, 0.5] k_22 for 1e-3 r .. 0.5 r; docs/stability.md,
+//   "Flat-wall contact stiffness").
 // U depends on p0 and p1 only (L0 is a constant), so the node forces are
 // f_k = dU/dp_k n (n the wall normal into the fiber): no moments, no axial
 // part, and the wall receives -(f0 + f1). Energies are evaluated only inside
@@ -41,6 +50,10 @@ struct WallLineParams {
 
 // Number of trapezoidal stations along the element (8 intervals).
 inline constexpr int wall_line_stations = 9;
+
+// c_w: the blend band's width grows by c_w times the deeper overlap (see the
+// top; chosen by measurement, docs/stability.md "Flat-wall contact stiffness").
+inline constexpr double wall_line_band_overlap_factor = 2.0;
 
 struct WallLineContact {
   // For friction (Eqs. 24-28), damping (Eq. 27), the joint rule and output:
