@@ -5,7 +5,8 @@ add_executable(test_calibration
 target_link_libraries(test_calibration PRIVATE fiberdem_calibration fiberdem_warnings
   GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_calibration PRIVATE
-  FIBERDEM_CALIB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  FIBERDEM_CALIB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  FIBERDEM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the shipped data files the tests read
 gtest_discover_tests(test_calibration DISCOVERY_TIMEOUT 60)
 
 # Fits that run the fiber simulator many times (beta_b from a ring-down, ~10 s).

@@ -178,7 +178,7 @@ TEST(CalibrateCli, WritesPlotWhenPythonIsAvailable) {
 // as 90 degrees gave kappa 4.09 for a truth of 2.5).
 TEST(CalibrateCli, HeaderAngleIsUsedAndAConflictIsRefused) {
   const auto dir = test_dir();
-  const std::string src = std::string(FIBERDEM_SOURCE_DIR) + "/data/calibration/kappa_skewed_45deg_synthetic.csv";
+  const std::string src = std::string(FIBERDEM_TEST_SOURCE_DIR) + "/data/calibration/kappa_skewed_45deg_synthetic.csv";
   auto with_flag = kappa_args(src, dir + "/flag");
   with_flag.insert(with_flag.end(), {"--angle", "45"});
   ASSERT_EQ(run(with_flag).code, 0);
