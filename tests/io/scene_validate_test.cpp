@@ -166,6 +166,13 @@ TEST(SceneInitialState, FibersInsideTheWalls) {
   // A wall placed by start_gap at the start of the run is not checked.
   s.walls[0].start_gap = 1e-3;
   EXPECT_FALSE(s.check_initial_state().has_value());
+  // Nor a scene whose fibers come from a checkpoint (packing.from): their
+  // positions here are not the ones the run starts from (the bench bed was
+  // refused before this rule: its piston rests on the densified bed).
+  s.walls[0].start_gap.reset();
+  ASSERT_TRUE(s.check_initial_state().has_value());
+  s.packing.from = "settled.bin";
+  EXPECT_FALSE(s.check_initial_state().has_value());
   // A container of radius 0.02 m around the z axis: the 0.06 m fiber along x
   // from the axis sticks out.
   Scene c = one_fiber();

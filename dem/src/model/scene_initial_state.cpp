@@ -42,6 +42,11 @@ std::string wall_name(const Wall& w, std::size_t i) {
 
 std::optional<SceneIssue> Scene::check_initial_state() const {
   if (validate()) return std::nullopt;  // validate() reports first
+  // A scene that starts from a checkpoint (packing.from) takes its fibers'
+  // state from it at the start of the run (start_fresh): the positions here
+  // are only the parse-time placement, so there is nothing to check (the
+  // bench bed starts with its piston on the densified bed).
+  if (!packing.from.empty()) return std::nullopt;
   std::vector<std::vector<Eigen::Vector3d>> x(fibers.size());
   std::vector<Eigen::AlignedBox3d> box(fibers.size());
   for (std::size_t i = 0; i < fibers.size(); ++i) {
