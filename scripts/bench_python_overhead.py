@@ -18,8 +18,8 @@ import fiberdem
 cache = pathlib.Path(sys.argv[1]).resolve()
 threads = int(sys.argv[2]) if len(sys.argv) > 2 else 1
 root = pathlib.Path(__file__).resolve().parents[1]
-scene = fiberdem.Scene.load(root / "data" / "scenes" / "bench" / "bed_bench.toml")
-scene.set("packing.from", str(cache / "bed_densify" / "checkpoint.bin"))
+scene = fiberdem.Scene.load(root / "data" / "scenes" / "bench" / "bed_bench.toml",
+                            overrides={"packing.from": str(cache / "bed_densify" / "checkpoint.bin")})
 for mode in ("step", "observer"):
     sim = fiberdem.Simulation(scene, threads=threads)
     sim.step(200)

@@ -109,7 +109,10 @@ class Scene:
         self._cpp = None
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> "Scene":
+    def load(cls, path: str | os.PathLike, overrides: dict | None = None) -> "Scene":
+        """Read a scene file; `overrides` {key: value} are applied as the CLI's
+        --set before validation (e.g. a packing.from that the file leaves to
+        its caller)."""
         path = os.fspath(path)
         try:
             with open(path, "rb") as f:
@@ -122,7 +125,10 @@ class Scene:
             raise SceneError(f"{path}: not valid TOML: {e}") from None
         s = cls(data, source=path)
         s._path = path
-        s._cpp = _fiberdem._load_scene(path)  # validates with file:line messages
+        if overrides:
+            for key, value in overrides.items():
+                s._set_dict(key, value)
+        s._cpp = _fiberdem._load_scene(path, s._overrides)  # validates with file:line messages
         return s
 
     @classmethod
@@ -141,9 +147,9 @@ class Scene:
     def source(self) -> str:
         return self._source
 
-    def set(self, key: str, value: Any) -> "Scene":
-        """Set one key, e.g. set("contact.mu_ff", 0.6) or set("fibers[0].nodes", 21);
-        the scene is validated again (SceneError on a broken rule, unchanged then)."""
+    def _set_dict(self, key: str, value: Any) -> tuple[dict, str]:
+        """The dict with key set (a copy) and the CLI override string; on a
+        loaded scene the override is also recorded (used by the next parse)."""
         data = copy.deepcopy(self._data)
         node = data
         # "fibers[0].nodes" or the CLI's "fibers.0.nodes".
@@ -178,10 +184,20 @@ class Scene:
                     arr[index] = value
                 else:
                     node = arr[index]
+        override = f"{cli_key}={_toml_value(value, key)}"
+        if self._path is not None and self._cpp is None:  # during load()
+            self._overrides.append(override)
+            self._data = data
+        return data, override
+
+    def set(self, key: str, value: Any) -> "Scene":
+        """Set one key, e.g. set("contact.mu_ff", 0.6) or set("fibers[0].nodes", 21);
+        the scene is validated again (SceneError on a broken rule, unchanged then)."""
+        data, override = self._set_dict(key, value)
         if self._path is not None:
             # A loaded scene keeps its file: the change is the CLI's --set, so
             # errors name the file and the override exactly as `fiberdem run` would.
-            overrides = self._overrides + [f"{cli_key}={_toml_value(value, key)}"]
+            overrides = self._overrides + [override]
             self._cpp = _fiberdem._load_scene(self._path, overrides)
             self._overrides = overrides
             self._data = data
