@@ -572,18 +572,10 @@ bool CrossedCylindersProblem::solve(double delta, CrossedCylindersPoint& point) 
 // in a half-space (Johnson 1985, Sec. 4.2: p0 b K(e) / (2 E*)). The patch size
 // is taken from Hertz at delta_H and iterated with F. Valid while a << r.
 void CrossedCylindersProblem::finite_body_check(CrossedCylindersPoint& point) const {
-  const double r = params_.radius, e = params_.youngs_modulus, nu = params_.poisson_ratio;
-  const double delta = point.overlap;
   const unsigned nc = static_cast<unsigned>(candidates_.size());
-  double force = hertz_crossed_cylinders_angle(r, e, nu, theta_, delta).force;
-  double c = 0.0;
-  for (int pass = 0; pass < 4; ++pass) {
-    // Hertz geometry at the Hertz approach of the current force estimate.
-    const auto h1 = hertz_crossed_cylinders_angle(r, e, nu, theta_, delta);
-    const double delta_h = delta * std::pow(force / h1.force, 2.0 / 3.0);
-    const auto h = hertz_crossed_cylinders_angle(r, e, nu, theta_, delta_h);
-    // Nodal loads of the unit-force Hertz pressure on the modeled part of A.
-    const double p0 = 1.5 / (std::numbers::pi * h.semi_axis_a * h.semi_axis_b);
+  // w(0) from the compliance G under the nodal loads of the pressure on the
+  // modeled part of A.
+  const auto w_centre = [&](const HertzEllipse& h, double p0) {
     Vector<double> load(nc);
     for (const auto& lp : load_points_) {
       const double u = along(lp.x) / h.semi_axis_a, v = across(lp.x) / h.semi_axis_b;
@@ -594,20 +586,13 @@ void CrossedCylindersProblem::finite_body_check(CrossedCylindersPoint& point) co
     }
     double w0 = 0;
     for (unsigned j = 0; j < nc; ++j) w0 += compliance_(centre_, j) * load(j);
-    const double e_star = e / (2 * (1 - nu * nu));
-    const double w_hs = 0.5 * p0 * h.semi_axis_b * h.k_e / e_star;
-    c = 2 * (w0 - w_hs);
-    // Solve delta = delta_H(F) + c F for F (bisection; increasing for a << r).
-    const auto dh = [&](double f) { return delta * std::pow(f / h1.force, 2.0 / 3.0); };
-    double lo = 0, hi = 4 * h1.force;
-    for (int i = 0; i < 200; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (dh(mid) + c * mid < delta ? lo : hi) = mid;
-    }
-    force = 0.5 * (lo + hi);
-  }
-  point.bulk_compliance = c;
-  point.hertz_finite_body = force;
+    return w0;
+  };
+  const auto fb =
+      crossed::finite_body_hertz(params_.radius, params_.youngs_modulus, params_.poisson_ratio,
+                                 theta_, point.overlap, w_centre);
+  point.bulk_compliance = fb.bulk_compliance;
+  point.hertz_finite_body = fb.force;
 }
 
 void CrossedCylindersProblem::output_results(unsigned step, double delta) {

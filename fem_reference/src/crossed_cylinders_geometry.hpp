@@ -78,4 +78,43 @@ struct Geometry {
 void make_grid(const CrossedCylindersParameters& p, const Geometry& geo, unsigned refinement,
                dealii::Triangulation<dim>& tria);
 
+// The finite-body check of a crossed-cylinder point (crossed_cylinders.md):
+// F solves delta = delta_H(F) + c F, with the bulk compliance c = 2 (w(0) -
+// w_hs(0)) of the modeled body under the unit-force Hertz pressure and w_hs
+// its half-space value (Johnson 1985, Sec. 4.2); the patch is taken from
+// Hertz at delta_H and iterated with F (4 passes). centre_displacement(h, p0)
+// is the solver's w(0) under the pressure p0 sqrt(1 - u^2/a^2 - v^2/b^2) of
+// the Hertz ellipse h: the only part the dense and distributed solvers do
+// differently.
+struct FiniteBodyHertz {
+  double bulk_compliance = 0.0;  // c (m/N)
+  double force = 0.0;            // F at the point's overlap (N)
+};
+template <class CentreDisplacement>
+FiniteBodyHertz finite_body_hertz(double r, double e, double nu, double theta, double delta,
+                                  const CentreDisplacement& centre_displacement) {
+  double force = hertz_crossed_cylinders_angle(r, e, nu, theta, delta).force;
+  double c = 0.0;
+  for (int pass = 0; pass < 4; ++pass) {
+    // Hertz geometry at the Hertz approach of the current force estimate.
+    const auto h1 = hertz_crossed_cylinders_angle(r, e, nu, theta, delta);
+    const double delta_h = delta * std::pow(force / h1.force, 2.0 / 3.0);
+    const auto h = hertz_crossed_cylinders_angle(r, e, nu, theta, delta_h);
+    const double p0 = 1.5 / (std::numbers::pi * h.semi_axis_a * h.semi_axis_b);
+    const double w0 = centre_displacement(h, p0);
+    const double e_star = e / (2 * (1 - nu * nu));
+    const double w_hs = 0.5 * p0 * h.semi_axis_b * h.k_e / e_star;
+    c = 2 * (w0 - w_hs);
+    // Solve delta = delta_H(F) + c F for F (bisection; increasing for a << r).
+    const auto dh = [&](double f) { return delta * std::pow(f / h1.force, 2.0 / 3.0); };
+    double lo = 0, hi = 4 * h1.force;
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (dh(mid) + c * mid < delta ? lo : hi) = mid;
+    }
+    force = 0.5 * (lo + hi);
+  }
+  return {c, force};
+}
+
 }  // namespace fiberdem::fem::crossed

@@ -689,35 +689,20 @@ bool DistributedCrossedCylinders::solve(double delta, CrossedCylindersPoint& poi
 // As CrossedCylindersProblem::finite_body_check, with w(0) = sum over the
 // load points of p * jxw * (response to a unit centre load) (K symmetric).
 void DistributedCrossedCylinders::finite_body_check(CrossedCylindersPoint& point) const {
-  const double r = params_.radius, e = params_.youngs_modulus, nu = params_.poisson_ratio;
-  const double delta = point.overlap, theta = geo_.theta;
-  double force = hertz_crossed_cylinders_angle(r, e, nu, theta, delta).force;
-  double c = 0.0;
-  for (int pass = 0; pass < 4; ++pass) {
-    const auto h1 = hertz_crossed_cylinders_angle(r, e, nu, theta, delta);
-    const double delta_h = delta * std::pow(force / h1.force, 2.0 / 3.0);
-    const auto h = hertz_crossed_cylinders_angle(r, e, nu, theta, delta_h);
-    const double p0 = 1.5 / (std::numbers::pi * h.semi_axis_a * h.semi_axis_b);
+  const auto w_centre = [&](const HertzEllipse& h, double p0) {
     double w0 = 0;
     for (const auto& lp : load_points_) {
       const double u = geo_.along(lp.x) / h.semi_axis_a, v = geo_.across(lp.x) / h.semi_axis_b;
       const double rho2 = u * u + v * v;
       if (rho2 < 1) w0 += p0 * std::sqrt(1 - rho2) * lp.jxw * lp.response;
     }
-    w0 = Utilities::MPI::sum(w0, comm_);
-    const double e_star = e / (2 * (1 - nu * nu));
-    const double w_hs = 0.5 * p0 * h.semi_axis_b * h.k_e / e_star;
-    c = 2 * (w0 - w_hs);
-    const auto dh = [&](double f) { return delta * std::pow(f / h1.force, 2.0 / 3.0); };
-    double lo = 0, hi = 4 * h1.force;
-    for (int i = 0; i < 200; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (dh(mid) + c * mid < delta ? lo : hi) = mid;
-    }
-    force = 0.5 * (lo + hi);
-  }
-  point.bulk_compliance = c;
-  point.hertz_finite_body = force;
+    return Utilities::MPI::sum(w0, comm_);
+  };
+  const auto fb =
+      crossed::finite_body_hertz(params_.radius, params_.youngs_modulus, params_.poisson_ratio,
+                                 geo_.theta, point.overlap, w_centre);
+  point.bulk_compliance = fb.bulk_compliance;
+  point.hertz_finite_body = fb.force;
 }
 
 CrossedCylindersResult DistributedCrossedCylinders::run() {
