@@ -25,6 +25,22 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw py::value_error(what);
 }
 
+// A fit without the GIL; a failure becomes ValueError (the data or options
+// are at fault, the CLI's exit 2) or RuntimeError (the solver).
+template <class Fit>
+auto run_fit(const char* what, const Fit& fit) {
+  decltype(fit()) r;
+  {
+    py::gil_scoped_release release;
+    r = fit();
+  }
+  if (!r.success) {
+    if (r.bad_input) throw py::value_error(r.message);
+    throw std::runtime_error(std::string(what) + " fit failed: " + r.message);
+  }
+  return r;
+}
+
 std::vector<int> line_numbers(std::size_t n) {
   std::vector<int> lines(n);
   for (std::size_t i = 0; i < n; ++i) lines[i] = static_cast<int>(i) + 1;  // array index + 1
@@ -67,15 +83,7 @@ std::string kappa(const std::vector<double>& overlap, const std::vector<double>&
   const std::string bad = o.validate();
   require(bad.empty(), bad);
   const std::vector<ForceCurve> curves{c};
-  KappaFitResult r;
-  {
-    py::gil_scoped_release release;
-    r = fit_kappa(curves, o);
-  }
-  if (!r.success) {
-    if (r.bad_input) throw py::value_error(r.message);
-    throw std::runtime_error("kappa fit failed: " + r.message);
-  }
+  const KappaFitResult r = run_fit("kappa", [&] { return fit_kappa(curves, o); });
   return kappa_result_json(curves, o, r, "python: fiberdem.calibrate.kappa");
 }
 
@@ -107,15 +115,7 @@ std::string damping(const std::vector<double>& speed, const std::vector<double>&
   o.model.dt = dt;
   const std::string bad = o.validate();
   require(bad.empty(), bad);
-  DampingFitResult r;
-  {
-    py::gil_scoped_release release;
-    r = fit_beta_c(d, o);
-  }
-  if (!r.success) {
-    if (r.bad_input) throw py::value_error(r.message);
-    throw std::runtime_error("damping fit failed: " + r.message);
-  }
+  const DampingFitResult r = run_fit("damping", [&] { return fit_beta_c(d, o); });
   return damping_result_json(d, o, r, "python: fiberdem.calibrate.damping");
 }
 
