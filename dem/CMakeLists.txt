@@ -1,39 +1,78 @@
-# The DEM library, split by area so each can be built and tested on its own:
+# The DEM library: one static library per folder of dem/src, each linking
+# only the folders below it (docs/architecture.md, "Libraries"):
+#
+#   fiberdem_verify    dem/src/verify/    verification cases (`fiberdem verify`)
+#   fiberdem_observe   dem/src/observe/   observers and the run driver (run_scene)
+#   fiberdem_io        dem/src/io/        scene files, checkpoints
+#   fiberdem_output    dem/src/output/    time series, nodes.csv, VTK, shipped-file lookup
+#   fiberdem_engine    dem/src/engine/    Simulation and the stages of a step
+#   fiberdem_prescribe dem/src/prescribe/ wall motion programs
+#   fiberdem_model     dem/src/model/     scene, bonds, lumping, packing, stability
 #   fiberdem_contact   dem/src/contact/   geometry, classification, contact laws
 #   fiberdem_neighbor  dem/src/neighbor/  cell grid + Verlet candidate lists
-#   fiberdem_core      everything else in dem/src/ (model, engine, io, verify)
-# Sources are picked up by glob (one concept per header/source pair).
-function(fiberdem_area_library name dir)
-  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${dir}/*.cpp)
-  if(NOT srcs)
-    add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-    target_link_libraries(${name} INTERFACE Eigen3::Eigen)
-    return()
-  endif()
-  add_library(${name} STATIC ${srcs})
+#   fiberdem_version   dem/src/version.cpp
+#
+# The include rule (an include only names its own folder or one below it) is
+# checked by the ctest `library_layers` (scripts/check_layers.py).
+#
+# fiberdem_core is the API for the apps, calibration/ and dem/python: every
+# library but the verification cases, with dem/include on the include path
+# and not dem/src. Tests that need internal headers link fiberdem_internal
+# (adds dem/src to their include path); nothing else may.
+function(fiberdem_folder_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(${name} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE fiberdem_warnings)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} Eigen3::Eigen OpenMP::OpenMP_CXX
+                                PRIVATE fiberdem_warnings)
+  # PIC: the Python module (dem/python) links these into a shared object.
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-fiberdem_area_library(fiberdem_contact contact)
-fiberdem_area_library(fiberdem_neighbor neighbor)
+# The sources of one folder (one concept per header/source pair).
+function(fiberdem_folder_sources out dir)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${dir}/*.cpp)
+  set(${out} ${srcs} PARENT_SCOPE)
+endfunction()
 
-file(GLOB_RECURSE FIBERDEM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM FIBERDEM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp)
-list(FILTER FIBERDEM_CORE_SOURCES EXCLUDE REGEX "/src/(contact|neighbor)/")
-add_library(fiberdem_core STATIC ${FIBERDEM_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp)
-target_include_directories(fiberdem_core
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(fiberdem_core
-  PUBLIC fiberdem_contact fiberdem_neighbor Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE fiberdem_warnings fiberdem_tomlpp nlohmann_json::nlohmann_json)
+foreach(folder contact neighbor model prescribe engine output io observe verify)
+  fiberdem_folder_sources(FIBERDEM_${folder}_SOURCES ${folder})
+endforeach()
+
+fiberdem_folder_library(fiberdem_version SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp)
+fiberdem_folder_library(fiberdem_contact SOURCES ${FIBERDEM_contact_SOURCES})
+fiberdem_folder_library(fiberdem_neighbor SOURCES ${FIBERDEM_neighbor_SOURCES})
+fiberdem_folder_library(fiberdem_model SOURCES ${FIBERDEM_model_SOURCES}
+  DEPS fiberdem_contact fiberdem_neighbor)
+fiberdem_folder_library(fiberdem_prescribe SOURCES ${FIBERDEM_prescribe_SOURCES}
+  DEPS fiberdem_model)
+fiberdem_folder_library(fiberdem_engine SOURCES ${FIBERDEM_engine_SOURCES}
+  DEPS fiberdem_prescribe fiberdem_neighbor fiberdem_contact fiberdem_model)
+fiberdem_folder_library(fiberdem_output SOURCES ${FIBERDEM_output_SOURCES}
+  DEPS fiberdem_engine)
 # No source-tree path is compiled in: the shipped files are found from the
 # executable (fiberdem/resources.hpp).
-target_compile_definitions(fiberdem_core PUBLIC FIBERDEM_PYTHON="${FIBERDEM_PYTHON}")
+target_compile_definitions(fiberdem_output PUBLIC FIBERDEM_PYTHON="${FIBERDEM_PYTHON}")
+fiberdem_folder_library(fiberdem_io SOURCES ${FIBERDEM_io_SOURCES}
+  DEPS fiberdem_output fiberdem_engine fiberdem_model fiberdem_version)
+# fiberdem/io/toml_reader.hpp (used by the sweep files of dem/app) includes toml++.
+target_link_libraries(fiberdem_io PUBLIC fiberdem_tomlpp)
+fiberdem_folder_library(fiberdem_observe SOURCES ${FIBERDEM_observe_SOURCES}
+  DEPS fiberdem_io fiberdem_output fiberdem_engine)
+target_link_libraries(fiberdem_observe PRIVATE nlohmann_json::nlohmann_json)
+fiberdem_folder_library(fiberdem_verify SOURCES ${FIBERDEM_verify_SOURCES}
+  DEPS fiberdem_observe fiberdem_io fiberdem_engine)
+
+add_library(fiberdem_core INTERFACE)
+target_link_libraries(fiberdem_core INTERFACE fiberdem_observe fiberdem_io fiberdem_output
+  fiberdem_engine fiberdem_prescribe fiberdem_model fiberdem_contact fiberdem_neighbor
+  fiberdem_version)
+
+# Internal headers (dem/src) for white-box tests only: tests/CMakeLists.txt
+# lists which test executables use it.
+add_library(fiberdem_internal INTERFACE)
+target_include_directories(fiberdem_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 # The build tree's resource folder (build/share/fiberdem), laid out as an
 # installed tree's, linking to the source tree.
@@ -43,4 +82,3 @@ foreach(res data scripts calibration/scripts)
     file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${res} ${PROJECT_BINARY_DIR}/share/fiberdem/${res} SYMBOLIC)
   endif()
 endforeach()
-set_target_properties(fiberdem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,6 +1,6 @@
 file(GLOB_RECURSE FIBERDEM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(fiberdem ${FIBERDEM_APP_SOURCES})
-target_link_libraries(fiberdem PRIVATE fiberdem_core fiberdem_warnings CLI11::CLI11
+target_link_libraries(fiberdem PRIVATE fiberdem_verify fiberdem_core fiberdem_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
 if(FIBERDEM_BUILD_CALIBRATION)
   target_link_libraries(fiberdem PRIVATE fiberdem_calibration)

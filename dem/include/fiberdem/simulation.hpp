@@ -13,6 +13,7 @@
 
 #include "fiberdem/model/bond.hpp"
 #include "fiberdem/model/fiber_state.hpp"
+#include "fiberdem/model/lumping.hpp"  // lump_fiber, fiber_volume (part of this API)
 #include "fiberdem/model/scene.hpp"
 
 namespace fiberdem {
@@ -26,6 +27,8 @@ struct Energies {
 };
 
 enum class RunStatus { success, failure, interrupted };
+// "SUCCESS", "FAILURE", "INTERRUPTED".
+std::string to_string(RunStatus s);
 
 // Why a run ended. In files (summary.json) as the strings of to_string.
 enum class Termination {
@@ -156,16 +159,5 @@ class Simulation {
   double max_force_ = 0.0;
   PhaseTimes times_;
 };
-
-// Mass and inertia lumping of one fiber (docs/model.md): node masses
-// proportional to the length each node represents (interior l_b, ends
-// l_b/2 + r) of the sphero-cylinder's mass rho (pi r^2 (L - 2r) + 4/3 pi r^3).
-struct LumpedFiber {
-  std::vector<double> mass, inertia;
-  double rest_length = 0.0;
-  double total_mass = 0.0;
-};
-LumpedFiber lump_fiber(const FiberSpec& f, const Material& m, NodeInertia inertia);
-double fiber_volume(double length, double radius);
 
 }  // namespace fiberdem

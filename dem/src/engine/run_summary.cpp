@@ -1,9 +1,8 @@
-// RunSummary: the termination strings (one table) and the brief report.
+// RunSummary: the status and termination strings (one table each) and the brief report.
 #include <array>
 #include <cstdio>
 #include <utility>
 
-#include "fiberdem/io/output.hpp"
 #include "fiberdem/simulation.hpp"
 
 namespace fiberdem {
@@ -24,6 +23,15 @@ std::string to_string(Termination t) {
   for (const auto& [value, name] : kTerminationNames)
     if (value == t) return name;
   return "unknown";
+}
+
+std::string to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::success: return "SUCCESS";
+    case RunStatus::failure: return "FAILURE";
+    case RunStatus::interrupted: return "INTERRUPTED";
+  }
+  return "UNKNOWN";
 }
 
 std::string RunSummary::brief_report() const {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/elements.hpp"
-#include "engine/wall_motion.hpp"
+#include "prescribe/wall_motion.hpp"
 
 namespace fiberdem {
 

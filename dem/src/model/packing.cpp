@@ -7,7 +7,8 @@
 #include <stdexcept>
 
 #include "fiberdem/neighbor/segment_distance.hpp"
-#include "fiberdem/simulation.hpp"
+#include "fiberdem/model/fiber_state.hpp"  // Vec3
+#include "fiberdem/model/lumping.hpp"
 
 namespace fiberdem {
 

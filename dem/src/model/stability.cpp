@@ -10,7 +10,7 @@
 #include <numbers>
 
 #include "fiberdem/contact/normal_laws.hpp"
-#include "fiberdem/simulation.hpp"
+#include "fiberdem/model/lumping.hpp"
 
 namespace fiberdem {
 

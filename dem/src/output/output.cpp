@@ -4,7 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "fiberdem/io/scene_io.hpp"
+#include "fiberdem/model/scene.hpp"  // InputError
 
 namespace fiberdem {
 
@@ -141,15 +141,6 @@ void VtkSeries::finish() {
     os << "  <DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << f << "\"/>\n";
   os << "</Collection>\n</VTKFile>\n";
   write_file_atomic(dir_ / (stem_ + ".pvd"), os.str());
-}
-
-std::string to_string(RunStatus s) {
-  switch (s) {
-    case RunStatus::success: return "SUCCESS";
-    case RunStatus::failure: return "FAILURE";
-    case RunStatus::interrupted: return "INTERRUPTED";
-  }
-  return "UNKNOWN";
 }
 
 }  // namespace fiberdem

@@ -52,6 +52,6 @@ class VtkSeries {
   std::vector<std::pair<double, std::string>> entries_;
 };
 
-std::string to_string(RunStatus s);
+// to_string(RunStatus) is declared with RunStatus in fiberdem/simulation.hpp.
 
 }  // namespace fiberdem

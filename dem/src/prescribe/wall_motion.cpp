@@ -1,4 +1,4 @@
-#include "engine/wall_motion.hpp"
+#include "prescribe/wall_motion.hpp"
 
 namespace fiberdem {
 
