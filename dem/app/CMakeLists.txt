@@ -8,6 +8,6 @@ if(FIBERDEM_BUILD_CALIBRATION)
 endif()
 # The sweep's parts (dem/app/sweep/) include each other as "sweep/....hpp".
 target_include_directories(fiberdem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# The sweep-file reader (dem/app/sweep/) uses the scene parser's TOML helper (dem/src/io).
-target_include_directories(fiberdem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
-target_link_libraries(fiberdem PRIVATE fiberdem_tomlpp)
+# The sweep-file reader (dem/app/sweep/) uses the scene parser's TOML helper
+# (fiberdem/io/toml_reader.hpp, public; toml++ comes with fiberdem_io). The
+# app sees dem/include only, never dem/src.

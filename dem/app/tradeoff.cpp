@@ -33,7 +33,7 @@
 
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/io/scene_io.hpp"
-#include "io/toml_reader.hpp"
+#include "fiberdem/io/toml_reader.hpp"
 #include "sweep.hpp"
 
 namespace fiberdem::app {

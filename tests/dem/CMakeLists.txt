@@ -12,6 +12,6 @@ set(FIBERDEM_DEM_TESTS
   cantilever_test.cpp
   scene_parser_test.cpp)
 add_executable(test_dem ${FIBERDEM_DEM_TESTS})
-target_include_directories(test_dem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+target_link_libraries(test_dem PRIVATE fiberdem_internal)  # white-box: dem/src headers
 target_link_libraries(test_dem PRIVATE fiberdem_verify fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 30)

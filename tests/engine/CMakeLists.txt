@@ -16,12 +16,11 @@ add_executable(test_engine
   guard_test.cpp
   initial_velocity_test.cpp
   damping_mesh_test.cpp)
-target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+target_link_libraries(test_engine PRIVATE fiberdem_internal)  # white-box: dem/src headers
 target_link_libraries(test_engine PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_engine DISCOVERY_TIMEOUT 30)
 
 add_executable(test_engine_resume resume_test.cpp)
-target_include_directories(test_engine_resume PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 target_link_libraries(test_engine_resume PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 target_compile_definitions(test_engine_resume PRIVATE
   FIBERDEM_EXE="$<TARGET_FILE:fiberdem>"

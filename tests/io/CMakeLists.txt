@@ -3,6 +3,5 @@
 # line side (exit codes, file:line, untouched output folders) is in
 # tests/cli/hardening_test.sh.
 add_executable(test_io scene_validate_test.cpp)
-target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 target_link_libraries(test_io PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 30)

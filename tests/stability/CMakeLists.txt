@@ -9,13 +9,13 @@ add_executable(test_stability
   overlap_test.cpp
   stick_test.cpp
   check_warnings_test.cpp)
-target_include_directories(test_stability PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+target_link_libraries(test_stability PRIVATE fiberdem_internal)  # white-box: dem/src headers
 target_link_libraries(test_stability PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_stability DISCOVERY_TIMEOUT 30)
 
 # The whole Mindlin stick matrix of issue 16 (18 runs of 3 s, 2 of them DISABLED_; ~50 s).
 add_executable(test_stick_slow stick_slow_test.cpp)
-target_include_directories(test_stick_slow PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+target_link_libraries(test_stick_slow PRIVATE fiberdem_internal)  # white-box: dem/src headers
 target_link_libraries(test_stick_slow PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_stick_slow DISCOVERY_TIMEOUT 30 PROPERTIES LABELS slow TIMEOUT 300)
 

@@ -1,7 +1,7 @@
 #pragma once
 // The blocks of a sweep file whose product is the set of cases: [[cases]],
 // [zip], [grid] and [one_at_a_time] (docs/sweep.md).
-#include "io/toml_reader.hpp"
+#include "fiberdem/io/toml_reader.hpp"
 #include "sweep/spec.hpp"
 
 namespace fiberdem::app::sweep {

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "fiberdem/io/scene_io.hpp"
-#include "io/toml_reader.hpp"
+#include "fiberdem/io/toml_reader.hpp"
 #include "sweep/blocks.hpp"
 #include "sweep/values.hpp"
 

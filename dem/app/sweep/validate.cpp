@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "fiberdem/io/scene_io.hpp"
-#include "io/toml_reader.hpp"
+#include "fiberdem/io/toml_reader.hpp"
 #include "sweep/spec.hpp"
 
 namespace fiberdem::app::sweep {

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "io/toml_reader.hpp"
+#include "fiberdem/io/toml_reader.hpp"
 #include "sweep/spec.hpp"
 
 namespace fiberdem::app::sweep {

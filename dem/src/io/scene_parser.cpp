@@ -6,7 +6,7 @@
 
 #include "fiberdem/io/scene_io.hpp"
 #include "io/scene_sections.hpp"
-#include "io/toml_reader.hpp"
+#include "fiberdem/io/toml_reader.hpp"
 
 namespace fiberdem {
 

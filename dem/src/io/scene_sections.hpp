@@ -1,5 +1,5 @@
 #pragma once
-#include "io/toml_reader.hpp"
+#include "fiberdem/io/toml_reader.hpp"
 
 namespace fiberdem::io {
 void read_simulation(const TableReader& top, Scene& scene);

@@ -1,4 +1,4 @@
-#include "io/toml_reader.hpp"
+#include "fiberdem/io/toml_reader.hpp"
 
 #include <algorithm>
 #include <limits>
