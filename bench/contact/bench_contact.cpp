@@ -8,7 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "fiberdem/contact/contact.hpp"
+#include "contact/contact.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fiberdem/contact/angle.hpp"
+#include "contact/angle.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -4,7 +4,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "fiberdem/contact/distribute.hpp"
+#include "contact/distribute.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -8,7 +8,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "fiberdem/contact/contact_geometry.hpp"
+#include "contact/contact_geometry.hpp"
 
 namespace fiberdem::contact {
 namespace {

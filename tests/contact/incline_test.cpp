@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fiberdem/contact/kernel.hpp"
+#include "contact/kernel.hpp"
 
 namespace fiberdem::contact {
 namespace {

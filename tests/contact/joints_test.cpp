@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "fiberdem/contact/joints.hpp"
-#include "fiberdem/contact/kernel.hpp"
+#include "contact/joints.hpp"
+#include "contact/kernel.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "fiberdem/contact/kernel.hpp"
+#include "contact/kernel.hpp"
 
 namespace fiberdem::contact {
 namespace {

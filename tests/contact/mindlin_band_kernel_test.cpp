@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fiberdem/contact/kernel.hpp"
+#include "contact/kernel.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fiberdem/contact/normal_energy.hpp"
+#include "contact/normal_energy.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -8,7 +8,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "fiberdem/contact/segment_distance.hpp"
+#include "contact/segment_distance.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "fiberdem/contact/contact.hpp"
+#include "contact/contact.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fiberdem/contact/wall_line.hpp"
+#include "contact/wall_line.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -12,8 +12,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fiberdem/contact/contact.hpp"
-#include "fiberdem/contact/normal_energy.hpp"
+#include "contact/contact.hpp"
+#include "contact/normal_energy.hpp"
 
 namespace fiberdem::contact {
 namespace {

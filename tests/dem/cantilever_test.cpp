@@ -6,7 +6,7 @@
 #include <string>
 
 #include "fiberdem/elastica.hpp"
-#include "fiberdem/verify/cantilever.hpp"
+#include "verify/cantilever.hpp"
 #include "test_fiber.hpp"
 
 namespace fiberdem {

@@ -10,7 +10,7 @@
 #include "fiberdem/runner.hpp"
 #include "engine/contact_engine.hpp"
 #include "engine_scenes.hpp"
-#include "fiberdem/contact/contact.hpp"
+#include "contact/contact.hpp"
 
 namespace fiberdem {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "fiberdem/model/packing.hpp"
+#include "model/packing.hpp"
 #include "fiberdem/model/scene.hpp"
 #include "fiberdem/simulation.hpp"
 

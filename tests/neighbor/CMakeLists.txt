@@ -1,9 +1,9 @@
 # Neighbor search: unit tests (ctest) and the build-cost benchmark (not run by ctest).
 add_executable(test_neighbor test_segment_distance.cpp test_verlet_list.cpp)
-target_link_libraries(test_neighbor PRIVATE fiberdem_neighbor fiberdem_warnings GTest::gtest_main
+target_link_libraries(test_neighbor PRIVATE fiberdem_neighbor fiberdem_internal fiberdem_warnings GTest::gtest_main
   OpenMP::OpenMP_CXX)
 gtest_discover_tests(test_neighbor)
 
 add_executable(bench_neighbor bench_neighbor.cpp)
-target_link_libraries(bench_neighbor PRIVATE fiberdem_neighbor fiberdem_warnings
+target_link_libraries(bench_neighbor PRIVATE fiberdem_neighbor fiberdem_internal fiberdem_warnings
   benchmark::benchmark OpenMP::OpenMP_CXX)

@@ -13,7 +13,7 @@
 #include <omp.h>
 
 #include "fiber_scene.hpp"
-#include "fiberdem/neighbor/verlet_list.hpp"
+#include "neighbor/verlet_list.hpp"
 
 namespace {
 

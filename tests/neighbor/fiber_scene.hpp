@@ -10,8 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "fiberdem/neighbor/segment_distance.hpp"
-#include "fiberdem/neighbor/verlet_list.hpp"
+#include "neighbor/segment_distance.hpp"
+#include "neighbor/verlet_list.hpp"
 
 namespace fiberdem::neighbor::testing {
 

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "fiber_scene.hpp"
-#include "fiberdem/neighbor/segment_distance.hpp"
+#include "neighbor/segment_distance.hpp"
 
 namespace fiberdem::neighbor {
 namespace {

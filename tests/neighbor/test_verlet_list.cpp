@@ -10,8 +10,8 @@
 #include <omp.h>
 
 #include "fiber_scene.hpp"
-#include "fiberdem/neighbor/segment_distance.hpp"
-#include "fiberdem/neighbor/verlet_list.hpp"
+#include "neighbor/segment_distance.hpp"
+#include "neighbor/verlet_list.hpp"
 
 namespace fiberdem::neighbor {
 namespace {

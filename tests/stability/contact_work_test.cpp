@@ -13,7 +13,7 @@
 #include <cmath>
 #include <random>
 
-#include "fiberdem/contact/contact.hpp"
+#include "contact/contact.hpp"
 #include "stability_scenes.hpp"
 
 namespace fiberdem::stab {

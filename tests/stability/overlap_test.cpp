@@ -10,7 +10,7 @@
 #include <numbers>
 #include <optional>
 
-#include "fiberdem/contact/contact.hpp"
+#include "contact/contact.hpp"
 #include "stability_scenes.hpp"
 
 namespace fiberdem::stab {

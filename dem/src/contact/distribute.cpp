@@ -1,5 +1,5 @@
 // Lever-rule distribution of a contact force to the nodes (Eqs. 11-14).
-#include "fiberdem/contact/distribute.hpp"
+#include "contact/distribute.hpp"
 
 #include <Eigen/Geometry>
 

@@ -1,6 +1,6 @@
 // Joint rule and kink blending (see joints.hpp for the rule and why it is
 // continuous and counts once).
-#include "fiberdem/contact/joints.hpp"
+#include "contact/joints.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Contact kernel: normal law + damping + friction + history (Eqs. 16-28).
-#include "fiberdem/contact/kernel.hpp"
+#include "contact/kernel.hpp"
 
 #include <algorithm>
 #include <cassert>

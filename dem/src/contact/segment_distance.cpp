@@ -1,5 +1,5 @@
 // Segment-segment closest points: classification, then the case formula.
-#include "fiberdem/contact/segment_distance.hpp"
+#include "contact/segment_distance.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@
 
 #include <Eigen/Geometry>
 
-#include "fiberdem/contact/angle.hpp"
-#include "fiberdem/contact/contact_geometry.hpp"
+#include "contact/angle.hpp"
+#include "contact/contact_geometry.hpp"
 
 namespace fiberdem::contact {
 namespace {

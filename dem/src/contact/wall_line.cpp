@@ -1,13 +1,13 @@
 // Conservative element-flat-wall contact (Eqs. 22-23 from one energy);
-// the model is stated in fiberdem/contact/wall_line.hpp.
-#include "fiberdem/contact/wall_line.hpp"
+// the model is stated in contact/wall_line.hpp.
+#include "contact/wall_line.hpp"
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 
-#include "fiberdem/contact/angle.hpp"
-#include "fiberdem/contact/normal_energy.hpp"
+#include "contact/angle.hpp"
+#include "contact/normal_energy.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "fiberdem/contact/contact.hpp"
+#include "contact/contact.hpp"
 #include "fiberdem/model/fiber_state.hpp"
 #include "fiberdem/model/scene.hpp"
-#include "fiberdem/neighbor/verlet_list.hpp"
+#include "neighbor/verlet_list.hpp"
 
 namespace fiberdem {
 

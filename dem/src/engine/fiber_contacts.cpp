@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "fiberdem/contact/normal_energy.hpp"
+#include "contact/normal_energy.hpp"
 
 namespace fiberdem {
 

@@ -9,7 +9,7 @@
 #include <optional>
 #include <sstream>
 
-#include "fiberdem/contact/normal_energy.hpp"
+#include "contact/normal_energy.hpp"
 
 namespace fiberdem {
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "fiberdem/model/packing.hpp"
+#include "model/packing.hpp"
 #include "fiberdem/model/quality.hpp"
 
 namespace fiberdem::io {

@@ -1,4 +1,4 @@
-#include "fiberdem/model/packing.hpp"
+#include "model/packing.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "fiberdem/neighbor/segment_distance.hpp"
+#include "neighbor/segment_distance.hpp"
 #include "fiberdem/model/fiber_state.hpp"  // Vec3
 #include "fiberdem/model/lumping.hpp"
 

@@ -10,7 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "fiberdem/model/scene.hpp"
-#include "fiberdem/neighbor/segment_distance.hpp"
+#include "neighbor/segment_distance.hpp"
 
 namespace fiberdem {
 namespace {

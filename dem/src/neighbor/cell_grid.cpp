@@ -1,4 +1,4 @@
-#include "fiberdem/neighbor/cell_grid.hpp"
+#include "neighbor/cell_grid.hpp"
 
 #include <algorithm>
 #include <bit>

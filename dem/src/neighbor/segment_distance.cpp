@@ -1,4 +1,4 @@
-#include "fiberdem/neighbor/segment_distance.hpp"
+#include "neighbor/segment_distance.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "fiberdem/neighbor/verlet_list.hpp"
+#include "neighbor/verlet_list.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -9,7 +9,7 @@
 #include <omp.h>
 #endif
 
-#include "fiberdem/neighbor/segment_distance.hpp"
+#include "neighbor/segment_distance.hpp"
 
 namespace fiberdem::neighbor {
 

@@ -12,7 +12,7 @@
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/io/scene_io.hpp"
-#include "fiberdem/model/packing.hpp"
+#include "model/packing.hpp"
 #include "observe/observers.hpp"
 
 namespace fiberdem {

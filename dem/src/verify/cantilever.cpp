@@ -1,4 +1,4 @@
-#include "fiberdem/verify/cantilever.hpp"
+#include "verify/cantilever.hpp"
 
 #include <cmath>
 #include <fstream>

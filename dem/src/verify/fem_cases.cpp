@@ -7,7 +7,7 @@
 
 #include "fiberdem/elastica.hpp"
 #include "fiberdem/verify.hpp"
-#include "fiberdem/verify/cantilever.hpp"
+#include "verify/cantilever.hpp"
 
 namespace fiberdem::verify {
 

@@ -47,7 +47,7 @@
 //    when this one drops it (tests/contact/joints_test.cpp).
 #include <optional>
 
-#include "fiberdem/contact/contact_geometry.hpp"
+#include "contact/contact_geometry.hpp"
 
 namespace fiberdem::contact {
 

@@ -22,7 +22,7 @@
 
 #include <Eigen/Core>
 
-#include "fiberdem/contact/segment_distance.hpp"
+#include "contact/segment_distance.hpp"
 #include "fiberdem/contact/types.hpp"
 
 namespace fiberdem::contact {

@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "fiberdem/contact/contact_geometry.hpp"
+#include "contact/contact_geometry.hpp"
 #include "fiberdem/contact/normal_laws.hpp"
 #include "fiberdem/contact/types.hpp"
 

@@ -24,7 +24,7 @@
 
 #include <Eigen/Core>
 
-#include "fiberdem/neighbor/cell_grid.hpp"
+#include "neighbor/cell_grid.hpp"
 
 namespace fiberdem::neighbor {
 

@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "fiberdem/contact/segment_distance.hpp"
+#include "contact/segment_distance.hpp"
 
 namespace fiberdem::contact {
 

@@ -34,8 +34,8 @@
 // the blend band (the force needs them there only).
 #include <optional>
 
-#include "fiberdem/contact/contact_geometry.hpp"
-#include "fiberdem/contact/distribute.hpp"
+#include "contact/contact_geometry.hpp"
+#include "contact/distribute.hpp"
 #include "fiberdem/contact/normal_laws.hpp"
 
 namespace fiberdem::contact {
