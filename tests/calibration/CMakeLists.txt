@@ -1,7 +1,7 @@
 # Calibration tests (fiberdem_calibration). Each TEST runs in its own process
 # (gtest_discover_tests); the fits take milliseconds.
 add_executable(test_calibration
-  test_statistics.cpp test_table.cpp test_kappa_fit.cpp test_damping_fit.cpp test_cli.cpp test_bond_damping_fit.cpp)
+  statistics_test.cpp table_test.cpp kappa_fit_test.cpp damping_fit_test.cpp cli_test.cpp bond_damping_fit_test.cpp)
 target_link_libraries(test_calibration PRIVATE fiberdem_calibration fiberdem_warnings
   GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_calibration PRIVATE
@@ -10,7 +10,7 @@ target_compile_definitions(test_calibration PRIVATE
 gtest_discover_tests(test_calibration DISCOVERY_TIMEOUT 60)
 
 # Fits that run the fiber simulator many times (beta_b from a ring-down, ~10 s).
-add_executable(test_calibration_slow test_bond_damping_fit_slow.cpp)
+add_executable(test_calibration_slow bond_damping_fit_slow_test.cpp)
 target_link_libraries(test_calibration_slow PRIVATE fiberdem_calibration fiberdem_warnings
   GTest::gtest_main)
 gtest_discover_tests(test_calibration_slow DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow)

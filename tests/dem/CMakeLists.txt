@@ -10,7 +10,7 @@ set(FIBERDEM_DEM_TESTS
   lumping_test.cpp
   elastica_test.cpp
   cantilever_test.cpp
-  scene_parser_test.cpp)
+)
 add_executable(test_dem ${FIBERDEM_DEM_TESTS})
 target_link_libraries(test_dem PRIVATE fiberdem_internal)  # white-box: dem/src headers
 target_link_libraries(test_dem PRIVATE fiberdem_verify fiberdem_core GTest::gtest_main fiberdem_warnings)

@@ -1,6 +1,6 @@
 # deal.II reference tests: ONE test binary (each process pays ~0.8 s of
 # deal.II start-up), coarse meshes, all labelled fem.
-add_executable(test_fem test_fem_reference.cpp test_multi_contact_beam.cpp)
+add_executable(test_fem fem_reference_test.cpp multi_contact_beam_test.cpp)
 target_link_libraries(test_fem PRIVATE fiberdem_fem GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_fem PROPERTIES LABELS fem DISCOVERY_TIMEOUT 60)
 
