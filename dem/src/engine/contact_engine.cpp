@@ -1,19 +1,12 @@
 #include "engine/contact_engine.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "engine/assembly.hpp"
+#include "engine/phase_clock.hpp"
 
 namespace fiberdem {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
 
 ContactEngine::ContactEngine(const Scene& scene, const std::vector<FiberRange>& fibers)
     : fiber_fiber_(scene.contact.fiber_fiber),
@@ -28,18 +21,18 @@ void ContactEngine::compute(NodeArrays& nd, double dt, int threads, PhaseTimes& 
   const StepInput in{nd, dt, threads};
   stats_ = ContactStats{};
   const bool pairs = fiber_fiber_ && !el_.empty();
-  auto t0 = Clock::now();
+  auto t0 = PhaseClock::now();
   // (the skip bounds of fiber pairs and of wall tests)
   if ((fiber_fiber_ || !walls_.empty()) && !el_.empty()) travel_.update(in, el_);
   if (pairs) pairs_.update(in, el_);
   times.neighbor += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = PhaseClock::now();
   if (pairs) {
     pair_contacts_.run(in, el_, pairs_, travel_, stats_);  // also the counts of stats_
     assemble_pairs(nd, el_, pair_contacts_, threads);
   }
   times.fiber_contacts += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = PhaseClock::now();
   if (!walls_.empty()) {
     wall_contacts_.run(in, el_, walls_, travel_);
     assemble_walls(nd, el_, wall_contacts_, walls_, stats_);

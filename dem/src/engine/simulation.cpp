@@ -9,17 +9,11 @@
 #include "engine/assembly.hpp"
 #include "engine/contact_engine.hpp"
 #include "engine/health_guard.hpp"
+#include "engine/phase_clock.hpp"
 #include "fiberdem/model/stability.hpp"
 #include "model/bond_lanes.hpp"
 
 namespace fiberdem {
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
-
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
@@ -236,10 +230,10 @@ void Simulation::compute_forces(bool zeroed) {
     std::fill(nd.m.begin(), nd.m.end(), Vec3::Zero());
   }
   if (contacts_) contacts_->compute(nodes_, dt_, threads_, times_);  // books neighbor / contact times itself
-  auto t0 = Clock::now();
+  auto t0 = PhaseClock::now();
   apply_bonds();
   times_.bonds += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = PhaseClock::now();
   apply_external();
   times_.integration += seconds_since(t0);
 }
@@ -248,7 +242,7 @@ void Simulation::step() {
   auto& nd = nodes_;
   const double h = 0.5 * dt_;
   const auto n = static_cast<std::int64_t>(nd.size());
-  auto t0 = Clock::now();
+  auto t0 = PhaseClock::now();
   // Kick (half step) and drift. Fixed DOFs have inv_mass = 0 and stay at rest.
 #pragma omp parallel for schedule(static) num_threads(threads_) if (n > 2048)
   for (std::int64_t ii = 0; ii < n; ++ii) {
@@ -264,7 +258,7 @@ void Simulation::step() {
   ++steps_;
   times_.integration += seconds_since(t0);
   compute_forces(/*zeroed=*/true);
-  t0 = Clock::now();
+  t0 = PhaseClock::now();
   double fmax2 = 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads_) if (n > 2048) reduction(max : fmax2)
   for (std::int64_t ii = 0; ii < n; ++ii) {
