@@ -145,7 +145,7 @@ case "$CASE" in
     grep -q '"termination": "max_force"' out/summary.json || fail "not converged (termination)"
     head -n 1 out/timeseries.csv | grep -q "^time_s," || fail "timeseries.csv header"
     # Tip deflection: -y of node 10 over Lb = 57.6 mm within 1 % of the
-    # elastica's y0/L = 0.30172 at alpha = 1 (tests/dem/elastica_test.cpp).
+    # elastica's y0/L = 0.30172 at alpha = 1 (tests/model/elastica_test.cpp).
     awk -F, '$2 == 10 { r = -$4 / 0.0576; e = r / 0.30172 - 1; if (e < 0) e = -e;
                         if (e > 0.01) { print "tip " r; exit 1 } }' out/nodes.csv ||
       fail "tip deflection off the elastica by more than 1 %"

@@ -110,7 +110,7 @@ TEST(SceneValidate, IndicesAndSizesAreChecked) {
   expect_issue(s, "simulation.threads", "0", "must be >= 1 (and <= 1024)");
 }
 
-// Rules of the file format only (a scene file is refused, tests/dem and
+// Rules of the file format only (a scene file is refused, tests/io/scene_parser_test.cpp and
 // tests/cli): code may fix a node of a moving fiber (the fixed DOFs stay at
 // rest), hold a wall with no limit, and check every step.
 TEST(SceneValidate, FileOnlyRulesDoNotBindCodeBuiltScenes) {
