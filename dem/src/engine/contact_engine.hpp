@@ -68,6 +68,11 @@ class ContactEngine {
   const std::vector<contact::ContactHistory>& wall_histories() const {
     return wall_contacts_.histories();
   }
+  // The last evaluation's loads (records 2k, 2k + 1 of pair k) and wall
+  // hits, and the element table (fiberdem/contact_records.hpp).
+  const std::vector<contact::LeverLoad>& pair_loads() const { return pair_contacts_.side_loads(); }
+  const std::vector<WallHit>& wall_hits() const { return wall_contacts_.hits(); }
+  const ElementTable& elements() const { return el_; }
   std::size_t rebuilds() const { return pairs_.rebuilds(); }
   std::int64_t joint_carry_overs() const { return pair_contacts_.joint_carry_overs(); }
   std::int64_t skipped_pairs() const { return pair_contacts_.skipped_pairs(); }

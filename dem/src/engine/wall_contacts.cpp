@@ -238,6 +238,7 @@ void FiberWallContacts::evaluate(const StepInput& in, const ElementTable& el, co
               g.s, res.normal_force, res.tangential_force, g.delta, res.force_on_a,
               g.point, g.theta, g.contact_length, st, res.tangential,
               line ? 0.0 : contact::wall_profile_energy(g, res.elastic_normal_force)};
+  hit.sticking = res.sticking;
   if (line) {
     hit.line_f0 = line->elastic.f0;
     hit.line_f1 = line->elastic.f1;

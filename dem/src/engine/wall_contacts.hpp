@@ -30,6 +30,7 @@ struct WallHit {
   Eigen::Vector3d line_f0 = Eigen::Vector3d::Zero(), line_f1 = Eigen::Vector3d::Zero();
   double line_p0 = 0.0, line_p1 = 0.0;
   bool line = false;
+  bool sticking = false;  // the kernel's static flag (contact_records.hpp)
 };
 
 class FiberWallContacts {

@@ -1,0 +1,151 @@
+// Records of the contact stages' last evaluation (fiberdem/contact_records.hpp).
+#include "fiberdem/contact_records.hpp"
+
+#include <limits>
+#include <stdexcept>
+
+#include "engine/contact_engine.hpp"
+#include "fiberdem/contact/joints.hpp"
+#include "fiberdem/simulation.hpp"
+
+namespace fiberdem {
+
+namespace {
+
+using contact::Segment;
+using Eigen::Vector3d;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Element e as a part of its fiber (contact::ChainElement), as the pair
+// stage hands it to the joint rule: its neighbours when the fiber has them.
+struct Chain {
+  contact::ChainElement c;
+  Segment prev, next;
+};
+void chain_of(Chain& out, const ElementTable& el, const NodeArrays& nd, std::uint32_t e) {
+  const ContactElement& ce = el.elems[e];
+  out.c.seg = el.segment(nd, e);
+  out.c.radius = ce.radius;
+  out.c.prev = out.c.next = nullptr;
+  out.c.prev_has_prev = out.c.next_has_next = false;
+  if (ce.index > 0) {
+    out.prev = el.segment(nd, e - 1);
+    out.c.prev = &out.prev;
+    out.c.prev_has_prev = ce.index > 1;
+  }
+  if (ce.index + 1 < ce.count) {
+    out.next = el.segment(nd, e + 1);
+    out.c.next = &out.next;
+    out.c.next_has_next = ce.index + 2 < ce.count;
+  }
+}
+
+// The unit normal of a wall contact, from the wall into the element, as the
+// wall's geometry gives it at the element's axis point of parameter s
+// (contact/wall_contact.cpp: the plane's normal; the inward radial direction
+// of the cylinder).
+Vector3d wall_normal(const Wall& w, const Segment& sa, double s) {
+  if (w.kind == Wall::Kind::plane) return w.normal;
+  const Vector3d pc = s == 0.0 ? sa.p0 : s == 1.0 ? sa.p1 : Vector3d(sa.p0 + s * (sa.p1 - sa.p0));
+  const Vector3d q = pc - w.point;
+  const Vector3d radial = q - q.dot(w.normal) * w.normal;
+  const double rho = radial.norm();
+  return rho > 0.0 ? Vector3d(-radial / rho) : Vector3d::Constant(kNaN);
+}
+
+}  // namespace
+
+std::vector<ContactRecord> contact_records(const Simulation& sim) {
+  std::vector<ContactRecord> out;
+  const ContactEngine* ce = sim.contacts();
+  if (!ce) return out;
+  const ElementTable& el = ce->elements();
+  const NodeArrays& nd = sim.nodes();
+  const auto& slots = ce->pairs();
+  const auto& loads = ce->pair_loads();
+  bool any_active = false;
+  for (const PairSlot& p : slots) any_active = any_active || p.active;
+  if (any_active && loads.size() != 2 * slots.size())
+    throw std::logic_error(
+        "contact records: the contact stages hold a restored checkpoint's pairs but no loads "
+        "yet; take a step first");
+  const contact::GeometryOptions gopt;  // the pair stage's (FiberPairContacts::gopt_)
+  Chain ca, cb;
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const PairSlot& p = slots[k];
+    if (!p.active) continue;
+    ContactRecord r;
+    r.a = p.i;
+    r.b = p.j;
+    r.fiber_a = el.elems[p.i].fiber;
+    r.fiber_b = el.elems[p.j].fiber;
+    r.type = p.type;
+    r.fn = p.fn;
+    r.ft = p.ft;
+    r.overlap = p.delta;
+    r.sticking = p.sticking;
+    // The geometry the law was evaluated with: the same pure functions at
+    // the same node positions (forces are computed after the drift; the
+    // second kick changes only velocities).
+    chain_of(ca, el, nd, p.i);
+    chain_of(cb, el, nd, p.j);
+    const auto g = contact::chain_contact(ca.c, cb.c, gopt);
+    if (g && g->type == p.type) {
+      r.point = g->point;
+      r.normal = g->normal;
+    } else {  // cannot happen unless the stage's geometry changes: say so, do not guess
+      r.point = r.normal = Vector3d::Constant(kNaN);
+    }
+    const Vector3d& f = loads[2 * k].f;  // force on a (contact::LeverLoad of side i)
+    r.normal_force = p.fn * r.normal;
+    r.tangential_force = f - r.normal_force;
+    out.push_back(r);
+  }
+  const auto& walls = ce->walls();
+  const std::size_t nw = walls.size();
+  for (const WallHit& h : ce->wall_hits()) {
+    ContactRecord r;
+    r.a = h.element;
+    r.wall = static_cast<std::int32_t>((h.slot / FiberWallContacts::kWallSlots) % nw);
+    r.fiber_a = el.elems[h.element].fiber;
+    r.type = h.type;
+    r.fn = h.fn;
+    r.ft = h.ft;
+    r.overlap = h.delta;
+    r.sticking = h.sticking;
+    r.point = h.point;
+    r.normal =
+        wall_normal(walls[static_cast<std::size_t>(r.wall)].spec, el.segment(nd, h.element), h.s);
+    r.tangential_force = h.friction;
+    r.normal_force = h.force_on_elem - h.friction;
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<WallStatus> wall_status(const Simulation& sim) {
+  std::vector<WallStatus> out;
+  const ContactEngine* ce = sim.contacts();
+  if (!ce) return out;
+  for (const WallState& w : ce->walls()) {
+    WallStatus s;
+    s.name = w.spec.name;
+    s.kind = w.spec.kind;
+    s.point = w.spec.point;
+    s.normal = w.spec.normal;
+    s.radius = w.spec.radius;
+    s.position = w.spec.point.dot(w.spec.travel_axis);
+    s.velocity = w.motion.velocity();
+    s.force = w.force;
+    s.normal_force = w.normal_force;
+    s.shear_axial = w.shear_axial;
+    s.contacts = w.contacts;
+    s.motion_segment = w.motion.has_program() ? static_cast<std::int64_t>(w.motion.segment()) : -1;
+    s.motion_finished = w.motion.finished();
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace fiberdem
