@@ -8,7 +8,8 @@ find_package(pybind11 CONFIG REQUIRED)
 
 set(FIBERDEM_PY_DIR ${CMAKE_BINARY_DIR}/python/fiberdem)
 # NO_EXTRAS: no -flto (GCC LTO objects do not link with lld, docs/toolchain)
-pybind11_add_module(_fiberdem MODULE NO_EXTRAS src/module.cpp src/simulation.cpp src/calibrate.cpp)
+pybind11_add_module(_fiberdem MODULE NO_EXTRAS src/module.cpp src/simulation.cpp src/contacts.cpp
+                    src/calibrate.cpp)
 target_link_libraries(_fiberdem PRIVATE fiberdem_core fiberdem_calibration)
 set_target_properties(_fiberdem PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FIBERDEM_PY_DIR})
 target_compile_options(_fiberdem PRIVATE -Wall -Wextra)
@@ -26,9 +27,13 @@ foreach(src ${FIBERDEM_PY_SOURCES})
 endforeach()
 add_custom_target(fiberdem_python ALL DEPENDS ${FIBERDEM_PY_COPIES} _fiberdem)
 
-# cmake --install: DIR/lib/python3/dist-packages-style folder `DIR/python/fiberdem`.
+# cmake --install: the package in `DIR/python/fiberdem` (PYTHONPATH=DIR/python)
+# and `DIR/bin/fiberdem-python`, the interpreter with that path set (the
+# installed counterpart of scripts/python; tests/install checks both).
 install(TARGETS _fiberdem LIBRARY DESTINATION python/fiberdem)
 install(FILES ${FIBERDEM_PY_SOURCES} DESTINATION python/fiberdem)
+configure_file(fiberdem-python.in ${CMAKE_CURRENT_BINARY_DIR}/fiberdem-python @ONLY)
+install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/fiberdem-python DESTINATION bin)
 
 if(FIBERDEM_BUILD_TESTS)
   # pytest under ctest (label python): the module from the build tree, the

@@ -30,9 +30,16 @@ class SimulationError(RuntimeError):
 
 __all__ = [
     "Scene", "Simulation", "SceneError", "CheckpointError", "SimulationError", "read_output", "run",
-    "calibrate", "elastica", "__version__",
+    "calibrate", "elastica", "to_toml", "CONTACT_TYPES", "WALL_KINDS", "__version__",
 ]
 __version__ = _fiberdem.__version__
+
+#: Contact type codes of Simulation.contacts()["type"] and of the `type`
+#: column of contact_forces.csv: CONTACT_TYPES[code] is the name (paper
+#: Fig. 3 and Section 3; docs/python.md has the table).
+CONTACT_TYPES: tuple = _fiberdem.CONTACT_TYPES
+#: Wall kinds of Simulation.walls()["kind"].
+WALL_KINDS: tuple = ("plane", "cylinder")
 
 
 # --------------------------------------------------------------------------
@@ -133,18 +140,24 @@ class Scene:
 
     @classmethod
     def from_dict(cls, d: dict, source: str = "<dict>") -> "Scene":
+        """A scene from a dict with the TOML keys (docs/scene-format.md), validated
+        (SceneError naming key, value and rule). Relative paths in it resolve
+        against the working folder."""
         s = cls(d, source=source)
         s.validate()
         return s
 
     def to_dict(self) -> dict:
+        """The scene's dict with the TOML keys (a copy)."""
         return copy.deepcopy(self._data)
 
     def to_toml(self) -> str:
+        """The scene as TOML text (`fiberdem run` reads it to the same scene)."""
         return to_toml(self._data)
 
     @property
     def source(self) -> str:
+        """The file the scene was loaded from, or "<dict>"."""
         return self._source
 
     def _set_dict(self, key: str, value: Any) -> tuple[dict, str]:
@@ -218,6 +231,7 @@ class Scene:
         self._cpp = self._parse()
 
     def cpp(self):
+        """The validated C++ scene (fiberdem._fiberdem._Scene), parsed on first use."""
         if self._cpp is None:
             self.validate()
         return self._cpp
@@ -313,7 +327,7 @@ class Simulation:
     time = property(lambda self: self._sim.time, doc="simulated time (s)")
     step_count = property(lambda self: self._sim.step_count, doc="steps taken")
     dt = property(lambda self: self._sim.dt, doc="time step (s)")
-    threads = property(lambda self: self._sim.threads)
+    threads = property(lambda self: self._sim.threads, doc="threads the simulation steps with")
     positions = property(lambda self: self._sim.positions, doc="node positions (N, 3) m")
     velocities = property(lambda self: self._sim.velocities, doc="node velocities (N, 3) m/s")
     angular_velocities = property(lambda self: self._sim.angular_velocities,
@@ -327,7 +341,65 @@ class Simulation:
     element_radii = property(lambda self: self._sim.element_radii, doc="radius per element (m)")
 
     def energies(self) -> dict:
+        """Kinetic (translational, rotational, total), bond and contact elastic energies (J)."""
         return self._sim.energies()
+
+    # contacts and walls ----------------------------------------------------
+    def contacts(self):
+        """The active contacts of the last step as a numpy structured array (a
+        copy; one record per contact; dtype in docs/python.md):
+
+        a, b (int64 element ids; b = -1 for a wall contact), wall (int32 wall
+        index in scene order, -1 for a fiber pair), fiber_a, fiber_b (int32),
+        type (uint8 code: CONTACT_TYPES[code]), static (bool: |F_t| < mu F_n),
+        point, normal (3 float64; the normal from b or the wall to a),
+        normal_force, tangential_force (3 float64, N: the force on a split
+        along the normal; b gets minus their sum), fn, ft (float64, N:
+        |normal force| incl. damping and |tangential force|, the columns of
+        contact_forces.csv), overlap (float64, m).
+
+        Fiber pairs come first in ascending (a, b), the order of the rows of
+        contact_forces.csv at that step, then wall contacts. After
+        Simulation.resume, step once first (RuntimeError otherwise: a
+        checkpoint stores no forces)."""
+        return self._sim.contacts()
+
+    def walls(self):
+        """Per wall (scene order) a record of a numpy structured array (a copy):
+        name (str), kind ("plane" or "cylinder"), point, normal (3 float64;
+        plane: a point and the normal into the fibers; cylinder: a point on
+        the axis and the axis), radius (m, cylinder), position (m, point .
+        travel axis: the piston's height), velocity (3 float64, m/s, of the
+        coming step), force (3 float64, N: the total contact force on the
+        wall in the last step), normal_force (N: planes the compressive force
+        along -normal, e.g. the piston force F_p or the floor force; the
+        cylinder the outward radial sum), shear_axial (N, cylinder: force
+        along -axis), contacts (int32), motion_segment (int64, -1 without a
+        program), motion_finished (bool). The time-series columns
+        <name>_position_m, <name>_force_N, <name>_fx_N ... are these values."""
+        import numpy as np
+        raw = self._sim.walls()
+        fields = []
+        for name in raw.dtype.names:
+            fmt = raw.dtype.fields[name][0]
+            fields.append((name, "U32" if name == "name" else "U8" if name == "kind" else fmt))
+        out = np.empty(len(raw), dtype=fields)
+        for name in raw.dtype.names:
+            if name == "name":
+                out[name] = [n.decode() for n in raw[name]]
+            elif name == "kind":
+                out[name] = [WALL_KINDS[k] for k in raw[name]]
+            else:
+                out[name] = raw[name]
+        return out
+
+    def wall(self, name: str) -> dict:
+        """The record of walls() for one wall, as a dict of Python and numpy values."""
+        w = self.walls()
+        hit = w[w["name"] == name]
+        if len(hit) == 0:
+            raise KeyError(f"no wall named {name!r} (walls: {', '.join(w['name'])})")
+        return {k: (hit[k][0].copy() if hit[k][0].shape else hit[k][0].item()) for k in w.dtype.names}
 
     def observables(self) -> dict:
         """The current time-series row (wall forces and positions, phi, contact counts, ...)."""
@@ -338,6 +410,7 @@ class Simulation:
         return self._sim.health()
 
     def critical_time_step(self) -> float:
+        """Critical time step estimate (s), as `fiberdem check` prints it."""
         return self._sim.critical_time_step()
 
     def save(self, path: str | os.PathLike) -> None:
@@ -354,6 +427,7 @@ def run(scene: Scene, out: str | os.PathLike, threads: int = 1, force: bool = Fa
 # --------------------------------------------------------------------------
 
 def _read_csv_columns(path: str) -> dict:
+    """Columns of a CSV file with a header: float arrays where every value parses, else object arrays."""
     import numpy as np
     with open(path, newline="") as f:
         rows = list(csv.reader(f))

@@ -125,11 +125,15 @@ void bind_calibration(py::module_& m) {
   m.def("_calibrate_kappa", &kappa, py::arg("overlap"), py::arg("force"), py::arg("radius"),
         py::arg("youngs"), py::arg("poisson"), py::arg("angle"), py::arg("force_std") = std::nullopt,
         py::arg("contact_length") = std::nullopt, py::arg("fit_modulus") = false,
-        py::arg("loss") = "none", py::arg("alpha") = 0.974);
+        py::arg("loss") = "none", py::arg("alpha") = 0.974,
+        "`fiberdem calibrate kappa` on arrays (SI units): the result.json dict (use "
+        "fiberdem.calibrate.kappa).");
   m.def("_calibrate_damping", &damping, py::arg("impact_speed"), py::arg("restitution"),
         py::arg("restitution_std") = std::nullopt, py::arg("radius") = 1.2e-3,
         py::arg("length") = 60e-3, py::arg("density") = 1157.5, py::arg("nodes") = 11,
-        py::arg("youngs") = 6.35e6, py::arg("poisson") = 0.3, py::arg("dt") = 6e-6);
+        py::arg("youngs") = 6.35e6, py::arg("poisson") = 0.3, py::arg("dt") = 6e-6,
+        "`fiberdem calibrate damping` on arrays: the result.json dict (use "
+        "fiberdem.calibrate.damping).");
 }
 
 }  // namespace fiberdem::python

@@ -45,6 +45,10 @@ PYBIND11_MODULE(_fiberdem, m) {
 
   static py::exception<InputError> scene_error(m, "SceneError", PyExc_ValueError);
   static py::exception<CheckpointError> checkpoint_error(m, "CheckpointError", PyExc_RuntimeError);
+  scene_error.attr("__doc__") =
+      "A scene that breaks a rule: the message names the file:line (or key), the value and the rule.";
+  checkpoint_error.attr("__doc__") =
+      "A checkpoint that cannot be read or does not belong to the scene (the message says why).";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -58,9 +62,12 @@ PYBIND11_MODULE(_fiberdem, m) {
   py::class_<Scene>(m, "_Scene", "A validated scene (fiberdem::Scene); build it with fiberdem.Scene")
       .def_property_readonly("dt", [](const Scene& s) { return s.dt; }, "time step (s)")
       .def_property_readonly("duration", [](const Scene& s) { return s.duration; }, "simulated time (s)")
-      .def_property_readonly("fiber_count", [](const Scene& s) { return s.fibers.size(); })
-      .def_property_readonly("wall_count", [](const Scene& s) { return s.walls.size(); })
-      .def_property_readonly("source", [](const Scene& s) { return s.source; });
+      .def_property_readonly("fiber_count", [](const Scene& s) { return s.fibers.size(); },
+                             "number of fibers")
+      .def_property_readonly("wall_count", [](const Scene& s) { return s.walls.size(); },
+                             "number of walls (the piston and the container included)")
+      .def_property_readonly("source", [](const Scene& s) { return s.source; },
+                             "the file (or <dict>) the scene came from, for messages");
 
   m.def("_parse_scene", &parse_scene, py::arg("text"), py::arg("source"),
         py::arg("overrides") = std::vector<std::string>{},

@@ -20,12 +20,6 @@ namespace py = pybind11;
 namespace fiberdem::python {
 namespace {
 
-// A simulation and the thread count it steps with.
-struct PySimulation {
-  std::unique_ptr<Simulation> sim;
-  int threads = 1;
-};
-
 // (N, 3) float64 view of a vector of Eigen 3-vectors (contiguous, 24-byte
 // stride), read-only, keeping the owner alive. Node arrays never reallocate
 // after construction (checkpoints restore element-wise), so the view stays
@@ -49,7 +43,10 @@ py::array scalar_view(const std::vector<double>& v, py::handle owner) {
 void step_n(PySimulation& p, std::int64_t n) {
   if (n < 0) throw py::value_error("step(n): n = " + std::to_string(n) + ": must be >= 0");
   py::gil_scoped_release release;
-  for (std::int64_t k = 0; k < n; ++k) p.sim->step();
+  for (std::int64_t k = 0; k < n; ++k) {
+    p.sim->step();
+    p.loads_current = true;
+  }
 }
 
 py::dict energies(const Simulation& s) {
@@ -111,6 +108,7 @@ py::dict run_until(PySimulation& p, std::int64_t target, const py::list& observe
   std::exception_ptr error;
   py::object self = py::cast(&p, py::return_value_policy::reference);
   const Simulation::StepHook hook = [&](const Simulation& sim) {
+    p.loads_current = true;  // a step was taken: the contact stages hold its loads
     const std::int64_t k = sim.step_count();
     bool any = false;
     for (const auto& [every, fn] : obs) any = any || k % every == 0;
@@ -153,7 +151,9 @@ void check_threads(int threads) {
 }  // namespace
 
 void bind_simulation(py::module_& m) {
-  py::class_<PySimulation>(m, "_Simulation")
+  py::class_<PySimulation> cls(m, "_Simulation",
+                               "A fiberdem::Simulation and its thread count (use fiberdem.Simulation)");
+  cls
       .def(py::init([](const Scene& scene, int threads, bool start) {
              check_threads(threads);
              auto p = std::make_unique<PySimulation>();
@@ -167,13 +167,16 @@ void bind_simulation(py::module_& m) {
            "Build the simulation of a scene; start=True does what `fiberdem run` does first (load "
            "packing.from, place the walls).")
       .def("step", &step_n, py::arg("n") = 1, "Advance n steps (the GIL is released meanwhile).")
-      .def("_run_until", &run_until, py::arg("target"), py::arg("observers"))
+      .def("_run_until", &run_until, py::arg("target"), py::arg("observers"),
+           "Simulation::run up to step `target` with observers [(every, callback)]; the summary dict.")
       .def("health", [](const PySimulation& p) { return p.sim->health_diagnostic(); },
            "Empty when the state is healthy, else the blow-up diagnostic (docs/stability.md).")
       .def_property_readonly("time", [](const PySimulation& p) { return p.sim->time(); }, "simulated time (s)")
-      .def_property_readonly("step_count", [](const PySimulation& p) { return p.sim->step_count(); })
+      .def_property_readonly("step_count", [](const PySimulation& p) { return p.sim->step_count(); },
+                             "steps taken")
       .def_property_readonly("dt", [](const PySimulation& p) { return p.sim->dt(); }, "time step (s)")
-      .def_property_readonly("threads", [](const PySimulation& p) { return p.threads; })
+      .def_property_readonly("threads", [](const PySimulation& p) { return p.threads; },
+                             "threads the simulation steps with")
       .def("critical_time_step", [](const PySimulation& p) { return p.sim->critical_time_step(); },
            "Critical time step estimate (s), as `fiberdem check` prints it.")
       .def("planned_end_time", [](const PySimulation& p) { return planned_end_time(*p.sim); },
@@ -225,7 +228,9 @@ void bind_simulation(py::module_& m) {
            }, py::arg("path"), "Write a checkpoint (the CLI's format; atomic).")
       .def("_restore", [](PySimulation& p, const std::filesystem::path& path) {
              load_checkpoint(*p.sim, path, RestoreMode::resume);
-           }, py::arg("path"));
+             p.loads_current = false;  // the checkpoint holds no loads (contact_records.hpp)
+           }, py::arg("path"),
+           "Continue from a checkpoint (RestoreMode::resume); contacts() and walls() need a step first.");
 
   m.def("_run", [](const Scene& scene, const std::filesystem::path& out, int threads, bool force,
                    bool progress) {
@@ -243,7 +248,9 @@ void bind_simulation(py::module_& m) {
         }
         return summary_dict(r);
       }, py::arg("scene"), py::arg("out"), py::arg("threads") = 1, py::arg("force") = false,
-      py::arg("progress") = false);
+      py::arg("progress") = false,
+      "`fiberdem run` of a scene into the output folder `out` (the GIL released); the summary as a dict.");
+  bind_contacts(m, cls);
 }
 
 }  // namespace fiberdem::python
