@@ -3,7 +3,8 @@
 A small bed built in code (the paper's cords, N_n = 6, in a 40 mm cell): the
 pour settles under gravity, its state is saved, and a second scene starts from
 it (packing.from) with a piston pressing down at 80 mm/s. A callback every
-`every` steps records the piston force and the solid fraction and, with
+`every` steps records the piston force (Simulation.wall), the solid fraction
+and the static share of fiber-fiber contacts (Simulation.contacts) and, with
 --live, redraws the figure; the end result is saved as pour_compress.png.
 
     scripts/python dem/python/examples/pour_compress_live.py [--quick] [--live] [--out DIR]
@@ -64,7 +65,7 @@ compress = fiberdem.Scene.from_dict({
                        "motion": [{"velocity": -0.08, "until_position": stop_height}]}],
     "packing": dict(packing, **{"from": str(packed)}),
 })
-phi, force = [], []
+phi, force, static = [], [], []
 plt = None
 if live:
     import matplotlib.pyplot as plt  # interactive backend if there is a display
@@ -73,9 +74,12 @@ if live:
 
 
 def record(s):
-    o = s.observables()
-    phi.append(o["solid_fraction"])
-    force.append(abs(o["piston_fz_N"]))  # the bed pushes the piston up: F_p = |F_z|
+    phi.append(s.observables()["solid_fraction"])
+    force.append(s.wall("piston")["normal_force"])  # F_p: the bed's push along -normal (up)
+    # The contact records: the static share of fiber-fiber contacts (paper Fig. 14).
+    c = s.contacts()
+    pairs = c[c["b"] >= 0]
+    static.append(pairs["static"].mean() if len(pairs) else float("nan"))
     if live and len(phi) % 10 == 0:
         ax.clear()
         ax.plot(phi, force)
@@ -86,7 +90,8 @@ def record(s):
 
 sim = fiberdem.Simulation(compress)
 sim.run(observers=[(100, record)])
-print(f"compressed: {len(phi)} samples, phi {phi[0]:.3f} -> {max(phi):.3f}, max F_p {max(force):.3g} N")
+print(f"compressed: {len(phi)} samples, phi {phi[0]:.3f} -> {max(phi):.3f}, max F_p {max(force):.3g} N, "
+      f"static fiber-fiber contacts at the end {static[-1]:.0%}")
 try:
     import matplotlib
     matplotlib.use("Agg") if not live else None

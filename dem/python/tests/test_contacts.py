@@ -135,7 +135,7 @@ def test_a_crossing_of_two_fibers_has_the_force_of_eq21(theta_deg):
     e_star = youngs / (1 - nu ** 2)
     f_min = 2.0 / 3.0 * kappa * math.sqrt(r) * alpha ** -1.5 * e_star * delta ** 1.5  # Eq. 19
     f_n = (2.0 - 5.0 / (2.0 * math.pi) * (th - 0.1 * math.pi)) * f_min          # Eq. 21
-    assert rec["fn"] == pytest.approx(f_n, rel=1e-9)
+    assert rec["fn"] == pytest.approx(f_n, rel=1e-12)  # measured 4e-15
     assert rec["overlap"] == pytest.approx(delta, rel=1e-9)
     # The normal points from b (above) to a, the point is the middle of the overlap.
     np.testing.assert_allclose(rec["normal"], [0.0, 0.0, -1.0], atol=1e-12)
