@@ -171,7 +171,10 @@ def test_contacts_equal_the_cli_contact_forces_csv(tmp_path, exe):
         rows["normal_force_N"] += pairs["fn"].tolist()
         rows["tangential_force_N"] += pairs["ft"].tolist()
         rows["static"] += pairs["static"].astype(int).tolist()
-        # Each record's vectors are its force split along its normal.
+        # Each record's vectors are its force split along its normal (the
+        # pair geometry was found again: no NaN fallback).
+        assert np.isfinite(c["point"]).all() and np.isfinite(c["normal"]).all()
+        np.testing.assert_allclose(np.linalg.norm(c["normal"], axis=1), 1.0, rtol=1e-12)
         active = c[c["fn"] > 0]
         np.testing.assert_allclose(np.linalg.norm(active["normal_force"], axis=1), active["fn"], rtol=SPLIT_RTOL)
         np.testing.assert_allclose(np.linalg.norm(c["tangential_force"], axis=1), c["ft"], rtol=1e-9,
