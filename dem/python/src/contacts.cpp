@@ -58,9 +58,11 @@ py::array contacts_array(const PySimulation& p) {
   const std::vector<ContactRecord> recs = contact_records(*p.sim);
   py::array_t<ContactRow> a(static_cast<py::ssize_t>(recs.size()));
   auto* rows = static_cast<ContactRow*>(a.mutable_data());
+  // Padding bytes zero too: equal records are equal bytes (tobytes()).
+  if (!recs.empty()) std::memset(static_cast<void*>(rows), 0, recs.size() * sizeof(ContactRow));
   for (std::size_t i = 0; i < recs.size(); ++i) {
     const ContactRecord& r = recs[i];
-    ContactRow row{};
+    ContactRow& row = rows[i];
     row.a = r.a;
     row.b = r.b;
     row.wall = r.wall;
@@ -75,7 +77,6 @@ py::array contacts_array(const PySimulation& p) {
     row.fn = r.fn;
     row.ft = r.ft;
     row.overlap = r.overlap;
-    rows[i] = row;
   }
   return a;
 }
@@ -85,9 +86,10 @@ py::array walls_array(const PySimulation& p) {
   const std::vector<WallStatus> ws = wall_status(*p.sim);
   py::array_t<WallRow> a(static_cast<py::ssize_t>(ws.size()));
   auto* rows = static_cast<WallRow*>(a.mutable_data());
+  if (!ws.empty()) std::memset(static_cast<void*>(rows), 0, ws.size() * sizeof(WallRow));
   for (std::size_t i = 0; i < ws.size(); ++i) {
     const WallStatus& w = ws[i];
-    WallRow row{};
+    WallRow& row = rows[i];
     // Scene names are short identifiers; a longer one is cut (the full name
     // is in the scene).
     std::strncpy(row.name, w.name.c_str(), sizeof(row.name) - 1);
@@ -103,7 +105,6 @@ py::array walls_array(const PySimulation& p) {
     row.position = w.position;
     row.normal_force = w.normal_force;
     row.shear_axial = w.shear_axial;
-    rows[i] = row;
   }
   return a;
 }
