@@ -14,10 +14,21 @@ option(FIBERDEM_BUILD_FEM "Build the deal.II FEM reference (fem_reference/)" ON)
 option(FIBERDEM_BUILD_CALIBRATION "Build the Ceres calibration (calibration/)" ON)
 option(FIBERDEM_BUILD_TESTS "Build the tests" ON)
 option(FIBERDEM_BUILD_PYTHON "Build the Python module (dem/python, needs pybind11-dev)" ON)
+# `mpirun -np N fiberdem sweep` (docs/sweep.md): the MPI that deal.II pulls in
+# (Debian's OpenMPI). Optional: without it the sweep runs in one process only.
+option(FIBERDEM_WITH_MPI "Distributed sweeps over MPI ranks when an MPI is found" ON)
 
 include(cmake/Toolchain.cmake)
 include(cmake/Warnings.cmake)
 include(cmake/Dependencies.cmake)
+if(FIBERDEM_WITH_MPI)
+  # The C API from C++ (no deprecated C++ bindings).
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "fiberdem: no MPI found; fiberdem sweep runs in one process only")
+  endif()
+endif()
 
 enable_testing()
 add_subdirectory(dem)

@@ -11,3 +11,9 @@ target_include_directories(fiberdem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The sweep-file reader (dem/app/sweep/) uses the scene parser's TOML helper (dem/src/io).
 target_include_directories(fiberdem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 target_link_libraries(fiberdem PRIVATE fiberdem_tomlpp)
+# Distributed sweeps (sweep/mpi_*.cpp; docs/sweep.md). Only sweep/mpi_session.cpp
+# includes mpi.h; without MPI it reports that the build has none.
+if(FIBERDEM_WITH_MPI AND MPI_CXX_FOUND)
+  target_link_libraries(fiberdem PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(fiberdem PRIVATE FIBERDEM_HAVE_MPI=1)
+endif()

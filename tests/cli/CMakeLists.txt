@@ -19,12 +19,24 @@ foreach(case IN LISTS FIBERDEM_CLI_CASES)
   set_tests_properties(cli_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
 endforeach()
 # fiberdem sweep (tests/cli/sweep_test.sh): a tiny poured-and-pressed study.
-foreach(case IN ITEMS run_skip_fail_table resume bad_file tradeoff tradeoff_bad)
+foreach(case IN ITEMS run_skip_fail_table resume lock bad_file tradeoff tradeoff_bad)
   add_test(NAME cli_sweep_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:fiberdem>
                    ${CMAKE_CURRENT_BINARY_DIR}/work_sweep_${case} ${case})
   set_tests_properties(cli_sweep_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
 endforeach()
+# `mpirun -np N fiberdem sweep` (issue 21; docs/sweep.md "Many hosts: MPI"),
+# label mpi: oversubscribed, root-safe through the OMPI variables as in tests/fem.
+if(FIBERDEM_WITH_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  foreach(case IN ITEMS mpi_matches_single mpi_kill_rank)
+    add_test(NAME cli_sweep_${case}
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:fiberdem>
+                     ${CMAKE_CURRENT_BINARY_DIR}/work_sweep_${case} ${case})
+    set_tests_properties(cli_sweep_${case} PROPERTIES LABELS "mpi" TIMEOUT 240 PROCESSORS 2
+      FAIL_REGULAR_EXPRESSION "FAIL \\["
+      ENVIRONMENT "FIBERDEM_MPIEXEC=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+endif()
 # Bad inputs by category (issue 18, tests/cli/hardening_test.sh): exit 2, the
 # message with file:line and key, untouched output folders.
 foreach(case IN ITEMS finite integers steps files sizes initial library commands)

@@ -65,6 +65,44 @@ EOF
 # col FILE NAME: the 1-based index of column NAME in the CSV header.
 col() { head -1 "$1" | tr ',' '\n' | grep -nxF -- "$2" | cut -d: -f1; }
 
+# without FILE NAME...: the CSV without the named columns (these tables
+# quote no field: checked).
+without() {
+  f=$1
+  shift
+  ! grep -q '"' "$f" || fail "$f has quoted fields"
+  drop=""
+  for c in "$@"; do drop="$drop $(col "$f" "$c")"; done
+  awk -F, -v drop="$drop" 'BEGIN { n = split(drop, d, " "); for (i = 1; i <= n; i++) skip[d[i]] = 1 }
+    { o = ""; for (i = 1; i <= NF; i++) if (!(i in skip)) o = o (o == "" ? "" : ",") $i; print o }' "$f"
+}
+
+# mpi_sweep NP ARGS...: `mpirun -np NP fiberdem sweep ARGS` (FIBERDEM_MPIEXEC,
+# oversubscribed; root needs the OMPI_ALLOW_RUN_AS_ROOT variables ctest sets).
+mpi_sweep() {
+  np=$1
+  shift
+  [ -n "${FIBERDEM_MPIEXEC:-}" ] || fail "FIBERDEM_MPIEXEC is not set"
+  "$FIBERDEM_MPIEXEC" --oversubscribe -np "$np" "$EXE" sweep "$@" >out.txt 2>err.txt
+  RC=$?
+}
+
+# The tiny study of the MPI cases: one pour per replicate, a grid of two.
+mpi_sweep_file() {
+  cat >sweep.toml <<EOF
+title = "tiny"
+scene = "compress.toml"
+replicates = $1
+[pour]
+scene = "pour.toml"
+[grid]
+contact.mu_ff = [0.5, 1.0]
+[metrics]
+phi = [0.08, 0.1]
+window = [0.07, 0.12]
+EOF
+}
+
 case "$CASE" in
   run_skip_fail_table)
     scenes
@@ -376,6 +414,133 @@ EOF
     expect_err "bad7.toml:2"
     expect_err "TOML syntax error"
     expect_absent out
+    ;;
+  lock)
+    # DIR/sweep.lock (docs/sweep.md, "Locks"): host and pid of the holder;
+    # stale when its pid is gone on this host or its heartbeat is old.
+    scenes
+    printf 'scene = "compress.toml"\n[pour]\nscene = "pour.toml"\n' >sweep.toml
+    mkdir -p out
+    sh -c 'echo $$ >dead.pid'
+    printf 'host=%s\npid=%s\nstarted=2026-01-01T00:00:00Z\n' "$(uname -n)" "$(cat dead.pid)" >out/sweep.lock
+    run sweep sweep.toml --out out
+    expect_rc 0
+    expect_out "taking over the stale lock out/sweep.lock (host $(uname -n), pid $(cat dead.pid): no such process on this host)"
+    expect_out "[done] base_rep1: SUCCESS"
+    expect_absent out/sweep.lock
+    # A live holder on another host (fresh heartbeat) is named and refused.
+    printf 'host=elsewhere\npid=4242\nstarted=2026-01-01T00:00:00Z\n' >out/sweep.lock
+    run sweep sweep.toml --out out
+    expect_rc 2
+    expect_err "out: another fiberdem sweep is running in this folder (out/sweep.lock: host elsewhere, pid 4242"
+    expect_err "after 120 s without heartbeat from another host"
+    [ -f out/sweep.lock ] || fail "a refused sweep removed the holder's lock"
+    # Its heartbeat 10 minutes old: stale.
+    touch -d '-10 minutes' out/sweep.lock
+    run sweep sweep.toml --out out
+    expect_rc 0
+    expect_out "taking over the stale lock out/sweep.lock (host elsewhere, pid 4242: no heartbeat for"
+    expect_out "[skip] base_rep1: finished"
+    expect_absent out/sweep.lock
+    # A run of a case left by an earlier sweep (its case lock held: here by
+    # flock(1)) is waited for, then the case runs.
+    rm -rf out/cases/base_rep1
+    flock out/logs/base_rep1.lock sleep 2 &
+    FL=$!
+    sleep 0.3
+    run sweep sweep.toml --out out
+    wait $FL
+    expect_rc 0
+    expect_out "[wait] base_rep1: a run of it from an earlier sweep is still ending (out/logs/base_rep1.lock held)"
+    expect_out "[done] base_rep1: SUCCESS"
+    ;;
+  mpi_matches_single)
+    # `mpirun -np 3 fiberdem sweep` (docs/sweep.md, "Many hosts: MPI"): the
+    # same cases as the one-process sweep, spread over the ranks, the same
+    # bits: the table (but wall times), every case's time series and final
+    # checkpoint byte for byte.
+    scenes
+    mpi_sweep_file 2
+    run sweep sweep.toml --out single --jobs 2
+    expect_rc 0
+    mpi_sweep 3 sweep.toml --out mpi
+    expect_rc 0
+    expect_out "3 ranks x 1 at a time"
+    expect_out "order (longest first by the check estimate): pour/rep"
+    for r in 0 1 2; do
+      grep -q "^\[done\] .*(rank $r on " out.txt || fail "rank $r ran no job"
+    done
+    [ "$(grep -c '^\[done\] .*: SUCCESS' out.txt)" -eq 6 ] || fail "not 6 jobs done"
+    without single/sweep.csv wall_time_s >single.csv
+    without mpi/sweep.csv wall_time_s >mpi.csv
+    [ "$(wc -l <mpi.csv)" -eq 5 ] || fail "mpi sweep.csv has $(wc -l <mpi.csv) lines, expected 5"
+    cmp -s single.csv mpi.csv || fail "sweep.csv differs from the one-process sweep's: $(diff single.csv mpi.csv)"
+    for c in mu_ff-0.5_rep1 mu_ff-1.0_rep1 mu_ff-0.5_rep2 mu_ff-1.0_rep2; do
+      for f in timeseries.csv checkpoint.bin; do
+        cmp -s single/cases/$c/$f mpi/cases/$c/$f || fail "$c/$f differs from the one-process sweep's"
+      done
+    done
+    # Again: everything finished, nothing runs.
+    mpi_sweep 2 sweep.toml --out mpi
+    expect_rc 0
+    expect_out "[skip] mu_ff-1.0_rep2: finished"
+    expect_no_out "[run]"
+    expect_absent mpi/sweep.lock
+    ;;
+  mpi_kill_rank)
+    # A worker rank killed (SIGKILL) in the middle of its case: OpenMPI ends
+    # the whole job; the same command again resumes the interrupted cases
+    # from their checkpoints and completes the table, equal to the
+    # one-process sweep's.
+    scenes 0.05
+    mpi_sweep_file 1
+    run sweep sweep.toml --out single --jobs 2
+    expect_rc 0
+    [ -n "${FIBERDEM_MPIEXEC:-}" ] || fail "FIBERDEM_MPIEXEC is not set"
+    "$FIBERDEM_MPIEXEC" --oversubscribe -np 2 "$EXE" sweep sweep.toml --out mpi >out.txt 2>err.txt &
+    MP=$!
+    # The victim: a rank other than 0 (the lock's pid) whose case child has
+    # written a checkpoint.
+    victim=""
+    n=0
+    while [ -z "$victim" ] && [ $n -lt 600 ]; do
+      sleep 0.05
+      n=$((n + 1))
+      [ -f mpi/sweep.lock ] || continue
+      r0=$(sed -n 's/^pid=//p' mpi/sweep.lock)
+      for p in $(pgrep -f "$EXE sweep sweep.toml --out mpi"); do
+        [ "$p" = "$r0" ] && continue
+        for c in $(pgrep -P "$p"); do
+          d=$(tr '\0' '\n' <"/proc/$c/cmdline" 2>/dev/null | grep '/cases/' | head -1)
+          if [ -n "$d" ] && [ -f "$d/checkpoint.bin" ]; then victim=$p; vcase=$(basename "$d"); fi
+        done
+      done
+    done
+    [ -n "$victim" ] || { kill $MP; fail "no worker rank ran a case with a checkpoint"; }
+    kill -KILL "$victim"
+    wait $MP
+    RC=$?
+    [ $RC -ne 0 ] || fail "mpirun exited 0 after a rank was killed"
+    ! grep -q '"status": "SUCCESS"' "mpi/cases/$vcase/summary.json" 2>/dev/null ||
+      fail "$vcase finished although its rank was killed"
+    mpi_sweep 2 sweep.toml --out mpi
+    expect_rc 0
+    expect_out "[resume] $vcase"
+    expect_out "[skip] pour/rep1: finished"
+    for c in mu_ff-0.5_rep1 mu_ff-1.0_rep1; do
+      grep -q '"status": "SUCCESS"' "mpi/cases/$c/summary.json" || fail "$c did not succeed"
+      cmp -s single/cases/$c/checkpoint.bin mpi/cases/$c/checkpoint.bin ||
+        fail "$c: final state differs from the one-process sweep's"
+    done
+    # The window means average the time series rows, and an interrupted run
+    # adds one at its stop time (until resumed outputs are cut back to the
+    # checkpoint, issue 18 item 2): they are left out here; every other
+    # column is compared bit for bit.
+    means="mean_stress_ratio_phi_0.07_0.12 mean_ff_static_fraction_phi_0.07_0.12"
+    without single/sweep.csv wall_time_s $means >single.csv
+    without mpi/sweep.csv wall_time_s $means >mpi.csv
+    [ "$(wc -l <mpi.csv)" -eq 3 ] || fail "mpi sweep.csv has $(wc -l <mpi.csv) lines, expected 3"
+    cmp -s single.csv mpi.csv || fail "sweep.csv differs from the one-process sweep's: $(diff single.csv mpi.csv)"
     ;;
   *)
     echo "FAIL [$CASE]: unknown case"

@@ -6,6 +6,9 @@
 #include <unistd.h>
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -149,25 +152,74 @@ std::string self_exe() {
   return std::string(buf, static_cast<std::size_t>(n));
 }
 
-pid_t launch(const std::string& exe, const std::vector<std::string>& args, const fs::path& log) {
-  fs::create_directories(log.parent_path());
+std::vector<std::string> run_args(const Job& j, const DirState& d, int threads) {
+  std::vector<std::string> a = {"run"};
+  if (d.kind == DirState::resumable) {
+    a.insert(a.end(), {"--resume", j.dir.string()});
+  } else {
+    a.insert(a.end(), {fs::absolute(j.scene).lexically_normal().string(), "--out", j.dir.string(),
+                       "--force"});
+    for (const auto& sp : j.specs()) a.insert(a.end(), {"--set", sp});
+  }
+  a.insert(a.end(), {"--threads", std::to_string(threads), "--quiet"});
+  return a;
+}
+
+namespace {
+std::string file_name_of(const Job& j) {
+  std::string n = j.name;
+  std::replace(n.begin(), n.end(), '/', '_');
+  return n;
+}
+}  // namespace
+
+fs::path log_path(const fs::path& dir, const Job& j) {
+  return dir / "logs" / (file_name_of(j) + ".log");
+}
+fs::path case_lock_path(const fs::path& dir, const Job& j) {
+  return dir / "logs" / (file_name_of(j) + ".lock");
+}
+
+bool case_running_elsewhere(const fs::path& lock) {
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CLOEXEC);  // NFS: write mode for the lock
+  if (fd < 0) return false;  // no case run has taken it yet
+  const bool held = flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  close(fd);  // releases it when this process took it
+  return held;
+}
+
+pid_t launch(const std::string& exe, const std::vector<std::string>& args, const fs::path& log,
+             const fs::path& lock, const std::string& cwd) {
+  // Everything the child needs is prepared before fork (after fork only
+  // async-signal-safe calls: the parent may have threads, e.g. MPI's).
+  const fs::path base = cwd.empty() ? fs::current_path() : fs::path(cwd);
+  const fs::path log_abs = log.is_absolute() ? log : base / log;
+  const fs::path lock_abs = lock.is_absolute() ? lock : base / lock;
+  fs::create_directories(log_abs.parent_path());
+  fs::create_directories(lock_abs.parent_path());
+  std::vector<std::string> a = args;
+  a.insert(a.begin(), exe);
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const std::string base_s = base.string(), log_s = log_abs.string(), lock_s = lock_abs.string();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     // A child outliving a killed sweep would race with the next sweep's
-    // resume of its folder: stop it (it checkpoints) when the sweep dies.
+    // resume of its folder: stop it (it checkpoints) when the sweep dies,
+    // and hold the case lock (kept across exec, released when the run
+    // ends) so that the next sweep waits for it.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (chdir(base_s.c_str()) != 0) _exit(126);
+    const int lk = ::open(lock_s.c_str(), O_WRONLY | O_CREAT, 0644);
+    if (lk >= 0) (void)flock(lk, LOCK_EX);
+    const int fd = ::open(log_s.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       dup2(fd, 1);
       dup2(fd, 2);
       close(fd);
     }
-    std::vector<char*> argv;
-    std::vector<std::string> a = args;
-    a.insert(a.begin(), exe);
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
     execv(exe.c_str(), argv.data());
     std::perror("execv");
     _exit(127);
