@@ -617,6 +617,8 @@ int sweep_rank0(const SweepOptions& opt, MpiSession* mpi) {
 
 }  // namespace
 
+bool is_sweep_worker() { return sweep::launched_as_mpi_job() && sweep::launcher_rank() > 0; }
+
 int cmd_sweep(const SweepOptions& opt) {
   if (!sweep::launched_as_mpi_job()) return sweep_rank0(opt, nullptr);
   if (!sweep::have_mpi())

@@ -20,7 +20,12 @@ struct SweepOptions {
 
 // Exit code: 0 every case finished with success, 1 some case failed or did
 // not run (or the sweep was interrupted), 2 bad sweep file or options.
+// Under mpirun (more than one rank) rank 0 does all of that and the other
+// ranks run the cases it hands them (docs/sweep.md, "Many hosts: MPI").
 int cmd_sweep(const SweepOptions& opt);
+// True in a worker rank of `mpirun -np N fiberdem sweep|tradeoff` (N > 1,
+// rank > 0): it writes nothing of its own (rank 0 writes the tables).
+bool is_sweep_worker();
 
 // The case runs a sweep file defines (pours left out), for tools that read
 // the sweep's folders afterwards (fiberdem tradeoff). Validates the file.

@@ -476,6 +476,7 @@ int cmd_tradeoff(const TradeoffOptions& opt) {
     sw.jobs = opt.jobs;
     sweep_rc = cmd_sweep(sw);
     if (sweep_rc == 2) return 2;
+    if (is_sweep_worker()) return sweep_rc;  // under mpirun rank 0 tabulates
   }
 
   std::vector<double> grid;

@@ -24,6 +24,12 @@ bool launched_as_mpi_job() {
   return false;
 }
 
+int launcher_rank() {
+  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+    if (const char* v = std::getenv(var)) return std::atoi(v);
+  return 0;
+}
+
 std::string pack_list(const std::vector<std::string>& fields) {
   std::string s;
   for (const auto& f : fields) {

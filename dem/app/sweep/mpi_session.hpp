@@ -16,6 +16,9 @@ namespace fiberdem::app::sweep {
 // srun) for a job of more than one rank, by its environment
 // (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_RANK / SLURM_NTASKS).
 bool launched_as_mpi_job();
+// This process's rank by the launcher's environment (OMPI_COMM_WORLD_RANK,
+// PMI_RANK, PMIX_RANK; 0 when none is set).
+int launcher_rank();
 // Whether this build has MPI (FIBERDEM_WITH_MPI and an MPI found at configure time).
 bool have_mpi();
 
