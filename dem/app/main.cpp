@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   auto* sweep = app.add_subcommand("sweep", "run a parameter study (docs/sweep.md) and tabulate it");
   sweep->add_option("sweep_file", sw.file, "sweep file (TOML)")->required();
   sweep->add_option("--out,-o", sw.out, "output folder (default: out/sweeps/<sweep name>)");
-  sweep->add_option("--jobs,-j", sw.jobs, "cases at a time (default: cores / threads per case)")
+  sweep->add_option("--jobs,-j", sw.jobs, "cases at a time (default: cores / threads per case; under mpirun: per rank, default 1)")
       ->check(CLI::PositiveNumber);
   sweep->add_flag("--dry-run", sw.dry_run, "print the cases and what would be done; write nothing");
   sweep->add_flag("--table-only", sw.table_only, "only write DIR/sweep.csv from the case folders");

@@ -5,7 +5,6 @@
 // cases spread over ranks); this file runs the jobs.
 #include "sweep.hpp"
 
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -625,8 +624,6 @@ int cmd_sweep(const SweepOptions& opt) {
     throw InputError(
         "this fiberdem is built without MPI (FIBERDEM_WITH_MPI=OFF or no MPI at configure time): "
         "run `fiberdem sweep` without mpirun (--jobs N on one machine), or rebuild with MPI");
-  // A rank whose launcher is gone stops its cases (they checkpoint).
-  prctl(PR_SET_PDEATHSIG, SIGTERM);
   MpiSession mpi;
   if (mpi.rank() != 0) return run_worker(mpi);
   return sweep_rank0(opt, &mpi);

@@ -61,7 +61,8 @@ bool alive_here(long pid) {
   std::string stat;
   std::getline(in, stat);
   const auto paren = stat.rfind(')');
-  if (paren == std::string::npos || paren + 2 >= stat.size()) return true;  // no /proc: trust kill()
+  if (paren == std::string::npos || paren + 2 >= stat.size())
+    return true;  // no /proc: trust kill()
   const char state = stat[paren + 2];
   return state != 'Z' && state != 'X';
 }
@@ -87,8 +88,8 @@ std::string now_utc() {
 
 FolderLock::FolderLock(const fs::path& dir) : path_(dir / "sweep.lock") {
   std::ostringstream os;
-  os << "host=" << host_name() << "\npid=" << static_cast<long>(getpid()) << "\nstarted=" << now_utc()
-     << "\n";
+  os << "host=" << host_name() << "\npid=" << static_cast<long>(getpid())
+     << "\nstarted=" << now_utc() << "\n";
   text_ = os.str();
   for (int attempt = 0; attempt < 3; ++attempt) {
     const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
@@ -100,7 +101,8 @@ FolderLock::FolderLock(const fs::path& dir) : path_(dir / "sweep.lock") {
       return;
     }
     if (errno != EEXIST)
-      throw std::runtime_error(path_.string() + ": cannot create the lock: " + std::strerror(errno));
+      throw std::runtime_error(path_.string() +
+                               ": cannot create the lock: " + std::strerror(errno));
     const Holder h = read_holder(path_);
     const double age = heartbeat_age(path_);
     const bool here = h.readable && h.host == host_name();
@@ -108,8 +110,8 @@ FolderLock::FolderLock(const fs::path& dir) : path_(dir / "sweep.lock") {
     const bool silent = age > static_cast<double>(kLockStale.count());
     if (!dead_here && !silent) {
       std::ostringstream msg;
-      msg << dir.string() << ": another fiberdem sweep is running in this folder (" << path_.string()
-          << ": ";
+      msg << dir.string() << ": another fiberdem sweep is running in this folder ("
+          << path_.string() << ": ";
       if (h.readable)
         msg << "host " << h.host << ", pid " << h.pid << ", started " << h.started;
       else
@@ -120,19 +122,20 @@ FolderLock::FolderLock(const fs::path& dir) : path_(dir / "sweep.lock") {
           << " once no sweep runs there";
       throw InputError(msg.str());
     }
-    std::printf("sweep: taking over the stale lock %s (host %s, pid %ld: %s)\n", path_.c_str(),
-                h.host.c_str(), h.pid,
-                dead_here ? "no such process on this host"
-                          : ("no heartbeat for " + std::to_string(static_cast<long>(age)) + " s").c_str());
+    std::printf(
+        "sweep: taking over the stale lock %s (host %s, pid %ld: %s)\n", path_.c_str(),
+        h.host.c_str(), h.pid,
+        dead_here ? "no such process on this host"
+                  : ("no heartbeat for " + std::to_string(static_cast<long>(age)) + " s").c_str());
     std::fflush(stdout);
     // Move it aside before deleting: of two sweeps taking over the same
     // stale lock, only one rename succeeds.
-    const fs::path aside =
-        path_.string() + ".stale." + host_name() + "." + std::to_string(static_cast<long>(getpid()));
+    const fs::path aside = path_.string() + ".stale." + host_name() + "." +
+                           std::to_string(static_cast<long>(getpid()));
     if (::rename(path_.c_str(), aside.c_str()) == 0) ::unlink(aside.c_str());
   }
-  throw InputError(dir.string() + ": another fiberdem sweep is running in this folder (" + path_.string() +
-                   " changed while it was being taken over)");
+  throw InputError(dir.string() + ": another fiberdem sweep is running in this folder (" +
+                   path_.string() + " changed while it was being taken over)");
 }
 
 FolderLock::~FolderLock() {

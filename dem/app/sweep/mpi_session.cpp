@@ -74,8 +74,8 @@ MpiSession::~MpiSession() {
 }
 
 bool MpiSession::send(int to, Tag tag, const std::string& payload) {
-  return MPI_Send(payload.data(), static_cast<int>(payload.size()), MPI_CHAR, to, static_cast<int>(tag),
-                  MPI_COMM_WORLD) == MPI_SUCCESS;
+  return MPI_Send(payload.data(), static_cast<int>(payload.size()), MPI_CHAR, to,
+                  static_cast<int>(tag), MPI_COMM_WORLD) == MPI_SUCCESS;
 }
 
 std::optional<Message> MpiSession::poll() {
@@ -89,7 +89,8 @@ std::optional<Message> MpiSession::poll() {
   m.from = st.MPI_SOURCE;
   m.tag = static_cast<Tag>(st.MPI_TAG);
   m.payload.resize(static_cast<std::size_t>(n));
-  MPI_Recv(m.payload.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(m.payload.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
   return m;
 }
 
@@ -98,7 +99,8 @@ std::optional<Message> MpiSession::poll() {
 bool have_mpi() { return false; }
 
 MpiSession::MpiSession() {
-  throw std::runtime_error("this fiberdem is built without MPI (FIBERDEM_WITH_MPI=OFF or no MPI found)");
+  throw std::runtime_error(
+      "this fiberdem is built without MPI (FIBERDEM_WITH_MPI=OFF or no MPI found)");
 }
 MpiSession::~MpiSession() = default;
 bool MpiSession::send(int, Tag, const std::string&) { return false; }

@@ -4,9 +4,9 @@
 // messages between rank 0 (the scheduler) and the workers. Only
 // sweep/mpi_session.cpp includes mpi.h; in a build without MPI, a session
 // cannot be opened and a launch under mpirun is refused.
+#include <initializer_list>
 #include <memory>
 #include <optional>
-#include <initializer_list>
 #include <string>
 #include <vector>
 

@@ -21,7 +21,8 @@ std::optional<RunEstimate> job_cost(const Job& j) {
   return std::nullopt;
 }
 
-std::vector<std::size_t> longest_first(const std::vector<Job>& jobs, const std::vector<double>& cost) {
+std::vector<std::size_t> longest_first(const std::vector<Job>& jobs,
+                                       const std::vector<double>& cost) {
   std::vector<double> path = cost;  // critical path from the job on
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const int p = jobs[i].pour_index;

@@ -18,6 +18,7 @@ std::optional<RunEstimate> job_cost(const Job& j);
 
 // Job indices, most expensive critical path first (ties: file order).
 // cost[i] is job i's estimate in seconds (0 when unknown or not to run).
-std::vector<std::size_t> longest_first(const std::vector<Job>& jobs, const std::vector<double>& cost);
+std::vector<std::size_t> longest_first(const std::vector<Job>& jobs,
+                                       const std::vector<double>& cost);
 
 }  // namespace fiberdem::app::sweep
