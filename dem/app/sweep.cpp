@@ -147,6 +147,8 @@ class Runner {
         hosts_(std::move(hosts)),
         busy_(hosts_.size(), 0),
         dead_(hosts_.size(), false),
+        heard_(hosts_.size(), false),
+        silent_(hosts_.size(), 0),
         cwd_(fs::current_path().string()) {}
 
   // Marks the jobs that are finished or failed before this sweep.
@@ -204,14 +206,17 @@ class Runner {
       while (mpi_ != nullptr) {
         const auto m = mpi_->poll();
         if (!m) break;
+        heard_[static_cast<std::size_t>(m->from)] = true;
         on_message(*m);
         progressed = true;
       }
+      if (mpi_ != nullptr) watch_workers();
       if (!progressed) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   }
 
   bool interrupted() const { return stopping_; }
+  bool lost_a_rank() const { return std::find(dead_.begin(), dead_.end(), true) != dead_.end(); }
 
   // The closing line; the exit code of the sweep.
   int report() const {
@@ -302,7 +307,7 @@ class Runner {
                                       sweep::case_lock_path(dir_, j).string()};
         f.insert(f.end(), args.begin(), args.end());
         if (!mpi_->send(rank, Tag::assign, sweep::pack_list(f))) {
-          mark_dead(rank);
+          mark_dead(rank, "cannot be reached (MPI_Send failed)");
           continue;  // this job again, on another rank
         }
       }
@@ -317,16 +322,31 @@ class Runner {
     }
   }
 
-  // A worker MPI cannot reach any more: its jobs go back to the queue (their
-  // folders are resumed or started afresh, after their runs there end).
-  // OpenMPI 4 ends the whole job when a rank dies, so this is for MPIs that
-  // keep the job running (docs/sweep.md, "When a rank dies").
-  void mark_dead(int rank) {
+  // Once a second of this loop: a worker heard from since the last tick is
+  // alive; one silent for kWorkerSilence ticks is taken as dead.
+  void watch_workers() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_tick_ < std::chrono::seconds(1)) return;
+    last_tick_ = now;
+    for (std::size_t r = 1; r < hosts_.size(); ++r) {
+      if (dead_[r]) continue;
+      silent_[r] = heard_[r] ? 0 : silent_[r] + 1;
+      heard_[r] = false;
+      if (silent_[r] >= sweep::kWorkerSilence.count())
+        mark_dead(static_cast<int>(r), "sent nothing for " + std::to_string(silent_[r]) + " s");
+    }
+  }
+
+  // A worker that is gone (a failed send, or silent): its jobs go back to
+  // the queue (their folders are resumed or started afresh, after their runs
+  // there end: the case locks). OpenMPI 4 ends the whole job when a rank
+  // dies unless run with --enable-recovery (docs/sweep.md, "When a rank dies").
+  void mark_dead(int rank, const std::string& why) {
     const auto r = static_cast<std::size_t>(rank);
     if (dead_[r]) return;
     dead_[r] = true;
-    std::printf("sweep: rank %d on %s does not answer; its cases go to other ranks\n", rank,
-                hosts_[r].c_str());
+    std::printf("sweep: rank %d on %s %s; taken as dead, its cases go to other ranks\n", rank,
+                hosts_[r].c_str(), why.c_str());
     for (auto& j : jobs_)
       if (j.state == Job::State::running && j.rank == rank) {
         j.state = Job::State::pending;
@@ -399,6 +419,9 @@ class Runner {
   std::vector<std::string> hosts_;  // per rank
   std::vector<int> busy_;           // running jobs per rank
   std::vector<bool> dead_;
+  std::vector<bool> heard_;      // a message since the last tick
+  std::vector<long> silent_;     // ticks without one
+  std::chrono::steady_clock::time_point last_tick_ = std::chrono::steady_clock::now();
   std::string cwd_;  // the workers run their cases from this folder
   std::set<std::string> announced_wait_;
   int skipped_ = 0, ran_ = 0, failed_ = 0, running_ = 0;
@@ -415,6 +438,7 @@ int run_worker(MpiSession& mpi) {
   const std::string exe = self_exe();
   std::map<pid_t, std::string> running;  // child -> job index
   bool stopping = false, leaving = false;
+  auto last_alive = std::chrono::steady_clock::now();
   const auto halt = [&] {
     stopping = true;
     for (const auto& [pid, job] : running) kill(pid, SIGTERM);
@@ -426,6 +450,10 @@ int run_worker(MpiSession& mpi) {
     if ((leaving || g_sweep_stop) && running.empty()) {
       if (g_sweep_stop) mpi.abandon();
       return 0;
+    }
+    if (const auto now = std::chrono::steady_clock::now(); now - last_alive >= sweep::kWorkerHeartbeat) {
+      last_alive = now;
+      (void)mpi.send(0, Tag::alive, "");
     }
     bool progressed = false;
     int status = 0;
@@ -441,6 +469,7 @@ int run_worker(MpiSession& mpi) {
       progressed = true;
       if (m->tag == Tag::stop) {
         leaving = true;
+        if (m->payload == "abandon") mpi.abandon();
         halt();  // (none run when rank 0 ends normally)
       }
       if (m->tag == Tag::halt) halt();
@@ -473,7 +502,9 @@ class ReleaseWorkers {
   explicit ReleaseWorkers(MpiSession* mpi) : mpi_(mpi) {}
   ~ReleaseWorkers() {
     if (mpi_ == nullptr) return;
-    for (int r = 1; r < mpi_->size(); ++r) (void)mpi_->send(r, Tag::stop, "");
+    // After a lost rank MPI_Finalize waits for it (spinning): all leave
+    // without it (payload "abandon").
+    for (int r = 1; r < mpi_->size(); ++r) (void)mpi_->send(r, Tag::stop, mpi_->abandoned() ? "abandon" : "");
   }
   ReleaseWorkers(const ReleaseWorkers&) = delete;
   ReleaseWorkers& operator=(const ReleaseWorkers&) = delete;
@@ -609,8 +640,9 @@ int sweep_rank0(const SweepOptions& opt, MpiSession* mpi) {
   }
   sweep::write_table(s, jobs, dir);
   // Interrupted under mpirun: the launcher (or a dead rank) ends the job;
-  // MPI_Finalize could wait for ranks that are gone.
-  if (mpi != nullptr && runner.interrupted()) mpi->abandon();
+  // MPI_Finalize would wait for ranks that are gone. Likewise after a rank
+  // was lost and the job went on (mpirun --enable-recovery).
+  if (mpi != nullptr && (runner.interrupted() || runner.lost_a_rank())) mpi->abandon();
   return runner.report();
 }
 

@@ -28,7 +28,7 @@ endforeach()
 # `mpirun -np N fiberdem sweep` (issue 21; docs/sweep.md "Many hosts: MPI"),
 # label mpi: oversubscribed, root-safe through the OMPI variables as in tests/fem.
 if(FIBERDEM_WITH_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
-  foreach(case IN ITEMS mpi_matches_single mpi_kill_rank)
+  foreach(case IN ITEMS mpi_matches_single mpi_kill_rank mpi_lost_rank_recovery)
     add_test(NAME cli_sweep_${case}
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:fiberdem>
                      ${CMAKE_CURRENT_BINARY_DIR}/work_sweep_${case} ${case})

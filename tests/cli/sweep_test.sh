@@ -87,6 +87,29 @@ mpi_sweep() {
   RC=$?
 }
 
+# kill_worker_mid_case OUT: SIGKILL to a rank other than 0 (the pid in
+# OUT/sweep.lock) whose case child has written a checkpoint; sets vcase (the
+# case) and victim; $MP is the background mpirun.
+kill_worker_mid_case() {
+  victim=""
+  n=0
+  while [ -z "$victim" ] && [ $n -lt 600 ]; do
+    sleep 0.05
+    n=$((n + 1))
+    [ -f "$1/sweep.lock" ] || continue
+    r0=$(sed -n 's/^pid=//p' "$1/sweep.lock")
+    for p in $(pgrep -f "$EXE sweep sweep.toml --out $1"); do
+      [ "$p" = "$r0" ] && continue
+      for c in $(pgrep -P "$p"); do
+        d=$(tr '\0' '\n' <"/proc/$c/cmdline" 2>/dev/null | grep '/cases/' | head -1)
+        if [ -n "$d" ] && [ -f "$d/checkpoint.bin" ]; then victim=$p; vcase=$(basename "$d"); fi
+      done
+    done
+  done
+  [ -n "$victim" ] || { kill $MP; fail "no worker rank ran a case with a checkpoint"; }
+  kill -KILL "$victim"
+}
+
 # The tiny study of the MPI cases: one pour per replicate, a grid of two.
 mpi_sweep_file() {
   cat >sweep.toml <<EOF
@@ -499,25 +522,7 @@ EOF
     [ -n "${FIBERDEM_MPIEXEC:-}" ] || fail "FIBERDEM_MPIEXEC is not set"
     "$FIBERDEM_MPIEXEC" --oversubscribe -np 2 "$EXE" sweep sweep.toml --out mpi >out.txt 2>err.txt &
     MP=$!
-    # The victim: a rank other than 0 (the lock's pid) whose case child has
-    # written a checkpoint.
-    victim=""
-    n=0
-    while [ -z "$victim" ] && [ $n -lt 600 ]; do
-      sleep 0.05
-      n=$((n + 1))
-      [ -f mpi/sweep.lock ] || continue
-      r0=$(sed -n 's/^pid=//p' mpi/sweep.lock)
-      for p in $(pgrep -f "$EXE sweep sweep.toml --out mpi"); do
-        [ "$p" = "$r0" ] && continue
-        for c in $(pgrep -P "$p"); do
-          d=$(tr '\0' '\n' <"/proc/$c/cmdline" 2>/dev/null | grep '/cases/' | head -1)
-          if [ -n "$d" ] && [ -f "$d/checkpoint.bin" ]; then victim=$p; vcase=$(basename "$d"); fi
-        done
-      done
-    done
-    [ -n "$victim" ] || { kill $MP; fail "no worker rank ran a case with a checkpoint"; }
-    kill -KILL "$victim"
+    kill_worker_mid_case mpi
     wait $MP
     RC=$?
     [ $RC -ne 0 ] || fail "mpirun exited 0 after a rank was killed"
@@ -540,6 +545,37 @@ EOF
     without single/sweep.csv wall_time_s $means >single.csv
     without mpi/sweep.csv wall_time_s $means >mpi.csv
     [ "$(wc -l <mpi.csv)" -eq 3 ] || fail "mpi sweep.csv has $(wc -l <mpi.csv) lines, expected 3"
+    cmp -s single.csv mpi.csv || fail "sweep.csv differs from the one-process sweep's: $(diff single.csv mpi.csv)"
+    ;;
+  mpi_lost_rank_recovery)
+    # With an MPI that keeps the job going when a rank dies (OpenMPI's
+    # mpirun --enable-recovery), rank 0 takes the silent worker as dead
+    # after kWorkerSilence (15 s) and resumes its case on another rank: the one
+    # job completes, equal to the one-process sweep (as mpi_kill_rank).
+    scenes 0.05
+    mpi_sweep_file 1
+    run sweep sweep.toml --out single --jobs 2
+    expect_rc 0
+    [ -n "${FIBERDEM_MPIEXEC:-}" ] || fail "FIBERDEM_MPIEXEC is not set"
+    # (timeout: MPI_Finalize with a dead peer would spin; the sweep leaves without it)
+    timeout 120 "$FIBERDEM_MPIEXEC" --oversubscribe --enable-recovery -np 3 "$EXE" sweep sweep.toml --out mpi \
+      >out.txt 2>err.txt &
+    MP=$!
+    kill_worker_mid_case mpi
+    wait $MP
+    RC=$?
+    expect_rc 0
+    expect_out "sweep: rank "
+    expect_out "sent nothing for 15 s; taken as dead, its cases go to other ranks"
+    expect_out "[resume] $vcase"
+    expect_out "sweep: 3 of 3 jobs finished"
+    for c in mu_ff-0.5_rep1 mu_ff-1.0_rep1; do
+      cmp -s single/cases/$c/checkpoint.bin mpi/cases/$c/checkpoint.bin ||
+        fail "$c: final state differs from the one-process sweep's"
+    done
+    means="mean_stress_ratio_phi_0.07_0.12 mean_ff_static_fraction_phi_0.07_0.12"
+    without single/sweep.csv wall_time_s $means >single.csv
+    without mpi/sweep.csv wall_time_s $means >mpi.csv
     cmp -s single.csv mpi.csv || fail "sweep.csv differs from the one-process sweep's: $(diff single.csv mpi.csv)"
     ;;
   *)

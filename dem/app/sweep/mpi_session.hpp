@@ -4,6 +4,7 @@
 // messages between rank 0 (the scheduler) and the workers. Only
 // sweep/mpi_session.cpp includes mpi.h; in a build without MPI, a session
 // cannot be opened and a launch under mpirun is refused.
+#include <chrono>
 #include <initializer_list>
 #include <memory>
 #include <optional>
@@ -28,7 +29,16 @@ enum class Tag : int {
   done = 3,    // worker -> 0: job index, waitpid status
   halt = 4,    // 0 -> worker: stop the running cases (they checkpoint)
   stop = 5,    // 0 -> worker: the sweep is over; leave
+  alive = 6,   // worker -> 0: heartbeat, every kWorkerHeartbeat
 };
+
+// A worker says it is alive every kWorkerHeartbeat; rank 0 takes a worker
+// that has sent nothing for kWorkerSilence (counted in rank 0's own loop, so
+// a stalled rank 0 does not declare its workers dead) as dead and gives its
+// cases to the others. Only an MPI that keeps the job running when a rank
+// dies (OpenMPI: mpirun --enable-recovery) gets that far.
+constexpr std::chrono::seconds kWorkerHeartbeat{1};
+constexpr std::chrono::seconds kWorkerSilence{15};
 
 struct Message {
   int from = 0;
@@ -51,6 +61,7 @@ class MpiSession {
   // Leave without MPI_Finalize (which waits for every rank): for a job that
   // the launcher is ending after an interrupt or a dead rank.
   void abandon() { abandoned_ = true; }
+  bool abandoned() const { return abandoned_; }
   // A waiting message, if any (never blocks: an idle rank must not spin a
   // core that a case on its host uses, so callers sleep between polls).
   std::optional<Message> poll();
