@@ -87,9 +87,17 @@ mpi_sweep() {
   RC=$?
 }
 
+# descendants PID: every process below PID (from /proc; no procps needed).
+descendants() {
+  for c in $(cat /proc/"$1"/task/*/children 2>/dev/null); do
+    echo "$c"
+    descendants "$c"
+  done
+}
+
 # kill_worker_mid_case OUT: SIGKILL to a rank other than 0 (the pid in
 # OUT/sweep.lock) whose case child has written a checkpoint; sets vcase (the
-# case) and victim; $MP is the background mpirun.
+# case) and victim. $MP is the background launcher (mpirun, or timeout).
 kill_worker_mid_case() {
   victim=""
   n=0
@@ -98,12 +106,13 @@ kill_worker_mid_case() {
     n=$((n + 1))
     [ -f "$1/sweep.lock" ] || continue
     r0=$(sed -n 's/^pid=//p' "$1/sweep.lock")
-    for p in $(pgrep -f "$EXE sweep sweep.toml --out $1"); do
-      [ "$p" = "$r0" ] && continue
-      for c in $(pgrep -P "$p"); do
-        d=$(tr '\0' '\n' <"/proc/$c/cmdline" 2>/dev/null | grep '/cases/' | head -1)
-        if [ -n "$d" ] && [ -f "$d/checkpoint.bin" ]; then victim=$p; vcase=$(basename "$d"); fi
-      done
+    for c in $(descendants $MP); do
+      d=$(tr '\0' '\n' <"/proc/$c/cmdline" 2>/dev/null | grep '/cases/' | head -1)
+      [ -n "$d" ] && [ -f "$d/checkpoint.bin" ] || continue
+      p=$(cut -d' ' -f4 "/proc/$c/stat" 2>/dev/null)
+      [ -n "$p" ] && [ "$p" != "$r0" ] || continue
+      victim=$p
+      vcase=$(basename "$d")
     done
   done
   [ -n "$victim" ] || { kill $MP; fail "no worker rank ran a case with a checkpoint"; }
