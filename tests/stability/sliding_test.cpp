@@ -161,10 +161,17 @@ TEST(NearlyParallelSliding, NormalForceJumpsOnlyAtTypeChanges) {
 // near 1 W). Since 2026-12-15 fiber pairs have the partial line contact too
 // (Eq. 18 over the penetrating part): 4 jumps, the largest 12.2 x B's weight,
 // from flat impacts resolved in a few steps (they shrink with dt; see the
-// test above). Still to try: the resultant at the centroid, as for walls.
+// test above). 2026-12-22: nearly parallel pairs from one energy
+// (contact/fiber_line.hpp): no flicker is left (every contact is
+// cylinder_parallel, 0 unexplained jumps at 0.25 x), but B, launched by its
+// 0.01 r initial overlap, hops: its landings on A are impacts whose force
+// rises by up to 16.6 x W per step at 0.5 x (12.6 x W at 0.25 x), 1
+// without a contact change. Not a law discontinuity; the expectation needs B
+// at rest (a settled start), still open.
 // Expectation: no step-to-step change above 1 x B's weight.
 TEST(NearlyParallelSliding, DISABLED_NormalForceOfAFiberLyingOnAnotherHasNoJumpAboveItsWeight) {
   const SlideStats st = nearly_parallel_slide(0.5);
+  report("nearly parallel 0.5", st);
   EXPECT_LT(st.max_jump_over_weight, 1.0);
 }
 

@@ -3,8 +3,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <sstream>
 
+#include "fiberdem/contact/fiber_line.hpp"
 #include "fiberdem/contact/normal_energy.hpp"
 
 namespace fiberdem {
@@ -95,6 +97,18 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   const auto& elem_travel = travel.element_travel();
   bound.margin = axis_distance - (ea.radius + eb.radius);
   bound.stamp = elem_travel[slot.i] + elem_travel[slot.j];
+  const auto& p = params(ea.material, eb.material);
+  // Nearly parallel pairs: one energy for the line and the point laws
+  // (contact/fiber_line.hpp); lambda = 0 is the point contact as before.
+  const bool line_model = g && p.normal.model == contact::NormalModel::geometry_dependent;
+  contact::FiberLineParams lp;
+  double lambda = 0.0;
+  if (line_model) {
+    lp = contact::FiberLineParams{ea.radius, eb.radius, p.e_star, p.normal, ea.rest_length,
+                                  gopt_.parallel_angle, ends};
+    lambda = contact::fiber_line_share(sa, sb, lp);
+  }
+  std::optional<contact::FiberLineContact> line;
   if (g) {
     // The two elements as parts of their fibers, for the joint rule and the
     // kink blend; pairs are in canonical order (i < j), as it requires.
@@ -117,7 +131,23 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     };
     chain(chain_a, sa, slot.i, ea, pa_prev, pa_next);
     chain(chain_b, sb, slot.j, eb, pb_prev, pb_next);
-    g = contact::resolve_joints(*g, chain_a, chain_b, gopt_);
+    if (lambda > 0.0) {
+      const Eigen::Vector3d db = (sb.p1 - sb.p0).normalized();
+      if (chain_b.prev) lp.b_cut0 = (pb_prev.p1 - pb_prev.p0).normalized() + db;
+      if (chain_b.next) lp.b_cut1 = db + (pb_next.p1 - pb_next.p0).normalized();
+      // The point part is this pair's only where the joint rule keeps it.
+      bool keep_point = false;
+      if (lambda < 1.0) {
+        contact::GeometryOptions point_opt = gopt_;
+        point_opt.parallel_angle = -1.0;
+        if (const auto gp = contact::fiber_point_contact(sa, sb, lp))
+          keep_point = contact::resolve_joints(*gp, chain_a, chain_b, point_opt).has_value();
+      }
+      line = contact::fiber_line_contact(sa, sb, lp, keep_point);
+      g = line ? std::optional<contact::ContactGeometry>(line->g) : std::nullopt;
+    } else {
+      g = contact::resolve_joints(*g, chain_a, chain_b, gopt_);
+    }
   }
   const bool keep = g.has_value();
   if (!keep) {
@@ -133,15 +163,17 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     slot.history = contact::ContactHistory{};
     return false;
   }
-  const auto& p = params(ea.material, eb.material);
   const Eigen::Vector3d v_rel =
       el.point_velocity(nd, slot.i, g->s, g->point) - el.point_velocity(nd, slot.j, g->t, g->point);
   const double mda = damping_mass(ea, g->type, g->contact_length);
   const double mdb = damping_mass(eb, g->type, g->contact_length);
   const double m_eff = mda * mdb / (mda + mdb);
   const double r = 0.5 * (ea.radius + eb.radius);
-  const auto res = contact::evaluate_contact(*g, p, r, m_eff, v_rel, in.dt, slot.history);
+  const auto res = line ? contact::evaluate_contact(*g, line->nf, p, r, m_eff, v_rel, in.dt,
+                                                    slot.history)
+                        : contact::evaluate_contact(*g, p, r, m_eff, v_rel, in.dt, slot.history);
   slot.active = true;
+  slot.line_energy = line ? line->energy : -1.0;
   slot.sticking = res.sticking;
   slot.type = g->type;
   slot.delta = g->delta;
@@ -150,8 +182,19 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   slot.fn = res.normal_force;
   slot.ft = res.tangential_force;
   // One record per side (Eqs. 11-14 before the split; assembly splits them).
-  side_loads_[2 * k] = contact::lever_load(sa, g->s, g->point, res.force_on_a);
-  side_loads_[2 * k + 1] = contact::lever_load(sb, g->t, g->point, -res.force_on_a);
+  if (line) {
+    // The elastic part as -grad U at the nodes; damping and friction at g.
+    const Eigen::Vector3d rest = res.force_on_a - (line->f[0] + line->f[1]);
+    contact::LeverLoad la = contact::lever_load(sa, g->s, g->point, rest);
+    contact::LeverLoad lb = contact::lever_load(sb, g->t, g->point, -rest);
+    contact::add_node_forces(la, line->f[0], line->f[1]);
+    contact::add_node_forces(lb, line->f[2], line->f[3]);
+    side_loads_[2 * k] = la;
+    side_loads_[2 * k + 1] = lb;
+  } else {
+    side_loads_[2 * k] = contact::lever_load(sa, g->s, g->point, res.force_on_a);
+    side_loads_[2 * k + 1] = contact::lever_load(sb, g->t, g->point, -res.force_on_a);
+  }
   return true;
 }
 
@@ -319,7 +362,10 @@ double FiberPairContacts::elastic_energy(const ElementTable& el, const PairTable
     const ContactElement& eb = el.elems[s.j];
     const auto& p = params(ea.material, eb.material);
     const double r = 0.5 * (ea.radius + eb.radius);
-    e += contact::normal_energy<double>(s.type, p.normal, r, p.e_star, s.delta, s.theta,
+    if (s.line_energy >= 0.0)
+      e += s.line_energy;
+    else
+      e += contact::normal_energy<double>(s.type, p.normal, r, p.e_star, s.delta, s.theta,
                                         s.contact_length);
     if (p.tangential == contact::TangentialModel::mindlin) e += spring_energy(s.history);
   }

@@ -17,6 +17,9 @@ struct PairSlot {
   double delta = 0.0, fn = 0.0, ft = 0.0;
   // Geometry the law was evaluated with (theta, L_c): for the elastic energy.
   double theta = 0.0, contact_length = 0.0;
+  // A nearly parallel pair's energy U (contact/fiber_line.hpp); < 0: the
+  // contact is one law at (delta, theta, L_c).
+  double line_energy = -1.0;
   contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
   bool active = false, sticking = false;
   bool fresh = false;  // became active this step without history (valid for listed fresh pairs)

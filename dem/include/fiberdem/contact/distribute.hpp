@@ -25,9 +25,15 @@ struct NodeLoads {
 // axis point c = p0 + s (p1 - p0) and s. The fiber-pair loop keeps these
 // records (one per side) and sums their splits per element in a fixed order;
 // distribute() is split(lever_load(...)). Inline: the pair loop calls it.
+// A nearly parallel fiber pair's elastic node forces (contact/fiber_line.hpp)
+// are not of that form (f0 and f1 need not be parallel): they add a node
+// force pair -c at node 0, +c at node 1 (`couple`; off for every other
+// contact, whose split is then bit for bit the former one).
 struct LeverLoad {
   Eigen::Vector3d f, m;
   double s;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  bool couple = false;
   static LeverLoad zero() { return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0}; }
 };
 inline LeverLoad lever_load(const Segment& a, double s, const Eigen::Vector3d& point,
@@ -35,9 +41,18 @@ inline LeverLoad lever_load(const Segment& a, double s, const Eigen::Vector3d& p
   const Eigen::Vector3d c = a.p0 + s * (a.p1 - a.p0);  // axis point of the contact
   return {force, (point - c).cross(force), s};
 }
+// Adds node forces e0, e1 to a record: f += e0 + e1, c += (1 - s) e1 - s e0,
+// so that its split gets exactly e0 more at node 0 and e1 more at node 1
+// (up to round-off).
+inline void add_node_forces(LeverLoad& l, const Eigen::Vector3d& e0, const Eigen::Vector3d& e1) {
+  l.f += e0 + e1;
+  l.c += (1.0 - l.s) * e1 - l.s * e0;
+  l.couple = true;
+}
 // Eqs. 11-14: f0 = (1 - s) F, f1 = s F, m0 = (1 - s) M, m1 = s M.
 inline NodeLoads split(const LeverLoad& l) {
   const double w0 = 1.0 - l.s;
+  if (l.couple) return {w0 * l.f - l.c, l.s * l.f + l.c, w0 * l.m, l.s * l.m};
   return {w0 * l.f, l.s * l.f, w0 * l.m, l.s * l.m};
 }
 
