@@ -8,6 +8,7 @@ add_executable(test_stability
   sliding_test.cpp
   overlap_test.cpp
   stick_test.cpp
+  stick_energy_probe_test.cpp
   check_warnings_test.cpp)
 target_include_directories(test_stability PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 target_link_libraries(test_stability PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
