@@ -4,7 +4,9 @@
 // minus the work the ramp does (integral of -f'(t) F . x dt), step by step;
 // prints the first steps at which E rises above its running minimum by more
 // than 1e-9 J (1e-3 of the fiber's m g r, 1.2e-6 J) after the ramp, with the change of each term and the wall
-// springs (slot, |F_t|, K_ref, anchor, energy).
+// springs (slot, |F_t|, K_ref, anchor, energy); every 0.05 s the energy change
+// booked to steps with and without a wall contact. Environment: PROBE_RAMP
+// (s), PROBE_DT (x dt_c), PROBE_RISE (J). Findings: docs/stability.md.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -57,7 +59,7 @@ TEST(StickEnergyProbe, DISABLED_FirstEnergyRise) {
     const double f = std::min(1.0, sim.time() / ramp);
     return Terms{e.kinetic(), e.bond_elastic, e.contact_elastic - spring, spring, -f * load_dot_x()};
   };
-  double ramp_work = 0.0, e_min = 1e300;
+  double ramp_work = 0.0, e_min = 1e300, e_prev = 0.0, de_contact = 0.0, de_free = 0.0;
   Terms prev = terms();
   int printed = 0;
   const auto steps = static_cast<std::int64_t>(std::llround(3.0 / s.dt));
@@ -69,9 +71,13 @@ TEST(StickEnergyProbe, DISABLED_FirstEnergyRise) {
     const Terms t = terms();
     const double e = t.ke + t.bond + t.contact + t.spring + t.load - ramp_work;
     e_min = std::min(e_min, e);
-    if (printed < 12 && sim.time() > ramp && e - e_min > 1e-9) {  // closed after the ramp; 1e-3 of m g r
-      std::printf("step %lld t %.6f E-Emin %.3e: dKE %.3e dbond %.3e dnormal %.3e dspring %.3e dload %.3e\n",
-                  static_cast<long long>(sim.step_count()), sim.time(), e - e_min, t.ke - prev.ke,
+    // The step's energy change, booked to steps with / without a wall contact.
+    if (k > 0) (engine(sim).stats().fiber_wall > 0 ? de_contact : de_free) += e - e_prev;
+    e_prev = e;
+    const double threshold = std::getenv("PROBE_RISE") ? std::atof(std::getenv("PROBE_RISE")) : 1e-9;
+    if (printed < 12 && sim.time() > ramp && e - e_min > threshold) {  // closed after the ramp; 1e-3 of m g r
+      std::printf("step %lld t %.6f contacts %d E-Emin %.3e: dKE %.3e dbond %.3e dnormal %.3e dspring %.3e dload %.3e\n",
+                  static_cast<long long>(sim.step_count()), sim.time(), engine(sim).stats().fiber_wall, e - e_min, t.ke - prev.ke,
                   t.bond - prev.bond, t.contact - prev.contact, t.spring - prev.spring,
                   t.load - prev.load);
       const auto& hs = engine(sim).wall_histories();
@@ -97,8 +103,10 @@ TEST(StickEnergyProbe, DISABLED_FirstEnergyRise) {
     }
     if (k % static_cast<std::int64_t>(std::llround(0.05 / s.dt)) == 0) {
       const Eigen::Vector3d c = center_of_mass(sim);
-      std::printf("t %.3f E %.6e KE %.3e bond %.3e normal %.3e spring %.3e com x %.4e z %.4e\n",
-                  sim.time(), e, t.ke, t.bond, t.contact, t.spring, c.x(), c.z());
+      std::printf("t %.3f E %.6e KE %.3e bond %.3e normal %.3e spring %.3e com x %.4e z %.4e"
+                  " dE in contact %.3e free %.3e\n",
+                  sim.time(), e, t.ke, t.bond, t.contact, t.spring, c.x(), c.z(), de_contact, de_free);
+      de_contact = de_free = 0.0;
     }
   }
 }
