@@ -90,8 +90,11 @@ std::vector<ContactRecord> contact_records(const Simulation& sim) {
     // second kick changes only velocities).
     chain_of(ca, el, nd, p.i);
     chain_of(cb, el, nd, p.j);
-    const auto g = contact::chain_contact(ca.c, cb.c, gopt);
-    if (g && g->type == p.type) {
+    const auto g = p.line_energy >= 0.0 ? std::nullopt : contact::chain_contact(ca.c, cb.c, gopt);
+    if (p.line_energy >= 0.0) {  // a nearly parallel pair's one-energy contact (fiber_line.hpp)
+      r.point = p.line_point;
+      r.normal = p.line_normal;
+    } else if (g && g->type == p.type) {
       r.point = g->point;
       r.normal = g->normal;
     } else {  // cannot happen unless the stage's geometry changes: say so, do not guess

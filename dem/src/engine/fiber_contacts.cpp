@@ -174,6 +174,10 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
                         : contact::evaluate_contact(*g, p, r, m_eff, v_rel, in.dt, slot.history);
   slot.active = true;
   slot.line_energy = line ? line->energy : -1.0;
+  if (line) {
+    slot.line_point = g->point;
+    slot.line_normal = g->normal;
+  }
   slot.sticking = res.sticking;
   slot.type = g->type;
   slot.delta = g->delta;

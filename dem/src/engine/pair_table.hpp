@@ -20,6 +20,9 @@ struct PairSlot {
   // A nearly parallel pair's energy U (contact/fiber_line.hpp); < 0: the
   // contact is one law at (delta, theta, L_c).
   double line_energy = -1.0;
+  // ... and its contact point and normal (the geometry is not one
+  // chain_contact; for contact_records).
+  Eigen::Vector3d line_point = Eigen::Vector3d::Zero(), line_normal = Eigen::Vector3d::Zero();
   contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
   bool active = false, sticking = false;
   bool fresh = false;  // became active this step without history (valid for listed fresh pairs)
