@@ -33,6 +33,7 @@ DEPS = {
 # Public headers that are not named after their folder: the folder that owns them.
 PUBLIC_OWNER = {
     "fiberdem/simulation.hpp": "engine",
+    "fiberdem/contact_records.hpp": "engine",  # engine/contact_records.cpp
     "fiberdem/runner.hpp": "observe",
     "fiberdem/observer.hpp": "observe",
     "fiberdem/io/output.hpp": "output",
