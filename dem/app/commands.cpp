@@ -55,7 +55,7 @@ int cmd_run(const std::string& scene_arg, const std::string& out,
   opt.resume = !resume.empty();
   opt.overrides = sets;
   opt.out_dir = !resume.empty() ? fs::path(resume)
-                : out.empty()   ? fs::path("out") / fs::path(scene_file).stem()
+                : out.empty()   ? default_output_dir(scene)
                                 : fs::path(out);
   opt.force = force;
   opt.threads = threads;

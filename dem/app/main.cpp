@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a scene file");
   run->add_option("scene", scene, "scene file (TOML)");
   run->add_option("--resume", resume, "continue the run in this output directory from its checkpoint");
-  run->add_option("--out,-o", out, "output directory (default: out/<scene name>)");
+  run->add_option("--out,-o", out, "output directory (default: the scene's output.dir, else out/<scene name>)");
   run->add_option("--set", sets, "override a scene key: key.path=value (repeatable)");
   run->add_option("--threads,-j", threads, "OpenMP threads (default: the scene's)")->check(CLI::Range(1, 1024));
   run->add_flag("--force", force, "overwrite an existing output directory");

@@ -34,6 +34,19 @@ struct ContactState {
   std::vector<contact::ContactHistory> wall_histories;  // FiberWallContacts slots
 };
 
+// One active contact of the last step as an observer sees it (VTK output):
+// fiber-fiber (wall < 0) or fiber-wall (wall = its index).
+struct ContactPoint {
+  Eigen::Vector3d point;   // fiber-fiber: midpoint of the two axis points; wall: the hit point
+  Eigen::Vector3d normal;  // unit: from b to a (fiber-fiber), from the wall into the fiber
+  Eigen::Vector3d force;   // on element a (fiber-fiber) / on the element (wall), N
+  double normal_force = 0.0, tangential_force = 0.0;  // F_n, |F_t| (N), as contact_forces.csv
+  contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
+  bool sticking = false;  // |F_t| < mu F_n (paper Fig. 14)
+  int wall = -1;
+  std::uint32_t element_a = 0, element_b = 0;  // element_b: fiber-fiber only
+};
+
 class ContactEngine {
  public:
   ContactEngine(const Scene& scene, const std::vector<FiberRange>& fibers);
@@ -68,6 +81,9 @@ class ContactEngine {
   const std::vector<contact::ContactHistory>& wall_histories() const {
     return wall_contacts_.histories();
   }
+  // The active contacts of the last step, fiber pairs (ascending pair) then
+  // wall hits (slot order); contact_points.cpp.
+  std::vector<ContactPoint> contact_points(const NodeArrays& nodes) const;
   std::size_t rebuilds() const { return pairs_.rebuilds(); }
   std::int64_t joint_carry_overs() const { return pair_contacts_.joint_carry_overs(); }
   std::int64_t skipped_pairs() const { return pair_contacts_.skipped_pairs(); }

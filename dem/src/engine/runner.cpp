@@ -89,7 +89,7 @@ RunObservers make_observers(const Simulation& sim, const RunOptions& opt, const 
                                                      out.force_sample_phi_min, out.force_sample_phi_max, append);
   o.series = std::make_unique<TimeSeriesObserver>(opt.out_dir / "timeseries.csv", sim,
                                                   steps_per_interval(out.interval, dt), append);
-  o.vtk = std::make_unique<VtkObserver>(opt.out_dir, out.vtk ? steps_per_interval(out.vtk_interval, dt) : 0,
+  o.vtk = std::make_unique<VtkObserver>(opt.out_dir, sim, out.vtk ? steps_per_interval(out.vtk_interval, dt) : 0,
                                         out.vtk, append);
   o.checkpoint =
       std::make_unique<CheckpointObserver>(ckpt, steps_per_interval(out.checkpoint_interval, dt), o.series.get());

@@ -99,7 +99,7 @@ void read_simulation(const TableReader& top, Scene& s) {
   if (const toml::table* t = top.table("output")) {
     TableReader r(*t, "output", top.file());
     r.allow({"interval", "vtk_interval", "checkpoint_interval", "vtk", "force_sample_interval",
-             "force_sample_phi_min", "force_sample_phi_max"});
+             "force_sample_phi_min", "force_sample_phi_max", "vtk_format", "vtk_contacts", "dir"});
     r.reject_unknown();
     s.output.interval = r.number("interval", 0.0);
     s.output.vtk_interval = r.number("vtk_interval", 0.0);
@@ -108,6 +108,13 @@ void read_simulation(const TableReader& top, Scene& s) {
     s.output.force_sample_interval = r.number("force_sample_interval", 0.0);
     s.output.force_sample_phi_min = r.number("force_sample_phi_min", 0.2);
     s.output.force_sample_phi_max = r.number("force_sample_phi_max", 0.55);
+    const std::string vf = r.string("vtk_format", "ascii");
+    const auto vfe = contact::enum_from_string<VtkFormat>(vtk_format_names, vf);
+    r.require(vfe.has_value(), "vtk_format", "must be \"ascii\" or \"binary\"");
+    s.output.vtk_format = *vfe;
+    s.output.vtk_contacts = r.boolean("vtk_contacts", false);
+    s.output.dir = r.string("dir", "");
+    r.require(!r.has("dir") || !s.output.dir.empty(), "dir", "must not be empty (omit it for out/<scene name>)");
   }
 }
 
@@ -299,7 +306,7 @@ void read_packing(const TableReader& top, Scene& s) {
   if (!t) return;
   TableReader r(*t, "packing", top.file());
   r.allow({"count", "batch", "material", "length", "radius", "nodes", "column_fraction",
-           "max_tilt_deg", "gap", "bottom", "container_radius", "from", "seed"});
+           "max_tilt_deg", "gap", "bottom", "container_radius", "from", "from_scene", "seed"});
   r.reject_unknown();
   PackingSpec& p = s.packing;
   p.enabled = true;
@@ -321,6 +328,20 @@ void read_packing(const TableReader& top, Scene& s) {
   p.bottom = r.number("bottom", p.bottom);
   p.container_radius = r.number("container_radius", p.container_radius);
   p.from = r.string("from", "");
+  if (p.from.empty() && r.has("from_scene")) {
+    // The pour scene's checkpoint where `fiberdem run POUR` (no --out) writes
+    // it from the same working directory: its default output folder.
+    namespace fs = std::filesystem;
+    fs::path pour(r.string("from_scene", ""));
+    if (pour.is_relative()) pour = fs::path(top.file()).parent_path() / pour;
+    pour = pour.lexically_normal();
+    r.require(fs::is_regular_file(pour), "from_scene", "no such scene file (" + pour.string() + ")");
+    const fs::path ck = fs::absolute(default_output_dir_of(pour) / "checkpoint.bin").lexically_normal();
+    r.require(fs::exists(ck), "from_scene",
+              "no checkpoint " + ck.string() + ": run `fiberdem run " + pour.string() +
+                  "` first, from this working directory");
+    p.from = ck.string();
+  }
   if (!p.from.empty()) {
     namespace fs = std::filesystem;
     fs::path f(p.from);

@@ -9,6 +9,7 @@
 #include "engine/contact_engine.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/runner.hpp"
+#include "output/vtk_snapshots.hpp"
 
 namespace fiberdem {
 
@@ -61,20 +62,37 @@ void ForceSampleObserver::after_step(const Simulation& sim) {
            << p.ft << "," << (p.sticking ? 1 : 0) << "\n";
 }
 
-VtkObserver::VtkObserver(const std::filesystem::path& dir, std::int64_t every, bool at_ends,
-                         bool append)
-    : vtk_(dir, "fibers", append), every_(every), at_ends_(at_ends) {}
+VtkObserver::VtkObserver(const std::filesystem::path& dir, const Simulation& sim, std::int64_t every,
+                         bool at_ends, bool append)
+    : format_(sim.scene().output.vtk_format),
+      fibers_(dir, "fibers", append),
+      every_(every),
+      at_ends_(at_ends) {
+  if (sim.contacts() && !sim.contacts()->walls().empty())
+    walls_ = std::make_unique<VtkSeries>(dir, "walls", append);
+  if (sim.contacts() && sim.scene().output.vtk_contacts)
+    contacts_ = std::make_unique<VtkSeries>(dir, "contacts", append);
+}
+
+void VtkObserver::write(const Simulation& sim) {
+  fibers_.write(sim.time(), vtk::fibers_vtp(sim, format_));
+  if (walls_) walls_->write(sim.time(), vtk::walls_vtp(sim, format_));
+  if (contacts_) contacts_->write(sim.time(), vtk::contacts_vtp(sim, format_));
+  last_step_ = sim.step_count();
+}
 
 void VtkObserver::start(const Simulation& sim, bool fresh) {
-  if (fresh && at_ends_) vtk_.write(sim);
+  if (fresh && at_ends_) write(sim);
 }
 
 void VtkObserver::after_step(const Simulation& sim) {
-  if (due(sim, every_)) vtk_.write(sim);
+  if (due(sim, every_)) write(sim);
 }
 
 void VtkObserver::finish(const Simulation& sim, const RunSummary& summary) {
-  if (summary.status != RunStatus::failure && at_ends_) vtk_.write(sim);
+  // Not twice for one state: the last step may have been a due one (or the
+  // run made no step after the first snapshot).
+  if (summary.status != RunStatus::failure && at_ends_ && last_step_ != sim.step_count()) write(sim);
 }
 
 CheckpointObserver::CheckpointObserver(std::filesystem::path file, std::int64_t every,

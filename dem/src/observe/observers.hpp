@@ -47,19 +47,26 @@ class ForceSampleObserver final : public Observer {
   double phi_min_, phi_max_;
 };
 
-// fibers_*.vtp + fibers.pvd: at the start of a fresh run, every `every`
-// steps, and at the end of a run that did not fail (when `at_ends`).
+// fibers_*.vtp + fibers.pvd, and with walls walls_*.vtp + walls.pvd, with
+// output.vtk_contacts contacts_*.vtp + contacts.pvd (vtk_snapshots.hpp):
+// at the start of a fresh run, every `every` steps, and at the end of a run
+// that did not fail (when `at_ends`) unless the last step already wrote one.
 class VtkObserver final : public Observer {
  public:
-  VtkObserver(const std::filesystem::path& dir, std::int64_t every, bool at_ends, bool append);
+  VtkObserver(const std::filesystem::path& dir, const Simulation& sim, std::int64_t every,
+              bool at_ends, bool append);
   void start(const Simulation& sim, bool fresh) override;
   void after_step(const Simulation& sim) override;
   void finish(const Simulation& sim, const RunSummary& summary) override;
 
  private:
-  VtkSeries vtk_;
+  void write(const Simulation& sim);
+  VtkFormat format_;
+  VtkSeries fibers_;
+  std::unique_ptr<VtkSeries> walls_, contacts_;
   std::int64_t every_;
   bool at_ends_;
+  std::int64_t last_step_ = -1;  // step count of the last snapshot (-1: none by this process)
 };
 
 // checkpoint.bin: at the start of a fresh run (a good state to return to

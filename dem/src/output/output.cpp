@@ -93,43 +93,12 @@ VtkSeries::VtkSeries(fs::path dir, std::string stem, bool resume)
   }
 }
 
-void VtkSeries::write(const Simulation& sim) {
-  const auto& nd = sim.nodes();
-  const std::size_t np = nd.size();
-  const std::size_t nf = sim.fibers().size();
-  std::ostringstream os;
-  os << std::setprecision(9);
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-     << "<PolyData><Piece NumberOfPoints=\"" << np << "\" NumberOfLines=\"" << nf << "\">\n"
-     << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < np; ++i) os << nd.x[i].x() << " " << nd.x[i].y() << " " << nd.x[i].z() << "\n";
-  os << "</DataArray></Points>\n<PointData Scalars=\"radius\">\n"
-     << "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < np; ++i) os << sim.fibers()[nd.fiber[i]].radius << "\n";
-  os << "</DataArray>\n<DataArray type=\"Float64\" Name=\"force_N\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < np; ++i) os << nd.f[i].norm() << "\n";
-  os << "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < np; ++i) os << nd.v[i].x() << " " << nd.v[i].y() << " " << nd.v[i].z() << "\n";
-  os << "</DataArray></PointData>\n<CellData Scalars=\"fiber\">\n"
-     << "<DataArray type=\"Int32\" Name=\"fiber\" format=\"ascii\">\n";
-  for (std::size_t f = 0; f < nf; ++f) os << f << "\n";
-  os << "</DataArray></CellData>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (const auto& r : sim.fibers()) {
-    for (std::uint32_t k = 0; k < r.nodes; ++k) os << r.first_node + k << " ";
-    os << "\n";
-  }
-  os << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  std::size_t off = 0;
-  for (const auto& r : sim.fibers()) {
-    off += r.nodes;
-    os << off << "\n";
-  }
-  os << "</DataArray>\n</Lines>\n</Piece></PolyData></VTKFile>\n";
+void VtkSeries::write(double t, const std::string& vtp) {
   char name[64];
   std::snprintf(name, sizeof name, "_%06zu.vtp", entries_.size());
   const std::string file = stem_ + name;
-  write_file_atomic(dir_ / file, os.str());
-  entries_.emplace_back(sim.time(), file);
+  write_file_atomic(dir_ / file, vtp);
+  entries_.emplace_back(t, file);
   finish();
 }
 

@@ -37,13 +37,15 @@ void truncate_timeseries(const std::filesystem::path& file, double t);
 // nodes.csv: fiber,node,x,y,z (17 significant digits: round-trip exact)
 void write_nodes_csv(const Simulation& sim, const std::filesystem::path& file);
 
-// VTK PolyData of the fibers as polylines with point data radius, and the
-// element force magnitude per cell when given. Adds an entry to the .pvd.
+// A series of VTK PolyData snapshots STEM_NNNNNN.vtp indexed by STEM.pvd
+// (the snapshots themselves: output/vtk_snapshots.hpp).
 class VtkSeries {
  public:
   // resume: continue numbering after the existing snapshots of the folder.
   VtkSeries(std::filesystem::path dir, std::string stem, bool resume = false);
-  void write(const Simulation& sim);
+  // Write the next snapshot (the .vtp file's content) for time t and add it
+  // to the index.
+  void write(double t, const std::string& vtp);
   void finish();  // rewrite the .pvd index
   std::size_t count() const { return entries_.size(); }
  private:

@@ -23,6 +23,14 @@ Scene parse_scene(const std::string& text, const std::string& source_name,
 // Checks that need the built state (critical time step): throws InputError.
 void validate_time_step(const Scene& scene, double critical_dt);
 
+// The folder `fiberdem run` writes to without --out: the scene's
+// output.dir, else out/<scene file stem>; relative to the working directory.
+std::filesystem::path default_output_dir(const Scene& scene);
+// The same for a scene file, reading only its [output] dir (the scene is not
+// loaded: a compression finds its pour's checkpoint with it). Throws
+// InputError when the file cannot be read or dir is not a string.
+std::filesystem::path default_output_dir_of(const std::filesystem::path& scene_file);
+
 // Levenshtein-nearest candidate, or empty when nothing is close.
 std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates);
 

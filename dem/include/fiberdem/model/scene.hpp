@@ -3,10 +3,12 @@
 // units, after defaults. Built by io/scene_parser (from TOML) or directly in
 // code (tests, verification cases, calibration). Nothing here runs.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fiberdem/contact/normal_laws.hpp"
@@ -99,6 +101,11 @@ struct StopCriteria {
   int check_interval = 1000;          // steps
 };
 
+// VTK snapshot encoding (output.vtk_format): inline ASCII, or raw appended
+// binary (VTK XML 1.0, UInt64 block headers, little endian).
+enum class VtkFormat { ascii, binary };
+inline constexpr std::array<std::string_view, 2> vtk_format_names = {"ascii", "binary"};
+
 struct OutputOptions {
   double interval = 0.0;             // s between time-series rows; 0: only the end
   double vtk_interval = 0.0;         // s between VTK snapshots; 0: only the end
@@ -107,6 +114,11 @@ struct OutputOptions {
   double force_sample_interval = 0.0;  // s between contact-force samples; 0: none
   double force_sample_phi_min = 0.2;   // sample only inside this solid-fraction window
   double force_sample_phi_max = 0.55;
+  VtkFormat vtk_format = VtkFormat::ascii;
+  bool vtk_contacts = false;  // contacts_*.vtp: every active contact as a point with its force
+  // The output folder when `fiberdem run` is given no --out (relative: to
+  // the working directory); empty: out/<scene file stem>.
+  std::string dir;
 };
 
 // Fiber-fiber contact and the laws shared with walls (paper Section 3).
