@@ -33,3 +33,11 @@ foreach(case IN ITEMS finite integers steps files sizes initial library commands
                    ${CMAKE_CURRENT_BINARY_DIR}/work_hardening_${case} ${case})
   set_tests_properties(cli_hardening_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
 endforeach()
+# The shipped pour -> compress sequences with default output folders, from
+# an unrelated working directory and from the repo root (tests/cli/scenes_test.sh).
+foreach(case IN ITEMS order_elsewhere order_root missing_pour)
+  add_test(NAME cli_scenes_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scenes_test.sh $<TARGET_FILE:fiberdem>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_scenes_${case} ${case})
+  set_tests_properties(cli_scenes_${case} PROPERTIES TIMEOUT 120 FAIL_REGULAR_EXPRESSION "FAIL \\[")
+endforeach()

@@ -1,0 +1,57 @@
+#!/bin/sh
+# The shipped pour -> compress sequences with their default output folders
+# (issue 18, item 3): scenes_test.sh <fiberdem> <source dir> <work dir> <case>
+#   order_elsewhere  absolute scene paths from an unrelated working directory
+#   order_root       relative paths from a folder laid out as the repo root
+#   missing_pour     compress before its pour: exit 2 naming packing.from_scene
+#                    and the pour to run, nothing written
+# The quick preset shortened with --set (10 fibers, 0.02 s of pour, 0.01 s
+# of compression). Exit 0 = pass.
+set -u
+EXE=$1
+SRC=$2
+WORK=$3
+CASE=$4
+. "$(dirname "$0")/cli_lib.sh"
+
+POUR_SET="--set packing.count=10 --set simulation.duration=0.02 --set stop.min_time=0 --set output.vtk_interval=0.01"
+COMP_SET="--set packing.count=10 --set simulation.duration=0.01 --set output.vtk_interval=0.005"
+
+pour_then_compress() {  # scene-prefix
+  run run "$1/pack.toml" $POUR_SET --threads 1
+  expect_rc 0
+  [ -f out/quick/pack/checkpoint.bin ] || fail "the pour wrote no out/quick/pack/checkpoint.bin in $(pwd)"
+  run run "$1/compress.toml" $COMP_SET --threads 1
+  expect_rc 0
+  [ -f out/quick/compress/summary.json ] || fail "no out/quick/compress/summary.json in $(pwd)"
+  grep -q '"status": "SUCCESS"' out/quick/compress/summary.json || fail "compress did not succeed"
+  # It started from the pour's final state: its first snapshot's first node
+  # is the pour's (nodes.csv, 17 digits; the ASCII .vtp has 9).
+  a=$(sed -n 2p out/quick/pack/nodes.csv | cut -d, -f3-5 | tr , ' ')
+  b=$(grep -A1 'Name="Points"' out/quick/compress/fibers_000000.vtp | tail -1)
+  awk -v a="$a" -v b="$b" 'BEGIN { split(a, x, " "); split(b, y, " ");
+      for (i = 1; i <= 3; ++i) { d = x[i] - y[i]; if (d < 0) d = -d; if (d > 1e-8) exit 1 } }' ||
+    fail "compress did not start from the pour: first node $b, the pour ended at $a"
+  [ -f out/quick/compress/walls.pvd ] || fail "no walls.pvd (walls and piston geometry)"
+}
+
+case "$CASE" in
+  order_elsewhere)
+    mkdir -p elsewhere && cd elsewhere || exit 1
+    pour_then_compress "$SRC/data/scenes/quick"
+    ;;
+  order_root)
+    # A folder with the repo's layout (data/ linked): the README's commands.
+    mkdir -p root && ln -s "$SRC/data" root/data && cd root || exit 1
+    pour_then_compress data/scenes/quick
+    ;;
+  missing_pour)
+    run run "$SRC/data/scenes/quick/compress.toml" $COMP_SET
+    expect_rc 2
+    expect_err "packing.from_scene"
+    expect_err "run \`fiberdem run $SRC/data/scenes/quick/pack.toml\` first"
+    expect_absent out
+    ;;
+  *) fail "unknown case $CASE" ;;
+esac
+echo "PASS [$CASE]"
