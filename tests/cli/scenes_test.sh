@@ -4,7 +4,8 @@
 #   order_elsewhere  absolute scene paths from an unrelated working directory
 #   order_root       relative paths from a folder laid out as the repo root
 #   missing_pour     compress before its pour: exit 2 naming packing.from_scene
-#                    and the pour to run, nothing written
+#                    and the pour to run, nothing written; with packing.from=""
+#                    `check` places the fibers itself
 # The quick preset shortened with --set (10 fibers, 0.02 s of pour, 0.01 s
 # of compression). Exit 0 = pass.
 set -u
@@ -50,6 +51,11 @@ case "$CASE" in
     expect_rc 2
     expect_err "packing.from_scene"
     expect_err "run \`fiberdem run $SRC/data/scenes/quick/pack.toml\` first"
+    expect_absent out
+    # An explicit packing.from, even empty, wins over from_scene: check's
+    # estimate before the pour exists (README).
+    run check "$SRC/data/scenes/quick/compress.toml" --set 'packing.from=""' --set packing.count=10
+    expect_rc 0
     expect_absent out
     ;;
   *) fail "unknown case $CASE" ;;

@@ -328,7 +328,7 @@ void read_packing(const TableReader& top, Scene& s) {
   p.bottom = r.number("bottom", p.bottom);
   p.container_radius = r.number("container_radius", p.container_radius);
   p.from = r.string("from", "");
-  if (p.from.empty() && r.has("from_scene")) {
+  if (!r.has("from") && r.has("from_scene")) {  // an explicit from (even "") wins
     // The pour scene's checkpoint where `fiberdem run POUR` (no --out) writes
     // it from the same working directory: its default output folder.
     namespace fs = std::filesystem;
