@@ -35,7 +35,7 @@ foreach(case IN ITEMS finite integers steps files sizes initial library commands
 endforeach()
 # The shipped pour -> compress sequences with default output folders, from
 # an unrelated working directory and from the repo root (tests/cli/scenes_test.sh).
-foreach(case IN ITEMS order_elsewhere order_root missing_pour)
+foreach(case IN ITEMS order_elsewhere order_root missing_pour bad_keys)
   add_test(NAME cli_scenes_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scenes_test.sh $<TARGET_FILE:fiberdem>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_scenes_${case} ${case})

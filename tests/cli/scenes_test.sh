@@ -6,6 +6,8 @@
 #   missing_pour     compress before its pour: exit 2 naming packing.from_scene
 #                    and the pour to run, nothing written; with packing.from=""
 #                    `check` places the fibers itself
+#   bad_keys         output.vtk_format, vtk_contacts, dir and packing.from_scene
+#                    refused with file:line and key, nothing written
 # The quick preset shortened with --set (10 fibers, 0.02 s of pour, 0.01 s
 # of compression). Exit 0 = pass.
 set -u
@@ -57,6 +59,27 @@ case "$CASE" in
     run check "$SRC/data/scenes/quick/compress.toml" --set 'packing.from=""' --set packing.count=10
     expect_rc 0
     expect_absent out
+    ;;
+  bad_keys)
+    # The new output and packing keys: exit 2, file:line and key, nothing written.
+    refused() {  # file message
+      run run "$1" --out "$WORK/o"
+      expect_rc 2
+      expect_err "$2"
+      expect_absent "$WORK/o"
+      expect_absent out
+    }
+    head='[simulation]\ndt = 1e-5\nduration = 1e-4\n'
+    printf "${head}[output]\nvtk_format = \"bin\"\n[[fibers]]\nnodes = 3\n" >a.toml
+    refused a.toml 'a.toml:5: output.vtk_format = "bin": must be "ascii" or "binary"'
+    printf "${head}[output]\nvtk_contacts = 1\n[[fibers]]\nnodes = 3\n" >b.toml
+    refused b.toml 'b.toml:5: output.vtk_contacts'
+    printf "${head}[output]\ndir = \"\"\n[[fibers]]\nnodes = 3\n" >c.toml
+    refused c.toml 'c.toml:5: output.dir = "": must not be empty'
+    printf "${head}[[walls]]\ntype = \"plane\"\n[packing]\ncount = 2\nfrom_scene = \"nope.toml\"\n" >d.toml
+    refused d.toml 'packing.from_scene = "nope.toml": no such scene file'
+    printf "${head}[[walls]]\ntype = \"plane\"\n[packing]\ncount = 2\nfrom_scene = \"c.toml\"\n" >e.toml
+    refused e.toml 'packing.from_scene = "c.toml": no checkpoint'
     ;;
   *) fail "unknown case $CASE" ;;
 esac
