@@ -36,6 +36,12 @@ pour_then_compress() {  # scene-prefix
       for (i = 1; i <= 3; ++i) { d = x[i] - y[i]; if (d < 0) d = -d; if (d > 1e-8) exit 1 } }' ||
     fail "compress did not start from the pour: first node $b, the pour ended at $a"
   [ -f out/quick/compress/walls.pvd ] || fail "no walls.pvd (walls and piston geometry)"
+  # The end row of the time series, also when the run ends early (here: the
+  # piston program is complete at the last, interval, step).
+  t=$(tail -1 out/quick/compress/timeseries.csv | cut -d, -f1)
+  e=$(sed -n 's/.*"simulated_time_s": \([0-9.e+-]*\).*/\1/p' out/quick/compress/summary.json)
+  awk -v a="$t" -v b="$e" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d < 1e-9) }' ||
+    fail "timeseries.csv ends at t = $t, not at the run's end t = $e"
 }
 
 case "$CASE" in

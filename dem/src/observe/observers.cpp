@@ -28,16 +28,23 @@ TimeSeriesObserver::TimeSeriesObserver(const std::filesystem::path& file, const 
     : ts_(file, timeseries_columns(sim), append), every_(every) {}
 
 void TimeSeriesObserver::start(const Simulation& sim, bool fresh) {
-  if (fresh) ts_.row(timeseries_values(sim));
+  if (fresh) row(sim);
 }
 
 void TimeSeriesObserver::after_step(const Simulation& sim) {
-  if (due(sim, every_)) ts_.row(timeseries_values(sim));
+  if (due(sim, every_)) row(sim);
 }
 
 void TimeSeriesObserver::finish(const Simulation& sim, const RunSummary&) {
-  if (!due(sim, every_)) ts_.row(timeseries_values(sim));
+  // The end row unless this state has one: a run that ends early (motion
+  // done, stop criterion) on an interval step gets no after_step for it.
+  if (last_step_ != sim.step_count()) row(sim);
   ts_.flush();
+}
+
+void TimeSeriesObserver::row(const Simulation& sim) {
+  ts_.row(timeseries_values(sim));
+  last_step_ = sim.step_count();
 }
 
 ForceSampleObserver::ForceSampleObserver(const std::filesystem::path& file, std::int64_t every,

@@ -17,7 +17,7 @@ namespace fiberdem {
 std::int64_t steps_per_interval(double interval, double dt);
 
 // timeseries.csv: a row at the start of a fresh run, every `every` steps
-// and at the end.
+// and at the end (once).
 class TimeSeriesObserver final : public Observer {
  public:
   TimeSeriesObserver(const std::filesystem::path& file, const Simulation& sim, std::int64_t every,
@@ -28,8 +28,10 @@ class TimeSeriesObserver final : public Observer {
   void flush() { ts_.flush(); }
 
  private:
+  void row(const Simulation& sim);
   TimeSeriesWriter ts_;
   std::int64_t every_;
+  std::int64_t last_step_ = -1;  // step count of the last row (-1: none by this process)
 };
 
 // contact_forces.csv: every active fiber-fiber contact's forces (paper
