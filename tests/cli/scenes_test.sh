@@ -18,7 +18,7 @@ CASE=$4
 . "$(dirname "$0")/cli_lib.sh"
 
 POUR_SET="--set packing.count=10 --set simulation.duration=0.02 --set stop.min_time=0 --set output.vtk_interval=0.01"
-COMP_SET="--set packing.count=10 --set simulation.duration=0.01 --set output.vtk_interval=0.005"
+COMP_SET="--set packing.count=10 --set simulation.duration=0.01 --set output.vtk_interval=0.005 --set output.vtk_contacts=true"
 
 pour_then_compress() {  # scene-prefix
   run run "$1/pack.toml" $POUR_SET --threads 1
@@ -36,6 +36,7 @@ pour_then_compress() {  # scene-prefix
       for (i = 1; i <= 3; ++i) { d = x[i] - y[i]; if (d < 0) d = -d; if (d > 1e-8) exit 1 } }' ||
     fail "compress did not start from the pour: first node $b, the pour ended at $a"
   [ -f out/quick/compress/walls.pvd ] || fail "no walls.pvd (walls and piston geometry)"
+  [ -f out/quick/compress/contacts_000002.vtp ] || fail "no contacts_000002.vtp (output.vtk_contacts)"
   # The end row of the time series, also when the run ends early (here: the
   # piston program is complete at the last, interval, step).
   t=$(tail -1 out/quick/compress/timeseries.csv | cut -d, -f1)
