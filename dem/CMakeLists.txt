@@ -24,7 +24,17 @@ fiberdem_area_library(fiberdem_neighbor neighbor)
 file(GLOB_RECURSE FIBERDEM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM FIBERDEM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp)
 list(FILTER FIBERDEM_CORE_SOURCES EXCLUDE REGEX "/src/(contact|neighbor)/")
-add_library(fiberdem_core STATIC ${FIBERDEM_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp)
+# Provenance of the binary (git commit, build type; fiberdem/version.hpp),
+# regenerated at every build (cmake/BuildInfo.cmake).
+set(FIBERDEM_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(fiberdem_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${FIBERDEM_BUILD_INFO}
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake
+  BYPRODUCTS ${FIBERDEM_BUILD_INFO}
+  COMMENT "fiberdem build info (git commit)" VERBATIM)
+add_library(fiberdem_core STATIC ${FIBERDEM_CORE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp
+            ${FIBERDEM_BUILD_INFO})
+add_dependencies(fiberdem_core fiberdem_build_info)
 target_include_directories(fiberdem_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -21,6 +21,7 @@
 #include "fiberdem/runner.hpp"
 #include "fiberdem/simulation.hpp"
 #include "fiberdem/verify.hpp"
+#include "io/run_folder.hpp"
 
 namespace fiberdem::app {
 
@@ -31,47 +32,140 @@ std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM only
 extern "C" void on_signal(int) { g_stop.store(true); }
 }  // namespace
 
-int cmd_run(const std::string& scene_arg, const std::string& out,
-            const std::vector<std::string>& sets_arg, int threads, bool force, bool quiet,
-            const std::string& resume) {
-  std::string scene_file = scene_arg;
-  std::vector<std::string> sets = sets_arg;
-  if (!resume.empty()) {
-    // The run's own record says which scene and overrides it used.
-    std::ifstream in(fs::path(resume) / "run.json");
-    if (!in) throw InputError(resume + ": not a run directory (no run.json)");
-    try {
-      const auto j = nlohmann::json::parse(in);
-      scene_file = j.at("scene").get<std::string>();
-      sets = j.at("overrides").get<std::vector<std::string>>();
-      if (threads <= 0) threads = j.value("threads", 0);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError((fs::path(resume) / "run.json").string() +
-                       ": not a valid run record (corrupt or edited: " + e.what() + ")");
-    }
+namespace {
+
+// --set keys a resume may change (docs/scene-format.md, "Resuming a run"):
+// how long the run goes on and how often it writes. Nothing that changes
+// the physics of the steps already taken or to come.
+constexpr const char* kResumeWhitelist[] = {"simulation.duration", "output.interval", "output.vtk_interval",
+                                            "output.checkpoint_interval", "output.force_sample_interval"};
+
+std::string set_key(const std::string& s) {
+  const auto eq = s.find('=');
+  std::string k = s.substr(0, eq);
+  const auto b = k.find_first_not_of(" \t"), e = k.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : k.substr(b, e - b + 1);
+}
+
+void refuse_resume_overrides(const std::vector<std::string>& sets) {
+  for (const auto& s : sets) {
+    const std::string k = set_key(s);
+    if (std::find(std::begin(kResumeWhitelist), std::end(kResumeWhitelist), k) != std::end(kResumeWhitelist))
+      continue;
+    std::string list;
+    for (const char* w : kResumeWhitelist) list += std::string(list.empty() ? "" : ", ") + w;
+    throw InputError("--set " + s + ": '" + k + "' cannot be changed on --resume (the run continues the scene "
+                     "it started with); allowed: " + list);
   }
-  const Scene scene = load_scene(scene_file, sets);
+}
+
+// What a resume runs: the frozen copy of the first run (DIR/scene.toml) with
+// its overrides, each earlier resume's and this one's.
+struct FrozenRun {
+  std::string scene_file;  // as the first run was given it
+  std::string text;
+  std::vector<std::string> original, frozen;
+  int threads = 0;
+};
+
+FrozenRun read_frozen_run(const fs::path& dir) {
+  FrozenRun r;
+  if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a run directory (no such directory)");
+  const fs::path rec = dir / "run.json";
+  std::ifstream in(rec);
+  if (!in) throw InputError(dir.string() + ": not a run directory (no run.json)");
+  std::string hash;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    r.scene_file = j.at("scene").get<std::string>();
+    r.original = j.at("overrides").get<std::vector<std::string>>();
+    r.threads = j.value("threads", 0);
+    if (!j.contains("scene_copy"))
+      throw InputError(rec.string() + ": the run has no frozen scene copy (started by a fiberdem before "
+                       "0.1.0 of 2026-12-22, or built in code); it cannot be resumed safely: run it again");
+    r.frozen = j.at("frozen_overrides").get<std::vector<std::string>>();
+    if (j.contains("resume_overrides"))
+      for (const auto& o : j.at("resume_overrides").get<std::vector<std::string>>()) r.frozen.push_back(o);
+    hash = j.at("scene_copy_hash").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(rec.string() + ": not a valid run record (corrupt or edited: " + e.what() + ")");
+  }
+  const fs::path copy = dir / "scene.toml";
+  r.text = read_scene_file(copy);
+  if (content_hash(r.text) != hash)
+    throw InputError(copy.string() + ": edited after the run started (its hash differs from run.json's); "
+                     "a resume continues the scene the run started with: restore it or start a new run");
+  return r;
+}
+
+std::string quoted_command_line(const std::vector<std::string>& args) {
+  std::string c;
+  for (const auto& a : args) {
+    const bool plain = !a.empty() && a.find_first_of(" \t\n'\"\\$`*?;&|<>()[]{}") == std::string::npos;
+    std::string q = plain ? a : "'";
+    if (!plain) {
+      for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+      q += "'";
+    }
+    c += (c.empty() ? "" : " ") + q;
+  }
+  return c;
+}
+
+}  // namespace
+
+int cmd_run(const RunArgs& a) {
+  if (!a.resume.empty() && (!a.out.empty() || a.force))
+    throw InputError(std::string(!a.out.empty() ? "--out" : "--force") +
+                     " cannot be used with --resume: a run is resumed in its own folder and never overwritten "
+                     "(to start over: fiberdem run SCENE --out DIR --force)");
+  std::string scene_file = a.scene, text;
+  std::vector<std::string> sets = a.sets, original = a.sets;
+  int threads = a.threads;
+  if (!a.resume.empty()) {
+    refuse_resume_overrides(a.sets);
+    FrozenRun fr = read_frozen_run(a.resume);
+    scene_file = fr.scene_file;
+    text = std::move(fr.text);
+    original = fr.original;
+    sets = fr.frozen;
+    sets.insert(sets.end(), a.sets.begin(), a.sets.end());
+    if (threads <= 0) threads = fr.threads;
+  } else {
+    text = read_scene_file(scene_file);
+  }
+  // A resume parses (and validates) the frozen copy; error lines point into it.
+  const Scene scene = a.resume.empty() ? parse_scene(text, scene_file, sets)
+                                       : parse_scene(text, (fs::path(a.resume) / "scene.toml").string(), sets);
   RunOptions opt;
-  opt.resume = !resume.empty();
-  opt.overrides = sets;
-  opt.out_dir = !resume.empty() ? fs::path(resume)
-                : out.empty()   ? fs::path("out") / fs::path(scene_file).stem()
-                                : fs::path(out);
-  opt.force = force;
+  opt.resume = !a.resume.empty();
+  opt.overrides = original;
+  opt.out_dir = !a.resume.empty() ? fs::path(a.resume)
+                : a.out.empty()   ? fs::path("out") / fs::path(scene_file).stem()
+                                  : fs::path(a.out);
+  opt.force = a.force;
   opt.threads = threads;
-  opt.progress = !quiet;
+  opt.progress = !a.quiet;
   opt.stop_flag = &g_stop;
+  opt.scene_file = scene_file;
+  opt.scene_text = a.resume.empty() ? text : std::string();
+  opt.command_line = quoted_command_line(a.argv);
+  opt.resume_overrides = a.resume.empty() ? std::vector<std::string>{} : a.sets;
+  opt.stop_after_step = a.stop_after_step;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  if (resume.empty() && !quiet) {
-    // The pre-run warnings of `fiberdem check` (docs/stability.md).
+  {
+    // The pre-run warnings of `fiberdem check` (docs/stability.md), also
+    // kept in DIR/run.log.
     const Simulation probe(scene);
-    for (const auto& w : stability_warnings(scene, probe.critical_time_step()))
-      std::fprintf(stderr, "warning: %s\n", w.text.c_str());
+    for (const auto& w : stability_warnings(scene, probe.critical_time_step())) {
+      if (!a.quiet) std::fprintf(stderr, "warning: %s\n", w.text.c_str());
+      opt.warnings.push_back(w.text);
+    }
   }
   const RunSummary s = run_scene(scene, opt);
   std::printf("%s\n", s.brief_report().c_str());
-  std::printf("results: %s (summary.json, timeseries.csv, nodes.csv, fibers.pvd, checkpoint.bin)\n",
+  std::printf("results: %s (summary.json, timeseries.csv, nodes.csv, fibers.pvd, checkpoint.bin, run.json, run.log)\n",
               opt.out_dir.string().c_str());
   if (scene.packing.enabled && s.status != RunStatus::failure) {
     // (A blown-up state has no bed: its metrics are null in summary.json.)

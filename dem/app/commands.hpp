@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of the fiberdem executable; each returns the exit code
 // (0 success, 1 failed run or verification, 2 bad input).
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,17 @@ struct RunEstimate {
 };
 RunEstimate estimate_run(const Scene& scene);
 
-int cmd_run(const std::string& scene, const std::string& out, const std::vector<std::string>& sets,
-            int threads, bool force, bool quiet, const std::string& resume = {});
+// `fiberdem run`: a scene file, or --resume DIR (docs/scene-format.md,
+// "Resuming a run": --set limited to a whitelist, --out and --force refused).
+struct RunArgs {
+  std::string scene, out, resume;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool force = false, quiet = false;
+  std::int64_t stop_after_step = 0;  // testing: stop like SIGINT after this step
+  std::vector<std::string> argv;     // the command line, for run.json
+};
+int cmd_run(const RunArgs& args);
 int cmd_check(const std::string& scene, const std::vector<std::string>& sets);
 int cmd_verify(const std::vector<std::string>& cases, const std::string& json,
                const std::string& out, int threads);

@@ -1,6 +1,7 @@
 // fiberdem: DEM simulation of flexible fibers (Guo et al.). Command line.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <algorithm>
 #include <filesystem>
@@ -26,7 +27,8 @@ constexpr const char* kSubcommands[] = {"run", "check", "verify", "bench", "swee
 int main(int argc, char** argv) {
   using namespace fiberdem::app;
   if (argc == 2 && (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "-V") == 0)) {
-    std::printf("fiberdem %s\n", std::string(fiberdem::version()).c_str());
+    std::printf("fiberdem %s (commit %s, %s build)\n", std::string(fiberdem::version()).c_str(),
+                std::string(fiberdem::git_commit()).c_str(), std::string(fiberdem::build_type()).c_str());
     return 0;
   }
   // An unknown subcommand is named as such, with the nearest one suggested.
@@ -77,6 +79,12 @@ int main(int argc, char** argv) {
   run->add_option("--threads,-j", threads, "OpenMP threads (default: the scene's)")->check(CLI::Range(1, 1024));
   run->add_flag("--force", force, "overwrite an existing output directory");
   run->add_flag("--quiet,-q", quiet, "no progress on stderr");
+  std::int64_t stop_after_step = 0;
+  // For tests of interrupt + resume (tests/cli/resume_test.sh): ends the run
+  // after this step exactly as SIGINT would (checkpoint, INTERRUPTED).
+  run->add_option("--stop-after-step", stop_after_step, "testing: stop like SIGINT after this step")
+      ->check(CLI::PositiveNumber)
+      ->group("");
 
   auto* check = app.add_subcommand("check", "validate a scene and print derived quantities");
   check->add_option("scene", scene, "scene file (TOML)")->required();
@@ -129,7 +137,17 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "error: run needs a scene file or --resume DIR (not both)\n");
         return 2;
       }
-      return cmd_run(scene, out, sets, threads, force, quiet, resume);
+      RunArgs ra;
+      ra.scene = scene;
+      ra.out = out;
+      ra.resume = resume;
+      ra.sets = sets;
+      ra.threads = threads;
+      ra.force = force;
+      ra.quiet = quiet;
+      ra.stop_after_step = stop_after_step;
+      ra.argv.assign(argv, argv + argc);
+      return cmd_run(ra);
     }
     if (*check) return cmd_check(scene, sets);
     if (*verify) return list ? cmd_verify_list() : cmd_verify(cases, json, vout, threads > 0 ? threads : 1);

@@ -311,11 +311,13 @@ std::vector<Run> load_runs(const SweepPlan& plan, const std::vector<double>& gri
         std::ifstream in(d / "summary.json");
         const auto js = nlohmann::json::parse(in);
         r.status = js.value("status", "UNKNOWN");
-        r.wall = js.value("wall_time_s", kNaN);
-        r.cpu = js.value("cpu_time_s", kNaN);
+        // Wall-clock and CPU figures live in summary.json's "timing" section.
+        const nlohmann::json tm = js.contains("timing") ? js["timing"] : nlohmann::json::object();
+        r.wall = tm.value("wall_time_s", kNaN);
+        r.cpu = tm.value("cpu_time_s", kNaN);
         r.steps = js.value("steps", kNaN);
-        r.ns = js.value("ns_per_element_step", kNaN);
-        r.cpu_ns = js.value("cpu_ns_per_element_step", kNaN);
+        r.ns = tm.value("ns_per_element_step", kNaN);
+        r.cpu_ns = tm.value("cpu_ns_per_element_step", kNaN);
       } catch (const std::exception&) {
         r.status = "UNREADABLE";
       }

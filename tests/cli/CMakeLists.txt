@@ -33,3 +33,12 @@ foreach(case IN ITEMS finite integers steps files sizes initial library commands
                    ${CMAKE_CURRENT_BINARY_DIR}/work_hardening_${case} ${case})
   set_tests_properties(cli_hardening_${case} PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL \\[")
 endforeach()
+# Resume that cannot be fooled (issue 18, tests/cli/resume_test.sh): byte-
+# identical outputs after a stop, SIGKILL or a failed write, refusals that
+# leave the folder untouched, one writer per folder, provenance.
+foreach(case IN ITEMS identity kill9 disk_full refusals lock provenance)
+  add_test(NAME cli_resume_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:fiberdem>
+                   ${CMAKE_CURRENT_BINARY_DIR}/work_resume_${case} ${case})
+  set_tests_properties(cli_resume_${case} PROPERTIES TIMEOUT 120 FAIL_REGULAR_EXPRESSION "FAIL \\[")
+endforeach()

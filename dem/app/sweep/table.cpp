@@ -73,7 +73,8 @@ void write_table(const Spec& s, const std::vector<Job>& jobs, const fs::path& di
         const auto js = nlohmann::json::parse(in);
         status = js.value("status", "UNKNOWN");
         message = js.value("message", "");
-        wall = js.value("wall_time_s", kNaN);
+        // Wall-clock figures live in summary.json's "timing" section.
+        wall = js.contains("timing") ? js["timing"].value("wall_time_s", kNaN) : kNaN;
         simt = js.value("simulated_time_s", kNaN);
       } catch (const std::exception&) {
         status = "UNREADABLE";

@@ -20,6 +20,15 @@ struct RunOptions {
   const std::atomic<bool>* stop_flag = nullptr;
   bool resume = false;                  // continue from out_dir/checkpoint.bin
   std::vector<std::string> overrides;   // recorded in run.json for --resume
+  // Provenance and the frozen scene (docs/reliability.md, "Resume"). A fresh
+  // run writes scene_text (the scene file as read) to out_dir/scene.toml;
+  // --resume parses that copy, never the scene file as it is now.
+  std::string scene_file;               // the scene as given (run.json, summary.json)
+  std::string scene_text;               // empty: no copy (scenes built in code)
+  std::string command_line;             // as typed, for run.json
+  std::vector<std::string> warnings;    // printed before the run; kept in run.log
+  std::vector<std::string> resume_overrides;  // the whitelisted --set of this resume
+  std::int64_t stop_after_step = 0;     // testing: stop like SIGINT after this step (0: never)
 };
 
 // Column names and current values of the time series (base + contact system).
@@ -35,7 +44,10 @@ void start_fresh(Simulation& sim);
 double planned_end_time(const Simulation& sim);
 
 // Validates (time step), creates the output directory, runs, writes results.
-// Throws InputError for bad input before anything is written.
+// Throws InputError for bad input before anything is written; the output
+// folder is locked while the run writes it (a second run is refused). On
+// resume: refuses a run that has ended, cuts every output back to the
+// checkpoint (checkpoint_outputs.json) and continues.
 RunSummary run_scene(const Scene& scene, const RunOptions& opt);
 
 }  // namespace fiberdem

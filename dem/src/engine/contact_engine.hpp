@@ -60,6 +60,15 @@ class ContactEngine {
   // resume: also the walls' positions, motion and histories (a packing
   // restores only the fiber pairs).
   void restore_state(ContactState state, bool resume);
+  // The Verlet list's last build (positions, build count), kept beside a
+  // checkpoint (checkpoint_neighbor.bin) so a resume rebuilds it as the
+  // uninterrupted run did: the time-series columns ff_candidate_pairs and
+  // neighbor_rebuilds then continue unchanged. Results never depend on it.
+  std::size_t neighbor_builds() const { return pairs_.rebuilds(); }
+  std::span<const Eigen::Vector3d> neighbor_reference() const { return pairs_.reference_positions(); }
+  void restore_neighbor(std::vector<Eigen::Vector3d> reference, std::size_t builds) {
+    pairs_.restore_list(std::move(reference), builds);
+  }
 
   // For observers and tests (read-only; none resets anything).
   const std::vector<PairSlot>& pairs() const { return pairs_.slots(); }

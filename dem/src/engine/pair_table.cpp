@@ -27,11 +27,34 @@ void PairTable::restore(std::vector<PairSlot> slots) {
   ++layout_;
 }
 
+void PairTable::restore_list(std::vector<Eigen::Vector3d> reference, std::size_t builds) {
+  restored_reference_ = std::move(reference);
+  restored_builds_ = builds;
+}
+
 void PairTable::update(const StepInput& in, const ElementTable& el) {
   const auto x = std::span<const Eigen::Vector3d>(in.nodes.x);
   const int threads = in.threads;
+  if (!restored_reference_.empty() && restored_reference_.size() == x.size()) {
+    // The list of the uninterrupted run (restore_list), then its test.
+    rebuild(restored_reference_, el, threads);
+    list_.set_build_count(restored_builds_);
+    force_rebuild_ = false;
+  }
+  restored_reference_.clear();
   if (force_rebuild_ || list_.builds() == 0 || list_.needs_rebuild(x)) {
     force_rebuild_ = false;
+    rebuild(x, el, threads);
+  }
+  if (bounds_.size() != pairs_.size()) {
+    bounds_.resize(pairs_.size());
+    for (std::size_t k = 0; k < pairs_.size(); ++k)
+      bounds_[k] = PairBound{pairs_[k].i, pairs_[k].j};
+  }
+}
+
+void PairTable::rebuild(std::span<const Eigen::Vector3d> x, const ElementTable& el, int threads) {
+  {
     nopt_.threads = threads;
     list_.build(x, el.nelems, el.radius, nopt_);
     // Carry histories over by pair identity: both lists are sorted by (i, j).
@@ -73,11 +96,6 @@ void PairTable::update(const StepInput& in, const ElementTable& el) {
     pairs_.swap(next);
     bounds_.swap(next_bounds);
     ++layout_;
-  }
-  if (bounds_.size() != pairs_.size()) {
-    bounds_.resize(pairs_.size());
-    for (std::size_t k = 0; k < pairs_.size(); ++k)
-      bounds_[k] = PairBound{pairs_[k].i, pairs_[k].j};
   }
 }
 

@@ -46,6 +46,12 @@ class PairTable {
   // Replace the slots (a restored checkpoint: sorted by (i, j)); merged by
   // identity into the list at the next update, which rebuilds it.
   void restore(std::vector<PairSlot> slots);
+  // After restore(): build the list at the saved positions of the last build
+  // before the checkpoint (and take its build count), instead of at the
+  // current positions; the list, and every later rebuild, are then those of
+  // the uninterrupted run (the run's results do not depend on it either way).
+  void restore_list(std::vector<Eigen::Vector3d> reference, std::size_t builds);
+  std::span<const Eigen::Vector3d> reference_positions() const { return list_.reference_positions(); }
 
   const std::vector<PairSlot>& slots() const { return pairs_; }
   std::vector<PairSlot>& slots() { return pairs_; }
@@ -61,6 +67,9 @@ class PairTable {
   neighbor::VerletList list_;
   neighbor::Options nopt_;
   bool force_rebuild_ = false;
+  std::vector<Eigen::Vector3d> restored_reference_;  // restore_list, until the next update
+  std::size_t restored_builds_ = 0;
+  void rebuild(std::span<const Eigen::Vector3d> x, const ElementTable& el, int threads);
   std::vector<PairSlot> pairs_;
   std::vector<PairBound> bounds_;
   std::uint64_t layout_ = 0;

@@ -8,6 +8,7 @@
 #include "engine/contact_engine.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/version.hpp"
+#include "io/run_folder.hpp"
 
 namespace fiberdem {
 
@@ -15,14 +16,7 @@ namespace {
 
 constexpr char kMagic[8] = {'F', 'D', 'E', 'M', 'C', 'K', 'P', 'T'};
 
-std::uint64_t fnv1a(const char* p, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(p[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
+std::uint64_t fnv1a(const char* p, std::size_t n) { return fiberdem::fnv1a(std::string_view(p, n)); }
 
 class Out {
  public:

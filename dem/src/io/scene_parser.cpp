@@ -168,6 +168,10 @@ Scene parse_scene(const std::string& text, const std::string& source_name,
 }
 
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  return parse_scene(read_scene_file(file), file.string(), overrides);
+}
+
+std::string read_scene_file(const std::filesystem::path& file) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const auto st = fs::status(file, ec);
@@ -188,7 +192,7 @@ Scene load_scene(const std::filesystem::path& file, const std::vector<std::strin
     has_content = b != std::string::npos && l[b] != '#';
   }
   if (!has_content) throw InputError(file.string() + ": empty scene file (no keys, only comments or blanks)");
-  return parse_scene(text, file.string(), overrides);
+  return text;
 }
 
 void validate_time_step(const Scene& scene, double critical_dt) {

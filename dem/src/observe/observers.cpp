@@ -36,17 +36,22 @@ void TimeSeriesObserver::after_step(const Simulation& sim) {
 
 void TimeSeriesObserver::finish(const Simulation& sim, const RunSummary&) {
   if (!due(sim, every_)) ts_.row(timeseries_values(sim));
-  ts_.flush();
+  ts_.mark();  // throws when a write failed
 }
 
 ForceSampleObserver::ForceSampleObserver(const std::filesystem::path& file, std::int64_t every,
                                          double phi_min, double phi_max, bool append)
-    : out_(file, append ? std::ios::app : std::ios::trunc),
-      every_(every),
-      phi_min_(phi_min),
-      phi_max_(phi_max) {
-  if (!append) out_ << "time_s,solid_fraction,type,normal_force_N,tangential_force_N,static\n";
+    : file_(file), every_(every), phi_min_(phi_min), phi_max_(phi_max) {
+  std::error_code ec;
+  const bool empty = !std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0;
+  // Appending at the end (not ios::app: tellp is then the file size).
+  out_.open(file, append && !empty ? std::ios::in | std::ios::out | std::ios::ate
+                                   : std::ios::out | std::ios::trunc);
+  if (!out_) throw std::runtime_error("cannot write " + file.string());
+  if (!append || empty) out_ << "time_s,solid_fraction,type,normal_force_N,tangential_force_N,static\n";
 }
+
+void ForceSampleObserver::finish(const Simulation&, const RunSummary&) { flushed_size(out_, file_); }
 
 void ForceSampleObserver::after_step(const Simulation& sim) {
   if (!due(sim, every_) || !sim.contacts()) return;
@@ -62,8 +67,8 @@ void ForceSampleObserver::after_step(const Simulation& sim) {
 }
 
 VtkObserver::VtkObserver(const std::filesystem::path& dir, std::int64_t every, bool at_ends,
-                         bool append)
-    : vtk_(dir, "fibers", append), every_(every), at_ends_(at_ends) {}
+                         bool append, std::size_t keep)
+    : vtk_(dir, "fibers", append, keep), every_(every), at_ends_(at_ends) {}
 
 void VtkObserver::start(const Simulation& sim, bool fresh) {
   if (fresh && at_ends_) vtk_.write(sim);
@@ -77,27 +82,55 @@ void VtkObserver::finish(const Simulation& sim, const RunSummary& summary) {
   if (summary.status != RunStatus::failure && at_ends_) vtk_.write(sim);
 }
 
-CheckpointObserver::CheckpointObserver(std::filesystem::path file, std::int64_t every,
-                                       TimeSeriesObserver* series)
-    : file_(std::move(file)), every_(every), series_(series) {}
+CheckpointObserver::CheckpointObserver(std::filesystem::path dir, std::int64_t every,
+                                       std::vector<MarkedOutput*> outputs, std::optional<OutputMarks> last,
+                                       std::optional<NeighborRecord> last_neighbor)
+    : dir_(std::move(dir)),
+      every_(every),
+      outputs_(std::move(outputs)),
+      last_(std::move(last)),
+      last_neighbor_(std::move(last_neighbor)) {}
+
+void CheckpointObserver::save(const Simulation& sim, const std::string& finished) {
+  OutputMarks m;
+  m.step = sim.step_count();
+  m.time = sim.time();
+  m.finished = finished;
+  for (MarkedOutput* o : outputs_) m.sizes.insert(o->mark());
+  // The records first: a crash in between leaves the previous checkpoint
+  // with its records (each file keeps the last two).
+  if (const ContactEngine* ce = sim.contacts(); ce && ce->neighbor_builds() > 0) {
+    NeighborRecord n;
+    n.step = m.step;
+    n.builds = ce->neighbor_builds();
+    const auto ref = ce->neighbor_reference();
+    n.reference.assign(ref.begin(), ref.end());
+    write_neighbor_records(dir_, last_neighbor_, n);
+    last_neighbor_ = std::move(n);
+  }
+  write_output_marks(dir_, last_, m);
+  save_checkpoint(sim, dir_ / "checkpoint.bin");
+  last_ = std::move(m);
+}
 
 void CheckpointObserver::start(const Simulation& sim, bool fresh) {
-  if (fresh) save_checkpoint(sim, file_);
+  if (fresh) save(sim, "");
 }
 
 void CheckpointObserver::after_step(const Simulation& sim) {
   // Never checkpoint an unhealthy state: the run's own check (every
   // stop.check_interval steps) may not have seen it yet, and a blown-up run
   // must keep its last good checkpoint.
-  if (due(sim, every_) && sim.health_diagnostic().empty()) {
-    if (series_) series_->flush();
-    save_checkpoint(sim, file_);
-  }
+  if (due(sim, every_) && sim.health_diagnostic().empty()) save(sim, "");
 }
 
 void CheckpointObserver::finish(const Simulation& sim, const RunSummary& summary) {
-  // Also on SIGINT/SIGTERM, so the run can be resumed.
-  if (summary.status != RunStatus::failure) save_checkpoint(sim, file_);
+  // Also on SIGINT/SIGTERM, so the run can be resumed; a run that ended is
+  // marked finished (a resume refuses it).
+  if (summary.status == RunStatus::interrupted)
+    save(sim, "");
+  else if (summary.status == RunStatus::success)
+    save(sim, to_string(summary.status));
 }
 
 ProgressObserver::ProgressObserver(bool on, double end_time)

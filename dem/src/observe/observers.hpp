@@ -7,25 +7,42 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/observer.hpp"
+#include "io/run_folder.hpp"
 
 namespace fiberdem {
 
 // Steps per output interval (s) at time step dt: 0 (never) for interval <= 0.
 std::int64_t steps_per_interval(double interval, double dt);
 
+// A growing output that each checkpoint records and a resume cuts back to
+// that record (io/run_folder.hpp), so a resumed run's files equal an
+// uninterrupted run's.
+class MarkedOutput {
+ public:
+  virtual ~MarkedOutput() = default;
+  // Flush, then the output's name in checkpoint_outputs.json and its size
+  // (bytes of a CSV, snapshots of a VTK series). Throws std::runtime_error
+  // when a write failed (full disk), before any checkpoint claims it.
+  virtual std::pair<std::string, std::uint64_t> mark() = 0;
+};
+
 // timeseries.csv: a row at the start of a fresh run, every `every` steps
 // and at the end.
-class TimeSeriesObserver final : public Observer {
+class TimeSeriesObserver final : public Observer, public MarkedOutput {
  public:
   TimeSeriesObserver(const std::filesystem::path& file, const Simulation& sim, std::int64_t every,
                      bool append);
   void start(const Simulation& sim, bool fresh) override;
   void after_step(const Simulation& sim) override;
   void finish(const Simulation& sim, const RunSummary& summary) override;
-  void flush() { ts_.flush(); }
+  std::pair<std::string, std::uint64_t> mark() override { return {"timeseries.csv", ts_.mark()}; }
 
  private:
   TimeSeriesWriter ts_;
@@ -35,13 +52,16 @@ class TimeSeriesObserver final : public Observer {
 // contact_forces.csv: every active fiber-fiber contact's forces (paper
 // Fig. 13 PDFs) every `every` steps while the solid fraction lies in
 // [phi_min, phi_max].
-class ForceSampleObserver final : public Observer {
+class ForceSampleObserver final : public Observer, public MarkedOutput {
  public:
   ForceSampleObserver(const std::filesystem::path& file, std::int64_t every, double phi_min,
                       double phi_max, bool append);
   void after_step(const Simulation& sim) override;
+  void finish(const Simulation& sim, const RunSummary& summary) override;
+  std::pair<std::string, std::uint64_t> mark() override { return {"contact_forces.csv", flushed_size(out_, file_)}; }
 
  private:
+  std::filesystem::path file_;
   std::ofstream out_;
   std::int64_t every_;
   double phi_min_, phi_max_;
@@ -49,9 +69,12 @@ class ForceSampleObserver final : public Observer {
 
 // fibers_*.vtp + fibers.pvd: at the start of a fresh run, every `every`
 // steps, and at the end of a run that did not fail (when `at_ends`).
-class VtkObserver final : public Observer {
+// append: a resume keeping the first `keep` snapshots.
+class VtkObserver final : public Observer, public MarkedOutput {
  public:
-  VtkObserver(const std::filesystem::path& dir, std::int64_t every, bool at_ends, bool append);
+  VtkObserver(const std::filesystem::path& dir, std::int64_t every, bool at_ends, bool append,
+              std::size_t keep);
+  std::pair<std::string, std::uint64_t> mark() override { return {"fibers.pvd", vtk_.count()}; }
   void start(const Simulation& sim, bool fresh) override;
   void after_step(const Simulation& sim) override;
   void finish(const Simulation& sim, const RunSummary& summary) override;
@@ -64,19 +87,27 @@ class VtkObserver final : public Observer {
 
 // checkpoint.bin: at the start of a fresh run (a good state to return to
 // exists from the start), every `every` steps of a healthy state, and at the
-// end unless the run failed (a blown-up run keeps its last good one). The
-// time series is flushed first, so a resume finds every row it truncates to.
+// end unless the run failed (a blown-up run keeps its last good one). Each
+// output is flushed and its size recorded first (checkpoint_outputs.json),
+// so a resume cuts every output back to exactly this checkpoint; a failed
+// write throws before the checkpoint is replaced. At the end of an
+// interrupted run, call finish() before the other observers' finish (their
+// end-of-run rows and snapshot are then not part of the record).
 class CheckpointObserver final : public Observer {
  public:
-  CheckpointObserver(std::filesystem::path file, std::int64_t every, TimeSeriesObserver* series);
+  CheckpointObserver(std::filesystem::path dir, std::int64_t every, std::vector<MarkedOutput*> outputs,
+                     std::optional<OutputMarks> last, std::optional<NeighborRecord> last_neighbor);
   void start(const Simulation& sim, bool fresh) override;
   void after_step(const Simulation& sim) override;
   void finish(const Simulation& sim, const RunSummary& summary) override;
 
  private:
-  std::filesystem::path file_;
+  void save(const Simulation& sim, const std::string& finished);
+  std::filesystem::path dir_;
   std::int64_t every_;
-  TimeSeriesObserver* series_;
+  std::vector<MarkedOutput*> outputs_;
+  std::optional<OutputMarks> last_;
+  std::optional<NeighborRecord> last_neighbor_;
 };
 
 // The progress line on stderr (every 0.5 s on a terminal, 5 s otherwise).

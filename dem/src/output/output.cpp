@@ -17,7 +17,14 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
     out << content;
     out.flush();
-    if (!out) throw std::runtime_error("write failed: " + tmp.string());
+    if (!out) {
+      // A full disk: leave the previous file (e.g. the last good
+      // checkpoint) and no partial temporary behind.
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("write failed: " + tmp.string() + " (disk full or file size limit?)");
+    }
   }
   fs::rename(tmp, path);
 }
@@ -31,33 +38,30 @@ void prepare_output_dir(const fs::path& dir, bool force) {
   fs::create_directories(dir);
 }
 
+std::uint64_t flushed_size(std::ofstream& out, const fs::path& file) {
+  out.flush();
+  if (!out) throw std::runtime_error("write failed: " + file.string() + " (disk full or file size limit?)");
+  const auto pos = out.tellp();
+  if (pos < 0) throw std::runtime_error("write failed: " + file.string() + " (cannot tell its size)");
+  return static_cast<std::uint64_t>(pos);
+}
+
 TimeSeriesWriter::TimeSeriesWriter(const fs::path& file, std::vector<std::string> columns,
                                    bool append)
-    : out_(file, append ? std::ios::app : std::ios::trunc), ncol_(columns.size()) {
+    : file_(file), ncol_(columns.size()) {
+  std::error_code ec;
+  const bool empty = !fs::exists(file, ec) || fs::file_size(file, ec) == 0;
+  // Opened for appending at the end (not ios::app: tellp is then the size).
+  out_.open(file, append && !empty ? std::ios::in | std::ios::out | std::ios::ate : std::ios::out | std::ios::trunc);
   if (!out_) throw std::runtime_error("cannot write " + file.string());
-  if (!append) {
+  if (!append || empty) {
     for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
     out_ << "\n";
   }
   out_ << std::setprecision(10);
 }
 
-void truncate_timeseries(const fs::path& file, double t) {
-  std::ifstream in(file);
-  if (!in) return;
-  std::string line, out;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (header || line.empty()) {
-      out += line + "\n";
-      header = false;
-      continue;
-    }
-    const double ti = std::strtod(line.c_str(), nullptr);
-    if (ti <= t * (1.0 + 1e-12) + 1e-15) out += line + "\n";
-  }
-  write_file_atomic(file, out);
-}
+std::uint64_t TimeSeriesWriter::mark() { return flushed_size(out_, file_); }
 
 void TimeSeriesWriter::row(const std::vector<double>& values) {
   for (std::size_t i = 0; i < values.size() && i < ncol_; ++i) out_ << (i ? "," : "") << values[i];
@@ -78,7 +82,7 @@ void write_nodes_csv(const Simulation& sim, const fs::path& file) {
   write_file_atomic(file, os.str());
 }
 
-VtkSeries::VtkSeries(fs::path dir, std::string stem, bool resume)
+VtkSeries::VtkSeries(fs::path dir, std::string stem, bool resume, std::size_t keep)
     : dir_(std::move(dir)), stem_(std::move(stem)) {
   if (!resume) return;
   // Re-read the index so the .pvd keeps the snapshots written before.
@@ -91,6 +95,14 @@ VtkSeries::VtkSeries(fs::path dir, std::string stem, bool resume)
     const auto e = line.find('"', b + 6);
     entries_.emplace_back(t, line.substr(b + 6, e - b - 6));
   }
+  if (keep >= entries_.size()) return;
+  // Snapshots written after the checkpoint: a resumed run writes them again.
+  for (std::size_t i = keep; i < entries_.size(); ++i) {
+    std::error_code ec;
+    fs::remove(dir_ / entries_[i].second, ec);
+  }
+  entries_.resize(keep);
+  finish();
 }
 
 void VtkSeries::write(const Simulation& sim) {

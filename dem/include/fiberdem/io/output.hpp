@@ -20,19 +20,24 @@ void prepare_output_dir(const std::filesystem::path& dir, bool force);
 
 class TimeSeriesWriter {
  public:
-  // append: continue an existing file (no header), e.g. after --resume.
+  // append: continue an existing file, e.g. after --resume (the header is
+  // written only when the file is empty or absent).
   TimeSeriesWriter(const std::filesystem::path& file, std::vector<std::string> columns,
                    bool append = false);
   void row(const std::vector<double>& values);
   void flush() { out_.flush(); }
+  // Flush, then the bytes written so far; throws std::runtime_error when a
+  // write failed (full disk), so no checkpoint claims rows that are lost.
+  std::uint64_t mark();
  private:
+  std::filesystem::path file_;
   std::ofstream out_;
   std::size_t ncol_;
 };
 
-// Drop the rows of a time series written after time t (kept: the header and
-// rows with time <= t), so a resumed run continues without duplicates.
-void truncate_timeseries(const std::filesystem::path& file, double t);
+// Flush `out`, then its size in bytes; throws std::runtime_error naming
+// `file` when a write to it failed (a full disk, a file size limit).
+std::uint64_t flushed_size(std::ofstream& out, const std::filesystem::path& file);
 
 // nodes.csv: fiber,node,x,y,z (17 significant digits: round-trip exact)
 void write_nodes_csv(const Simulation& sim, const std::filesystem::path& file);
@@ -41,8 +46,10 @@ void write_nodes_csv(const Simulation& sim, const std::filesystem::path& file);
 // element force magnitude per cell when given. Adds an entry to the .pvd.
 class VtkSeries {
  public:
-  // resume: continue numbering after the existing snapshots of the folder.
-  VtkSeries(std::filesystem::path dir, std::string stem, bool resume = false);
+  // resume: continue after the first `keep` snapshots of the folder's .pvd
+  // (the checkpoint's count; later ones are deleted), numbering on from there.
+  VtkSeries(std::filesystem::path dir, std::string stem, bool resume = false,
+            std::size_t keep = static_cast<std::size_t>(-1));
   void write(const Simulation& sim);
   void finish();  // rewrite the .pvd index
   std::size_t count() const { return entries_.size(); }

@@ -17,6 +17,9 @@ namespace fiberdem {
 // simulation.dt=1e-5, fibers.0.nodes=21, contact.tangential_model="coulomb";
 // a bare word is taken as a string).
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+// The text of a scene file, with load_scene's checks (a regular file, not
+// empty or comment-only): `fiberdem run` parses it and keeps this copy.
+std::string read_scene_file(const std::filesystem::path& file);
 Scene parse_scene(const std::string& text, const std::string& source_name,
                   const std::vector<std::string>& overrides = {});
 

@@ -73,6 +73,11 @@ class VerletList {
 
   std::span<const Pair> pairs() const { return pairs_; }
   std::size_t builds() const { return builds_; }
+  // The node positions of the last build, and setting the build count: a
+  // resumed run rebuilds the list at the positions of its last build before
+  // the checkpoint, so it rebuilds at the same steps as an uninterrupted run.
+  std::span<const Eigen::Vector3d> reference_positions() const { return ref_positions_; }
+  void set_build_count(std::size_t n) { builds_ = n; }
 
   // Statistics of the last build.
   double cell_size() const { return grid_.cell_size(); }
