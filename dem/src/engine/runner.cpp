@@ -243,6 +243,22 @@ void refuse_ended(const std::filesystem::path& dir, const std::optional<OutputMa
                    "For a longer or different run, start a new one in another folder (--out)");
 }
 
+// --force over an earlier run: its outputs go, so none of them (a longer
+// run's later snapshots, force samples of another setting, its summary)
+// is mistaken for this run's. Other files in the folder are left.
+void remove_run_outputs(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const char* f : {"summary.json", "nodes.csv", "timeseries.csv", "contact_forces.csv", "fibers.pvd",
+                        "checkpoint.bin", "checkpoint_outputs.json", "checkpoint_neighbor.bin", "run.log",
+                        "scene.toml", "run.json"})
+    fs::remove(dir / f, ec);
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("fibers_", 0) == 0 && e.path().extension() == ".vtp") fs::remove(e.path(), ec);
+  }
+}
+
 // run.json of a fresh run: the scene and overrides (read by --resume and
 // by fiberdem sweep), the frozen scene copy and the provenance.
 nlohmann::json run_record(const Scene& scene, const RunOptions& opt, int threads) {
@@ -338,6 +354,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     start_fresh(sim);
     prepare_output_dir(opt.out_dir, opt.force);
     lock.emplace(opt.out_dir);
+    if (opt.force) remove_run_outputs(opt.out_dir);
     if (!opt.scene_text.empty()) write_file_atomic(opt.out_dir / "scene.toml", opt.scene_text);
     write_file_atomic(opt.out_dir / "run.json", run_record(scene, opt, sim.threads()).dump(2) + "\n");
   }
