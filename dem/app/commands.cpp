@@ -12,10 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "fiberdem/model/quality.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/io/scene_io.hpp"
+#include "fiberdem/model/quality.hpp"
 #include "fiberdem/model/stability.hpp"
 #include "fiberdem/resources.hpp"
 #include "fiberdem/runner.hpp"
@@ -37,8 +37,9 @@ namespace {
 // --set keys a resume may change (docs/scene-format.md, "Resuming a run"):
 // how long the run goes on and how often it writes. Nothing that changes
 // the physics of the steps already taken or to come.
-constexpr const char* kResumeWhitelist[] = {"simulation.duration", "output.interval", "output.vtk_interval",
-                                            "output.checkpoint_interval", "output.force_sample_interval"};
+constexpr const char* kResumeWhitelist[] = {"simulation.duration", "output.interval",
+                                            "output.vtk_interval", "output.checkpoint_interval",
+                                            "output.force_sample_interval"};
 
 std::string set_key(const std::string& s) {
   const auto eq = s.find('=');
@@ -50,12 +51,15 @@ std::string set_key(const std::string& s) {
 void refuse_resume_overrides(const std::vector<std::string>& sets) {
   for (const auto& s : sets) {
     const std::string k = set_key(s);
-    if (std::find(std::begin(kResumeWhitelist), std::end(kResumeWhitelist), k) != std::end(kResumeWhitelist))
+    if (std::find(std::begin(kResumeWhitelist), std::end(kResumeWhitelist), k) !=
+        std::end(kResumeWhitelist))
       continue;
     std::string list;
     for (const char* w : kResumeWhitelist) list += std::string(list.empty() ? "" : ", ") + w;
-    throw InputError("--set " + s + ": '" + k + "' cannot be changed on --resume (the run continues the scene "
-                     "it started with); allowed: " + list);
+    throw InputError("--set " + s + ": '" + k +
+                     "' cannot be changed on --resume (the run continues the scene "
+                     "it started with); allowed: " +
+                     list);
   }
 }
 
@@ -70,7 +74,8 @@ struct FrozenRun {
 
 FrozenRun read_frozen_run(const fs::path& dir) {
   FrozenRun r;
-  if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a run directory (no such directory)");
+  if (!fs::is_directory(dir))
+    throw InputError(dir.string() + ": not a run directory (no such directory)");
   const fs::path rec = dir / "run.json";
   std::ifstream in(rec);
   if (!in) throw InputError(dir.string() + ": not a run directory (no run.json)");
@@ -81,27 +86,34 @@ FrozenRun read_frozen_run(const fs::path& dir) {
     r.original = j.at("overrides").get<std::vector<std::string>>();
     r.threads = j.value("threads", 0);
     if (!j.contains("scene_copy"))
-      throw InputError(rec.string() + ": the run has no frozen scene copy (started by a fiberdem before "
-                       "0.1.0 of 2026-12-22, or built in code); it cannot be resumed safely: run it again");
+      throw InputError(
+          rec.string() +
+          ": the run has no frozen scene copy (started by a fiberdem before "
+          "0.1.0 of 2026-12-22, or built in code); it cannot be resumed safely: run it again");
     r.frozen = j.at("frozen_overrides").get<std::vector<std::string>>();
     if (j.contains("resume_overrides"))
-      for (const auto& o : j.at("resume_overrides").get<std::vector<std::string>>()) r.frozen.push_back(o);
+      for (const auto& o : j.at("resume_overrides").get<std::vector<std::string>>())
+        r.frozen.push_back(o);
     hash = j.at("scene_copy_hash").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(rec.string() + ": not a valid run record (corrupt or edited: " + e.what() + ")");
+    throw InputError(rec.string() + ": not a valid run record (corrupt or edited: " + e.what() +
+                     ")");
   }
   const fs::path copy = dir / "scene.toml";
   r.text = read_scene_file(copy);
   if (content_hash(r.text) != hash)
-    throw InputError(copy.string() + ": edited after the run started (its hash differs from run.json's); "
-                     "a resume continues the scene the run started with: restore it or start a new run");
+    throw InputError(
+        copy.string() +
+        ": edited after the run started (its hash differs from run.json's); "
+        "a resume continues the scene the run started with: restore it or start a new run");
   return r;
 }
 
 std::string quoted_command_line(const std::vector<std::string>& args) {
   std::string c;
   for (const auto& a : args) {
-    const bool plain = !a.empty() && a.find_first_of(" \t\n'\"\\$`*?;&|<>()[]{}") == std::string::npos;
+    const bool plain =
+        !a.empty() && a.find_first_of(" \t\n'\"\\$`*?;&|<>()[]{}") == std::string::npos;
     std::string q = plain ? a : "'";
     if (!plain) {
       for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
@@ -116,9 +128,10 @@ std::string quoted_command_line(const std::vector<std::string>& args) {
 
 int cmd_run(const RunArgs& a) {
   if (!a.resume.empty() && (!a.out.empty() || a.force))
-    throw InputError(std::string(!a.out.empty() ? "--out" : "--force") +
-                     " cannot be used with --resume: a run is resumed in its own folder and never overwritten "
-                     "(to start over: fiberdem run SCENE --out DIR --force)");
+    throw InputError(
+        std::string(!a.out.empty() ? "--out" : "--force") +
+        " cannot be used with --resume: a run is resumed in its own folder and never overwritten "
+        "(to start over: fiberdem run SCENE --out DIR --force)");
   std::string scene_file = a.scene, text;
   std::vector<std::string> sets = a.sets, original = a.sets;
   int threads = a.threads;
@@ -135,8 +148,9 @@ int cmd_run(const RunArgs& a) {
     text = read_scene_file(scene_file);
   }
   // A resume parses (and validates) the frozen copy; error lines point into it.
-  const Scene scene = a.resume.empty() ? parse_scene(text, scene_file, sets)
-                                       : parse_scene(text, (fs::path(a.resume) / "scene.toml").string(), sets);
+  const Scene scene = a.resume.empty()
+                          ? parse_scene(text, scene_file, sets)
+                          : parse_scene(text, (fs::path(a.resume) / "scene.toml").string(), sets);
   RunOptions opt;
   opt.resume = !a.resume.empty();
   opt.overrides = original;
@@ -165,8 +179,10 @@ int cmd_run(const RunArgs& a) {
   }
   const RunSummary s = run_scene(scene, opt);
   std::printf("%s\n", s.brief_report().c_str());
-  std::printf("results: %s (summary.json, timeseries.csv, nodes.csv, fibers.pvd, checkpoint.bin, run.json, run.log)\n",
-              opt.out_dir.string().c_str());
+  std::printf(
+      "results: %s (summary.json, timeseries.csv, nodes.csv, fibers.pvd, checkpoint.bin, run.json, "
+      "run.log)\n",
+      opt.out_dir.string().c_str());
   if (scene.packing.enabled && s.status != RunStatus::failure) {
     // (A blown-up state has no bed: its metrics are null in summary.json.)
     std::ifstream in(opt.out_dir / "summary.json");

@@ -1,12 +1,12 @@
 // fiberdem: DEM simulation of flexible fibers (Guo et al.). Command line.
 #include <CLI/CLI.hpp>
-#include <cstdio>
-#include <cstdint>
-#include <cstring>
 #include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <exception>
 #include <filesystem>
 #include <new>
-#include <exception>
 #include <string>
 #include <vector>
 
@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   using namespace fiberdem::app;
   if (argc == 2 && (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "-V") == 0)) {
     std::printf("fiberdem %s (commit %s, %s build)\n", std::string(fiberdem::version()).c_str(),
-                std::string(fiberdem::git_commit()).c_str(), std::string(fiberdem::build_type()).c_str());
+                std::string(fiberdem::git_commit()).c_str(),
+                std::string(fiberdem::build_type()).c_str());
     return 0;
   }
   // An unknown subcommand is named as such, with the nearest one suggested.

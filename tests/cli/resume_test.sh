@@ -14,7 +14,8 @@
 #            exit 2, the message, the folder untouched (md5 of every file).
 # lock:      a second run (--force) and a resume on a folder that a run is
 #            writing are refused.
-# provenance: run.json's provenance, the scene copy, every warning in run.log.
+# provenance: run.json's provenance, the scene copy, every warning in run.log;
+#            --force leaves nothing of the earlier run.
 set -u
 EXE=$1
 WORK=$2
@@ -293,6 +294,17 @@ EOF
     run --version
     expect_rc 0
     expect_out "commit "
+    # --force over a longer run: none of its outputs is left to be taken
+    # for this run's (its later VTK snapshots, its force samples).
+    run run scene.toml --out f -q
+    expect_rc 0
+    [ -f f/fibers_000007.vtp ] || fail "the long run has 8 snapshots"
+    run run scene.toml --out f -q --force --set simulation.duration=0.015 --set output.force_sample_interval=0
+    expect_rc 0
+    [ -f f/fibers_000002.vtp ] || fail "the short run's snapshots"
+    expect_absent f/fibers_000003.vtp
+    expect_absent f/contact_forces.csv
+    [ "$(grep -c '"command_line"' f/run.json)" -eq 1 ] || fail "run.json of the earlier run kept"
     ;;
   *)
     fail "unknown case $CASE"

@@ -23,12 +23,12 @@ struct RunOptions {
   // Provenance and the frozen scene (docs/reliability.md, "Resume"). A fresh
   // run writes scene_text (the scene file as read) to out_dir/scene.toml;
   // --resume parses that copy, never the scene file as it is now.
-  std::string scene_file;               // the scene as given (run.json, summary.json)
-  std::string scene_text;               // empty: no copy (scenes built in code)
-  std::string command_line;             // as typed, for run.json
-  std::vector<std::string> warnings;    // printed before the run; kept in run.log
+  std::string scene_file;                     // the scene as given (run.json, summary.json)
+  std::string scene_text;                     // empty: no copy (scenes built in code)
+  std::string command_line;                   // as typed, for run.json
+  std::vector<std::string> warnings;          // printed before the run; kept in run.log
   std::vector<std::string> resume_overrides;  // the whitelisted --set of this resume
-  std::int64_t stop_after_step = 0;     // testing: stop like SIGINT after this step (0: never)
+  std::int64_t stop_after_step = 0;  // testing: stop like SIGINT after this step (0: never)
 };
 
 // Column names and current values of the time series (base + contact system).

@@ -65,7 +65,9 @@ class ContactEngine {
   // uninterrupted run did: the time-series columns ff_candidate_pairs and
   // neighbor_rebuilds then continue unchanged. Results never depend on it.
   std::size_t neighbor_builds() const { return pairs_.rebuilds(); }
-  std::span<const Eigen::Vector3d> neighbor_reference() const { return pairs_.reference_positions(); }
+  std::span<const Eigen::Vector3d> neighbor_reference() const {
+    return pairs_.reference_positions();
+  }
   void restore_neighbor(std::vector<Eigen::Vector3d> reference, std::size_t builds) {
     pairs_.restore_list(std::move(reference), builds);
   }

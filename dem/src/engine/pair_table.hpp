@@ -51,7 +51,9 @@ class PairTable {
   // current positions; the list, and every later rebuild, are then those of
   // the uninterrupted run (the run's results do not depend on it either way).
   void restore_list(std::vector<Eigen::Vector3d> reference, std::size_t builds);
-  std::span<const Eigen::Vector3d> reference_positions() const { return list_.reference_positions(); }
+  std::span<const Eigen::Vector3d> reference_positions() const {
+    return list_.reference_positions();
+  }
 
   const std::vector<PairSlot>& slots() const { return pairs_; }
   std::vector<PairSlot>& slots() { return pairs_; }

@@ -82,7 +82,8 @@ struct RunObservers {
   }
 };
 
-RunObservers make_observers(const Simulation& sim, const RunOptions& opt, const std::optional<OutputMarks>& marks,
+RunObservers make_observers(const Simulation& sim, const RunOptions& opt,
+                            const std::optional<OutputMarks>& marks,
                             std::optional<NeighborRecord> neighbor) {
   const Scene& scene = sim.scene();
   const auto& out = scene.output;
@@ -101,12 +102,14 @@ RunObservers make_observers(const Simulation& sim, const RunOptions& opt, const 
     const auto it = marks->sizes.find("fibers.pvd");
     vtk_keep = it != marks->sizes.end() ? static_cast<std::size_t>(it->second) : 0;
   }
-  o.vtk = std::make_unique<VtkObserver>(opt.out_dir, out.vtk ? steps_per_interval(out.vtk_interval, dt) : 0,
+  o.vtk = std::make_unique<VtkObserver>(opt.out_dir,
+                                        out.vtk ? steps_per_interval(out.vtk_interval, dt) : 0,
                                         out.vtk, append, vtk_keep);
   std::vector<MarkedOutput*> marked = {o.series.get(), o.vtk.get()};
   if (o.forces) marked.push_back(o.forces.get());
-  o.checkpoint = std::make_unique<CheckpointObserver>(opt.out_dir, steps_per_interval(out.checkpoint_interval, dt),
-                                                      marked, marks, std::move(neighbor));
+  o.checkpoint = std::make_unique<CheckpointObserver>(
+      opt.out_dir, steps_per_interval(out.checkpoint_interval, dt), marked, marks,
+      std::move(neighbor));
   // The run ends at the scene duration or, earlier, when the wall programs
   // complete (progress and ETA use the earlier of the two).
   o.progress = std::make_unique<ProgressObserver>(opt.progress, planned_end_time(sim));
@@ -114,8 +117,8 @@ RunObservers make_observers(const Simulation& sim, const RunOptions& opt, const 
 }
 
 nlohmann::json summary_json(const Simulation& sim, const RunSummary& sum, double cpu_time,
-                            const ThreadGovernor* governor, int max_threads, const std::filesystem::path& ckpt,
-                            const std::string& scene_file) {
+                            const ThreadGovernor* governor, int max_threads,
+                            const std::filesystem::path& ckpt, const std::string& scene_file) {
   const Scene& scene = sim.scene();
   nlohmann::json j;
   j["status"] = to_string(sum.status);
@@ -128,8 +131,9 @@ nlohmann::json summary_json(const Simulation& sim, const RunSummary& sum, double
   // the rest of the file is reproducible, also across an interrupt and
   // --resume (docs/reliability.md).
   nlohmann::json tm;
-  tm["about"] = "wall-clock and per-process figures (of the last process when resumed): they differ between "
-                "runs of the same scene; everything outside this section is reproducible";
+  tm["about"] =
+      "wall-clock and per-process figures (of the last process when resumed): they differ between "
+      "runs of the same scene; everything outside this section is reproducible";
   tm["wall_time_s"] = sum.wall_time;
   tm["cpu_time_s"] = cpu_time;
   tm["ns_per_node_step"] = sum.ns_per_node_step;
@@ -140,14 +144,17 @@ nlohmann::json summary_json(const Simulation& sim, const RunSummary& sum, double
   // Steps of this process (a resumed run counts from the resume), as the
   // wall figure above.
   tm["cpu_ns_per_element_step"] =
-      sum.wall_time > 0.0 ? tm["ns_per_element_step"].get<double>() * cpu_time / sum.wall_time : 0.0;
+      sum.wall_time > 0.0 ? tm["ns_per_element_step"].get<double>() * cpu_time / sum.wall_time
+                          : 0.0;
   {
     // Wall-clock share of each phase (of a resumed run: since the resume).
     const PhaseTimes& pt = sim.phase_times();
     const double tot = pt.total();
     auto share = [&](double v) { return tot > 0.0 ? v / tot : 0.0; };
-    tm["phase_seconds"] = {{"neighbor", pt.neighbor},           {"fiber_contacts", pt.fiber_contacts},
-                           {"wall_contacts", pt.wall_contacts}, {"bonds", pt.bonds},
+    tm["phase_seconds"] = {{"neighbor", pt.neighbor},
+                           {"fiber_contacts", pt.fiber_contacts},
+                           {"wall_contacts", pt.wall_contacts},
+                           {"bonds", pt.bonds},
                            {"integration", pt.integration}};
     tm["phase_share"] = {{"neighbor", share(pt.neighbor)},
                          {"fiber_contacts", share(pt.fiber_contacts)},
@@ -223,7 +230,8 @@ nlohmann::json read_json(const std::filesystem::path& file) {
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(file.string() + ": not a valid run record (corrupt or edited: " + e.what() + ")");
+    throw InputError(file.string() + ": not a valid run record (corrupt or edited: " + e.what() +
+                     ")");
   }
 }
 
@@ -249,9 +257,9 @@ void refuse_ended(const std::filesystem::path& dir, const std::optional<OutputMa
 void remove_run_outputs(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  for (const char* f : {"summary.json", "nodes.csv", "timeseries.csv", "contact_forces.csv", "fibers.pvd",
-                        "checkpoint.bin", "checkpoint_outputs.json", "checkpoint_neighbor.bin", "run.log",
-                        "scene.toml", "run.json"})
+  for (const char* f : {"summary.json", "nodes.csv", "timeseries.csv", "contact_forces.csv",
+                        "fibers.pvd", "checkpoint.bin", "checkpoint_outputs.json",
+                        "checkpoint_neighbor.bin", "run.log", "scene.toml", "run.json"})
     fs::remove(dir / f, ec);
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
@@ -275,7 +283,8 @@ nlohmann::json run_record(const Scene& scene, const RunOptions& opt, int threads
     for (const auto& o : opt.overrides)
       if (o.rfind("packing.from", 0) != 0) frozen.push_back(o);
     if (!scene.packing.from.empty())
-      frozen.push_back("packing.from=" + toml_string(fs::absolute(scene.packing.from).lexically_normal().string()));
+      frozen.push_back("packing.from=" +
+                       toml_string(fs::absolute(scene.packing.from).lexically_normal().string()));
     run["scene_copy"] = "scene.toml";
     run["scene_copy_hash"] = content_hash(opt.scene_text);
     run["frozen_overrides"] = frozen;
@@ -304,8 +313,9 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
   std::optional<FolderLock> lock;
   std::optional<OutputMarks> marks;
   std::optional<NeighborRecord> neighbor;
-  std::vector<std::string> log = {stamped(std::string(opt.resume ? "resume: " : "run: ") +
-                                          (opt.command_line.empty() ? scene_file : opt.command_line))};
+  std::vector<std::string> log = {
+      stamped(std::string(opt.resume ? "resume: " : "run: ") +
+              (opt.command_line.empty() ? scene_file : opt.command_line))};
   if (opt.resume) {
     // Every check before anything in the folder changes.
     lock.emplace(opt.out_dir);
@@ -313,10 +323,11 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     marks = find_output_marks(opt.out_dir, sim.step_count());
     refuse_ended(opt.out_dir, marks);
     if (!marks)
-      throw InputError((opt.out_dir / "checkpoint_outputs.json").string() +
-                       ": no record of the outputs at the checkpoint (step " + std::to_string(sim.step_count()) +
-                       "): the folder was written by an older fiberdem or edited; it cannot be resumed "
-                       "with complete outputs");
+      throw InputError(
+          (opt.out_dir / "checkpoint_outputs.json").string() +
+          ": no record of the outputs at the checkpoint (step " + std::to_string(sim.step_count()) +
+          "): the folder was written by an older fiberdem or edited; it cannot be resumed "
+          "with complete outputs");
     const auto total = std::llround(scene.duration / scene.dt);
     if (sim.step_count() >= total) {
       std::ostringstream os;
@@ -356,7 +367,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     lock.emplace(opt.out_dir);
     if (opt.force) remove_run_outputs(opt.out_dir);
     if (!opt.scene_text.empty()) write_file_atomic(opt.out_dir / "scene.toml", opt.scene_text);
-    write_file_atomic(opt.out_dir / "run.json", run_record(scene, opt, sim.threads()).dump(2) + "\n");
+    write_file_atomic(opt.out_dir / "run.json",
+                      run_record(scene, opt, sim.threads()).dump(2) + "\n");
   }
   for (const auto& w : opt.warnings) log.push_back("warning: " + w);
   append_run_log(opt.out_dir, log);
@@ -375,7 +387,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     auto step_start = std::chrono::steady_clock::now();
     const auto hook = [&](const Simulation& s) {
       if (adaptive) {
-        governor.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count());
+        governor.record(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count());
         if (governor.threads() != sim.threads()) sim.set_threads(governor.threads());
       }
       for (Observer* o : all) o->after_step(s);
@@ -394,8 +407,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     for (Observer* o : all)
       if (o != ck || !interrupted) o->finish(sim, sum);
     write_nodes_csv(sim, opt.out_dir / "nodes.csv");
-    const nlohmann::json j =
-        summary_json(sim, sum, cpu_time, adaptive ? &governor : nullptr, max_threads, ckpt, scene_file);
+    const nlohmann::json j = summary_json(sim, sum, cpu_time, adaptive ? &governor : nullptr,
+                                          max_threads, ckpt, scene_file);
     write_file_atomic(opt.out_dir / "summary.json", j.dump(2) + "\n");
     append_run_log(opt.out_dir, {stamped(sum.brief_report())});
     return sum;

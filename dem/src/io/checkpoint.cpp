@@ -16,7 +16,9 @@ namespace {
 
 constexpr char kMagic[8] = {'F', 'D', 'E', 'M', 'C', 'K', 'P', 'T'};
 
-std::uint64_t fnv1a(const char* p, std::size_t n) { return fiberdem::fnv1a(std::string_view(p, n)); }
+std::uint64_t fnv1a(const char* p, std::size_t n) {
+  return fiberdem::fnv1a(std::string_view(p, n));
+}
 
 class Out {
  public:

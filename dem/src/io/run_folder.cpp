@@ -63,8 +63,9 @@ FolderLock::~FolderLock() {
 void write_output_marks(const fs::path& dir, const std::optional<OutputMarks>& previous,
                         const OutputMarks& current) {
   nlohmann::json j;
-  j["about"] = "what each output held when checkpoint.bin was written (bytes; VTK: snapshots); "
-               "fiberdem run --resume cuts the outputs back to the record of the checkpoint's step";
+  j["about"] =
+      "what each output held when checkpoint.bin was written (bytes; VTK: snapshots); "
+      "fiberdem run --resume cuts the outputs back to the record of the checkpoint's step";
   j["checkpoints"] = nlohmann::json::array();
   if (previous && previous->step != current.step) j["checkpoints"].push_back(to_json(*previous));
   j["checkpoints"].push_back(to_json(current));
@@ -87,7 +88,8 @@ std::optional<OutputMarks> find_output_marks(const fs::path& dir, std::int64_t s
       return m;
     }
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(file.string() + ": not a valid output record (corrupt or edited: " + e.what() + ")");
+    throw InputError(file.string() + ": not a valid output record (corrupt or edited: " + e.what() +
+                     ")");
   }
   return std::nullopt;
 }
@@ -127,7 +129,8 @@ std::optional<NeighborRecord> find_neighbor_record(const fs::path& dir, std::int
   std::ifstream in(dir / "checkpoint_neighbor.bin", std::ios::binary);
   if (!in) return std::nullopt;
   const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (b.size() < sizeof kNeighborMagic + 16 || std::memcmp(b.data(), kNeighborMagic, sizeof kNeighborMagic) != 0)
+  if (b.size() < sizeof kNeighborMagic + 16 ||
+      std::memcmp(b.data(), kNeighborMagic, sizeof kNeighborMagic) != 0)
     return std::nullopt;
   std::uint64_t sum = 0;
   std::memcpy(&sum, b.data() + b.size() - 8, 8);
@@ -138,7 +141,8 @@ std::optional<NeighborRecord> find_neighbor_record(const fs::path& dir, std::int
   for (std::uint64_t k = 0; k < count; ++k) {
     NeighborRecord r;
     std::uint64_t n = 0;
-    if (!get(b, pos, r.step) || !get(b, pos, r.builds) || !get(b, pos, n) || n > (b.size() - pos) / 24)
+    if (!get(b, pos, r.step) || !get(b, pos, r.builds) || !get(b, pos, n) ||
+        n > (b.size() - pos) / 24)
       return std::nullopt;
     r.reference.resize(n);
     for (auto& x : r.reference)
@@ -154,7 +158,8 @@ void truncate_csv_output(const fs::path& dir, const std::string& name, std::uint
   const auto size = fs::exists(file, ec) ? fs::file_size(file, ec) : std::uintmax_t{0};
   if (size < bytes)
     throw InputError(file.string() + ": holds " + std::to_string(size) + " bytes, but it held " +
-                     std::to_string(bytes) + " at the checkpoint (the file was cut or edited); "
+                     std::to_string(bytes) +
+                     " at the checkpoint (the file was cut or edited); "
                      "the run cannot be resumed with complete outputs");
   if (size > bytes) fs::resize_file(file, bytes);
 }

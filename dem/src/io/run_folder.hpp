@@ -36,15 +36,16 @@ class FolderLock {
 struct OutputMarks {
   std::int64_t step = 0;  // the checkpoint's step count (identifies it)
   double time = 0.0;
-  std::map<std::string, std::uint64_t> sizes;  // "timeseries.csv" -> bytes, "fibers.pvd" -> snapshots
-  std::string finished;                        // run status when the run had ended ("" while running)
+  std::map<std::string, std::uint64_t>
+      sizes;             // "timeseries.csv" -> bytes, "fibers.pvd" -> snapshots
+  std::string finished;  // run status when the run had ended ("" while running)
 };
 
 // DIR/checkpoint_outputs.json: `previous` (if any) and `current`. Written
 // before checkpoint.bin, so whichever checkpoint survives a crash between
 // the two finds its record.
-void write_output_marks(const std::filesystem::path& dir, const std::optional<OutputMarks>& previous,
-                        const OutputMarks& current);
+void write_output_marks(const std::filesystem::path& dir,
+                        const std::optional<OutputMarks>& previous, const OutputMarks& current);
 // The record of the checkpoint at `step`, or nullopt (no file, no record).
 // Throws InputError for an unreadable file.
 std::optional<OutputMarks> find_output_marks(const std::filesystem::path& dir, std::int64_t step);
@@ -57,16 +58,19 @@ struct NeighborRecord {
   std::uint64_t builds = 0;
   std::vector<Eigen::Vector3d> reference;
 };
-void write_neighbor_records(const std::filesystem::path& dir, const std::optional<NeighborRecord>& previous,
+void write_neighbor_records(const std::filesystem::path& dir,
+                            const std::optional<NeighborRecord>& previous,
                             const NeighborRecord& current);
 // nullopt when absent, corrupt (checksum) or without this step: the resume
 // then rebuilds the list at the checkpoint's positions (same results; the
 // two bookkeeping columns differ).
-std::optional<NeighborRecord> find_neighbor_record(const std::filesystem::path& dir, std::int64_t step);
+std::optional<NeighborRecord> find_neighbor_record(const std::filesystem::path& dir,
+                                                   std::int64_t step);
 
 // Cut DIR/<name> (a CSV of marks.sizes) back to its recorded size. Throws
 // InputError when the file is shorter than recorded (lost or edited data).
-void truncate_csv_output(const std::filesystem::path& dir, const std::string& name, std::uint64_t bytes);
+void truncate_csv_output(const std::filesystem::path& dir, const std::string& name,
+                         std::uint64_t bytes);
 
 // Append lines to DIR/run.log (best effort: a full disk must not hide the
 // run's real error).

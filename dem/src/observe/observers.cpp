@@ -43,15 +43,19 @@ ForceSampleObserver::ForceSampleObserver(const std::filesystem::path& file, std:
                                          double phi_min, double phi_max, bool append)
     : file_(file), every_(every), phi_min_(phi_min), phi_max_(phi_max) {
   std::error_code ec;
-  const bool empty = !std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0;
+  const bool empty =
+      !std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0;
   // Appending at the end (not ios::app: tellp is then the file size).
   out_.open(file, append && !empty ? std::ios::in | std::ios::out | std::ios::ate
                                    : std::ios::out | std::ios::trunc);
   if (!out_) throw std::runtime_error("cannot write " + file.string());
-  if (!append || empty) out_ << "time_s,solid_fraction,type,normal_force_N,tangential_force_N,static\n";
+  if (!append || empty)
+    out_ << "time_s,solid_fraction,type,normal_force_N,tangential_force_N,static\n";
 }
 
-void ForceSampleObserver::finish(const Simulation&, const RunSummary&) { flushed_size(out_, file_); }
+void ForceSampleObserver::finish(const Simulation&, const RunSummary&) {
+  flushed_size(out_, file_);
+}
 
 void ForceSampleObserver::after_step(const Simulation& sim) {
   if (!due(sim, every_) || !sim.contacts()) return;
@@ -83,7 +87,8 @@ void VtkObserver::finish(const Simulation& sim, const RunSummary& summary) {
 }
 
 CheckpointObserver::CheckpointObserver(std::filesystem::path dir, std::int64_t every,
-                                       std::vector<MarkedOutput*> outputs, std::optional<OutputMarks> last,
+                                       std::vector<MarkedOutput*> outputs,
+                                       std::optional<OutputMarks> last,
                                        std::optional<NeighborRecord> last_neighbor)
     : dir_(std::move(dir)),
       every_(every),

@@ -58,7 +58,9 @@ class ForceSampleObserver final : public Observer, public MarkedOutput {
                       double phi_max, bool append);
   void after_step(const Simulation& sim) override;
   void finish(const Simulation& sim, const RunSummary& summary) override;
-  std::pair<std::string, std::uint64_t> mark() override { return {"contact_forces.csv", flushed_size(out_, file_)}; }
+  std::pair<std::string, std::uint64_t> mark() override {
+    return {"contact_forces.csv", flushed_size(out_, file_)};
+  }
 
  private:
   std::filesystem::path file_;
@@ -95,8 +97,9 @@ class VtkObserver final : public Observer, public MarkedOutput {
 // end-of-run rows and snapshot are then not part of the record).
 class CheckpointObserver final : public Observer {
  public:
-  CheckpointObserver(std::filesystem::path dir, std::int64_t every, std::vector<MarkedOutput*> outputs,
-                     std::optional<OutputMarks> last, std::optional<NeighborRecord> last_neighbor);
+  CheckpointObserver(std::filesystem::path dir, std::int64_t every,
+                     std::vector<MarkedOutput*> outputs, std::optional<OutputMarks> last,
+                     std::optional<NeighborRecord> last_neighbor);
   void start(const Simulation& sim, bool fresh) override;
   void after_step(const Simulation& sim) override;
   void finish(const Simulation& sim, const RunSummary& summary) override;

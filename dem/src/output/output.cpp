@@ -23,7 +23,8 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
       out.close();
       std::error_code ec;
       fs::remove(tmp, ec);
-      throw std::runtime_error("write failed: " + tmp.string() + " (disk full or file size limit?)");
+      throw std::runtime_error("write failed: " + tmp.string() +
+                               " (disk full or file size limit?)");
     }
   }
   fs::rename(tmp, path);
@@ -40,9 +41,11 @@ void prepare_output_dir(const fs::path& dir, bool force) {
 
 std::uint64_t flushed_size(std::ofstream& out, const fs::path& file) {
   out.flush();
-  if (!out) throw std::runtime_error("write failed: " + file.string() + " (disk full or file size limit?)");
+  if (!out)
+    throw std::runtime_error("write failed: " + file.string() + " (disk full or file size limit?)");
   const auto pos = out.tellp();
-  if (pos < 0) throw std::runtime_error("write failed: " + file.string() + " (cannot tell its size)");
+  if (pos < 0)
+    throw std::runtime_error("write failed: " + file.string() + " (cannot tell its size)");
   return static_cast<std::uint64_t>(pos);
 }
 
@@ -52,7 +55,8 @@ TimeSeriesWriter::TimeSeriesWriter(const fs::path& file, std::vector<std::string
   std::error_code ec;
   const bool empty = !fs::exists(file, ec) || fs::file_size(file, ec) == 0;
   // Opened for appending at the end (not ios::app: tellp is then the size).
-  out_.open(file, append && !empty ? std::ios::in | std::ios::out | std::ios::ate : std::ios::out | std::ios::trunc);
+  out_.open(file, append && !empty ? std::ios::in | std::ios::out | std::ios::ate
+                                   : std::ios::out | std::ios::trunc);
   if (!out_) throw std::runtime_error("cannot write " + file.string());
   if (!append || empty) {
     for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];

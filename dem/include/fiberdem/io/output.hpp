@@ -29,6 +29,7 @@ class TimeSeriesWriter {
   // Flush, then the bytes written so far; throws std::runtime_error when a
   // write failed (full disk), so no checkpoint claims rows that are lost.
   std::uint64_t mark();
+
  private:
   std::filesystem::path file_;
   std::ofstream out_;
