@@ -222,10 +222,19 @@ case "$CASE" in
     expect_rc 2
     expect_err "old/run.json: the run has no frozen scene copy"
     [ "$(ls -A old)" = "run.json" ] || fail "old was written to"
-    # A whitelisted change is taken: a longer run.
-    run run --resume a -q --set simulation.duration=0.07
+    # Force samples off for a while (whitelisted): the samples so far stay,
+    # and the file continues when they are on again.
+    n1=$(wc -l <a/contact_forces.csv)
+    run run --resume a -q --set output.force_sample_interval=0 --stop-after-step 3000
+    expect_rc 0
+    [ "$(wc -l <a/contact_forces.csv)" -eq "$n1" ] || fail "force samples changed while off"
+    # A whitelisted change is taken: a longer run (force samples on again:
+    # a resume's overrides stay for the later resumes).
+    run run --resume a -q --set simulation.duration=0.07 --set output.force_sample_interval=0.0005
     expect_rc 0
     expect_out "7000 steps"
+    [ "$(wc -l <a/contact_forces.csv)" -gt "$n1" ] || fail "force samples did not continue"
+    head -1 a/contact_forces.csv | grep -q '^time_s,' || fail "contact_forces.csv lost its header"
     grep -q '"simulation.duration=0.07"' a/run.json || fail "run.json lacks the resume's override"
     # The run has ended: a resume neither reruns nor touches it.
     fingerprint a >before.txt

@@ -93,8 +93,10 @@ RunObservers make_observers(const Simulation& sim, const RunOptions& opt,
   // Fiber-fiber contact force samples for PDFs (paper Fig. 13) while the
   // solid fraction lies in the chosen window.
   if (const auto every = steps_per_interval(out.force_sample_interval, dt); every && sim.contacts())
-    o.forces = std::make_unique<ForceSampleObserver>(opt.out_dir / "contact_forces.csv", every,
-                                                     out.force_sample_phi_min, out.force_sample_phi_max, append);
+    // (A resume that turns force samples on starts the file afresh.)
+    o.forces = std::make_unique<ForceSampleObserver>(
+        opt.out_dir / "contact_forces.csv", every, out.force_sample_phi_min, out.force_sample_phi_max,
+        append && marks && marks->sizes.count("contact_forces.csv") > 0);
   o.series = std::make_unique<TimeSeriesObserver>(opt.out_dir / "timeseries.csv", sim,
                                                   steps_per_interval(out.interval, dt), append);
   std::size_t vtk_keep = static_cast<std::size_t>(-1);
@@ -344,11 +346,6 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     for (const auto& [name, size] : marks->sizes)
       if (name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0)
         truncate_csv_output(opt.out_dir, name, size);
-    // Outputs that did not exist at the checkpoint (none on a plain resume).
-    if (!marks->sizes.count("contact_forces.csv")) {
-      std::error_code ec;
-      fs::remove(opt.out_dir / "contact_forces.csv", ec);
-    }
     nlohmann::json run = read_json(opt.out_dir / "run.json");
     nlohmann::json& ro = run["resume_overrides"];
     if (!ro.is_array()) ro = nlohmann::json::array();

@@ -101,7 +101,13 @@ void CheckpointObserver::save(const Simulation& sim, const std::string& finished
   m.step = sim.step_count();
   m.time = sim.time();
   m.finished = finished;
-  for (MarkedOutput* o : outputs_) m.sizes.insert(o->mark());
+  // An output not written now (its interval set to 0 on a resume) keeps
+  // its recorded size.
+  if (last_) m.sizes = last_->sizes;
+  for (MarkedOutput* o : outputs_) {
+    auto [name, size] = o->mark();
+    m.sizes[name] = size;
+  }
   // The records first: a crash in between leaves the previous checkpoint
   // with its records (each file keeps the last two).
   if (const ContactEngine* ce = sim.contacts(); ce && ce->neighbor_builds() > 0) {
