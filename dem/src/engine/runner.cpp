@@ -95,8 +95,8 @@ RunObservers make_observers(const Simulation& sim, const RunOptions& opt,
   if (const auto every = steps_per_interval(out.force_sample_interval, dt); every && sim.contacts())
     // (A resume that turns force samples on starts the file afresh.)
     o.forces = std::make_unique<ForceSampleObserver>(
-        opt.out_dir / "contact_forces.csv", every, out.force_sample_phi_min, out.force_sample_phi_max,
-        append && marks && marks->sizes.count("contact_forces.csv") > 0);
+        opt.out_dir / "contact_forces.csv", every, out.force_sample_phi_min,
+        out.force_sample_phi_max, append && marks && marks->sizes.count("contact_forces.csv") > 0);
   o.series = std::make_unique<TimeSeriesObserver>(opt.out_dir / "timeseries.csv", sim,
                                                   steps_per_interval(out.interval, dt), append);
   std::size_t vtk_keep = static_cast<std::size_t>(-1);
