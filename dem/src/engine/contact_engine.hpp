@@ -34,19 +34,6 @@ struct ContactState {
   std::vector<contact::ContactHistory> wall_histories;  // FiberWallContacts slots
 };
 
-// One active contact of the last step as an observer sees it (VTK output):
-// fiber-fiber (wall < 0) or fiber-wall (wall = its index).
-struct ContactPoint {
-  Eigen::Vector3d point;   // fiber-fiber: midpoint of the two axis points; wall: the hit point
-  Eigen::Vector3d normal;  // unit: from b to a (fiber-fiber), from the wall into the fiber
-  Eigen::Vector3d force;   // on element a (fiber-fiber) / on the element (wall), N
-  double normal_force = 0.0, tangential_force = 0.0;  // F_n, |F_t| (N), as contact_forces.csv
-  contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
-  bool sticking = false;  // |F_t| < mu F_n (paper Fig. 14)
-  int wall = -1;
-  std::uint32_t element_a = 0, element_b = 0;  // element_b: fiber-fiber only
-};
-
 class ContactEngine {
  public:
   ContactEngine(const Scene& scene, const std::vector<FiberRange>& fibers);
@@ -73,6 +60,17 @@ class ContactEngine {
   // resume: also the walls' positions, motion and histories (a packing
   // restores only the fiber pairs).
   void restore_state(ContactState state, bool resume);
+  // The Verlet list's last build (positions, build count), kept beside a
+  // checkpoint (checkpoint_neighbor.bin) so a resume rebuilds it as the
+  // uninterrupted run did: the time-series columns ff_candidate_pairs and
+  // neighbor_rebuilds then continue unchanged. Results never depend on it.
+  std::size_t neighbor_builds() const { return pairs_.rebuilds(); }
+  std::span<const Eigen::Vector3d> neighbor_reference() const {
+    return pairs_.reference_positions();
+  }
+  void restore_neighbor(std::vector<Eigen::Vector3d> reference, std::size_t builds) {
+    pairs_.restore_list(std::move(reference), builds);
+  }
 
   // For observers and tests (read-only; none resets anything).
   const std::vector<PairSlot>& pairs() const { return pairs_.slots(); }
@@ -81,9 +79,11 @@ class ContactEngine {
   const std::vector<contact::ContactHistory>& wall_histories() const {
     return wall_contacts_.histories();
   }
-  // The active contacts of the last step, fiber pairs (ascending pair) then
-  // wall hits (slot order); contact_points.cpp.
-  std::vector<ContactPoint> contact_points(const NodeArrays& nodes) const;
+  // The last evaluation's loads (records 2k, 2k + 1 of pair k) and wall
+  // hits, and the element table (fiberdem/contact_records.hpp).
+  const std::vector<contact::LeverLoad>& pair_loads() const { return pair_contacts_.side_loads(); }
+  const std::vector<WallHit>& wall_hits() const { return wall_contacts_.hits(); }
+  const ElementTable& elements() const { return el_; }
   std::size_t rebuilds() const { return pairs_.rebuilds(); }
   std::int64_t joint_carry_overs() const { return pair_contacts_.joint_carry_overs(); }
   std::int64_t skipped_pairs() const { return pair_contacts_.skipped_pairs(); }

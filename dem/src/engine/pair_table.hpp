@@ -17,6 +17,12 @@ struct PairSlot {
   double delta = 0.0, fn = 0.0, ft = 0.0;
   // Geometry the law was evaluated with (theta, L_c): for the elastic energy.
   double theta = 0.0, contact_length = 0.0;
+  // A nearly parallel pair's energy U (contact/fiber_line.hpp); < 0: the
+  // contact is one law at (delta, theta, L_c).
+  double line_energy = -1.0;
+  // ... and its contact point and normal (the geometry is not one
+  // chain_contact; for contact_records).
+  Eigen::Vector3d line_point = Eigen::Vector3d::Zero(), line_normal = Eigen::Vector3d::Zero();
   contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
   bool active = false, sticking = false;
   bool fresh = false;  // became active this step without history (valid for listed fresh pairs)
@@ -46,6 +52,14 @@ class PairTable {
   // Replace the slots (a restored checkpoint: sorted by (i, j)); merged by
   // identity into the list at the next update, which rebuilds it.
   void restore(std::vector<PairSlot> slots);
+  // After restore(): build the list at the saved positions of the last build
+  // before the checkpoint (and take its build count), instead of at the
+  // current positions; the list, and every later rebuild, are then those of
+  // the uninterrupted run (the run's results do not depend on it either way).
+  void restore_list(std::vector<Eigen::Vector3d> reference, std::size_t builds);
+  std::span<const Eigen::Vector3d> reference_positions() const {
+    return list_.reference_positions();
+  }
 
   const std::vector<PairSlot>& slots() const { return pairs_; }
   std::vector<PairSlot>& slots() { return pairs_; }
@@ -61,6 +75,9 @@ class PairTable {
   neighbor::VerletList list_;
   neighbor::Options nopt_;
   bool force_rebuild_ = false;
+  std::vector<Eigen::Vector3d> restored_reference_;  // restore_list, until the next update
+  std::size_t restored_builds_ = 0;
+  void rebuild(std::span<const Eigen::Vector3d> x, const ElementTable& el, int threads);
   std::vector<PairSlot> pairs_;
   std::vector<PairBound> bounds_;
   std::uint64_t layout_ = 0;

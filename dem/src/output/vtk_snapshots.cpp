@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "engine/contact_engine.hpp"
+#include "fiberdem/contact_records.hpp"
 #include "output/vtk_polydata.hpp"
 
 namespace fiberdem::vtk {
@@ -156,7 +157,9 @@ std::string walls_vtp(const Simulation& sim, VtkFormat format) {
 }
 
 std::string contacts_vtp(const Simulation& sim, VtkFormat format) {
-  const auto cps = sim.contacts()->contact_points(sim.nodes());
+  // The records the Python module reads (fiberdem/contact_records.hpp):
+  // fiber pairs (ascending pair) then wall contacts.
+  const auto records = contact_records(sim);
   PolyData pd(PolyData::CellKind::verts);
   DataArray& force = pd.point_data("force_N", Type::float64, 3);
   DataArray& normal = pd.point_data("normal", Type::float64, 3);
@@ -167,17 +170,17 @@ std::string contacts_vtp(const Simulation& sim, VtkFormat format) {
   DataArray& wall = pd.point_data("wall", Type::int32);
   DataArray& ea = pd.point_data("element_a", Type::int64);
   DataArray& eb = pd.point_data("element_b", Type::int64);
-  for (const auto& c : cps) {
+  for (const ContactRecord& c : records) {
     pd.add_cell({static_cast<std::int64_t>(pd.add_point(c.point))});
-    push3(force, c.force);
+    push3(force, Eigen::Vector3d(c.normal_force + c.tangential_force));
     push3(normal, c.normal);
-    fn.real.push_back(c.normal_force);
-    ft.real.push_back(c.tangential_force);
+    fn.real.push_back(c.fn);
+    ft.real.push_back(c.ft);
     type.integer.push_back(static_cast<std::int64_t>(c.type));
     stick.integer.push_back(c.sticking ? 1 : 0);
     wall.integer.push_back(c.wall);
-    ea.integer.push_back(c.element_a);
-    eb.integer.push_back(c.wall < 0 ? static_cast<std::int64_t>(c.element_b) : -1);
+    ea.integer.push_back(c.a);
+    eb.integer.push_back(c.b);
   }
   return pd.render(format);
 }
