@@ -155,7 +155,7 @@ int cmd_run(const RunArgs& a) {
   opt.resume = !a.resume.empty();
   opt.overrides = original;
   opt.out_dir = !a.resume.empty() ? fs::path(a.resume)
-                : a.out.empty()   ? fs::path("out") / fs::path(scene_file).stem()
+                : a.out.empty()   ? default_output_dir(scene)
                                   : fs::path(a.out);
   opt.force = a.force;
   opt.threads = threads;

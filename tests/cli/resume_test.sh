@@ -1,7 +1,7 @@
 #!/bin/sh
 # Resume that cannot be fooled (issue 18, item 2; docs/reliability.md):
 #   resume_test.sh <fiberdem> <work dir> <case>
-# identity:  a run with force samples and VTK on, stopped after a step that
+# identity:  a run with force samples and VTK (fibers, walls, contacts) on, stopped after a step that
 #            is no checkpoint, its scene file then edited (youngs x 10), and
 #            resumed: every output file equals the uninterrupted run's (cmp;
 #            summary.json outside its "timing" section).
@@ -35,6 +35,7 @@ seed = 5
 [output]
 interval = 0.001
 vtk_interval = 0.01
+vtk_contacts = true
 checkpoint_interval = 0.005
 force_sample_interval = 0.0005
 force_sample_phi_min = 0.0
@@ -79,7 +80,9 @@ same_outputs() {
   (cd "$1" && ls -A | grep -v -e '^run.json$' -e '^run.log$' -e '^.fiberdem.lock$' | sort) >files_a.txt
   (cd "$2" && ls -A | grep -v -e '^run.json$' -e '^run.log$' -e '^.fiberdem.lock$' | sort) >files_b.txt
   cmp -s files_a.txt files_b.txt || { diff files_a.txt files_b.txt; fail "$2: other files than $1"; }
-  grep -q '^fibers_000003.vtp$' files_a.txt || fail "$1: fewer VTK snapshots than expected"
+  for stem in fibers walls contacts; do
+    grep -q "^${stem}_000003.vtp\$" files_a.txt || fail "$1: fewer $stem VTK snapshots than expected"
+  done
   [ "$(wc -l <"$1/contact_forces.csv")" -gt 1000 ] || fail "$1: too few force samples to test"
   for f in $(cat files_a.txt); do
     [ "$f" = summary.json ] && continue
@@ -307,11 +310,18 @@ EOF
     # for this run's (its later VTK snapshots, its force samples).
     run run scene.toml --out f -q
     expect_rc 0
-    [ -f f/fibers_000007.vtp ] || fail "the long run has 8 snapshots"
+    # t = 0, 0.01, ..., 0.06: 7 snapshots per series (the end is a due
+    # step, so no second snapshot of it).
+    for stem in fibers walls contacts; do
+      [ -f f/${stem}_000006.vtp ] || fail "the long run has 7 $stem snapshots"
+    done
+    expect_absent f/fibers_000007.vtp
     run run scene.toml --out f -q --force --set simulation.duration=0.015 --set output.force_sample_interval=0
     expect_rc 0
     [ -f f/fibers_000002.vtp ] || fail "the short run's snapshots"
     expect_absent f/fibers_000003.vtp
+    expect_absent f/walls_000003.vtp
+    expect_absent f/contacts_000003.vtp
     expect_absent f/contact_forces.csv
     [ "$(grep -c '"command_line"' f/run.json)" -eq 1 ] || fail "run.json of the earlier run kept"
     ;;

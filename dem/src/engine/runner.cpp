@@ -99,14 +99,9 @@ RunObservers make_observers(const Simulation& sim, const RunOptions& opt,
         out.force_sample_phi_max, append && marks && marks->sizes.count("contact_forces.csv") > 0);
   o.series = std::make_unique<TimeSeriesObserver>(opt.out_dir / "timeseries.csv", sim,
                                                   steps_per_interval(out.interval, dt), append);
-  std::size_t vtk_keep = static_cast<std::size_t>(-1);
-  if (marks) {
-    const auto it = marks->sizes.find("fibers.pvd");
-    vtk_keep = it != marks->sizes.end() ? static_cast<std::size_t>(it->second) : 0;
-  }
-  o.vtk = std::make_unique<VtkObserver>(opt.out_dir,
+  o.vtk = std::make_unique<VtkObserver>(opt.out_dir, sim,
                                         out.vtk ? steps_per_interval(out.vtk_interval, dt) : 0,
-                                        out.vtk, append, vtk_keep);
+                                        out.vtk, append, marks);
   std::vector<MarkedOutput*> marked = {o.series.get(), o.vtk.get()};
   if (o.forces) marked.push_back(o.forces.get());
   o.checkpoint = std::make_unique<CheckpointObserver>(
@@ -260,12 +255,14 @@ void remove_run_outputs(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   for (const char* f : {"summary.json", "nodes.csv", "timeseries.csv", "contact_forces.csv",
-                        "fibers.pvd", "checkpoint.bin", "checkpoint_outputs.json",
+                        "fibers.pvd", "walls.pvd", "contacts.pvd", "checkpoint.bin", "checkpoint_outputs.json",
                         "checkpoint_neighbor.bin", "run.log", "scene.toml", "run.json"})
     fs::remove(dir / f, ec);
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("fibers_", 0) == 0 && e.path().extension() == ".vtp") fs::remove(e.path(), ec);
+    if (e.path().extension() != ".vtp") continue;
+    for (const char* stem : {"fibers_", "walls_", "contacts_"})
+      if (n.rfind(stem, 0) == 0) fs::remove(e.path(), ec);
   }
 }
 

@@ -9,6 +9,7 @@
 #include "engine/contact_engine.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/runner.hpp"
+#include "output/vtk_snapshots.hpp"
 
 namespace fiberdem {
 
@@ -27,16 +28,26 @@ TimeSeriesObserver::TimeSeriesObserver(const std::filesystem::path& file, const 
     : ts_(file, timeseries_columns(sim), append), every_(every) {}
 
 void TimeSeriesObserver::start(const Simulation& sim, bool fresh) {
-  if (fresh) ts_.row(timeseries_values(sim));
+  if (fresh)
+    row(sim);
+  else if (due(sim, every_))
+    last_step_ = sim.step_count();  // the checkpoint's row is in the kept file
 }
 
 void TimeSeriesObserver::after_step(const Simulation& sim) {
-  if (due(sim, every_)) ts_.row(timeseries_values(sim));
+  if (due(sim, every_)) row(sim);
 }
 
 void TimeSeriesObserver::finish(const Simulation& sim, const RunSummary&) {
-  if (!due(sim, every_)) ts_.row(timeseries_values(sim));
+  // The end row unless this state has one: a run that ends early (motion
+  // done, stop criterion) on an interval step gets no after_step for it.
+  if (last_step_ != sim.step_count()) row(sim);
   ts_.mark();  // throws when a write failed
+}
+
+void TimeSeriesObserver::row(const Simulation& sim) {
+  ts_.row(timeseries_values(sim));
+  last_step_ = sim.step_count();
 }
 
 ForceSampleObserver::ForceSampleObserver(const std::filesystem::path& file, std::int64_t every,
@@ -70,20 +81,64 @@ void ForceSampleObserver::after_step(const Simulation& sim) {
            << p.ft << "," << (p.sticking ? 1 : 0) << "\n";
 }
 
-VtkObserver::VtkObserver(const std::filesystem::path& dir, std::int64_t every, bool at_ends,
-                         bool append, std::size_t keep)
-    : vtk_(dir, "fibers", append, keep), every_(every), at_ends_(at_ends) {}
+namespace {
+// Snapshots of STEM.pvd a resume keeps: the checkpoint's record, none for a
+// series the checkpoint did not record (switched on by the resume), all
+// without a resume.
+std::size_t keep_of(const std::optional<OutputMarks>& marks, const std::string& pvd) {
+  if (!marks) return static_cast<std::size_t>(-1);
+  const auto it = marks->sizes.find(pvd);
+  return it != marks->sizes.end() ? static_cast<std::size_t>(it->second) : 0;
+}
+}  // namespace
+
+VtkObserver::VtkObserver(const std::filesystem::path& dir, const Simulation& sim,
+                         std::int64_t every, bool at_ends, bool append,
+                         const std::optional<OutputMarks>& marks)
+    : format_(sim.scene().output.vtk_format),
+      fibers_(dir, "fibers", append, keep_of(marks, "fibers.pvd")),
+      every_(every),
+      at_ends_(at_ends) {
+  if (sim.contacts() && !sim.contacts()->walls().empty())
+    walls_ = std::make_unique<VtkSeries>(dir, "walls", append, keep_of(marks, "walls.pvd"));
+  if (sim.contacts() && sim.scene().output.vtk_contacts)
+    contacts_ =
+        std::make_unique<VtkSeries>(dir, "contacts", append, keep_of(marks, "contacts.pvd"));
+}
+
+MarkedOutput::Marks VtkObserver::mark() {
+  Marks m = {{"fibers.pvd", fibers_.count()}};
+  if (walls_) m.emplace_back("walls.pvd", walls_->count());
+  if (contacts_) m.emplace_back("contacts.pvd", contacts_->count());
+  return m;
+}
+
+void VtkObserver::write(const Simulation& sim) {
+  fibers_.write(sim.time(), vtk::fibers_vtp(sim, format_));
+  if (walls_) walls_->write(sim.time(), vtk::walls_vtp(sim, format_));
+  if (contacts_) contacts_->write(sim.time(), vtk::contacts_vtp(sim, format_));
+  last_step_ = sim.step_count();
+}
 
 void VtkObserver::start(const Simulation& sim, bool fresh) {
-  if (fresh && at_ends_) vtk_.write(sim);
+  stepped_ = fresh;
+  if (fresh && at_ends_) write(sim);
 }
 
 void VtkObserver::after_step(const Simulation& sim) {
-  if (due(sim, every_)) vtk_.write(sim);
+  stepped_ = true;
+  if (due(sim, every_)) write(sim);
 }
 
 void VtkObserver::finish(const Simulation& sim, const RunSummary& summary) {
-  if (summary.status != RunStatus::failure && at_ends_) vtk_.write(sim);
+  // Not twice for one state: the last step may have been a due one (or the
+  // run made no step after the first snapshot). A resume interrupted before
+  // its first step writes none: the stages hold no loads yet (contact
+  // records need a step) and the snapshot would lie past the checkpoint's
+  // record anyway.
+  if (summary.status != RunStatus::failure && at_ends_ && stepped_ &&
+      last_step_ != sim.step_count())
+    write(sim);
 }
 
 CheckpointObserver::CheckpointObserver(std::filesystem::path dir, std::int64_t every,
@@ -104,10 +159,8 @@ void CheckpointObserver::save(const Simulation& sim, const std::string& finished
   // An output not written now (its interval set to 0 on a resume) keeps
   // its recorded size.
   if (last_) m.sizes = last_->sizes;
-  for (MarkedOutput* o : outputs_) {
-    auto [name, size] = o->mark();
-    m.sizes[name] = size;
-  }
+  for (MarkedOutput* o : outputs_)
+    for (auto& [name, size] : o->mark()) m.sizes[name] = size;
   // The records first: a crash in between leaves the previous checkpoint
   // with its records (each file keeps the last two).
   if (const ContactEngine* ce = sim.contacts(); ce && ce->neighbor_builds() > 0) {

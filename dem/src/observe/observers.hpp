@@ -27,14 +27,16 @@ std::int64_t steps_per_interval(double interval, double dt);
 class MarkedOutput {
  public:
   virtual ~MarkedOutput() = default;
-  // Flush, then the output's name in checkpoint_outputs.json and its size
-  // (bytes of a CSV, snapshots of a VTK series). Throws std::runtime_error
-  // when a write failed (full disk), before any checkpoint claims it.
-  virtual std::pair<std::string, std::uint64_t> mark() = 0;
+  // Flush, then each file's name in checkpoint_outputs.json and its size
+  // (bytes of a CSV, snapshots of a VTK series: fibers.pvd, walls.pvd,
+  // contacts.pvd). Throws std::runtime_error when a write failed (full
+  // disk), before any checkpoint claims it.
+  using Marks = std::vector<std::pair<std::string, std::uint64_t>>;
+  virtual Marks mark() = 0;
 };
 
 // timeseries.csv: a row at the start of a fresh run, every `every` steps
-// and at the end.
+// and at the end (once).
 class TimeSeriesObserver final : public Observer, public MarkedOutput {
  public:
   TimeSeriesObserver(const std::filesystem::path& file, const Simulation& sim, std::int64_t every,
@@ -42,11 +44,13 @@ class TimeSeriesObserver final : public Observer, public MarkedOutput {
   void start(const Simulation& sim, bool fresh) override;
   void after_step(const Simulation& sim) override;
   void finish(const Simulation& sim, const RunSummary& summary) override;
-  std::pair<std::string, std::uint64_t> mark() override { return {"timeseries.csv", ts_.mark()}; }
+  Marks mark() override { return {{"timeseries.csv", ts_.mark()}}; }
 
  private:
+  void row(const Simulation& sim);
   TimeSeriesWriter ts_;
   std::int64_t every_;
+  std::int64_t last_step_ = -1;  // step count of the last row (-1: none by this process)
 };
 
 // contact_forces.csv: every active fiber-fiber contact's forces (paper
@@ -58,9 +62,7 @@ class ForceSampleObserver final : public Observer, public MarkedOutput {
                       double phi_max, bool append);
   void after_step(const Simulation& sim) override;
   void finish(const Simulation& sim, const RunSummary& summary) override;
-  std::pair<std::string, std::uint64_t> mark() override {
-    return {"contact_forces.csv", flushed_size(out_, file_)};
-  }
+  Marks mark() override { return {{"contact_forces.csv", flushed_size(out_, file_)}}; }
 
  private:
   std::filesystem::path file_;
@@ -69,22 +71,31 @@ class ForceSampleObserver final : public Observer, public MarkedOutput {
   double phi_min_, phi_max_;
 };
 
-// fibers_*.vtp + fibers.pvd: at the start of a fresh run, every `every`
-// steps, and at the end of a run that did not fail (when `at_ends`).
-// append: a resume keeping the first `keep` snapshots.
+// fibers_*.vtp + fibers.pvd, and with walls walls_*.vtp + walls.pvd, with
+// output.vtk_contacts contacts_*.vtp + contacts.pvd (vtk_snapshots.hpp):
+// at the start of a fresh run, every `every` steps, and at the end of a run
+// that did not fail (when `at_ends`) unless the last step already wrote one.
+// append: a resume keeping, per series, the snapshots `marks` records at
+// the checkpoint (later ones are deleted; a series without a record starts
+// afresh).
 class VtkObserver final : public Observer, public MarkedOutput {
  public:
-  VtkObserver(const std::filesystem::path& dir, std::int64_t every, bool at_ends, bool append,
-              std::size_t keep);
-  std::pair<std::string, std::uint64_t> mark() override { return {"fibers.pvd", vtk_.count()}; }
+  VtkObserver(const std::filesystem::path& dir, const Simulation& sim, std::int64_t every,
+              bool at_ends, bool append, const std::optional<OutputMarks>& marks);
+  Marks mark() override;
   void start(const Simulation& sim, bool fresh) override;
   void after_step(const Simulation& sim) override;
   void finish(const Simulation& sim, const RunSummary& summary) override;
 
  private:
-  VtkSeries vtk_;
+  void write(const Simulation& sim);
+  VtkFormat format_;
+  VtkSeries fibers_;
+  std::unique_ptr<VtkSeries> walls_, contacts_;
   std::int64_t every_;
   bool at_ends_;
+  std::int64_t last_step_ = -1;  // step count of the last snapshot (-1: none by this process)
+  bool stepped_ = false;         // this process made a step (a resume's records need one)
 };
 
 // checkpoint.bin: at the start of a fresh run (a good state to return to
