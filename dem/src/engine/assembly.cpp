@@ -7,6 +7,8 @@ namespace fiberdem {
 void assemble_pairs(NodeArrays& nd, const ElementTable& el, const FiberPairContacts& pairs,
                     int threads) {
   const auto& rec = pairs.side_loads();
+  const auto& couples = pairs.couples();
+  const bool curved = pairs.curved();
   const PairIncidence& inc = pairs.incidence();
   const auto nf = static_cast<std::int64_t>(el.fiber_first.size()) - 1;
   const bool parallel = el.size() > 2048 && threads > 1;
@@ -26,6 +28,15 @@ void assemble_pairs(NodeArrays& nd, const ElementTable& el, const FiberPairConta
         add(rec[2 * std::size_t{k}]);
       for (std::uint32_t q = inc.jside_offset[e]; q < inc.jside_offset[e + 1]; ++q)
         add(rec[2 * std::size_t{inc.jside[q]} + 1]);
+      if (curved) {  // bending couples of curved elements: + on n0, - on n1
+        Eigen::Vector3d c = Eigen::Vector3d::Zero();
+        for (std::uint32_t k = inc.iside_offset[e]; k < inc.iside_offset[e + 1]; ++k)
+          c += couples[2 * std::size_t{k}];
+        for (std::uint32_t q = inc.jside_offset[e]; q < inc.jside_offset[e + 1]; ++q)
+          c += couples[2 * std::size_t{inc.jside[q]} + 1];
+        m0 += c;
+        m1 -= c;
+      }
       const ContactElement& ce = el.elems[e];
       nd.f[ce.n0] += f0;
       nd.m[ce.n0] += m0;

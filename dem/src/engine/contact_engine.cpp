@@ -24,8 +24,9 @@ ContactEngine::ContactEngine(const Scene& scene, const std::vector<FiberRange>& 
       walls_(scene),
       wall_contacts_(el_, walls_, scene.contact.max_overlap_ratio) {}
 
-void ContactEngine::compute(NodeArrays& nd, double dt, int threads, PhaseTimes& times) {
-  const StepInput in{nd, dt, threads};
+void ContactEngine::compute(NodeArrays& nd, double dt, int threads, PhaseTimes& times,
+                            const std::vector<BondState>& bonds) {
+  const StepInput in{nd, dt, threads, &bonds};
   stats_ = ContactStats{};
   const bool pairs = fiber_fiber_ && !el_.empty();
   auto t0 = Clock::now();

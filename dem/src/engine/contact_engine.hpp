@@ -40,7 +40,9 @@ class ContactEngine {
 
   // Add contact forces and moments to nodes.f / nodes.m (positions at the end
   // of the drift, velocities at the half step).
-  void compute(NodeArrays& nodes, double dt, int threads, PhaseTimes& times);
+  // `bonds`: the bond states (curved elements read their bending).
+  void compute(NodeArrays& nodes, double dt, int threads, PhaseTimes& times,
+               const std::vector<BondState>& bonds);
   // Prescribed wall motion before the drift.
   void advance_walls(double dt) { walls_.advance(dt); }
   void place_walls(const Simulation& sim) { walls_.place(sim.nodes(), sim.fibers()); }

@@ -1,5 +1,6 @@
 #include "engine/elements.hpp"
 
+#include <cmath>
 #include <numbers>
 
 #include "fiberdem/simulation.hpp"
@@ -31,10 +32,18 @@ ElementTable::ElementTable(const Scene& scene, const std::vector<FiberRange>& fi
         const Material& mat = scene.materials[static_cast<std::size_t>(r.material)];
         e.line_density = mat.density * std::numbers::pi * r.radius * r.radius;
         e.damping_length = mat.damping_length;
+        const double i_area = 0.25 * std::numbers::pi * std::pow(r.radius, 4);
+        e.bend_flex = r.rest_length / (mat.bond_youngs * i_area);  // 1 / K_bend, Eq. 6
+        e.ei = mat.bond_youngs * i_area;
+        e.ga = mat.bond_youngs / (2.0 * (1.0 + mat.poisson)) * std::numbers::pi * r.radius *
+               r.radius;  // Eq. 4: K_t l_b
       }
       elems.push_back(e);
       nelems.push_back({e.n0, e.n1});
-      radius.push_back(e.radius);
+      // Curved elements reach past their chord's cylinder by the arc's
+      // offset: the candidate search covers bends up to 0.5 rad per element
+      // (offset l / 16; FiberPairContacts counts larger ones).
+      radius.push_back(scene.contact.curved_elements ? e.radius + r.rest_length / 16.0 : e.radius);
     }
   }
   fiber_first.push_back(static_cast<std::uint32_t>(elems.size()));

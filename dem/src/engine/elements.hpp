@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fiberdem/contact/contact.hpp"
+#include "fiberdem/model/bond.hpp"
 #include "fiberdem/model/fiber_state.hpp"
 #include "fiberdem/model/scene.hpp"
 #include "fiberdem/neighbor/verlet_list.hpp"
@@ -22,6 +23,51 @@ struct ContactElement {
   double rest_length;     // bond rest length l_b (the flat-wall contact's L0)
   double line_density;    // rho pi r^2 (kg/m)
   double damping_length;  // Material::damping_length (0: the paper's element mass)
+  double bend_flex;       // 1 / K_bend of the element's bond (Eq. 6): rad per N m
+  double ei, ga;          // the bond's E_b I and G_b A (Eqs. 4, 6 times l_b)
+};
+
+// Transverse compliance (m/N) of element e between its nodes at axis
+// parameter s: the deflection under a unit point load of the element as a
+// beam clamped at both nodes (their motion is the arc's and the chord's),
+// bending l^3 s^3 (1 - s)^3 / (3 E I) plus shear l s (1 - s) / (G A).
+// Zero at the nodes, l^3 / (192 E I) + l / (4 G A) at mid-element.
+inline double local_compliance(const ContactElement& e, double length, double s) {
+  const double q = s * (1.0 - s);
+  return length * length * length * q * q * q / (3.0 * e.ei) + length * q / e.ga;
+}
+
+// Curved elements (contact.element_shape = "curved", docs/model.md "Curved
+// elements"): the bond's bending moment M (Eq. 6, on node n1) is
+// -K_bend (theta_1 - theta_0) perpendicular to the axis, so the element's
+// centreline is the arc of constant curvature (theta_1 - theta_0) / l. Its
+// offset from the chord at axis parameter s is
+//   u(s) = -(l / 2) s (1 - s) (dtheta x t),   dtheta = -M / K_bend,
+// zero at the nodes, l dtheta / 8 at mid-element. A force F on the arc at s
+// goes to the nodes by virtual work: the lever rule of Eqs. 11-14 for the
+// chord point plus the couple C = (l / 2) s (1 - s) (t x F) on n0 and -C on
+// n1; the point's velocity gains -(l / 2) s (1 - s) ((w1 - w0) x t), the
+// dual of the couple (the terms of the axis' own rotation, second order in
+// dtheta, are left out).
+struct ElementArc {
+  Eigen::Vector3d tangent = Eigen::Vector3d::UnitX();  // unit chord direction n0 -> n1
+  Eigen::Vector3d bend = Eigen::Vector3d::Zero();  // dtheta: the bond's bending rotation (rad)
+  double length = 0.0;      // chord length
+  // Offset of the centreline from the chord at s.
+  Eigen::Vector3d offset(double s) const {
+    return (-0.5 * length * s * (1.0 - s)) * bend.cross(tangent);
+  }
+  // Largest |offset| over the element (at s = 1/2).
+  double max_offset() const { return 0.125 * length * bend.norm(); }
+  // The couple on n0 for a force F at s (n1 gets -couple).
+  Eigen::Vector3d couple(double s, const Eigen::Vector3d& force) const {
+    return (0.5 * length * s * (1.0 - s)) * tangent.cross(force);
+  }
+  // The offset's velocity for node spins w0, w1.
+  Eigen::Vector3d offset_velocity(double s, const Eigen::Vector3d& w0,
+                                  const Eigen::Vector3d& w1) const {
+    return (-0.5 * length * s * (1.0 - s)) * (w1 - w0).cross(tangent);
+  }
 };
 
 // The mass m_i of Eqs. 27-28 for a contact of this element (docs/model.md,
@@ -80,6 +126,7 @@ struct StepInput {
   const NodeArrays& nodes;
   double dt;
   int threads;
+  const std::vector<BondState>* bonds = nullptr;  // element e's bond is bonds[e]
 };
 
 }  // namespace fiberdem

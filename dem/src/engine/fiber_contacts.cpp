@@ -27,7 +27,12 @@ FiberPairContacts::FiberPairContacts(const Scene& scene)
     : nmat_(static_cast<int>(scene.materials.size())),
       max_overlap_ratio_(scene.contact.max_overlap_ratio),
       carry_history_(scene.contact.history_across_joints &&
-                     scene.contact.tangential == contact::TangentialModel::mindlin) {
+                     scene.contact.tangential == contact::TangentialModel::mindlin),
+      curved_(scene.contact.curved_elements),
+      compliant_(scene.contact.local_compliance) {
+  // (Curved elements: the travel bounds do not see the arcs' bending, so
+  // every candidate is evaluated.)
+  if (curved_) skip_pairs_ = false;
   // Fiber-fiber parameters per material pair.
   ff_params_.resize(static_cast<std::size_t>(nmat_ * nmat_));
   for (int a = 0; a < nmat_; ++a)
@@ -76,6 +81,25 @@ void FiberPairContacts::lay_out(const ElementTable& el, const PairTable& table, 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nr > 8192 && threads > 1)
   for (std::int64_t q = 0; q < nr; ++q)
     side_loads_[static_cast<std::size_t>(q)] = contact::LeverLoad::zero();
+  if (curved_) couples_.assign(side_loads_.size(), Eigen::Vector3d::Zero());
+}
+
+ElementArc FiberPairContacts::element_arc(const StepInput& in, const ElementTable& el,
+                                          std::uint32_t e, const Segment& seg) const {
+  ElementArc arc;
+  const Eigen::Vector3d d = seg.p1 - seg.p0;
+  arc.length = d.norm();
+  arc.tangent = d / arc.length;
+  // dtheta = -M / K_bend (the bond's moment on n1 restores theta_1 - theta_0).
+  // The bonds are updated after the contacts (Simulation::compute_forces), so
+  // M is last step's: the drift's rotation dt (w1 - w0) (the increment the
+  // bond update is about to make, Eq. 6) brings it to now. A lagged bend
+  // feeds the contact stiffness back one step late, which pumps energy.
+  const ContactElement& ce = el.elems[e];
+  const Eigen::Vector3d dw = in.nodes.w[ce.n1] - in.nodes.w[ce.n0];
+  arc.bend = (-ce.bend_flex) * (*in.bonds)[e].bend_moment +
+             in.dt * (dw - dw.dot(arc.tangent) * arc.tangent);
+  return arc;
 }
 
 bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& el, PairTable& table,
@@ -91,7 +115,24 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   const contact::FreeEnds ends{ea.index == 0, ea.index + 1 == ea.count, eb.index == 0,
                                eb.index + 1 == eb.count};
   double axis_distance = 0.0;
-  auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance, ends);
+  // Curved elements: the search reaches past each chord by its arc's largest
+  // offset; the overlap is corrected by the offsets at the contact below.
+  ElementArc arc_a, arc_b;
+  double reach_a = 0.0, reach_b = 0.0;
+  if (curved_) {
+    arc_a = element_arc(in, el, slot.i, sa);
+    arc_b = element_arc(in, el, slot.j, sb);
+    reach_a = arc_a.max_offset();
+    reach_b = arc_b.max_offset();
+  }
+  auto g = contact::element_contact(sa, ea.radius + reach_a, sb, eb.radius + reach_b, gopt_,
+                                    &axis_distance, ends);
+  if (curved_ && g && g->type == ContactType::cylinder_parallel) {
+    // A line contact lies along both elements: the chords' law (Eq. 18).
+    reach_a = reach_b = 0.0;
+    g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance, ends);
+  }
+  axis_distance -= reach_a + reach_b;
   const auto& elem_travel = travel.element_travel();
   bound.margin = axis_distance - (ea.radius + eb.radius);
   bound.stamp = elem_travel[slot.i] + elem_travel[slot.j];
@@ -103,7 +144,7 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     const auto chain = [&](contact::ChainElement& c, const Segment& seg, std::uint32_t e,
                            const ContactElement& ce, Segment& prev, Segment& next) {
       c.seg = seg;
-      c.radius = ce.radius;
+      c.radius = ce.radius + (e == slot.i ? reach_a : reach_b);
       if (ce.index > 0) {
         prev = el.segment(nd, e - 1);
         c.prev = &prev;
@@ -119,11 +160,22 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     chain(chain_b, sb, slot.j, eb, pb_prev, pb_next);
     g = contact::resolve_joints(*g, chain_a, chain_b, gopt_);
   }
+  Eigen::Vector3d u_a = Eigen::Vector3d::Zero(), u_b = u_a;
+  if (curved_ && g && (reach_a > 0.0 || reach_b > 0.0)) {
+    // The arcs' offsets at the contact: the overlap along the normal (b -> a)
+    // loses n . (u_a - u_b); the closest points move at second order only.
+    u_a = arc_a.offset(g->s);
+    u_b = arc_b.offset(g->t);
+    g->delta -= reach_a + reach_b + g->normal.dot(u_a - u_b);
+    g->point += 0.5 * (u_a + u_b);
+    if (!(g->delta > 0.0)) g.reset();
+  }
   const bool keep = g.has_value();
   if (!keep) {
     if (slot.active) {  // the contact opened: its loads leave the table
       side_loads_[2 * k] = contact::LeverLoad::zero();
       side_loads_[2 * k + 1] = contact::LeverLoad::zero();
+      if (curved_) couples_[2 * k] = couples_[2 * k + 1] = Eigen::Vector3d::Zero();
     }
     slot.active = false;
     // History lives as long as the contact. Kept aside for this step only, in
@@ -134,13 +186,52 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     return false;
   }
   const auto& p = params(ea.material, eb.material);
-  const Eigen::Vector3d v_rel =
+  Eigen::Vector3d v_rel =
       el.point_velocity(nd, slot.i, g->s, g->point) - el.point_velocity(nd, slot.j, g->t, g->point);
+  if (curved_) {
+    const ContactElement& a = ea;
+    const ContactElement& b = eb;
+    v_rel += arc_a.offset_velocity(g->s, nd.w[a.n0], nd.w[a.n1]) -
+             arc_b.offset_velocity(g->t, nd.w[b.n0], nd.w[b.n1]);
+  }
   const double mda = damping_mass(ea, g->type, g->contact_length);
   const double mdb = damping_mass(eb, g->type, g->contact_length);
   const double m_eff = mda * mdb / (mda + mdb);
   const double r = 0.5 * (ea.radius + eb.radius);
-  const auto res = contact::evaluate_contact(*g, p, r, m_eff, v_rel, in.dt, slot.history);
+  double compliance = 0.0;  // curved: the elements' own bending at the contact
+  if (curved_ && compliant_ && g->type != ContactType::cylinder_parallel) {
+    const auto perp2 = [&](const ElementArc& arc) {
+      const double c = g->normal.dot(arc.tangent);
+      return std::max(0.0, 1.0 - c * c);
+    };
+    compliance = local_compliance(ea, arc_a.length, g->s) * perp2(arc_a) +
+                 local_compliance(eb, arc_b.length, g->t) * perp2(arc_b);
+  }
+  contact::ContactResult res;
+  if (compliance > 0.0) {
+    // The law in series with the elements' compliance C: the overlap the law
+    // sees, d, solves d + C f(d) = delta (Newton from delta; f convex and
+    // increasing, so the iterates fall monotonically to the root).
+    const auto law = [&](double d) {
+      return contact::normal_force<double>(g->type, p.normal, r, p.e_star, d, g->theta,
+                                           g->contact_length);
+    };
+    const double delta = g->delta;
+    double d = delta;
+    for (int it = 0; it < 30; ++it) {
+      const auto nf = law(d);
+      const double step = (d + compliance * nf.force - delta) / (1.0 + compliance * nf.stiffness);
+      d -= step;
+      if (!(d > 0.0)) d = 0.5 * (d + step);  // (stay positive: halve back)
+      if (std::abs(step) <= 1e-12 * delta) break;
+    }
+    g->delta = d;
+    auto nf = law(d);
+    nf.stiffness /= 1.0 + compliance * nf.stiffness;  // series stiffness (Eq. 27's K_n)
+    res = contact::evaluate_contact(*g, nf, p, r, m_eff, v_rel, in.dt, slot.history);
+  } else {
+    res = contact::evaluate_contact(*g, p, r, m_eff, v_rel, in.dt, slot.history);
+  }
   slot.active = true;
   slot.sticking = res.sticking;
   slot.type = g->type;
@@ -150,8 +241,15 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   slot.fn = res.normal_force;
   slot.ft = res.tangential_force;
   // One record per side (Eqs. 11-14 before the split; assembly splits them).
-  side_loads_[2 * k] = contact::lever_load(sa, g->s, g->point, res.force_on_a);
-  side_loads_[2 * k + 1] = contact::lever_load(sb, g->t, g->point, -res.force_on_a);
+  // (Curved: the point on the chords, g->point less the offsets, for the
+  // lever rule; the arcs' part goes to the nodes as bending couples.)
+  const Eigen::Vector3d chord_point = g->point - 0.5 * (u_a + u_b);
+  side_loads_[2 * k] = contact::lever_load(sa, g->s, chord_point, res.force_on_a);
+  side_loads_[2 * k + 1] = contact::lever_load(sb, g->t, chord_point, -res.force_on_a);
+  if (curved_) {
+    couples_[2 * k] = arc_a.couple(g->s, res.force_on_a);
+    couples_[2 * k + 1] = arc_b.couple(g->t, -res.force_on_a);
+  }
   return true;
 }
 

@@ -46,6 +46,11 @@ class FiberPairContacts {
   // pair is evaluated (never skipped) before the next assembly.
   const std::vector<contact::LeverLoad>& side_loads() const { return side_loads_; }
   const PairIncidence& incidence() const { return inc_; }
+  // Curved elements: the bending couple of each record (+ on the element's
+  // n0, - on n1); empty for straight elements.
+  const std::vector<Eigen::Vector3d>& couples() const { return couples_; }
+  bool curved() const { return curved_; }
+
 
   const contact::PairParams& params(int ma, int mb) const {
     return ff_params_[static_cast<std::size_t>(ma * nmat_ + mb)];
@@ -59,7 +64,7 @@ class FiberPairContacts {
   std::string check_health(const ElementTable& el, const PairTable& table,
                            const ContactStats& stats, std::int64_t step, double t) const;
 
-  void set_pair_skipping(bool on) { skip_pairs_ = on; }
+  void set_pair_skipping(bool on) { skip_pairs_ = on && !curved_; }
   std::int64_t joint_carry_overs() const { return carried_; }
   std::int64_t skipped_pairs() const { return skipped_; }
   std::int64_t evaluated_pairs() const { return evaluated_; }
@@ -77,6 +82,8 @@ class FiberPairContacts {
   void carry_over_joints(const StepInput& in, const ElementTable& el, PairTable& table,
                          const TravelBounds& travel, ContactStats& stats);
   contact::ContactHistory* released_of(std::uint32_t pair);
+  ElementArc element_arc(const StepInput& in, const ElementTable& el, std::uint32_t e,
+                         const contact::Segment& seg) const;
   void lay_out(const ElementTable& el, const PairTable& table, int threads);
 
   std::vector<contact::PairParams> ff_params_;  // per material pair (ma * nmat + mb)
@@ -85,6 +92,9 @@ class FiberPairContacts {
   double max_overlap_ratio_ = 0.5;
   bool carry_history_ = false;  // contact.history_across_joints with Mindlin friction
   std::vector<contact::LeverLoad> side_loads_;
+  bool curved_ = false;
+  bool compliant_ = false;  // curved: contact.local_compliance
+  std::vector<Eigen::Vector3d> couples_;  // curved elements: per record
   PairIncidence inc_;
   std::vector<std::uint32_t> jside_fill_;     // scratch of lay_out
   std::uint64_t layout_ = ~std::uint64_t{0};  // the table layout of side_loads_ / inc_

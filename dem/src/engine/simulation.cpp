@@ -86,6 +86,17 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
     const auto pidx = static_cast<std::uint32_t>(bond_params_.size());
     BondParams bp = make_bond_params(mat.bond_youngs, mat.poisson, f.radius, lf.rest_length,
                                      mat.bond_damping, 0.5 * m_int, 0.5 * j_int);
+    if (scene.contact.shear_correction) {
+      // Residual bending flexibility (MacNeal): the bond's shear spring in
+      // series with l^3 / (12 E I), which makes the chain of bonds the exact
+      // Timoshenko beam element for loads at the nodes. Eq. 8's damping
+      // follows the new K_t.
+      const double l = lf.rest_length;
+      const double ei = bp.kbend * l;
+      const double kt = 1.0 / (1.0 / bp.kt + l * l * l / (12.0 * ei));
+      bp.ct *= std::sqrt(kt / bp.kt);
+      bp.kt = kt;
+    }
     if (mat.damping_length > 0.0) {
       // The paper's bond (Eqs. 7-10) at element length damping_length: an
       // interior node of that fiber (lump_fiber's rule) as m*, J* = half.
@@ -261,7 +272,7 @@ void Simulation::compute_forces(bool zeroed) {
     std::fill(nd.f.begin(), nd.f.end(), Vec3::Zero());
     std::fill(nd.m.begin(), nd.m.end(), Vec3::Zero());
   }
-  if (contacts_) contacts_->compute(nodes_, dt_, threads_, times_);  // books neighbor / contact times itself
+  if (contacts_) contacts_->compute(nodes_, dt_, threads_, times_, bonds_);  // books neighbor / contact times itself
   auto t0 = Clock::now();
   apply_bonds();
   times_.bonds += seconds_since(t0);

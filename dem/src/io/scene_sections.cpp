@@ -183,7 +183,8 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
   if (const toml::table* t = top.table("contact")) {
     TableReader r(*t, "contact", top.file());
     r.allow({"fiber_fiber", "normal_model", "tangential_model", "kappa", "alpha", "mu_ff",
-             "mu_fw", "skin", "max_overlap_ratio", "history_across_joints", "tangential_unload_scaling"});
+             "mu_fw", "skin", "max_overlap_ratio", "history_across_joints", "tangential_unload_scaling",
+             "element_shape", "local_compliance", "shear_correction"});
     r.reject_unknown();
     auto& c = s.contact;
     c.fiber_fiber = r.boolean("fiber_fiber", true);
@@ -204,6 +205,12 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
     c.max_overlap_ratio = r.number("max_overlap_ratio", c.max_overlap_ratio);
     c.history_across_joints = r.boolean("history_across_joints", c.history_across_joints);
     c.tangential_unload_scaling = r.boolean("tangential_unload_scaling", c.tangential_unload_scaling);
+    const std::string shape = r.string("element_shape", "straight");
+    r.require(shape == "straight" || shape == "curved", "element_shape",
+              "must be \"straight\" or \"curved\"");
+    c.curved_elements = shape == "curved";
+    c.local_compliance = r.boolean("local_compliance", c.local_compliance);
+    c.shear_correction = r.boolean("shear_correction", c.shear_correction);
   }
   for_each_table(top, "walls", [&](TableReader& r, std::size_t i) {
     r.allow({"name", "type", "point", "normal", "axis", "radius", "youngs", "poisson", "friction",

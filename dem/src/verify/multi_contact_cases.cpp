@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <numbers>
@@ -70,18 +71,44 @@ FiberSpec rod(double x, double y, double radius) {
   return f;
 }
 
-// y of the polyline of nodes [first, first + n) at x (linear in the element).
-double centreline_y(const NodeArrays& nd, std::uint32_t first, int n, double x) {
+// y of the centreline of fiber 0 (nodes [first, first + n)) at x: the
+// polyline of nodes (linear in the element), plus for curved elements the
+// arc's offset from the chord (docs/model.md "Curved elements": -(l/2) s (1-s)
+// (dtheta x t), dtheta = -M / K_bend of the element's bond).
+double centreline_y(const Simulation& sim, std::uint32_t first, int n, double x, bool curved,
+                    const std::vector<std::pair<double, double>>& loads = {}) {
+  const NodeArrays& nd = sim.nodes();
   for (int k = 0; k + 1 < n; ++k) {
     const Vector3d& a = nd.x[first + static_cast<std::uint32_t>(k)];
     const Vector3d& b = nd.x[first + static_cast<std::uint32_t>(k) + 1];
-    if ((a.x() - x) * (b.x() - x) <= 0 && a.x() != b.x())
-      return a.y() + (b.y() - a.y()) * (x - a.x()) / (b.x() - a.x());
+    if ((a.x() - x) * (b.x() - x) <= 0 && a.x() != b.x()) {
+      const double s = (x - a.x()) / (b.x() - a.x());
+      double y = a.y() + (b.y() - a.y()) * s;
+      if (curved) {
+        const auto bond = static_cast<std::size_t>(k);  // fiber 0's bonds come first
+        const Vector3d d = b - a;
+        const Vector3d bend =
+            (-1.0 / sim.params_of_bond(bond).kbend) * sim.bond_states()[bond].bend_moment;
+        y += (-0.5 * d.norm() * s * (1 - s)) * bend.cross(d.normalized()).y();
+        // The element's own bending between its nodes under the contacts on
+        // it (contact.local_compliance): at a contact point, its compliance
+        // times its force (+y: the fiber is pushed up by the supports, down
+        // by the indenter).
+        for (const auto& [xc, fy] : loads) {
+          if ((a.x() - xc) * (b.x() - xc) > 0 || std::abs(xc - x) > 1e-12) continue;
+          const double q = s * (1 - s), l = d.norm();
+          const double ei = sim.params_of_bond(bond).kbend * sim.params_of_bond(bond).rest_length;
+          const double ga = sim.params_of_bond(bond).kt * sim.params_of_bond(bond).rest_length;
+          y += fy * (l * l * l * q * q * q / (3 * ei) + l * q / ga);
+        }
+      }
+      return y;
+    }
   }
   return std::nan("");
 }
 
-ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node) {
+ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node, bool curved) {
   const double r = 1.2e-3, rod_r = 1.2e-3, length = 0.06, e = 6.35e6;
   Scene s;
   s.source = "three-rod bending (built-in)";
@@ -106,6 +133,8 @@ ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node
   s.contact.fiber_fiber = true;
   s.contact.mu_ff = 0.0;
   s.contact.mu_fw = 0.0;
+  s.contact.curved_elements = curved;
+  s.contact.shear_correction = curved && std::getenv("FIBERDEM_EXP_RBF") != nullptr;  // EXPERIMENT
   s.output.vtk = false;
   // Slowest mode: the free overhang as a cantilever, 3.516 sqrt(EI / (rho A)) / L_o^2;
   // critical damping of it, ramp over 4 of its time constants.
@@ -154,9 +183,13 @@ ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node
   res.steps = sim.step_count();
   res.slide = nd.x[first].x() - (f.start.x() + r);
   res.force = indenter_force();
-  const double mid = centreline_y(nd, first, nodes, 0.0);
-  const double sup = 0.5 * (centreline_y(nd, first, nodes, -0.5 * span) +
-                            centreline_y(nd, first, nodes, 0.5 * span));
+  // Contacts on the fiber (x, force along y): the indenter and the supports.
+  std::vector<std::pair<double, double>> loads;
+  if (curved && s.contact.local_compliance)
+    loads = {{0.0, -res.force}, {-0.5 * span, 0.5 * res.force}, {0.5 * span, 0.5 * res.force}};
+  const double mid = centreline_y(sim, first, nodes, 0.0, curved, loads);
+  const double sup = 0.5 * (centreline_y(sim, first, nodes, -0.5 * span, curved, loads) +
+                            centreline_y(sim, first, nodes, 0.5 * span, curved, loads));
   res.axis_deflection = sup - mid;
   if (!res.ok) res.message = "not at rest after " + std::to_string(res.steps) + " steps";
   if (!(res.force > 0) || !std::isfinite(res.axis_deflection)) {
@@ -204,8 +237,8 @@ double fem_force_at(const std::vector<std::pair<double, double>>& curve, double 
   return k(curve.size() - 1) * w;
 }
 
-std::vector<Row> run_fem_multi_contact(const Context& ctx) {
-  const std::string name = "fem_multi_contact";
+std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
+  const std::string name = curved ? "fem_multi_contact_curved" : "fem_multi_contact";
   std::vector<Row> rows;
   std::ostringstream csv;
   csv << "# fiberdem verify fem_multi_contact: DEM three-rod bending vs the deal.II "
@@ -226,7 +259,7 @@ std::vector<Row> run_fem_multi_contact(const Context& ctx) {
     std::vector<double> ratio;  // mid-element placement
     for (const bool on_node : {false, true})
       for (const int nodes : kNodes) {
-        const auto r = run_three_rod(nodes, span, travel, on_node);
+        const auto r = run_three_rod(nodes, span, travel, on_node, curved);
         std::ostringstream m;
         m << "lambda=" << span_mm << "mm N_n=" << nodes << (on_node ? " on node" : "")
           << " F/F_FEM l_b/lambda=" << std::setprecision(3) << r.element_length / span;
@@ -257,9 +290,14 @@ std::vector<Row> run_fem_multi_contact(const Context& ctx) {
   }
   if (!ctx.out_dir.empty()) {
     std::filesystem::create_directories(ctx.out_dir);
-    std::ofstream(ctx.out_dir / "fem_multi_contact.csv") << csv.str();
+    std::ofstream(ctx.out_dir / (name + ".csv")) << csv.str();
   }
   return rows;
+}
+
+std::vector<Row> run_fem_multi_contact(const Context& ctx) { return run_three_rod_rows(ctx, false); }
+std::vector<Row> run_fem_multi_contact_curved(const Context& ctx) {
+  return run_three_rod_rows(ctx, true);
 }
 
 }  // namespace
@@ -268,7 +306,10 @@ std::vector<Case> multi_contact_cases() {
   return {Case{"fem_multi_contact",
                "DEM three-rod bending (lambda 6, 12 mm; N_n 11, 21, 41) vs the deal.II "
                "multi-contact beam",
-               run_fem_multi_contact}};
+               run_fem_multi_contact},
+          Case{"fem_multi_contact_curved",
+               "the same with curved elements (contact.element_shape = \"curved\", issue 17)",
+               run_fem_multi_contact_curved}};
 }
 
 }  // namespace fiberdem::verify

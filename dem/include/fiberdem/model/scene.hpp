@@ -125,6 +125,19 @@ struct ContactOptions {
   // Mindlin: scale the stored tangential force by K_t(new)/K_t(old) when the
   // overlap shrinks (true), or keep it as Eq. 25 prints (false, the paper).
   bool tangential_unload_scaling = true;
+  // Fiber-fiber contacts on curved elements (issue 17, docs/model.md
+  // "Curved elements"): the element's centreline is the arc of constant
+  // curvature that its bond's bending rotation gives (Eq. 6), and the contact
+  // force goes to the nodes by virtual work (the lever rule of Eqs. 11-14
+  // plus a bending couple). false: straight elements (the paper).
+  bool curved_elements = false;
+  // Curved elements: a contact inside an element also bends the element
+  // between its nodes (the clamped-clamped beam's compliance at the contact,
+  // in series with the law). Key contact.local_compliance.
+  bool local_compliance = true;
+  // Bonds with the residual bending flexibility in their shear spring (key
+  // contact.shear_correction; experimental, issue 17).
+  bool shear_correction = false;
 };
 
 // One segment of a prescribed wall motion along the wall's travel axis.
