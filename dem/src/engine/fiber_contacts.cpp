@@ -30,9 +30,7 @@ FiberPairContacts::FiberPairContacts(const Scene& scene)
                      scene.contact.tangential == contact::TangentialModel::mindlin),
       curved_(scene.contact.curved_elements),
       compliant_(scene.contact.local_compliance) {
-  // (Curved elements: the travel bounds do not see the arcs' bending, so
-  // every candidate is evaluated.)
-  if (curved_) skip_pairs_ = false;
+
   // Fiber-fiber parameters per material pair.
   ff_params_.resize(static_cast<std::size_t>(nmat_ * nmat_));
   for (int a = 0; a < nmat_; ++a)
@@ -132,7 +130,9 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     reach_a = reach_b = 0.0;
     g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance, ends);
   }
-  axis_distance -= reach_a + reach_b;
+  // (Curved: the skip bound holds for offsets up to the search's l_b / 16,
+  // bends up to 0.5 rad per element: the arcs can close the gap by no more.)
+  if (curved_) axis_distance -= (ea.rest_length + eb.rest_length) / 16.0;
   const auto& elem_travel = travel.element_travel();
   bound.margin = axis_distance - (ea.radius + eb.radius);
   bound.stamp = elem_travel[slot.i] + elem_travel[slot.j];

@@ -64,7 +64,7 @@ class FiberPairContacts {
   std::string check_health(const ElementTable& el, const PairTable& table,
                            const ContactStats& stats, std::int64_t step, double t) const;
 
-  void set_pair_skipping(bool on) { skip_pairs_ = on && !curved_; }
+  void set_pair_skipping(bool on) { skip_pairs_ = on; }
   std::int64_t joint_carry_overs() const { return carried_; }
   std::int64_t skipped_pairs() const { return skipped_; }
   std::int64_t evaluated_pairs() const { return evaluated_; }

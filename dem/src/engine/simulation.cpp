@@ -86,11 +86,13 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
     const auto pidx = static_cast<std::uint32_t>(bond_params_.size());
     BondParams bp = make_bond_params(mat.bond_youngs, mat.poisson, f.radius, lf.rest_length,
                                      mat.bond_damping, 0.5 * m_int, 0.5 * j_int);
-    if (scene.contact.shear_correction) {
-      // Residual bending flexibility (MacNeal): the bond's shear spring in
-      // series with l^3 / (12 E I), which makes the chain of bonds the exact
-      // Timoshenko beam element for loads at the nodes. Eq. 8's damping
-      // follows the new K_t.
+    if (scene.contact.curved_elements) {
+      // Curved elements (docs/model.md): the bond's shear spring (Eq. 4) in
+      // series with the residual bending flexibility l^3 / (12 E I)
+      // (MacNeal's correction of the one-point Timoshenko element), which
+      // makes the chain of bonds the exact Timoshenko beam for loads at the
+      // nodes; the arc and the local compliance add the loads between them.
+      // Eq. 8's damping follows the new K_t (same damping ratio).
       const double l = lf.rest_length;
       const double ei = bp.kbend * l;
       const double kt = 1.0 / (1.0 / bp.kt + l * l * l / (12.0 * ei));

@@ -184,7 +184,7 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
     TableReader r(*t, "contact", top.file());
     r.allow({"fiber_fiber", "normal_model", "tangential_model", "kappa", "alpha", "mu_ff",
              "mu_fw", "skin", "max_overlap_ratio", "history_across_joints", "tangential_unload_scaling",
-             "element_shape", "local_compliance", "shear_correction"});
+             "element_shape", "local_compliance"});
     r.reject_unknown();
     auto& c = s.contact;
     c.fiber_fiber = r.boolean("fiber_fiber", true);
@@ -210,7 +210,6 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
               "must be \"straight\" or \"curved\"");
     c.curved_elements = shape == "curved";
     c.local_compliance = r.boolean("local_compliance", c.local_compliance);
-    c.shear_correction = r.boolean("shear_correction", c.shear_correction);
   }
   for_each_table(top, "walls", [&](TableReader& r, std::size_t i) {
     r.allow({"name", "type", "point", "normal", "axis", "radius", "youngs", "poisson", "friction",

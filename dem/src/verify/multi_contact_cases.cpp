@@ -19,7 +19,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <numbers>
@@ -49,6 +48,7 @@ constexpr double kReportOnly = 1e9;
 // FEM curve's range (axis deflection 0.0006-0.0139 lambda at lambda = 6, 12 mm).
 constexpr double kTravelOverSpan = 0.015;
 constexpr std::array<int, 4> kNodes{11, 21, 41, 81};
+constexpr double kRadius = 1.2e-3, kPoisson = 0.3;  // the fiber of run_three_rod
 
 struct ThreeRodResult {
   double force = 0.0;            // N, on the indenter
@@ -98,7 +98,8 @@ double centreline_y(const Simulation& sim, std::uint32_t first, int n, double x,
           if ((a.x() - xc) * (b.x() - xc) > 0 || std::abs(xc - x) > 1e-12) continue;
           const double q = s * (1 - s), l = d.norm();
           const double ei = sim.params_of_bond(bond).kbend * sim.params_of_bond(bond).rest_length;
-          const double ga = sim.params_of_bond(bond).kt * sim.params_of_bond(bond).rest_length;
+          // G_b A (Eq. 4 times l_b, before any shear correction)
+          const double ga = ei / (0.25 * kRadius * kRadius) / (2 * (1 + kPoisson));
           y += fy * (l * l * l * q * q * q / (3 * ei) + l * q / ga);
         }
       }
@@ -134,7 +135,6 @@ ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node
   s.contact.mu_ff = 0.0;
   s.contact.mu_fw = 0.0;
   s.contact.curved_elements = curved;
-  s.contact.shear_correction = curved && std::getenv("FIBERDEM_EXP_RBF") != nullptr;  // EXPERIMENT
   s.output.vtk = false;
   // Slowest mode: the free overhang as a cantilever, 3.516 sqrt(EI / (rho A)) / L_o^2;
   // critical damping of it, ramp over 4 of its time constants.

@@ -135,9 +135,6 @@ struct ContactOptions {
   // between its nodes (the clamped-clamped beam's compliance at the contact,
   // in series with the law). Key contact.local_compliance.
   bool local_compliance = true;
-  // Bonds with the residual bending flexibility in their shear spring (key
-  // contact.shear_correction; experimental, issue 17).
-  bool shear_correction = false;
 };
 
 // One segment of a prescribed wall motion along the wall's travel axis.
