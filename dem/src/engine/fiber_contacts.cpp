@@ -3,8 +3,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <sstream>
 
+#include "fiberdem/contact/fiber_line.hpp"
 #include "fiberdem/contact/normal_energy.hpp"
 
 namespace fiberdem {
@@ -136,6 +138,18 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   const auto& elem_travel = travel.element_travel();
   bound.margin = axis_distance - (ea.radius + eb.radius);
   bound.stamp = elem_travel[slot.i] + elem_travel[slot.j];
+  const auto& p = params(ea.material, eb.material);
+  // Nearly parallel pairs: one energy for the line and the point laws
+  // (contact/fiber_line.hpp); lambda = 0 is the point contact as before.
+  const bool line_model = g && p.normal.model == contact::NormalModel::geometry_dependent;
+  contact::FiberLineParams lp;
+  double lambda = 0.0;
+  if (line_model) {
+    lp = contact::FiberLineParams{ea.radius, eb.radius, p.e_star, p.normal, ea.rest_length,
+                                  gopt_.parallel_angle, ends};
+    lambda = contact::fiber_line_share(sa, sb, lp);
+  }
+  std::optional<contact::FiberLineContact> line;
   if (g) {
     // The two elements as parts of their fibers, for the joint rule and the
     // kink blend; pairs are in canonical order (i < j), as it requires.
@@ -158,11 +172,27 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     };
     chain(chain_a, sa, slot.i, ea, pa_prev, pa_next);
     chain(chain_b, sb, slot.j, eb, pb_prev, pb_next);
-    g = contact::resolve_joints(*g, chain_a, chain_b, gopt_);
+    if (lambda > 0.0) {
+      const Eigen::Vector3d db = (sb.p1 - sb.p0).normalized();
+      if (chain_b.prev) lp.b_cut0 = (pb_prev.p1 - pb_prev.p0).normalized() + db;
+      if (chain_b.next) lp.b_cut1 = db + (pb_next.p1 - pb_next.p0).normalized();
+      // The point part is this pair's only where the joint rule keeps it.
+      bool keep_point = false;
+      if (lambda < 1.0) {
+        contact::GeometryOptions point_opt = gopt_;
+        point_opt.parallel_angle = -1.0;
+        if (const auto gp = contact::fiber_point_contact(sa, sb, lp))
+          keep_point = contact::resolve_joints(*gp, chain_a, chain_b, point_opt).has_value();
+      }
+      line = contact::fiber_line_contact(sa, sb, lp, keep_point);
+      g = line ? std::optional<contact::ContactGeometry>(line->g) : std::nullopt;
+    } else {
+      g = contact::resolve_joints(*g, chain_a, chain_b, gopt_);
+    }
   }
   Eigen::Vector3d u_a = Eigen::Vector3d::Zero(), u_b = u_a;
-  if (curved_ && g && (reach_a > 0.0 || reach_b > 0.0)) {
-    // The arcs' offsets at the contact: the overlap along the normal (b -> a)
+  if (curved_ && g && !line && (reach_a > 0.0 || reach_b > 0.0)) {
+    // (Line contacts, contact/fiber_line.hpp, keep the chords.) The arcs' offsets at the contact: the overlap along the normal (b -> a)
     // loses n . (u_a - u_b); the closest points move at second order only.
     u_a = arc_a.offset(g->s);
     u_b = arc_b.offset(g->t);
@@ -185,7 +215,6 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     slot.history = contact::ContactHistory{};
     return false;
   }
-  const auto& p = params(ea.material, eb.material);
   Eigen::Vector3d v_rel =
       el.point_velocity(nd, slot.i, g->s, g->point) - el.point_velocity(nd, slot.j, g->t, g->point);
   if (curved_) {
@@ -199,7 +228,7 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   const double m_eff = mda * mdb / (mda + mdb);
   const double r = 0.5 * (ea.radius + eb.radius);
   double compliance = 0.0;  // curved: the elements' own bending at the contact
-  if (curved_ && compliant_ && g->type != ContactType::cylinder_parallel) {
+  if (curved_ && compliant_ && !line && g->type != ContactType::cylinder_parallel) {
     const auto perp2 = [&](const ElementArc& arc) {
       const double c = g->normal.dot(arc.tangent);
       return std::max(0.0, 1.0 - c * c);
@@ -208,6 +237,7 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
                  local_compliance(eb, arc_b.length, g->t) * perp2(arc_b);
   }
   contact::ContactResult res;
+  slot.series_energy = 0.0;
   if (compliance > 0.0) {
     // The law in series with the elements' compliance C: the overlap the law
     // sees, d, solves d + C f(d) = delta (Newton from delta; f convex and
@@ -225,14 +255,22 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
       if (!(d > 0.0)) d = 0.5 * (d + step);  // (stay positive: halve back)
       if (std::abs(step) <= 1e-12 * delta) break;
     }
-    g->delta = d;
     auto nf = law(d);
+    slot.series_energy = 0.5 * (delta - d) * nf.force;  // 0.5 C f^2
+    g->delta = d;
     nf.stiffness /= 1.0 + compliance * nf.stiffness;  // series stiffness (Eq. 27's K_n)
     res = contact::evaluate_contact(*g, nf, p, r, m_eff, v_rel, in.dt, slot.history);
+  } else if (line) {
+    res = contact::evaluate_contact(*g, line->nf, p, r, m_eff, v_rel, in.dt, slot.history);
   } else {
     res = contact::evaluate_contact(*g, p, r, m_eff, v_rel, in.dt, slot.history);
   }
   slot.active = true;
+  slot.line_energy = line ? line->energy : -1.0;
+  if (line) {
+    slot.line_point = g->point;
+    slot.line_normal = g->normal;
+  }
   slot.sticking = res.sticking;
   slot.type = g->type;
   slot.delta = g->delta;
@@ -241,14 +279,26 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   slot.fn = res.normal_force;
   slot.ft = res.tangential_force;
   // One record per side (Eqs. 11-14 before the split; assembly splits them).
-  // (Curved: the point on the chords, g->point less the offsets, for the
-  // lever rule; the arcs' part goes to the nodes as bending couples.)
-  const Eigen::Vector3d chord_point = g->point - 0.5 * (u_a + u_b);
-  side_loads_[2 * k] = contact::lever_load(sa, g->s, chord_point, res.force_on_a);
-  side_loads_[2 * k + 1] = contact::lever_load(sb, g->t, chord_point, -res.force_on_a);
-  if (curved_) {
-    couples_[2 * k] = arc_a.couple(g->s, res.force_on_a);
-    couples_[2 * k + 1] = arc_b.couple(g->t, -res.force_on_a);
+  if (line) {
+    // The elastic part as -grad U at the nodes; damping and friction at g.
+    const Eigen::Vector3d rest = res.force_on_a - (line->f[0] + line->f[1]);
+    contact::LeverLoad la = contact::lever_load(sa, g->s, g->point, rest);
+    contact::LeverLoad lb = contact::lever_load(sb, g->t, g->point, -rest);
+    contact::add_node_forces(la, line->f[0], line->f[1]);
+    contact::add_node_forces(lb, line->f[2], line->f[3]);
+    side_loads_[2 * k] = la;
+    side_loads_[2 * k + 1] = lb;
+    if (curved_) couples_[2 * k] = couples_[2 * k + 1] = Eigen::Vector3d::Zero();
+  } else {
+    // (Curved: the point on the chords, g->point less the offsets, for the
+    // lever rule; the arcs' part goes to the nodes as bending couples.)
+    const Eigen::Vector3d chord_point = g->point - 0.5 * (u_a + u_b);
+    side_loads_[2 * k] = contact::lever_load(sa, g->s, chord_point, res.force_on_a);
+    side_loads_[2 * k + 1] = contact::lever_load(sb, g->t, chord_point, -res.force_on_a);
+    if (curved_) {
+      couples_[2 * k] = arc_a.couple(g->s, res.force_on_a);
+      couples_[2 * k + 1] = arc_b.couple(g->t, -res.force_on_a);
+    }
   }
   return true;
 }
@@ -417,8 +467,12 @@ double FiberPairContacts::elastic_energy(const ElementTable& el, const PairTable
     const ContactElement& eb = el.elems[s.j];
     const auto& p = params(ea.material, eb.material);
     const double r = 0.5 * (ea.radius + eb.radius);
-    e += contact::normal_energy<double>(s.type, p.normal, r, p.e_star, s.delta, s.theta,
+    if (s.line_energy >= 0.0)
+      e += s.line_energy;
+    else
+      e += contact::normal_energy<double>(s.type, p.normal, r, p.e_star, s.delta, s.theta,
                                         s.contact_length);
+    if (curved_) e += s.series_energy;
     if (p.tangential == contact::TangentialModel::mindlin) e += spring_energy(s.history);
   }
   return e;
