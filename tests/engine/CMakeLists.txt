@@ -15,7 +15,8 @@ add_executable(test_engine
   thread_governor_test.cpp
   guard_test.cpp
   initial_velocity_test.cpp
-  damping_mesh_test.cpp)
+  damping_mesh_test.cpp
+  curved_elements_test.cpp)
 target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
 target_link_libraries(test_engine PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_engine DISCOVERY_TIMEOUT 30)

@@ -28,6 +28,10 @@ set_tests_properties(fem_cli_refuses_multi_contact_bad_travels PROPERTIES LABELS
 add_test(NAME verify_fem_multi_contact
   COMMAND $<TARGET_FILE:fiberdem> verify fem_multi_contact --out ${CMAKE_CURRENT_BINARY_DIR}/verify_multi_contact)
 set_tests_properties(verify_fem_multi_contact PROPERTIES LABELS "fem;verify" TIMEOUT 120)
+# Curved elements (issue 17 item 3): the same three-rod test, every mesh checked.
+add_test(NAME verify_fem_multi_contact_curved
+  COMMAND $<TARGET_FILE:fiberdem> verify fem_multi_contact_curved --out ${CMAKE_CURRENT_BINARY_DIR}/verify_multi_contact_curved)
+set_tests_properties(verify_fem_multi_contact_curved PROPERTIES LABELS "fem;verify" TIMEOUT 180)
 
 # The distributed crossed-cylinder solver (issue 21) under mpirun, label mpi.
 # Root in CI: OpenMPI refuses to run as root unless told by these variables.

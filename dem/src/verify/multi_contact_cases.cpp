@@ -44,6 +44,12 @@ constexpr double kConvergedTolerance = 0.10;
 // Coarser meshes and the on-node placement are reported against the FEM with no tolerance yet
 // (issue 17 item 3 sets 5 % at N_n = 11 as the target of a new formulation).
 constexpr double kReportOnly = 1e9;
+// Curved elements: F/F_FEM at every N_n and placement (measured 2026-12-22:
+// 1.032-1.037 at 12 mm, 1.054-1.068 at 6 mm), and N_n = 11 against N_n = 81
+// (within 0.3 % at 12 mm, 1.3 % at 6 mm).
+constexpr double kCurvedTolerance12 = 0.05;
+constexpr double kCurvedTolerance6 = 0.08;
+constexpr double kResolutionTolerance = 0.02;
 // Indenter travel w / lambda: the DEM's axis deflection then falls inside the
 // FEM curve's range (axis deflection 0.0006-0.0139 lambda at lambda = 6, 12 mm).
 constexpr double kTravelOverSpan = 0.015;
@@ -257,6 +263,7 @@ std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
     }
     const double span = span_mm * 1e-3, travel = kTravelOverSpan * span;
     std::vector<double> ratio;  // mid-element placement
+    std::vector<double> mid_ratio, node_ratio;  // curved: by N_n, both placements
     for (const bool on_node : {false, true})
       for (const int nodes : kNodes) {
         const auto r = run_three_rod(nodes, span, travel, on_node, curved);
@@ -274,8 +281,15 @@ std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
         // check; the rest are reported (N_n = 11: the locking error; on a
         // node: plus the kink double count of docs/contact.md).
         const bool checked = !on_node && nodes == kNodes.back() && span_mm == 12.0;
-        rows.push_back(relative_row(name, m.str(), r.force / fem, 1.0,
-                                    checked ? kConvergedTolerance : kReportOnly));
+        // Curved elements (issue 17 item 3): every mesh and placement is
+        // checked, against the FEM at the model's own offset (its limit is
+        // 1.03 at 12 mm, 1.06 at 6 mm: shear area pi r^2 against the FEM
+        // rectangle's 0.625 pi r^2) and against the finest mesh.
+        const double tol =
+            curved ? (span_mm == 12.0 ? kCurvedTolerance12 : kCurvedTolerance6)
+                   : (checked ? kConvergedTolerance : kReportOnly);
+        rows.push_back(relative_row(name, m.str(), r.force / fem, 1.0, tol));
+        if (curved) (on_node ? node_ratio : mid_ratio).push_back(r.force / fem);
         csv << span << "," << nodes << "," << r.element_length << "," << r.element_length / span
             << "," << travel << "," << r.force << "," << r.axis_deflection << "," << fem << ","
             << r.force / fem << "," << r.slide << "," << r.steps << "," << on_node << "\n";
@@ -287,6 +301,17 @@ std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
     std::ostringstream m;
     m << "lambda=" << span_mm << "mm DEM limit (Richardson N_n=41,81)/F_FEM";
     rows.push_back(relative_row(name, m.str(), limit, 1.0, kConvergedTolerance));
+    if (curved && mid_ratio.size() == kNodes.size() && node_ratio.size() == kNodes.size()) {
+      // Resolution independence: N_n = 11 (either placement) against the
+      // finest mid-element mesh.
+      for (const bool on_node : {false, true}) {
+        std::ostringstream q;
+        q << "lambda=" << span_mm << "mm N_n=11" << (on_node ? " on node" : "")
+          << " / N_n=81 mid-element";
+        rows.push_back(relative_row(name, q.str(), (on_node ? node_ratio : mid_ratio).front(),
+                                    mid_ratio.back(), kResolutionTolerance));
+      }
+    }
   }
   if (!ctx.out_dir.empty()) {
     std::filesystem::create_directories(ctx.out_dir);

@@ -1,0 +1,179 @@
+// Curved elements (contact.element_shape = "curved", issue 17 item 3;
+// docs/model.md "Curved elements"): the arc's load mapping is the dual of its
+// velocity, the arc is the circle a pure moment bends the fiber into, the
+// dense pour stays bitwise independent of the thread count, and a closed
+// undamped crossing keeps its energy.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <numbers>
+#include <random>
+
+#include "engine/contact_engine.hpp"
+#include "engine/elements.hpp"
+#include "engine_scenes.hpp"
+
+namespace fiberdem {
+namespace {
+
+using Eigen::Vector3d;
+
+// Power of the couple (+C on n0, -C on n1) equals F . (offset velocity): the
+// virtual-work pair of ElementArc, for random arcs, forces, spins and s.
+TEST(CurvedElements, CoupleIsTheDualOfTheOffsetVelocity) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto rv = [&] { return Vector3d(u(rng), u(rng), u(rng)); };
+  for (int k = 0; k < 100; ++k) {
+    ElementArc arc;
+    arc.tangent = rv().normalized();
+    arc.bend = 0.3 * rv();
+    arc.length = 5e-3 * (1.5 + u(rng));
+    const double s = 0.5 * (1.0 + u(rng));
+    const Vector3d f = rv(), w0 = 10 * rv(), w1 = 10 * rv();
+    const Vector3d c = arc.couple(s, f);
+    const double power_nodes = c.dot(w0) - c.dot(w1);
+    const double power_point = f.dot(arc.offset_velocity(s, w0, w1));
+    EXPECT_NEAR(power_nodes, power_point, 1e-12 * (std::abs(power_point) + 1e-3));
+  }
+}
+
+// A cantilever bent by a tip moment M is a circle of radius EI / M (Euler-
+// Bernoulli, exact for a uniform moment). Each element's arc must bow off
+// its chord as the circle does: l^2 / (8 R) at mid-element, on the side away
+// from the centre of curvature.
+TEST(CurvedElements, ArcOfAPureMomentIsTheCircle) {
+  Scene s;
+  Material m;
+  s.materials = {m};
+  FiberSpec f;
+  f.radius = 1.2e-3;
+  f.length = 0.06;
+  f.nodes = 7;
+  f.start = Vector3d::Zero();
+  f.direction = Vector3d::UnitX();
+  s.fibers = {f};
+  s.fixed.push_back(FixedNode{0, 0, true, true});
+  const double ei = m.bond_youngs * std::numbers::pi * std::pow(f.radius, 4) / 4;
+  const double radius = 0.5;  // R = EI / M: bend angle L / R = 0.12 rad
+  NodeLoad ld;
+  ld.fiber = 0;
+  ld.node = -1;
+  ld.moment = Vector3d(0, 0, ei / radius);  // bends towards +y
+  ld.ramp_time = 0.05;
+  s.loads = {ld};
+  s.contact.curved_elements = true;
+  s.global_damping = 400.0;
+  s.dt = 0.3 * Simulation(s).critical_time_step();
+  Simulation sim(s);
+  const auto steps = static_cast<int>(1.5 / s.dt);
+  for (int k = 0; k < steps; ++k) sim.step();
+  const auto& nd = sim.nodes();
+  const Vector3d centre = nd.x[0] + Vector3d(0, radius, 0);  // the clamped end's tangent is x
+  for (std::size_t e = 0; e + 1 < nd.x.size(); ++e) {
+    ElementArc arc;
+    const Vector3d d = nd.x[e + 1] - nd.x[e];
+    arc.length = d.norm();
+    arc.tangent = d / arc.length;
+    arc.bend = (-1.0 / sim.params_of_bond(e).kbend) * sim.bond_states()[e].bend_moment;
+    // The arc bows l^2 / (8 R) off the chord (R = EI / M, the closed form),
+    // away from the centre of curvature (towards -y for a moment along +z).
+    const double sagitta = arc.length * arc.length / (8 * radius);
+    const Vector3d off = arc.offset(0.5);
+    EXPECT_NEAR(off.norm(), sagitta, 0.01 * sagitta) << "element " << e;
+    EXPECT_LT(off.dot(centre - 0.5 * (nd.x[e] + nd.x[e + 1])), 0.0) << "element " << e;
+    EXPECT_GT(off.normalized().dot(-Vector3d::UnitY()), 0.99) << "element " << e;
+  }
+}
+
+struct Outcome {
+  NodeArrays nodes;
+  int contacts = 0;
+};
+
+Outcome pour(const Scene& scene, int threads, int steps) {
+  omp_set_num_threads(threads);
+  Simulation sim(scene);
+  sim.set_threads(threads);
+  for (int k = 0; k < steps; ++k) sim.step();
+  Outcome o;
+  o.nodes = sim.nodes();
+  o.contacts = sim.contacts()->stats().fiber_fiber;
+  omp_set_num_threads(1);
+  return o;
+}
+
+template <class V>
+bool same_bytes(const V& a, const V& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), a.size() * sizeof(typename V::value_type)) == 0;
+}
+
+TEST(CurvedElements, DensePourIsBitwiseIdenticalOnOneAndTwoThreads) {
+  Scene scene = test::pour_scene(250);
+  scene.contact.skin = 1e-3;
+  scene.contact.curved_elements = true;
+  const Outcome one = pour(scene, 1, 2500);
+  const Outcome two = pour(scene, 2, 2500);
+  ASSERT_GT(one.contacts, 100);
+  for (const auto& x : one.nodes.x) ASSERT_TRUE(x.allFinite()) << "the pour blew up";
+  EXPECT_EQ(one.contacts, two.contacts);
+  EXPECT_TRUE(same_bytes(one.nodes.x, two.nodes.x));
+  EXPECT_TRUE(same_bytes(one.nodes.v, two.nodes.v));
+  EXPECT_TRUE(same_bytes(one.nodes.w, two.nodes.w));
+}
+
+// Two free fibers crossing at 60 degrees collide mid-element at 0.3 m/s,
+// undamped and frictionless: kinetic + bond + contact energy (the law's
+// integral plus the local compliance's 0.5 C f^2) must come back to its
+// start after the bounce, and never rise above it by more than the Verlet
+// error during contact.
+TEST(CurvedElements, UndampedCrossingKeepsItsEnergy) {
+  for (const bool curved : {false, true}) {
+    Scene s;
+    Material m;
+    s.materials = {m};
+    s.contact.fiber_fiber = true;
+    s.contact.mu_ff = 0.0;
+    s.contact.curved_elements = curved;
+    FiberSpec a;
+    a.radius = 1.2e-3;
+    a.length = 0.06;
+    a.nodes = 6;
+    a.start = Vector3d(-0.03, 0, 0);
+    a.direction = Vector3d::UnitX();
+    FiberSpec b = a;
+    const double c60 = 0.5, s60 = std::sqrt(3.0) / 2;
+    b.direction = Vector3d(c60, s60, 0);
+    b.start = Vector3d(-0.03 * c60, -0.03 * s60, 2 * a.radius + 0.2e-3);
+    b.velocity = Vector3d(0, 0, -0.3);
+    s.fibers = {a, b};
+    s.dt = 0.2 * Simulation(s).critical_time_step();
+    Simulation sim(s);
+    const auto energy = [&] {
+      const auto e = sim.energies();
+      return e.kinetic() + e.bond_elastic + e.contact_elastic;
+    };
+    const double e0 = energy();
+    double peak = e0;
+    bool touched = false;
+    const auto steps = static_cast<int>(0.01 / s.dt);
+    for (int k = 0; k < steps; ++k) {
+      sim.step();
+      const double e = energy();
+      peak = std::max(peak, e);
+      touched = touched || sim.contacts()->stats().fiber_fiber > 0;
+    }
+    ASSERT_TRUE(touched) << "the fibers never met";
+    EXPECT_EQ(sim.contacts()->stats().fiber_fiber, 0) << "still in contact at the end";
+    RecordProperty(curved ? "curved_gain" : "straight_gain", std::to_string((peak - e0) / e0));
+    EXPECT_LT((peak - e0) / e0, 2e-3) << (curved ? "curved" : "straight");
+    EXPECT_NEAR(energy(), e0, 2e-3 * e0) << (curved ? "curved" : "straight");
+  }
+}
+
+}  // namespace
+}  // namespace fiberdem
