@@ -20,6 +20,9 @@ struct PairSlot {
   // A nearly parallel pair's energy U (contact/fiber_line.hpp); < 0: the
   // contact is one law at (delta, theta, L_c).
   double line_energy = -1.0;
+  // Curved elements: the energy 0.5 C f^2 of the elements' local compliance
+  // C in series with the law (FiberPairContacts); 0 otherwise.
+  double series_energy = 0.0;
   // ... and its contact point and normal (the geometry is not one
   // chain_contact; for contact_records).
   Eigen::Vector3d line_point = Eigen::Vector3d::Zero(), line_normal = Eigen::Vector3d::Zero();
