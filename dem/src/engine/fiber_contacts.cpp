@@ -31,7 +31,8 @@ FiberPairContacts::FiberPairContacts(const Scene& scene)
       carry_history_(scene.contact.history_across_joints &&
                      scene.contact.tangential == contact::TangentialModel::mindlin),
       curved_(scene.contact.curved_elements),
-      compliant_(scene.contact.local_compliance) {
+      compliant_(scene.contact.local_compliance),
+      line_energy_(scene.contact.parallel_line_energy) {
 
   // Fiber-fiber parameters per material pair.
   ff_params_.resize(static_cast<std::size_t>(nmat_ * nmat_));
@@ -141,7 +142,8 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   const auto& p = params(ea.material, eb.material);
   // Nearly parallel pairs: one energy for the line and the point laws
   // (contact/fiber_line.hpp); lambda = 0 is the point contact as before.
-  const bool line_model = g && p.normal.model == contact::NormalModel::geometry_dependent;
+  const bool line_model =
+      line_energy_ && g && p.normal.model == contact::NormalModel::geometry_dependent;
   contact::FiberLineParams lp;
   double lambda = 0.0;
   if (line_model) {

@@ -94,6 +94,7 @@ class FiberPairContacts {
   std::vector<contact::LeverLoad> side_loads_;
   bool curved_ = false;
   bool compliant_ = false;  // curved: contact.local_compliance
+  bool line_energy_ = false;  // contact.parallel_line_energy
   std::vector<Eigen::Vector3d> couples_;  // curved elements: per record
   PairIncidence inc_;
   std::vector<std::uint32_t> jside_fill_;     // scratch of lay_out

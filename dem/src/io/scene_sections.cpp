@@ -191,7 +191,7 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
     TableReader r(*t, "contact", top.file());
     r.allow({"fiber_fiber", "normal_model", "tangential_model", "kappa", "alpha", "mu_ff",
              "mu_fw", "skin", "max_overlap_ratio", "history_across_joints", "tangential_unload_scaling",
-             "element_shape", "local_compliance"});
+             "element_shape", "local_compliance", "parallel_line_energy"});
     r.reject_unknown();
     auto& c = s.contact;
     c.fiber_fiber = r.boolean("fiber_fiber", true);
@@ -217,6 +217,7 @@ void read_contact_and_walls(const TableReader& top, Scene& s) {
               "must be \"straight\" or \"curved\"");
     c.curved_elements = shape == "curved";
     c.local_compliance = r.boolean("local_compliance", c.local_compliance);
+    c.parallel_line_energy = r.boolean("parallel_line_energy", c.parallel_line_energy);
   }
   for_each_table(top, "walls", [&](TableReader& r, std::size_t i) {
     r.allow({"name", "type", "point", "normal", "axis", "radius", "youngs", "poisson", "friction",

@@ -147,6 +147,11 @@ struct ContactOptions {
   // between its nodes (the clamped-clamped beam's compliance at the contact,
   // in series with the law). Key contact.local_compliance.
   bool local_compliance = true;
+  // Nearly parallel fiber pairs from one energy (contact/fiber_line.hpp,
+  // issue 16): Eq. 18 at stations blended with the point laws. Off by
+  // default until a quick compression runs through with it (2026-12-22: the
+  // demo's compression went non-finite at t = 1.365 s with it on).
+  bool parallel_line_energy = false;
 };
 
 // One segment of a prescribed wall motion along the wall's travel axis.
