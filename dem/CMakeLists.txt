@@ -40,7 +40,17 @@ foreach(folder contact neighbor model prescribe engine output io observe verify)
   fiberdem_folder_sources(FIBERDEM_${folder}_SOURCES ${folder})
 endforeach()
 
-fiberdem_folder_library(fiberdem_version SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp)
+# Provenance of the binary (git commit, build type; fiberdem/version.hpp),
+# regenerated at every build (cmake/BuildInfo.cmake).
+set(FIBERDEM_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(fiberdem_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${FIBERDEM_BUILD_INFO}
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake
+  BYPRODUCTS ${FIBERDEM_BUILD_INFO}
+  COMMENT "fiberdem build info (git commit)" VERBATIM)
+fiberdem_folder_library(fiberdem_version SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/version.cpp
+  ${FIBERDEM_BUILD_INFO})
+add_dependencies(fiberdem_version fiberdem_build_info)
 fiberdem_folder_library(fiberdem_contact SOURCES ${FIBERDEM_contact_SOURCES})
 fiberdem_folder_library(fiberdem_neighbor SOURCES ${FIBERDEM_neighbor_SOURCES})
 fiberdem_folder_library(fiberdem_model SOURCES ${FIBERDEM_model_SOURCES}

@@ -40,7 +40,9 @@ class ContactEngine {
 
   // Add contact forces and moments to nodes.f / nodes.m (positions at the end
   // of the drift, velocities at the half step).
-  void compute(NodeArrays& nodes, double dt, int threads, PhaseTimes& times);
+  // `bonds`: the bond states (curved elements read their bending).
+  void compute(NodeArrays& nodes, double dt, int threads, PhaseTimes& times,
+               const std::vector<BondState>& bonds);
   // Prescribed wall motion before the drift.
   void advance_walls(double dt) { walls_.advance(dt); }
   void place_walls(const Simulation& sim) { walls_.place(sim.nodes(), sim.fibers()); }
@@ -60,6 +62,17 @@ class ContactEngine {
   // resume: also the walls' positions, motion and histories (a packing
   // restores only the fiber pairs).
   void restore_state(ContactState state, bool resume);
+  // The Verlet list's last build (positions, build count), kept beside a
+  // checkpoint (checkpoint_neighbor.bin) so a resume rebuilds it as the
+  // uninterrupted run did: the time-series columns ff_candidate_pairs and
+  // neighbor_rebuilds then continue unchanged. Results never depend on it.
+  std::size_t neighbor_builds() const { return pairs_.rebuilds(); }
+  std::span<const Eigen::Vector3d> neighbor_reference() const {
+    return pairs_.reference_positions();
+  }
+  void restore_neighbor(std::vector<Eigen::Vector3d> reference, std::size_t builds) {
+    pairs_.restore_list(std::move(reference), builds);
+  }
 
   // For observers and tests (read-only; none resets anything).
   const std::vector<PairSlot>& pairs() const { return pairs_.slots(); }

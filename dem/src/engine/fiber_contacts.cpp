@@ -29,7 +29,11 @@ FiberPairContacts::FiberPairContacts(const Scene& scene)
     : nmat_(static_cast<int>(scene.materials.size())),
       max_overlap_ratio_(scene.contact.max_overlap_ratio),
       carry_history_(scene.contact.history_across_joints &&
-                     scene.contact.tangential == contact::TangentialModel::mindlin) {
+                     scene.contact.tangential == contact::TangentialModel::mindlin),
+      curved_(scene.contact.curved_elements),
+      compliant_(scene.contact.local_compliance),
+      line_energy_(scene.contact.parallel_line_energy) {
+
   // Fiber-fiber parameters per material pair.
   ff_params_.resize(static_cast<std::size_t>(nmat_ * nmat_));
   for (int a = 0; a < nmat_; ++a)
@@ -78,6 +82,25 @@ void FiberPairContacts::lay_out(const ElementTable& el, const PairTable& table, 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nr > 8192 && threads > 1)
   for (std::int64_t q = 0; q < nr; ++q)
     side_loads_[static_cast<std::size_t>(q)] = contact::LeverLoad::zero();
+  if (curved_) couples_.assign(side_loads_.size(), Eigen::Vector3d::Zero());
+}
+
+ElementArc FiberPairContacts::element_arc(const StepInput& in, const ElementTable& el,
+                                          std::uint32_t e, const Segment& seg) const {
+  ElementArc arc;
+  const Eigen::Vector3d d = seg.p1 - seg.p0;
+  arc.length = d.norm();
+  arc.tangent = d / arc.length;
+  // dtheta = -M / K_bend (the bond's moment on n1 restores theta_1 - theta_0).
+  // The bonds are updated after the contacts (Simulation::compute_forces), so
+  // M is last step's: the drift's rotation dt (w1 - w0) (the increment the
+  // bond update is about to make, Eq. 6) brings it to now. A lagged bend
+  // feeds the contact stiffness back one step late, which pumps energy.
+  const ContactElement& ce = el.elems[e];
+  const Eigen::Vector3d dw = in.nodes.w[ce.n1] - in.nodes.w[ce.n0];
+  arc.bend = (-ce.bend_flex) * (*in.bonds)[e].bend_moment +
+             in.dt * (dw - dw.dot(arc.tangent) * arc.tangent);
+  return arc;
 }
 
 bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& el, PairTable& table,
@@ -93,14 +116,34 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   const contact::FreeEnds ends{ea.index == 0, ea.index + 1 == ea.count, eb.index == 0,
                                eb.index + 1 == eb.count};
   double axis_distance = 0.0;
-  auto g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance, ends);
+  // Curved elements: the search reaches past each chord by its arc's largest
+  // offset; the overlap is corrected by the offsets at the contact below.
+  ElementArc arc_a, arc_b;
+  double reach_a = 0.0, reach_b = 0.0;
+  if (curved_) {
+    arc_a = element_arc(in, el, slot.i, sa);
+    arc_b = element_arc(in, el, slot.j, sb);
+    reach_a = arc_a.max_offset();
+    reach_b = arc_b.max_offset();
+  }
+  auto g = contact::element_contact(sa, ea.radius + reach_a, sb, eb.radius + reach_b, gopt_,
+                                    &axis_distance, ends);
+  if (curved_ && g && g->type == ContactType::cylinder_parallel) {
+    // A line contact lies along both elements: the chords' law (Eq. 18).
+    reach_a = reach_b = 0.0;
+    g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance, ends);
+  }
+  // (Curved: the skip bound holds for offsets up to the search's l_b / 16,
+  // bends up to 0.5 rad per element: the arcs can close the gap by no more.)
+  if (curved_) axis_distance -= (ea.rest_length + eb.rest_length) / 16.0;
   const auto& elem_travel = travel.element_travel();
   bound.margin = axis_distance - (ea.radius + eb.radius);
   bound.stamp = elem_travel[slot.i] + elem_travel[slot.j];
   const auto& p = params(ea.material, eb.material);
   // Nearly parallel pairs: one energy for the line and the point laws
   // (contact/fiber_line.hpp); lambda = 0 is the point contact as before.
-  const bool line_model = g && p.normal.model == contact::NormalModel::geometry_dependent;
+  const bool line_model =
+      line_energy_ && g && p.normal.model == contact::NormalModel::geometry_dependent;
   contact::FiberLineParams lp;
   double lambda = 0.0;
   if (line_model) {
@@ -117,7 +160,7 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     const auto chain = [&](contact::ChainElement& c, const Segment& seg, std::uint32_t e,
                            const ContactElement& ce, Segment& prev, Segment& next) {
       c.seg = seg;
-      c.radius = ce.radius;
+      c.radius = ce.radius + (e == slot.i ? reach_a : reach_b);
       if (ce.index > 0) {
         prev = el.segment(nd, e - 1);
         c.prev = &prev;
@@ -149,11 +192,22 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
       g = contact::resolve_joints(*g, chain_a, chain_b, gopt_);
     }
   }
+  Eigen::Vector3d u_a = Eigen::Vector3d::Zero(), u_b = u_a;
+  if (curved_ && g && !line && (reach_a > 0.0 || reach_b > 0.0)) {
+    // (Line contacts, contact/fiber_line.hpp, keep the chords.) The arcs' offsets at the contact: the overlap along the normal (b -> a)
+    // loses n . (u_a - u_b); the closest points move at second order only.
+    u_a = arc_a.offset(g->s);
+    u_b = arc_b.offset(g->t);
+    g->delta -= reach_a + reach_b + g->normal.dot(u_a - u_b);
+    g->point += 0.5 * (u_a + u_b);
+    if (!(g->delta > 0.0)) g.reset();
+  }
   const bool keep = g.has_value();
   if (!keep) {
     if (slot.active) {  // the contact opened: its loads leave the table
       side_loads_[2 * k] = contact::LeverLoad::zero();
       side_loads_[2 * k + 1] = contact::LeverLoad::zero();
+      if (curved_) couples_[2 * k] = couples_[2 * k + 1] = Eigen::Vector3d::Zero();
     }
     slot.active = false;
     // History lives as long as the contact. Kept aside for this step only, in
@@ -163,15 +217,56 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     slot.history = contact::ContactHistory{};
     return false;
   }
-  const Eigen::Vector3d v_rel =
+  Eigen::Vector3d v_rel =
       el.point_velocity(nd, slot.i, g->s, g->point) - el.point_velocity(nd, slot.j, g->t, g->point);
+  if (curved_) {
+    const ContactElement& a = ea;
+    const ContactElement& b = eb;
+    v_rel += arc_a.offset_velocity(g->s, nd.w[a.n0], nd.w[a.n1]) -
+             arc_b.offset_velocity(g->t, nd.w[b.n0], nd.w[b.n1]);
+  }
   const double mda = damping_mass(ea, g->type, g->contact_length);
   const double mdb = damping_mass(eb, g->type, g->contact_length);
   const double m_eff = mda * mdb / (mda + mdb);
   const double r = 0.5 * (ea.radius + eb.radius);
-  const auto res = line ? contact::evaluate_contact(*g, line->nf, p, r, m_eff, v_rel, in.dt,
-                                                    slot.history)
-                        : contact::evaluate_contact(*g, p, r, m_eff, v_rel, in.dt, slot.history);
+  double compliance = 0.0;  // curved: the elements' own bending at the contact
+  if (curved_ && compliant_ && !line && g->type != ContactType::cylinder_parallel) {
+    const auto perp2 = [&](const ElementArc& arc) {
+      const double c = g->normal.dot(arc.tangent);
+      return std::max(0.0, 1.0 - c * c);
+    };
+    compliance = local_compliance(ea, arc_a.length, g->s) * perp2(arc_a) +
+                 local_compliance(eb, arc_b.length, g->t) * perp2(arc_b);
+  }
+  contact::ContactResult res;
+  slot.series_energy = 0.0;
+  if (compliance > 0.0) {
+    // The law in series with the elements' compliance C: the overlap the law
+    // sees, d, solves d + C f(d) = delta (Newton from delta; f convex and
+    // increasing, so the iterates fall monotonically to the root).
+    const auto law = [&](double d) {
+      return contact::normal_force<double>(g->type, p.normal, r, p.e_star, d, g->theta,
+                                           g->contact_length);
+    };
+    const double delta = g->delta;
+    double d = delta;
+    for (int it = 0; it < 30; ++it) {
+      const auto nf = law(d);
+      const double step = (d + compliance * nf.force - delta) / (1.0 + compliance * nf.stiffness);
+      d -= step;
+      if (!(d > 0.0)) d = 0.5 * (d + step);  // (stay positive: halve back)
+      if (std::abs(step) <= 1e-12 * delta) break;
+    }
+    auto nf = law(d);
+    slot.series_energy = 0.5 * (delta - d) * nf.force;  // 0.5 C f^2
+    g->delta = d;
+    nf.stiffness /= 1.0 + compliance * nf.stiffness;  // series stiffness (Eq. 27's K_n)
+    res = contact::evaluate_contact(*g, nf, p, r, m_eff, v_rel, in.dt, slot.history);
+  } else if (line) {
+    res = contact::evaluate_contact(*g, line->nf, p, r, m_eff, v_rel, in.dt, slot.history);
+  } else {
+    res = contact::evaluate_contact(*g, p, r, m_eff, v_rel, in.dt, slot.history);
+  }
   slot.active = true;
   slot.line_energy = line ? line->energy : -1.0;
   if (line) {
@@ -195,9 +290,17 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
     contact::add_node_forces(lb, line->f[2], line->f[3]);
     side_loads_[2 * k] = la;
     side_loads_[2 * k + 1] = lb;
+    if (curved_) couples_[2 * k] = couples_[2 * k + 1] = Eigen::Vector3d::Zero();
   } else {
-    side_loads_[2 * k] = contact::lever_load(sa, g->s, g->point, res.force_on_a);
-    side_loads_[2 * k + 1] = contact::lever_load(sb, g->t, g->point, -res.force_on_a);
+    // (Curved: the point on the chords, g->point less the offsets, for the
+    // lever rule; the arcs' part goes to the nodes as bending couples.)
+    const Eigen::Vector3d chord_point = g->point - 0.5 * (u_a + u_b);
+    side_loads_[2 * k] = contact::lever_load(sa, g->s, chord_point, res.force_on_a);
+    side_loads_[2 * k + 1] = contact::lever_load(sb, g->t, chord_point, -res.force_on_a);
+    if (curved_) {
+      couples_[2 * k] = arc_a.couple(g->s, res.force_on_a);
+      couples_[2 * k + 1] = arc_b.couple(g->t, -res.force_on_a);
+    }
   }
   return true;
 }
@@ -371,6 +474,7 @@ double FiberPairContacts::elastic_energy(const ElementTable& el, const PairTable
     else
       e += contact::normal_energy<double>(s.type, p.normal, r, p.e_star, s.delta, s.theta,
                                         s.contact_length);
+    if (curved_) e += s.series_energy;
     if (p.tangential == contact::TangentialModel::mindlin) e += spring_energy(s.history);
   }
   return e;

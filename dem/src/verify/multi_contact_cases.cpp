@@ -44,10 +44,17 @@ constexpr double kConvergedTolerance = 0.10;
 // Coarser meshes and the on-node placement are reported against the FEM with no tolerance yet
 // (issue 17 item 3 sets 5 % at N_n = 11 as the target of a new formulation).
 constexpr double kReportOnly = 1e9;
+// Curved elements: F/F_FEM at every N_n and placement (measured 2026-12-22:
+// 1.032-1.037 at 12 mm, 1.054-1.068 at 6 mm), and N_n = 11 against N_n = 81
+// (within 0.3 % at 12 mm, 1.3 % at 6 mm).
+constexpr double kCurvedTolerance12 = 0.05;
+constexpr double kCurvedTolerance6 = 0.08;
+constexpr double kResolutionTolerance = 0.02;
 // Indenter travel w / lambda: the DEM's axis deflection then falls inside the
 // FEM curve's range (axis deflection 0.0006-0.0139 lambda at lambda = 6, 12 mm).
 constexpr double kTravelOverSpan = 0.015;
 constexpr std::array<int, 4> kNodes{11, 21, 41, 81};
+constexpr double kRadius = 1.2e-3, kPoisson = 0.3;  // the fiber of run_three_rod
 
 struct ThreeRodResult {
   double force = 0.0;            // N, on the indenter
@@ -70,18 +77,45 @@ FiberSpec rod(double x, double y, double radius) {
   return f;
 }
 
-// y of the polyline of nodes [first, first + n) at x (linear in the element).
-double centreline_y(const NodeArrays& nd, std::uint32_t first, int n, double x) {
+// y of the centreline of fiber 0 (nodes [first, first + n)) at x: the
+// polyline of nodes (linear in the element), plus for curved elements the
+// arc's offset from the chord (docs/model.md "Curved elements": -(l/2) s (1-s)
+// (dtheta x t), dtheta = -M / K_bend of the element's bond).
+double centreline_y(const Simulation& sim, std::uint32_t first, int n, double x, bool curved,
+                    const std::vector<std::pair<double, double>>& loads = {}) {
+  const NodeArrays& nd = sim.nodes();
   for (int k = 0; k + 1 < n; ++k) {
     const Vector3d& a = nd.x[first + static_cast<std::uint32_t>(k)];
     const Vector3d& b = nd.x[first + static_cast<std::uint32_t>(k) + 1];
-    if ((a.x() - x) * (b.x() - x) <= 0 && a.x() != b.x())
-      return a.y() + (b.y() - a.y()) * (x - a.x()) / (b.x() - a.x());
+    if ((a.x() - x) * (b.x() - x) <= 0 && a.x() != b.x()) {
+      const double s = (x - a.x()) / (b.x() - a.x());
+      double y = a.y() + (b.y() - a.y()) * s;
+      if (curved) {
+        const auto bond = static_cast<std::size_t>(k);  // fiber 0's bonds come first
+        const Vector3d d = b - a;
+        const Vector3d bend =
+            (-1.0 / sim.params_of_bond(bond).kbend) * sim.bond_states()[bond].bend_moment;
+        y += (-0.5 * d.norm() * s * (1 - s)) * bend.cross(d.normalized()).y();
+        // The element's own bending between its nodes under the contacts on
+        // it (contact.local_compliance): at a contact point, its compliance
+        // times its force (+y: the fiber is pushed up by the supports, down
+        // by the indenter).
+        for (const auto& [xc, fy] : loads) {
+          if ((a.x() - xc) * (b.x() - xc) > 0 || std::abs(xc - x) > 1e-12) continue;
+          const double q = s * (1 - s), l = d.norm();
+          const double ei = sim.params_of_bond(bond).kbend * sim.params_of_bond(bond).rest_length;
+          // G_b A (Eq. 4 times l_b, before any shear correction)
+          const double ga = ei / (0.25 * kRadius * kRadius) / (2 * (1 + kPoisson));
+          y += fy * (l * l * l * q * q * q / (3 * ei) + l * q / ga);
+        }
+      }
+      return y;
+    }
   }
   return std::nan("");
 }
 
-ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node) {
+ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node, bool curved) {
   const double r = 1.2e-3, rod_r = 1.2e-3, length = 0.06, e = 6.35e6;
   Scene s;
   s.source = "three-rod bending (built-in)";
@@ -106,6 +140,7 @@ ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node
   s.contact.fiber_fiber = true;
   s.contact.mu_ff = 0.0;
   s.contact.mu_fw = 0.0;
+  s.contact.curved_elements = curved;
   s.output.vtk = false;
   // Slowest mode: the free overhang as a cantilever, 3.516 sqrt(EI / (rho A)) / L_o^2;
   // critical damping of it, ramp over 4 of its time constants.
@@ -154,9 +189,13 @@ ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node
   res.steps = sim.step_count();
   res.slide = nd.x[first].x() - (f.start.x() + r);
   res.force = indenter_force();
-  const double mid = centreline_y(nd, first, nodes, 0.0);
-  const double sup = 0.5 * (centreline_y(nd, first, nodes, -0.5 * span) +
-                            centreline_y(nd, first, nodes, 0.5 * span));
+  // Contacts on the fiber (x, force along y): the indenter and the supports.
+  std::vector<std::pair<double, double>> loads;
+  if (curved && s.contact.local_compliance)
+    loads = {{0.0, -res.force}, {-0.5 * span, 0.5 * res.force}, {0.5 * span, 0.5 * res.force}};
+  const double mid = centreline_y(sim, first, nodes, 0.0, curved, loads);
+  const double sup = 0.5 * (centreline_y(sim, first, nodes, -0.5 * span, curved, loads) +
+                            centreline_y(sim, first, nodes, 0.5 * span, curved, loads));
   res.axis_deflection = sup - mid;
   if (!res.ok) res.message = "not at rest after " + std::to_string(res.steps) + " steps";
   if (!(res.force > 0) || !std::isfinite(res.axis_deflection)) {
@@ -204,8 +243,8 @@ double fem_force_at(const std::vector<std::pair<double, double>>& curve, double 
   return k(curve.size() - 1) * w;
 }
 
-std::vector<Row> run_fem_multi_contact(const Context& ctx) {
-  const std::string name = "fem_multi_contact";
+std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
+  const std::string name = curved ? "fem_multi_contact_curved" : "fem_multi_contact";
   std::vector<Row> rows;
   std::ostringstream csv;
   csv << "# fiberdem verify fem_multi_contact: DEM three-rod bending vs the deal.II "
@@ -224,9 +263,10 @@ std::vector<Row> run_fem_multi_contact(const Context& ctx) {
     }
     const double span = span_mm * 1e-3, travel = kTravelOverSpan * span;
     std::vector<double> ratio;  // mid-element placement
+    std::vector<double> mid_ratio, node_ratio;  // curved: by N_n, both placements
     for (const bool on_node : {false, true})
       for (const int nodes : kNodes) {
-        const auto r = run_three_rod(nodes, span, travel, on_node);
+        const auto r = run_three_rod(nodes, span, travel, on_node, curved);
         std::ostringstream m;
         m << "lambda=" << span_mm << "mm N_n=" << nodes << (on_node ? " on node" : "")
           << " F/F_FEM l_b/lambda=" << std::setprecision(3) << r.element_length / span;
@@ -241,8 +281,15 @@ std::vector<Row> run_fem_multi_contact(const Context& ctx) {
         // check; the rest are reported (N_n = 11: the locking error; on a
         // node: plus the kink double count of docs/contact.md).
         const bool checked = !on_node && nodes == kNodes.back() && span_mm == 12.0;
-        rows.push_back(relative_row(name, m.str(), r.force / fem, 1.0,
-                                    checked ? kConvergedTolerance : kReportOnly));
+        // Curved elements (issue 17 item 3): every mesh and placement is
+        // checked, against the FEM at the model's own offset (its limit is
+        // 1.03 at 12 mm, 1.06 at 6 mm: shear area pi r^2 against the FEM
+        // rectangle's 0.625 pi r^2) and against the finest mesh.
+        const double tol =
+            curved ? (span_mm == 12.0 ? kCurvedTolerance12 : kCurvedTolerance6)
+                   : (checked ? kConvergedTolerance : kReportOnly);
+        rows.push_back(relative_row(name, m.str(), r.force / fem, 1.0, tol));
+        if (curved) (on_node ? node_ratio : mid_ratio).push_back(r.force / fem);
         csv << span << "," << nodes << "," << r.element_length << "," << r.element_length / span
             << "," << travel << "," << r.force << "," << r.axis_deflection << "," << fem << ","
             << r.force / fem << "," << r.slide << "," << r.steps << "," << on_node << "\n";
@@ -254,12 +301,28 @@ std::vector<Row> run_fem_multi_contact(const Context& ctx) {
     std::ostringstream m;
     m << "lambda=" << span_mm << "mm DEM limit (Richardson N_n=41,81)/F_FEM";
     rows.push_back(relative_row(name, m.str(), limit, 1.0, kConvergedTolerance));
+    if (curved && mid_ratio.size() == kNodes.size() && node_ratio.size() == kNodes.size()) {
+      // Resolution independence: N_n = 11 (either placement) against the
+      // finest mid-element mesh.
+      for (const bool on_node : {false, true}) {
+        std::ostringstream q;
+        q << "lambda=" << span_mm << "mm N_n=11" << (on_node ? " on node" : "")
+          << " / N_n=81 mid-element";
+        rows.push_back(relative_row(name, q.str(), (on_node ? node_ratio : mid_ratio).front(),
+                                    mid_ratio.back(), kResolutionTolerance));
+      }
+    }
   }
   if (!ctx.out_dir.empty()) {
     std::filesystem::create_directories(ctx.out_dir);
-    std::ofstream(ctx.out_dir / "fem_multi_contact.csv") << csv.str();
+    std::ofstream(ctx.out_dir / (name + ".csv")) << csv.str();
   }
   return rows;
+}
+
+std::vector<Row> run_fem_multi_contact(const Context& ctx) { return run_three_rod_rows(ctx, false); }
+std::vector<Row> run_fem_multi_contact_curved(const Context& ctx) {
+  return run_three_rod_rows(ctx, true);
 }
 
 }  // namespace
@@ -268,7 +331,10 @@ std::vector<Case> multi_contact_cases() {
   return {Case{"fem_multi_contact",
                "DEM three-rod bending (lambda 6, 12 mm; N_n 11, 21, 41) vs the deal.II "
                "multi-contact beam",
-               run_fem_multi_contact}};
+               run_fem_multi_contact},
+          Case{"fem_multi_contact_curved",
+               "the same with curved elements (contact.element_shape = \"curved\", issue 17)",
+               run_fem_multi_contact_curved}};
 }
 
 }  // namespace fiberdem::verify

@@ -3,10 +3,12 @@
 // units, after defaults. Built by io/scene_parser (from TOML) or directly in
 // code (tests, verification cases, calibration). Nothing here runs.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fiberdem/contact/normal_laws.hpp"
@@ -99,6 +101,11 @@ struct StopCriteria {
   int check_interval = 1000;          // steps
 };
 
+// VTK snapshot encoding (output.vtk_format): inline ASCII, or raw appended
+// binary (VTK XML 1.0, UInt64 block headers, little endian).
+enum class VtkFormat { ascii, binary };
+inline constexpr std::array<std::string_view, 2> vtk_format_names = {"ascii", "binary"};
+
 struct OutputOptions {
   double interval = 0.0;             // s between time-series rows; 0: only the end
   double vtk_interval = 0.0;         // s between VTK snapshots; 0: only the end
@@ -107,6 +114,11 @@ struct OutputOptions {
   double force_sample_interval = 0.0;  // s between contact-force samples; 0: none
   double force_sample_phi_min = 0.2;   // sample only inside this solid-fraction window
   double force_sample_phi_max = 0.55;
+  VtkFormat vtk_format = VtkFormat::ascii;
+  bool vtk_contacts = false;  // contacts_*.vtp: every active contact as a point with its force
+  // The output folder when `fiberdem run` is given no --out (relative: to
+  // the working directory); empty: out/<scene file stem>.
+  std::string dir;
 };
 
 // Fiber-fiber contact and the laws shared with walls (paper Section 3).
@@ -125,6 +137,21 @@ struct ContactOptions {
   // Mindlin: scale the stored tangential force by K_t(new)/K_t(old) when the
   // overlap shrinks (true), or keep it as Eq. 25 prints (false, the paper).
   bool tangential_unload_scaling = true;
+  // Fiber-fiber contacts on curved elements (issue 17, docs/model.md
+  // "Curved elements"): the element's centreline is the arc of constant
+  // curvature that its bond's bending rotation gives (Eq. 6), and the contact
+  // force goes to the nodes by virtual work (the lever rule of Eqs. 11-14
+  // plus a bending couple). false: straight elements (the paper).
+  bool curved_elements = false;
+  // Curved elements: a contact inside an element also bends the element
+  // between its nodes (the clamped-clamped beam's compliance at the contact,
+  // in series with the law). Key contact.local_compliance.
+  bool local_compliance = true;
+  // Nearly parallel fiber pairs from one energy (contact/fiber_line.hpp,
+  // issue 16): Eq. 18 at stations blended with the point laws. Off by
+  // default until a quick compression runs through with it (2026-12-22: the
+  // demo's compression went non-finite at t = 1.365 s with it on).
+  bool parallel_line_energy = false;
 };
 
 // One segment of a prescribed wall motion along the wall's travel axis.
