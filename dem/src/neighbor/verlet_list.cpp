@@ -72,12 +72,22 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
   assert(radius.size() == elements.size());
   skin_ = opt.skin;
   ++builds_;
+  const int team = opt.threads > 0 ? opt.threads : max_threads();
+  const double max_width = inflate_boxes(elements, radius, opt, team);
+  // Cell size = the largest inflated box width (see cell_grid.hpp): then the
+  // 27 cells around a box's lower corner hold every box that can overlap it.
+  grid_.build(boxes_, max_width);
+  sort_by_cell(elements, radius);
+  const std::size_t used_threads = search_pairs(elements.size(), opt, team);
+  merge_pairs(elements.size(), used_threads, opt, team);
+}
+
+double VerletList::inflate_boxes(std::span<const Element> elements, std::span<const double> radius,
+                                 const Options& opt, int team) {
   const std::span<const Eigen::Vector3d> pos(ref_positions_);
   const std::size_t n = elements.size();
   const auto n_signed = static_cast<std::int64_t>(n);
   const double half_skin = 0.5 * opt.skin;
-  const int team = opt.threads > 0 ? opt.threads : max_threads();
-
   // Element boxes inflated by r + skin/2: if two axes are closer than
   // r_i + r_j + skin, their inflated boxes overlap on every axis.
   boxes_.resize(n);
@@ -100,11 +110,12 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
     boxes_[i].hi = a.cwiseMax(b).array() + grow;
     max_width = std::max(max_width, (boxes_[i].hi - boxes_[i].lo).maxCoeff());
   }
+  return max_width;
+}
 
-  // Cell size = the largest inflated box width (see cell_grid.hpp): then the
-  // 27 cells around a box's lower corner hold every box that can overlap it.
-  grid_.build(boxes_, max_width);
-
+void VerletList::sort_by_cell(std::span<const Element> elements, std::span<const double> radius) {
+  const std::span<const Eigen::Vector3d> pos(ref_positions_);
+  const std::size_t n = elements.size();
   const auto sorted = grid_.sorted_items();
   for (auto& v : sorted_bounds_) {
     v.resize(n);
@@ -122,13 +133,15 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
     sorted_segments_[k] =
         SortedSegment{pos[el.node0], pos[el.node1], radius[e], e, el.node0, el.node1};
   }
+}
 
-  // Pair search in cell order over a half shell: from the box at sorted
-  // position k, scan the rest of its own row (positions > k: its own cell
-  // after k and the cell at x+1) and the four rows ahead of it ((dy, dz) =
-  // (+1, 0) and (*, +1)). Every pair of boxes in neighboring cells is then
-  // visited exactly once, and memory is read in cell order. Each thread takes
-  // a contiguous range of positions and keeps its own buffer.
+// Pair search in cell order over a half shell: from the box at sorted
+// position k, scan the rest of its own row (positions > k: its own cell
+// after k and the cell at x+1) and the four rows ahead of it ((dy, dz) =
+// (+1, 0) and (*, +1)). Every pair of boxes in neighboring cells is then
+// visited exactly once, and memory is read in cell order. Each thread takes
+// a contiguous range of positions and keeps its own buffer.
+std::size_t VerletList::search_pairs(std::size_t n, const Options& opt, int team) {
   const auto slots = static_cast<std::size_t>(team);
   if (thread_pairs_.size() < slots) {
     thread_pairs_.resize(slots);
@@ -149,71 +162,78 @@ void VerletList::build_impl(std::span<const Element> elements, std::span<const d
     if (t == 0) {
       used_threads = nt;
     }
-    std::vector<Pair>& out = thread_pairs_[t];
-    std::vector<std::uint32_t>& cand = thread_candidates_[t];
-    out.clear();
-    std::size_t tests = 0;
-    std::size_t box_tests = 0;
-    const double* lx = sorted_bounds_[0].data();
-    const double* ly = sorted_bounds_[1].data();
-    const double* lz = sorted_bounds_[2].data();
-    const double* hx = sorted_bounds_[3].data();
-    const double* hy = sorted_bounds_[4].data();
-    const double* hz = sorted_bounds_[5].data();
-    const SortedSegment* seg = sorted_segments_.data();
-    const std::size_t begin = n * t / nt;
-    const std::size_t end = n * (t + 1) / nt;
-    for (std::size_t k = begin; k < end; ++k) {
-      const double ilx = lx[k], ily = ly[k], ilz = lz[k];
-      const double ihx = hx[k], ihy = hy[k], ihz = hz[k];
-      const SortedSegment& sa = seg[k];
-      const auto& rows = grid_.rows_of(grid_.cell_of(sa.element));
-      // Rows are indexed (dz + 1) * 3 + (dy + 1); 4 is the box's own row.
-      const std::array<CellGrid::Range, 5> shell = {
-          CellGrid::Range{static_cast<std::uint32_t>(k + 1), rows[4].end}, rows[5], rows[6],
-          rows[7], rows[8]};
-      // Box prefilter without data-dependent branches: every box of the
-      // shell is tested, survivors are compacted into `cand`.
-      std::size_t count = 0;
-      for (const CellGrid::Range& row : shell) {
-        if (row.end <= row.begin) {
-          continue;
-        }
-        box_tests += row.end - row.begin;
-        if (cand.size() < count + (row.end - row.begin)) {
-          cand.resize(2 * (count + (row.end - row.begin)));
-        }
-        std::uint32_t* c = cand.data();
-        for (std::uint32_t q = row.begin; q < row.end; ++q) {
-          const bool keep = (lx[q] <= ihx) & (hx[q] >= ilx) & (ly[q] <= ihy) & (hy[q] >= ily) &
-                            (lz[q] <= ihz) & (hz[q] >= ilz);
-          c[count] = q;
-          count += keep ? 1U : 0U;
-        }
+    search_range(n * t / nt, n * (t + 1) / nt, t, opt.skin);
+  }
+  return used_threads;
+}
+
+void VerletList::search_range(std::size_t begin, std::size_t end, std::size_t t, double skin) {
+  std::vector<Pair>& out = thread_pairs_[t];
+  std::vector<std::uint32_t>& cand = thread_candidates_[t];
+  out.clear();
+  std::size_t tests = 0;
+  std::size_t box_tests = 0;
+  const double* lx = sorted_bounds_[0].data();
+  const double* ly = sorted_bounds_[1].data();
+  const double* lz = sorted_bounds_[2].data();
+  const double* hx = sorted_bounds_[3].data();
+  const double* hy = sorted_bounds_[4].data();
+  const double* hz = sorted_bounds_[5].data();
+  const SortedSegment* seg = sorted_segments_.data();
+  for (std::size_t k = begin; k < end; ++k) {
+    const double ilx = lx[k], ily = ly[k], ilz = lz[k];
+    const double ihx = hx[k], ihy = hy[k], ihz = hz[k];
+    const SortedSegment& sa = seg[k];
+    const auto& rows = grid_.rows_of(grid_.cell_of(sa.element));
+    // Rows are indexed (dz + 1) * 3 + (dy + 1); 4 is the box's own row.
+    const std::array<CellGrid::Range, 5> shell = {
+        CellGrid::Range{static_cast<std::uint32_t>(k + 1), rows[4].end}, rows[5], rows[6],
+        rows[7], rows[8]};
+    // Box prefilter without data-dependent branches: every box of the
+    // shell is tested, survivors are compacted into `cand`.
+    std::size_t count = 0;
+    for (const CellGrid::Range& row : shell) {
+      if (row.end <= row.begin) {
+        continue;
       }
-      for (std::size_t q = 0; q < count; ++q) {
-        const SortedSegment& sb = seg[cand[q]];
-        const bool a_first = sa.element < sb.element;
-        const SortedSegment& si = a_first ? sa : sb;  // the lower element index
-        const SortedSegment& sj = a_first ? sb : sa;
-        if (si.node0 == sj.node0 || si.node0 == sj.node1 || si.node1 == sj.node0 ||
-            si.node1 == sj.node1) {
-          continue;  // elements sharing a node never contact each other
-        }
-        ++tests;
-        // Evaluated in (i, j) order so that any other evaluation of the
-        // criterion on (i, j) gives the same bits.
-        if (axes_within(si.p0, si.p1, sj.p0, sj.p1, si.radius + sj.radius + opt.skin)) {
-          out.emplace_back(si.element, sj.element);
-        }
+      box_tests += row.end - row.begin;
+      if (cand.size() < count + (row.end - row.begin)) {
+        cand.resize(2 * (count + (row.end - row.begin)));
+      }
+      std::uint32_t* c = cand.data();
+      for (std::uint32_t q = row.begin; q < row.end; ++q) {
+        const bool keep = (lx[q] <= ihx) & (hx[q] >= ilx) & (ly[q] <= ihy) & (hy[q] >= ily) &
+                          (lz[q] <= ihz) & (hz[q] >= ilz);
+        c[count] = q;
+        count += keep ? 1U : 0U;
       }
     }
-    thread_tests_[t] = tests;
-    thread_box_tests_[t] = box_tests;
+    for (std::size_t q = 0; q < count; ++q) {
+      const SortedSegment& sb = seg[cand[q]];
+      const bool a_first = sa.element < sb.element;
+      const SortedSegment& si = a_first ? sa : sb;  // the lower element index
+      const SortedSegment& sj = a_first ? sb : sa;
+      if (si.node0 == sj.node0 || si.node0 == sj.node1 || si.node1 == sj.node0 ||
+          si.node1 == sj.node1) {
+        continue;  // elements sharing a node never contact each other
+      }
+      ++tests;
+      // Evaluated in (i, j) order so that any other evaluation of the
+      // criterion on (i, j) gives the same bits.
+      if (axes_within(si.p0, si.p1, sj.p0, sj.p1, si.radius + sj.radius + skin)) {
+        out.emplace_back(si.element, sj.element);
+      }
+    }
   }
+  thread_tests_[t] = tests;
+  thread_box_tests_[t] = box_tests;
+}
 
-  // Canonical order: counting sort by i, then each i's few partners by j.
-  // The result is the sorted set, whatever the thread ranges were.
+// Canonical order: counting sort by i, then each i's few partners by j.
+// The result is the sorted set, whatever the thread ranges were.
+void VerletList::merge_pairs(std::size_t n, std::size_t used_threads, const Options& opt,
+                             int team) {
+  const auto n_signed = static_cast<std::int64_t>(n);
   pair_start_.assign(n + 1, 0);
   distance_tests_ = 0;
   box_tests_ = 0;

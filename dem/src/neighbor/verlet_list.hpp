@@ -88,8 +88,17 @@ class VerletList {
   std::size_t distance_tests() const { return distance_tests_; }
 
  private:
+  // The steps of a build, in order: element boxes (returns the largest
+  // width, the cell size), boxes and segments in cell order, the half-shell
+  // search (per thread; returns the threads used), the pairs in canonical order.
   void build_impl(std::span<const Element> elements, std::span<const double> radius,
                   const Options& opt);
+  double inflate_boxes(std::span<const Element> elements, std::span<const double> radius,
+                       const Options& opt, int team);
+  void sort_by_cell(std::span<const Element> elements, std::span<const double> radius);
+  std::size_t search_pairs(std::size_t n, const Options& opt, int team);
+  void search_range(std::size_t begin, std::size_t end, std::size_t t, double skin);
+  void merge_pairs(std::size_t n, std::size_t used_threads, const Options& opt, int team);
 
   std::vector<Eigen::Vector3d> ref_positions_;  // node positions at the last build
   double skin_ = 0.0;
