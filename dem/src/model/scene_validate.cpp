@@ -109,34 +109,40 @@ double physical_memory_bytes() {
   return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 64e9;
 }
 
-std::optional<SceneIssue> Scene::validate() const {
-  Rules r;
+namespace {
+
+// The rules of Scene::validate(), a section of the scene file each, in the
+// order they are checked (the first broken rule is the one reported).
+void check_run_keys(Rules& r, const Scene& s) {
   // [simulation]
-  r.positive("simulation.dt", dt, " (s)");
-  r.non_negative("simulation.duration", duration, " (s)");
-  if (r.ok() && duration / dt > kMaxSteps)
-    r.fail("simulation.duration", num(duration),
-           "is " + approx(duration / dt) + " time steps of dt = " + num(dt) + " s; at most " + num(kMaxSteps));
-  r.finite_vec("simulation.gravity", gravity, " (m/s^2)");
-  r.non_negative("simulation.global_damping", global_damping, " (1/s)");
-  r.integer("simulation.threads", threads, 1, 1024, "must be >= 1 (and <= 1024)");
+  r.positive("simulation.dt", s.dt, " (s)");
+  r.non_negative("simulation.duration", s.duration, " (s)");
+  if (r.ok() && s.duration / s.dt > kMaxSteps)
+    r.fail("simulation.duration", num(s.duration),
+           "is " + approx(s.duration / s.dt) + " time steps of dt = " + num(s.dt) + " s; at most " + num(kMaxSteps));
+  r.finite_vec("simulation.gravity", s.gravity, " (m/s^2)");
+  r.non_negative("simulation.global_damping", s.global_damping, " (1/s)");
+  r.integer("simulation.threads", s.threads, 1, 1024, "must be >= 1 (and <= 1024)");
   // [stop]
-  r.non_negative("stop.kinetic_energy_below", stop.kinetic_energy_below, " (J)");
-  r.non_negative("stop.max_force_below", stop.max_force_below, " (N)");
-  r.non_negative("stop.min_time", stop.min_time, " (s)");
+  r.non_negative("stop.kinetic_energy_below", s.stop.kinetic_energy_below, " (J)");
+  r.non_negative("stop.max_force_below", s.stop.max_force_below, " (N)");
+  r.non_negative("stop.min_time", s.stop.min_time, " (s)");
   // 0 checks every step in code (the engine takes max(1, .)); files need >= 1.
-  r.integer("stop.check_interval", stop.check_interval, 0, INT32_MAX, "must be >= 0 (steps)");
+  r.integer("stop.check_interval", s.stop.check_interval, 0, INT32_MAX, "must be >= 0 (steps)");
   // [output]
-  r.interval("output.interval", output.interval, dt);
-  r.interval("output.vtk_interval", output.vtk_interval, dt);
-  r.interval("output.checkpoint_interval", output.checkpoint_interval, dt);
-  r.interval("output.force_sample_interval", output.force_sample_interval, dt);
-  r.number("output.force_sample_phi_min", output.force_sample_phi_min, true, "(solid fraction)");
-  r.number("output.force_sample_phi_max", output.force_sample_phi_max,
-           output.force_sample_phi_max > output.force_sample_phi_min, "must exceed force_sample_phi_min");
+  r.interval("output.interval", s.output.interval, s.dt);
+  r.interval("output.vtk_interval", s.output.vtk_interval, s.dt);
+  r.interval("output.checkpoint_interval", s.output.checkpoint_interval, s.dt);
+  r.interval("output.force_sample_interval", s.output.force_sample_interval, s.dt);
+  r.number("output.force_sample_phi_min", s.output.force_sample_phi_min, true, "(solid fraction)");
+  r.number("output.force_sample_phi_max", s.output.force_sample_phi_max,
+           s.output.force_sample_phi_max > s.output.force_sample_phi_min, "must exceed force_sample_phi_min");
+}
+
+void check_materials(Rules& r, const Scene& s) {
   // [[materials]]
-  for (std::size_t i = 0; i < materials.size() && r.ok(); ++i) {
-    const Material& m = materials[i];
+  for (std::size_t i = 0; i < s.materials.size() && r.ok(); ++i) {
+    const Material& m = s.materials[i];
     const std::string p = at("materials", i);
     r.positive(p + ".density", m.density, " (kg/m^3)");
     r.positive(p + ".youngs", m.youngs, " (Pa)");
@@ -148,15 +154,18 @@ std::optional<SceneIssue> Scene::validate() const {
     r.number(p + ".damping_length", m.damping_length, m.damping_length >= 0.0,
              "must be >= 0 (m; 0 = the paper's element-length damping)");
     for (std::size_t j = 0; j < i && r.ok(); ++j)
-      if (materials[j].name == m.name) r.fail(p + ".name", "\"" + m.name + "\"", "duplicates an earlier material name");
+      if (s.materials[j].name == m.name) r.fail(p + ".name", "\"" + m.name + "\"", "duplicates an earlier material name");
   }
+}
+
+// Adds the fibers' nodes and bonds to the totals (the memory estimate).
+void check_fibers(Rules& r, const Scene& s, double& nodes_total, double& bonds_total) {
   // [[fibers]]
-  double nodes_total = 0.0, bonds_total = 0.0;
-  for (std::size_t i = 0; i < fibers.size() && r.ok(); ++i) {
-    const FiberSpec& f = fibers[i];
+  for (std::size_t i = 0; i < s.fibers.size() && r.ok(); ++i) {
+    const FiberSpec& f = s.fibers[i];
     const std::string p = at("fibers", i);
-    r.integer(p + ".material", f.material, 0, static_cast<std::int64_t>(materials.size()) - 1,
-              "must index a material (0.." + std::to_string(materials.size() - 1) + ")");
+    r.integer(p + ".material", f.material, 0, static_cast<std::int64_t>(s.materials.size()) - 1,
+              "must index a material (0.." + std::to_string(s.materials.size() - 1) + ")");
     r.finite_vec(p + ".start", f.start, " (m)");
     r.nonzero_vec(p + ".direction", f.direction);
     r.positive(p + ".radius", f.radius, " (m)");
@@ -183,40 +192,46 @@ std::optional<SceneIssue> Scene::validate() const {
     per_node("node_velocities", f.node_velocities, "m/s");
     per_node("node_angular_velocities", f.node_angular_velocities, "rad/s");
   }
+}
+
+void check_fixed_and_loads(Rules& r, const Scene& s) {
   // [[fixed]], [[loads]]
   const auto fiber_node = [&](const std::string& p, int fiber, int node) {
-    r.integer(p + ".fiber", fiber, 0, static_cast<std::int64_t>(fibers.size()) - 1,
-              fibers.empty() ? std::string("must index a fiber, but the scene has none")
-                             : "must index a fiber (0.." + std::to_string(fibers.size() - 1) + ")");
+    r.integer(p + ".fiber", fiber, 0, static_cast<std::int64_t>(s.fibers.size()) - 1,
+              s.fibers.empty() ? std::string("must index a fiber, but the scene has none")
+                             : "must index a fiber (0.." + std::to_string(s.fibers.size() - 1) + ")");
     if (!r.ok()) return;
-    const int n = fibers[static_cast<std::size_t>(fiber)].nodes;
+    const int n = s.fibers[static_cast<std::size_t>(fiber)].nodes;
     r.integer(p + ".node", node, -n, n - 1,
               "must index a node of the fiber (0.." + std::to_string(n - 1) + ", or -1 for the last)");
   };
-  for (std::size_t i = 0; i < fixed.size() && r.ok(); ++i) {
-    const FixedNode& fx = fixed[i];
+  for (std::size_t i = 0; i < s.fixed.size() && r.ok(); ++i) {
+    const FixedNode& fx = s.fixed[i];
     const std::string p = at("fixed", i);
     fiber_node(p, fx.fiber, fx.node);
     if (!r.ok()) break;
   }
-  for (std::size_t i = 0; i < loads.size() && r.ok(); ++i) {
-    const NodeLoad& ld = loads[i];
+  for (std::size_t i = 0; i < s.loads.size() && r.ok(); ++i) {
+    const NodeLoad& ld = s.loads[i];
     const std::string p = at("loads", i);
     fiber_node(p, ld.fiber, ld.node);
     r.finite_vec(p + ".force", ld.force, " (N)");
     r.finite_vec(p + ".moment", ld.moment, " (N m)");
     r.non_negative(p + ".ramp_time", ld.ramp_time, " (s)");
   }
+}
+
+void check_contact_and_walls(Rules& r, const Scene& s) {
   // [contact]
-  r.positive("contact.kappa", contact.normal.kappa, "");
-  r.positive("contact.alpha", contact.normal.alpha, "");
-  r.non_negative("contact.mu_ff", contact.mu_ff, "");
-  r.non_negative("contact.mu_fw", contact.mu_fw, "");
-  r.non_negative("contact.skin", contact.skin, " (m)");
-  r.positive("contact.max_overlap_ratio", contact.max_overlap_ratio, "");
+  r.positive("contact.kappa", s.contact.normal.kappa, "");
+  r.positive("contact.alpha", s.contact.normal.alpha, "");
+  r.non_negative("contact.mu_ff", s.contact.mu_ff, "");
+  r.non_negative("contact.mu_fw", s.contact.mu_fw, "");
+  r.non_negative("contact.skin", s.contact.skin, " (m)");
+  r.positive("contact.max_overlap_ratio", s.contact.max_overlap_ratio, "");
   // [[walls]]
-  for (std::size_t i = 0; i < walls.size() && r.ok(); ++i) {
-    const Wall& w = walls[i];
+  for (std::size_t i = 0; i < s.walls.size() && r.ok(); ++i) {
+    const Wall& w = s.walls[i];
     const std::string p = at("walls", i);
     r.finite_vec(p + ".point", w.point, " (m)");
     r.nonzero_vec(p + (w.kind == Wall::Kind::plane ? ".normal" : ".axis"), w.normal);
@@ -228,13 +243,16 @@ std::optional<SceneIssue> Scene::validate() const {
     r.nonzero_vec(p + ".travel_axis", w.travel_axis);
     check_motion(r, p, w);
   }
+}
+
+void check_packing(Rules& r, const Scene& s, double& nodes_total, double& bonds_total) {
   // [packing]
-  if (packing.enabled && r.ok()) {
-    const PackingSpec& k = packing;
+  if (s.packing.enabled && r.ok()) {
+    const PackingSpec& k = s.packing;
     r.integer("packing.count", k.count, 1, kMaxPackingCount,
               "must lie in [1, " + std::to_string(kMaxPackingCount) + "] (the placement is quadratic in count)");
     r.integer("packing.batch", k.batch, 1, INT32_MAX, "must be >= 1");
-    r.integer("packing.material", k.material, 0, static_cast<std::int64_t>(materials.size()) - 1,
+    r.integer("packing.material", k.material, 0, static_cast<std::int64_t>(s.materials.size()) - 1,
               "must index a material");
     r.positive("packing.radius", k.radius, " (m)");
     r.number("packing.length", k.length, k.length > 2.0 * k.radius, "must exceed the diameter 2 r (m)");
@@ -253,24 +271,41 @@ std::optional<SceneIssue> Scene::validate() const {
     nodes_total += static_cast<double>(k.count) * k.nodes;
     bonds_total += static_cast<double>(k.count) * (k.nodes - 1);
   }
+}
+
+void check_size(Rules& r, const Scene& s, double nodes_total, double bonds_total) {
   // Sizes: refused before anything is allocated.
   if (r.ok()) {
     const double need = memory_estimate_bytes(nodes_total, bonds_total), have = physical_memory_bytes();
     if (need > have) {
-      const bool pack = packing.enabled && static_cast<double>(packing.count) * packing.nodes * 2.0 > nodes_total;
+      const bool pack = s.packing.enabled && static_cast<double>(s.packing.count) * s.packing.nodes * 2.0 > nodes_total;
       std::string key = pack ? "packing.count" : "fibers";
-      std::string value = pack ? std::to_string(packing.count) : "";
+      std::string value = pack ? std::to_string(s.packing.count) : "";
       if (!pack)
-        for (std::size_t i = 0; i < fibers.size(); ++i)
-          if (fibers[i].nodes * 2.0 > nodes_total) {
+        for (std::size_t i = 0; i < s.fibers.size(); ++i)
+          if (s.fibers[i].nodes * 2.0 > nodes_total) {
             key = at("fibers", i) + ".nodes";
-            value = std::to_string(fibers[i].nodes);
+            value = std::to_string(s.fibers[i].nodes);
           }
       r.fail(key, value,
              "the scene has " + num(nodes_total) + " nodes, an estimated " + gb(need) +
                  " of memory; this machine has " + gb(have));
     }
   }
+}
+
+}  // namespace
+
+std::optional<SceneIssue> Scene::validate() const {
+  Rules r;
+  check_run_keys(r, *this);
+  check_materials(r, *this);
+  double nodes_total = 0.0, bonds_total = 0.0;
+  check_fibers(r, *this, nodes_total, bonds_total);
+  check_fixed_and_loads(r, *this);
+  check_contact_and_walls(r, *this);
+  check_packing(r, *this, nodes_total, bonds_total);
+  check_size(r, *this, nodes_total, bonds_total);
   return r.result();
 }
 
