@@ -17,30 +17,6 @@ using Eigen::Vector3d;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Element e as a part of its fiber (contact::ChainElement), as the pair
-// stage hands it to the joint rule: its neighbours when the fiber has them.
-struct Chain {
-  contact::ChainElement c;
-  Segment prev, next;
-};
-void chain_of(Chain& out, const ElementTable& el, const NodeArrays& nd, std::uint32_t e) {
-  const ContactElement& ce = el.elems[e];
-  out.c.seg = el.segment(nd, e);
-  out.c.radius = ce.radius;
-  out.c.prev = out.c.next = nullptr;
-  out.c.prev_has_prev = out.c.next_has_next = false;
-  if (ce.index > 0) {
-    out.prev = el.segment(nd, e - 1);
-    out.c.prev = &out.prev;
-    out.c.prev_has_prev = ce.index > 1;
-  }
-  if (ce.index + 1 < ce.count) {
-    out.next = el.segment(nd, e + 1);
-    out.c.next = &out.next;
-    out.c.next_has_next = ce.index + 2 < ce.count;
-  }
-}
-
 // The unit normal of a wall contact, from the wall into the element, as the
 // wall's geometry gives it at the element's axis point of parameter s
 // (contact/wall_contact.cpp: the plane's normal; the inward radial direction
@@ -71,7 +47,7 @@ std::vector<ContactRecord> contact_records(const Simulation& sim) {
         "contact records: the contact stages hold a restored checkpoint's pairs but no loads "
         "yet; take a step first");
   const contact::GeometryOptions gopt;  // the pair stage's (FiberPairContacts::gopt_)
-  Chain ca, cb;
+  ChainSegments ca, cb;
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const PairSlot& p = slots[k];
     if (!p.active) continue;
@@ -88,8 +64,8 @@ std::vector<ContactRecord> contact_records(const Simulation& sim) {
     // The geometry the law was evaluated with: the same pure functions at
     // the same node positions (forces are computed after the drift; the
     // second kick changes only velocities).
-    chain_of(ca, el, nd, p.i);
-    chain_of(cb, el, nd, p.j);
+    chain_element(ca, el, nd, p.i);
+    chain_element(cb, el, nd, p.j);
     const auto g = p.line_energy >= 0.0 ? std::nullopt : contact::chain_contact(ca.c, cb.c, gopt);
     if (p.line_energy >= 0.0) {  // a nearly parallel pair's one-energy contact (fiber_line.hpp)
       r.point = p.line_point;

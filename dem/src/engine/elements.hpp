@@ -114,6 +114,36 @@ struct ElementTable {
   }
 };
 
+// Element e as a part of its fiber (contact::ChainElement), as the pair
+// stage hands it to the joint rule: its neighbours' segments when the fiber
+// has them (c.prev / c.next point to prev / next), its radius grown by
+// `reach` (curved elements: the arc's largest offset).
+struct ChainSegments {
+  contact::ChainElement c;
+  contact::Segment prev, next;
+  ChainSegments() = default;
+  ChainSegments(const ChainSegments&) = delete;  // c points into this object
+  ChainSegments& operator=(const ChainSegments&) = delete;
+};
+inline void chain_element(ChainSegments& out, const ElementTable& el, const NodeArrays& nd,
+                          std::uint32_t e, double reach = 0.0) {
+  const ContactElement& ce = el.elems[e];
+  out.c.seg = el.segment(nd, e);
+  out.c.radius = ce.radius + reach;
+  out.c.prev = out.c.next = nullptr;
+  out.c.prev_has_prev = out.c.next_has_next = false;
+  if (ce.index > 0) {
+    out.prev = el.segment(nd, e - 1);
+    out.c.prev = &out.prev;
+    out.c.prev_has_prev = ce.index > 1;
+  }
+  if (ce.index + 1 < ce.count) {
+    out.next = el.segment(nd, e + 1);
+    out.c.next = &out.next;
+    out.c.next_has_next = ce.index + 2 < ce.count;
+  }
+}
+
 // The Mindlin spring's energy F_t^2 / (2 K_t) with the K_t it was last
 // updated with (contact/kernel.hpp), for the contact stages' energies.
 inline double spring_energy(const contact::ContactHistory& h) {

@@ -103,12 +103,36 @@ ElementArc FiberPairContacts::element_arc(const StepInput& in, const ElementTabl
   return arc;
 }
 
+// Pair k's contact as its law sees it: the closest-point geometry (on the
+// arcs for curved elements), the joint rule, the near-parallel line contact,
+// and the arcs' offsets at the contact point.
+struct FiberPairContacts::PairGeometry {
+  std::optional<contact::ContactGeometry> g;
+  std::optional<contact::FiberLineContact> line;
+  ElementArc arc_a, arc_b;
+  double reach_a = 0.0, reach_b = 0.0;
+  Eigen::Vector3d u_a = Eigen::Vector3d::Zero(), u_b = Eigen::Vector3d::Zero();
+};
+
 bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& el, PairTable& table,
                                       const TravelBounds& travel, std::size_t k,
                                       std::vector<Released>* released) {
-  const auto& nd = in.nodes;
   PairSlot& slot = table.slots()[k];
-  PairBound& bound = table.bounds()[k];
+  PairGeometry pg;
+  pair_geometry(in, el, slot, table.bounds()[k], travel, pg);
+  if (!pg.g) {
+    open_pair(k, slot, released);
+    return false;
+  }
+  const contact::ContactResult res = pair_law(in, el, slot, pg);
+  write_pair_loads(k, el.segment(in.nodes, slot.i), el.segment(in.nodes, slot.j), pg, res);
+  return true;
+}
+
+void FiberPairContacts::pair_geometry(const StepInput& in, const ElementTable& el,
+                                      const PairSlot& slot, PairBound& bound,
+                                      const TravelBounds& travel, PairGeometry& pg) const {
+  const auto& nd = in.nodes;
   const ContactElement& ea = el.elems[slot.i];
   const ContactElement& eb = el.elems[slot.j];
   const Segment sa = el.segment(nd, slot.i), sb = el.segment(nd, slot.j);
@@ -118,19 +142,18 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   double axis_distance = 0.0;
   // Curved elements: the search reaches past each chord by its arc's largest
   // offset; the overlap is corrected by the offsets at the contact below.
-  ElementArc arc_a, arc_b;
-  double reach_a = 0.0, reach_b = 0.0;
+  auto& g = pg.g;
   if (curved_) {
-    arc_a = element_arc(in, el, slot.i, sa);
-    arc_b = element_arc(in, el, slot.j, sb);
-    reach_a = arc_a.max_offset();
-    reach_b = arc_b.max_offset();
+    pg.arc_a = element_arc(in, el, slot.i, sa);
+    pg.arc_b = element_arc(in, el, slot.j, sb);
+    pg.reach_a = pg.arc_a.max_offset();
+    pg.reach_b = pg.arc_b.max_offset();
   }
-  auto g = contact::element_contact(sa, ea.radius + reach_a, sb, eb.radius + reach_b, gopt_,
-                                    &axis_distance, ends);
+  g = contact::element_contact(sa, ea.radius + pg.reach_a, sb, eb.radius + pg.reach_b, gopt_,
+                               &axis_distance, ends);
   if (curved_ && g && g->type == ContactType::cylinder_parallel) {
     // A line contact lies along both elements: the chords' law (Eq. 18).
-    reach_a = reach_b = 0.0;
+    pg.reach_a = pg.reach_b = 0.0;
     g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance, ends);
   }
   // (Curved: the skip bound holds for offsets up to the search's l_b / 16,
@@ -139,11 +162,11 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   const auto& elem_travel = travel.element_travel();
   bound.margin = axis_distance - (ea.radius + eb.radius);
   bound.stamp = elem_travel[slot.i] + elem_travel[slot.j];
+  if (!g) return;
   const auto& p = params(ea.material, eb.material);
   // Nearly parallel pairs: one energy for the line and the point laws
   // (contact/fiber_line.hpp); lambda = 0 is the point contact as before.
-  const bool line_model =
-      line_energy_ && g && p.normal.model == contact::NormalModel::geometry_dependent;
+  const bool line_model = line_energy_ && p.normal.model == contact::NormalModel::geometry_dependent;
   contact::FiberLineParams lp;
   double lambda = 0.0;
   if (line_model) {
@@ -151,79 +174,68 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
                                   gopt_.parallel_angle, ends};
     lambda = contact::fiber_line_share(sa, sb, lp);
   }
-  std::optional<contact::FiberLineContact> line;
-  if (g) {
-    // The two elements as parts of their fibers, for the joint rule and the
-    // kink blend; pairs are in canonical order (i < j), as it requires.
-    contact::ChainElement chain_a, chain_b;
-    Segment pa_prev, pa_next, pb_prev, pb_next;
-    const auto chain = [&](contact::ChainElement& c, const Segment& seg, std::uint32_t e,
-                           const ContactElement& ce, Segment& prev, Segment& next) {
-      c.seg = seg;
-      c.radius = ce.radius + (e == slot.i ? reach_a : reach_b);
-      if (ce.index > 0) {
-        prev = el.segment(nd, e - 1);
-        c.prev = &prev;
-        c.prev_has_prev = ce.index > 1;
-      }
-      if (ce.index + 1 < ce.count) {
-        next = el.segment(nd, e + 1);
-        c.next = &next;
-        c.next_has_next = ce.index + 2 < ce.count;
-      }
-    };
-    chain(chain_a, sa, slot.i, ea, pa_prev, pa_next);
-    chain(chain_b, sb, slot.j, eb, pb_prev, pb_next);
-    if (lambda > 0.0) {
-      const Eigen::Vector3d db = (sb.p1 - sb.p0).normalized();
-      if (chain_b.prev) lp.b_cut0 = (pb_prev.p1 - pb_prev.p0).normalized() + db;
-      if (chain_b.next) lp.b_cut1 = db + (pb_next.p1 - pb_next.p0).normalized();
-      // The point part is this pair's only where the joint rule keeps it.
-      bool keep_point = false;
-      if (lambda < 1.0) {
-        contact::GeometryOptions point_opt = gopt_;
-        point_opt.parallel_angle = -1.0;
-        if (const auto gp = contact::fiber_point_contact(sa, sb, lp))
-          keep_point = contact::resolve_joints(*gp, chain_a, chain_b, point_opt).has_value();
-      }
-      line = contact::fiber_line_contact(sa, sb, lp, keep_point);
-      g = line ? std::optional<contact::ContactGeometry>(line->g) : std::nullopt;
-    } else {
-      g = contact::resolve_joints(*g, chain_a, chain_b, gopt_);
+  // The two elements as parts of their fibers, for the joint rule and the
+  // kink blend; pairs are in canonical order (i < j), as it requires.
+  ChainSegments chain_a, chain_b;
+  chain_element(chain_a, el, nd, slot.i, pg.reach_a);
+  chain_element(chain_b, el, nd, slot.j, pg.reach_b);
+  if (lambda > 0.0) {
+    const Eigen::Vector3d db = (sb.p1 - sb.p0).normalized();
+    if (chain_b.c.prev) lp.b_cut0 = (chain_b.prev.p1 - chain_b.prev.p0).normalized() + db;
+    if (chain_b.c.next) lp.b_cut1 = db + (chain_b.next.p1 - chain_b.next.p0).normalized();
+    // The point part is this pair's only where the joint rule keeps it.
+    bool keep_point = false;
+    if (lambda < 1.0) {
+      contact::GeometryOptions point_opt = gopt_;
+      point_opt.parallel_angle = -1.0;
+      if (const auto gp = contact::fiber_point_contact(sa, sb, lp))
+        keep_point = contact::resolve_joints(*gp, chain_a.c, chain_b.c, point_opt).has_value();
     }
+    pg.line = contact::fiber_line_contact(sa, sb, lp, keep_point);
+    g = pg.line ? std::optional<contact::ContactGeometry>(pg.line->g) : std::nullopt;
+  } else {
+    g = contact::resolve_joints(*g, chain_a.c, chain_b.c, gopt_);
   }
-  Eigen::Vector3d u_a = Eigen::Vector3d::Zero(), u_b = u_a;
-  if (curved_ && g && !line && (reach_a > 0.0 || reach_b > 0.0)) {
+  if (curved_ && g && !pg.line && (pg.reach_a > 0.0 || pg.reach_b > 0.0)) {
     // (Line contacts, contact/fiber_line.hpp, keep the chords.) The arcs' offsets at the contact: the overlap along the normal (b -> a)
     // loses n . (u_a - u_b); the closest points move at second order only.
-    u_a = arc_a.offset(g->s);
-    u_b = arc_b.offset(g->t);
-    g->delta -= reach_a + reach_b + g->normal.dot(u_a - u_b);
-    g->point += 0.5 * (u_a + u_b);
+    pg.u_a = pg.arc_a.offset(g->s);
+    pg.u_b = pg.arc_b.offset(g->t);
+    g->delta -= pg.reach_a + pg.reach_b + g->normal.dot(pg.u_a - pg.u_b);
+    g->point += 0.5 * (pg.u_a + pg.u_b);
     if (!(g->delta > 0.0)) g.reset();
   }
-  const bool keep = g.has_value();
-  if (!keep) {
-    if (slot.active) {  // the contact opened: its loads leave the table
-      side_loads_[2 * k] = contact::LeverLoad::zero();
-      side_loads_[2 * k + 1] = contact::LeverLoad::zero();
-      if (curved_) couples_[2 * k] = couples_[2 * k + 1] = Eigen::Vector3d::Zero();
-    }
-    slot.active = false;
-    // History lives as long as the contact. Kept aside for this step only, in
-    // case the contact reappears on a neighbouring element (joint crossing).
-    if (slot.history.tangential_force.squaredNorm() > 0.0)
-      released->push_back(Released{static_cast<std::uint32_t>(k), slot.history});
-    slot.history = contact::ContactHistory{};
-    return false;
+}
+
+void FiberPairContacts::open_pair(std::size_t k, PairSlot& slot, std::vector<Released>* released) {
+  if (slot.active) {  // the contact opened: its loads leave the table
+    side_loads_[2 * k] = contact::LeverLoad::zero();
+    side_loads_[2 * k + 1] = contact::LeverLoad::zero();
+    if (curved_) couples_[2 * k] = couples_[2 * k + 1] = Eigen::Vector3d::Zero();
   }
+  slot.active = false;
+  // History lives as long as the contact. Kept aside for this step only, in
+  // case the contact reappears on a neighbouring element (joint crossing).
+  if (slot.history.tangential_force.squaredNorm() > 0.0)
+    released->push_back(Released{static_cast<std::uint32_t>(k), slot.history});
+  slot.history = contact::ContactHistory{};
+}
+
+contact::ContactResult FiberPairContacts::pair_law(const StepInput& in, const ElementTable& el,
+                                                   PairSlot& slot, PairGeometry& pg) const {
+  const auto& nd = in.nodes;
+  const ContactElement& ea = el.elems[slot.i];
+  const ContactElement& eb = el.elems[slot.j];
+  const auto& p = params(ea.material, eb.material);
+  auto& g = pg.g;
+  const auto& line = pg.line;
   Eigen::Vector3d v_rel =
       el.point_velocity(nd, slot.i, g->s, g->point) - el.point_velocity(nd, slot.j, g->t, g->point);
   if (curved_) {
     const ContactElement& a = ea;
     const ContactElement& b = eb;
-    v_rel += arc_a.offset_velocity(g->s, nd.w[a.n0], nd.w[a.n1]) -
-             arc_b.offset_velocity(g->t, nd.w[b.n0], nd.w[b.n1]);
+    v_rel += pg.arc_a.offset_velocity(g->s, nd.w[a.n0], nd.w[a.n1]) -
+             pg.arc_b.offset_velocity(g->t, nd.w[b.n0], nd.w[b.n1]);
   }
   const double mda = damping_mass(ea, g->type, g->contact_length);
   const double mdb = damping_mass(eb, g->type, g->contact_length);
@@ -235,8 +247,8 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
       const double c = g->normal.dot(arc.tangent);
       return std::max(0.0, 1.0 - c * c);
     };
-    compliance = local_compliance(ea, arc_a.length, g->s) * perp2(arc_a) +
-                 local_compliance(eb, arc_b.length, g->t) * perp2(arc_b);
+    compliance = local_compliance(ea, pg.arc_a.length, g->s) * perp2(pg.arc_a) +
+                 local_compliance(eb, pg.arc_b.length, g->t) * perp2(pg.arc_b);
   }
   contact::ContactResult res;
   slot.series_energy = 0.0;
@@ -280,6 +292,13 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   slot.contact_length = g->contact_length;
   slot.fn = res.normal_force;
   slot.ft = res.tangential_force;
+  return res;
+}
+
+void FiberPairContacts::write_pair_loads(std::size_t k, const Segment& sa, const Segment& sb,
+                                         const PairGeometry& pg, const contact::ContactResult& res) {
+  const auto& g = pg.g;
+  const auto& line = pg.line;
   // One record per side (Eqs. 11-14 before the split; assembly splits them).
   if (line) {
     // The elastic part as -grad U at the nodes; damping and friction at g.
@@ -294,15 +313,14 @@ bool FiberPairContacts::evaluate_pair(const StepInput& in, const ElementTable& e
   } else {
     // (Curved: the point on the chords, g->point less the offsets, for the
     // lever rule; the arcs' part goes to the nodes as bending couples.)
-    const Eigen::Vector3d chord_point = g->point - 0.5 * (u_a + u_b);
+    const Eigen::Vector3d chord_point = g->point - 0.5 * (pg.u_a + pg.u_b);
     side_loads_[2 * k] = contact::lever_load(sa, g->s, chord_point, res.force_on_a);
     side_loads_[2 * k + 1] = contact::lever_load(sb, g->t, chord_point, -res.force_on_a);
     if (curved_) {
-      couples_[2 * k] = arc_a.couple(g->s, res.force_on_a);
-      couples_[2 * k + 1] = arc_b.couple(g->t, -res.force_on_a);
+      couples_[2 * k] = pg.arc_a.couple(g->s, res.force_on_a);
+      couples_[2 * k + 1] = pg.arc_b.couple(g->t, -res.force_on_a);
     }
   }
-  return true;
 }
 
 void FiberPairContacts::run(const StepInput& in, const ElementTable& el, PairTable& table,
