@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,10 +23,12 @@
 
 namespace {
 constexpr const char* kSubcommands[] = {"run", "check", "verify", "bench", "sweep", "tradeoff", "calibrate", "fem"};
-}  // namespace
 
-int main(int argc, char** argv) {
-  using namespace fiberdem::app;
+// What main does before the CLI11 parser: --version, an unknown subcommand
+// (named, with the nearest one), and the subcommands with their own parsers
+// (fem, calibrate). nullopt: none of these, parse the command line.
+std::optional<int> early_exit(int argc, char** argv) {
+  using fiberdem::app::cmd_fem;
   if (argc == 2 && (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "-V") == 0)) {
     std::printf("fiberdem %s (commit %s, %s build)\n", std::string(fiberdem::version()).c_str(),
                 std::string(fiberdem::git_commit()).c_str(),
@@ -59,6 +62,42 @@ int main(int argc, char** argv) {
     return 2;
 #endif
   }
+  return std::nullopt;
+}
+
+// The exit code of a subcommand's exception: 2 for bad input (also a
+// checkpoint that cannot be read, sizes beyond the memory, a file system
+// error), 1 for anything else.
+int exit_code_of_exception() {
+  try {
+    throw;
+  } catch (const fiberdem::CheckpointError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const fiberdem::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // Scene::validate() refuses sizes beyond the machine's memory; what is
+    // left is a scene that needs more than is free right now.
+    std::fprintf(stderr, "error: out of memory: the input needs more memory than is available "
+                         "(fiberdem check prints the estimate)\n");
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "error: %s%s%s: %s\n", e.path1().string().c_str(), e.path2().empty() ? "" : " -> ",
+                 e.path2().string().c_str(), e.code().message().c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace fiberdem::app;
+  if (const auto code = early_exit(argc, argv)) return *code;
 
   CLI::App app{"fiberdem " + std::string(fiberdem::version()) +
                ": discrete element simulation of flexible fibers (bonded sphero-cylinders)"};
@@ -155,25 +194,8 @@ int main(int argc, char** argv) {
     if (*bench) return list ? cmd_bench_list() : cmd_bench(cases, json, reps, bench_cache);
     if (*sweep) return cmd_sweep(sw);
     if (*tradeoff) return cmd_tradeoff(tr);
-  } catch (const fiberdem::CheckpointError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const fiberdem::InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::bad_alloc&) {
-    // Scene::validate() refuses sizes beyond the machine's memory; what is
-    // left is a scene that needs more than is free right now.
-    std::fprintf(stderr, "error: out of memory: the input needs more memory than is available "
-                         "(fiberdem check prints the estimate)\n");
-    return 2;
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::fprintf(stderr, "error: %s%s%s: %s\n", e.path1().string().c_str(), e.path2().empty() ? "" : " -> ",
-                 e.path2().string().c_str(), e.code().message().c_str());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+  } catch (...) {
+    return exit_code_of_exception();
   }
   return 2;
 }
