@@ -76,6 +76,21 @@ void add_run_info(nlohmann::json& j, const std::string& brief, int iterations, d
   j["command"] = command;
 }
 
+// A fitted parameter in result.json: NAME, NAME_std, NAME_ci95 (Student t),
+// and the sample behind it: n_points, dof = n_points - n_parameters, the t
+// quantile. (nlohmann::json objects are key-sorted: the order of the calls
+// does not change the file.)
+void add_estimate(nlohmann::json& j, const std::string& name, double value, double std_error,
+                  const std::array<double, 2>& ci95, int n_points, int n_parameters,
+                  double t_quantile) {
+  j[name] = value;
+  j[name + "_std"] = std_error;
+  j[name + "_ci95"] = {ci95[0], ci95[1]};
+  j["n_points"] = n_points;
+  j["dof"] = n_points - n_parameters;
+  j["t_quantile_975"] = t_quantile;
+}
+
 // "<name> = v +- std (<n> <what>)", the title of fit.png.
 std::string plot_title(const std::string& name, double v, double std_error, int n,
                        const std::string& what) {
@@ -186,14 +201,10 @@ namespace {
 nlohmann::json kappa_json(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
                           const KappaFitResult& r, const std::string& command) {
   nlohmann::json j;
-  j["kappa"] = r.kappa;
-  j["kappa_std"] = r.kappa_std;
-  j["kappa_ci95"] = {r.kappa_ci95[0], r.kappa_ci95[1]};
+  add_estimate(j, "kappa", r.kappa, r.kappa_std, r.kappa_ci95, r.n_points, r.n_parameters,
+               r.t_quantile);
   j["rms_residual_N"] = r.rms_residual_n;
-  j["n_points"] = r.n_points;
   j["n_parameters"] = r.n_parameters;
-  j["dof"] = r.n_points - r.n_parameters;
-  j["t_quantile_975"] = r.t_quantile;
   j["weighted"] = r.weighted;
   j["covariance_scaled_by_s2"] = r.covariance_scaled;
   j["residual_sigma"] = r.residual_sigma;
@@ -262,13 +273,8 @@ namespace {
 nlohmann::json damping_json(const RestitutionData& d, const DampingFitOptions& o,
                             const DampingFitResult& r, const std::string& command) {
   nlohmann::json j;
-  j["beta_c"] = r.beta_c;
-  j["beta_c_std"] = r.beta_std;
-  j["beta_c_ci95"] = {r.beta_ci95[0], r.beta_ci95[1]};
+  add_estimate(j, "beta_c", r.beta_c, r.beta_std, r.beta_ci95, r.n_points, 1, r.t_quantile);
   j["rms_residual"] = r.rms_residual;
-  j["n_points"] = r.n_points;
-  j["dof"] = r.n_points - 1;
-  j["t_quantile_975"] = r.t_quantile;
   j["weighted"] = r.weighted;
   j["reduced_chi2"] = r.reduced_chi2;
   j["forward_simulations"] = r.forward_simulations;
@@ -326,16 +332,11 @@ bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
                                 std::string& error) {
   FitFiles f;
   nlohmann::json& j = f.result;
-  j["beta_b"] = r.beta_b;
-  j["beta_b_std"] = r.beta_std;
-  j["beta_b_ci95"] = {r.beta_ci95[0], r.beta_ci95[1]};
+  add_estimate(j, "beta_b", r.beta_b, r.beta_std, r.beta_ci95, r.n_points, 2, r.t_quantile);
   j["tip_speed_m_s"] = r.tip_speed;
   j["tip_speed_std_m_s"] = r.tip_speed_std;
   j["correlation_beta_b_tip_speed"] = r.correlation;
   j["rms_residual_m"] = r.rms_residual_m;
-  j["n_points"] = r.n_points;
-  j["dof"] = r.n_points - 2;
-  j["t_quantile_975"] = r.t_quantile;
   j["forward_simulations"] = r.forward_simulations;
   const auto& m = o.model;
   j["model"] = {{"radius_m", m.radius}, {"length_m", m.length},  {"density_kg_m3", m.density},
