@@ -22,7 +22,8 @@
 #endif
 
 namespace {
-constexpr const char* kSubcommands[] = {"run", "check", "verify", "bench", "sweep", "tradeoff", "calibrate", "fem"};
+constexpr const char* kSubcommands[] = {"run",   "check",    "verify",    "bench",
+                                        "sweep", "tradeoff", "calibrate", "fem"};
 
 // What main does before the CLI11 parser: --version, an unknown subcommand
 // (named, with the nearest one), and the subcommands with their own parsers
@@ -80,12 +81,14 @@ int exit_code_of_exception() {
   } catch (const std::bad_alloc&) {
     // Scene::validate() refuses sizes beyond the machine's memory; what is
     // left is a scene that needs more than is free right now.
-    std::fprintf(stderr, "error: out of memory: the input needs more memory than is available "
-                         "(fiberdem check prints the estimate)\n");
+    std::fprintf(stderr,
+                 "error: out of memory: the input needs more memory than is available "
+                 "(fiberdem check prints the estimate)\n");
     return 2;
   } catch (const std::filesystem::filesystem_error& e) {
-    std::fprintf(stderr, "error: %s%s%s: %s\n", e.path1().string().c_str(), e.path2().empty() ? "" : " -> ",
-                 e.path2().string().c_str(), e.code().message().c_str());
+    std::fprintf(stderr, "error: %s%s%s: %s\n", e.path1().string().c_str(),
+                 e.path2().empty() ? "" : " -> ", e.path2().string().c_str(),
+                 e.code().message().c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

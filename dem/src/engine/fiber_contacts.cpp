@@ -166,7 +166,8 @@ void FiberPairContacts::pair_geometry(const StepInput& in, const ElementTable& e
   const auto& p = params(ea.material, eb.material);
   // Nearly parallel pairs: one energy for the line and the point laws
   // (contact/fiber_line.hpp); lambda = 0 is the point contact as before.
-  const bool line_model = line_energy_ && p.normal.model == contact::NormalModel::geometry_dependent;
+  const bool line_model =
+      line_energy_ && p.normal.model == contact::NormalModel::geometry_dependent;
   contact::FiberLineParams lp;
   double lambda = 0.0;
   if (line_model) {
@@ -296,7 +297,8 @@ contact::ContactResult FiberPairContacts::pair_law(const StepInput& in, const El
 }
 
 void FiberPairContacts::write_pair_loads(std::size_t k, const Segment& sa, const Segment& sb,
-                                         const PairGeometry& pg, const contact::ContactResult& res) {
+                                         const PairGeometry& pg,
+                                         const contact::ContactResult& res) {
   const auto& g = pg.g;
   const auto& line = pg.line;
   // One record per side (Eqs. 11-14 before the split; assembly splits them).

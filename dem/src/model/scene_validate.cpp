@@ -119,7 +119,8 @@ void check_run_keys(Rules& r, const Scene& s) {
   r.non_negative("simulation.duration", s.duration, " (s)");
   if (r.ok() && s.duration / s.dt > kMaxSteps)
     r.fail("simulation.duration", num(s.duration),
-           "is " + approx(s.duration / s.dt) + " time steps of dt = " + num(s.dt) + " s; at most " + num(kMaxSteps));
+           "is " + approx(s.duration / s.dt) + " time steps of dt = " + num(s.dt) + " s; at most " +
+               num(kMaxSteps));
   r.finite_vec("simulation.gravity", s.gravity, " (m/s^2)");
   r.non_negative("simulation.global_damping", s.global_damping, " (1/s)");
   r.integer("simulation.threads", s.threads, 1, 1024, "must be >= 1 (and <= 1024)");
@@ -136,7 +137,8 @@ void check_run_keys(Rules& r, const Scene& s) {
   r.interval("output.force_sample_interval", s.output.force_sample_interval, s.dt);
   r.number("output.force_sample_phi_min", s.output.force_sample_phi_min, true, "(solid fraction)");
   r.number("output.force_sample_phi_max", s.output.force_sample_phi_max,
-           s.output.force_sample_phi_max > s.output.force_sample_phi_min, "must exceed force_sample_phi_min");
+           s.output.force_sample_phi_max > s.output.force_sample_phi_min,
+           "must exceed force_sample_phi_min");
 }
 
 void check_materials(Rules& r, const Scene& s) {
@@ -154,7 +156,8 @@ void check_materials(Rules& r, const Scene& s) {
     r.number(p + ".damping_length", m.damping_length, m.damping_length >= 0.0,
              "must be >= 0 (m; 0 = the paper's element-length damping)");
     for (std::size_t j = 0; j < i && r.ok(); ++j)
-      if (s.materials[j].name == m.name) r.fail(p + ".name", "\"" + m.name + "\"", "duplicates an earlier material name");
+      if (s.materials[j].name == m.name)
+        r.fail(p + ".name", "\"" + m.name + "\"", "duplicates an earlier material name");
   }
 }
 
@@ -198,8 +201,9 @@ void check_fixed_and_loads(Rules& r, const Scene& s) {
   // [[fixed]], [[loads]]
   const auto fiber_node = [&](const std::string& p, int fiber, int node) {
     r.integer(p + ".fiber", fiber, 0, static_cast<std::int64_t>(s.fibers.size()) - 1,
-              s.fibers.empty() ? std::string("must index a fiber, but the scene has none")
-                             : "must index a fiber (0.." + std::to_string(s.fibers.size() - 1) + ")");
+              s.fibers.empty()
+                  ? std::string("must index a fiber, but the scene has none")
+                  : "must index a fiber (0.." + std::to_string(s.fibers.size() - 1) + ")");
     if (!r.ok()) return;
     const int n = s.fibers[static_cast<std::size_t>(fiber)].nodes;
     r.integer(p + ".node", node, -n, n - 1,
@@ -278,7 +282,8 @@ void check_size(Rules& r, const Scene& s, double nodes_total, double bonds_total
   if (r.ok()) {
     const double need = memory_estimate_bytes(nodes_total, bonds_total), have = physical_memory_bytes();
     if (need > have) {
-      const bool pack = s.packing.enabled && static_cast<double>(s.packing.count) * s.packing.nodes * 2.0 > nodes_total;
+      const bool pack = s.packing.enabled &&
+                        static_cast<double>(s.packing.count) * s.packing.nodes * 2.0 > nodes_total;
       std::string key = pack ? "packing.count" : "fibers";
       std::string value = pack ? std::to_string(s.packing.count) : "";
       if (!pack)

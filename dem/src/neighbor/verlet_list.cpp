@@ -187,8 +187,8 @@ void VerletList::search_range(std::size_t begin, std::size_t end, std::size_t t,
     const auto& rows = grid_.rows_of(grid_.cell_of(sa.element));
     // Rows are indexed (dz + 1) * 3 + (dy + 1); 4 is the box's own row.
     const std::array<CellGrid::Range, 5> shell = {
-        CellGrid::Range{static_cast<std::uint32_t>(k + 1), rows[4].end}, rows[5], rows[6],
-        rows[7], rows[8]};
+        CellGrid::Range{static_cast<std::uint32_t>(k + 1), rows[4].end}, rows[5], rows[6], rows[7],
+        rows[8]};
     // Box prefilter without data-dependent branches: every box of the
     // shell is tested, survivors are compacted into `cand`.
     std::size_t count = 0;
