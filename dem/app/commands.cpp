@@ -14,6 +14,7 @@
 
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
+#include "fiberdem/io/run_record.hpp"
 #include "fiberdem/io/scene_io.hpp"
 #include "fiberdem/model/quality.hpp"
 #include "fiberdem/model/stability.hpp"

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "fiberdem/io/run_record.hpp"
 #include "fiberdem/model/scene.hpp"
 
 namespace fiberdem::app::sweep {
@@ -75,21 +76,12 @@ double heartbeat_age(const fs::path& p) {
   return std::difftime(std::time(nullptr), st.st_mtim.tv_sec);
 }
 
-std::string now_utc() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 }  // namespace
 
 FolderLock::FolderLock(const fs::path& dir) : path_(dir / "sweep.lock") {
   std::ostringstream os;
   os << "host=" << host_name() << "\npid=" << static_cast<long>(getpid())
-     << "\nstarted=" << now_utc() << "\n";
+     << "\nstarted=" << fiberdem::utc_now() << "\n";
   text_ = os.str();
   for (int attempt = 0; attempt < 3; ++attempt) {
     const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);

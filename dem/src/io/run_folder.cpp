@@ -13,7 +13,6 @@
 #include <nlohmann/json.hpp>
 
 #include "fiberdem/io/output.hpp"
-#include "fiberdem/io/scene_io.hpp"
 #include "fiberdem/model/scene.hpp"
 
 namespace fiberdem {

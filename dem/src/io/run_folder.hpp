@@ -17,6 +17,8 @@
 
 #include <Eigen/Core>
 
+#include "fiberdem/io/run_record.hpp"
+
 namespace fiberdem {
 
 class FolderLock {
@@ -77,10 +79,7 @@ void truncate_csv_output(const std::filesystem::path& dir, const std::string& na
 void append_run_log(const std::filesystem::path& dir, const std::vector<std::string>& lines);
 
 // 64-bit FNV-1a of `bytes` (the checkpoint checksum); as 16 hex digits it
-// is content_hash (fiberdem/io/scene_io.hpp).
+// is content_hash (fiberdem/io/run_record.hpp, with utc_now).
 std::uint64_t fnv1a(std::string_view bytes);
-
-// UTC time as 2026-12-22T06:00:00Z.
-std::string utc_now();
 
 }  // namespace fiberdem

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "fiberdem/model/scene.hpp"
@@ -21,9 +20,6 @@ Scene load_scene(const std::filesystem::path& file, const std::vector<std::strin
 // The text of a scene file, with load_scene's checks (a regular file, not
 // empty or comment-only): `fiberdem run` parses it and keeps this copy.
 std::string read_scene_file(const std::filesystem::path& file);
-// The hash of that copy as 16 hex digits (64-bit FNV-1a; run.json's
-// scene_copy_hash, checked by `fiberdem run --resume`).
-std::string content_hash(std::string_view bytes);
 Scene parse_scene(const std::string& text, const std::string& source_name,
                   const std::vector<std::string>& overrides = {});
 
