@@ -1,6 +1,6 @@
 file(GLOB_RECURSE FIBERDEM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(fiberdem ${FIBERDEM_APP_SOURCES})
-target_link_libraries(fiberdem PRIVATE fiberdem_core fiberdem_warnings CLI11::CLI11
+target_link_libraries(fiberdem PRIVATE fiberdem_verify fiberdem_core fiberdem_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
 if(FIBERDEM_BUILD_CALIBRATION)
   target_link_libraries(fiberdem PRIVATE fiberdem_calibration)
@@ -8,9 +8,9 @@ if(FIBERDEM_BUILD_CALIBRATION)
 endif()
 # The sweep's parts (dem/app/sweep/) include each other as "sweep/....hpp".
 target_include_directories(fiberdem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# The sweep-file reader (dem/app/sweep/) uses the scene parser's TOML helper (dem/src/io).
-target_include_directories(fiberdem PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
-target_link_libraries(fiberdem PRIVATE fiberdem_tomlpp)
+# The sweep-file reader (dem/app/sweep/) uses the scene parser's TOML helper
+# (fiberdem/io/toml_reader.hpp, public; toml++ comes with fiberdem_io). The
+# app sees dem/include only, never dem/src.
 # Distributed sweeps (sweep/mpi_*.cpp; docs/sweep.md). Only sweep/mpi_session.cpp
 # includes mpi.h; without MPI it reports that the build has none.
 if(FIBERDEM_WITH_MPI AND MPI_CXX_FOUND)

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "fiberdem/contact/fiber_line.hpp"
-#include "fiberdem/contact/normal_energy.hpp"
+#include "contact/fiber_line.hpp"
+#include "contact/normal_energy.hpp"
 
 namespace fiberdem::contact {
 namespace {

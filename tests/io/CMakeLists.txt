@@ -2,8 +2,7 @@
 # entry of calibration, verification and benchmarks), issue 18. The command
 # line side (exit codes, file:line, untouched output folders) is in
 # tests/cli/hardening_test.sh.
-add_executable(test_io scene_validate_test.cpp shipped_scenes_test.cpp)
-target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/dem/src)
+add_executable(test_io scene_validate_test.cpp scene_parser_test.cpp shipped_scenes_test.cpp)
 target_link_libraries(test_io PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings fiberdem_tomlpp)
 target_compile_definitions(test_io PRIVATE FIBERDEM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 30)

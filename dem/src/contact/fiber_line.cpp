@@ -1,6 +1,6 @@
 // Fiber-fiber contact of nearly parallel elements from one energy; the model
-// is stated in fiberdem/contact/fiber_line.hpp.
-#include "fiberdem/contact/fiber_line.hpp"
+// is stated in contact/fiber_line.hpp.
+#include "contact/fiber_line.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -9,8 +9,8 @@
 
 #include <Eigen/Geometry>
 
-#include "fiberdem/contact/angle.hpp"
-#include "fiberdem/contact/normal_energy.hpp"
+#include "contact/angle.hpp"
+#include "contact/normal_energy.hpp"
 
 namespace fiberdem::contact {
 namespace {

@@ -9,43 +9,11 @@
 #include "engine/assembly.hpp"
 #include "engine/contact_engine.hpp"
 #include "engine/health_guard.hpp"
+#include "engine/phase_clock.hpp"
 #include "fiberdem/model/stability.hpp"
 #include "model/bond_lanes.hpp"
 
 namespace fiberdem {
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
-
-double fiber_volume(double length, double radius) {
-  const double pi = std::numbers::pi;
-  return pi * radius * radius * (length - 2.0 * radius) + 4.0 / 3.0 * pi * std::pow(radius, 3);
-}
-
-LumpedFiber lump_fiber(const FiberSpec& f, const Material& mat, NodeInertia inertia) {
-  LumpedFiber out;
-  const auto n = static_cast<std::size_t>(f.nodes);
-  out.rest_length = (f.length - 2.0 * f.radius) / static_cast<double>(n - 1);  // tip to tip L
-  out.total_mass = mat.density * fiber_volume(f.length, f.radius);
-  out.mass.resize(n);
-  out.inertia.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool end = (i == 0 || i + 1 == n);
-    const double share = end ? 0.5 * out.rest_length + f.radius : out.rest_length;
-    const double m = out.total_mass * share / f.length;
-    out.mass[i] = m;
-    // rod: transverse inertia of the rod piece the node stands for,
-    // m (l^2/12 + r^2/4); sphere: 2/5 m r^2 (model-notes: ~5x smaller dt).
-    out.inertia[i] = inertia == NodeInertia::rod
-                         ? m * (share * share / 12.0 + f.radius * f.radius / 4.0)
-                         : 0.4 * m * f.radius * f.radius;
-  }
-  return out;
-}
-
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
@@ -275,10 +243,10 @@ void Simulation::compute_forces(bool zeroed) {
     std::fill(nd.m.begin(), nd.m.end(), Vec3::Zero());
   }
   if (contacts_) contacts_->compute(nodes_, dt_, threads_, times_, bonds_);  // books neighbor / contact times itself
-  auto t0 = Clock::now();
+  auto t0 = PhaseClock::now();
   apply_bonds();
   times_.bonds += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = PhaseClock::now();
   apply_external();
   times_.integration += seconds_since(t0);
 }
@@ -287,7 +255,7 @@ void Simulation::step() {
   auto& nd = nodes_;
   const double h = 0.5 * dt_;
   const auto n = static_cast<std::int64_t>(nd.size());
-  auto t0 = Clock::now();
+  auto t0 = PhaseClock::now();
   // Kick (half step) and drift. Fixed DOFs have inv_mass = 0 and stay at rest.
 #pragma omp parallel for schedule(static) num_threads(threads_) if (n > 2048)
   for (std::int64_t ii = 0; ii < n; ++ii) {
@@ -303,7 +271,7 @@ void Simulation::step() {
   ++steps_;
   times_.integration += seconds_since(t0);
   compute_forces(/*zeroed=*/true);
-  t0 = Clock::now();
+  t0 = PhaseClock::now();
   double fmax2 = 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads_) if (n > 2048) reduction(max : fmax2)
   for (std::int64_t ii = 0; ii < n; ++ii) {

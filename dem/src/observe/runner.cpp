@@ -16,9 +16,9 @@
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/io/scene_io.hpp"
-#include "fiberdem/model/packing.hpp"
 #include "fiberdem/version.hpp"
 #include "io/run_folder.hpp"
+#include "model/packing.hpp"
 #include "observe/observers.hpp"
 
 namespace fiberdem {

@@ -40,7 +40,7 @@
 #include <array>
 #include <optional>
 
-#include "fiberdem/contact/contact_geometry.hpp"
+#include "contact/contact_geometry.hpp"
 #include "fiberdem/contact/normal_laws.hpp"
 
 namespace fiberdem::contact {
