@@ -169,12 +169,16 @@ fs::path prepare_stage(const fs::path& cache, const std::string& name,
   return ckpt;
 }
 
-Measurement run_bed(const fs::path& cache, int threads, int steps) {
+// The timed stage from the cached dense bed; `shape` is contact.element_shape
+// ("straight": the paper's rigid elements; "curved": issue 17's formulation,
+// timed on the same prepared bed).
+Measurement run_bed(const fs::path& cache, int threads, int steps, const std::string& shape) {
   const fs::path pour = prepare_stage(cache, "bed_pour", {});
   const fs::path dense =
       prepare_stage(cache, "bed_densify", {"packing.from=\"" + pour.string() + "\""});
-  const Scene scene =
-      load_scene(scene_dir() / "bed_bench.toml", {"packing.from=\"" + dense.string() + "\""});
+  const Scene scene = load_scene(scene_dir() / "bed_bench.toml",
+                                 {"packing.from=\"" + dense.string() + "\"",
+                                  "contact.element_shape=\"" + shape + "\""});
   Measurement m;
   const std::size_t heap0 = heap_bytes();
   Simulation sim(scene);
@@ -213,16 +217,17 @@ int cmd_bench_list() {
   std::printf("bonds          free bonded fibers, no contact search (ns per node-step)\n"
               "bonds_search   the same fibers with the fiber-fiber contact search on\n"
               "bonds_walls    the same fibers with walls\n"
-              "bed            a dense poured bed under compression (ns per element-step; prepared once in --cache)\n");
+              "bed            a dense poured bed under compression (ns per element-step; prepared once in --cache)\n"
+              "bed_curved     the same bed and steps with contact.element_shape = \"curved\" (issue 17)\n");
   return 0;
 }
 
 int cmd_bench(const std::vector<std::string>& names, const std::string& json, int reps,
               const std::string& cache_dir) {
-  const std::vector<std::string> all = {"bonds", "bonds_search", "bonds_walls", "bed"};
+  const std::vector<std::string> all = {"bonds", "bonds_search", "bonds_walls", "bed", "bed_curved"};
   for (const auto& n : names)
     if (std::find(all.begin(), all.end(), n) == all.end()) {
-      std::fprintf(stderr, "error: unknown benchmark case '%s' (cases: bonds, bonds_search, bonds_walls, bed)\n",
+      std::fprintf(stderr, "error: unknown benchmark case '%s' (cases: bonds, bonds_search, bonds_walls, bed, bed_curved)\n",
                    n.c_str());
       return 2;
     }
@@ -240,12 +245,13 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
         v.push_back(name == "bonds"          ? run_bonds(threads)
                     : name == "bonds_search" ? run_bonds(threads, bonds_search_scene)
                     : name == "bonds_walls"  ? run_bonds(threads, bonds_walls_scene)
-                                             : run_bed(cache, threads, 1500));
+                    : name == "bed"          ? run_bed(cache, threads, 1500, "straight")
+                                             : run_bed(cache, threads, 1500, "curved"));
       std::sort(v.begin(), v.end(),
                 [](const Measurement& a, const Measurement& b) { return a.ns_per_item < b.ns_per_item; });
       const Measurement& med = v[v.size() / 2];
       medians.push_back(med.ns_per_item);
-      const bool bed = name == "bed";
+      const bool bed = name == "bed" || name == "bed_curved";
       const char* unit = bed ? "element-step" : "node-step";
       std::printf("%-6s threads=%d  %.1f ns per %s (median of %d; min %.1f, max %.1f; CPU %.1f)",
                   name.c_str(), threads, med.ns_per_item, unit, reps, v.front().ns_per_item,
@@ -256,7 +262,7 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
                   "integration %.0f%%",
                   100 * p.neighbor / t, 100 * p.fiber_contacts / t, 100 * p.wall_contacts / t,
                   100 * p.bonds / t, 100 * p.integration / t);
-      if (name == "bed")
+      if (bed)
         std::printf("; %.2f fiber-fiber contacts per element; memory %.0f B per element",
                     med.contacts_per_element,
                     static_cast<double>(med.bytes) / static_cast<double>(med.elements));
@@ -269,8 +275,9 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
                           {"cpu_ns_per_item", med.cpu_ns_per_item},
                           {"phase_share", phases_json(p)}};
       c[bed ? "ns_per_element_step" : "ns_per_node_step"] = med.ns_per_item;
-      if (name == "bed") {
-        c["description"] = "550 fibers x 11 nodes, solid fraction 0.4, piston 5 mm/s, dt 6 us, 1500 steps";
+      if (bed) {
+        c["description"] = std::string("550 fibers x 11 nodes, solid fraction 0.4, piston 5 mm/s, dt 6 us, 1500 steps") +
+                           (name == "bed_curved" ? ", curved elements" : "");
         c["ff_contacts_per_element"] = med.contacts_per_element;
         c["bytes_per_element"] = static_cast<double>(med.bytes) / static_cast<double>(med.elements);
       } else if (name == "bonds") {
