@@ -187,5 +187,94 @@ TEST(WallSkipping, TravelBoundSkipsOnlyElementsThatCannotTouchAWall) {
   for (std::size_t k = 0; k < wa.size(); ++k) EXPECT_TRUE(bitwise_equal(wa[k].tangential_force, wb[k].tangential_force));
 }
 
+TEST(NothingInReach, DeferredTravelAndSkippedTestsChangeNoBit) {
+  // Issue 22 item 5: while no pair is a candidate and every element is out
+  // of every wall's reach, the step runs only the node pass of the travel
+  // bounds (no element sums, no per-node list test, no wall tests). Three
+  // fibers fall from 12 mm (gravity on) onto a floor and onto each other:
+  // for the first ~45 ms nothing is in reach, then everything is. The run
+  // must equal, bit for bit, the run with every skip off, and the skips must
+  // actually happen.
+  Scene s;
+  s.materials.push_back(Material{});
+  s.materials.back().bond_damping = 0.0335;
+  s.contact.fiber_fiber = true;
+  s.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  FiberSpec f0, f1, f2;
+  f0.nodes = f1.nodes = f2.nodes = 6;
+  f0.start = Eigen::Vector3d(-0.03, 0.001, 0.012);
+  f0.direction = Eigen::Vector3d::UnitX();
+  f1.start = Eigen::Vector3d(0.002, -0.03, 0.0185);  // crosses f0, 6.5 mm above it
+  f1.direction = Eigen::Vector3d(0.0, 1.0, 0.02).normalized();
+  f2.start = Eigen::Vector3d(-0.025, 0.004, 0.026);  // nearly parallel over f0
+  f2.direction = Eigen::Vector3d(1.0, 0.03, 0.0).normalized();
+  s.fibers = {f0, f1, f2};
+  Wall floor;
+  floor.name = "floor";
+  floor.point = Eigen::Vector3d::Zero();
+  floor.normal = Eigen::Vector3d::UnitZ();
+  s.walls = {floor};
+  s.dt = 1e-5;
+  Simulation a(s), b(s);
+  engine(b).set_pair_skipping(false);
+  int wall_contacts = 0, pair_contacts = 0;
+  for (int k = 0; k < 12000; ++k) {
+    a.step();
+    b.step();
+    wall_contacts = std::max(wall_contacts, engine(a).walls()[0].contacts);
+    int active = 0;
+    for (const auto& p : engine(a).pairs()) active += p.active ? 1 : 0;
+    pair_contacts = std::max(pair_contacts, active);
+  }
+  EXPECT_GT(wall_contacts, 0) << "no fiber reached the floor";
+  EXPECT_GT(pair_contacts, 0) << "no fiber reached another";
+  EXPECT_EQ(engine(b).deferred_travel_steps(), 0);
+  EXPECT_GE(engine(b).rebuild_tests(), a.step_count() - 1);  // every update after the first build
+  EXPECT_GT(engine(a).deferred_travel_steps(), 1000) << "the element pass was never deferred";
+  EXPECT_LT(engine(a).rebuild_tests(), engine(b).rebuild_tests() / 2)
+      << "the list test ran " << engine(a).rebuild_tests() << " times";
+  EXPECT_EQ(engine(a).rebuilds(), engine(b).rebuilds());
+  EXPECT_GT(engine(a).skipped_wall_tests(), 1000 * 15);
+  EXPECT_EQ(std::memcmp(a.nodes().x.data(), b.nodes().x.data(), a.nodes().x.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.nodes().v.data(), b.nodes().v.data(), a.nodes().v.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.nodes().w.data(), b.nodes().w.data(), a.nodes().w.size() * sizeof(Vec3)), 0);
+  const auto ha = active_histories(a), hb = active_histories(b);
+  ASSERT_EQ(ha.size(), hb.size());
+  for (const auto& [key, f] : ha) EXPECT_TRUE(bitwise_equal(f, hb.at(key)));
+  const auto& wa = engine(a).wall_histories();
+  const auto& wb = engine(b).wall_histories();
+  ASSERT_EQ(wa.size(), wb.size());
+  for (std::size_t k = 0; k < wa.size(); ++k)
+    EXPECT_TRUE(bitwise_equal(wa[k].tangential_force, wb[k].tangential_force));
+}
+
+TEST(NothingInReach, AFiberMovedByHandIsSeen) {
+  // The out-of-reach test bounds the travel from the positions themselves,
+  // not from the velocities: a fiber resting 1 mm above a floor (gravity
+  // off), moved down by hand between two steps 20 um into it, touches it at
+  // once.
+  Scene s;
+  s.materials.push_back(Material{});
+  s.contact.fiber_fiber = true;
+  FiberSpec f;
+  f.nodes = 5;
+  f.start = Eigen::Vector3d(0.0, 0.0, 0.0012 + 1e-3);
+  f.direction = Eigen::Vector3d::UnitX();
+  s.fibers = {f};
+  Wall floor;
+  floor.name = "floor";
+  floor.point = Eigen::Vector3d::Zero();
+  floor.normal = Eigen::Vector3d::UnitZ();
+  s.walls = {floor};
+  s.dt = 1e-6;
+  Simulation sim(s);
+  for (int k = 0; k < 200; ++k) sim.step();
+  ASSERT_EQ(engine(sim).walls()[0].contacts, 0);
+  ASSERT_GT(engine(sim).deferred_travel_steps(), 100);
+  for (auto& x : sim.nodes().x) x.z() -= 1.02e-3;
+  sim.step();
+  EXPECT_GT(engine(sim).walls()[0].contacts, 0);
+}
+
 }  // namespace
 }  // namespace fiberdem

@@ -15,7 +15,12 @@ void assemble_pairs(NodeArrays& nd, const ElementTable& el, const FiberPairConta
 #pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
   for (std::int64_t fi = 0; fi < nf; ++fi) {
     const auto f = static_cast<std::size_t>(fi);
-    for (std::uint32_t e = el.fiber_first[f]; e < el.fiber_first[f + 1]; ++e) {
+    const std::uint32_t e0 = el.fiber_first[f], e1 = el.fiber_first[f + 1];
+    // A fiber without a pair side load this step has nothing to add (a
+    // scene with nothing in reach pays for one test per fiber).
+    if (inc.iside_offset[e0] == inc.iside_offset[e1] && inc.jside_offset[e0] == inc.jside_offset[e1])
+      continue;
+    for (std::uint32_t e = e0; e < e1; ++e) {
       Eigen::Vector3d f0 = Eigen::Vector3d::Zero(), m0 = f0, f1 = f0, m1 = f0;
       const auto add = [&](const contact::LeverLoad& r) {
         const contact::NodeLoads l = contact::split(r);

@@ -30,9 +30,26 @@ void ContactEngine::compute(NodeArrays& nd, double dt, int threads, PhaseTimes& 
   stats_ = ContactStats{};
   const bool pairs = fiber_fiber_ && !el_.empty();
   auto t0 = Clock::now();
-  // (the skip bounds of fiber pairs and of wall tests)
-  if ((fiber_fiber_ || !walls_.empty()) && !el_.empty()) travel_.update(in, el_);
-  if (pairs) pairs_.update(in, el_);
+  // The skip bounds of fiber pairs and of wall tests. The element sums are
+  // read only by the pair loop (when the list has pairs) and by the wall
+  // tests (unless every element is out of every wall's reach): a scene with
+  // nothing in reach pays for the node pass alone (travel_bounds.hpp). The
+  // element pass runs with the node pass when the last step needed it, and
+  // on its own when this step turns out to need it after all.
+  const bool walls = !walls_.empty() && !el_.empty();
+  const bool tracked = (fiber_fiber_ || walls) && !el_.empty();
+  bool walls_far = false;
+  if (tracked) {
+    travel_.update(in, el_,
+                   !skipping_ || (pairs && !pairs_.slots().empty()) || (walls && !walls_far_));
+    if (pairs)
+      pairs_.update(in, el_,
+                    skipping_ ? travel_.scene_travel() : std::numeric_limits<double>::quiet_NaN());
+    wall_travel_ = walls ? walls_.update_travel() : 0.0;
+    walls_far = walls && wall_contacts_.out_of_reach(travel_.scene_travel(), wall_travel_);
+    if ((pairs && !pairs_.slots().empty()) || (walls && !walls_far)) travel_.flush(el_, threads);
+  }
+  walls_far_ = walls_far;
   times.neighbor += seconds_since(t0);
   t0 = Clock::now();
   if (pairs) {
@@ -42,7 +59,10 @@ void ContactEngine::compute(NodeArrays& nd, double dt, int threads, PhaseTimes& 
   times.fiber_contacts += seconds_since(t0);
   t0 = Clock::now();
   if (!walls_.empty()) {
-    wall_contacts_.run(in, el_, walls_, travel_);
+    if (walls_far)
+      wall_contacts_.skip_all(el_.size());
+    else
+      wall_contacts_.run(in, el_, walls_, travel_, wall_travel_);
     assemble_walls(nd, el_, wall_contacts_, walls_, stats_);
   }
   times.wall_contacts += seconds_since(t0);

@@ -100,16 +100,27 @@ class ContactEngine {
   }
 
   void force_rebuild() { pairs_.force_rebuild(); }
+  // Off: every pair and element-wall test is evaluated, the element travel
+  // is summed every step and the list's rebuild test runs every step (the
+  // reference the skips are tested against: the same bits).
   void set_pair_skipping(bool on) {
     pair_contacts_.set_pair_skipping(on);
     wall_contacts_.set_skipping(on);
+    skipping_ = on;
   }
+  // Steps whose element travel pass was deferred (nothing read it), and
+  // steps that ran the candidate list's rebuild test.
+  std::int64_t deferred_travel_steps() const { return travel_.deferred_steps(); }
+  std::int64_t rebuild_tests() const { return pairs_.rebuild_tests(); }
 
  private:
   bool fiber_fiber_ = false;
   std::vector<Material> mats_;
   ElementTable el_;
   TravelBounds travel_;
+  double wall_travel_ = 0.0;  // WallSet::update_travel() of this step
+  bool walls_far_ = false;    // last step: every element out of every wall's reach
+  bool skipping_ = true;      // set_pair_skipping
   PairTable pairs_;
   FiberPairContacts pair_contacts_;
   WallSet walls_;

@@ -32,7 +32,7 @@ void PairTable::restore_list(std::vector<Eigen::Vector3d> reference, std::size_t
   restored_builds_ = builds;
 }
 
-void PairTable::update(const StepInput& in, const ElementTable& el) {
+void PairTable::update(const StepInput& in, const ElementTable& el, double scene_travel) {
   const auto x = std::span<const Eigen::Vector3d>(in.nodes.x);
   const int threads = in.threads;
   if (!restored_reference_.empty() && restored_reference_.size() == x.size()) {
@@ -40,11 +40,21 @@ void PairTable::update(const StepInput& in, const ElementTable& el) {
     rebuild(restored_reference_, el, threads);
     list_.set_build_count(restored_builds_);
     force_rebuild_ = false;
+    travel_at_build_ = std::numeric_limits<double>::quiet_NaN();
   }
   restored_reference_.clear();
-  if (force_rebuild_ || list_.builds() == 0 || list_.needs_rebuild(x)) {
+  // Every node moved by at most scene_travel - travel_at_build_ since the
+  // build, so the two largest displacements sum to at most twice that: below
+  // the skin (with a relative allowance for the rounding of both tests) the
+  // list's test would say no.
+  const double moved = scene_travel - travel_at_build_;  // NaN: unknown
+  const bool surely_fresh = moved >= 0.0 && 2.0 * moved * (1.0 + 1e-9) < nopt_.skin;
+  const bool test = !force_rebuild_ && list_.builds() != 0 && !surely_fresh;
+  if (test) ++rebuild_tests_;
+  if (force_rebuild_ || list_.builds() == 0 || (test && list_.needs_rebuild(x))) {
     force_rebuild_ = false;
     rebuild(x, el, threads);
+    travel_at_build_ = scene_travel;
   }
   if (bounds_.size() != pairs_.size()) {
     bounds_.resize(pairs_.size());

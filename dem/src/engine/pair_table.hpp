@@ -4,6 +4,7 @@
 // list rebuilds, and the state of the last evaluation) and its skip bound.
 // It owns the slots; the fiber-contact stage writes into them each step.
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -49,8 +50,11 @@ class PairTable {
   PairTable(const ElementTable& el, double skin);
 
   // Rebuild the candidate list when the positions require it (or a rebuild
-  // was forced), carrying histories over by pair identity.
-  void update(const StepInput& in, const ElementTable& el);
+  // was forced), carrying histories over by pair identity. `scene_travel`
+  // is TravelBounds::scene_travel(): while it has grown by less than half
+  // the skin since the last build, no node can have moved far enough to need
+  // one, and the list's own per-node test (the same decision) is not run.
+  void update(const StepInput& in, const ElementTable& el, double scene_travel);
   void force_rebuild() { force_rebuild_ = true; }
   // Replace the slots (a restored checkpoint: sorted by (i, j)); merged by
   // identity into the list at the next update, which rebuilds it.
@@ -71,6 +75,8 @@ class PairTable {
   // fiber-contact stage lays out its node loads again.
   std::uint64_t layout() const { return layout_; }
   std::size_t rebuilds() const { return list_.builds(); }
+  // Updates that ran the list's per-node rebuild test.
+  std::int64_t rebuild_tests() const { return rebuild_tests_; }
   // Slot index of pair (i, j) in either order, -1 if not a candidate.
   std::int64_t find(std::uint32_t i, std::uint32_t j) const;
 
@@ -80,6 +86,10 @@ class PairTable {
   bool force_rebuild_ = false;
   std::vector<Eigen::Vector3d> restored_reference_;  // restore_list, until the next update
   std::size_t restored_builds_ = 0;
+  // scene_travel at the last build at the current positions; NaN when the
+  // list was built elsewhere (restore_list) or never: the test is then run.
+  double travel_at_build_ = std::numeric_limits<double>::quiet_NaN();
+  std::int64_t rebuild_tests_ = 0;
   void rebuild(std::span<const Eigen::Vector3d> x, const ElementTable& el, int threads);
   std::vector<PairSlot> pairs_;
   std::vector<PairBound> bounds_;

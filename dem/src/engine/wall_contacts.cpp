@@ -89,8 +89,17 @@ void FiberWallContacts::restore_histories(std::vector<contact::ContactHistory> h
   live_stale_ = true;  // look at every slot once more
 }
 
+bool FiberWallContacts::out_of_reach(double scene_travel, double wall_travel) const {
+  if (!skip_ || !reach_valid_ || live_stale_) return false;
+  const double moved = scene_travel - scene_travel_at_run_, walls_moved = wall_travel - wall_travel_at_run_;
+  // (1e-12 m as the element test's, for the round-off of the distances; the
+  // relative terms for the rounding of the sums.)
+  return moved >= 0.0 && walls_moved >= 0.0 &&
+         min_gap_ > moved * (1.0 + 1e-9) + walls_moved * (1.0 + 1e-9) + 2e-12;
+}
+
 void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet& walls,
-                            const TravelBounds& travel) {
+                            const TravelBounds& travel, double wall_travel) {
   const auto& nd = in.nodes;
   const int threads = in.threads;
   const std::size_t nw = walls.size();
@@ -103,16 +112,17 @@ void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet
     live_stale_ = false;
     gap_.assign(el.size(), WallGap{});  // every element looks at every wall once more
   }
-  // The walls' travel since the last call (a motion step, a restored
-  // checkpoint: whatever moved them), summed over walls: a bound on how far
-  // any one wall moved.
-  const double wall_travel = walls.update_travel();
+  // wall_travel: the walls' travel since the last call (a motion step, a
+  // restored checkpoint: whatever moved them), summed over walls: a bound on
+  // how far any one wall moved.
   const auto& elem_travel = travel.element_travel();
   const bool skip = skip_ && elem_travel.size() == el.size();
   hits_thread_.resize(static_cast<std::size_t>(std::max(1, threads)));
   for (auto& v : hits_thread_) v.clear();
   std::int64_t skipped_walls = 0;
-#pragma omp parallel num_threads(threads) if (parallel) reduction(+ : skipped_walls)
+  double min_gap = std::numeric_limits<double>::infinity();
+#pragma omp parallel num_threads(threads) if (parallel) reduction(+ : skipped_walls) \
+    reduction(min : min_gap)
   {
     auto& hits = hits_thread_[static_cast<std::size_t>(omp_get_thread_num())];
     // Chunks of 64 elements dealt round-robin: the wall contacts crowd into
@@ -131,6 +141,8 @@ void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet
       WallGap& gap = gap_[e];
       if (skip && gap.gap > budget - gap.stamp + 1e-12) {
         ++skipped_walls;
+        // (its distance from touching is at least this now)
+        min_gap = std::min(min_gap, gap.gap - (budget - gap.stamp));
         continue;
       }
       double gap_min = std::numeric_limits<double>::infinity();
@@ -173,9 +185,14 @@ void FiberWallContacts::run(const StepInput& in, const ElementTable& el, WallSet
         clear_ended(e * nw + w, (e * nw + w) * kWallSlots, seen);
       }
       gap = WallGap{gap_min, budget};
+      min_gap = std::min(min_gap, gap_min);
     }
   }  // omp parallel
   skipped_ += skipped_walls;
+  reach_valid_ = skip && nw > 0;
+  min_gap_ = min_gap;
+  scene_travel_at_run_ = travel.scene_travel();
+  wall_travel_at_run_ = wall_travel;
   // Each thread's hits are in element (slot) order; merged, they are in slot
   // order for any thread count.
   hits_.clear();

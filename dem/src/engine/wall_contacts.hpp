@@ -41,7 +41,20 @@ class FiberWallContacts {
   FiberWallContacts(const ElementTable& el, const WallSet& walls, double max_overlap_ratio);
 
   // This step's contacts into hits() (slot order for any thread count).
-  void run(const StepInput& in, const ElementTable& el, WallSet& walls, const TravelBounds& travel);
+  // `wall_travel` is this step's WallSet::update_travel().
+  void run(const StepInput& in, const ElementTable& el, WallSet& walls, const TravelBounds& travel,
+           double wall_travel);
+  // True when no element can be touching any wall now: at the last run every
+  // element was at least min_gap away from touching (its own bound), and
+  // since then no node moved farther than the growth of
+  // TravelBounds::scene_travel and no wall farther than the growth of the
+  // walls' travel. The step's tests are then not run (skip_all).
+  bool out_of_reach(double scene_travel, double wall_travel) const;
+  // Instead of run(): no hit this step (out_of_reach was true).
+  void skip_all(std::size_t elements) {
+    hits_.clear();
+    skipped_ += static_cast<std::int64_t>(elements);
+  }
   const std::vector<WallHit>& hits() const { return hits_; }
   std::size_t wall_of(const WallHit& h, std::size_t walls) const {
     return (h.slot / kWallSlots) % walls;
@@ -83,6 +96,11 @@ class FiberWallContacts {
     double gap = -1.0, stamp = 0.0;
   };
   std::vector<WallGap> gap_;
+  // The last run: the smallest distance from touching over all elements
+  // (each element's own bound at that step), and the scene's and walls'
+  // travel then. reach_valid_ is false until a run with skipping on.
+  double min_gap_ = -1.0, scene_travel_at_run_ = 0.0, wall_travel_at_run_ = 0.0;
+  bool reach_valid_ = false;
   std::vector<WallHit> hits_;  // this step's wall contacts, by slot
   std::vector<std::vector<WallHit>> hits_thread_;
   std::int64_t skipped_ = 0;
