@@ -4,9 +4,9 @@
 // zero stored vectors, large rotations that take the exact-spin and cos/sin
 // fix-ups, the magnitude restore, a collapsed stored vector), and the engine
 // (blocks of 4 + remainder, 1 or 2 threads) must reproduce update_bond()
-// followed by the per-fiber gather bit for bit. A reference copy of the
-// former one-bond Eigen code checks that the physics did not change (equal to
-// round-off).
+// followed by the per-fiber gather bit for bit. A reference one-bond Eigen
+// code (the former one, with the half-step frame of issue 16 written with
+// Eigen's quaternions) checks the physics (equal to round-off).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -51,6 +51,12 @@ Vec3 legacy_carry(const Vec3& u, const Vec3& k, double inv_1pc, const Vec3& n, d
   if (std::abs(r2 / mag2 - 1.0) < 1e-12) return r;
   return r * std::sqrt(mag2 / r2);
 }
+// The physics written again with Eigen's quaternions (reference; operation
+// order differs, so round-off may differ): the frame rotation R = T(n, spin)
+// S(axis -> n) of the stored vectors as before, and since issue 16 the
+// increments made in the half-step frame (R^(1/2) by slerp, its axis
+// R^(1/2) axis), with the relative velocity at the mid-step chord and the
+// Cayley rate of the node spin, then carried by R^(1/2).
 BondLoad legacy_update_bond(const BondParams& p, const BondKinematics& k, BondState& s,
                             double dt) {
   const Vec3 d = k.xj - k.xi;
@@ -59,16 +65,17 @@ BondLoad legacy_update_bond(const BondParams& p, const BondKinematics& k, BondSt
   const Vec3 half = 0.5 * d;
   const Vec3 wm = 0.5 * (k.wi + k.wj);
   const double w2 = wm.squaredNorm();
-  double spin = 0.0;
+  double spin = 0.0, cayley = 1.0;
   if (w2 > 0.0) {
     const double wn_dt = wm.dot(n) * dt;
     const double phi2 = w2 * dt * dt;
+    const double phi = std::sqrt(phi2);
     if (phi2 < 1e-4) {
       spin = wn_dt * (1.0 + (phi2 - wn_dt * wn_dt) / 12.0);
     } else {
-      const double phi = std::sqrt(phi2);
       spin = 2.0 * std::atan(std::tan(0.5 * phi) * (wn_dt / phi));
     }
+    cayley = std::tan(0.5 * phi) / (0.5 * phi);
   }
   double cs, sn;
   if (std::abs(spin) < 1e-2) {
@@ -79,20 +86,27 @@ BondLoad legacy_update_bond(const BondParams& p, const BondKinematics& k, BondSt
     cs = std::cos(spin);
     sn = std::sin(spin);
   }
+  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(spin, n)) *
+                               Eigen::Quaterniond::FromTwoVectors(s.axis, n);
+  const Eigen::Quaterniond qh = Eigen::Quaterniond::Identity().slerp(0.5, q);
+  const Vec3 nh = qh * s.axis;
   const Vec3 kk = s.axis.cross(n);
   const double inv_1pc = 1.0 / (1.0 + s.axis.dot(n));
   s.shear_force = legacy_carry(s.shear_force, kk, inv_1pc, n, cs, sn);
   s.bend_moment = legacy_carry(s.bend_moment, kk, inv_1pc, n, cs, sn);
   s.axis = n;
-  const Vec3 v_rel = k.vj - k.vi - (k.wi + k.wj).cross(half);
+  const Vec3 d_mid = d - 0.5 * dt * (k.vj - k.vi);  // (d(t) + d(t - dt)) / 2
+  const Vec3 v_rel = k.vj - k.vi - cayley * (k.wi + k.wj).cross(0.5 * d_mid);
   const double v_n = v_rel.dot(n);
   const Vec3 v_t = v_rel - v_n * n;
   const Vec3 w_rel = k.wj - k.wi;
   const double twist_rate = w_rel.dot(n);
   const Vec3 bend_rate = w_rel - twist_rate * n;
-  s.shear_force -= p.kt * dt * v_t;
-  s.twist_moment -= p.ktwist * dt * twist_rate;
-  s.bend_moment -= p.kbend * dt * bend_rate;
+  s.shear_force -= p.kt * dt * (qh * (v_rel - v_rel.dot(nh) * nh));
+  s.twist_moment -= p.ktwist * dt * w_rel.dot(nh);
+  s.bend_moment -= p.kbend * dt * (qh * (w_rel - w_rel.dot(nh) * nh));
+  s.shear_force -= s.shear_force.dot(n) * n;
+  s.bend_moment -= s.bend_moment.dot(n) * n;
   const Vec3 force_j =
       (-p.kn * (len - p.rest_length) - p.cn * v_n) * n + s.shear_force - p.ct * v_t;
   const Vec3 bond_moment_j =
@@ -273,7 +287,7 @@ TEST(BondLanes, SamePhysicsAsFormerEigenCodeToRoundOff) {
     };
     const double fs = std::max(a.force_j.norm(), 1e-300);
     const double ms = std::max(std::max(a.moment_i.norm(), a.moment_j.norm()), 1e-300);
-    EXPECT_TRUE(close(a.force_j, b.force_j, fs)) << trial;
+    EXPECT_TRUE(close(a.force_j, b.force_j, fs)) << trial << " kind " << c.kind;
     EXPECT_TRUE(close(a.moment_i, b.moment_i, ms)) << trial;
     EXPECT_TRUE(close(a.moment_j, b.moment_j, ms)) << trial;
     EXPECT_TRUE(close(s_new.shear_force, s_old.shear_force, std::max(s_new.shear_force.norm(), 1e-300)));

@@ -50,13 +50,22 @@ Eigen::Matrix3d rotation_at(double t) {
   return Eigen::AngleAxisd(kOmega.norm() * t, kOmega.normalized()).toRotationMatrix();
 }
 
+// The kinematics the integrator gives a bond (velocity Verlet: the drift
+// x' = x + dt v with the half-step velocity): positions at the end of the
+// step, velocities the chords (x(t) - x(t - dt)) / dt of the rigid motion,
+// every node spinning at omega. (Until issue 16 these tests used
+// v = omega x (x - c) at the end positions, which no integrator step
+// produces; the bond was made exact for that and was then not objective,
+// to O(dt), for the integrator's own chords.)
 BondKinematics kinematics(const Body& b, int i, const Eigen::Matrix3d& rot,
-                          const Vec3& omega = kOmega) {
+                          const Eigen::Matrix3d& rot_prev, const Vec3& omega = kOmega) {
   BondKinematics k;
-  k.xi = kCentre + rot * (b.x0[static_cast<std::size_t>(i)] - kCentre);
-  k.xj = kCentre + rot * (b.x0[static_cast<std::size_t>(i + 1)] - kCentre);
-  k.vi = omega.cross(k.xi - kCentre);
-  k.vj = omega.cross(k.xj - kCentre);
+  const Vec3 ri = b.x0[static_cast<std::size_t>(i)] - kCentre;
+  const Vec3 rj = b.x0[static_cast<std::size_t>(i + 1)] - kCentre;
+  k.xi = kCentre + rot * ri;
+  k.xj = kCentre + rot * rj;
+  k.vi = (rot * ri - rot_prev * ri) / kDt;
+  k.vj = (rot * rj - rot_prev * rj) / kDt;
   k.wi = k.wj = omega;
   return k;
 }
@@ -83,9 +92,10 @@ TEST(BondObjectivity, RigidSpinOfUnloadedFiberKeepsLoadsAtRoundOff) {
   constexpr double kRoundOffBudget = 1e-9;
   double fmax = 0.0, mmax = 0.0;
   for (int n = 1; n <= kSteps; ++n) {
-    const Eigen::Matrix3d rot = rotation_at(n * kDt);
+    const Eigen::Matrix3d rot = rotation_at(n * kDt), rot_prev = rotation_at((n - 1) * kDt);
     for (int i = 0; i + 1 < kNodes; ++i) {
-      const BondLoad l = update_bond(p, kinematics(body, i, rot), s[static_cast<std::size_t>(i)], kDt);
+      const BondLoad l =
+          update_bond(p, kinematics(body, i, rot, rot_prev), s[static_cast<std::size_t>(i)], kDt);
       fmax = std::max(fmax, l.force_j.norm());
       mmax = std::max({mmax, l.moment_i.norm(), l.moment_j.norm()});
     }
@@ -129,9 +139,11 @@ Drift spin_preloaded(const Vec3& omega) {
   for (int n = 1; n <= kSteps; ++n) {
     const Eigen::Matrix3d rot =
         Eigen::AngleAxisd(omega.norm() * n * kDt, omega.normalized()).toRotationMatrix();
+    const Eigen::Matrix3d rot_prev =
+        Eigen::AngleAxisd(omega.norm() * (n - 1) * kDt, omega.normalized()).toRotationMatrix();
     for (int i = 0; i + 1 < kNodes; ++i) {
       const auto iu = static_cast<std::size_t>(i);
-      const BondLoad l = update_bond(p, kinematics(body, i, rot, omega), s[iu], kDt);
+      const BondLoad l = update_bond(p, kinematics(body, i, rot, rot_prev, omega), s[iu], kDt);
       if (n % 1000 != 0 && n != kSteps) continue;
       const BondState& b0 = body_state[iu];
       const auto rel = [](const Vec3& a, const Vec3& b) { return (a - b).norm() / b.norm(); };

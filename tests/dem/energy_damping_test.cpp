@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "fiberdem/simulation.hpp"
@@ -60,6 +62,70 @@ TEST(Energy, UndampedVibratingFiberConservesTotalEnergy) {
   // 0.17 here, (omega dt)^2 / 8 = 4e-3 bounds the excursion.
   const double wdt = 2.0 * sim.dt() / sim.critical_time_step();
   EXPECT_LT(worst / e0, wdt * wdt / 8.0);
+}
+
+// A free fiber tumbling and vibrating (issue 16, the energy source of the
+// two open stick cases): no gravity, walls or damping; the fiber's initial
+// motion from the scene's own keys (fibers[].angular_velocity, a spin with a
+// component along the fiber, node_velocities in a bending shape,
+// node_angular_velocities for twist and bend); dt a quarter of the bonds'
+// critical step. A closed undamped system: the window means of the total
+// energy at the start and the end of 1e5 steps must agree to 1e-4 (the
+// issue's acceptance). Before the half-step bond frame (model/bond_lanes.hpp)
+// the stored shear lagged half a step's rotation: energy grew e-fold every
+// ~0.05 s and the 5-node case went non-finite at step 39,077; at W = 0 (bending
+// alone) it fell by 2.3 %.
+struct Tumble {
+  int nodes;
+  double length, spin, bend_speed, node_spin;
+};
+
+double tumbling_drift(const Tumble& c, double* excursion, double* bond_share) {
+  Scene s = test::paper_fiber_scene(c.nodes, 1.0);
+  FiberSpec& f = s.fibers[0];
+  f.length = c.length;
+  f.angular_velocity = c.spin * Vec3(0.3, 1.0, 0.2).normalized();
+  for (int k = 0; k < c.nodes; ++k) {
+    const double u = static_cast<double>(k) / (c.nodes - 1) - 0.5;
+    f.node_velocities.push_back(
+        c.bend_speed * Vec3(0.0, std::cos(kPi * u) - 2.0 / kPi, 0.5 * std::sin(2.0 * kPi * u)));
+    f.node_angular_velocities.push_back(c.node_spin * Vec3(std::sin(2.0 * kPi * u), 0.3, 0.0));
+  }
+  s.dt = 0.25 * Simulation(s).critical_time_step();
+  Simulation sim(s);
+  const double e0 = total_energy(sim);
+  constexpr int kSteps = 100000, kWindow = 2000;
+  double first = 0.0, last = 0.0, worst = 0.0, bond_max = 0.0;
+  for (int n = 1; n <= kSteps; ++n) {
+    sim.step();
+    const double e = total_energy(sim);
+    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+    worst = std::max(worst, std::abs(e - e0));
+    bond_max = std::max(bond_max, sim.energies().bond_elastic);
+    if (n <= kWindow) first += e / kWindow;
+    if (n > kSteps - kWindow) last += e / kWindow;
+  }
+  *excursion = worst / e0;
+  *bond_share = bond_max / e0;
+  return std::abs(last - first) / e0;
+}
+
+TEST(Energy, FreeTumblingVibratingFiberConservesTotalEnergy) {
+  // The stick cases' fiber (5 nodes, 20 mm; 200 rad/s, 0.5 m/s bending) and
+  // the paper fiber (11 nodes, 60 mm; 100 rad/s, 1 m/s, 20 rad/s node spins).
+  const Tumble cases[] = {
+      {5, 0.02, 200.0, 0.5, 0.0}, {11, 0.06, 100.0, 1.0, 20.0}, {5, 0.02, 0.0, 0.5, 0.0}};
+  int k = 0;
+  for (const Tumble& c : cases) {
+    double excursion = 0.0, bond_share = 0.0;
+    const double drift = tumbling_drift(c, &excursion, &bond_share);
+    EXPECT_LT(drift, 1e-4) << "case " << k << " (N_n " << c.nodes << ", spin " << c.spin
+                           << " rad/s)";
+    EXPECT_GT(bond_share, 1e-3) << "case " << k << ": the bonds must really be loaded";
+    RecordProperty("drift_" + std::to_string(k), test::fmt(drift));
+    RecordProperty("excursion_" + std::to_string(k), test::fmt(excursion));
+    ++k;
+  }
 }
 
 struct Oscillator {

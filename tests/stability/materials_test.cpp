@@ -290,14 +290,23 @@ TEST(FrictionExtremes, MuTenCoulombStopsNoSoonerThanTheClosedFormAllows) {
   // resultant at the centroid, 2026-12-15; the hops now last longer than the
   // 0.01 s this test ran before): with mu r = 12 mm > l_b / 2 = 2.9 mm the friction moment
   // tips each element (the block-tipping criterion), the fiber hops and the
-  // floor force is intermittent. After the stop Coulomb chatters: the speed
-  // stays below 1.5 steps of mu g dt. Expectations: travel >= 0.95 x the
-  // closed form, final speed <= 1.5 mu g dt, no energy gain (> 0.1 %).
+  // floor force is intermittent. After the stop the undamped fiber rocks on
+  // the Coulomb floor: its centre of mass oscillates at +-3-6 mm/s (+-20 um)
+  // and walks on by 1-2 % of v0 on average (Coulomb cannot hold, the paper's
+  // argument). The final speed, a sample of that rocking, was below 1.5
+  // mu g dt = 2.6 mm/s by chance before the bonds' half-step frame (issue 16;
+  // main 5532204 reaches 3.0 mm/s at 0.022 s, this code 3.6 mm/s at 0.03 s).
+  // Expectations: travel >= 0.95 x the closed form; stopped: the mean speed
+  // over the last 10 ms below 5 % of v0 (measured 1.9 %); no energy gain
+  // (> 0.1 %).
   const double mu = 10.0, g = 9.81, v0 = 0.1;
+  const SlideResult early = slide(mu, contact::TangentialModel::coulomb, 0.02);
   const SlideResult r = slide(mu, contact::TangentialModel::coulomb, 0.03);
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
   EXPECT_GE(r.travel, 0.95 * v0 * v0 / (2 * mu * g));
-  EXPECT_LE(r.final_speed, 1.5 * mu * g * r.dt);
+  EXPECT_LT(
+      std::abs(r.travel - early.travel) / (r.summary.simulated_time - early.summary.simulated_time),
+      0.05 * v0);
   EXPECT_LT(r.energy_gain, 1e-3);
   RecordProperty("travel_um", fmt(r.travel * 1e6));
   RecordProperty("final_speed", fmt(r.final_speed));

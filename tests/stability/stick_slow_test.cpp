@@ -53,7 +53,11 @@ INSTANTIATE_TEST_SUITE_P(Issue16, StickMatrix,
 // Still failing: mu 1.4 at 0.9 atan(mu) with little damping slides from the
 // start of the ramp (K_t ~ sqrt(delta) starts at zero), and with a gentler
 // loading its rear element is past the friction limit and the slip
-// cascades; then it hops and blows up (docs/stability.md, issue 16, "Not fixed").
+// cascades; then it hops (docs/stability.md, issue 16, "Not fixed"). Since
+// the bonds' half-step frame (2026-12-22) the hopping fiber no longer gains
+// energy in flight and the runs stay finite: they slide 9.2 m (beta_c 0)
+// and 9.8 m (0.016) in 3 s, energy rise 5.9e-5 / 2.6e-5 J (within the Verlet
+// bound; max kinetic 4.4e-3 / 4.2e-3 J).
 INSTANTIATE_TEST_SUITE_P(DISABLED_Issue16Open, StickMatrix,
                          ::testing::Values(make_tuple(0.0, 1.4, 0.9), make_tuple(0.016, 1.4, 0.9)));
 

@@ -105,13 +105,17 @@ TEST(TimeStepWithContacts, PressedFiberAtNinetyPercentRunsThrough) {
   EXPECT_EQ(o.summary.steps, kSteps);
 }
 
-// 1.2 x: since the flat-wall blend band widens with the overlap (2026-12-22)
+// 1.5 x: since the flat-wall blend band widens with the overlap (2026-12-22)
 // the runs at 1.05 and 1.1 x are unstable but stay finite for 20,000 steps
 // (energy gain 4.3e5 / 2.3e5 x KE0, no guard trips; with the fixed band the
-// band's spurious stiffness made them non-finite at steps 1400 / 400);
-// 1.2 x stops at step 700 (docs/stability.md, "Flat-wall contact stiffness").
+// band's spurious stiffness made them non-finite at steps 1400 / 400), and
+// 1.2 x stopped at step 700 (docs/stability.md, "Flat-wall contact
+// stiffness"). Since the bonds' half-step frame (issue 16, the same day) the
+// bonds no longer add energy of their own: 1.05-1.3 x stay finite (gain
+// 5.6e4 / 1.2e5 / 3.2e5 / 7.4e5 x KE0, no guard trips), 1.5 x stops at step
+// 400 (non-finite, the time-step diagnostic).
 TEST(TimeStepWithContacts, PressedFiberAboveTheEstimateStopsWithAMessage) {
-  const Outcome o = run_at(pressed_fiber(), 1.2);
+  const Outcome o = run_at(pressed_fiber(), 1.5);
   expect_stopped_with_message(o);
   RecordProperty("failed_at_step", std::to_string(o.summary.steps));
 }

@@ -121,6 +121,11 @@ inline double spin_exact(double phi2, double wn_dt) {
   const double phi = std::sqrt(phi2);
   return 2.0 * std::atan(std::tan(0.5 * phi) * (wn_dt / phi));
 }
+// tan(phi/2) / (phi/2) for phi^2 >= 1e-4 (phi = |w| dt of the node spin).
+inline double cayley_factor(double phi2) {
+  const double h = 0.5 * std::sqrt(phi2);
+  return std::tan(h) / h;
+}
 // Magnitude restore of a carried vector: factor sqrt(|u|^2 / |r|^2).
 inline double restore_factor(double mag2, double r2) { return std::sqrt(mag2 / r2); }
 
@@ -143,6 +148,14 @@ struct FrameLanes {
     return r - dot(r, n) * n;
   }
 };
+
+// u + k x u + k x (k x u) / (1 + cos): the rotation of a FrameLanes
+// without its spin and projection (the half-step rotation of the increments).
+template <int N>
+[[gnu::always_inline]] inline L3<N> rodrigues_of(const FrameLanes<N>& rot, const L3<N>& u) {
+  const L3<N> ku = cross(rot.k, u);
+  return (u + ku) + rot.inv_1pc * cross(rot.k, ku);
+}
 
 // Carry a stored perpendicular vector into the new frame (model-notes:
 // rotate, do not just project). A zero vector stays as it is; a rotation that
@@ -242,17 +255,29 @@ template <int N>
   const V phi2 = w2 * dt * dt;
   const auto spinning = w2 > zero;
   V spin = Ln::sel(spinning, wn_dt * (1.0 + (phi2 - wn_dt * wn_dt) / 12.0), zero);
+  // Cayley factor of the node spin over the step, tan(phi/2) / (phi/2)
+  // (below): 1 + phi^2/12 + phi^4/120 for phi^2 < 1e-4 (error 17 phi^6 /
+  // 20160 < 1e-15), the exact quotient otherwise (and 1 for w = 0).
+  V cayley = 1.0 + phi2 * (1.0 / 12.0 + phi2 / 120.0);
   const auto exact_spin = Ln::mand(spinning, Ln::mnot(phi2 < Ln::splat(1e-4)));
   if (Ln::any(exact_spin)) {
     for (int l = 0; l < N; ++l)
-      if (Ln::on(exact_spin, l)) Ln::set(spin, l, spin_exact(Ln::get(phi2, l), Ln::get(wn_dt, l)));
+      if (Ln::on(exact_spin, l)) {
+        Ln::set(spin, l, spin_exact(Ln::get(phi2, l), Ln::get(wn_dt, l)));
+        Ln::set(cayley, l, cayley_factor(Ln::get(phi2, l)));
+      }
   }
   FrameLanes<N> rot;
   // |spin| < 1e-2: Taylor to 5th order, error below spin^6/720 ~ 1e-15
-  // relative; otherwise std::cos / std::sin (lane fix-up).
+  // relative; otherwise std::cos / std::sin (lane fix-up). The same for the
+  // half turn spin/2 of the half-step rotation below.
   const V s2 = spin * spin;
   rot.cs = 1.0 - s2 * (0.5 - s2 / 24.0);
   rot.sn = spin * (1.0 - s2 * (1.0 / 6.0 - s2 / 120.0));
+  const V hspin = Ln::splat(0.5) * spin;
+  const V hs2 = hspin * hspin;
+  V hcs = 1.0 - hs2 * (0.5 - hs2 / 24.0);
+  V hsn = hspin * (1.0 - hs2 * (1.0 / 6.0 - hs2 / 120.0));
   const auto taylor = Ln::mand(spin < Ln::splat(1e-2), spin > Ln::splat(-1e-2));
   const auto trig = Ln::mnot(taylor);
   if (Ln::any(trig)) {
@@ -260,6 +285,8 @@ template <int N>
       if (!Ln::on(trig, l)) continue;
       Ln::set(rot.cs, l, std::cos(Ln::get(spin, l)));
       Ln::set(rot.sn, l, std::sin(Ln::get(spin, l)));
+      Ln::set(hcs, l, std::cos(Ln::get(hspin, l)));
+      Ln::set(hsn, l, std::sin(Ln::get(hspin, l)));
     }
   }
   rot.k = cross(axis, n);
@@ -268,18 +295,63 @@ template <int N>
   shear = carry(shear, rot);
   bend = carry(bend, rot);
 
-  // Relative velocity of j's bond point w.r.t. i's, at the bond midpoint.
-  const L3<N> v_rel = (vj - vi) - cross(wi + wj, half);
+  // The half-step frame (issue 16: a free tumbling fiber gained energy
+  // e-fold every ~0.1 s). The step's frame rotation R = T(n, spin) S(axis
+  // -> n) has the quaternion q = (cos(spin/2) sqrt((1+c)/2), cos(spin/2) k /
+  // sqrt(2(1+c)) + sin(spin/2) (sqrt((1+c)/2) n + n x k / sqrt(2(1+c)))),
+  // c = axis.n, k = axis x n (n.k = 0); its square root R^(1/2) has the
+  // quaternion (1 + q_w, q_v) / sqrt(2 (1 + q_w)), i.e. the same Rodrigues
+  // form u + v x u + v x (v x u) / (1 + q_w) with v = q_v. The increments of
+  // the step are made in the frame of the half step (axis nh = R^(1/2) axis,
+  // the relative velocity at the mid-step chord d - dt (v_j - v_i) / 2) and
+  // carried by R^(1/2) to the new frame: S' = R S + R^(1/2) dS is
+  // time-symmetric. Made at the end of the step and carried by all of R (as
+  // before), they gave the stored loads a lag of half a step's rotation in
+  // the bond frame, a non-conservative (follower) part that a spinning,
+  // vibrating fiber turned into energy.
+  FrameLanes<N> hrot;
+  {
+    const V opc = 1.0 + dot(axis, n);
+    const V root = Ln::sqrt(Ln::splat(2.0) * opc);  // sqrt(2 (1 + c))
+    const V ws = root * 0.5;                        // sqrt((1 + c) / 2)
+    const V inv_root = 1.0 / root;
+    const L3<N> ks = inv_root * rot.k;
+    const V qw = hcs * ws;
+    hrot.k = (hcs * ks + (hsn * ws) * n) + hsn * cross(n, ks);
+    hrot.inv_1pc = 1.0 / (1.0 + qw);
+    hrot.n = n;
+    hrot.cs = Ln::splat(1.0);
+    hrot.sn = zero;
+  }
+  // nh = R^(1/2) axis (Rodrigues with hrot.k, without the projection).
+  const L3<N> ka = cross(hrot.k, axis);
+  const L3<N> nh = (axis + ka) + hrot.inv_1pc * cross(hrot.k, ka);
+
+  // Relative velocity of j's bond point w.r.t. i's, at the bond midpoint of
+  // the mid-step chord d_mid = d - dt (v_j - v_i) / 2 (positions drift with
+  // the half-step velocities), the node spins by their Cayley rate: for a
+  // rigid step rotation Q by phi about e (x' = Q x, both nodes spinning at
+  // w = phi e / dt), d' - d = 2 tan(phi/2) e x d_mid exactly, so v_rel = 0 to
+  // round-off at any rate.
+  const L3<N> dv = vj - vi;
+  const L3<N> half_mid = half - (Ln::splat(0.25) * dt) * dv;
+  const L3<N> v_rel = dv - cayley * cross(wi + wj, half_mid);
   const V v_n = dot(v_rel, n);
   const L3<N> v_t = v_rel - v_n * n;
   const L3<N> w_rel = wj - wi;
   const V twist_rate = dot(w_rel, n);
   const L3<N> bend_rate = w_rel - twist_rate * n;
 
-  // Increments, Eqs. 4-6 (the stored loads act on j against its relative motion).
-  shear = shear - (kt * dt) * v_t;
-  twist = twist - (ktwist * dt) * twist_rate;
-  bend = bend - (kbend * dt) * bend_rate;
+  // Increments, Eqs. 4-6 (the stored loads act on j against its relative
+  // motion), in the half-step frame and carried to the new one.
+  const L3<N> v_t_h = v_rel - dot(v_rel, nh) * nh;
+  const V twist_rate_h = dot(w_rel, nh);
+  const L3<N> bend_rate_h = w_rel - twist_rate_h * nh;
+  shear = shear - (kt * dt) * rodrigues_of(hrot, v_t_h);
+  twist = twist - (ktwist * dt) * twist_rate_h;
+  bend = bend - (kbend * dt) * rodrigues_of(hrot, bend_rate_h);
+  shear = shear - dot(shear, n) * n;
+  bend = bend - dot(bend, n) * n;
 
   // Eq. 3 (total stretch) + damping Eqs. 7-8.
   const L3<N> force_j = ((-kn * (len - rest) - cn * v_n) * n + shear) - ct * v_t;
