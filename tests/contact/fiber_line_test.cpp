@@ -214,5 +214,44 @@ TEST(FiberLine, StiffnessStaysBoundedInTheBlendBand) {
   EXPECT_LT(worst, 4.0);
 }
 
+// The pair that made the demo's quick compression go non-finite with
+// contact.parallel_line_energy (t = 1.365 s; step 77,526 of the run from the
+// demo's pour: elements 2019 and 2459, delta 0.054 r, theta 0.0595 rad,
+// lambda 0.015, |F| 5015 N where the laws give ~5 N): the closest points of
+// b's crossing sit at a's free end, so within the central differences' step
+// h = 1e-4 p the point law changes type (Eq. 21 on a's cylinder, Eq. 17 on
+// its end hemisphere, 36 x less energy) and the difference was the jump /
+// 2h. Swept through the switch (+-1e-8 m, h = 6.5e-9 m): the node forces
+// must stay of the size of the laws' (the gradient of U on either side).
+TEST(FiberLine, NodeForcesStayBoundedWhereThePointLawChangesType) {
+  FiberLineParams p = params();
+  p.ends = FreeEnds{false, true, false, true};  // a1 and b1 free fiber ends
+  const double delta = 0.054 * kR, yaw = 0.0595;
+  const double r = kR;
+  double worst = 0.0, scale = 0.0;
+  bool skewed = false, end = false;
+  for (int i = -40; i <= 40; ++i) {
+    const Vector3d c(kL + i * 2.5e-10, 0, 2 * kR - delta), d(std::cos(yaw), std::sin(yaw), 0);
+    const Segment b{c - 0.5 * kL * d, c + 0.5 * kL * d};
+    const double lam = fiber_line_share(kA, b, p);
+    ASSERT_GT(lam, 0.0);
+    ASSERT_LT(lam, 1.0);
+    const auto g = fiber_point_contact(kA, b, p);
+    ASSERT_TRUE(g);
+    skewed = skewed || g->type == ContactType::cylinder_skewed;
+    end = end || g->type == ContactType::hemisphere_cylinder;
+    scale = std::max(scale, normal_force<double>(g->type, p.law, r, p.e_star, g->delta, g->theta,
+                                                 g->contact_length)
+                                .force);
+    const auto lc = fiber_line_contact(kA, b, p, true);
+    ASSERT_TRUE(lc);
+    for (const Vector3d& f : lc->f) worst = std::max(worst, f.norm());
+  }
+  EXPECT_TRUE(skewed && end) << "the sweep must cross the type change";
+  RecordProperty("max_node_force_over_law", std::to_string(worst / scale));
+  std::printf("type change: largest node force %.4g N, point law %.4g N\n", worst, scale);
+  EXPECT_LT(worst, 4.0 * scale);
+}
+
 }  // namespace
 }  // namespace fiberdem::contact

@@ -188,8 +188,25 @@ std::optional<FiberLineContact> fiber_line_contact(const Segment& a, const Segme
         const Segment bm = node < 2 ? b : moved(b, node - 2, dim, -h);
         const double dlam = (share(ap, bp, p) - share(am, bm, p)) / (2.0 * h);
         double dpt = 0.0;
-        if (keep_point && pt.present)
-          dpt = (point_part(ap, bp, p).energy - point_part(am, bm, p).energy) / (2.0 * h);
+        if (keep_point && pt.present) {
+          // U_point jumps where the point law changes type (an end of the
+          // closest points reaches a free end: Eq. 21 -> Eq. 17, 36 x less
+          // energy at delta = 0.05 r, theta = 0.06) or the point contact
+          // opens. A central difference across it is the jump / 2h: 5000 N on
+          // a 5 N contact at h = 1e-4 p (the demo's quick compression went
+          // non-finite at t = 1.365 s with contact.parallel_line_energy).
+          // Then the one-sided difference on the side of the same law; 0 if
+          // both sides change (no gradient at an isolated point).
+          const PointPart pp = point_part(ap, bp, p), pm = point_part(am, bm, p);
+          const bool same_p = pp.present && pp.g.type == pt.g.type;
+          const bool same_m = pm.present && pm.g.type == pt.g.type;
+          if (same_p && same_m)
+            dpt = (pp.energy - pm.energy) / (2.0 * h);
+          else if (same_p)
+            dpt = (pp.energy - pt.energy) / h;
+          else if (same_m)
+            dpt = (pt.energy - pm.energy) / h;
+        }
         // -dU/dx = lam f_line - (1 - lam) dU_point/dx - (U_line - U_point) dlam/dx
         out.f[static_cast<std::size_t>(node)][dim] =
             lam * line.f[static_cast<std::size_t>(node)][dim] - (1.0 - lam) * dpt - du * dlam;
