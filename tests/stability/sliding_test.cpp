@@ -53,8 +53,10 @@ double weight_of_fiber1(const Simulation& sim) {
 
 // E_scale: B's kinetic energy at the start plus its weight times r (the
 // energy of a fall of one radius); the gain is measured against it.
-SlideStats run_slide(Scene s, const Eigen::Vector3d& v0) {
+// settle > 0: B first rests for that long (no record), then gets v0.
+SlideStats run_slide(Scene s, const Eigen::Vector3d& v0, double settle = 0.0) {
   Simulation sim(s);
+  while (sim.time() < settle) sim.step();
   for (std::size_t i = 0; i < sim.nodes().size(); ++i)
     if (sim.nodes().fiber[i] == 1) sim.nodes().v[i] = v0;
   const double w = weight_of_fiber1(sim);
@@ -167,12 +169,42 @@ TEST(NearlyParallelSliding, NormalForceJumpsOnlyAtTypeChanges) {
 // 0.01 r initial overlap, hops: its landings on A are impacts whose force
 // rises by up to 16.6 x W per step at 0.5 x (12.6 x W at 0.25 x), 1
 // without a contact change. Not a law discontinuity; the expectation needs B
-// at rest (a settled start), still open.
+// at rest: SettledFiberLyingOnAnother... below (passes with the line
+// energy). This tilted start stays disabled (12.2 W at 0.5 x with the line
+// energy off, the default since 5532204).
 // Expectation: no step-to-step change above 1 x B's weight.
 TEST(NearlyParallelSliding, DISABLED_NormalForceOfAFiberLyingOnAnotherHasNoJumpAboveItsWeight) {
   const SlideStats st = nearly_parallel_slide(0.5);
   report("nearly parallel 0.5", st);
   EXPECT_LT(st.max_jump_over_weight, 1.0);
+}
+
+// The same expectation from a settled start (issue 16 item 2 as intended: B
+// lying on A under its weight): B parallel to A (same vertical plane,
+// shifted by 2.5 element lengths), touching (1e-9 m overlap), with the
+// nearly parallel pairs from one energy (contact.parallel_line_energy); it
+// rests 0.1 s (beta_c 0.3 settles the contact), then slides at 0.05 m/s for
+// 0.3 s past A's joints. Measured (2026-12-22, 0.5 x dt_c): 0 jumps above
+// 0.25 W, the largest step change 0.106 W (cylinder_parallel 61,166
+// contact-steps, hemisphere_cylinder 132 at B's ends); with the line energy
+// off (the default) the same start gives 4 jumps, the largest 2.13 W.
+SlideStats settled_parallel_slide(double dt_factor) {
+  Scene s = rail_scene();
+  s.materials[0].contact_damping = 0.3;
+  s.contact.parallel_line_energy = true;
+  const double lb = (kL - 2 * kR) / 10;
+  s.fibers.push_back(fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 1e-9), {1, 0, 0}));
+  s.dt = dt_factor * Simulation(s).critical_time_step();
+  s.duration = 0.4;
+  return run_slide(s, Eigen::Vector3d(0.05, 0, 0), 0.1);
+}
+
+TEST(NearlyParallelSliding, SettledFiberLyingOnAnotherHasNoJumpAboveItsWeight) {
+  const SlideStats st = settled_parallel_slide(0.5);
+  report("settled parallel 0.5", st);
+  EXPECT_EQ(st.summary.status, RunStatus::success) << st.summary.message;
+  EXPECT_LT(st.max_jump_over_weight, 1.0);
+  RecordProperty("max_jump_over_weight", fmt(st.max_jump_over_weight));
 }
 
 // ---------------------------------------------------------------------------
