@@ -188,6 +188,46 @@ template <int N>
   return out;
 }
 
+// The half-step frame (issue 16: a free tumbling fiber gained energy
+// e-fold every ~0.1 s). The step's frame rotation R = T(n, spin) S(axis
+// -> n) has the quaternion q = (cos(spin/2) sqrt((1+c)/2), cos(spin/2) k /
+// sqrt(2(1+c)) + sin(spin/2) (sqrt((1+c)/2) n + n x k / sqrt(2(1+c)))),
+// c = axis.n, k = axis x n (n.k = 0); its square root R^(1/2) has the
+// quaternion (1 + q_w, q_v) / sqrt(2 (1 + q_w)), i.e. the same Rodrigues
+// form u + v x u + v x (v x u) / (1 + q_w) with v = q_v. The increments of
+// the step are made in the frame of the half step (axis nh = R^(1/2) axis,
+// the relative velocity at the mid-step chord d - dt (v_j - v_i) / 2) and
+// carried by R^(1/2) to the new frame: S' = R S + R^(1/2) dS is
+// time-symmetric. Made at the end of the step and carried by all of R (as
+// before), they gave the stored loads a lag of half a step's rotation in
+// the bond frame, a non-conservative (follower) part that a spinning,
+// vibrating fiber turned into energy.
+// hcs, hsn: cos and sin of spin / 2; rot: the step's frame rotation.
+template <int N>
+[[gnu::always_inline]] inline FrameLanes<N> half_step_frame(const L3<N>& axis, const L3<N>& n,
+                                                           const FrameLanes<N>& rot,
+                                                           const typename Lanes<N>::V& hcs,
+                                                           const typename Lanes<N>::V& hsn) {
+  using Ln = Lanes<N>;
+  using V = typename Ln::V;
+  const V zero = Ln::splat(0.0);
+  FrameLanes<N> hrot;
+  {
+    const V opc = 1.0 + dot(axis, n);
+    const V root = Ln::sqrt(Ln::splat(2.0) * opc);  // sqrt(2 (1 + c))
+    const V ws = root * 0.5;                        // sqrt((1 + c) / 2)
+    const V inv_root = 1.0 / root;
+    const L3<N> ks = inv_root * rot.k;
+    const V qw = hcs * ws;
+    hrot.k = (hcs * ks + (hsn * ws) * n) + hsn * cross(n, ks);
+    hrot.inv_1pc = 1.0 / (1.0 + qw);
+    hrot.n = n;
+    hrot.cs = Ln::splat(1.0);
+    hrot.sn = zero;
+  }
+  return hrot;
+}
+
 // N bonds: lane l reads p[l], the node kinematics x/v/w of i and j, the state
 // s[l], and writes out[l] and s[l].
 template <int N>
@@ -295,34 +335,8 @@ template <int N>
   shear = carry(shear, rot);
   bend = carry(bend, rot);
 
-  // The half-step frame (issue 16: a free tumbling fiber gained energy
-  // e-fold every ~0.1 s). The step's frame rotation R = T(n, spin) S(axis
-  // -> n) has the quaternion q = (cos(spin/2) sqrt((1+c)/2), cos(spin/2) k /
-  // sqrt(2(1+c)) + sin(spin/2) (sqrt((1+c)/2) n + n x k / sqrt(2(1+c)))),
-  // c = axis.n, k = axis x n (n.k = 0); its square root R^(1/2) has the
-  // quaternion (1 + q_w, q_v) / sqrt(2 (1 + q_w)), i.e. the same Rodrigues
-  // form u + v x u + v x (v x u) / (1 + q_w) with v = q_v. The increments of
-  // the step are made in the frame of the half step (axis nh = R^(1/2) axis,
-  // the relative velocity at the mid-step chord d - dt (v_j - v_i) / 2) and
-  // carried by R^(1/2) to the new frame: S' = R S + R^(1/2) dS is
-  // time-symmetric. Made at the end of the step and carried by all of R (as
-  // before), they gave the stored loads a lag of half a step's rotation in
-  // the bond frame, a non-conservative (follower) part that a spinning,
-  // vibrating fiber turned into energy.
-  FrameLanes<N> hrot;
-  {
-    const V opc = 1.0 + dot(axis, n);
-    const V root = Ln::sqrt(Ln::splat(2.0) * opc);  // sqrt(2 (1 + c))
-    const V ws = root * 0.5;                        // sqrt((1 + c) / 2)
-    const V inv_root = 1.0 / root;
-    const L3<N> ks = inv_root * rot.k;
-    const V qw = hcs * ws;
-    hrot.k = (hcs * ks + (hsn * ws) * n) + hsn * cross(n, ks);
-    hrot.inv_1pc = 1.0 / (1.0 + qw);
-    hrot.n = n;
-    hrot.cs = Ln::splat(1.0);
-    hrot.sn = zero;
-  }
+  // The half-step frame (half_step_frame).
+  const FrameLanes<N> hrot = half_step_frame(axis, n, rot, hcs, hsn);
   // nh = R^(1/2) axis (Rodrigues with hrot.k, without the projection).
   const L3<N> ka = cross(hrot.k, axis);
   const L3<N> nh = (axis + ka) + hrot.inv_1pc * cross(hrot.k, ka);
