@@ -32,6 +32,20 @@ bool bitwise_equal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
 }
 
+// Positions, velocities and spins bit for bit.
+void expect_same_nodes(const Simulation& a, const Simulation& b) {
+  EXPECT_EQ(std::memcmp(a.nodes().x.data(), b.nodes().x.data(), a.nodes().x.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.nodes().v.data(), b.nodes().v.data(), a.nodes().v.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.nodes().w.data(), b.nodes().w.data(), a.nodes().w.size() * sizeof(Vec3)), 0);
+}
+// ... and the active pairs' stored tangential forces.
+void expect_same_state(const Simulation& a, const Simulation& b) {
+  expect_same_nodes(a, b);
+  const auto ha = active_histories(a), hb = active_histories(b);
+  ASSERT_EQ(ha.size(), hb.size());
+  for (const auto& [key, f] : ha) EXPECT_TRUE(bitwise_equal(f, hb.at(key)));
+}
+
 TEST(ContactHistory, ForcedRebuildsKeepStickingHistoriesBitwise) {
   const Scene scene = test::pour_scene(60);
   Simulation a(scene), b(scene);
@@ -139,12 +153,7 @@ TEST(PairSkipping, TravelBoundSkipsOnlyPairsThatCannotTouch) {
   EXPECT_GT(engine(a).skipped_pairs(), engine(a).evaluated_pairs() / 10)
       << "skipped " << engine(a).skipped_pairs() << " of "
       << engine(a).skipped_pairs() + engine(a).evaluated_pairs();
-  EXPECT_EQ(std::memcmp(a.nodes().x.data(), b.nodes().x.data(), a.nodes().x.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.nodes().v.data(), b.nodes().v.data(), a.nodes().v.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.nodes().w.data(), b.nodes().w.data(), a.nodes().w.size() * sizeof(Vec3)), 0);
-  const auto ha = active_histories(a), hb = active_histories(b);
-  ASSERT_EQ(ha.size(), hb.size());
-  for (const auto& [key, f] : ha) EXPECT_TRUE(bitwise_equal(f, hb.at(key)));
+  expect_same_state(a, b);
 }
 
 TEST(WallSkipping, TravelBoundSkipsOnlyElementsThatCannotTouchAWall) {
@@ -178,13 +187,20 @@ TEST(WallSkipping, TravelBoundSkipsOnlyElementsThatCannotTouchAWall) {
   EXPECT_EQ(engine(b).skipped_wall_tests(), 0);
   EXPECT_GT(engine(a).skipped_wall_tests(), 2500 * 60 * 3 / 4)
       << "skipped " << engine(a).skipped_wall_tests() << " element wall tests";
-  EXPECT_EQ(std::memcmp(a.nodes().x.data(), b.nodes().x.data(), a.nodes().x.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.nodes().v.data(), b.nodes().v.data(), a.nodes().v.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.nodes().w.data(), b.nodes().w.data(), a.nodes().w.size() * sizeof(Vec3)), 0);
+  expect_same_nodes(a, b);
   const auto& wa = engine(a).wall_histories();
   const auto& wb = engine(b).wall_histories();
   ASSERT_EQ(wa.size(), wb.size());
   for (std::size_t k = 0; k < wa.size(); ++k) EXPECT_TRUE(bitwise_equal(wa[k].tangential_force, wb[k].tangential_force));
+}
+
+// A floor through the origin, facing +z.
+Wall floor_at_zero() {
+  Wall w;
+  w.name = "floor";
+  w.point = Eigen::Vector3d::Zero();
+  w.normal = Eigen::Vector3d::UnitZ();
+  return w;
 }
 
 TEST(NothingInReach, DeferredTravelAndSkippedTestsChangeNoBit) {
@@ -209,11 +225,7 @@ TEST(NothingInReach, DeferredTravelAndSkippedTestsChangeNoBit) {
   f2.start = Eigen::Vector3d(-0.025, 0.004, 0.026);  // nearly parallel over f0
   f2.direction = Eigen::Vector3d(1.0, 0.03, 0.0).normalized();
   s.fibers = {f0, f1, f2};
-  Wall floor;
-  floor.name = "floor";
-  floor.point = Eigen::Vector3d::Zero();
-  floor.normal = Eigen::Vector3d::UnitZ();
-  s.walls = {floor};
+  s.walls = {floor_at_zero()};
   s.dt = 1e-5;
   Simulation a(s), b(s);
   engine(b).set_pair_skipping(false);
@@ -235,12 +247,7 @@ TEST(NothingInReach, DeferredTravelAndSkippedTestsChangeNoBit) {
       << "the list test ran " << engine(a).rebuild_tests() << " times";
   EXPECT_EQ(engine(a).rebuilds(), engine(b).rebuilds());
   EXPECT_GT(engine(a).skipped_wall_tests(), 1000 * 15);
-  EXPECT_EQ(std::memcmp(a.nodes().x.data(), b.nodes().x.data(), a.nodes().x.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.nodes().v.data(), b.nodes().v.data(), a.nodes().v.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.nodes().w.data(), b.nodes().w.data(), a.nodes().w.size() * sizeof(Vec3)), 0);
-  const auto ha = active_histories(a), hb = active_histories(b);
-  ASSERT_EQ(ha.size(), hb.size());
-  for (const auto& [key, f] : ha) EXPECT_TRUE(bitwise_equal(f, hb.at(key)));
+  expect_same_state(a, b);
   const auto& wa = engine(a).wall_histories();
   const auto& wb = engine(b).wall_histories();
   ASSERT_EQ(wa.size(), wb.size());
@@ -261,11 +268,7 @@ TEST(NothingInReach, AFiberMovedByHandIsSeen) {
   f.start = Eigen::Vector3d(0.0, 0.0, 0.0012 + 1e-3);
   f.direction = Eigen::Vector3d::UnitX();
   s.fibers = {f};
-  Wall floor;
-  floor.name = "floor";
-  floor.point = Eigen::Vector3d::Zero();
-  floor.normal = Eigen::Vector3d::UnitZ();
-  s.walls = {floor};
+  s.walls = {floor_at_zero()};
   s.dt = 1e-6;
   Simulation sim(s);
   for (int k = 0; k < 200; ++k) sim.step();
