@@ -224,9 +224,10 @@ std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c
               ? format("bending error ~+%.0f %%, 4 (l_b/lambda)^2 against the continuum reference",
                        100.0 * 4.0 * q * q)
               : std::string("beyond the 4 (l_b/lambda)^2 law (measured to 0.5): the three-rod test "
-                            "at l_b/lambda ~ 1 carries ~1.8x the continuum force, and the dense "
-                            "bed's F_p at N_n = 11 extrapolates to ~3x its converged limit "
-                            "(unconfirmed)");
+                            "at l_b/lambda ~ 1 carries ~1.8x the continuum force, and a dense "
+                            "bed's F_p at N_n = 11 is ~1.9-2.3x its converged limit (N_n "
+                            "11/21/41, one 150-fiber bed); contact.element_shape = \"curved\" "
+                            "removes most of it");
       out.push_back(
           {"resolution_locking", q, kWarnElementOverContactSpan,
            format("fibers of %d nodes (l_b = %.3g m) in a bed reaching phi ~ %.3g carry ~%.0f "
