@@ -81,13 +81,17 @@ class FiberPairContacts {
                      const TravelBounds& travel, std::size_t k, std::vector<Released>* released);
   // The steps of evaluate_pair: the geometry (also the pair's skip bound),
   // a pair out of contact, the laws (writes the slot), the two records.
+  // Inlined into evaluate_pair (defined in fiber_contacts.cpp only; the hot
+  // loop: the split cost ~3 % of the bench bed as calls).
   struct PairGeometry;
-  void pair_geometry(const StepInput& in, const ElementTable& el, const PairSlot& slot,
+  [[gnu::always_inline]] inline void pair_geometry(const StepInput& in, const ElementTable& el, const PairSlot& slot,
                      PairBound& bound, const TravelBounds& travel, PairGeometry& pg) const;
-  void open_pair(std::size_t k, PairSlot& slot, std::vector<Released>* released);
-  contact::ContactResult pair_law(const StepInput& in, const ElementTable& el, PairSlot& slot,
+  [[gnu::always_inline]] inline void open_pair(std::size_t k, PairSlot& slot,
+                                               std::vector<Released>* released);
+  [[gnu::always_inline]] inline contact::ContactResult pair_law(const StepInput& in, const ElementTable& el, PairSlot& slot,
                                   PairGeometry& pg) const;
-  void write_pair_loads(std::size_t k, const contact::Segment& sa, const contact::Segment& sb,
+  [[gnu::always_inline]] inline void write_pair_loads(std::size_t k, const contact::Segment& sa,
+                                                      const contact::Segment& sb,
                         const PairGeometry& pg, const contact::ContactResult& res);
   void carry_over_joints(const StepInput& in, const ElementTable& el, PairTable& table,
                          const TravelBounds& travel, ContactStats& stats);
