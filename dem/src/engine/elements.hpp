@@ -125,8 +125,9 @@ struct ChainSegments {
   ChainSegments(const ChainSegments&) = delete;  // c points into this object
   ChainSegments& operator=(const ChainSegments&) = delete;
 };
-inline void chain_element(ChainSegments& out, const ElementTable& el, const NodeArrays& nd,
-                          std::uint32_t e, double reach = 0.0) {
+[[gnu::always_inline]] inline void chain_element(ChainSegments& out, const ElementTable& el,
+                                                  const NodeArrays& nd,
+                                                  std::uint32_t e, double reach = 0.0) {
   const ContactElement& ce = el.elems[e];
   out.c.seg = el.segment(nd, e);
   out.c.radius = ce.radius + reach;
