@@ -11,6 +11,7 @@
 
 #include "contact/angle.hpp"
 #include "contact/normal_energy.hpp"
+#include "contact/trapezoid.hpp"
 
 namespace fiberdem::contact {
 namespace {
@@ -18,10 +19,9 @@ namespace {
 using Eigen::Vector3d;
 
 constexpr int kStations = fiber_line_stations;
-constexpr double kInterval = 1.0 / (kStations - 1);
-
-double station(int i) { return i * kInterval; }
-double weight(int i) { return (i == 0 || i == kStations - 1) ? 0.5 * kInterval : kInterval; }
+using Rule = Trapezoid<kStations>;
+double station(int i) { return Rule::station(i); }
+double weight(int i) { return Rule::weight(i); }
 
 double smoothstep(double t) {
   if (!(t > 0.0)) return 0.0;

@@ -8,6 +8,7 @@
 
 #include "contact/angle.hpp"
 #include "contact/normal_energy.hpp"
+#include "contact/trapezoid.hpp"
 
 namespace fiberdem::contact {
 namespace {
@@ -15,10 +16,9 @@ namespace {
 using Eigen::Vector3d;
 
 constexpr int kStations = wall_line_stations;
-constexpr double kInterval = 1.0 / (kStations - 1);
-
-double station(int i) { return i * kInterval; }
-double weight(int i) { return (i == 0 || i == kStations - 1) ? 0.5 * kInterval : kInterval; }
+using Rule = Trapezoid<kStations>;
+double station(int i) { return Rule::station(i); }
+double weight(int i) { return Rule::weight(i); }
 
 // w and its gradient dw/dp_k. d = |p0 - p1| (= u L0, u the sine of the tilt),
 // t = (d - a) / b with a = L0 sin(phi_w) and the band's width
