@@ -516,6 +516,13 @@ TEST(SceneParserInitialMotion, PackingCheckpointStartsAtRestSoInitialVelocitiesA
   std::filesystem::remove(file);
 }
 
+TEST(SceneParserPacking, ResampleNeedsACheckpointToResample) {
+  const std::string msg = error_of("[packing]\ncount = 2\nresample = true\n");
+  expect_message(msg, 3, "packing.resample", "needs packing.from or packing.from_scene");
+  const std::string typed = error_of("[packing]\ncount = 2\nresample = 1\n");
+  EXPECT_NE(typed.find("packing.resample"), std::string::npos) << typed;
+}
+
 TEST(SceneParserInitialMotion, SetOverrideIsValidatedLikeTheFile) {
   const Scene s = parse_scene(kBase, kFile, {"fibers.0.velocity=[0, 0, -0.2]"});
   EXPECT_EQ(s.fibers[0].velocity, Eigen::Vector3d(0.0, 0.0, -0.2));

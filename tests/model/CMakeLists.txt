@@ -10,6 +10,7 @@ set(FIBERDEM_MODEL_TESTS
   lumping_test.cpp
   elastica_test.cpp
   cantilever_test.cpp
+  resample_test.cpp
 )
 add_executable(test_model ${FIBERDEM_MODEL_TESTS})
 target_link_libraries(test_model PRIVATE fiberdem_internal)  # white-box: dem/src headers

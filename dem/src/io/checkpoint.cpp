@@ -9,6 +9,7 @@
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/version.hpp"
 #include "io/run_folder.hpp"
+#include "model/resample.hpp"
 
 namespace fiberdem {
 
@@ -47,13 +48,25 @@ class In {
     pos_ += sizeof(T);
     return v;
   }
+  // expect == 0: any count (a packing to resample holds its own).
   std::vector<Vec3> vec3s(std::size_t expect) {
     const auto n = pod<std::uint64_t>();
-    if (n != expect) fail("holds " + std::to_string(n) + " entries where the scene has " + std::to_string(expect));
+    if (expect != 0 && n != expect) fail(count_mismatch(n, expect));
+    if (n > (b_.size() - pos_) / sizeof(Vec3)) fail("truncated");
     std::vector<Vec3> v(n);
     for (auto& x : v) x = pod<Vec3>();
     return v;
   }
+  // The message for a node count that differs from the scene's; a packing
+  // made at another N_n is named as such (packing.resample restarts it).
+  std::string count_mismatch(std::uint64_t n, std::size_t expect) const {
+    std::string m = "holds " + std::to_string(n) + " entries where the scene has " + std::to_string(expect);
+    if (fibers_ > 0 && n % fibers_ == 0 && n / fibers_ >= 2 && expect % fibers_ == 0)
+      m += " (" + std::to_string(n / fibers_) + " nodes per fiber where the scene has " +
+           std::to_string(expect / fibers_) + ": set packing.resample = true to restart it at the scene's N_n)";
+    return m;
+  }
+  void set_fibers(std::size_t f) { fibers_ = f; }
   [[noreturn]] void fail(const std::string& why) const {
     throw CheckpointError(file_ + ": checkpoint refused: " + why);
   }
@@ -63,7 +76,40 @@ class In {
   const std::string& b_;
   std::string file_;
   std::size_t pos_ = 0;
+  std::size_t fibers_ = 0;
 };
+
+// packing.resample: every fiber's chain from the checkpoint's node count to
+// the scene's (model/resample.hpp). x and bonds hold the file's chains on
+// entry and the scene's on return; the fibers' lengths must agree.
+void resample_fibers(const Simulation& sim, std::vector<Vec3>& x, std::vector<BondState>& bonds,
+                     const In& r) {
+  const auto& fibers = sim.fibers();
+  const std::size_t n_old = x.size() / fibers.size();
+  std::vector<Vec3> xn(sim.nodes().size());
+  std::vector<BondState> bn(sim.bond_states().size());
+  for (std::size_t i = 0; i < fibers.size(); ++i) {
+    const FiberRange& fr = fibers[i];
+    const std::span<const Vec3> xo(x.data() + i * n_old, n_old);
+    const std::span<const BondState> bo(bonds.data() + i * (n_old - 1), n_old - 1);
+    // The chain's node-to-node length against the scene's, L - 2 r = (N_n - 1) l_b.
+    double chain = 0.0;
+    for (std::size_t k = 0; k + 1 < n_old; ++k) chain += (xo[k + 1] - xo[k]).norm();
+    const double want = fr.rest_length * (fr.nodes - 1);
+    if (!(std::abs(chain - want) <= 0.05 * want))
+      r.fail("fiber " + std::to_string(i) + " is " + std::to_string(chain) +
+             " m from end node to end node where the scene's fiber is " + std::to_string(want) +
+             " m (more than 5 % apart): not the scene's fibers, cannot resample");
+    try {
+      resample_chain(xo, bo, std::span<Vec3>(xn.data() + fr.first_node, fr.nodes),
+                     std::span<BondState>(bn.data() + fr.first_bond, fr.nodes - 1));
+    } catch (const std::invalid_argument& e) {
+      r.fail("fiber " + std::to_string(i) + ": " + e.what());
+    }
+  }
+  x = std::move(xn);
+  bonds = std::move(bn);
+}
 
 }  // namespace
 
@@ -158,14 +204,27 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
 
   // Parse everything into temporaries first; commit only when all is valid.
   In r(payload, file.string());
-  const std::size_t nn = sim.nodes().size();
+  const bool resample = mode == RestoreMode::resample;
+  if (mode != RestoreMode::resume) r.set_fibers(sim.fibers().size());
+  const std::size_t nn = resample ? 0 : sim.nodes().size();  // 0: the file's own count
   const double t = r.pod<double>();
   const auto steps = r.pod<std::int64_t>();
   const double dt = r.pod<double>();
   const double fmax = r.pod<double>();
-  auto x = r.vec3s(nn), v = r.vec3s(nn), w = r.vec3s(nn), f = r.vec3s(nn), m = r.vec3s(nn);
+  auto x = r.vec3s(nn);
+  auto v = r.vec3s(x.size()), w = r.vec3s(x.size()), f = r.vec3s(x.size()), m = r.vec3s(x.size());
   const auto nb = r.pod<std::uint64_t>();
-  if (nb != sim.bond_states().size()) r.fail("bond count differs from the scene's");
+  const std::size_t nf = sim.fibers().size();
+  if (resample) {
+    if (nf == 0 || x.size() % nf != 0 || x.size() / nf < 2 || nb + nf != x.size())
+      r.fail("holds " + std::to_string(x.size()) + " nodes and " + std::to_string(nb) +
+             " bonds: not " + std::to_string(nf) +
+             " fibers of one node count, as packing.resample needs (the scene has " +
+             std::to_string(nf) + " fibers)");
+  } else if (nb != sim.bond_states().size()) {
+    r.fail("bond count differs from the scene's");
+  }
+  if (nb > (payload.size() - r.pos()) / (sizeof(Vec3) * 3 + sizeof(double))) r.fail("truncated");
   std::vector<BondState> bonds(nb);
   for (auto& b : bonds) {
     b.shear_force = r.pod<Vec3>();
@@ -217,6 +276,12 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
   }
   if (np > 0 && !ce) r.fail("holds fiber contacts but the scene has no contacts");
 
+  if (resample) {
+    resample_fibers(sim, x, bonds, r);
+    cs.pairs.clear();  // keyed by the old elements: the new ones start without history
+    v.assign(x.size(), Vec3::Zero());
+    w.assign(x.size(), Vec3::Zero());
+  }
   auto& nd = sim.nodes();
   nd.x = std::move(x);
   nd.v = std::move(v);
@@ -234,7 +299,7 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& file, Restore
     sim.set_time(0.0, 0);
   }
   if (ce) ce->restore_state(std::move(cs), mode == RestoreMode::resume);
-  if (mode == RestoreMode::packing) sim.recompute_forces();
+  if (mode != RestoreMode::resume) sim.recompute_forces();
 }
 
 }  // namespace fiberdem

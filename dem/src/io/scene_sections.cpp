@@ -313,7 +313,8 @@ void read_packing(const TableReader& top, Scene& s) {
   if (!t) return;
   TableReader r(*t, "packing", top.file());
   r.allow({"count", "batch", "material", "length", "radius", "nodes", "column_fraction",
-           "max_tilt_deg", "gap", "bottom", "container_radius", "from", "from_scene", "seed"});
+           "max_tilt_deg", "gap", "bottom", "container_radius", "from", "from_scene", "seed",
+           "resample"});
   r.reject_unknown();
   PackingSpec& p = s.packing;
   p.enabled = true;
@@ -349,6 +350,9 @@ void read_packing(const TableReader& top, Scene& s) {
                   "` first, from this working directory");
     p.from = ck.string();
   }
+  p.resample = r.boolean("resample", false);
+  r.require(!p.resample || !p.from.empty(), "resample",
+            "resamples a packing checkpoint: needs packing.from or packing.from_scene");
   if (!p.from.empty()) {
     namespace fs = std::filesystem;
     fs::path f(p.from);

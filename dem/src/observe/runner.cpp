@@ -43,7 +43,9 @@ std::vector<double> timeseries_values(const Simulation& sim) {
 
 void start_fresh(Simulation& sim) {
   const Scene& scene = sim.scene();
-  if (!scene.packing.from.empty()) load_checkpoint(sim, scene.packing.from, RestoreMode::packing);
+  if (!scene.packing.from.empty())
+    load_checkpoint(sim, scene.packing.from,
+                    scene.packing.resample ? RestoreMode::resample : RestoreMode::packing);
   if (sim.contacts()) {
     sim.contacts()->place_walls(sim);
     sim.recompute_forces();  // at rest: bond and friction increments are zero

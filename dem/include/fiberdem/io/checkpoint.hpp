@@ -22,6 +22,9 @@ enum class RestoreMode {
   resume,   // everything: the same scene continues
   packing,  // fibers (nodes, bonds, fiber-fiber histories); time reset to 0,
             // walls keep the new scene's definition
+  resample, // as packing, but the fibers' chains are resampled from the
+            // file's node count to the scene's (model/resample.hpp) and the
+            // fiber-fiber histories dropped (scene key packing.resample)
 };
 // Throws CheckpointError (corrupt, truncated, version or size mismatch)
 // without modifying `sim` unless the whole file is valid.

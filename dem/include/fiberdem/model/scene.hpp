@@ -195,6 +195,7 @@ struct PackingSpec {
   double bottom = 0.0;            // container bottom height (m)
   double container_radius = 0.04; // inner radius (m)
   std::string from;               // a checkpoint to start from (a settled packing)
+  bool resample = false;          // from's fibers resampled to `nodes` (model/resample.hpp)
 };
 
 struct Scene {
