@@ -32,6 +32,10 @@ set_tests_properties(verify_fem_multi_contact PROPERTIES LABELS "fem;verify" TIM
 add_test(NAME verify_fem_multi_contact_curved
   COMMAND $<TARGET_FILE:fiberdem> verify fem_multi_contact_curved --out ${CMAKE_CURRENT_BINARY_DIR}/verify_multi_contact_curved)
 set_tests_properties(verify_fem_multi_contact_curved PROPERTIES LABELS "fem;verify" TIMEOUT 180)
+# The same with the FEM section's shear area (materials.shear_coefficient): one continuum on both sides.
+add_test(NAME verify_fem_multi_contact_matched
+  COMMAND $<TARGET_FILE:fiberdem> verify fem_multi_contact_matched --out ${CMAKE_CURRENT_BINARY_DIR}/verify_multi_contact_matched)
+set_tests_properties(verify_fem_multi_contact_matched PROPERTIES LABELS "fem;verify" TIMEOUT 120)
 
 # The distributed crossed-cylinder solver (issue 21) under mpirun, label mpi.
 # Root in CI: OpenMPI refuses to run as root unless told by these variables.

@@ -523,6 +523,19 @@ TEST(SceneParserPacking, ResampleNeedsACheckpointToResample) {
   EXPECT_NE(typed.find("packing.resample"), std::string::npos) << typed;
 }
 
+TEST(SceneParserMaterials, ShearCoefficientIsRangeChecked) {
+  EXPECT_DOUBLE_EQ(parse_scene("[[materials]]\nname = \"a\"\nshear_coefficient = 0.886\n", kFile)
+                       .materials[0]
+                       .shear_coefficient,
+                   0.886);
+  EXPECT_DOUBLE_EQ(parse_scene("", kFile).materials[0].shear_coefficient, 1.0);
+  for (const char* bad : {"0", "-0.5", "2.5", "nan"}) {
+    const std::string msg =
+        error_of(std::string("[[materials]]\nname = \"a\"\nshear_coefficient = ") + bad + "\n");
+    EXPECT_NE(msg.find("materials[0].shear_coefficient"), std::string::npos) << bad << ": " << msg;
+  }
+}
+
 TEST(SceneParserInitialMotion, SetOverrideIsValidatedLikeTheFile) {
   const Scene s = parse_scene(kBase, kFile, {"fibers.0.velocity=[0, 0, -0.2]"});
   EXPECT_EQ(s.fibers[0].velocity, Eigen::Vector3d(0.0, 0.0, -0.2));

@@ -11,6 +11,7 @@ set(FIBERDEM_MODEL_TESTS
   elastica_test.cpp
   cantilever_test.cpp
   resample_test.cpp
+  shear_area_test.cpp
 )
 add_executable(test_model ${FIBERDEM_MODEL_TESTS})
 target_link_libraries(test_model PRIVATE fiberdem_internal)  # white-box: dem/src headers

@@ -35,8 +35,8 @@ ElementTable::ElementTable(const Scene& scene, const std::vector<FiberRange>& fi
         const double i_area = 0.25 * std::numbers::pi * std::pow(r.radius, 4);
         e.bend_flex = r.rest_length / (mat.bond_youngs * i_area);  // 1 / K_bend, Eq. 6
         e.ei = mat.bond_youngs * i_area;
-        e.ga = mat.bond_youngs / (2.0 * (1.0 + mat.poisson)) * std::numbers::pi * r.radius *
-               r.radius;  // Eq. 4: K_t l_b
+        e.ga = mat.shear_coefficient * mat.bond_youngs / (2.0 * (1.0 + mat.poisson)) *
+               std::numbers::pi * r.radius * r.radius;  // Eq. 4: K_t l_b
       }
       elems.push_back(e);
       nelems.push_back({e.n0, e.n1});

@@ -53,7 +53,8 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
     const double j_int = lf.inertia[std::min<std::size_t>(1, lf.inertia.size() - 1)];
     const auto pidx = static_cast<std::uint32_t>(bond_params_.size());
     BondParams bp = make_bond_params(mat.bond_youngs, mat.poisson, f.radius, lf.rest_length,
-                                     mat.bond_damping, 0.5 * m_int, 0.5 * j_int);
+                                     mat.bond_damping, 0.5 * m_int, 0.5 * j_int,
+                                     mat.shear_coefficient);
     if (scene.contact.curved_elements) {
       // Curved elements (docs/model.md): the bond's shear spring (Eq. 4) in
       // series with the residual bending flexibility l^3 / (12 E I)
@@ -76,7 +77,8 @@ Simulation::Simulation(const Scene& scene) : scene_(scene), dt_(scene.dt) {
                                ? m_ref * (l * l / 12.0 + f.radius * f.radius / 4.0)
                                : 0.4 * m_ref * f.radius * f.radius;
       bp = with_retardation_of(bp, make_bond_params(mat.bond_youngs, mat.poisson, f.radius, l,
-                                                    mat.bond_damping, 0.5 * m_ref, 0.5 * j_ref));
+                                                    mat.bond_damping, 0.5 * m_ref, 0.5 * j_ref,
+                                                    mat.shear_coefficient));
     }
     bond_params_.push_back(bp);
     for (int i = 0; i + 1 < f.nodes; ++i) {

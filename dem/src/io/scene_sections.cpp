@@ -121,7 +121,7 @@ void read_simulation(const TableReader& top, Scene& s) {
 void read_materials(const TableReader& top, Scene& s) {
   for_each_table(top, "materials", [&](TableReader& r, std::size_t i) {
     r.allow({"name", "density", "youngs", "bond_youngs", "poisson", "bond_damping",
-             "contact_damping", "damping_length"});
+             "contact_damping", "damping_length", "shear_coefficient"});
     r.reject_unknown();
     Material m;
     m.name = r.string("name", "material" + std::to_string(i));
@@ -132,6 +132,7 @@ void read_materials(const TableReader& top, Scene& s) {
     m.bond_damping = r.number("bond_damping", 0.0);
     m.contact_damping = r.number("contact_damping", 0.0);
     m.damping_length = r.number("damping_length", 0.0);
+    m.shear_coefficient = r.number("shear_coefficient", 1.0);
     for (const auto& o : s.materials)
       r.require(o.name != m.name, "name", "duplicates an earlier material name");
     s.materials.push_back(m);

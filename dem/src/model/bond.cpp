@@ -9,7 +9,8 @@
 namespace fiberdem {
 
 BondParams make_bond_params(double youngs, double poisson, double radius, double rest_length,
-                            double beta_b, double m_eff, double j_eff) {
+                            double beta_b, double m_eff, double j_eff,
+                            double shear_coefficient) {
   const double pi = std::numbers::pi;
   const double area = pi * radius * radius;
   const double i_area = pi * std::pow(radius, 4) / 4.0;  // I, Section 2
@@ -17,7 +18,7 @@ BondParams make_bond_params(double youngs, double poisson, double radius, double
   const double shear_mod = youngs / (2.0 * (1.0 + poisson));  // G_b
   BondParams p{};
   p.kn = youngs * area / rest_length;          // Eq. 3
-  p.kt = shear_mod * area / rest_length;       // Eq. 4
+  p.kt = shear_coefficient * shear_mod * area / rest_length;  // Eq. 4 (kappa_s = 1: the paper's)
   p.ktwist = shear_mod * i_polar / rest_length;  // Eq. 5
   p.kbend = youngs * i_area / rest_length;     // Eq. 6
   p.cn = beta_b * std::sqrt(2.0 * m_eff * p.kn);         // Eq. 7

@@ -155,6 +155,9 @@ void check_materials(Rules& r, const Scene& s) {
              "must lie in [0, 1)");
     r.number(p + ".damping_length", m.damping_length, m.damping_length >= 0.0,
              "must be >= 0 (m; 0 = the paper's element-length damping)");
+    r.number(p + ".shear_coefficient", m.shear_coefficient,
+             m.shear_coefficient > 0.0 && m.shear_coefficient <= 2.0,
+             "must lie in (0, 2] (kappa_s of Eq. 4; 1 = the paper's, 0.886 = a round section's)");
     for (std::size_t j = 0; j < i && r.ok(); ++j)
       if (s.materials[j].name == m.name)
         r.fail(p + ".name", "\"" + m.name + "\"", "duplicates an earlier material name");

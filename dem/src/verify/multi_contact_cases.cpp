@@ -54,6 +54,26 @@ constexpr double kResolutionTolerance = 0.02;
 // FEM curve's range (axis deflection 0.0006-0.0139 lambda at lambda = 6, 12 mm).
 constexpr double kTravelOverSpan = 0.015;
 constexpr std::array<int, 4> kNodes{11, 21, 41, 81};
+// The FEM's section (plane stress, height 2 r, width 3 pi r / 8 for the
+// circle's E I) as a Timoshenko beam: Cowper's rectangle coefficient
+// 10 (1 + nu) / (12 + 11 nu) on its area 3 pi r^2 / 4, i.e. kappa_s = 0.637
+// of pi r^2 at nu = 0.3 (5/6 in place of Cowper's gives 0.625). The case
+// fem_multi_contact_matched gives the DEM fiber this shear area
+// (Material::shear_coefficient), so both sides model one continuum and the
+// difference left is the DEM's discretization and contact laws.
+constexpr double kFemShearCoefficient = 0.75 * 10.0 * (1.0 + 0.3) / (12.0 + 11.0 * 0.3);
+// Issue 17 item 3's target, within 5 % of the continuum at N_n = 11 either
+// placement, checked at 12 mm; at 6 mm (span / depth 2.5, where the 2D
+// elasticity solution is no beam) the curved case's 8 %. Measured
+// 2026-12-22: 0.992-1.025 (12 mm), 0.930-1.054 (6 mm). The elements'
+// interior is Euler-Bernoulli (arc, Hermite load mapping), so the softer
+// shear area (Phi = 12 E I / (kappa_s G A l^2) = 0.53 at N_n 11, 9.3 at 41
+// and 6 mm) makes the result depend on the mesh: N_n 11 against 41 differs
+// by 2.6 % (12 mm) and 8.3 % (6 mm), against 0.3 / 1.3 % with kappa_s = 1
+// (reported at 10 %; docs/resolution.md).
+constexpr double kMatchedTolerance12 = 0.05;
+constexpr double kMatchedTolerance6 = 0.08;
+constexpr double kMatchedResolution = 0.10;
 constexpr double kRadius = 1.2e-3, kPoisson = 0.3;  // the fiber of run_three_rod
 
 struct ThreeRodResult {
@@ -115,7 +135,8 @@ double centreline_y(const Simulation& sim, std::uint32_t first, int n, double x,
   return std::nan("");
 }
 
-ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node, bool curved) {
+ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node, bool curved,
+                             double shear_coefficient) {
   const double r = 1.2e-3, rod_r = 1.2e-3, length = 0.06, e = 6.35e6;
   Scene s;
   s.source = "three-rod bending (built-in)";
@@ -123,6 +144,7 @@ ThreeRodResult run_three_rod(int nodes, double span, double travel, bool on_node
   fiber.name = "fiber";
   fiber.youngs = fiber.bond_youngs = e;
   Material rigid = fiber;
+  fiber.shear_coefficient = shear_coefficient;
   rigid.name = "rod";
   rigid.youngs = rigid.bond_youngs = 1000 * e;
   s.materials = {fiber, rigid};
@@ -243,8 +265,17 @@ double fem_force_at(const std::vector<std::pair<double, double>>& curve, double 
   return k(curve.size() - 1) * w;
 }
 
-std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
-  const std::string name = curved ? "fem_multi_contact_curved" : "fem_multi_contact";
+// The variants: the paper's elements, curved elements, curved elements with
+// the FEM's shear area (N_n up to 41: the finest is the resolution check).
+enum class Variant { straight, curved, matched };
+
+std::vector<Row> run_three_rod_rows(const Context& ctx, Variant variant) {
+  const bool curved = variant != Variant::straight, matched = variant == Variant::matched;
+  const std::string name = matched  ? "fem_multi_contact_matched"
+                           : curved ? "fem_multi_contact_curved"
+                                    : "fem_multi_contact";
+  const double kappa = matched ? kFemShearCoefficient : 1.0;
+  const std::size_t meshes = matched ? kNodes.size() - 1 : kNodes.size();
   std::vector<Row> rows;
   std::ostringstream csv;
   csv << "# fiberdem verify fem_multi_contact: DEM three-rod bending vs the deal.II "
@@ -265,8 +296,9 @@ std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
     std::vector<double> ratio;  // mid-element placement
     std::vector<double> mid_ratio, node_ratio;  // curved: by N_n, both placements
     for (const bool on_node : {false, true})
-      for (const int nodes : kNodes) {
-        const auto r = run_three_rod(nodes, span, travel, on_node, curved);
+      for (std::size_t mesh = 0; mesh < meshes; ++mesh) {
+        const int nodes = kNodes[mesh];
+        const auto r = run_three_rod(nodes, span, travel, on_node, curved, kappa);
         std::ostringstream m;
         m << "lambda=" << span_mm << "mm N_n=" << nodes << (on_node ? " on node" : "")
           << " F/F_FEM l_b/lambda=" << std::setprecision(3) << r.element_length / span;
@@ -280,14 +312,15 @@ std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
         // The finest mid-element mesh at the longer span is the converged
         // check; the rest are reported (N_n = 11: the locking error; on a
         // node: plus the kink double count of docs/contact.md).
-        const bool checked = !on_node && nodes == kNodes.back() && span_mm == 12.0;
+        const bool checked = !on_node && mesh + 1 == meshes && span_mm == 12.0;
         // Curved elements (issue 17 item 3): every mesh and placement is
         // checked, against the FEM at the model's own offset (its limit is
         // 1.03 at 12 mm, 1.06 at 6 mm: shear area pi r^2 against the FEM
         // rectangle's 0.625 pi r^2) and against the finest mesh.
         const double tol =
-            curved ? (span_mm == 12.0 ? kCurvedTolerance12 : kCurvedTolerance6)
-                   : (checked ? kConvergedTolerance : kReportOnly);
+            matched  ? (span_mm == 12.0 ? kMatchedTolerance12 : kMatchedTolerance6)
+            : curved ? (span_mm == 12.0 ? kCurvedTolerance12 : kCurvedTolerance6)
+                     : (checked ? kConvergedTolerance : kReportOnly);
         rows.push_back(relative_row(name, m.str(), r.force / fem, 1.0, tol));
         if (curved) (on_node ? node_ratio : mid_ratio).push_back(r.force / fem);
         csv << span << "," << nodes << "," << r.element_length << "," << r.element_length / span
@@ -299,17 +332,19 @@ std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
     const std::size_t n = ratio.size();
     const double limit = ratio[n - 1] + (ratio[n - 1] - ratio[n - 2]) / 3;
     std::ostringstream m;
-    m << "lambda=" << span_mm << "mm DEM limit (Richardson N_n=41,81)/F_FEM";
+    m << "lambda=" << span_mm << "mm DEM limit (Richardson N_n=" << kNodes[meshes - 2] << ","
+      << kNodes[meshes - 1] << ")/F_FEM";
     rows.push_back(relative_row(name, m.str(), limit, 1.0, kConvergedTolerance));
-    if (curved && mid_ratio.size() == kNodes.size() && node_ratio.size() == kNodes.size()) {
+    if (curved && mid_ratio.size() == meshes && node_ratio.size() == meshes) {
       // Resolution independence: N_n = 11 (either placement) against the
       // finest mid-element mesh.
       for (const bool on_node : {false, true}) {
         std::ostringstream q;
-        q << "lambda=" << span_mm << "mm N_n=11" << (on_node ? " on node" : "")
-          << " / N_n=81 mid-element";
+        q << "lambda=" << span_mm << "mm N_n=11" << (on_node ? " on node" : "") << " / N_n="
+          << kNodes[meshes - 1] << " mid-element";
         rows.push_back(relative_row(name, q.str(), (on_node ? node_ratio : mid_ratio).front(),
-                                    mid_ratio.back(), kResolutionTolerance));
+                                    mid_ratio.back(),
+                                    matched ? kMatchedResolution : kResolutionTolerance));
       }
     }
   }
@@ -320,9 +355,14 @@ std::vector<Row> run_three_rod_rows(const Context& ctx, bool curved) {
   return rows;
 }
 
-std::vector<Row> run_fem_multi_contact(const Context& ctx) { return run_three_rod_rows(ctx, false); }
+std::vector<Row> run_fem_multi_contact(const Context& ctx) {
+  return run_three_rod_rows(ctx, Variant::straight);
+}
 std::vector<Row> run_fem_multi_contact_curved(const Context& ctx) {
-  return run_three_rod_rows(ctx, true);
+  return run_three_rod_rows(ctx, Variant::curved);
+}
+std::vector<Row> run_fem_multi_contact_matched(const Context& ctx) {
+  return run_three_rod_rows(ctx, Variant::matched);
 }
 
 }  // namespace
@@ -334,7 +374,11 @@ std::vector<Case> multi_contact_cases() {
                run_fem_multi_contact},
           Case{"fem_multi_contact_curved",
                "the same with curved elements (contact.element_shape = \"curved\", issue 17)",
-               run_fem_multi_contact_curved}};
+               run_fem_multi_contact_curved},
+          Case{"fem_multi_contact_matched",
+               "curved elements with the FEM section's shear area (materials.shear_coefficient "
+               "0.637): one continuum on both sides (issue 17 item 3)",
+               run_fem_multi_contact_matched}};
 }
 
 }  // namespace fiberdem::verify

@@ -28,8 +28,10 @@ struct BondLoad {
 // Stiffnesses (Eqs. 3-6) and damping coefficients (Eqs. 7-10) for a bond of
 // rest length l_b between nodes of effective mass m_eff and inertia j_eff
 // (docs/model.md: m* = m_i m_j / (m_i + m_j), likewise J*).
+// shear_coefficient: kappa_s of Eq. 4 (Material::shear_coefficient; 1 is the paper's).
 BondParams make_bond_params(double youngs, double poisson, double radius, double rest_length,
-                            double beta_b, double m_eff, double j_eff);
+                            double beta_b, double m_eff, double j_eff,
+                            double shear_coefficient = 1.0);
 
 // Mesh-independent bond damping (Material::damping_length, issue 17): each
 // spring of p gets the retardation time tau = c / k its spring has in

@@ -49,6 +49,11 @@ struct Material {
   // (c = tau k) and, in contacts, the mass of damping_length of fiber for
   // point laws and of the contact length for line laws.
   double damping_length = 0.0;
+  // kappa_s of the bond's shear spring: K_t = kappa_s G_b A / l_b. 1: the
+  // paper's Eq. 4 (the whole section, A = pi r^2). A Timoshenko beam of round
+  // section has kappa_s = 6 (1 + nu) / (7 + 6 nu) (Cowper; 0.886 at nu 0.3);
+  // docs/model.md "The shear area".
+  double shear_coefficient = 1.0;
 };
 
 // How a node's rotational inertia is chosen (docs/model.md).
