@@ -38,6 +38,7 @@
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_cg.h>
@@ -379,7 +380,8 @@ void DistributedCrossedCylinders::find_contact_candidates() {
 // otherwise the candidates with across >= 0, b = e_i + the image weights W_i
 // found as in the dense solver (point search nudged towards the axis, then
 // snapped onto the curved face; hanging nodes resolved). The smallest nudge
-// that finds the point anywhere wins, then the lowest rank.
+// that finds the point in a locally owned or ghost cell wins, then the
+// lowest rank.
 void DistributedCrossedCylinders::find_gap_rows() {
   const double r = params_.radius;
   rows_.clear();
@@ -394,21 +396,28 @@ void DistributedCrossedCylinders::find_gap_rows() {
   std::vector<unsigned> claim(members.size(), std::numeric_limits<unsigned>::max());
   if (!params_.rigid_partner) {
     std::vector<Dof> cdofs(fe_.n_dofs_per_cell());
+    // The point search on an R-tree of this rank's locally owned and ghost
+    // cells (GridTools::Cache): the vertex-walk search it replaces scanned
+    // every vertex per call and threw for points in other ranks' parts, 8 s
+    // on 1 rank and 64 s on 2 for 30 deg refine 2 (docs/performance.md).
+    const GridTools::Cache<dim, dim> cache(triangulation_, mapping_);
+    Triangulation<dim>::active_cell_iterator hint;
     for (unsigned m = 0; m < members.size(); ++m) {
       const Point<dim>& p = candidates_[members[m]].position;
       const Point<dim> img = geo_.image(p);
       const Tensor<1, dim> to_axis = Point<dim>(img[0], 0, r) - img;
       for (unsigned level = 0; level < nudges.size(); ++level) {
-        std::pair<DoFHandler<dim>::active_cell_iterator, Point<dim>> found{dof_handler_.end(), {}};
-        try {
-          found = GridTools::find_active_cell_around_point(mapping_, dof_handler_,
-                                                           img + nudges[level] * to_axis, {}, 1e-6);
-        } catch (const std::exception&) {
-          found.first = dof_handler_.end();
-        }
-        if (found.first == dof_handler_.end()) continue;
-        if (!found.first->is_locally_owned()) break;  // another rank's (or none): not ours
-        auto [cell, unit] = found;
+        const auto at = GridTools::find_active_cell_around_point(
+            cache, img + nudges[level] * to_axis, hint, {}, 1e-6);
+        if (at.first == triangulation_.end()) continue;
+        hint = at.first;
+        // A ghost cell serves as well as an owned one (its DoFs and their
+        // constraints are locally relevant; the field is continuous): every
+        // rank that finds the point claims it, the lowest wins below, so no
+        // point is lost when two ranks each see it in the other's cell.
+        const DoFHandler<dim>::active_cell_iterator cell(&triangulation_, at.first->level(),
+                                                         at.first->index(), &dof_handler_);
+        Point<dim> unit = at.second;
         double best = 1e9;
         unsigned best_face = 0;
         for (const auto f : cell->face_indices())
