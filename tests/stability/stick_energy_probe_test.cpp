@@ -11,6 +11,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 
 #include "engine/elements.hpp"
 #include "stick_scenes.hpp"
@@ -109,6 +110,131 @@ TEST(StickEnergyProbe, DISABLED_FirstEnergyRise) {
       de_contact = de_free = 0.0;
     }
   }
+}
+
+}  // namespace
+}  // namespace fiberdem::stab
+
+namespace fiberdem::stab {
+namespace {
+
+double env_or(const char* key, double fallback) {
+  const char* v = std::getenv(key);
+  return v ? std::atof(v) : fallback;
+}
+
+// Probe (DISABLED_, prints): the four wall contacts of the stick scene
+// (stick_scenes.hpp) during the ramp, against the static solution
+// (docs/stability.md, issue 16, "The start"): per contact F_n (and its
+// share of the mean), |F_t|, |F_t| / (mu F_n), K_ref, the overlap and node
+// overlaps, the normal and friction points; the centre of mass; at the end a
+// summary (first slip, travel after the ramp, fewest contacts, largest
+// ratio). Environment: PROBE_MU (1.4), PROBE_FRAC (0.9), PROBE_BETA_C (0),
+// PROBE_NODES (5), PROBE_RAMP (0.1 s), PROBE_RAMP_T (0: the same),
+// PROBE_DT (0.5 x dt_c), PROBE_TEND (0.2 s), PROBE_EVERY (0.002 s; 0: the
+// summary only), PROBE_SCALING (1: contact.tangential_unload_scaling),
+// PROBE_SWITCH and PROBE_BETA_C2 (below).
+TEST(StickStartProbe, DISABLED_ContactForcesDuringTheRamp) {
+  const double mu = env_or("PROBE_MU", 1.4), frac = env_or("PROBE_FRAC", 0.9);
+  const double beta_c = env_or("PROBE_BETA_C", 0.0), ramp = env_or("PROBE_RAMP", 0.1);
+  const double dt_ratio = env_or("PROBE_DT", 0.5), t_end = env_or("PROBE_TEND", 0.2);
+  const double every = env_or("PROBE_EVERY", 0.002);
+  Scene s = base_scene();
+  s.materials[0].contact_damping = beta_c;
+  s.materials[0].bond_damping = 0.0;
+  s.contact.tangential = contact::TangentialModel::mindlin;
+  s.contact.mu_fw = mu;
+  const int nodes = static_cast<int>(env_or("PROBE_NODES", 5));
+  s.fibers = {fiber(Eigen::Vector3d(-0.01, 0.0, kR), Eigen::Vector3d::UnitX(), 0.02, kR, nodes)};
+  s.walls = {plane("incline", 0.0, 1.0)};
+  s.stop.check_interval = 0;
+  const double tilt = frac * std::atan(mu);
+  const Eigen::Vector3d g(9.81 * std::sin(tilt), 0.0, -9.81 * std::cos(tilt));
+  double weight = 0.0;
+  {
+    Simulation probe(s);
+    s.dt = dt_ratio * probe.critical_time_step();
+    // PROBE_RAMP_T > 0: the tangential (x) part ramped over PROBE_RAMP_T instead.
+    const double ramp_t = env_or("PROBE_RAMP_T", 0.0);
+    for (int k = 0; k < nodes; ++k) {
+      NodeLoad l;
+      l.node = k;
+      l.force = probe.nodes().mass[static_cast<std::size_t>(k)] * g;
+      l.ramp_time = ramp;
+      if (ramp_t > 0.0) {
+        NodeLoad lt = l;
+        lt.force = Eigen::Vector3d(l.force.x(), 0.0, 0.0);
+        lt.ramp_time = ramp_t;
+        l.force.x() = 0.0;
+        s.loads.push_back(lt);
+      }
+      s.loads.push_back(l);
+      weight += probe.nodes().mass[static_cast<std::size_t>(k)] * 9.81;
+    }
+  }
+  s.contact.tangential_unload_scaling = env_or("PROBE_SCALING", 1.0) > 0.5;
+  auto sim_ptr = std::make_unique<Simulation>(s);
+  // PROBE_SWITCH > 0: at that time continue with contact damping PROBE_BETA_C2
+  // (the state, bonds and contact histories carried over, as a resume does).
+  const double t_switch = env_or("PROBE_SWITCH", 0.0), beta_c2 = env_or("PROBE_BETA_C2", 0.0);
+  Simulation& sim0 = *sim_ptr;
+  std::printf("dt %.4e s, weight %.6e N, tan(a) %.5f, mu %.3f, tan/mu %.5f\n", s.dt, weight,
+              std::tan(tilt), mu, std::tan(tilt) / mu);
+  const auto steps = static_cast<std::int64_t>(std::llround(t_end / s.dt));
+  const auto stride = std::max<std::int64_t>(1, std::llround(every / s.dt));
+  const double x0 = center_of_mass(sim0).x();
+  int first_element = -1;
+  double first_slip = -1.0, slip_hold = -1.0, x_ramp = 0.0, creep = 0.0, max_ratio_hold = 0.0;
+  int min_contacts = nodes - 1;
+  for (std::int64_t k = 1; k <= steps; ++k) {
+    if (t_switch > 0.0 && k == std::llround(t_switch / s.dt)) {
+      Scene s2 = s;
+      s2.materials[0].contact_damping = beta_c2;
+      auto next = std::make_unique<Simulation>(s2);
+      carry_state(*sim_ptr, *next);
+      sim_ptr = std::move(next);
+      x_ramp = center_of_mass(*sim_ptr).x();
+      creep = 0.0;
+      std::printf("switched to beta_c %g at t %.4f\n", beta_c2, sim_ptr->time());
+    }
+    Simulation& sim = *sim_ptr;
+    sim.step();
+    for (const WallHit& h : engine(sim).wall_hits()) {
+      if (first_slip < 0.0 && !h.sticking) {
+        first_slip = sim.time();
+        first_element = static_cast<int>(h.element);
+      }
+      const bool hold = sim.time() > std::max(ramp, t_switch);
+      if (hold) max_ratio_hold = std::max(max_ratio_hold, h.ft / (mu * h.fn));
+      if (hold && slip_hold < 0.0 && !h.sticking) slip_hold = sim.time();
+    }
+    if (sim.time() <= std::max(ramp, t_switch)) {
+      x_ramp = center_of_mass(sim).x();
+    } else {
+      creep = std::max(creep, std::abs(center_of_mass(sim).x() - x_ramp));
+      min_contacts = std::min(min_contacts, engine(sim).stats().fiber_wall);
+    }
+    if (every <= 0.0 || k % stride != 0) continue;
+    const double f = std::min(1.0, sim.time() / ramp);
+    const Eigen::Vector3d c = center_of_mass(sim);
+    std::printf("t %.4f load %.3f com dx %.4e z-r %.4e contacts %d\n", sim.time(), f, c.x() - x0,
+                c.z() - kR, engine(sim).stats().fiber_wall);
+    const auto& hs = engine(sim).wall_histories();
+    for (const WallHit& h : engine(sim).wall_hits()) {
+      const double fn_share = f * weight * std::cos(tilt) / (nodes - 1);
+      std::printf(
+          "  e %u fn %.4e (%.3f of mean) ft %.4e ft/(mu fn) %.4f ft/fn %.4f stick %d delta %.3e "
+          "p0 %.3e p1 %.3e K_ref %.3e s %.3f sf %.3f\n",
+          h.element, h.fn, h.fn / fn_share, h.ft, h.ft / (mu * h.fn), h.ft / h.fn,
+          h.sticking ? 1 : 0, h.delta, h.line_p0, h.line_p1, hs[h.slot].stiffness, h.s,
+          h.friction_s);
+    }
+  }
+  std::printf(
+      "SUMMARY first slip %.5f s (element %d), com dx at ramp end %.4e m, creep after %.4e m, "
+      "final dx %.4e m, min contacts %d, max ft/(mu fn) after ramp %.4f, first slip after %.5f\n",
+      first_slip, first_element, x_ramp - x0, creep, center_of_mass(*sim_ptr).x() - x0,
+      min_contacts, max_ratio_hold, slip_hold);
 }
 
 }  // namespace

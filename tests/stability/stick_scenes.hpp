@@ -10,6 +10,7 @@
 // (kinetic + bond + contact elastic + load potential) must not rise.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "stability_scenes.hpp"
 
@@ -35,9 +36,12 @@ inline Eigen::Vector3d center_of_mass(const Simulation& sim) {
   return c / m;
 }
 
-// tilt_fraction: the slope angle as a fraction of the friction angle atan(mu).
-inline StickRun stick_run(double mu, double tilt_fraction, double beta_c, double hold,
-                          double dt_ratio = 0.5, double ramp = 0.1) {
+// The scene: the fiber touching the incline (z = 0), Mindlin friction mu,
+// contact damping beta_c, undamped bonds, dt = dt_ratio x dt_c, and each
+// node's weight tilted by tilt_fraction x atan(mu) as a dead load ramped from
+// 0 over `ramp`.
+inline Scene slope_scene(double mu, double tilt_fraction, double beta_c, double dt_ratio,
+                         double ramp) {
   Scene s = base_scene();
   s.materials[0].contact_damping = beta_c;
   s.materials[0].bond_damping = 0.0;
@@ -59,8 +63,42 @@ inline StickRun stick_run(double mu, double tilt_fraction, double beta_c, double
       s.loads.push_back(l);
     }
   }
-  Simulation sim(s);
+  return s;
+}
+
+// Carry a run's state into a simulation of another scene with the same
+// fibers, walls and time step (what a resume restores: io/checkpoint.cpp).
+inline void carry_state(const Simulation& from, Simulation& to) {
+  to.nodes() = from.nodes();
+  to.bond_states() = from.bond_states();
+  to.set_time(from.time(), from.step_count());
+  to.set_last_max_force(from.max_unbalanced_force());
+  to.contacts()->restore_state(from.contacts()->export_state(), true);
+}
+
+// tilt_fraction: the slope angle as a fraction of the friction angle atan(mu).
+// settle_beta_c >= 0: a settled start. The load is ramped and held until
+// ramp + settle with contact damping settle_beta_c, then the state (with the
+// bonds and the Mindlin springs) is carried into the scene with beta_c, and
+// the hold starts there (docs/stability.md, issue 16, "The start").
+inline StickRun stick_run(double mu, double tilt_fraction, double beta_c, double hold,
+                          double dt_ratio = 0.5, double ramp = 0.1, double settle_beta_c = -1.0,
+                          double settle = 0.0) {
+  Scene s =
+      slope_scene(mu, tilt_fraction, settle_beta_c >= 0.0 ? settle_beta_c : beta_c, dt_ratio, ramp);
   const auto steps_to = [&](double t) { return static_cast<std::int64_t>(std::llround(t / s.dt)); };
+  std::optional<Simulation> loading;
+  if (settle_beta_c >= 0.0) {
+    loading.emplace(s);
+    while (loading->step_count() < steps_to(ramp + settle)) loading->step();
+    s.materials[0].contact_damping = beta_c;
+    ramp += settle;  // the hold starts here
+  }
+  Simulation sim(s);
+  if (loading) {
+    carry_state(*loading, sim);
+    sim.step();  // the hold is measured from a step of this scene (its contacts and energies)
+  }
   while (sim.step_count() < steps_to(ramp)) sim.step();
   StickRun out;
   out.min_contacts = engine(sim).stats().fiber_wall;
@@ -83,6 +121,20 @@ inline StickRun stick_run(double mu, double tilt_fraction, double beta_c, double
     out.min_contacts = std::min(out.min_contacts, engine(sim).stats().fiber_wall);
   }
   return out;
+}
+
+// The first time (s) any wall contact of the stick scene slides (|F_t| at
+// mu F_n) while the load is ramped from 0 over `ramp`; -1 if none by t_max.
+inline double first_slip_time(double mu, double tilt_fraction, double beta_c, double ramp,
+                              double dt_ratio, double t_max) {
+  Scene s = slope_scene(mu, tilt_fraction, beta_c, dt_ratio, ramp);
+  Simulation sim(s);
+  while (sim.time() < t_max) {
+    sim.step();
+    for (const WallHit& h : engine(sim).wall_hits())
+      if (!h.sticking) return sim.time();
+  }
+  return -1.0;
 }
 
 // Mean downhill acceleration of the same fiber sliding under gravity tilted

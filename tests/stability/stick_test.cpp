@@ -3,7 +3,7 @@
 // closed undamped system never gains energy. The fast set (two cases, a few
 // seconds) runs here; the whole matrix (beta_c in {0, 0.016, 0.3} x mu in
 // {0.3, 0.5, 1.4} x {0.65, 0.9}) is test_stick_slow (label `slow`), where
-// the 9 cases that still fail are DISABLED_ (docs/stability.md, issue 16).
+// two cases hold from a damped ramp only (docs/stability.md, issue 16).
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -71,6 +71,39 @@ TEST(MindlinStick, DampedFiberAtNinetyPercentOfTheFrictionAngleDoesNotFlutter) {
   EXPECT_LT(whole.creep, creep_limit);
   std::printf("beta_c 0.3 mu 0.5 0.9 atan(mu): max KE first 0.1 s %.3g J, last 0.1 s %.3g J\n",
               early.max_kinetic, late);
+}
+
+TEST(MindlinStickStart, UndampedRampFirstSlipsAtATimeThatScalesAsTheRampToTheOneFifth) {
+  // Why mu 1.4 at 0.9 atan(mu) is not a stick from an undamped ramp
+  // (test_stick_slow; docs/stability.md, issue 16, "The start"). Reference,
+  // independent of the code: one mass m on a spring whose stiffness grows as
+  // the square root of the load, K = K0 sqrt(t / T) (Mindlin's K_t ~ a ~
+  // sqrt(delta), a line contact's delta ~ F_n), loaded by F0 t / T from rest:
+  // m u'' = F - S, S' = K u'. With tau = t / T, s = S / F0 and
+  // eps = 1 / (w0 T)^2 it reads eps v'' = tau - s, s' = sqrt(tau) v', and the
+  // substitution tau = eps^(2/5) sigma removes eps: the start is one
+  // universal transient, S / F peaks at 1.368 (RK4) at t = 3.64 T (w0 T)^(-4/5),
+  // whatever the ramp length T. So the spring force overshoots the load by
+  // 37 % > the 1 / 0.822 - 1 = 21.6 % margin of tan(a) / mu, and the first
+  // slip comes at a time proportional to T^(1/5): a property of the undamped
+  // equations, not of the time step (a spring that starts stiff, e.g. K_t with
+  // a floor, slips at a T-independent time ~ 1 / w: 3.2 ms here).
+  // Measured: 6.61 / 8.30 / 10.38 ms for T = 0.1 / 0.3 / 1 s (T^(1/5): 8.24,
+  // 10.48 from the first), 6.78 ms at half the time step (0.25 x dt_c).
+  const double mu = 1.4, frac = 0.9, t_max = 0.05;
+  const double t1 = first_slip_time(mu, frac, 0.0, 0.1, 0.5, t_max);
+  const double t3 = first_slip_time(mu, frac, 0.0, 0.3, 0.5, t_max);
+  const double t10 = first_slip_time(mu, frac, 0.0, 1.0, 0.5, t_max);
+  const double t1_fine = first_slip_time(mu, frac, 0.0, 0.1, 0.25, t_max);
+  ASSERT_GT(t1, 0.0);
+  ASSERT_GT(t3, 0.0);
+  ASSERT_GT(t10, 0.0);
+  ASSERT_GT(t1_fine, 0.0);
+  EXPECT_NEAR(t3 / t1, std::pow(3.0, 0.2), 0.05 * std::pow(3.0, 0.2));
+  EXPECT_NEAR(t10 / t1, std::pow(10.0, 0.2), 0.05 * std::pow(10.0, 0.2));
+  EXPECT_NEAR(t1_fine / t1, 1.0, 0.05);  // converged in dt
+  std::printf("first slip: %.5f / %.5f / %.5f s for ramps 0.1 / 0.3 / 1 s; %.5f s at dt / 2\n", t1,
+              t3, t10, t1_fine);
 }
 
 TEST(MindlinSlide, DampedFiberSlidesWithTheRigidBlockAcceleration) {
