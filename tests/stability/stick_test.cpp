@@ -82,9 +82,10 @@ TEST(MindlinStickStart, UndampedRampFirstSlipsAtATimeThatScalesAsTheRampToTheOne
   // m u'' = F - S, S' = K u'. With tau = t / T, s = S / F0 and
   // eps = 1 / (w0 T)^2 it reads eps v'' = tau - s, s' = sqrt(tau) v', and the
   // substitution tau = eps^(2/5) sigma removes eps: the start is one
-  // universal transient, S / F peaks at 1.368 (RK4) at t = 3.64 T (w0 T)^(-4/5),
-  // whatever the ramp length T. So the spring force overshoots the load by
-  // 37 % > the 1 / 0.822 - 1 = 21.6 % margin of tan(a) / mu, and the first
+  // universal transient, S / F peaks at 1.368 at t = 3.65 T (w0 T)^(-4/5)
+  // (RK4: stick_closed_forms.py), whatever the ramp length T. So the spring
+  // force overshoots the load by 37 %, more than the 1 / 0.822 - 1 = 21.6 %
+  // that tan(a) / mu = 0.822 allows, and the first
   // slip comes at a time proportional to T^(1/5): a property of the undamped
   // equations, not of the time step (a spring that starts stiff, e.g. K_t with
   // a floor, slips at a T-independent time ~ 1 / w: 3.2 ms here).
