@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -124,6 +125,37 @@ TEST(CurvedElements, DensePourIsBitwiseIdenticalOnOneAndTwoThreads) {
   EXPECT_TRUE(same_bytes(one.nodes.x, two.nodes.x));
   EXPECT_TRUE(same_bytes(one.nodes.v, two.nodes.v));
   EXPECT_TRUE(same_bytes(one.nodes.w, two.nodes.w));
+}
+
+TEST(CurvedElements, PairSkippingIsExactForBendsBeyondTheSearchAllowance) {
+  // The pair skip test bounds each arc by its own largest offset and that
+  // offset's growth since (FiberPairContacts::update_arcs), not by the
+  // l_b / 16 (a 0.5 rad bend) the candidate search allows each element:
+  // bonds 100x softer bend elements far past it (with the old global bound,
+  // l_b / 16 per element, this run ended with 130 contacts against 154
+  // evaluating every pair; 10x softer, to 1.4 rad, it happened to agree), and skipping must still change no bit of the
+  // run (against the same run evaluating every candidate), and must skip.
+  Scene scene = test::pour_scene(60);
+  scene.materials[0].bond_youngs *= 0.01;
+  scene.contact.curved_elements = true;
+  Simulation a(scene), b(scene);
+  b.contacts()->set_pair_skipping(false);
+  const ElementTable& el = a.contacts()->elements();
+  double max_bend = 0.0;  // rad, |M| / K_bend over every element and step
+  for (int k = 0; k < 2500; ++k) {
+    a.step();
+    b.step();
+    for (std::size_t e = 0; e < el.size(); ++e)
+      max_bend = std::max(max_bend, el.elems[e].bend_flex * a.bond_states()[e].bend_moment.norm());
+  }
+  RecordProperty("max_bend_rad", std::to_string(max_bend));
+  EXPECT_GT(max_bend, 0.5) << "the bends stay within the search's allowance: the test shows nothing";
+  EXPECT_EQ(b.contacts()->skipped_pairs(), 0);
+  EXPECT_GT(a.contacts()->skipped_pairs(), a.contacts()->evaluated_pairs() / 10);
+  EXPECT_EQ(a.contacts()->stats().fiber_fiber, b.contacts()->stats().fiber_fiber);
+  EXPECT_TRUE(same_bytes(a.nodes().x, b.nodes().x));
+  EXPECT_TRUE(same_bytes(a.nodes().v, b.nodes().v));
+  EXPECT_TRUE(same_bytes(a.nodes().w, b.nodes().w));
 }
 
 // Two free fibers crossing at 60 degrees collide mid-element at 0.3 m/s,

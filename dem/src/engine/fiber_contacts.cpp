@@ -103,6 +103,31 @@ ElementArc FiberPairContacts::element_arc(const StepInput& in, const ElementTabl
   return arc;
 }
 
+void FiberPairContacts::update_arcs(const StepInput& in, const ElementTable& el,
+                                    const TravelBounds& travel) {
+  const std::size_t ne = el.size();
+  const auto& elem_travel = travel.element_travel();
+  const bool first = arcs_.size() != ne;
+  if (first) {
+    arcs_.resize(ne);
+    reach_.assign(ne, 0.0);
+    reach_growth_.assign(ne, 0.0);
+    arc_travel_.assign(ne, 0.0);
+  }
+  const auto n = static_cast<std::int64_t>(ne);
+#pragma omp parallel for schedule(static) num_threads(in.threads) if (n > 2048 && in.threads > 1)
+  for (std::int64_t q = 0; q < n; ++q) {
+    const auto e = static_cast<std::size_t>(q);
+    arcs_[e] = element_arc(in, el, static_cast<std::uint32_t>(e), el.segment(in.nodes, e));
+    const double reach = arcs_[e].max_offset();
+    // The offset grows by no more than this between two steps (its
+    // decreases are left out: the sum only bounds, like the travel).
+    if (!first) reach_growth_[e] += std::max(0.0, reach - reach_[e]);
+    reach_[e] = reach;
+    arc_travel_[e] = elem_travel[e] + reach_growth_[e];
+  }
+}
+
 // Pair k's contact as its law sees it: the closest-point geometry (on the
 // arcs for curved elements), the joint rule, the near-parallel line contact,
 // and the arcs' offsets at the contact point.
@@ -143,11 +168,11 @@ void FiberPairContacts::pair_geometry(const StepInput& in, const ElementTable& e
   // Curved elements: the search reaches past each chord by its arc's largest
   // offset; the overlap is corrected by the offsets at the contact below.
   auto& g = pg.g;
-  if (curved_) {
-    pg.arc_a = element_arc(in, el, slot.i, sa);
-    pg.arc_b = element_arc(in, el, slot.j, sb);
-    pg.reach_a = pg.arc_a.max_offset();
-    pg.reach_b = pg.arc_b.max_offset();
+  if (curved_) {  // (this step's, update_arcs)
+    pg.arc_a = arcs_[slot.i];
+    pg.arc_b = arcs_[slot.j];
+    pg.reach_a = reach_[slot.i];
+    pg.reach_b = reach_[slot.j];
   }
   g = contact::element_contact(sa, ea.radius + pg.reach_a, sb, eb.radius + pg.reach_b, gopt_,
                                &axis_distance, ends);
@@ -156,10 +181,11 @@ void FiberPairContacts::pair_geometry(const StepInput& in, const ElementTable& e
     pg.reach_a = pg.reach_b = 0.0;
     g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance, ends);
   }
-  // (Curved: the skip bound holds for offsets up to the search's l_b / 16,
-  // bends up to 0.5 rad per element: the arcs can close the gap by no more.)
-  if (curved_) axis_distance -= (ea.rest_length + eb.rest_length) / 16.0;
-  const auto& elem_travel = travel.element_travel();
+  // (Curved: the arcs lie within their largest offsets of the chords, and
+  // the offsets grow by at most their summed increases, which arc_travel_
+  // adds to the element travel: the skip stays exact for any bend.)
+  if (curved_) axis_distance -= reach_[slot.i] + reach_[slot.j];
+  const auto& elem_travel = curved_ ? arc_travel_ : travel.element_travel();
   bound.margin = axis_distance - (ea.radius + eb.radius);
   bound.stamp = elem_travel[slot.i] + elem_travel[slot.j];
   if (!g) return;
@@ -332,7 +358,9 @@ void FiberPairContacts::run(const StepInput& in, const ElementTable& el, PairTab
   const int threads = in.threads;
   auto& pairs = table.slots();
   const auto& bounds = table.bounds();
-  const auto& elem_travel = travel.element_travel();
+  if (curved_ && !pairs.empty()) update_arcs(in, el, travel);
+  // (Curved: the element travel plus the offsets' growth, update_arcs.)
+  const auto& elem_travel = curved_ ? arc_travel_ : travel.element_travel();
   const auto n = static_cast<std::int64_t>(pairs.size());
   std::uint8_t any_fresh = 0;
   std::int64_t skipped = 0;
