@@ -29,18 +29,27 @@ void assemble_pairs(NodeArrays& nd, const ElementTable& el, const FiberPairConta
         f1 += l.f1;
         m1 += l.m1;
       };
-      for (std::uint32_t k = inc.iside_offset[e]; k < inc.iside_offset[e + 1]; ++k)
-        add(rec[2 * std::size_t{k}]);
-      for (std::uint32_t q = inc.jside_offset[e]; q < inc.jside_offset[e + 1]; ++q)
-        add(rec[2 * std::size_t{inc.jside[q]} + 1]);
-      if (curved) {  // bending couples of curved elements: + on n0, - on n1
+      if (curved) {
+        // Bending couples of curved elements (+ on n0, - on n1), summed in
+        // the records' loop (one walk of the incidence lists; the two sums
+        // are apart, each in the same order as before).
         Eigen::Vector3d c = Eigen::Vector3d::Zero();
-        for (std::uint32_t k = inc.iside_offset[e]; k < inc.iside_offset[e + 1]; ++k)
+        for (std::uint32_t k = inc.iside_offset[e]; k < inc.iside_offset[e + 1]; ++k) {
+          add(rec[2 * std::size_t{k}]);
           c += couples[2 * std::size_t{k}];
-        for (std::uint32_t q = inc.jside_offset[e]; q < inc.jside_offset[e + 1]; ++q)
-          c += couples[2 * std::size_t{inc.jside[q]} + 1];
+        }
+        for (std::uint32_t q = inc.jside_offset[e]; q < inc.jside_offset[e + 1]; ++q) {
+          const std::size_t r = 2 * std::size_t{inc.jside[q]} + 1;
+          add(rec[r]);
+          c += couples[r];
+        }
         m0 += c;
         m1 -= c;
+      } else {
+        for (std::uint32_t k = inc.iside_offset[e]; k < inc.iside_offset[e + 1]; ++k)
+          add(rec[2 * std::size_t{k}]);
+        for (std::uint32_t q = inc.jside_offset[e]; q < inc.jside_offset[e + 1]; ++q)
+          add(rec[2 * std::size_t{inc.jside[q]} + 1]);
       }
       const ContactElement& ce = el.elems[e];
       nd.f[ce.n0] += f0;
