@@ -103,28 +103,16 @@ ElementArc FiberPairContacts::element_arc(const StepInput& in, const ElementTabl
   return arc;
 }
 
-void FiberPairContacts::update_arcs(const StepInput& in, const ElementTable& el,
-                                    const TravelBounds& travel) {
+void FiberPairContacts::update_arcs(const StepInput& in, const ElementTable& el) {
   const std::size_t ne = el.size();
-  const auto& elem_travel = travel.element_travel();
-  const bool first = arcs_.size() != ne;
-  if (first) {
-    arcs_.resize(ne);
-    reach_.assign(ne, 0.0);
-    reach_growth_.assign(ne, 0.0);
-    arc_travel_.assign(ne, 0.0);
-  }
+  arcs_.resize(ne);
+  reach_.resize(ne);
   const auto n = static_cast<std::int64_t>(ne);
 #pragma omp parallel for schedule(static) num_threads(in.threads) if (n > 2048 && in.threads > 1)
   for (std::int64_t q = 0; q < n; ++q) {
     const auto e = static_cast<std::size_t>(q);
     arcs_[e] = element_arc(in, el, static_cast<std::uint32_t>(e), el.segment(in.nodes, e));
-    const double reach = arcs_[e].max_offset();
-    // The offset grows by no more than this between two steps (its
-    // decreases are left out: the sum only bounds, like the travel).
-    if (!first) reach_growth_[e] += std::max(0.0, reach - reach_[e]);
-    reach_[e] = reach;
-    arc_travel_[e] = elem_travel[e] + reach_growth_[e];
+    reach_[e] = arcs_[e].max_offset();
   }
 }
 
@@ -181,11 +169,9 @@ void FiberPairContacts::pair_geometry(const StepInput& in, const ElementTable& e
     pg.reach_a = pg.reach_b = 0.0;
     g = contact::element_contact(sa, ea.radius, sb, eb.radius, gopt_, &axis_distance, ends);
   }
-  // (Curved: the arcs lie within their largest offsets of the chords, and
-  // the offsets grow by at most their summed increases, which arc_travel_
-  // adds to the element travel: the skip stays exact for any bend.)
-  if (curved_) axis_distance -= reach_[slot.i] + reach_[slot.j];
-  const auto& elem_travel = curved_ ? arc_travel_ : travel.element_travel();
+  // (Curved: the margin is the chords'; the skip test in run() takes off
+  // both elements' largest offsets of that step.)
+  const auto& elem_travel = travel.element_travel();
   bound.margin = axis_distance - (ea.radius + eb.radius);
   bound.stamp = elem_travel[slot.i] + elem_travel[slot.j];
   if (!g) return;
@@ -358,9 +344,8 @@ void FiberPairContacts::run(const StepInput& in, const ElementTable& el, PairTab
   const int threads = in.threads;
   auto& pairs = table.slots();
   const auto& bounds = table.bounds();
-  if (curved_ && !pairs.empty()) update_arcs(in, el, travel);
-  // (Curved: the element travel plus the offsets' growth, update_arcs.)
-  const auto& elem_travel = curved_ ? arc_travel_ : travel.element_travel();
+  if (curved_ && !pairs.empty()) update_arcs(in, el);
+  const auto& elem_travel = travel.element_travel();
   const auto n = static_cast<std::int64_t>(pairs.size());
   std::uint8_t any_fresh = 0;
   std::int64_t skipped = 0;
@@ -407,9 +392,15 @@ void FiberPairContacts::run(const StepInput& in, const ElementTable& el, PairTab
       // Exact skip: apart by more than the travel of both elements since
       // measured (the axis distance shrinks by at most that). Such a slot is
       // inactive and holds no history (it had no contact since). (1e-12 m
-      // covers the round-off of the distances themselves.)
+      // covers the round-off of the distances themselves.) Curved: the
+      // margin is the chords'; each arc lies within its largest offset of
+      // its chord, and element_contact finds nothing while the chords are
+      // apart by more than the radii plus both offsets: the margin less this
+      // step's offsets (exact for any bend, and as tight as the arcs now).
       const PairBound& bd = bounds[static_cast<std::size_t>(k)];
-      if (skip && bd.margin > (elem_travel[bd.i] + elem_travel[bd.j]) - bd.stamp + 1e-12) {
+      double reach = 0.0;
+      if (curved_) reach = reach_[bd.i] + reach_[bd.j];
+      if (skip && bd.margin - reach > (elem_travel[bd.i] + elem_travel[bd.j]) - bd.stamp + 1e-12) {
         ++skipped;
         continue;
       }

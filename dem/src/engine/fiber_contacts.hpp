@@ -99,10 +99,9 @@ class FiberPairContacts {
   ElementArc element_arc(const StepInput& in, const ElementTable& el, std::uint32_t e,
                          const contact::Segment& seg) const;
   // Curved elements, once a step before the pair loop (a pass over the
-  // elements, parallel, each element its own entries): every element's arc,
-  // its largest offset, and its travel for the skip test (travel_bounds.hpp
-  // plus the sum of the offset's increases).
-  void update_arcs(const StepInput& in, const ElementTable& el, const TravelBounds& travel);
+  // elements, parallel, each element its own entries): every element's arc
+  // and its largest offset.
+  void update_arcs(const StepInput& in, const ElementTable& el);
   void lay_out(const ElementTable& el, const PairTable& table, int threads);
 
   std::vector<contact::PairParams> ff_params_;  // per material pair (ma * nmat + mb)
@@ -116,11 +115,10 @@ class FiberPairContacts {
   bool line_energy_ = false;  // contact.parallel_line_energy
   std::vector<Eigen::Vector3d> couples_;  // curved elements: per record
   // Curved elements, per element (update_arcs): this step's arc and its
-  // largest offset; the sum over steps of the offset's increases; and the
-  // travel the pair skip test reads (element travel plus that sum: the
-  // gap of two arcs shrinks by at most the sum of both elements' values).
+  // largest offset (the pair skip test subtracts both elements' from the
+  // chords' margin).
   std::vector<ElementArc> arcs_;
-  std::vector<double> reach_, reach_growth_, arc_travel_;
+  std::vector<double> reach_;
   PairIncidence inc_;
   std::vector<std::uint32_t> jside_fill_;     // scratch of lay_out
   std::uint64_t layout_ = ~std::uint64_t{0};  // the table layout of side_loads_ / inc_
