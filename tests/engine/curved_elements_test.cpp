@@ -128,9 +128,9 @@ TEST(CurvedElements, DensePourIsBitwiseIdenticalOnOneAndTwoThreads) {
 }
 
 TEST(CurvedElements, PairSkippingIsExactForBendsBeyondTheSearchAllowance) {
-  // The pair skip test bounds each arc by its own largest offset and that
-  // offset's growth since (FiberPairContacts::update_arcs), not by the
-  // l_b / 16 (a 0.5 rad bend) the candidate search allows each element:
+  // The pair skip test bounds each arc by its own largest offset of the
+  // step (FiberPairContacts::update_arcs), not by the l_b / 16 (a 0.5 rad
+  // bend) the candidate search allows each element:
   // bonds 100x softer bend elements far past it (with the old global bound,
   // l_b / 16 per element, this run ended with 130 contacts against 154
   // evaluating every pair; 10x softer, to 1.4 rad, it happened to agree), and skipping must still change no bit of the
