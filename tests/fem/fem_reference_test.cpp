@@ -10,6 +10,7 @@
 #include "fiberdem_fem/cantilever.hpp"
 #include "fiberdem_fem/crossed_cylinders.hpp"
 #include "fiberdem_fem/parallel_cylinders.hpp"
+#include "tolerances.hpp"
 
 namespace fiberdem::fem {
 namespace {
@@ -20,6 +21,9 @@ namespace {
 // about +0.1 % of shear deflection, 3 E I / (k G A L^2), at aspect ratio 25. 2.5 % bounds the coarse-mesh error with margin and still
 // fails for a clamp or load-scaling bug (which shows up as 5-30 %).
 constexpr double kCoarseCantileverTolerance = 0.025;
+// Shortening is second order (the difference of two near-equal lengths); the
+// coarse mesh measures -2.3 % (alpha = 0.01) and -3.1 % (alpha = 5): 5 %.
+constexpr double kCoarseShorteningTolerance = 0.05;
 
 CantileverParameters coarse_cantilever(std::vector<double> loads) {
   CantileverParameters p;
@@ -38,7 +42,8 @@ TEST(FemCantilever, SmallLoadMatchesLinearBeamTheory) {
   EXPECT_NEAR(r.points[0].y0_over_L / linear, 1.0, kCoarseCantileverTolerance);
   // Shortening is second order: (1/2) int theta^2 ds = alpha^2 / 15 for small
   // alpha (theta = alpha (s - s^2/2)); 5 % covers the coarse mesh's -2.3 %.
-  EXPECT_NEAR(r.points[0].shortening_over_L / (0.01 * 0.01 / 15.0), 1.0, 0.05);
+  EXPECT_NEAR(r.points[0].shortening_over_L / (0.01 * 0.01 / 15.0), 1.0,
+              kCoarseShorteningTolerance);
 }
 
 TEST(FemCantilever, Alpha5MatchesElastica) {
@@ -48,7 +53,7 @@ TEST(FemCantilever, Alpha5MatchesElastica) {
   const auto e = elastica_tip_load(5.0);
   EXPECT_NEAR(r.points[0].y0_over_L / e.y0_over_L, 1.0, kCoarseCantileverTolerance);
   // Shortening: 5 % of its value; it is the difference of two near-equal lengths.
-  EXPECT_NEAR(r.points[0].shortening_over_L / e.shortening_over_L, 1.0, 0.05);
+  EXPECT_NEAR(r.points[0].shortening_over_L / e.shortening_over_L, 1.0, kCoarseShorteningTolerance);
 }
 
 // 2D plane-stress cantilever (h = 2 r, L/h = 25, Saint Venant-Kirchhoff) on
@@ -110,6 +115,10 @@ TEST(FemCantilever2D, Alpha5MatchesElastica) {
 // |du| <= 100 eps |u|, |R| <= 10 x tolerance) this run failed ("Newton failed
 // at alpha = 0.53 after 6 cutbacks"); now it converges, to the same curve as
 // with the default tolerance.
+// Both runs are converged to round-off: 1e-10 relative leaves room for the
+// default tolerance's residual (1e-9 F), which moves y0 by ~1e-11.
+constexpr double kRoundOffFloorAgreement = 1e-10;
+
 TEST(FemCantilever2D, ConvergesAtTheRoundOffFloor) {
   auto p = coarse_plane_stress_cantilever({1.0, 2.0});
   p.residual_tolerance = 1e-10;
@@ -123,9 +132,7 @@ TEST(FemCantilever2D, ConvergesAtTheRoundOffFloor) {
     EXPECT_NEAR(r.points[i].y0_over_L / e.y0_over_L, 1.0, kCoarsePlaneStressTolerance);
     EXPECT_NEAR(r.points[i].shortening_over_L / e.shortening_over_L, 1.0,
                 kCoarsePlaneStressShorteningTolerance);
-    // Both are converged to round-off: 1e-10 relative leaves room for the
-    // default tolerance's residual (1e-9 F), which moves y0 by ~1e-11.
-    EXPECT_NEAR(r.points[i].y0_over_L / loose.points[i].y0_over_L, 1.0, 1e-10);
+    EXPECT_NEAR(r.points[i].y0_over_L / loose.points[i].y0_over_L, 1.0, kRoundOffFloorAgreement);
   }
 }
 
@@ -140,6 +147,19 @@ TEST(FemCantilever2D, ConvergesAtTheRoundOffFloor) {
 // error of the contact solve itself (penetration, image map, active set).
 constexpr double kCoarseHertzTolerance = 0.10;
 constexpr double kCoarseFiniteBodyTolerance = 0.03;
+// C E r (bulk compliance, scaled): the half-space value at depth r below a
+// point load (Boussinesq, both bodies) is -2 (1+nu)(3-2nu)/(2 pi) = -0.99, the
+// cylinder with free sides gives about -0.73; a lost factor 2 or sign leaves
+// this bracket.
+constexpr double kBulkComplianceMin = -1.0;
+constexpr double kBulkComplianceMax = -0.5;
+// Hertz patch a = sqrt(r delta): node-based extents on this mesh (node spacing
+// ~ a / 2) are good to 30 %, the node-based area to 50 %.
+constexpr double kCoarsePatchRadiusTolerance = 0.3;
+constexpr double kCoarsePatchAreaTolerance = 0.5;
+// The gap is a constraint of the contact solve (not a penalty): no node
+// penetrates by more than this fraction of the overlap.
+constexpr double kCrossedPenetrationFraction = 1e-6;
 
 TEST(FemCrossedCylinders, SmallOverlapMatchesHertz) {
   CrossedCylindersParameters p;
@@ -160,15 +180,17 @@ TEST(FemCrossedCylinders, SmallOverlapMatchesHertz) {
     // both bodies) is -2 (1+nu)(3-2nu)/(2 pi) = -0.99; the cylinder with its
     // free sides gives about -0.73. A lost factor 2 or sign leaves [-1, -0.5].
     const double cer = pt.bulk_compliance * p.youngs_modulus * p.radius;
-    EXPECT_GT(cer, -1.0) << "delta = " << pt.overlap;
-    EXPECT_LT(cer, -0.5) << "delta = " << pt.overlap;
+    EXPECT_GT(cer, kBulkComplianceMin) << "delta = " << pt.overlap;
+    EXPECT_LT(cer, kBulkComplianceMax) << "delta = " << pt.overlap;
     // Hertz patch: a circle of radius a = sqrt(r delta) at 90 deg; node-based
     // extents are coarse (node spacing ~ a / 2 here), areas coarser still.
     const double a = std::sqrt(p.radius * pt.overlap);
-    EXPECT_NEAR(pt.patch_radius_x / a, 1.0, 0.3) << "delta = " << pt.overlap;
-    EXPECT_NEAR(pt.patch_radius_y / pt.patch_radius_x, 1.0, 1e-12) << "circular at 90 deg";
-    EXPECT_NEAR(pt.patch_area / (M_PI * p.radius * pt.overlap), 1.0, 0.5);
-    EXPECT_LT(pt.max_penetration, 1e-6 * pt.overlap);
+    EXPECT_NEAR(pt.patch_radius_x / a, 1.0, kCoarsePatchRadiusTolerance) << "delta = " << pt.overlap;
+    // The 90 deg mesh is symmetric in x and y: the two extents agree to round-off.
+    EXPECT_NEAR(pt.patch_radius_y / pt.patch_radius_x, 1.0, test::kRelRoundOff)
+        << "circular at 90 deg";
+    EXPECT_NEAR(pt.patch_area / (M_PI * p.radius * pt.overlap), 1.0, kCoarsePatchAreaTolerance);
+    EXPECT_LT(pt.max_penetration, kCrossedPenetrationFraction * pt.overlap);
   }
 }
 
@@ -176,21 +198,35 @@ TEST(FemCrossedCylinders, SmallOverlapMatchesHertz) {
 // and, at 60 and 30 deg, against Johnson's approximation b/a ~ (A/B)^(2/3)
 // (0.4 % / 4.5 % off at 60 / 30 deg) and the equivalent radius:
 // a b = R_e delta with R_e = r / sin(theta) (1.6 % / 7 % off).
+// 1e-4 rad from 90 deg the elliptic-integral branch must join the circular
+// closed form: the force moves by O(1e-4) at most, not by a branch jump.
+constexpr double kNear90Continuity = 1e-4;
+// Johnson's b/a ~ (A/B)^(2/3) is itself 0.4 % / 4.5 % off (60 / 30 deg): 6 %.
+constexpr double kJohnsonAspectTolerance = 0.06;
+// The equivalent radius a b = R_e delta is 1.6 % / 7 % off: 10 %.
+constexpr double kEquivalentRadiusTolerance = 0.1;
+
 TEST(FemCrossedCylinders, EllipticalHertz) {
   const double r = 0.01, e = 6.35e6, nu = 0.3, d = 1e-4;
   const auto c = hertz_crossed_cylinders_angle(r, e, nu, M_PI / 2, d);
-  EXPECT_NEAR(c.force / hertz_crossed_cylinders(r, e, nu, d), 1.0, 1e-12);
-  EXPECT_NEAR(c.semi_axis_a / std::sqrt(r * d), 1.0, 1e-12);
+  EXPECT_NEAR(c.force / hertz_crossed_cylinders(r, e, nu, d), 1.0, test::kRelRoundOff);
+  EXPECT_NEAR(c.semi_axis_a / std::sqrt(r * d), 1.0, test::kRelRoundOff);
   const auto near90 = hertz_crossed_cylinders_angle(r, e, nu, M_PI / 2 - 1e-4, d);
-  EXPECT_NEAR(near90.force / c.force, 1.0, 1e-4);
+  EXPECT_NEAR(near90.force / c.force, 1.0, kNear90Continuity);
   for (const double deg : {60.0, 30.0}) {
     const double th = deg * M_PI / 180;
     const auto h = hertz_crossed_cylinders_angle(r, e, nu, th, d);
     const double ab = std::pow(std::tan(0.5 * th), 2);  // A / B
     EXPECT_GT(h.semi_axis_a, h.semi_axis_b) << deg;
-    EXPECT_NEAR(h.semi_axis_b / h.semi_axis_a / std::pow(ab, 2.0 / 3.0), 1.0, 0.06) << deg;
-    EXPECT_NEAR(h.semi_axis_a * h.semi_axis_b / (r / std::sin(th) * d), 1.0, 0.1) << deg;
-    EXPECT_NEAR(h.force / (2.0 / 3.0 * M_PI * h.semi_axis_a * h.semi_axis_b * h.p0), 1.0, 1e-12);
+    EXPECT_NEAR(h.semi_axis_b / h.semi_axis_a / std::pow(ab, 2.0 / 3.0), 1.0,
+                kJohnsonAspectTolerance)
+        << deg;
+    EXPECT_NEAR(h.semi_axis_a * h.semi_axis_b / (r / std::sin(th) * d), 1.0,
+                kEquivalentRadiusTolerance)
+        << deg;
+    // F = (2/3) pi a b p0 is an identity of the Hertz ellipse: round-off.
+    EXPECT_NEAR(h.force / (2.0 / 3.0 * M_PI * h.semi_axis_a * h.semi_axis_b * h.p0), 1.0,
+                test::kRelRoundOff);
     EXPECT_GT(h.force, c.force) << "a smaller angle is stiffer";
   }
 }
@@ -206,6 +242,13 @@ TEST(FemCrossedCylinders, EllipticalHertz) {
 // a small force from the discrete square-root edge; spacing ~ 4 % of b).
 constexpr double kCoarseHalfWidthTolerance = 0.01;
 constexpr double kCoarseEdgeSlack = 0.02;
+// The 2D contact solve enforces the gap as a constraint: penetration below
+// 1e-9 of the overlap (solver round-off, not a penalty depth).
+constexpr double kParallelPenetrationFraction = 1e-9;
+// kappa fitted to Eq. 18 on this solver: measured 0.66-0.85 for delta/r in
+// [0.001, 0.05] on all meshes; the bracket fails a mesh or BC error.
+constexpr double kEq18KappaMin = 0.5;
+constexpr double kEq18KappaMax = 1.2;
 
 TEST(FemParallelCylinders, CoarseHalfWidthMatches2DHertz) {
   ParallelCylindersParameters p;
@@ -219,7 +262,7 @@ TEST(FemParallelCylinders, CoarseHalfWidthMatches2DHertz) {
     EXPECT_NEAR(pt.half_width / bh, 1.0, kCoarseHalfWidthTolerance) << "delta = " << pt.overlap;
     EXPECT_LE(pt.last_active_x, (1 + kCoarseEdgeSlack) * bh) << "delta = " << pt.overlap;
     EXPECT_GE(pt.first_free_x, bh) << "delta = " << pt.overlap;
-    EXPECT_LT(pt.max_penetration, 1e-9 * pt.overlap);
+    EXPECT_LT(pt.max_penetration, kParallelPenetrationFraction * pt.overlap);
   }
 }
 
@@ -240,8 +283,8 @@ TEST(FemParallelCylinders, ForcePositiveMonotoneAndStiffening) {
     const double kappa = pt.force_per_length /
                          eq18_force_per_length(p.radius, p.youngs_modulus, p.poisson_ratio,
                                                p.eq18_contact_length, 1.0, pt.overlap);
-    EXPECT_GT(kappa, 0.5) << "delta = " << pt.overlap;
-    EXPECT_LT(kappa, 1.2) << "delta = " << pt.overlap;
+    EXPECT_GT(kappa, kEq18KappaMin) << "delta = " << pt.overlap;
+    EXPECT_LT(kappa, kEq18KappaMax) << "delta = " << pt.overlap;
     prev_f = pt.force_per_length;
     prev_secant = secant;
   }
@@ -282,7 +325,9 @@ TEST(FemParameters, OutputStemNamesTheSection) {
   EXPECT_EQ(cantilever_stem(c, 2), "cantilever_refine2");
   c.section = "plane stress rectangle";
   EXPECT_EQ(cantilever_stem(c, 2), "cantilever_2d_refine2");
-  EXPECT_NEAR(c.second_moment_of_area(), std::pow(2 * c.radius, 3) / 12, 1e-24);
+  // I = h^3 / 12 ~ 1.2e-9 (SI) at h = 2.4 mm: 1e-24 is ~1e-15 of it, round-off.
+  constexpr double kSecondMomentRoundOff = 1e-24;
+  EXPECT_NEAR(c.second_moment_of_area(), std::pow(2 * c.radius, 3) / 12, kSecondMomentRoundOff);
 }
 
 }  // namespace

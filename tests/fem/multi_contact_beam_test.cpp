@@ -31,6 +31,9 @@ double shear_area_rectangle(const MultiContactBeamParameters& p) {
 // term, plane strain for plane stress (+10 %), a wrong width or a half-model
 // force not doubled (-50 %).
 constexpr double kLargeSpanTolerance = 0.004;
+// Axis deflection / travel: measured 0.99827 (the three contacts take 0.17 %
+// of the travel); above 0.99 and below 1 = mostly bending, some indentation.
+constexpr double kMinBendingShare = 0.99;
 
 TEST(FemMultiContactBeam, LargeSpanMatchesTimoshenkoThreePointBending) {
   const auto p = beam(48e-3, {0.001});
@@ -45,7 +48,7 @@ TEST(FemMultiContactBeam, LargeSpanMatchesTimoshenkoThreePointBending) {
   EXPECT_NEAR(pt.force / timoshenko, 1.0, kLargeSpanTolerance);
   EXPECT_GT(std::abs(pt.force / euler_bernoulli - 1.0), kLargeSpanTolerance);
   // Most of the travel is bending; the rest is the three contacts' indentation.
-  EXPECT_GT(pt.axis_deflection / pt.travel, 0.99);
+  EXPECT_GT(pt.axis_deflection / pt.travel, kMinBendingShare);
   EXPECT_LT(pt.axis_deflection / pt.travel, 1.0);
 }
 
@@ -78,6 +81,11 @@ TEST(FemMultiContactBeam, SupportContactMovesAlongTheCurvedRod) {
 // at refine 0: 0.967 (indenter) and 0.94 (support); a force not doubled is
 // 0.71, plane strain's E / (1 - nu^2) 1.05.
 constexpr double kNodeSpacing = 2 * 1.2e-3 / 4 / 16 / 2;  // m, refine 0, inner disc, Q2
+// ... plus 3 % of b (measured 0.967 and 0.94 of b with the spacing's slack).
+constexpr double kHalfWidthRelativeSlack = 0.03;
+// The gap is a constraint of the contact solve: penetration below 1e-9 of the
+// travel (solver round-off, not a penalty depth).
+constexpr double kBeamPenetrationFraction = 1e-9;
 
 TEST(FemMultiContactBeam, ShortSpanPatchesMatch2DHertz) {
   const auto p = beam(6e-3, {0.02});
@@ -88,14 +96,14 @@ TEST(FemMultiContactBeam, ShortSpanPatchesMatch2DHertz) {
     return std::sqrt(4 * force_per_width * p.rod_radius / (std::numbers::pi * p.youngs_modulus));
   };
   const double b_ind = hertz(pt.force / p.width()), b_sup = hertz(0.5 * pt.force / p.width());
-  EXPECT_NEAR(pt.indenter_half_width, b_ind, kNodeSpacing + 0.03 * b_ind);
-  EXPECT_NEAR(pt.support_half_width, b_sup, kNodeSpacing + 0.03 * b_sup);
+  EXPECT_NEAR(pt.indenter_half_width, b_ind, kNodeSpacing + kHalfWidthRelativeSlack * b_ind);
+  EXPECT_NEAR(pt.support_half_width, b_sup, kNodeSpacing + kHalfWidthRelativeSlack * b_sup);
   // The 2D contacts are compliant at this span: F is below Timoshenko.
   const double timoshenko =
       three_point_bending_force(p.span, p.youngs_modulus, p.poisson_ratio,
                                 p.second_moment_of_area(), shear_area_rectangle(p), pt.travel);
   EXPECT_LT(pt.force, timoshenko);
-  EXPECT_LT(pt.max_penetration, 1e-9 * pt.travel);
+  EXPECT_LT(pt.max_penetration, kBeamPenetrationFraction * pt.travel);
 }
 
 }  // namespace
