@@ -9,6 +9,9 @@ namespace fc = fiberdem::calibration;
 
 namespace {
 constexpr double pi = 3.14159265358979323846;
+// v0 = 0.05 m/s is set by the first excursion's amplitude and comes out of the
+// same noise-free fit: to 1e-6 m/s (2e-5 relative; Ceres' function tolerance).
+constexpr double kTipSpeedTolerance = 1e-6;
 }  // namespace
 
 // Noise-free synthetic ring-down from the simulator itself: the fit returns
@@ -28,7 +31,7 @@ TEST(BondDampingFit, RecoversBetaBFromSyntheticRingDown) {
   const auto r = fc::fit_beta_b(d, o);
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_NEAR(r.beta_b, 0.3, beta_tol * 0.3);
-  EXPECT_NEAR(r.tip_speed, 0.05, 1e-6);
+  EXPECT_NEAR(r.tip_speed, 0.05, kTipSpeedTolerance);
   std::printf("beta_b %.8g v0 %.8g sims %lld time %.2f s iterations %d\n", r.beta_b, r.tip_speed,
               static_cast<long long>(r.forward_simulations), r.solve_time_s, r.iterations);
 }

@@ -9,6 +9,9 @@ namespace fc = fiberdem::calibration;
 
 namespace {
 constexpr double pi = 3.14159265358979323846;
+// The lumped 11-node model's first period is a few percent off the
+// continuum's (discretization of the mass): 5 %.
+constexpr double kLumpedPeriodTolerance = 0.05;
 
 std::vector<double> sample_times(const fc::CantileverDecayModel& m, double periods, int points) {
   const double t_end = periods * 2.0 * pi / m.first_mode_omega();
@@ -34,7 +37,8 @@ TEST(CantileverDecay, OscillatesNearContinuumFirstMode) {
   ASSERT_GE(crossings.size(), 2u);
   const double period =
       (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
-  EXPECT_NEAR(period, 2.0 * pi / m.first_mode_omega(), 0.05 * 2.0 * pi / m.first_mode_omega());
+  EXPECT_NEAR(period, 2.0 * pi / m.first_mode_omega(),
+              kLumpedPeriodTolerance * 2.0 * pi / m.first_mode_omega());
   // Started at zero displacement with v0 > 0: the first excursion is upward,
   // of amplitude about v0 / omega.
   EXPECT_GT(run.tip_displacement_m[100], 0.0);

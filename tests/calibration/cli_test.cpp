@@ -13,6 +13,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// kappa from 30 points with 5 % noise: within 4 of its reported standard
+// errors (a false alarm at ~6e-5 for a correct fit).
+constexpr double kKappaStdErrors = 4.0;
+// Noise-free synthetic data: the fit returns beta_c to 1e-6 relative (the
+// recovery figure the kappa fit is held to, kappa_fit_test.cpp).
+constexpr double kNoiseFreeRecovery = 1e-6;
+
 // A fresh directory per test (ctest may run tests in parallel).
 std::string test_dir() {
   const auto* info = testing::UnitTest::GetInstance()->current_test_info();
@@ -128,7 +135,7 @@ TEST(CalibrateCli, SynthThenFitKappaWritesResultJson) {
   const double hi = j["kappa_ci95"][1].get<double>();
   EXPECT_LT(lo, j["kappa"].get<double>());
   EXPECT_GT(hi, j["kappa"].get<double>());
-  EXPECT_NEAR(j["kappa"].get<double>(), 2.5, 4.0 * j["kappa_std"].get<double>());
+  EXPECT_NEAR(j["kappa"].get<double>(), 2.5, kKappaStdErrors * j["kappa_std"].get<double>());
   auto trunc = kappa_args(data, dir + "/out_trunc");
   trunc.insert(trunc.end(), {"--max-overlap", "1.01e-3"});  // 30 points to 2 mm: 15 kept
   ASSERT_EQ(run(trunc).code, 0);
@@ -148,7 +155,7 @@ TEST(CalibrateCli, SynthThenFitDamping) {
       run({"damping", "--data", data, "--out", dir + "/out", "--no-plot", "--diff", "ridders"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = read_json(dir + "/out/result.json");
-  EXPECT_NEAR(j["beta_c"].get<double>(), 0.05, 1e-6 * 0.05);  // noise-free
+  EXPECT_NEAR(j["beta_c"].get<double>(), 0.05, kNoiseFreeRecovery * 0.05);  // noise-free
   EXPECT_GT(j["forward_simulations"].get<int>(), 0);
   const auto bad = write(dir, "bad.csv", "impact_speed_m_s,e\n0.1,0.9\n0.2,0.9\n");
   const auto rb = run({"damping", "--data", bad, "--no-plot", "--out", dir + "/out2"});

@@ -39,12 +39,22 @@ double rk4_restitution(const fc::ImpactModel& m, double beta, double v0) {
 
 fc::ImpactModel paper_fiber() { return fc::ImpactModel{}; }  // Table 1 defaults
 
+// The fiber volume 267.8 mm^3 (model-notes) is given to 4 digits: 1e-3.
+constexpr double kQuotedVolumePrecision = 1e-3;
+// A 10x smaller step must cut the worst restitution error at least 10x
+// (first order at least: the damping uses the lagged velocity).
+constexpr double kMinFineStepGain = 10.0;
+// Undamped restitution error at dt = 6 us: measured 3.2e-5, bound 1e-4.
+constexpr double kUndampedEnergyError = 1e-4;
+// A 3x smaller step divides a second-order error by 9 (measured 89): > 8.
+constexpr double kMinSecondOrderRatio = 8.0;
+
 }  // namespace
 
 TEST(Restitution, ElementAndEffectiveMass) {
   const auto m = paper_fiber();
   // model-notes: one fiber is 267.8 mm^3; 10 elements; rho = 1157.5 kg/m^3.
-  EXPECT_NEAR(m.element_mass(), 1157.5 * 267.8e-9 / 10.0, 1e-3 * m.element_mass());
+  EXPECT_NEAR(m.element_mass(), 1157.5 * 267.8e-9 / 10.0, kQuotedVolumePrecision * m.element_mass());
   EXPECT_DOUBLE_EQ(m.effective_mass(), 0.5 * m.element_mass());
 }
 
@@ -73,7 +83,7 @@ TEST(Restitution, VerletMatchesIndependentRk4AndConverges) {
     }
     EXPECT_LT(worst_coarse, c.tol_coarse) << "beta " << c.beta;
     EXPECT_LT(worst_fine, c.tol_fine) << "beta " << c.beta;
-    EXPECT_LT(worst_fine, worst_coarse / 10.0) << "beta " << c.beta;  // 10x smaller step
+    EXPECT_LT(worst_fine, worst_coarse / kMinFineStepGain) << "beta " << c.beta;  // 10x smaller step
   }
 }
 
@@ -100,10 +110,10 @@ TEST(Restitution, NoDampingConservesEnergyToSecondOrder) {
   const double err6 = fc::simulate_impact(m, 0.0, 1.0).restitution - 1.0;
   m.dt = 2e-6;
   const double err2 = fc::simulate_impact(m, 0.0, 1.0).restitution - 1.0;
-  EXPECT_LT(std::abs(err6), 1e-4);  // measured 3.2e-5
+  EXPECT_LT(std::abs(err6), kUndampedEnergyError);  // measured 3.2e-5
   // Error ratio for a 3x smaller step: 9 for second order (measured 89: the
   // exit-step error vanishes even faster); demand at least 2nd order.
-  EXPECT_GT(std::abs(err6 / err2), 8.0);
+  EXPECT_GT(std::abs(err6 / err2), kMinSecondOrderRatio);
 }
 
 TEST(Restitution, FailingSimulationIsReported) {

@@ -17,6 +17,14 @@ constexpr double recovery_tol = 1e-6;
 // relative cost change), which leaves a few 1e-9 relative in kappa when the
 // residuals are noisy (measured 2e-9).
 constexpr double closed_form_tol = 1e-8;
+// Noise-free data: the rms residual is round-off of forces ~1 N (1e-6 N
+// leaves a wide margin; a wrong law leaves percent-level residuals).
+constexpr double kNoiseFreeRmsResidual = 1e-6;
+// The reported standard error and 95 % interval against the closed-form
+// linear least-squares ones: 1e-6 relative (Ceres' covariance at its optimum).
+constexpr double kStdAgreement = 1e-6;
+// Noisy joint fit: kappa within 4 of its standard errors of the truth.
+constexpr double kKappaStdErrors = 4.0;
 
 fc::ContactMaterial rubber_cord() {
   fc::ContactMaterial m;
@@ -59,7 +67,7 @@ TEST(KappaFit, RecoversKappaFromNoiseFreeCrossedCylinders) {
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_NEAR(r.kappa, 2.5, recovery_tol * 2.5);
   EXPECT_EQ(r.n_points, 30);
-  EXPECT_LT(r.rms_residual_n, 1e-6);
+  EXPECT_LT(r.rms_residual_n, kNoiseFreeRmsResidual);
 }
 
 TEST(KappaFit, MatchesClosedFormLinearLeastSquares) {
@@ -87,9 +95,10 @@ TEST(KappaFit, MatchesClosedFormLinearLeastSquares) {
     const auto r = fc::fit_kappa({c}, fit_options());
     ASSERT_TRUE(r.success) << r.message;
     EXPECT_NEAR(r.kappa, k_hat, closed_form_tol * k_hat) << "weighted=" << weighted;
-    EXPECT_NEAR(r.kappa_std, std::sqrt(var), 1e-6 * std::sqrt(var)) << "weighted=" << weighted;
+    EXPECT_NEAR(r.kappa_std, std::sqrt(var), kStdAgreement * std::sqrt(var)) << "weighted=" << weighted;
     const double t = 2.045229642;  // t_{0.975, 29} from tables
-    EXPECT_NEAR(r.kappa_ci95[1] - r.kappa_ci95[0], 2.0 * t * std::sqrt(var), 1e-6 * r.kappa_std);
+    EXPECT_NEAR(r.kappa_ci95[1] - r.kappa_ci95[0], 2.0 * t * std::sqrt(var),
+                kStdAgreement * r.kappa_std);
   }
 }
 
@@ -238,7 +247,7 @@ TEST(KappaFit, HemisphereCurveSeparatesKappaAndModulus) {
   EXPECT_LT(*rn.correlation, 0.0);
   EXPECT_GT(*rn.correlation, -1.0);
   EXPECT_GT(rn.youngs_std, 0.0);
-  EXPECT_LE(std::abs(rn.kappa - 2.5), 4.0 * rn.kappa_std);
+  EXPECT_LE(std::abs(rn.kappa - 2.5), kKappaStdErrors * rn.kappa_std);
 }
 
 TEST(KappaFit, RejectsBadCurves) {

@@ -6,6 +6,14 @@
 
 namespace fc = fiberdem::calibration;
 
+namespace {
+// t_{0.975}(1e7 dof) differs from the normal 1.959963985 by ~(z^3 + z) / (4 nu)
+// = 2.4e-7 (Cornish-Fisher): 1e-6.
+constexpr double kNormalLimitTolerance = 1e-6;
+// Moments of 200000 normals: 5 standard errors (a false alarm at ~6e-7).
+constexpr double kMomentStdErrors = 5.0;
+}  // namespace
+
 // Tabulated two-sided 95 % t quantiles (Abramowitz & Stegun Table 26.10 /
 // any statistics table, 9 digits) and the normal limit 1.959963985.
 TEST(StudentT, QuantilesMatchTables) {
@@ -15,7 +23,7 @@ TEST(StudentT, QuantilesMatchTables) {
   EXPECT_NEAR(fc::student_t_quantile(0.975, 10), 2.228138852, table_tol * 2.2);
   EXPECT_NEAR(fc::student_t_quantile(0.975, 29), 2.045229642, table_tol * 2.0);
   EXPECT_NEAR(fc::student_t_quantile(0.975, 100), 1.983971519, table_tol * 2.0);
-  EXPECT_NEAR(fc::student_t_quantile(0.975, 1e7), 1.959963985, 1e-6);
+  EXPECT_NEAR(fc::student_t_quantile(0.975, 1e7), 1.959963985, kNormalLimitTolerance);
   EXPECT_NEAR(fc::student_t_quantile(0.025, 10), -2.228138852, table_tol * 2.2);
 }
 
@@ -54,6 +62,6 @@ TEST(NormalGenerator, MomentsAndDeterminism) {
     sum2 += z * z;
   }
   // 5 standard errors: mean se = 1/sqrt(n), variance se = sqrt(2/n).
-  EXPECT_NEAR(sum / n, 0.0, 5.0 / std::sqrt(n));
-  EXPECT_NEAR(sum2 / n, 1.0, 5.0 * std::sqrt(2.0 / n));
+  EXPECT_NEAR(sum / n, 0.0, kMomentStdErrors / std::sqrt(n));
+  EXPECT_NEAR(sum2 / n, 1.0, kMomentStdErrors * std::sqrt(2.0 / n));
 }
