@@ -19,6 +19,7 @@
 #include "fiberdem/model/bond.hpp"
 #include "fiberdem/simulation.hpp"
 #include "test_fiber.hpp"
+#include "tolerances.hpp"
 
 namespace fiberdem {
 namespace {
@@ -292,7 +293,9 @@ TEST(BondLanes, SamePhysicsAsFormerEigenCodeToRoundOff) {
     EXPECT_TRUE(close(a.moment_j, b.moment_j, ms)) << trial;
     EXPECT_TRUE(close(s_new.shear_force, s_old.shear_force, std::max(s_new.shear_force.norm(), 1e-300)));
     EXPECT_TRUE(close(s_new.bend_moment, s_old.bend_moment, std::max(s_new.bend_moment.norm(), 1e-300)));
-    EXPECT_NEAR(s_new.twist_moment, s_old.twist_moment, 1e-12 * std::abs(s_old.twist_moment));
+    // The same formulas in another order: round-off.
+    EXPECT_NEAR(s_new.twist_moment, s_old.twist_moment,
+                test::kRelRoundOff * std::abs(s_old.twist_moment));
     EXPECT_TRUE(close(s_new.axis, s_old.axis, 1.0));
     if (HasFailure()) return;
   }

@@ -23,6 +23,9 @@ constexpr int kNodes = 11;
 constexpr double kLb = (0.06 - 2 * kR) / (kNodes - 1);
 constexpr double kDt = 6e-6;
 constexpr int kSteps = 100000;
+// The third-order frame truncation bound plus 5 % for the O(phi^5) terms and
+// round-off (the earlier phi cos(b) spin reached the bound itself).
+constexpr double kTruncationMargin = 1.05;
 // 500 rad/s about a generic axis: 3e-3 rad per step, 300 rad (48 turns) in
 // total, with a spin component along every bond axis.
 const Vec3 kOmega = 500.0 * Vec3(1.0, 2.0, 3.0).normalized();
@@ -198,13 +201,13 @@ TEST(BondObjectivity, PreloadedBentFiberTurnsWithTheBodyAboutAGenericAxis) {
   EXPECT_LT(d.twist, kRelBudget) << "twist moment changed";
   // Body-frame components: within the third-order truncation bound (5 %
   // margin for the O(phi^5) terms and round-off); 8.7e-5 at 500 rad/s.
-  const double bound = 1.05 * frame_truncation_bound(500.0);
+  const double bound = kTruncationMargin * frame_truncation_bound(500.0);
   EXPECT_LT(d.bend, bound);
   EXPECT_LT(d.shear, bound);
   // With the exact swing-twist spin (update_bond) the drift is round-off at
   // any rate; the bound above is what the earlier phi cos(b) spin reached.
   const Drift h = spin_preloaded(250.0 * axis);
-  EXPECT_LT(h.bend, 1.05 * frame_truncation_bound(250.0));
+  EXPECT_LT(h.bend, kTruncationMargin * frame_truncation_bound(250.0));
   RecordProperty("drift_500", test::fmt(d.bend));
   RecordProperty("drift_250", test::fmt(h.bend));
 }

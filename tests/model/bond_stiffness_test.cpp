@@ -18,6 +18,14 @@ constexpr double kE = 6.35e6, kNu = 0.3, kR = 1.2e-3, kL = (0.06 - 2 * 1.2e-3) /
 constexpr double kDt = 6e-6;
 // Exact algebra (no subtraction of near-equal numbers): a few ulps.
 constexpr double kRoundOff = 1e-12;
+// K_n = E pi r^2 / l_b = 4987 N/m is a hand value rounded to 1 N/m: 0.5 N/m.
+constexpr double kHandValueRounding = 0.5;
+// rotate_minimal vs Eigen's quaternion: (1 + cos phi) down to 0.1 amplifies
+// round-off by ~10: 1e-13 of |v|.
+constexpr double kRotationRoundOff = 1e-13;
+// The stretch (l + 2e-6) - l loses ~eps l / 2e-6 ~ 1e-12 relative; the
+// energy's four terms add a little: 1e-8.
+constexpr double kStretchCancellation = 1e-8;
 
 // Independent closed forms of Eqs. 3-6 (Section 2 definitions of A, G, I, I_p).
 struct Closed {
@@ -72,7 +80,7 @@ TEST(BondParams, StiffnessesFollowEqs3To6) {
   EXPECT_NEAR(p.kbend, c.kbend, kRoundOff * c.kbend);
   EXPECT_DOUBLE_EQ(p.rest_length, kL);
   // Paper fiber, l_b = 5.76 mm: K_n = E pi r^2 / l_b = 4987 N/m (hand value).
-  EXPECT_NEAR(p.kn, 4987.0, 0.5);
+  EXPECT_NEAR(p.kn, 4987.0, kHandValueRounding);
 }
 
 TEST(BondParams, DampingCoefficientsFollowEqs7To10) {
@@ -255,7 +263,7 @@ TEST(RotateMinimal, MatchesEigenTwoVectorRotation) {
     const Vec3 ref = q * v;
     const Vec3 got = rotate_minimal(a, b, v);
     // (1 + cos phi) down to 0.1 amplifies round-off by ~10.
-    EXPECT_LT((got - ref).norm(), 1e-13 * v.norm()) << "trial " << trial;
+    EXPECT_LT((got - ref).norm(), kRotationRoundOff * v.norm()) << "trial " << trial;
   }
 }
 
@@ -270,7 +278,7 @@ TEST(BondEnergy, SumsTheFourQuadraticForms) {
   const double ref = 0.5 * p.kn * stretch * stretch + 0.5 * 5e-6 / p.kt +
                      0.5 * 16e-14 / p.ktwist + 0.5 * 10e-14 / p.kbend;
   // The stretch (l + 2e-6) - l loses ~eps l / 2e-6 relative.
-  EXPECT_NEAR(e, ref, 1e-8 * ref);
+  EXPECT_NEAR(e, ref, kStretchCancellation * ref);
 }
 
 }  // namespace

@@ -14,6 +14,10 @@ namespace {
 
 // Acceptance of the issue: tip deflection within 1 % of the elastica.
 constexpr double kCantileverTolerance = 0.01;
+// The shortening is second order: 5 % is far above the discretization error of
+// a correct clamp (model-notes: a fraction of a percent in y0) and far below a
+// clamp or lever bug (5-15 % in y0).
+constexpr double kShorteningTolerance = 0.05;
 
 class CantileverAlphaOne : public ::testing::TestWithParam<int> {};
 
@@ -29,7 +33,7 @@ TEST_P(CantileverAlphaOne, TipDeflectionMatchesTheElastica) {
   // The shortening is a second-order quantity; 5 % is far above the
   // discretization error of a correct clamp (model-notes: a fraction of a
   // percent in y0) and far below a clamp or lever bug (5-15 % in y0).
-  EXPECT_NEAR(res.shortening_over_L, ref.shortening_over_L, 0.05 * ref.shortening_over_L);
+  EXPECT_NEAR(res.shortening_over_L, ref.shortening_over_L, kShorteningTolerance * ref.shortening_over_L);
   RecordProperty("y0_over_L", test::fmt(res.y0_over_L));
   RecordProperty("rel_error", test::fmt(res.y0_over_L / ref.y0_over_L - 1.0));
   RecordProperty("shortening_rel_error", test::fmt(res.shortening_over_L / ref.shortening_over_L - 1.0));

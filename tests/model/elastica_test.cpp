@@ -10,6 +10,18 @@
 namespace fiberdem {
 namespace {
 
+// Small-load shortening alpha^2 / 15 is the leading term; the next is
+// O(alpha^2) relative to it: 1e-4 at alpha = 1e-3.
+constexpr double kLinearShorteningRel = 1e-4;
+// Bisshopp & Drucker's table gives five digits: half a unit in the last.
+constexpr double kTableHalfDigit = 5e-6;
+// 4000 vs 8000 RK4 steps: at fourth order both are at round-off; 1e-12
+// absolute on y0/L = 0.3.
+constexpr double kShootingConverged = 1e-12;
+// RK4: halving h divides the error by 2^4 = 16; the pre-asymptotic spread is
+// 20 % of that.
+constexpr double kFourthOrderSpread = 3.2;
+
 // Independent solution from the first integral. theta'' = -alpha cos theta
 // with theta'(1) = 0 at the tip angle theta0 gives
 //   theta'^2 / 2 = alpha (sin theta0 - sin theta),
@@ -60,7 +72,7 @@ TEST(Elastica, SmallLoadMatchesLinearBeamTheory) {
   constexpr double kLinearRel = 1e-5;
   EXPECT_NEAR(t.y0_over_L, alpha / 3.0, kLinearRel * alpha / 3.0);
   EXPECT_NEAR(t.tip_angle, alpha / 2.0, kLinearRel * alpha / 2.0);
-  EXPECT_NEAR(t.shortening_over_L, alpha * alpha / 15.0, 1e-4 * alpha * alpha / 15.0);
+  EXPECT_NEAR(t.shortening_over_L, alpha * alpha / 15.0, kLinearShorteningRel * alpha * alpha / 15.0);
   EXPECT_NEAR(t.root_curvature, alpha, kLinearRel * alpha);
 }
 
@@ -93,19 +105,19 @@ TEST(Elastica, AlphaOneKnownValue) {
   // classical table of Bisshopp & Drucker 1945, to its five digits; our
   // first integral above reproduces both).
   const ElasticaTip t = elastica_tip_load(1.0);
-  EXPECT_NEAR(t.y0_over_L, 0.30172, 5e-6);
-  EXPECT_NEAR(t.shortening_over_L, 0.05643, 5e-6);
+  EXPECT_NEAR(t.y0_over_L, 0.30172, kTableHalfDigit);
+  EXPECT_NEAR(t.shortening_over_L, 0.05643, kTableHalfDigit);
 }
 
 TEST(Elastica, ShootingConvergesAtFourthOrder) {
   const double ref = elastica_tip_load(1.0, 8000).y0_over_L;
-  EXPECT_NEAR(elastica_tip_load(1.0, 4000).y0_over_L, ref, 1e-12);
+  EXPECT_NEAR(elastica_tip_load(1.0, 4000).y0_over_L, ref, kShootingConverged);
   const double e1 = std::abs(elastica_tip_load(1.0, 10).y0_over_L - ref);
   const double e2 = std::abs(elastica_tip_load(1.0, 20).y0_over_L - ref);
   const double e3 = std::abs(elastica_tip_load(1.0, 40).y0_over_L - ref);
   // RK4: halving h divides the error by 2^4 = 16 (pre-asymptotic spread 20 %).
-  EXPECT_NEAR(e1 / e2, 16.0, 3.2);
-  EXPECT_NEAR(e2 / e3, 16.0, 3.2);
+  EXPECT_NEAR(e1 / e2, 16.0, kFourthOrderSpread);
+  EXPECT_NEAR(e2 / e3, 16.0, kFourthOrderSpread);
 }
 
 }  // namespace

@@ -11,11 +11,21 @@
 
 #include "fiberdem/simulation.hpp"
 #include "test_fiber.hpp"
+#include "tolerances.hpp"
 
 namespace fiberdem {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// The energy is really exchanged, not a trivially rigid motion: the largest
+// bond energy is at least 10 % of E0 (free fiber) or 0.1 % of E0 (tumbling).
+constexpr double kMinBondShareFree = 0.1;
+constexpr double kMinBondShareTumbling = 1e-3;
+// Window-mean drift of the tumbling fiber: the issue's figure (docs/verification.md).
+constexpr double kTumblingDriftTolerance = 1e-4;
+// Undamped oscillator: Verlet is symplectic, peak amplitudes constant to
+// O((omega dt)^2) = 1e-5 with peak refinement ~1e-7: the decrement below 1e-6.
+constexpr double kUndampedDecrement = 1e-6;
 
 double total_energy(const Simulation& sim) {
   const Energies e = sim.energies();
@@ -51,7 +61,7 @@ TEST(Energy, UndampedVibratingFiberConservesTotalEnergy) {
     if (n > kSteps - kWindow) last += e / kWindow;
   }
   // The energy is really exchanged (not a trivially rigid motion).
-  EXPECT_GT(bond_max, 0.1 * e0);
+  EXPECT_GT(bond_max, kMinBondShareFree * e0);
   // Secular drift (window means at start and end): acceptance of the issue.
   constexpr double kDriftTolerance = 1e-4;
   EXPECT_LT(std::abs(last - first) / e0, kDriftTolerance);
@@ -119,9 +129,9 @@ TEST(Energy, FreeTumblingVibratingFiberConservesTotalEnergy) {
   for (const Tumble& c : cases) {
     double excursion = 0.0, bond_share = 0.0;
     const double drift = tumbling_drift(c, &excursion, &bond_share);
-    EXPECT_LT(drift, 1e-4) << "case " << k << " (N_n " << c.nodes << ", spin " << c.spin
+    EXPECT_LT(drift, kTumblingDriftTolerance) << "case " << k << " (N_n " << c.nodes << ", spin " << c.spin
                            << " rad/s)";
-    EXPECT_GT(bond_share, 1e-3) << "case " << k << ": the bonds must really be loaded";
+    EXPECT_GT(bond_share, kMinBondShareTumbling) << "case " << k << ": the bonds must really be loaded";
     RecordProperty("drift_" + std::to_string(k), test::fmt(drift));
     RecordProperty("excursion_" + std::to_string(k), test::fmt(excursion));
     ++k;
@@ -198,10 +208,10 @@ TEST(BondDamping, FreeOneBondOscillatorDecaysAtEq7Rate) {
   // Convention (make_bond_params / simulation.cpp): c_n = beta sqrt(2 m* K_n)
   // with m* the pair's effective mass, here exactly the oscillator mass, so
   // zeta = beta / sqrt(2).
-  EXPECT_NEAR(o.cn, beta * std::sqrt(2.0 * o.m_osc * o.kn), 1e-12 * o.cn);
+  EXPECT_NEAR(o.cn, beta * std::sqrt(2.0 * o.m_osc * o.kn), test::kRelRoundOff * o.cn);
   const double pred = predicted_decrement(o);
   EXPECT_NEAR(pred, 2.0 * kPi * (beta / std::sqrt(2.0)) / std::sqrt(1.0 - beta * beta / 2.0),
-              1e-12);
+              test::kRelRoundOff);  // decrement ~0.2: the same closed form, round-off
   EXPECT_NEAR(measured_decrement(o), pred, kDecrementTolerance * pred);
   RecordProperty("decrement_rel_error", test::fmt(measured_decrement(o) / pred - 1.0));
 }
@@ -213,7 +223,8 @@ TEST(BondDamping, OneBondOscillatorWithFixedNodeDecaysAtEq7Rate) {
   // Same c_n (effective mass of the unfixed pair), oscillator mass m_1:
   // zeta = beta sqrt(2 m1/2 K) / (2 sqrt(m1 K)) = beta / 2.
   const double pred = predicted_decrement(o);
-  EXPECT_NEAR(pred, 2.0 * kPi * (beta / 2.0) / std::sqrt(1.0 - beta * beta / 4.0), 1e-12);
+  EXPECT_NEAR(pred, 2.0 * kPi * (beta / 2.0) / std::sqrt(1.0 - beta * beta / 4.0),
+              test::kRelRoundOff);
   EXPECT_NEAR(measured_decrement(o), pred, kDecrementTolerance * pred);
   RecordProperty("decrement_rel_error", test::fmt(measured_decrement(o) / pred - 1.0));
 }
@@ -222,7 +233,7 @@ TEST(BondDamping, UndampedOscillatorDoesNotDecay) {
   const Oscillator o = run_oscillator(false, 0.0);
   ASSERT_GE(o.peaks.size(), 10u);
   // Verlet is symplectic: peak amplitudes constant to O((omega dt)^2).
-  EXPECT_LT(std::abs(measured_decrement(o)), 1e-6);
+  EXPECT_LT(std::abs(measured_decrement(o)), kUndampedDecrement);
 }
 
 }  // namespace

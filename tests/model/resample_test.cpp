@@ -17,6 +17,7 @@
 #include "fiberdem/io/checkpoint.hpp"
 #include "model/resample.hpp"  // library-internal header (dem/src)
 #include "test_fiber.hpp"
+#include "tolerances.hpp"
 #include "verify/cantilever.hpp"
 
 namespace fiberdem {
@@ -49,6 +50,14 @@ Arc arc_chain(std::size_t nodes, double radius, double span_angle) {
 }
 
 constexpr double kExact = 1e-15;  // relative: copies and means of equal values
+// Absolute round-off of the quantities below: twist moments 1e-3 k N m (a
+// mean of up to 4 values: 1e-16; a copy: 1e-18), bend moments ~2e-2 N m
+// (copied: 1e-17), node positions ~3e-2 m (interpolated: 1e-17), unit axes
+// (normalised: 1e-15).
+constexpr double kTwistMeanRoundOff = 1e-16;
+constexpr double kTwistCopyRoundOff = 1e-18;
+constexpr double kMomentCopyRoundOff = 1e-17;
+constexpr double kPositionRoundOff = 1e-17;
 
 TEST(ResampleChain, SubsampleByAnIntegerFactorKeepsTheOldNodesBitForBit) {
   const Arc a = arc_chain(41, 0.03, 1.2);
@@ -63,9 +72,9 @@ TEST(ResampleChain, SubsampleByAnIntegerFactorKeepsTheOldNodesBitForBit) {
       EXPECT_NEAR(b[j].shear_force.z(), 0.3, 0.3 * kExact);
       // The mean of a linear twist over bonds j*step .. (j+1)*step - 1.
       EXPECT_NEAR(b[j].twist_moment, 1e-3 * (static_cast<double>(j * step) + 0.5 * static_cast<double>(step - 1)),
-                  1e-16);
-      EXPECT_NEAR(b[j].axis.norm(), 1.0, 1e-15);
-      EXPECT_NEAR(b[j].axis.dot((x[j + 1] - x[j]).normalized()), 1.0, 1e-15);
+                  kTwistMeanRoundOff);
+      EXPECT_NEAR(b[j].axis.norm(), 1.0, test::kAbsRoundOff);
+      EXPECT_NEAR(b[j].axis.dot((x[j + 1] - x[j]).normalized()), 1.0, test::kAbsRoundOff);
     }
   }
 }
@@ -77,8 +86,8 @@ TEST(ResampleChain, SameCountIsTheIdentity) {
   resample_chain(a.x, a.b, x, b);
   for (std::size_t j = 0; j < 11; ++j) EXPECT_EQ(x[j], a.x[j]);
   for (std::size_t j = 0; j < 10; ++j) {
-    EXPECT_NEAR((b[j].bend_moment - a.b[j].bend_moment).norm(), 0.0, 1e-17);
-    EXPECT_NEAR(b[j].twist_moment, a.b[j].twist_moment, 1e-18);
+    EXPECT_NEAR((b[j].bend_moment - a.b[j].bend_moment).norm(), 0.0, kMomentCopyRoundOff);
+    EXPECT_NEAR(b[j].twist_moment, a.b[j].twist_moment, kTwistCopyRoundOff);
   }
 }
 
@@ -92,11 +101,11 @@ TEST(ResampleChain, UpsampledNodesLieOnTheOldPolylineAtEvenParameter) {
     const std::size_t k = std::min<std::size_t>(j / 3, 9);
     const double f = static_cast<double>(j) / 3.0 - static_cast<double>(k);
     const Vec3 want = (1.0 - f) * a.x[k] + f * a.x[k + 1];
-    EXPECT_NEAR((x[j] - want).norm(), 0.0, 1e-17) << "node " << j;
+    EXPECT_NEAR((x[j] - want).norm(), 0.0, kPositionRoundOff) << "node " << j;
   }
   // Each new bond lies inside one old bond: it takes that bond's twist.
   for (std::size_t j = 0; j < 30; ++j)
-    EXPECT_NEAR(b[j].twist_moment, 1e-3 * static_cast<double>(j / 3), 1e-18) << j;
+    EXPECT_NEAR(b[j].twist_moment, 1e-3 * static_cast<double>(j / 3), kTwistCopyRoundOff) << j;
 }
 
 TEST(ResampleChain, RefusesChainsWithoutABond) {

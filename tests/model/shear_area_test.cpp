@@ -18,12 +18,13 @@ namespace {
 
 constexpr double kExact = 1e-15;        // relative: one product
 constexpr double kTimoshenko = 0.01;    // linear small-load solve, converged statics
+constexpr double kSqrtRoundOff = 1e-14;  // relative: a product and a square root
 
 TEST(ShearCoefficient, ScalesTheBondShearSpringOnly) {
   const BondParams a = make_bond_params(6.35e6, 0.3, 1.2e-3, 5e-3, 0.03, 1e-5, 1e-11);
   const BondParams b = make_bond_params(6.35e6, 0.3, 1.2e-3, 5e-3, 0.03, 1e-5, 1e-11, 0.886);
   EXPECT_NEAR(b.kt, 0.886 * a.kt, kExact * a.kt);
-  EXPECT_NEAR(b.ct, std::sqrt(0.886) * a.ct, 1e-14 * a.ct);  // Eq. 8: sqrt(2 m K_t)
+  EXPECT_NEAR(b.ct, std::sqrt(0.886) * a.ct, kSqrtRoundOff * a.ct);  // Eq. 8: sqrt(2 m K_t)
   EXPECT_EQ(b.kn, a.kn);
   EXPECT_EQ(b.kbend, a.kbend);
   EXPECT_EQ(b.ktwist, a.ktwist);

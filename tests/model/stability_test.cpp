@@ -17,6 +17,13 @@ namespace {
 
 // Dense symmetric eigenproblem of size <= 66: a few ulps of the largest entry.
 constexpr double kEigenRoundOff = 1e-10;
+// fiber_max_frequency of a 2-node fiber against the largest of its four
+// closed-form modes: the same eigenproblem, 1e-9 relative.
+constexpr double kTwoNodeModes = 1e-9;
+// model-notes: the bond axial, bending and twisting modes give dt_c from
+// 1.8e-5 to 1.3e-4 s depending on the inertia convention.
+constexpr double kPaperDtcMin = 1.8e-5;
+constexpr double kPaperDtcMax = 1.3e-4;
 
 BondParams only(double kn, double kt, double ktwist, double kbend, double length = 0.01) {
   BondParams p{};
@@ -77,7 +84,7 @@ TEST(FiberMaxFrequency, TwoNodePaperBondAllModes) {
   const double w2 = std::max({2.0 * p.kn / m, 2.0 * p.ktwist / j, 2.0 * p.kt * (1.0 / m + h * h / j),
                               2.0 * p.kbend / j});
   const double w = fiber_max_frequency(p, {m, m}, {j, j}, kFree2, kFree2);
-  EXPECT_NEAR(w, std::sqrt(w2), 1e-9 * std::sqrt(w2));
+  EXPECT_NEAR(w, std::sqrt(w2), kTwoNodeModes * std::sqrt(w2));
   // With the rod inertia the shear-rotation mode is the fastest one here.
   EXPECT_DOUBLE_EQ(w2, 2.0 * p.kt * (1.0 / m + h * h / j));
 }
@@ -152,8 +159,8 @@ TEST(CriticalTimeStep, PaperFiberEstimateIsWithinThePaperRange) {
   // model-notes: bond axial, bending and twisting modes give 1.8e-5 to
   // 1.3e-4 s depending on the inertia convention; the paper's 6e-6 s is below.
   const double dt_c = Simulation(test::paper_fiber_scene(11)).critical_time_step();
-  EXPECT_GT(dt_c, 1.8e-5);
-  EXPECT_LT(dt_c, 1.3e-4);
+  EXPECT_GT(dt_c, kPaperDtcMin);
+  EXPECT_LT(dt_c, kPaperDtcMax);
   // Sphere inertia 2/5 m r^2 makes the shear-rotation mode faster.
   Scene sphere = test::paper_fiber_scene(11);
   sphere.node_inertia = NodeInertia::sphere;
