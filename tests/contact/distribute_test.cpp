@@ -5,11 +5,16 @@
 #include <gtest/gtest.h>
 
 #include "contact/distribute.hpp"
+#include "tolerances.hpp"
 
 namespace fiberdem::contact {
 namespace {
 
 using Eigen::Vector3d;
+
+// Node power against F . v(point): ~1 N x (1 m/s + 10 rad/s x 1 cm), eight
+// products summed: 1e-14 W.
+constexpr double kPowerRoundOff = 1e-14;
 
 TEST(Distribute, LeverRuleEq11To14) {
   const Segment a{{0, 0, 0}, {6e-3, 0, 0}};
@@ -33,10 +38,10 @@ TEST(Distribute, PreservesTotalForceAndTorqueAboutAnyPoint) {
     const Vector3d o = v() * 0.1;  // arbitrary reference point
     const auto l = distribute(a, s, point, force);
     // Scale: |x| ~ 0.1 m, |F| ~ 1 N -> torques ~0.1 N m, round-off ~1e-16.
-    EXPECT_LT((l.f0 + l.f1 - force).norm(), 1e-15);
+    EXPECT_LT((l.f0 + l.f1 - force).norm(), test::kAbsRoundOff);
     const Vector3d torque =
         (a.p0 - o).cross(l.f0) + (a.p1 - o).cross(l.f1) + l.m0 + l.m1;
-    EXPECT_LT((torque - (point - o).cross(force)).norm(), 1e-15);
+    EXPECT_LT((torque - (point - o).cross(force)).norm(), test::kAbsRoundOff);
   }
 }
 
@@ -52,7 +57,7 @@ TEST(Distribute, PointVelocityIsPowerConsistentWithDistribution) {
     const Vector3d force = v(), v0 = v(), v1 = v(), w0 = v() * 10, w1 = v() * 10;
     const auto l = distribute(a, s, point, force);
     const double node_power = l.f0.dot(v0) + l.f1.dot(v1) + l.m0.dot(w0) + l.m1.dot(w1);
-    EXPECT_NEAR(force.dot(point_velocity(a, s, point, v0, v1, w0, w1)), node_power, 1e-14);
+    EXPECT_NEAR(force.dot(point_velocity(a, s, point, v0, v1, w0, w1)), node_power, kPowerRoundOff);
   }
   // Rigid translation and rigid rotation of a straight element: exact.
   const Segment a{{0, 0, 0}, {1, 0, 0}};

@@ -20,6 +20,35 @@ constexpr double len = 6e-3;   // element length of an 11-node 60 mm fiber
 // Round-off of mm-scale coordinates: 1e-15 m is a few ulps of 1e-2.
 constexpr double tol = 1e-15;
 constexpr double angle_tol = 1e-12;
+// O(1) results (curve parameters s, t in [0, 1], unit normals) after a few
+// tens of flops: 1e-14.
+constexpr double kUnitRoundOff = 1e-14;
+// Lengths and overlaps at cm scale (the 4 cm can, lengths summed from 6 mm
+// pieces): 1e-14 m, a few ulps of 4e-2.
+constexpr double kCmRoundOff = 1e-14;
+// Angles in [0, pi/2] from an acos / atan2 of exact-mirror inputs: an ulp.
+constexpr double kAngleRoundOff = 1e-15;
+// Tilted 0.005 rad (30 um gap variation along the overlap): the contact point
+// stays within 1e-3 of the middle and the mean overlap within 1e-7 m (0.1 %)
+// of the middle's 100 um; margins of the test, not derived.
+constexpr double kTiltedMiddle = 1e-3;
+constexpr double kTiltedMeanOverlap = 1e-7;
+// Partial line contact: the far end's nearest point of b is b's clamped end,
+// a little farther than the line: L_c off by 2e-4 relative (2e-6 m), its
+// middle by half that (1e-6 m).
+constexpr double kClampedEndLength = 2e-6;
+constexpr double kClampedEndPoint = 1e-6;
+// The overlap at the reported point against the exactly linear closed form:
+// 1e-12 m on a 10-25 um overlap (sin/cos products at mm scale).
+constexpr double kLinearOverlap = 1e-12;
+// Swapped tilted parallel pairs (theta <= 0.01, axis offset h <= 2r): the
+// overlap ends differ by O(h theta) = 2.4e-5 m (3e-5), delta by O(theta^2 L)
+// = 6e-7 m (1e-6), the normals by O(theta) (0.02); other types mirror exactly.
+constexpr double kMirrorParallelEnds = 3e-5;
+constexpr double kMirrorParallelDelta = 1e-6;
+constexpr double kMirrorParallelNormal = 0.02;
+// Exact mirror: n(b, a) = -n(a, b) up to the round-off of a normalisation.
+constexpr double kMirrorNormal = 1e-12;
 
 TEST(ElementContact, PerpendicularCrossingIsSkewedWithFullLength) {
   const double delta = 1e-4;
@@ -33,8 +62,8 @@ TEST(ElementContact, PerpendicularCrossingIsSkewedWithFullLength) {
   EXPECT_NEAR(g->theta, pi / 2, angle_tol);
   EXPECT_TRUE(g->normal.isApprox(Vector3d(0, 0, -1), 1e-14));  // from b to a
   EXPECT_TRUE(g->point.isApprox(Vector3d(0, 0, h / 2), 1e-12));
-  EXPECT_NEAR(g->s, 0.5, 1e-14);
-  EXPECT_NEAR(g->t, 0.5, 1e-14);
+  EXPECT_NEAR(g->s, 0.5, kUnitRoundOff);
+  EXPECT_NEAR(g->t, 0.5, kUnitRoundOff);
   // Turning b about the point parallel to a: both halves overlap fully.
   EXPECT_NEAR(g->contact_length, len, tol);
 }
@@ -52,13 +81,13 @@ TEST(ElementContact, SkewedContactLengthByRotationAboutContactPoint) {
   EXPECT_NEAR(g->theta, theta, angle_tol);
   // Rotated b covers [len/3 - len/2, len/3 + len/2] on a = [0, len]:
   // overlap = len/3 + len/2.
-  EXPECT_NEAR(g->contact_length, len / 3 + len / 2, 1e-14);
+  EXPECT_NEAR(g->contact_length, len / 3 + len / 2, kCmRoundOff);
   // Obtuse crossing gives the same acute angle and L_c.
   const Segment b_rev{b.p1, b.p0};
   const auto gr = element_contact(a, r, b_rev, r);
   ASSERT_TRUE(gr);
   EXPECT_NEAR(gr->theta, theta, angle_tol);
-  EXPECT_NEAR(gr->contact_length, g->contact_length, 1e-14);
+  EXPECT_NEAR(gr->contact_length, g->contact_length, kCmRoundOff);
 }
 
 TEST(ElementContact, SideBySideParallelUsesOverlapOfCylinderParts) {
@@ -69,7 +98,7 @@ TEST(ElementContact, SideBySideParallelUsesOverlapOfCylinderParts) {
   ASSERT_TRUE(g);
   EXPECT_EQ(g->type, ContactType::cylinder_parallel);
   EXPECT_NEAR(g->contact_length, 4e-3, tol);
-  EXPECT_NEAR(g->s, 4.0 / 6.0, 1e-14);  // middle of the overlap [2, 6] mm
+  EXPECT_NEAR(g->s, 4.0 / 6.0, kUnitRoundOff);  // middle of the overlap [2, 6] mm
   EXPECT_NEAR(g->delta, delta, tol);
   EXPECT_NEAR(g->theta, 0.0, angle_tol);
   EXPECT_TRUE(g->normal.isApprox(Vector3d(0, -1, 0), 1e-14));
@@ -84,8 +113,8 @@ TEST(ElementContact, SlightlyTiltedIsAWholeOrPartialLineContact) {
   const auto g = element_contact(a, r, b, r);
   ASSERT_TRUE(g);
   EXPECT_EQ(g->type, ContactType::cylinder_parallel);
-  EXPECT_NEAR(g->s, 0.5, 1e-3);
-  EXPECT_NEAR(g->delta, 1e-4, 1e-7);  // overlap at the middle = mean overlap
+  EXPECT_NEAR(g->s, 0.5, kTiltedMiddle);
+  EXPECT_NEAR(g->delta, 1e-4, kTiltedMeanOverlap);  // overlap at the middle = mean overlap
   // Shallower: the far end of the overlap leaves contact -> partial line
   // contact over the penetrating part. Penetration along a (coplanar axes,
   // exactly linear): p(x) = 2r - ((x - len/2) sin t + (2r - 10 um) cos t),
@@ -102,10 +131,11 @@ TEST(ElementContact, SlightlyTiltedIsAWholeOrPartialLineContact) {
   // The engine interpolates the zero from the overlap ends, and at the far
   // end the nearest point of b is b's end (clamped), a little farther than
   // the line: 2e-4 relative here.
-  EXPECT_NEAR(g2->contact_length, x0 - x_lo, 2e-6);
-  EXPECT_NEAR(g2->s * len, x_mid, 1e-6);
+  EXPECT_NEAR(g2->contact_length, x0 - x_lo, kClampedEndLength);
+  EXPECT_NEAR(g2->s * len, x_mid, kClampedEndPoint);
   const double xs = g2->s * len;  // the overlap there, exactly
-  EXPECT_NEAR(g2->delta, 2 * r - ((xs - len / 2) * std::sin(tilt) + (2 * r - 1e-5) * std::cos(tilt)), 1e-12);
+  EXPECT_NEAR(g2->delta, 2 * r - ((xs - len / 2) * std::sin(tilt) + (2 * r - 1e-5) * std::cos(tilt)),
+              kLinearOverlap);
   // Beyond the parallel angle: never parallel.
   GeometryOptions narrow;
   narrow.parallel_angle = 0.001;
@@ -140,13 +170,13 @@ TEST(ElementContact, CoincidentAxesGiveAUnitNormal) {
   const Segment a{{-len / 2, 0, 0}, {len / 2, 0, 0}};
   const auto g = element_contact(a, r, Segment{{0, -len / 2, 0}, {0, len / 2, 0}}, r);
   ASSERT_TRUE(g);
-  EXPECT_NEAR(g->normal.norm(), 1.0, 1e-14);
-  EXPECT_NEAR(std::abs(g->normal.z()), 1.0, 1e-14);  // the limit: along the axes' cross product
+  EXPECT_NEAR(g->normal.norm(), 1.0, kUnitRoundOff);
+  EXPECT_NEAR(std::abs(g->normal.z()), 1.0, kUnitRoundOff);  // the limit: along the axes' cross product
   EXPECT_NEAR(g->delta, 2 * r, tol);
   const auto c = element_contact(a, r, Segment{{0, 0, 0}, {len, 0, 0}}, r);  // collinear
   ASSERT_TRUE(c);
-  EXPECT_NEAR(c->normal.norm(), 1.0, 1e-14);
-  EXPECT_NEAR(c->normal.x(), 0.0, 1e-14);
+  EXPECT_NEAR(c->normal.norm(), 1.0, kUnitRoundOff);
+  EXPECT_NEAR(c->normal.x(), 0.0, kUnitRoundOff);
   EXPECT_EQ(c->type, ContactType::cylinder_parallel);
 }
 
@@ -203,7 +233,7 @@ TEST(PlaneContact, TiltClassification) {
   const auto p = plane_contact(Segment{{0, 0, 0.05 - r + 1e-5}, {0, 0.001, 0.04}}, r, piston);
   ASSERT_TRUE(p);
   EXPECT_EQ(p->type, ContactType::wall_end);
-  EXPECT_NEAR(p->delta, 1e-5, 1e-14);
+  EXPECT_NEAR(p->delta, 1e-5, kCmRoundOff);
 }
 
 TEST(InnerCylinderContact, VerticalElementAtTheWallIsParallel) {
@@ -215,7 +245,7 @@ TEST(InnerCylinderContact, VerticalElementAtTheWallIsParallel) {
   const auto g = inner_cylinder_contact(a, r, c);
   ASSERT_TRUE(g);
   EXPECT_EQ(g->type, ContactType::wall_parallel);
-  EXPECT_NEAR(g->delta, delta, 1e-14);
+  EXPECT_NEAR(g->delta, delta, kCmRoundOff);
   EXPECT_NEAR(g->contact_length, len, tol);
   EXPECT_TRUE(g->normal.isApprox(-radial, 1e-12));  // from the wall into the fiber
   // Middle of the overlap zone: radius R + delta/2, at mid height.
@@ -231,7 +261,7 @@ TEST(InnerCylinderContact, HorizontalChordTouchesWithItsOuterEnd) {
   ASSERT_TRUE(g);
   EXPECT_EQ(g->type, ContactType::wall_end);
   EXPECT_EQ(g->s, 1.0);
-  EXPECT_NEAR(g->delta, 5e-5, 1e-14);
+  EXPECT_NEAR(g->delta, 5e-5, kCmRoundOff);
   EXPECT_TRUE(g->normal.isApprox(Vector3d(-1, 0, 0), 1e-12));
   EXPECT_NEAR(g->theta, pi / 2, angle_tol);
   // Well inside: none.
@@ -297,20 +327,20 @@ TEST(ElementContact, RandomNearPairsAgreeWithSampledOverlap) {
       continue;
     }
     ++types[static_cast<int>(g->type)];
-    EXPECT_NEAR(g->normal.norm(), 1.0, 1e-14);
+    EXPECT_NEAR(g->normal.norm(), 1.0, kUnitRoundOff);
     EXPECT_GT(g->delta, 0.0);
     EXPECT_GE(g->theta, 0.0);
-    EXPECT_LE(g->theta, pi / 2 + 1e-15);
+    EXPECT_LE(g->theta, pi / 2 + kAngleRoundOff);
     // The geometry is the one at (s, t): delta = reach - |a(s) - b(t)|.
     const Vector3d pa = a.p0 + g->s * (a.p1 - a.p0);
     const Vector3d pb = b.p0 + g->t * (b.p1 - b.p0);
-    EXPECT_NEAR(g->delta, 2 * r - (pa - pb).norm(), 1e-15) << i;
+    EXPECT_NEAR(g->delta, 2 * r - (pa - pb).norm(), tol) << i;
     if (g->type == ContactType::cylinder_parallel) {
       // Mean overlap: never more than the maximum overlap.
       EXPECT_LE(g->delta, ref + sample_tol) << i;
     } else {
       EXPECT_NEAR(g->delta, ref, sample_tol) << i;
-      EXPECT_NEAR(g->normal.dot(pa - pb), (pa - pb).norm(), 1e-15) << i;  // from b to a
+      EXPECT_NEAR(g->normal.dot(pa - pb), (pa - pb).norm(), tol) << i;  // from b to a
     }
   }
   for (int k = 0; k < 4; ++k) EXPECT_GT(types[k], 0) << to_string(static_cast<ContactType>(k));
@@ -333,9 +363,9 @@ TEST(WallContact, RandomElementsAgreeWithSampledOverlap) {
     if (!g) {
       EXPECT_LE(ref, 0.0) << i;
     } else if (g->type == ContactType::wall_end) {
-      EXPECT_NEAR(g->delta, ref, 1e-15) << i;  // extremes of a linear function: exact ends
+      EXPECT_NEAR(g->delta, ref, tol) << i;  // extremes of a linear function: exact ends
     } else {
-      EXPECT_LE(g->delta, ref + 1e-15);
+      EXPECT_LE(g->delta, ref + tol);
     }
     const Vector3d c2(0.04 * (0.9 + 0.1 * u(rng)), 0, 0.02 * u(rng));
     const Segment b{c2 - d, c2 + d};
@@ -346,11 +376,11 @@ TEST(WallContact, RandomElementsAgreeWithSampledOverlap) {
     if (!gc) {
       EXPECT_LE(refc, 0.0) << i;
     } else {
-      EXPECT_NEAR(gc->normal.norm(), 1.0, 1e-14);
+      EXPECT_NEAR(gc->normal.norm(), 1.0, kUnitRoundOff);
       if (gc->type == ContactType::wall_end) {
-        EXPECT_NEAR(gc->delta, refc, 1e-15) << i;  // convex rho^2: maximum at an end
+        EXPECT_NEAR(gc->delta, refc, tol) << i;  // convex rho^2: maximum at an end
       } else {
-        EXPECT_LE(gc->delta, refc + 1e-15);
+        EXPECT_LE(gc->delta, refc + tol);
       }
     }
   }
@@ -381,13 +411,13 @@ TEST(ElementContact, SwappingTheElementsMirrorsTheGeometry) {
     // and by O(theta^2 L) in delta. Exact mirror otherwise.
     const bool par = g->type == ContactType::cylinder_parallel;
     parallel += par;
-    const double ends_tol = par ? 3e-5 : 1e-15;
-    EXPECT_NEAR(g->delta, h->delta, par ? 1e-6 : 1e-15) << i;
-    EXPECT_LT((g->normal + h->normal).norm(), par ? 0.02 : 1e-12) << i;
+    const double ends_tol = par ? kMirrorParallelEnds : tol;
+    EXPECT_NEAR(g->delta, h->delta, par ? kMirrorParallelDelta : tol) << i;
+    EXPECT_LT((g->normal + h->normal).norm(), par ? kMirrorParallelNormal : kMirrorNormal) << i;
     EXPECT_NEAR(g->s, h->t, ends_tol / len) << i;
     EXPECT_NEAR(g->t, h->s, ends_tol / len) << i;
     EXPECT_NEAR(g->contact_length, h->contact_length, ends_tol) << i;
-    EXPECT_NEAR(g->theta, h->theta, 1e-15) << i;
+    EXPECT_NEAR(g->theta, h->theta, kAngleRoundOff) << i;
   }
   EXPECT_GT(parallel, 20);
 }

@@ -18,6 +18,25 @@ namespace {
 using Eigen::Vector3d;
 
 constexpr double kR = 1.2e-3, kL = 5.76e-3;
+// Tolerances (docs/verification.md, "Nearly parallel fiber pairs from one
+// energy"): aligned pairs are Eq. 18 and its energy to 1e-9 relative;
+// overlaps near 1e-9 m get a 1e-18 m floor (round-off of 2 r - |a - b| at mm
+// scale is ~5e-19).
+constexpr double kEq18Agreement = 1e-9;
+constexpr double kOverlapFloor = 1e-18;
+// Node forces against central differences of U (h = 1e-10 m): 1e-5 of the
+// largest node force (FD truncation and cancellation at these overlaps).
+constexpr double kGradientTolerance = 1e-5;
+// The four node forces sum to zero by construction: 1e-8 of the largest.
+constexpr double kThirdLawTolerance = 1e-8;
+// Loop work of a gradient is zero: the midpoint rule leaves 1e-4 of the
+// energy scale.
+constexpr double kLoopWorkTolerance = 1e-4;
+// Hessian in the blend band: |eigenvalue| <= 4 k_18 (measured 2.6 k_18).
+constexpr double kHessianBound = 4.0;
+// Where the point law changes type the node forces stay within 4x the
+// point law's force (measured 4.08 N vs 4.45 N; 17,292 N before the fix).
+constexpr double kTypeChangeForceBound = 4.0;
 
 FiberLineParams params() {
   FiberLineParams p;
@@ -70,10 +89,10 @@ TEST(FiberLine, AlignedEqualElementsAreEquation18) {
     const double r = kR;
     const double f18 = parallel_cylinders<double>(r, p.e_star, delta, kL, 2.5, 0.974).force;
     const double e18 = parallel_cylinders_energy<double>(r, p.e_star, delta, kL, 2.5, 0.974);
-    EXPECT_NEAR(c->nf.force, f18, 1e-9 * f18) << delta;
-    EXPECT_NEAR(c->energy, e18, 1e-9 * e18) << delta;
-    EXPECT_NEAR(c->g.s, 0.5, 1e-9);
-    EXPECT_NEAR(c->g.delta, delta, 1e-9 * delta + 1e-18);
+    EXPECT_NEAR(c->nf.force, f18, kEq18Agreement * f18) << delta;
+    EXPECT_NEAR(c->energy, e18, kEq18Agreement * e18) << delta;
+    EXPECT_NEAR(c->g.s, 0.5, kEq18Agreement);
+    EXPECT_NEAR(c->g.delta, delta, kEq18Agreement * delta + kOverlapFloor);
     EXPECT_EQ(c->g.type, ContactType::cylinder_parallel);
   }
 }
@@ -112,11 +131,11 @@ TEST(FiberLine, NodeForcesAreMinusTheGradient) {
         std::printf("share %g node %d df %g\n", c->share, n,
                     (c->f[static_cast<std::size_t>(n)] - fd[static_cast<std::size_t>(n)]).norm() / scale);
       EXPECT_LT((c->f[static_cast<std::size_t>(n)] - fd[static_cast<std::size_t>(n)]).norm(),
-                1e-5 * scale)
+                kGradientTolerance * scale)
           << "node " << n << " share " << c->share;
     }
     // Newton's third law: the four node forces sum to zero.
-    EXPECT_LT((c->f[0] + c->f[1] + c->f[2] + c->f[3]).norm(), 1e-8 * scale);
+    EXPECT_LT((c->f[0] + c->f[1] + c->f[2] + c->f[3]).norm(), kThirdLawTolerance * scale);
   }
 }
 
@@ -163,7 +182,7 @@ TEST(FiberLine, ClosedLoopOfRelativeMotionsDoesNoWork) {
   double scale = 0.0;
   // Full <-> partial (b's far end lifts out: tilt 0.002 rad over 5.76 mm = 11.5 um).
   double w = loop_work(-5e-6, 8e-6, 0.0, 2e-3, 0.0, 0.004, 0.002, &scale);
-  EXPECT_LT(std::abs(w), 1e-4 * scale) << w << " of " << scale;
+  EXPECT_LT(std::abs(w), kLoopWorkTolerance * scale) << w << " of " << scale;
   // A crossing through the blend band in yaw (0.015 .. 0.038 rad: lambda > 0
   // throughout; at lambda = 0 the point force F n of Eq. 21 is not the
   // gradient of its theta-dependent energy, as before), moved 1 mm
@@ -171,7 +190,7 @@ TEST(FiberLine, ClosedLoopOfRelativeMotionsDoesNoWork) {
   // hemisphere passing onto a's side, is not conservative: the point laws
   // jump at type changes, paper Section 3; in the band by (1 - lambda) of it.)
   w = loop_work(1e-6, 6e-6, 0.0, 1e-3, 0.015, 0.038, -1.0, &scale);
-  EXPECT_LT(std::abs(w), 1e-4 * scale) << w << " of " << scale;
+  EXPECT_LT(std::abs(w), kLoopWorkTolerance * scale) << w << " of " << scale;
 }
 
 // The blend band's couple must not make the contact much stiffer than Eq. 18
@@ -211,7 +230,7 @@ TEST(FiberLine, StiffnessStaysBoundedInTheBlendBand) {
   }
   RecordProperty("max_abs_eigenvalue_over_k18", std::to_string(worst));
   std::printf("largest |eigenvalue| / k_18 in the band: %.3g\n", worst);
-  EXPECT_LT(worst, 4.0);
+  EXPECT_LT(worst, kHessianBound);
 }
 
 // The pair that made the demo's quick compression go non-finite with
@@ -250,7 +269,7 @@ TEST(FiberLine, NodeForcesStayBoundedWhereThePointLawChangesType) {
   EXPECT_TRUE(skewed && end) << "the sweep must cross the type change";
   RecordProperty("max_node_force_over_law", std::to_string(worst / scale));
   std::printf("type change: largest node force %.4g N, point law %.4g N\n", worst, scale);
-  EXPECT_LT(worst, 4.0 * scale);
+  EXPECT_LT(worst, kTypeChangeForceBound * scale);
 }
 
 }  // namespace

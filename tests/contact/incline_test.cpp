@@ -18,6 +18,19 @@ constexpr double r = 1.2e-3;
 constexpr double mass = 1e-5;  // kg
 constexpr double g = 9.81;
 constexpr double dt = 1e-6;    // ~1000 steps per normal contact period (1.1 ms)
+// Mindlin hold: the static elastic shift m g sin(a) / K_t ~ 2e-7 m (K_t ~ 190
+// N/m) bounded by 5e-7 m; it does not grow between 0.1 and 0.2 s (1e-9 m) and
+// the block is at rest (1e-6 m/s).
+constexpr double kStaticShiftBound = 5e-7;
+constexpr double kShiftGrowth = 1e-9;
+constexpr double kRestSpeed = 1e-6;
+// Coulomb creep: ~g sin(a) dt / 2 per unit time; demand half of that, and
+// 1.5x the displacement for twice the time (steady creep gives 2x).
+constexpr double kMinCreepFraction = 0.25;
+constexpr double kMinCreepGrowth = 1.5;
+// Sliding acceleration: 1 % covers the residual normal oscillation and the
+// O(dt) integrator error.
+constexpr double kSlideAcceleration = 0.01;
 
 struct SlideRun {
   double slope_displacement;  // along the downhill direction [m]
@@ -67,15 +80,15 @@ TEST(Incline, MindlinHoldsBelowFrictionAngleCoulombCreeps) {
   const SlideRun c2 = slide(tilt, 0.6, TangentialModel::coulomb, 0.2);
   // Mindlin: a static elastic shift m g sin(a) / K_t (K_t = 8 G* a ~ 190 N/m:
   // ~2e-7 m) that does not grow: the block is held.
-  EXPECT_LT(std::abs(m1.slope_displacement), 5e-7);
-  EXPECT_NEAR(m2.slope_displacement, m1.slope_displacement, 1e-9);
-  EXPECT_LT(std::abs(m2.v_end), 1e-6);
+  EXPECT_LT(std::abs(m1.slope_displacement), kStaticShiftBound);
+  EXPECT_NEAR(m2.slope_displacement, m1.slope_displacement, kShiftGrowth);
+  EXPECT_LT(std::abs(m2.v_end), kRestSpeed);
   // Coulomb: zero force whenever v_t = 0, so gravity wins every such step and
   // the block creeps downhill at a steady rate (~g sin(a) dt / 2).
   EXPECT_GT(c1.slope_displacement, 0.0);
   const double creep_rate = (c2.slope_displacement - c1.slope_displacement) / 0.1;
-  EXPECT_GT(creep_rate, 0.25 * g * std::sin(tilt) * dt);
-  EXPECT_GT(c2.slope_displacement, 1.5 * c1.slope_displacement);
+  EXPECT_GT(creep_rate, kMinCreepFraction * g * std::sin(tilt) * dt);
+  EXPECT_GT(c2.slope_displacement, kMinCreepGrowth * c1.slope_displacement);
 }
 
 TEST(Incline, AboveFrictionAngleBothSlideWithClosedFormAcceleration) {
@@ -88,7 +101,7 @@ TEST(Incline, AboveFrictionAngleBothSlideWithClosedFormAcceleration) {
     // the ~1 ms contact period have decayed): 1 % covers the residual
     // normal oscillation and the O(dt) integrator error.
     const double a_num = (run.v_end - run.v_mid) / 0.05;
-    EXPECT_NEAR(a_num, a, 0.01 * a) << (model == TangentialModel::mindlin ? "mindlin" : "coulomb");
+    EXPECT_NEAR(a_num, a, kSlideAcceleration * a) << (model == TangentialModel::mindlin ? "mindlin" : "coulomb");
   }
 }
 

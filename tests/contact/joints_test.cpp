@@ -18,6 +18,10 @@ namespace {
 using Eigen::Vector3d;
 constexpr double r = 1.2e-3;
 constexpr double lb = 6e-3;
+// Kinked joint: the overlap reaches the law through the test's
+// z = (2 r - delta) / cos(k / 2) and the engine's projection onto each
+// element; 1e-9 relative on Eq. 19 (cf. 1e-12 for the straight joint).
+constexpr double kKinkedJointEq19 = 1e-9;
 
 std::vector<Segment> fiber(const std::vector<Vector3d>& nodes) {
   std::vector<Segment> e;
@@ -283,8 +287,8 @@ TEST(Joints, RodInTheInnerSideOfAKinkIsOneContact) {
     EXPECT_EQ(t.kept, 1) << kink_deg;
     // Each element alone: Eq. 19 at delta (90 degrees to either element)
     // along its own normal; one body: the same magnitude along the bisector.
-    EXPECT_NEAR(t.force.norm(), eq19(delta), 1e-9 * eq19(delta)) << kink_deg;
-    EXPECT_NEAR(t.force.z(), -eq19(delta), 1e-9 * eq19(delta)) << kink_deg;
+    EXPECT_NEAR(t.force.norm(), eq19(delta), kKinkedJointEq19 * eq19(delta)) << kink_deg;
+    EXPECT_NEAR(t.force.z(), -eq19(delta), kKinkedJointEq19 * eq19(delta)) << kink_deg;
   }
 }
 

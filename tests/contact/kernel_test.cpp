@@ -21,6 +21,27 @@ constexpr double m_eff = 2.5e-5;  // kg, half an element mass of the paper's fib
 constexpr double dt = 6e-6;
 // Products of a few doubles: relative round-off ~1e-15.
 constexpr double rel = 1e-12;
+// Against the Python values printed to 16 digits (G* = 7.2e5 Pa, K_t = 1.4e3
+// N/m): 1e-9 absolute is 1e-15 .. 1e-12 relative, the reference's own digits.
+constexpr double kPythonDigits = 1e-9;
+// A unit direction from a normalisation: O(1), a few ulps.
+constexpr double kUnitRoundOff = 1e-14;
+// The sticking spring against the test's K_t (from the rounded G*) times the
+// summed steps: 1e-9 of the cap (the rounding of G* alone is ~1e-16 relative,
+// the sum of up to 81 increments a few 1e-15).
+constexpr double kStickingSum = 1e-9;
+// Stored spring K_t v dt ~ 8e-6 N: 1e-15 N is ~1e-10 of it.
+constexpr double kStoredSpringAbs = 1e-15;
+// The capped total may exceed mu F_n only by the round-off of the rescaling.
+constexpr double kCapRoundOff = 1e-14;
+// A rotated history of |F_t| = 0.022 N keeps its magnitude and stays in the
+// tangent plane: 1e-15 N, a few ulps of 0.02.
+constexpr double kRotatedHistoryAbs = 1e-15;
+// Force vs -dE/dx: central differences (h = 1e-8 m vs delta ~ 1e-4 m) and
+// Simpson's rule leave ~1e-7 relative: 1e-6 of F_n, plus 1e-12 N for the
+// components that vanish.
+constexpr double kGradientRel = 1e-6;
+constexpr double kGradientAbs = 1e-12;
 
 PairParams fiber_params(TangentialModel model, double mu, double beta) {
   PairParams p;
@@ -55,8 +76,8 @@ double hertz16_stiffness(double d) {
 
 TEST(Kernel, ShearModulusEq26AndMindlinStiffness) {
   // Python: G = E/(2(1+nu)), 1/G* = 2 (2-nu)/G -> G* = 718325.7918552036.
-  EXPECT_NEAR(shear_effective_modulus(e_c, nu, e_c, nu), 718325.7918552036, 1e-9);
-  EXPECT_NEAR(mindlin_stiffness(718325.7918552036, r, 1e-4), 1407.62532730074, 1e-9);
+  EXPECT_NEAR(shear_effective_modulus(e_c, nu, e_c, nu), 718325.7918552036, kPythonDigits);
+  EXPECT_NEAR(mindlin_stiffness(718325.7918552036, r, 1e-4), 1407.62532730074, kPythonDigits);
 }
 
 TEST(Kernel, StaticContactGivesLawForceAlongNormal) {
@@ -113,7 +134,7 @@ TEST(Kernel, CoulombSlidingOpposesMotionWithMuFn) {
   const auto res = evaluate_contact(sphere_contact(1e-4), p, r, m_eff, v, dt, h);
   const Vector3d ft = res.force_on_a - res.normal_force * Vector3d::UnitZ();
   EXPECT_NEAR(ft.norm(), mu * hertz16(1e-4), rel * hertz16(1e-4));
-  EXPECT_NEAR(ft.normalized().dot(-v.normalized()), 1.0, 1e-14);
+  EXPECT_NEAR(ft.normalized().dot(-v.normalized()), 1.0, kUnitRoundOff);
   EXPECT_FALSE(res.sticking);
 }
 
@@ -131,10 +152,10 @@ TEST(Kernel, MindlinAccumulatesElasticallyThenSlidesAtCap) {
     if (elastic < cap) {
       ++steps_sticking;
       EXPECT_TRUE(res.sticking) << i;
-      EXPECT_NEAR(res.force_on_a.y(), -elastic, 1e-9 * cap) << i;
+      EXPECT_NEAR(res.force_on_a.y(), -elastic, kStickingSum * cap) << i;
     } else {
       EXPECT_FALSE(res.sticking) << i;
-      EXPECT_NEAR(res.tangential_force, cap, 1e-12 * cap) << i;
+      EXPECT_NEAR(res.tangential_force, cap, rel * cap) << i;
       EXPECT_LT(res.force_on_a.y(), 0.0);
     }
   }
@@ -142,7 +163,7 @@ TEST(Kernel, MindlinAccumulatesElasticallyThenSlidesAtCap) {
   EXPECT_LT(steps_sticking, 200);
   // Static friction: with zero velocity the stored force stays (Coulomb would drop it).
   const auto still = evaluate_contact(sphere_contact(1e-4), p, r, m_eff, Vector3d::Zero(), dt, h);
-  EXPECT_NEAR(still.tangential_force, cap, 1e-12 * cap);
+  EXPECT_NEAR(still.tangential_force, cap, rel * cap);
 }
 
 TEST(Kernel, MindlinDampingEq28WhileStickingAndCapped) {
@@ -153,12 +174,12 @@ TEST(Kernel, MindlinDampingEq28WhileStickingAndCapped) {
   const Vector3d v(1e-3, 0, 0);
   const auto res = evaluate_contact(sphere_contact(1e-4), p, r, m_eff, v, dt, h);
   const double want = kt * 1e-3 * dt + beta * std::sqrt(2 * m_eff * kt) * 1e-3;
-  EXPECT_NEAR(res.force_on_a.x(), -want, 1e-12 * want);
-  EXPECT_NEAR(h.tangential_force.x(), -kt * 1e-3 * dt, 1e-15);  // spring only is stored
+  EXPECT_NEAR(res.force_on_a.x(), -want, rel * want);
+  EXPECT_NEAR(h.tangential_force.x(), -kt * 1e-3 * dt, kStoredSpringAbs);  // spring only is stored
   // A large velocity: damping would exceed the cap; total capped at mu F_n.
   ContactHistory h2;
   const auto big = evaluate_contact(sphere_contact(1e-4), p, r, m_eff, Vector3d(50, 0, 0), dt, h2);
-  EXPECT_LE(big.tangential_force, 1.4 * big.normal_force * (1 + 1e-14));
+  EXPECT_LE(big.tangential_force, 1.4 * big.normal_force * (1 + kCapRoundOff));
   EXPECT_FALSE(big.sticking);
 }
 
@@ -169,10 +190,10 @@ TEST(Kernel, MindlinHistoryRotatesIntoNewTangentPlaneKeepingMagnitude) {
   const Vector3d n = Eigen::AngleAxisd(0.2, Vector3d(1, 1, 0).normalized()) * Vector3d::UnitZ();
   const auto res = evaluate_contact(sphere_contact(1e-4, n), p, r, m_eff, Vector3d::Zero(), dt, h);
   const Vector3d ft = res.force_on_a - res.normal_force * n;
-  EXPECT_NEAR(ft.norm(), std::hypot(0.01, 0.02), 1e-15);
-  EXPECT_NEAR(ft.dot(n), 0.0, 1e-15);
-  EXPECT_NEAR(h.tangential_force.norm(), std::hypot(0.01, 0.02), 1e-15);
-  EXPECT_NEAR(h.tangential_force.dot(n), 0.0, 1e-15);
+  EXPECT_NEAR(ft.norm(), std::hypot(0.01, 0.02), kRotatedHistoryAbs);
+  EXPECT_NEAR(ft.dot(n), 0.0, kRotatedHistoryAbs);
+  EXPECT_NEAR(h.tangential_force.norm(), std::hypot(0.01, 0.02), kRotatedHistoryAbs);
+  EXPECT_NEAR(h.tangential_force.dot(n), 0.0, kRotatedHistoryAbs);
 }
 
 // Force = -dE/dx: translate a, take E(delta(x)) with E = integral of the law in
@@ -218,7 +239,7 @@ TEST(Kernel, NormalForceIsMinusEnergyGradient) {
       const double grad = (law_energy(*g0, p, gp->delta) - law_energy(*g0, p, gm->delta)) /
                           (2 * hstep);
       // FD (h = 1e-8 m vs delta ~ 1e-4 m) and Simpson errors: ~1e-7 relative.
-      EXPECT_NEAR(res.force_on_a[k], -grad, 1e-6 * res.normal_force + 1e-12)
+      EXPECT_NEAR(res.force_on_a[k], -grad, kGradientRel * res.normal_force + kGradientAbs)
           << c.name << " dir " << k;
     }
   }

@@ -20,6 +20,13 @@ constexpr double r = 1.2e-3;
 constexpr double m_eff = 2.5e-5;
 constexpr double dt = 1e-5;
 constexpr double rel = 1e-12;  // a few products: round-off ~1e-15
+// A loop that returns exactly what it stored: zero up to 1e-15 of the force
+// scale K_t(1e-5) x 1e-8 m (round-off of one increment and its reverse).
+constexpr double kLoopReturnRel = 1e-15;
+// Energy bookkeeping over 20,000 random steps: round-off of the running sums
+// (1e-12 relative), plus 1e-30 J where the work is still ~0.
+constexpr double kEnergyBookkeepingRel = 1e-12;
+constexpr double kEnergyBookkeepingAbs = 1e-30;
 
 PairParams params() {
   PairParams p;
@@ -66,7 +73,7 @@ TEST(MindlinBand, LoopInsideTheBandReturnsExactlyWhatItStored) {
   ContactHistory h;
   step(p, 1e-5, 1e-3, h);                      // push at delta 1
   const double f = step(p, 1.3e-5, -1e-3, h);  // pull back at a deeper overlap
-  EXPECT_NEAR(f, 0.0, 1e-15 * kt_hand(1e-5) * 1e-8);
+  EXPECT_NEAR(f, 0.0, kLoopReturnRel * kt_hand(1e-5) * 1e-8);
 }
 
 TEST(MindlinBand, BeyondTheBandUnloadingScalesAndLoadingKeepsTheForce) {
@@ -106,13 +113,13 @@ TEST(MindlinBand, RandomNormalAndTangentialMovesNeverReturnMoreThanStored) {
     work += -(s + f) / 2.0 * v * dt;
     // Re-referencing itself may only lower the energy.
     if (before.stiffness > 0.0) {
-      EXPECT_LE(s * s / h.stiffness, f_prev * f_prev / before.stiffness * (1 + 1e-12));
+      EXPECT_LE(s * s / h.stiffness, f_prev * f_prev / before.stiffness * (1 + rel));
     }
     const double energy = f * f / (2.0 * h.stiffness);
     max_excess = std::max(max_excess, energy - work);
     f_prev = f;
   }
-  EXPECT_LE(max_excess, 1e-12 * work + 1e-30);
+  EXPECT_LE(max_excess, kEnergyBookkeepingRel * work + kEnergyBookkeepingAbs);
   EXPECT_GT(work, 0.0);
 }
 

@@ -116,6 +116,10 @@ const double kOverlaps[] = {1e-8, 1e-6, 1e-5, 1e-4, 4e-4, 1e-3, 1.5 * r};
 // quadrature is run to 1e-13 of 1/2 F delta, far below.
 constexpr double energy_rel = 1e-10;
 constexpr double quadrature_rel = 1e-13;
+// Power laws (F ~ delta^1.5): the stored energy is 2/5 F delta exactly, so
+// round-off only: 1e-14 relative (docs/verification.md, "Stored energy of
+// every law").
+constexpr double kTwoFifthsRel = 1e-14;
 
 TEST(NormalEnergy, EqualsQuadratureOfTheForceLawForEveryLaw) {
   double worst = 0.0;
@@ -156,7 +160,7 @@ TEST(NormalEnergy, PowerLawsStoreTwoFifthsOfForceTimesOverlap) {
   // Eq. 19 (crossed, theta = pi/2) stored 1/2 F delta before issue 16: 25 % high.
   for (const Case& c : {kCases[0], kCases[1], kCases[5], kCases[9], kCases[14]}) {
     for (double delta : kOverlaps)
-      EXPECT_NEAR(energy(c, delta), 0.4 * force(c, delta) * delta, 1e-14 * force(c, delta) * delta)
+      EXPECT_NEAR(energy(c, delta), 0.4 * force(c, delta) * delta, kTwoFifthsRel * force(c, delta) * delta)
           << name(c, delta);
   }
 }

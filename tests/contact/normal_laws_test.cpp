@@ -24,6 +24,15 @@ constexpr double rel = 1e-13;
 // Central differences with h = 1e-4 delta: truncation ~h^2 f''' / 6 ~ 1e-9
 // relative, round-off ~eps/h ~ 1e-12: 1e-7 is safe.
 constexpr double fd_rel = 1e-7;
+// ... plus 1e-12 N/m where the stiffness is ~0 (tiny overlaps).
+constexpr double kFdAbs = 1e-12;
+// sqrt(5/6) of the hemisphere law, O(1): an ulp or two.
+constexpr double kDampingFactorRoundOff = 1e-15;
+// Just below the branch point 0.1 pi (by 1e-12 relative in theta) Eq. 21
+// meets 2 F_min continuously: within 1e-9 of F_max.
+constexpr double kBranchContinuity = 1e-9;
+// "Never below Eq. 19": up to 1e-12 relative round-off between the laws.
+constexpr double kFloorRoundOff = 1e-12;
 
 void expect_rel(double got, double want) { EXPECT_NEAR(got, want, rel * std::abs(want)); }
 
@@ -46,7 +55,7 @@ TEST(NormalLaws, HandValuesEq16To23) {
 
 TEST(NormalLaws, DampingFactorMatchesLawExponent) {
   const NormalLawParams p;
-  EXPECT_NEAR(hemisphere_hemisphere(r, e_star, delta).damping_c, std::sqrt(5.0 / 6.0), 1e-15);
+  EXPECT_NEAR(hemisphere_hemisphere(r, e_star, delta).damping_c, std::sqrt(5.0 / 6.0), kDampingFactorRoundOff);
   EXPECT_EQ(parallel_cylinders(r, e_star, delta, lc, p.kappa, p.alpha).damping_c, 1.0);
   EXPECT_EQ(wall_parallel(r, e_wall, delta, 6e-3, p.kappa).damping_c, 1.0);
 }
@@ -68,7 +77,7 @@ TEST(NormalLaws, StiffnessIsDerivativeOfForce) {
           };
           const double fd = (f(d + h) - f(d - h)) / (2 * h);
           const double k = normal_force<double>(type, p, r, es, d, theta, l).stiffness;
-          EXPECT_NEAR(k, fd, fd_rel * std::abs(fd) + 1e-12)
+          EXPECT_NEAR(k, fd, fd_rel * std::abs(fd) + kFdAbs)
               << to_string(type) << " theta=" << theta << " L=" << l << " d=" << d;
         }
       }
@@ -85,7 +94,7 @@ TEST(NormalLaws, SkewedLawIsContinuousAndReachesFminAtRightAngle) {
   const double below = skewed_cylinders(r, e_star, delta, lc, 0.1 * pi * (1 - 1e-12), p.kappa,
                                         p.alpha).force;
   const double at = skewed_cylinders(r, e_star, delta, lc, 0.1 * pi, p.kappa, p.alpha).force;
-  EXPECT_NEAR(below, 2 * fmin, 1e-9 * fmax);
+  EXPECT_NEAR(below, 2 * fmin, kBranchContinuity * fmax);
   expect_rel(at, 2 * fmin);
 }
 
@@ -97,14 +106,14 @@ TEST(NormalLaws, LineLawsStayFiniteAndRepulsiveAtExtremes) {
       for (double theta : {0.0, 0.1, 0.1 * pi, pi / 2}) {
         const auto f = skewed_cylinders(r, e_star, d, l, theta, p.kappa, p.alpha);
         EXPECT_TRUE(std::isfinite(f.force) && std::isfinite(f.stiffness));
-        EXPECT_GE(f.force, fmin * (1 - 1e-12)) << "L=" << l << " d=" << d;  // never below Eq. 19
+        EXPECT_GE(f.force, fmin * (1 - kFloorRoundOff)) << "L=" << l << " d=" << d;  // never below Eq. 19
         EXPECT_GT(f.stiffness, 0.0);
       }
       const auto par = parallel_cylinders(r, e_star, d, l, p.kappa, p.alpha);
-      EXPECT_GE(par.force, fmin * (1 - 1e-12));
+      EXPECT_GE(par.force, fmin * (1 - kFloorRoundOff));
       const auto w = wall_parallel(r, e_wall, d, l, p.kappa);
       EXPECT_TRUE(std::isfinite(w.force));
-      EXPECT_GE(w.force, wall_end(r, e_wall, d).force * (1 - 1e-12));
+      EXPECT_GE(w.force, wall_end(r, e_wall, d).force * (1 - kFloorRoundOff));
     }
   }
 }

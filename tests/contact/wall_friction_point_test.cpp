@@ -75,6 +75,14 @@ struct Driver {
 // stays within 10 % of the preload's, K_t within its stiffness band (the
 // spring keeps one stiffness). Stretch 1 um.
 constexpr double kP = 2e-8, kPa = 1.6e-8, kPb = 2.4e-8, kE = 1e-6, kPreload = 2e-6;
+// Control (friction at the moving centroid): its loop drift against the
+// closed form, round-off only (piecewise linear path, s constant on the
+// stretch legs): 1e-9 relative; and it must be real: > 1 % of the preload
+// (measured 1.7 % per loop). docs/verification.md, "Wall friction point".
+constexpr double kControlClosedForm = 1e-9;
+constexpr double kControlMinDrift = 0.01;
+// The kernel's force = normal part + tangential part, a few ulps of |F|.
+constexpr double kSplitRoundOff = 1e-15;
 
 // Preload (both nodes 2 um along x), then the loop p1: kP -> kPa, e: 0 -> kE,
 // p1: kPa -> kPb, e: kE -> 0, p1: kPb -> kP. Returns the stored force's
@@ -117,8 +125,8 @@ TEST(WallFrictionPoint, FrictionAtTheNormalForcePointDriftsByKTimesTheLoopIntegr
   const double expected = -k_ref * kE * (centroid(kP, kPa) - centroid(kP, kPb));
   // Round-off only (the path is piecewise linear and s is constant on the
   // stretch legs): 1e-9 relative.
-  EXPECT_NEAR(drift, expected, 1e-9 * std::abs(expected));
-  EXPECT_GT(std::abs(drift), 0.01 * std::abs(f0));  // 1.7 % of the preload per loop
+  EXPECT_NEAR(drift, expected, kControlClosedForm * std::abs(expected));
+  EXPECT_GT(std::abs(drift), kControlMinDrift * std::abs(f0));  // 1.7 % of the preload per loop
 }
 
 TEST(WallFrictionPoint, NewSpringActsAtTheNormalForcePoint) {
@@ -187,7 +195,7 @@ TEST(WallFrictionPoint, KernelReturnsTheTangentialPartOfItsForce) {
       evaluate_contact(*g, wall_params(0.6), kR, 2.5e-5, Vector3d(1e-3, 2e-4, -1e-4), 1e-5, h);
   EXPECT_DOUBLE_EQ(res.tangential.dot(g->normal), 0.0);
   EXPECT_LT((res.force_on_a - res.normal_force * g->normal - res.tangential).norm(),
-            1e-15 * res.force_on_a.norm());
+            kSplitRoundOff * res.force_on_a.norm());
 }
 
 }  // namespace

@@ -72,6 +72,9 @@ double integrate(const std::function<double(double)>& f, double a, double b, dou
 // Uniform-profile force vs Eq. 22 with L = L0: both laws evaluate the same
 // closed form, so round-off only (1e-12 relative).
 constexpr double kClosedFormTol = 1e-12;
+// The end contact's energy is 2/5 F p1 of Eq. 23: the same 1e-12 (a
+// closed form against a closed form).
+constexpr double kEq23EnergyTol = 1e-12;
 
 TEST(WallLine, UniformProfileIsEquation22) {
   for (double d : {1e-9, 5e-9, 1e-7, 1e-6, 3e-5, 2e-4}) {
@@ -109,7 +112,7 @@ TEST(WallLine, TiltedBeyondTheBandIsEquation23AtTheDeeperEnd) {
   EXPECT_EQ(c->g.s, 1.0);
   EXPECT_EQ(c->elastic.f0.z(), 0.0);
   EXPECT_NEAR(c->elastic.f1.z(), eq23(p1), kClosedFormTol * eq23(p1));
-  EXPECT_NEAR(wall_line_energy(p0, p1, params), 0.4 * eq23(p1) * p1, 1e-12 * eq23(p1) * p1);
+  EXPECT_NEAR(wall_line_energy(p0, p1, params), 0.4 * eq23(p1) * p1, kEq23EnergyTol * eq23(p1) * p1);
 }
 
 TEST(WallLine, NoContactWhenNeitherEndPenetrates) {
@@ -155,6 +158,9 @@ TEST(WallLine, StoredEnergyChangeIsTheWorkAcrossFullAndPartial) {
 // -dU/dp by central differences: step 1e-5 of the overlap scale, error
 // O(h^2) ~ 1e-10 relative plus round-off 1e-16 / 1e-5; 1e-6 leaves room.
 constexpr double kGradientTol = 1e-6;
+// Continuity at partial <-> full: eps / p0 = 5e-8, so changes of that order
+// and nothing of order 1: 1e-6 (docs/verification.md, "continuity 1e-6").
+constexpr double kContinuityTol = 1e-6;
 
 TEST(WallLine, NodeForcesAreTheGradientOfTheEnergy) {
   for (const auto& pt : {std::array<double, 2>{2e-6, 1.5e-6}, std::array<double, 2>{3e-6, -1e-6},
@@ -185,8 +191,8 @@ TEST(WallLine, ForceIsContinuousWhereTheShallowEndLeaves) {
   EXPECT_TRUE(in->g.spans_element);
   EXPECT_FALSE(out->g.spans_element);
   // eps / p0 = 5e-8: changes of that order, nothing of order 1.
-  EXPECT_NEAR(in->nf.force, out->nf.force, 1e-6 * in->nf.force);
-  EXPECT_NEAR(in->g.s, out->g.s, 1e-6);
+  EXPECT_NEAR(in->nf.force, out->nf.force, kContinuityTol * in->nf.force);
+  EXPECT_NEAR(in->g.s, out->g.s, kContinuityTol);
   EXPECT_NEAR(in->g.delta, out->g.delta, 2.0 * eps);
 }
 
@@ -217,6 +223,8 @@ std::array<double, 2> hessian_eigenvalues(double p0, double p1, double h) {
 // Stated bound: 4 x the Eq. 22 normal stiffness (the uniform profile's own
 // largest eigenvalue is k_22 / 2: the trapezoid's [1/3 1/6; 1/6 1/3] k_22).
 constexpr double kStiffnessBound = 4.0;
+// The grid is not vacuous: it reaches the uniform profile's k22 / 2.
+constexpr double kMinReachedStiffness = 0.3;
 
 TEST(WallLine, StiffnessStaysWithinAFewTimesTheNormalStiffness) {
   const double u_end_band = 0.2;  // past the band's end for every overlap
@@ -248,7 +256,7 @@ TEST(WallLine, StiffnessStaysWithinAFewTimesTheNormalStiffness) {
     EXPECT_GE(lo, -kStiffnessBound) << "p_deep/r " << frac << " u " << u_lo;
     worst = std::max(worst, hi);
   }
-  EXPECT_GT(worst, 0.3);  // the grid reaches the uniform profile's k22/2
+  EXPECT_GT(worst, kMinReachedStiffness);  // the grid reaches the uniform profile's k22/2
 }
 
 }  // namespace

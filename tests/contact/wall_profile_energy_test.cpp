@@ -86,6 +86,13 @@ Works works(double p0, double p1) {
 // Midpoint rule, 5000 steps per leg, on a field with at most a kink where
 // the type changes: error well below 1e-5 of the energy.
 constexpr double kQuadrature = 1e-5;
+// Partial contacts: the profile term must bring the booking at least 4x
+// closer to the path work than the old booking (measured 0.16 and 0.17 from the
+// figures above).
+constexpr double kMinImprovement = 0.25;
+// Continuity where the partial contact becomes full (eps = 1e-15 m against
+// p1 = 3e-8 m): 1e-6 relative (docs/verification.md).
+constexpr double kContinuityTol = 1e-6;
 
 TEST(WallProfileEnergy, PitchedLineContactEnergyIsTheWorkToPressItThere) {
   // Both ends in, level to 3:1. Eq. 22's log term makes the force field not
@@ -118,7 +125,7 @@ TEST(WallProfileEnergy, PartialLineContactEnergyIsCloserToItsWork) {
     const Works w = works(pp[0], pp[1]);
     const double err = std::abs(booked(pp[0], pp[1], true) - w.a);
     const double err_old = std::abs(booked(pp[0], pp[1], false) - w.a);
-    EXPECT_LT(err, 0.25 * err_old) << "p " << pp[0] << " " << pp[1];
+    EXPECT_LT(err, kMinImprovement * err_old) << "p " << pp[0] << " " << pp[1];
   }
 }
 
@@ -128,7 +135,7 @@ TEST(WallProfileEnergy, ProfileTermIsContinuousWhereThePartialContactBecomesFull
   // (s_part - 1/2)^2 = 1/36, so the booked energy does not jump there.
   const double p1 = 3e-8, eps = 1e-15;
   const double in = booked(eps, p1, true), out = booked(-eps, p1, true);
-  EXPECT_NEAR(in, out, 1e-6 * in);
+  EXPECT_NEAR(in, out, kContinuityTol * in);
 }
 
 TEST(WallProfileEnergy, PointContactsHaveNoProfileTerm) {
