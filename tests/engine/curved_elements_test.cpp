@@ -19,6 +19,19 @@
 namespace fiberdem {
 namespace {
 
+// Node power of the arc's couple against F . v(point): products of O(1)
+// forces and O(10) rad/s spins, 1e-12 relative plus a 1e-3 W floor scale.
+constexpr double kPowerRoundOff = 1e-12;
+constexpr double kPowerFloor = 1e-3;
+// The settled cantilever's arc bows l^2 / (8 R) off the chord (R = E I / M):
+// 1 % (the static state after 1.5 s, the arc's own small-angle form), and
+// points away from the centre of curvature to within cos = 0.99.
+constexpr double kSagittaTolerance = 0.01;
+constexpr double kMinBowAlignment = 0.99;
+// Two fibers meeting and parting, undamped: the energy may rise by at most
+// 0.2 % of E0 at its peak and must return to within 0.2 %.
+constexpr double kEnergyExcursion = 2e-3;
+
 using Eigen::Vector3d;
 
 // Power of the couple (+C on n0, -C on n1) equals F . (offset velocity): the
@@ -37,7 +50,7 @@ TEST(CurvedElements, CoupleIsTheDualOfTheOffsetVelocity) {
     const Vector3d c = arc.couple(s, f);
     const double power_nodes = c.dot(w0) - c.dot(w1);
     const double power_point = f.dot(arc.offset_velocity(s, w0, w1));
-    EXPECT_NEAR(power_nodes, power_point, 1e-12 * (std::abs(power_point) + 1e-3));
+    EXPECT_NEAR(power_nodes, power_point, kPowerRoundOff * (std::abs(power_point) + kPowerFloor));
   }
 }
 
@@ -83,9 +96,9 @@ TEST(CurvedElements, ArcOfAPureMomentIsTheCircle) {
     // away from the centre of curvature (towards -y for a moment along +z).
     const double sagitta = arc.length * arc.length / (8 * radius);
     const Vector3d off = arc.offset(0.5);
-    EXPECT_NEAR(off.norm(), sagitta, 0.01 * sagitta) << "element " << e;
+    EXPECT_NEAR(off.norm(), sagitta, kSagittaTolerance * sagitta) << "element " << e;
     EXPECT_LT(off.dot(centre - 0.5 * (nd.x[e] + nd.x[e + 1])), 0.0) << "element " << e;
-    EXPECT_GT(off.normalized().dot(-Vector3d::UnitY()), 0.99) << "element " << e;
+    EXPECT_GT(off.normalized().dot(-Vector3d::UnitY()), kMinBowAlignment) << "element " << e;
   }
 }
 
@@ -170,8 +183,8 @@ TEST(CurvedElements, UndampedCrossingKeepsItsEnergy) {
     ASSERT_TRUE(touched) << "the fibers never met";
     EXPECT_EQ(sim.contacts()->stats().fiber_fiber, 0) << "still in contact at the end";
     RecordProperty(curved ? "curved_gain" : "straight_gain", std::to_string((peak - e0) / e0));
-    EXPECT_LT((peak - e0) / e0, 2e-3) << (curved ? "curved" : "straight");
-    EXPECT_NEAR(energy(), e0, 2e-3 * e0) << (curved ? "curved" : "straight");
+    EXPECT_LT((peak - e0) / e0, kEnergyExcursion) << (curved ? "curved" : "straight");
+    EXPECT_NEAR(energy(), e0, kEnergyExcursion * e0) << (curved ? "curved" : "straight");
   }
 }
 

@@ -14,6 +14,10 @@
 namespace fiberdem {
 namespace {
 
+// A 5e-8 m overlap of a chord 1.1 cm from the axis: 1e-15 m is a few ulps
+// of the 1.2e-2 m radius.
+constexpr double kOverlapRoundOff = 1e-15;
+
 TEST(CylinderChord, BothEndsInMidpointOutIsNotAParallelContactWithNegativeOverlap) {
   constexpr double big_r = 0.012, r = 0.001;
   const double rho = big_r - r + 5e-8;  // both ends penetrate by 50 nm
@@ -39,7 +43,7 @@ TEST(CylinderChord, ParallelContactOfAStraightElementAlongTheWallIsPositive) {
       s, r, contact::InnerCylinder{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), big_r});
   ASSERT_EQ(all.count, 1);
   EXPECT_EQ(all.items[0].type, contact::ContactType::wall_parallel);
-  EXPECT_NEAR(all.items[0].delta, 5e-8, 1e-15);
+  EXPECT_NEAR(all.items[0].delta, 5e-8, kOverlapRoundOff);
 }
 
 }  // namespace

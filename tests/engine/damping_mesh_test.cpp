@@ -24,6 +24,13 @@
 namespace fiberdem {
 namespace {
 
+// Kelvin-Voigt damping sigma = tau omega^2 / 2 at every N_n: measured to
+// 6e-4; 1 % leaves room for the peak fit.
+constexpr double kKelvinVoigtTolerance = 0.01;
+// The paper's damping falls as 1 / (N_n - 1): N_n 6 vs 61 should differ by
+// 12x; demand more than 5x.
+constexpr double kMinPaperDampingRatio = 5.0;
+
 using Eigen::Vector3d;
 
 constexpr double kPi = std::numbers::pi;
@@ -155,7 +162,7 @@ TEST(MeshIndependentDamping, AxialModeDecaysAtTauOmegaSquaredOverTwoAtEveryNodeC
                 nodes, kv.sigma, kv.omega, 2.0 * kv.sigma / (tau * kv.omega * kv.omega), paper.sigma);
     // The damping itself is exact at every N_n: sigma = tau omega^2 / 2
     // (measured to 6e-4; 1e-2 leaves room for the peak fit).
-    EXPECT_NEAR(2.0 * kv.sigma / (tau * kv.omega * kv.omega), 1.0, 0.01) << "N_n " << nodes;
+    EXPECT_NEAR(2.0 * kv.sigma / (tau * kv.omega * kv.omega), 1.0, kKelvinVoigtTolerance) << "N_n " << nodes;
     // The decay of the physical fiber within 2 % from N_n = 11 up. At N_n = 6
     // it is 2.9 % below N_n = 61 because the 5-element chain's axial
     // frequency is 1.5 % low (sigma ~ omega^2): elastic discretization, not
@@ -174,7 +181,7 @@ TEST(MeshIndependentDamping, PaperDampingOfTheAxialModeChangesWithTheNodeCount) 
   const Ringdown fine = axial_ringdown(61, 0.3, 0.0);
   std::printf("paper's bond damping: sigma %.4g 1/s at N_n 6, %.4g 1/s at N_n 61\n", coarse.sigma,
               fine.sigma);
-  EXPECT_GT(coarse.sigma / fine.sigma, 5.0);
+  EXPECT_GT(coarse.sigma / fine.sigma, kMinPaperDampingRatio);
 }
 
 // tau of the bend spring at the reference length for the 20 mm fiber

@@ -19,6 +19,18 @@
 namespace fiberdem {
 namespace {
 
+// A bounce off a wall moving at v_wall leaves at up to 2 v_wall (elastic);
+// the impact happened if the fiber leaves faster than 1.2 v_wall, and 2 v_wall
+// may be exceeded by 1e-3 (the contact's finite duration and round-off).
+constexpr double kMinBounceSpeed = 1.2;
+constexpr double kBounceSlack = 1e-3;
+// Free fall under Verlet is exact (constant force): v = -g t to 1e-9 relative
+// (round-off of ~1e5 velocity increments).
+constexpr double kFreeFallRel = 1e-9;
+// The loaded fiber did gain energy: more than 1e-6 J (1e-3 N for ~0.9 s on
+// the 0.34 g fiber gives ~1e-3 J).
+constexpr double kMinGainedEnergy = 1e-6;
+
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
@@ -85,8 +97,8 @@ TEST(BlowUpGuard, PlaneStrikingARestingFiberRunsThrough) {
   EXPECT_TRUE(old_rule_fires) << "the scene no longer reproduces the false positive";
   // The impact happened: the fiber leaves faster than the wall (an elastic
   // bounce off a moving wall gives up to 2 v_wall).
-  EXPECT_GT(fiber_speed_z(sim), 1.2 * wall_speed);
-  EXPECT_LT(fiber_speed_z(sim), 2.0 * wall_speed * (1.0 + 1e-3));
+  EXPECT_GT(fiber_speed_z(sim), kMinBounceSpeed * wall_speed);
+  EXPECT_LT(fiber_speed_z(sim), 2.0 * wall_speed * (1.0 + kBounceSlack));
 }
 
 TEST(BlowUpGuard, UnstableStepOnTheImpactIsCaughtAndKeepsAGoodCheckpoint) {
@@ -225,7 +237,7 @@ TEST(BlowUpGuard, FreeFallForTwoSecondsRunsThrough) {
   Simulation sim(s);
   const RunSummary r = sim.run();
   EXPECT_EQ(r.status, RunStatus::success) << r.message;
-  EXPECT_NEAR(fiber_speed_z(sim), -9.81 * sim.time(), 1e-9 * 9.81 * sim.time());  // exact for Verlet
+  EXPECT_NEAR(fiber_speed_z(sim), -9.81 * sim.time(), kFreeFallRel * 9.81 * sim.time());  // exact for Verlet
 }
 
 TEST(BlowUpGuard, FiberPushedByADeadLoadRunsThrough) {
@@ -243,7 +255,7 @@ TEST(BlowUpGuard, FiberPushedByADeadLoadRunsThrough) {
   Simulation sim(s);
   const RunSummary r = sim.run();
   EXPECT_EQ(r.status, RunStatus::success) << r.message;
-  EXPECT_GT(sim.energies().kinetic(), 1e-6);  // it did gain energy from the load
+  EXPECT_GT(sim.energies().kinetic(), kMinGainedEnergy);  // it did gain energy from the load
 }
 
 }  // namespace

@@ -15,6 +15,16 @@
 namespace fiberdem {
 namespace {
 
+// Momentum is conserved exactly by the pairwise bond forces: round-off of
+// the sums over 5000 steps, 1e-12 m on the centre of mass.
+constexpr double kMomentumRoundOff = 1e-12;
+// A sudden centrifugal load overshoots each axial mode to twice its static
+// stretch (measured 2.07x): 3x bounds it.
+constexpr double kMaxOvershoot = 3.0;
+// Verlet's energy error, O((omega dt)^2) of the excited axial modes:
+// measured 7e-9 of E0; 1e-6 bounds it.
+constexpr double kEnergyError = 1e-6;
+
 using Eigen::Vector3d;
 
 // Tolerance of formulas evaluated in doubles on O(1) values: round-off.
@@ -133,16 +143,16 @@ TEST(InitialVelocity, FreeFiberTranslatesAndSpinsRigidly) {
   const double t = steps * s.dt;
   // Momentum is conserved exactly by the bonds (pairwise forces): only
   // round-off in the sums over 5000 steps.
-  EXPECT_LT((centre_of_mass(sim) - (cm0 + f.velocity * t)).norm(), 1e-12);
+  EXPECT_LT((centre_of_mass(sim) - (cm0 + f.velocity * t)).norm(), kMomentumRoundOff);
   // The centrifugal load acts suddenly on the unstretched fiber: each axial
   // mode overshoots to twice its static part (undamped), so the peak is
   // about 2 x static (measured 2.07 x); 3 x bounds it, and a spurious
   // bond load from the initial spin would exceed it.
-  EXPECT_LT(max_stretch, 3.0 * static_stretch) << "static " << static_stretch;
+  EXPECT_LT(max_stretch, kMaxOvershoot * static_stretch) << "static " << static_stretch;
   EXPECT_GT(max_stretch, static_stretch);  // the rotation did load the bonds
   // Verlet's energy error, O((omega dt)^2) of the excited axial modes:
   // measured 7e-9 of E0; 1e-6 bounds it.
-  EXPECT_LT(max_energy_error, 1e-6 * e0);
+  EXPECT_LT(max_energy_error, kEnergyError * e0);
 }
 
 TEST(InitialVelocity, ResumeTakesTheCheckpointsVelocitiesNotTheInitialOnes) {

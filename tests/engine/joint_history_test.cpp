@@ -13,6 +13,13 @@
 namespace fiberdem {
 namespace {
 
+// Sliding throughout: F_t = mu F_n to round-off (1e-9), the crossing step
+// included.
+constexpr double kSlidingRatioRoundOff = 1e-9;
+// Paper mode: the new element pair starts from k_t dt v_t, a small fraction
+// of mu F_n (below 1 %).
+constexpr double kRestartedFraction = 0.01;
+
 struct Trace {
   double min_ratio = 1e300;  // min over the crossing window of F_t / (mu F_n)
   double max_ratio = 0.0;
@@ -84,8 +91,8 @@ TEST(JointHistory, SlidingContactKeepsItsForceAcrossAJoint) {
   EXPECT_EQ(t.switches, 1) << "the contact must move from element 0 to element 1 once";
   EXPECT_EQ(t.carried, 1);
   // Sliding throughout: F_t = mu F_n to round-off, including the crossing step.
-  EXPECT_GT(t.min_ratio, 1.0 - 1e-9);
-  EXPECT_LT(t.max_ratio, 1.0 + 1e-9);
+  EXPECT_GT(t.min_ratio, 1.0 - kSlidingRatioRoundOff);
+  EXPECT_LT(t.max_ratio, 1.0 + kSlidingRatioRoundOff);
 }
 
 TEST(JointHistory, PaperModeDropsTheStoredForceAtTheJoint) {
@@ -94,7 +101,7 @@ TEST(JointHistory, PaperModeDropsTheStoredForceAtTheJoint) {
   EXPECT_EQ(t.switches, 1);
   EXPECT_EQ(t.carried, 0);
   // The new element-pair starts from k_t dt v_t: a small fraction of mu F_n.
-  EXPECT_LT(t.min_ratio, 0.01);
+  EXPECT_LT(t.min_ratio, kRestartedFraction);
 }
 
 }  // namespace

@@ -13,6 +13,14 @@
 namespace fiberdem {
 namespace {
 
+// The measured speedup of synthetic step times 1 and 1/1.8: round-off.
+constexpr double kSpeedupRoundOff = 1e-12;
+// The governor's probe budget is 2 % of the run time (ThreadGovernor::Options
+// budget = 0.02); on the loaded host (27x) the probes cost about the budget,
+// checked to within 5 % of the ideal time.
+constexpr double kProbeBudget = 1.02;
+constexpr double kLoadedProbeBudget = 1.05;
+
 // Drive a governor for `steps` steps whose time is t1 on 1 thread and tn on N.
 struct Tally {
   std::int64_t one = 0, many = 0;
@@ -36,9 +44,9 @@ TEST(ThreadGovernor, StaysOnTheFasterCountWithinItsProbeBudget) {
   const Tally a = drive(fast2, 100'000, 1.0, 1.0 / 1.8);
   EXPECT_EQ(fast2.threads(), 2);
   EXPECT_GT(a.many, 95'000);
-  EXPECT_NEAR(fast2.last_speedup(), 1.8, 1e-12);
+  EXPECT_NEAR(fast2.last_speedup(), 1.8, kSpeedupRoundOff);
   const double ideal_a = 100'000 / 1.8;
-  EXPECT_LT(a.time, 1.02 * ideal_a);
+  EXPECT_LT(a.time, kProbeBudget * ideal_a);
   // A loaded host: two threads 27x slower (measured on this machine with a
   // compile on the other core). The probe interval grows with the ratio, so
   // the probes of 2 threads cost about the budget, not 27x.
@@ -46,7 +54,7 @@ TEST(ThreadGovernor, StaysOnTheFasterCountWithinItsProbeBudget) {
   const Tally b = drive(slow2, 200'000, 1.0, 27.0);
   EXPECT_EQ(slow2.threads(), 1);
   EXPECT_GE(slow2.interval(), static_cast<std::int64_t>(10 * 27 / 0.02));
-  EXPECT_LT(b.time, 1.05 * 200'000) << "probe overhead " << b.time / 200'000 - 1.0;
+  EXPECT_LT(b.time, kLoadedProbeBudget * 200'000) << "probe overhead " << b.time / 200'000 - 1.0;
   EXPECT_GT(b.time, 200'000.0) << "it must keep probing";
 }
 

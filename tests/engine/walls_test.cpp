@@ -15,6 +15,14 @@
 namespace fiberdem {
 namespace {
 
+// The piston program's end: a segment may end up to round-off (1e-12 m)
+// before its target; the run's end time within 2e-5 s (two steps of
+// dt = 1e-5 s) of 0.9 s, beyond the next stop check.
+constexpr double kTargetRoundOff = 1e-12;
+constexpr double kEndTimeSlack = 2e-5;
+// Wetted height: the top of the fiber from two node coordinates, round-off.
+constexpr double kHeightRoundOff = 1e-12;
+
 ContactEngine& engine(Simulation& s) { return *s.contacts(); }
 
 TEST(WallMotionProgram, CyclesReachTheirLowerAndUpperPositions) {
@@ -63,13 +71,13 @@ upper = 0.04
   const double targets[] = {0.02, 0.04, 0.02, 0.04};
   for (std::size_t k = 0; k < 4; ++k) {
     const double overshoot = (k % 2 == 0) ? targets[k] - switch_positions[k] : switch_positions[k] - targets[k];
-    EXPECT_GE(overshoot, -1e-12) << "segment " << k << " ended before its target";
+    EXPECT_GE(overshoot, -kTargetRoundOff) << "segment " << k << " ended before its target";
     EXPECT_LE(overshoot, one_step) << "segment " << k;
   }
   // 0.03 + 3 x 0.02 m at 0.1 m/s.
   // The run notices the end of the program at the next stop check.
-  EXPECT_GE(s.simulated_time, 0.9 - 2e-5);
-  EXPECT_LE(s.simulated_time, 0.9 + scene.stop.check_interval * scene.dt + 2e-5);
+  EXPECT_GE(s.simulated_time, 0.9 - kEndTimeSlack);
+  EXPECT_LE(s.simulated_time, 0.9 + scene.stop.check_interval * scene.dt + kEndTimeSlack);
 }
 
 TEST(WallMotionProgram, UntilForceEndsTheSegmentAtTheFirstStepPastTheLimit) {
@@ -195,7 +203,7 @@ TEST(WallForces, RadialLoadGivesSigmaRrAndTheWallsBalanceLoadPlusWeight) {
     return it == cols.end() ? std::nan("") : vals[static_cast<std::size_t>(it - cols.begin())];
   };
   const double h = sim.nodes().x[1].z() + f.radius;  // top of the fiber above the bottom
-  EXPECT_NEAR(at("wetted_height_m"), h, 1e-12);
+  EXPECT_NEAR(at("wetted_height_m"), h, kHeightRoundOff);
   const double sigma = 2.0 * force / (2.0 * std::numbers::pi * big_r * h);
   EXPECT_NEAR(at("wall_sigma_rr_Pa"), sigma, tol * sigma);
 }
