@@ -54,7 +54,8 @@ constexpr double kMinSecondOrderRatio = 8.0;
 TEST(Restitution, ElementAndEffectiveMass) {
   const auto m = paper_fiber();
   // model-notes: one fiber is 267.8 mm^3; 10 elements; rho = 1157.5 kg/m^3.
-  EXPECT_NEAR(m.element_mass(), 1157.5 * 267.8e-9 / 10.0, kQuotedVolumePrecision * m.element_mass());
+  EXPECT_NEAR(m.element_mass(), 1157.5 * 267.8e-9 / 10.0,
+              kQuotedVolumePrecision * m.element_mass());
   EXPECT_DOUBLE_EQ(m.effective_mass(), 0.5 * m.element_mass());
 }
 
@@ -83,7 +84,8 @@ TEST(Restitution, VerletMatchesIndependentRk4AndConverges) {
     }
     EXPECT_LT(worst_coarse, c.tol_coarse) << "beta " << c.beta;
     EXPECT_LT(worst_fine, c.tol_fine) << "beta " << c.beta;
-    EXPECT_LT(worst_fine, worst_coarse / kMinFineStepGain) << "beta " << c.beta;  // 10x smaller step
+    EXPECT_LT(worst_fine, worst_coarse / kMinFineStepGain)
+        << "beta " << c.beta;  // 10x smaller step
   }
 }
 

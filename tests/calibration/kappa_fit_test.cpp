@@ -95,7 +95,8 @@ TEST(KappaFit, MatchesClosedFormLinearLeastSquares) {
     const auto r = fc::fit_kappa({c}, fit_options());
     ASSERT_TRUE(r.success) << r.message;
     EXPECT_NEAR(r.kappa, k_hat, closed_form_tol * k_hat) << "weighted=" << weighted;
-    EXPECT_NEAR(r.kappa_std, std::sqrt(var), kStdAgreement * std::sqrt(var)) << "weighted=" << weighted;
+    EXPECT_NEAR(r.kappa_std, std::sqrt(var), kStdAgreement * std::sqrt(var))
+        << "weighted=" << weighted;
     const double t = 2.045229642;  // t_{0.975, 29} from tables
     EXPECT_NEAR(r.kappa_ci95[1] - r.kappa_ci95[0], 2.0 * t * std::sqrt(var),
                 kStdAgreement * r.kappa_std);

@@ -134,7 +134,8 @@ TEST(ElementContact, SlightlyTiltedIsAWholeOrPartialLineContact) {
   EXPECT_NEAR(g2->contact_length, x0 - x_lo, kClampedEndLength);
   EXPECT_NEAR(g2->s * len, x_mid, kClampedEndPoint);
   const double xs = g2->s * len;  // the overlap there, exactly
-  EXPECT_NEAR(g2->delta, 2 * r - ((xs - len / 2) * std::sin(tilt) + (2 * r - 1e-5) * std::cos(tilt)),
+  EXPECT_NEAR(g2->delta,
+              2 * r - ((xs - len / 2) * std::sin(tilt) + (2 * r - 1e-5) * std::cos(tilt)),
               kLinearOverlap);
   // Beyond the parallel angle: never parallel.
   GeometryOptions narrow;
@@ -171,7 +172,8 @@ TEST(ElementContact, CoincidentAxesGiveAUnitNormal) {
   const auto g = element_contact(a, r, Segment{{0, -len / 2, 0}, {0, len / 2, 0}}, r);
   ASSERT_TRUE(g);
   EXPECT_NEAR(g->normal.norm(), 1.0, kUnitRoundOff);
-  EXPECT_NEAR(std::abs(g->normal.z()), 1.0, kUnitRoundOff);  // the limit: along the axes' cross product
+  EXPECT_NEAR(std::abs(g->normal.z()), 1.0,
+              kUnitRoundOff);  // the limit: along the axes' cross product
   EXPECT_NEAR(g->delta, 2 * r, tol);
   const auto c = element_contact(a, r, Segment{{0, 0, 0}, {len, 0, 0}}, r);  // collinear
   ASSERT_TRUE(c);

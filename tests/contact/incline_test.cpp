@@ -101,7 +101,8 @@ TEST(Incline, AboveFrictionAngleBothSlideWithClosedFormAcceleration) {
     // the ~1 ms contact period have decayed): 1 % covers the residual
     // normal oscillation and the O(dt) integrator error.
     const double a_num = (run.v_end - run.v_mid) / 0.05;
-    EXPECT_NEAR(a_num, a, kSlideAcceleration * a) << (model == TangentialModel::mindlin ? "mindlin" : "coulomb");
+    EXPECT_NEAR(a_num, a, kSlideAcceleration * a)
+        << (model == TangentialModel::mindlin ? "mindlin" : "coulomb");
   }
 }
 

@@ -160,7 +160,8 @@ TEST(NormalEnergy, PowerLawsStoreTwoFifthsOfForceTimesOverlap) {
   // Eq. 19 (crossed, theta = pi/2) stored 1/2 F delta before issue 16: 25 % high.
   for (const Case& c : {kCases[0], kCases[1], kCases[5], kCases[9], kCases[14]}) {
     for (double delta : kOverlaps)
-      EXPECT_NEAR(energy(c, delta), 0.4 * force(c, delta) * delta, kTwoFifthsRel * force(c, delta) * delta)
+      EXPECT_NEAR(energy(c, delta), 0.4 * force(c, delta) * delta,
+                  kTwoFifthsRel * force(c, delta) * delta)
           << name(c, delta);
   }
 }

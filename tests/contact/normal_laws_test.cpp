@@ -55,7 +55,8 @@ TEST(NormalLaws, HandValuesEq16To23) {
 
 TEST(NormalLaws, DampingFactorMatchesLawExponent) {
   const NormalLawParams p;
-  EXPECT_NEAR(hemisphere_hemisphere(r, e_star, delta).damping_c, std::sqrt(5.0 / 6.0), kDampingFactorRoundOff);
+  EXPECT_NEAR(hemisphere_hemisphere(r, e_star, delta).damping_c, std::sqrt(5.0 / 6.0),
+              kDampingFactorRoundOff);
   EXPECT_EQ(parallel_cylinders(r, e_star, delta, lc, p.kappa, p.alpha).damping_c, 1.0);
   EXPECT_EQ(wall_parallel(r, e_wall, delta, 6e-3, p.kappa).damping_c, 1.0);
 }
@@ -106,7 +107,8 @@ TEST(NormalLaws, LineLawsStayFiniteAndRepulsiveAtExtremes) {
       for (double theta : {0.0, 0.1, 0.1 * pi, pi / 2}) {
         const auto f = skewed_cylinders(r, e_star, d, l, theta, p.kappa, p.alpha);
         EXPECT_TRUE(std::isfinite(f.force) && std::isfinite(f.stiffness));
-        EXPECT_GE(f.force, fmin * (1 - kFloorRoundOff)) << "L=" << l << " d=" << d;  // never below Eq. 19
+        EXPECT_GE(f.force, fmin * (1 - kFloorRoundOff))
+            << "L=" << l << " d=" << d;  // never below Eq. 19
         EXPECT_GT(f.stiffness, 0.0);
       }
       const auto par = parallel_cylinders(r, e_star, d, l, p.kappa, p.alpha);

@@ -112,7 +112,8 @@ TEST(WallLine, TiltedBeyondTheBandIsEquation23AtTheDeeperEnd) {
   EXPECT_EQ(c->g.s, 1.0);
   EXPECT_EQ(c->elastic.f0.z(), 0.0);
   EXPECT_NEAR(c->elastic.f1.z(), eq23(p1), kClosedFormTol * eq23(p1));
-  EXPECT_NEAR(wall_line_energy(p0, p1, params), 0.4 * eq23(p1) * p1, kEq23EnergyTol * eq23(p1) * p1);
+  EXPECT_NEAR(wall_line_energy(p0, p1, params), 0.4 * eq23(p1) * p1,
+              kEq23EnergyTol * eq23(p1) * p1);
 }
 
 TEST(WallLine, NoContactWhenNeitherEndPenetrates) {

@@ -185,7 +185,8 @@ TEST(FemCrossedCylinders, SmallOverlapMatchesHertz) {
     // Hertz patch: a circle of radius a = sqrt(r delta) at 90 deg; node-based
     // extents are coarse (node spacing ~ a / 2 here), areas coarser still.
     const double a = std::sqrt(p.radius * pt.overlap);
-    EXPECT_NEAR(pt.patch_radius_x / a, 1.0, kCoarsePatchRadiusTolerance) << "delta = " << pt.overlap;
+    EXPECT_NEAR(pt.patch_radius_x / a, 1.0, kCoarsePatchRadiusTolerance)
+        << "delta = " << pt.overlap;
     // The 90 deg mesh is symmetric in x and y: the two extents agree to round-off.
     EXPECT_NEAR(pt.patch_radius_y / pt.patch_radius_x, 1.0, test::kRelRoundOff)
         << "circular at 90 deg";

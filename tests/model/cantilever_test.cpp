@@ -33,7 +33,8 @@ TEST_P(CantileverAlphaOne, TipDeflectionMatchesTheElastica) {
   // The shortening is a second-order quantity; 5 % is far above the
   // discretization error of a correct clamp (model-notes: a fraction of a
   // percent in y0) and far below a clamp or lever bug (5-15 % in y0).
-  EXPECT_NEAR(res.shortening_over_L, ref.shortening_over_L, kShorteningTolerance * ref.shortening_over_L);
+  EXPECT_NEAR(res.shortening_over_L, ref.shortening_over_L,
+              kShorteningTolerance * ref.shortening_over_L);
   RecordProperty("y0_over_L", test::fmt(res.y0_over_L));
   RecordProperty("rel_error", test::fmt(res.y0_over_L / ref.y0_over_L - 1.0));
   RecordProperty("shortening_rel_error", test::fmt(res.shortening_over_L / ref.shortening_over_L - 1.0));

@@ -72,7 +72,8 @@ TEST(Elastica, SmallLoadMatchesLinearBeamTheory) {
   constexpr double kLinearRel = 1e-5;
   EXPECT_NEAR(t.y0_over_L, alpha / 3.0, kLinearRel * alpha / 3.0);
   EXPECT_NEAR(t.tip_angle, alpha / 2.0, kLinearRel * alpha / 2.0);
-  EXPECT_NEAR(t.shortening_over_L, alpha * alpha / 15.0, kLinearShorteningRel * alpha * alpha / 15.0);
+  EXPECT_NEAR(t.shortening_over_L, alpha * alpha / 15.0,
+              kLinearShorteningRel * alpha * alpha / 15.0);
   EXPECT_NEAR(t.root_curvature, alpha, kLinearRel * alpha);
 }
 

@@ -129,9 +129,10 @@ TEST(Energy, FreeTumblingVibratingFiberConservesTotalEnergy) {
   for (const Tumble& c : cases) {
     double excursion = 0.0, bond_share = 0.0;
     const double drift = tumbling_drift(c, &excursion, &bond_share);
-    EXPECT_LT(drift, kTumblingDriftTolerance) << "case " << k << " (N_n " << c.nodes << ", spin " << c.spin
-                           << " rad/s)";
-    EXPECT_GT(bond_share, kMinBondShareTumbling) << "case " << k << ": the bonds must really be loaded";
+    EXPECT_LT(drift, kTumblingDriftTolerance)
+        << "case " << k << " (N_n " << c.nodes << ", spin " << c.spin << " rad/s)";
+    EXPECT_GT(bond_share, kMinBondShareTumbling)
+        << "case " << k << ": the bonds must really be loaded";
     RecordProperty("drift_" + std::to_string(k), test::fmt(drift));
     RecordProperty("excursion_" + std::to_string(k), test::fmt(excursion));
     ++k;

@@ -28,7 +28,8 @@ TEST(Lumping, SpheroCylinderVolumeOfThePaperFiber) {
   // pi r^2 (L - 2r) + 4/3 pi r^3 = 260.58 + 7.24 = 267.81 mm^3 (model-notes).
   const double v = kPi * kR * kR * (kL - 2 * kR) + 4.0 / 3.0 * kPi * kR * kR * kR;
   EXPECT_NEAR(fiber_volume(kL, kR), v, kSumRoundOff * v);
-  EXPECT_NEAR(fiber_volume(kL, kR) * 1e9, 267.8, kQuotedVolumeRounding);  // mm^3, value rounded to 0.1
+  EXPECT_NEAR(fiber_volume(kL, kR) * 1e9, 267.8,
+              kQuotedVolumeRounding);  // mm^3, value rounded to 0.1
 }
 
 class LumpingByNodes : public ::testing::TestWithParam<int> {};

@@ -71,7 +71,8 @@ TEST(ResampleChain, SubsampleByAnIntegerFactorKeepsTheOldNodesBitForBit) {
       EXPECT_NEAR(b[j].bend_moment.z(), 0.02, 0.02 * kExact);
       EXPECT_NEAR(b[j].shear_force.z(), 0.3, 0.3 * kExact);
       // The mean of a linear twist over bonds j*step .. (j+1)*step - 1.
-      EXPECT_NEAR(b[j].twist_moment, 1e-3 * (static_cast<double>(j * step) + 0.5 * static_cast<double>(step - 1)),
+      EXPECT_NEAR(b[j].twist_moment,
+                  1e-3 * (static_cast<double>(j * step) + 0.5 * static_cast<double>(step - 1)),
                   kTwistMeanRoundOff);
       EXPECT_NEAR(b[j].axis.norm(), 1.0, test::kAbsRoundOff);
       EXPECT_NEAR(b[j].axis.dot((x[j + 1] - x[j]).normalized()), 1.0, test::kAbsRoundOff);
