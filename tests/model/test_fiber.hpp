@@ -1,29 +1,13 @@
 #pragma once
-// Shared builders for the fiber-model tests: the paper's fiber (Table 1:
-// r = 1.2 mm, L = 60 mm tip to tip, rho = 1157.5 kg/m^3, E_b = 6.35 MPa,
-// nu = 0.3) as a Scene, with no gravity, damping or contacts.
+// The model tests' helpers: the paper's fiber as a Scene lives in
+// tests/support/scene_builder.hpp (test::paper_fiber_scene, with the other
+// scene builders); this header forwards to it and keeps the figure format.
 #include <cstdio>
 #include <string>
 
-#include "fiberdem/model/scene.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem::test {
-
-inline Scene paper_fiber_scene(int nodes, double dt = 6e-6) {
-  Scene s;
-  s.source = "test";
-  Material m;
-  m.name = "fiber";
-  s.materials.push_back(m);
-  FiberSpec f;
-  f.nodes = nodes;
-  f.direction = Eigen::Vector3d::UnitX();
-  s.fibers.push_back(f);
-  s.dt = dt;
-  s.gravity.setZero();
-  s.output.vtk = false;
-  return s;
-}
 
 // Measured figures for RecordProperty (gtest --gtest_output=json), %.4g.
 inline std::string fmt(double x) {
