@@ -10,23 +10,24 @@
 
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/runner.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem {
 namespace {
+
+using test::SceneBuilder;
 
 namespace fs = std::filesystem;
 
 // A cantilever of 11 nodes sagging under gravity: the sag excites every
 // bond mode, so an unstable step grows from the first steps on.
 Scene cantilever(double dt_factor) {
-  Scene s;
-  s.materials.push_back(Material{});
-  FiberSpec f;
-  s.fibers = {f};
-  s.fixed = {{0, 0, true, true}};
-  s.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
-  const Simulation probe(s);
-  s.dt = dt_factor * probe.critical_time_step();
+  Scene s = SceneBuilder()
+                .fiber(FiberSpec{})
+                .fix(FixedNode{0, 0, true, true})
+                .gravity(Eigen::Vector3d(0.0, 0.0, -9.81))
+                .dt_fraction(dt_factor)
+                .build();
   s.allow_unstable_dt = true;
   s.source = "blowup_cantilever.toml";  // run_scene records fs::absolute(source)
   s.duration = 20000 * s.dt;

@@ -19,6 +19,8 @@
 namespace fiberdem {
 namespace {
 
+using test::SceneBuilder;
+
 // Node power of the arc's couple against F . v(point): products of O(1)
 // forces and O(10) rad/s spins, 1e-12 relative plus a 1e-3 W floor scale.
 constexpr double kPowerRoundOff = 1e-12;
@@ -59,17 +61,8 @@ TEST(CurvedElements, CoupleIsTheDualOfTheOffsetVelocity) {
 // its chord as the circle does: l^2 / (8 R) at mid-element, on the side away
 // from the centre of curvature.
 TEST(CurvedElements, ArcOfAPureMomentIsTheCircle) {
-  Scene s;
-  Material m;
-  s.materials = {m};
-  FiberSpec f;
-  f.radius = 1.2e-3;
-  f.length = 0.06;
-  f.nodes = 7;
-  f.start = Vector3d::Zero();
-  f.direction = Vector3d::UnitX();
-  s.fibers = {f};
-  s.fixed.push_back(FixedNode{0, 0, true, true});
+  const Material m = test::paper_material();
+  const FiberSpec f = test::straight_fiber(Vector3d::Zero(), Vector3d::UnitX(), 7, 0.06, 1.2e-3);
   const double ei = m.bond_youngs * std::numbers::pi * std::pow(f.radius, 4) / 4;
   const double radius = 0.5;  // R = EI / M: bend angle L / R = 0.12 rad
   NodeLoad ld;
@@ -77,10 +70,11 @@ TEST(CurvedElements, ArcOfAPureMomentIsTheCircle) {
   ld.node = -1;
   ld.moment = Vector3d(0, 0, ei / radius);  // bends towards +y
   ld.ramp_time = 0.05;
-  s.loads = {ld};
-  s.contact.curved_elements = true;
-  s.global_damping = 400.0;
-  s.dt = 0.3 * Simulation(s).critical_time_step();
+  SceneBuilder sb;
+  sb.material(m).fiber(f).fix(FixedNode{0, 0, true, true}).load(ld).dt_fraction(0.3);
+  sb.scene().contact.curved_elements = true;
+  sb.scene().global_damping = 400.0;
+  const Scene s = sb.build();
   Simulation sim(s);
   const auto steps = static_cast<int>(1.5 / s.dt);
   for (int k = 0; k < steps; ++k) sim.step();
@@ -146,25 +140,18 @@ TEST(CurvedElements, DensePourIsBitwiseIdenticalOnOneAndTwoThreads) {
 // error during contact.
 TEST(CurvedElements, UndampedCrossingKeepsItsEnergy) {
   for (const bool curved : {false, true}) {
-    Scene s;
-    Material m;
-    s.materials = {m};
-    s.contact.fiber_fiber = true;
-    s.contact.mu_ff = 0.0;
-    s.contact.curved_elements = curved;
-    FiberSpec a;
-    a.radius = 1.2e-3;
-    a.length = 0.06;
-    a.nodes = 6;
-    a.start = Vector3d(-0.03, 0, 0);
-    a.direction = Vector3d::UnitX();
-    FiberSpec b = a;
-    const double c60 = 0.5, s60 = std::sqrt(3.0) / 2;
-    b.direction = Vector3d(c60, s60, 0);
-    b.start = Vector3d(-0.03 * c60, -0.03 * s60, 2 * a.radius + 0.2e-3);
+    const double c60 = 0.5, s60 = std::sqrt(3.0) / 2, r = 1.2e-3;
+    FiberSpec b = test::straight_fiber(Vector3d(-0.03 * c60, -0.03 * s60, 2 * r + 0.2e-3),
+                                       Vector3d(c60, s60, 0), 6, 0.06, r);
     b.velocity = Vector3d(0, 0, -0.3);
-    s.fibers = {a, b};
-    s.dt = 0.2 * Simulation(s).critical_time_step();
+    SceneBuilder sb;
+    sb.fiber_contacts()
+        .straight_fiber(Vector3d(-0.03, 0, 0), Vector3d::UnitX(), 6, 0.06, r)
+        .fiber(b)
+        .dt_fraction(0.2);
+    sb.scene().contact.mu_ff = 0.0;
+    sb.scene().contact.curved_elements = curved;
+    const Scene s = sb.build();
     Simulation sim(s);
     const auto energy = [&] {
       const auto e = sim.energies();

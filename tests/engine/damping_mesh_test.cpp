@@ -20,9 +20,12 @@
 #include "fiberdem/contact/normal_laws.hpp"
 #include "fiberdem/model/bond.hpp"
 #include "fiberdem/simulation.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem {
 namespace {
+
+using test::SceneBuilder;
 
 // Kelvin-Voigt damping sigma = tau omega^2 / 2 at every N_n: measured to
 // 6e-4; 1 % leaves room for the peak fit.
@@ -42,17 +45,13 @@ constexpr double kDampingLength = (kL - 2.0 * kR) / 10.0;
 constexpr double kMeshTolerance = 0.02;
 
 Scene free_fiber(int nodes, double beta_b, double damping_length, double length = kL) {
-  Scene s;
-  Material m;
+  Material m = test::paper_material();
   m.bond_damping = beta_b;
   m.damping_length = damping_length;
-  s.materials = {m};
   FiberSpec f;
   f.nodes = nodes;
   f.length = length;
-  s.fibers = {f};
-  s.gravity = Vector3d::Zero();
-  s.output.vtk = false;
+  Scene s = SceneBuilder().material(m).fiber(f).no_gravity().no_vtk().build();
   s.stop.check_interval = 0;
   return s;
 }
@@ -162,7 +161,8 @@ TEST(MeshIndependentDamping, AxialModeDecaysAtTauOmegaSquaredOverTwoAtEveryNodeC
                 nodes, kv.sigma, kv.omega, 2.0 * kv.sigma / (tau * kv.omega * kv.omega), paper.sigma);
     // The damping itself is exact at every N_n: sigma = tau omega^2 / 2
     // (measured to 6e-4; 1e-2 leaves room for the peak fit).
-    EXPECT_NEAR(2.0 * kv.sigma / (tau * kv.omega * kv.omega), 1.0, kKelvinVoigtTolerance) << "N_n " << nodes;
+    EXPECT_NEAR(2.0 * kv.sigma / (tau * kv.omega * kv.omega), 1.0, kKelvinVoigtTolerance)
+        << "N_n " << nodes;
     // The decay of the physical fiber within 2 % from N_n = 11 up. At N_n = 6
     // it is 2.9 % below N_n = 61 because the 5-element chain's axial
     // frequency is 1.5 % low (sigma ~ omega^2): elastic discretization, not
@@ -254,11 +254,7 @@ double dem_restitution(int nodes, double beta_c, double damping_length, double* 
   s.fibers[0].direction = Vector3d(0.0, 0.0, 1.0);
   s.fibers[0].start = Vector3d(0.0, 0.0, 1e-7);
   s.fibers[0].velocity = Vector3d(0.0, 0.0, -0.1);
-  Wall w;
-  w.name = "floor";
-  w.kind = Wall::Kind::plane;
-  w.point = Vector3d::Zero();
-  w.normal = Vector3d::UnitZ();
+  Wall w = test::plane_wall("floor", Vector3d::Zero(), Vector3d::UnitZ());
   w.youngs = kE;  // a floor as soft as the fiber (a longer, deeper impact)
   w.poisson = kNu;
   s.walls = {w};

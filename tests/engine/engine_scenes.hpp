@@ -1,12 +1,13 @@
 #pragma once
 // Small scenes for the engine tests, built in code (no files): a dense pour
-// of short fibers into a cylindrical container, and a plane + fiber helper.
+// of short fibers into a cylindrical container (tests/support/scene_builder.hpp).
 #include <cmath>
 #include <cstdint>
 
-#include "model/packing.hpp"
 #include "fiberdem/model/scene.hpp"
 #include "fiberdem/simulation.hpp"
+#include "model/packing.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem::test {
 
@@ -15,27 +16,21 @@ namespace fiberdem::test {
 // into a dense bed within a few thousand steps. dt = 0.5 x the critical
 // estimate of the built scene.
 inline Scene pour_scene(int count, std::uint64_t seed = 7, double gravity = -200.0) {
-  Scene s;
-  Material m;
+  Material m = paper_material();
   m.contact_damping = 0.1;
   m.bond_damping = 0.05;
-  s.materials.push_back(m);
-  s.gravity = Eigen::Vector3d(0.0, 0.0, gravity);
-  s.contact.fiber_fiber = true;
+  constexpr double kContainerRadius = 0.012;
+  SceneBuilder b;
+  b.material(m)
+      .gravity(Eigen::Vector3d(0.0, 0.0, gravity))
+      .fiber_contacts()
+      .plane("bottom", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ())
+      .cylinder("container", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), kContainerRadius)
+      .dt(1e-6)  // the probe's step; replaced by dt_fraction
+      .dt_fraction(0.5);
+  Scene& s = b.scene();
   s.contact.mu_ff = 0.8;
   s.contact.mu_fw = 0.5;
-  Wall bottom;
-  bottom.name = "bottom";
-  bottom.kind = Wall::Kind::plane;
-  bottom.point = Eigen::Vector3d::Zero();
-  bottom.normal = Eigen::Vector3d::UnitZ();
-  Wall cyl;
-  cyl.name = "container";
-  cyl.kind = Wall::Kind::cylinder;
-  cyl.point = Eigen::Vector3d::Zero();
-  cyl.normal = Eigen::Vector3d::UnitZ();
-  cyl.radius = 0.012;
-  s.walls = {bottom, cyl};
   PackingSpec p;
   p.enabled = true;
   p.count = count;
@@ -45,13 +40,10 @@ inline Scene pour_scene(int count, std::uint64_t seed = 7, double gravity = -200
   p.nodes = 4;
   p.column_fraction = 0.15;
   p.gap = 0.1e-3;
-  p.container_radius = cyl.radius;
+  p.container_radius = kContainerRadius;
   s.packing = p;
   s.fibers = place_fibers(p, seed);
-  s.dt = 1e-6;  // replaced below
-  const Simulation probe(s);
-  s.dt = 0.5 * probe.critical_time_step();
-  return s;
+  return b.build();
 }
 
 }  // namespace fiberdem::test

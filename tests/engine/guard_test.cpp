@@ -15,9 +15,12 @@
 #include "engine/health_guard.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/runner.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem {
 namespace {
+
+using test::SceneBuilder;
 
 // A bounce off a wall moving at v_wall leaves at up to 2 v_wall (elastic);
 // the impact happened if the fiber leaves faster than 1.2 v_wall, and 2 v_wall
@@ -42,22 +45,18 @@ constexpr double wall_speed = 0.5;  // m/s (the issue's impact)
 // No gravity, no damping. dt = dt_factor x the critical estimate of the
 // scene (the wall contact sets it), default stop.check_interval (1000).
 Scene plane_strikes_resting_fiber(double dt_factor) {
-  Scene s;
-  s.source = "plane_strikes_fiber.toml";
-  s.materials.push_back(Material{});
   FiberSpec f;
   f.start = Vector3d(-0.03, 0.0, f.radius + 5e-3);
-  s.fibers = {f};
-  Wall w;
-  w.name = "striker";
-  w.point = Vector3d::Zero();
-  w.normal = Vector3d::UnitZ();
+  Wall w = test::plane_wall("striker", Vector3d::Zero(), Vector3d::UnitZ());
   w.travel_axis = Vector3d::UnitZ();
   w.motion = {MotionSegment{wall_speed, 0.0, std::nullopt, std::nullopt}};
   w.motion[0].duration = 1.0;
-  s.walls = {w};
-  const Simulation probe(s);
-  s.dt = dt_factor * probe.critical_time_step();
+  Scene s = SceneBuilder()
+                .source("plane_strikes_fiber.toml")
+                .fiber(f)
+                .wall(w)
+                .dt_fraction(dt_factor)
+                .build();
   s.allow_unstable_dt = dt_factor > 1.0;
   s.duration = 25e-3;  // the impact is over well before (fiber thrown at ~2 v_wall)
   s.output.vtk = false;
@@ -151,17 +150,13 @@ TEST(BlowUpGuard, UnstableStepOnTheImpactIsCaughtAndKeepsAGoodCheckpoint) {
 // A free fiber with random node velocities (1 cm/s), no gravity, walls or
 // loads: its energy budget is its initial energy.
 Scene free_fiber(double dt_factor, int check_interval) {
-  Scene s;
-  s.materials.push_back(Material{});
   FiberSpec f;
   f.node_velocities.resize(static_cast<std::size_t>(f.nodes));
   for (std::size_t i = 0; i < f.node_velocities.size(); ++i) {
     const double a = 0.7 * static_cast<double>(i);
     f.node_velocities[i] = 0.01 * Vector3d(std::sin(a), std::cos(1.3 * a), std::sin(2.1 * a + 0.4));
   }
-  s.fibers = {f};
-  const Simulation probe(s);
-  s.dt = dt_factor * probe.critical_time_step();
+  Scene s = SceneBuilder().fiber(f).dt_fraction(dt_factor).build();
   s.allow_unstable_dt = dt_factor > 1.0;
   s.stop.check_interval = check_interval;
   s.duration = 3000 * s.dt;
@@ -189,13 +184,10 @@ TEST(BlowUpGuard, SpeedGuardFiresOnANodeFasterThanTenTimesTheSceneScale) {
   // Fiber A moves at 100 m/s (the scene's fastest speed, and an energy
   // budget of ~1.6 J); B rests 1 m away. One node of B set to 1.5 km/s holds
   // ~30 J, below 100 x the budget, but moves 15 x the speed scale.
-  Scene s;
-  s.materials.push_back(Material{});
   FiberSpec a, b;
   a.velocity = Vector3d(100.0, 0.0, 0.0);
   b.start = Vector3d(0.0, 1.0, 0.0);
-  s.fibers = {a, b};
-  s.dt = 1e-6;
+  const Scene s = SceneBuilder().fiber(a).fiber(b).dt(1e-6).build();
   Simulation sim(s);
   const std::uint32_t node = sim.node_index(1, 5);
   sim.nodes().v[node] = Vector3d(0.0, 0.0, 900.0);  // below 10 x 100 m/s
@@ -211,10 +203,7 @@ TEST(BlowUpGuard, SpeedGuardFiresOnANodeFasterThanTenTimesTheSceneScale) {
 TEST(BlowUpGuard, RestingFiberWithRoundOffMotionIsHealthy) {
   // Nothing drives the scene: the floor (1e-6 strain waves) keeps round-off
   // motion of ~1e-29 J from counting as a blow-up.
-  Scene s;
-  s.materials.push_back(Material{});
-  s.fibers = {FiberSpec{}};
-  s.dt = 3e-5;
+  Scene s = SceneBuilder().fiber(FiberSpec{}).dt(3e-5).build();
   s.duration = 100 * s.dt;
   s.stop.check_interval = 1;
   Simulation sim(s);
@@ -227,30 +216,22 @@ TEST(BlowUpGuard, RestingFiberWithRoundOffMotionIsHealthy) {
 // falls, or is pushed, for a long time would hold far more than 100 x its
 // initial energy (zero here) and be stopped.
 TEST(BlowUpGuard, FreeFallForTwoSecondsRunsThrough) {
-  Scene s;
-  s.materials.push_back(Material{});
-  s.fibers = {FiberSpec{}};
-  s.gravity = Vector3d(0.0, 0.0, -9.81);
-  const Simulation probe(s);
-  s.dt = 0.5 * probe.critical_time_step();
+  Scene s =
+      SceneBuilder().fiber(FiberSpec{}).gravity(Vector3d(0.0, 0.0, -9.81)).dt_fraction(0.5).build();
   s.duration = 2.0;  // falls 19.6 m, 19.6 m/s: far outside the start extent
   Simulation sim(s);
   const RunSummary r = sim.run();
   EXPECT_EQ(r.status, RunStatus::success) << r.message;
-  EXPECT_NEAR(fiber_speed_z(sim), -9.81 * sim.time(), kFreeFallRel * 9.81 * sim.time());  // exact for Verlet
+  EXPECT_NEAR(fiber_speed_z(sim), -9.81 * sim.time(),
+              kFreeFallRel * 9.81 * sim.time());  // exact for Verlet
 }
 
 TEST(BlowUpGuard, FiberPushedByADeadLoadRunsThrough) {
-  Scene s;
-  s.materials.push_back(Material{});
-  s.fibers = {FiberSpec{}};
   NodeLoad ld;
   ld.node = 5;
   ld.force = Vector3d(0.0, 1e-3, 0.0);  // ~0.3 x the fiber's weight, transverse
   ld.ramp_time = 0.1;
-  s.loads = {ld};
-  const Simulation probe(s);
-  s.dt = 0.5 * probe.critical_time_step();
+  Scene s = SceneBuilder().fiber(FiberSpec{}).load(ld).dt_fraction(0.5).build();
   s.duration = 1.0;
   Simulation sim(s);
   const RunSummary r = sim.run();

@@ -10,9 +10,12 @@
 
 #include "engine/contact_engine.hpp"
 #include "engine_scenes.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem {
 namespace {
+
+using test::SceneBuilder;
 
 using PairKey = std::pair<std::uint32_t, std::uint32_t>;
 
@@ -104,20 +107,15 @@ TEST(ContactHistory, LiftedOffPairHasNoStoredForce) {
   // Two crossed single-element fibers (one clamped): pressed and sheared
   // (stored force), then lifted apart: the slot stays in the list but its
   // stored force is exactly zero.
-  Scene s;
-  s.materials.push_back(Material{});
-  s.contact.fiber_fiber = true;
+  const double r = FiberSpec{}.radius;
+  Scene s = SceneBuilder()
+                .fiber_contacts()
+                .fixed_rod(Eigen::Vector3d(-0.005, 0.0, 0.0), Eigen::Vector3d::UnitX(), 2, 0.01)
+                .straight_fiber(Eigen::Vector3d(0.0, -0.005, 2.0 * r - 2e-5),  // 20 um overlap
+                                Eigen::Vector3d::UnitY(), 2, 0.01)
+                .dt(1e-7)
+                .build();
   s.contact.mu_ff = 10.0;  // never slides
-  FiberSpec f0, f1;
-  f0.length = f1.length = 0.01;
-  f0.nodes = f1.nodes = 2;
-  f0.start = Eigen::Vector3d(-0.005, 0.0, 0.0);
-  f0.direction = Eigen::Vector3d::UnitX();
-  f1.start = Eigen::Vector3d(0.0, -0.005, 2.0 * f0.radius - 2e-5);  // 20 um overlap
-  f1.direction = Eigen::Vector3d::UnitY();
-  s.fibers = {f0, f1};
-  s.fixed = {{0, 0, true, true}, {0, 1, true, true}};
-  s.dt = 1e-7;
   Simulation sim(s);
   auto& nd = sim.nodes();
   const auto move = [&](const Eigen::Vector3d& v) {
@@ -196,11 +194,7 @@ TEST(WallSkipping, TravelBoundSkipsOnlyElementsThatCannotTouchAWall) {
 
 // A floor through the origin, facing +z.
 Wall floor_at_zero() {
-  Wall w;
-  w.name = "floor";
-  w.point = Eigen::Vector3d::Zero();
-  w.normal = Eigen::Vector3d::UnitZ();
-  return w;
+  return test::plane_wall("floor", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
 }
 
 TEST(NothingInReach, DeferredTravelAndSkippedTestsChangeNoBit) {
@@ -211,22 +205,22 @@ TEST(NothingInReach, DeferredTravelAndSkippedTestsChangeNoBit) {
   // for the first ~45 ms nothing is in reach, then everything is. The run
   // must equal, bit for bit, the run with every skip off, and the skips must
   // actually happen.
-  Scene s;
-  s.materials.push_back(Material{});
-  s.materials.back().bond_damping = 0.0335;
-  s.contact.fiber_fiber = true;
-  s.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
-  FiberSpec f0, f1, f2;
-  f0.nodes = f1.nodes = f2.nodes = 6;
-  f0.start = Eigen::Vector3d(-0.03, 0.001, 0.012);
-  f0.direction = Eigen::Vector3d::UnitX();
-  f1.start = Eigen::Vector3d(0.002, -0.03, 0.0185);  // crosses f0, 6.5 mm above it
-  f1.direction = Eigen::Vector3d(0.0, 1.0, 0.02).normalized();
-  f2.start = Eigen::Vector3d(-0.025, 0.004, 0.026);  // nearly parallel over f0
-  f2.direction = Eigen::Vector3d(1.0, 0.03, 0.0).normalized();
-  s.fibers = {f0, f1, f2};
-  s.walls = {floor_at_zero()};
-  s.dt = 1e-5;
+  Material m = test::paper_material();
+  m.bond_damping = 0.0335;
+  const Scene s =
+      SceneBuilder()
+          .material(m)
+          .fiber_contacts()
+          .gravity(Eigen::Vector3d(0.0, 0.0, -9.81))
+          .straight_fiber(Eigen::Vector3d(-0.03, 0.001, 0.012), Eigen::Vector3d::UnitX(), 6)
+          .straight_fiber(
+              Eigen::Vector3d(0.002, -0.03, 0.0185),  // crosses the first, 6.5 mm above it
+              Eigen::Vector3d(0.0, 1.0, 0.02).normalized(), 6)
+          .straight_fiber(Eigen::Vector3d(-0.025, 0.004, 0.026),  // nearly parallel over the first
+                          Eigen::Vector3d(1.0, 0.03, 0.0).normalized(), 6)
+          .wall(floor_at_zero())
+          .dt(1e-5)
+          .build();
   Simulation a(s), b(s);
   engine(b).set_pair_skipping(false);
   int wall_contacts = 0, pair_contacts = 0;
@@ -260,16 +254,13 @@ TEST(NothingInReach, AFiberMovedByHandIsSeen) {
   // not from the velocities: a fiber resting 1 mm above a floor (gravity
   // off), moved down by hand between two steps 20 um into it, touches it at
   // once.
-  Scene s;
-  s.materials.push_back(Material{});
-  s.contact.fiber_fiber = true;
-  FiberSpec f;
-  f.nodes = 5;
-  f.start = Eigen::Vector3d(0.0, 0.0, 0.0012 + 1e-3);
-  f.direction = Eigen::Vector3d::UnitX();
-  s.fibers = {f};
-  s.walls = {floor_at_zero()};
-  s.dt = 1e-6;
+  const Scene s =
+      SceneBuilder()
+          .fiber_contacts()
+          .straight_fiber(Eigen::Vector3d(0.0, 0.0, 0.0012 + 1e-3), Eigen::Vector3d::UnitX(), 5)
+          .wall(floor_at_zero())
+          .dt(1e-6)
+          .build();
   Simulation sim(s);
   for (int k = 0; k < 200; ++k) sim.step();
   ASSERT_EQ(engine(sim).walls()[0].contacts, 0);

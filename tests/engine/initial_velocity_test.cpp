@@ -11,9 +11,12 @@
 
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/simulation.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem {
 namespace {
+
+using test::SceneBuilder;
 
 // Momentum is conserved exactly by the pairwise bond forces: round-off of
 // the sums over 5000 steps, 1e-12 m on the centre of mass.
@@ -30,13 +33,7 @@ using Eigen::Vector3d;
 // Tolerance of formulas evaluated in doubles on O(1) values: round-off.
 constexpr double kRoundOff = 1e-12;
 
-Scene one_fiber(const FiberSpec& f) {
-  Scene s;
-  s.materials.push_back(Material{});
-  s.fibers = {f};
-  s.dt = 1e-5;
-  return s;
-}
+Scene one_fiber(const FiberSpec& f) { return SceneBuilder().fiber(f).dt(1e-5).build(); }
 
 // Lumped centre of mass and total mass, from the positions and masses.
 Vector3d centre_of_mass(const Simulation& sim, double* mass = nullptr) {
@@ -160,21 +157,14 @@ TEST(InitialVelocity, ResumeTakesTheCheckpointsVelocitiesNotTheInitialOnes) {
   // velocities differ from the initial ones. A Simulation built from the
   // same scene (initial velocities applied) and restored from a checkpoint
   // must continue bitwise like the uninterrupted run.
-  Scene s;
-  Material mat;
+  Material mat = test::paper_material();
   mat.contact_damping = 0.1;
-  s.materials.push_back(mat);
-  s.contact.fiber_fiber = true;
-  FiberSpec a, b;
-  a.nodes = b.nodes = 3;
-  a.length = b.length = 0.02;
-  a.start = Vector3d(-0.0201, 0.0, 0.0);
-  b.start = Vector3d(0.0001, 0.0, 0.0);
+  FiberSpec a = test::straight_fiber(Vector3d(-0.0201, 0.0, 0.0), Vector3d::UnitX(), 3, 0.02);
+  FiberSpec b = test::straight_fiber(Vector3d(0.0001, 0.0, 0.0), Vector3d::UnitX(), 3, 0.02);
   a.velocity = Vector3d(0.5, 0.0, 0.0);
   b.velocity = Vector3d(-0.5, 0.0, 0.0);
-  s.fibers = {a, b};
-  const Simulation probe(s);
-  s.dt = 0.2 * probe.critical_time_step();
+  const Scene s =
+      SceneBuilder().material(mat).fiber_contacts().fiber(a).fiber(b).dt_fraction(0.2).build();
   Simulation ref(s);
   const int before = 2000, after = 500;
   for (int n = 0; n < before; ++n) ref.step();

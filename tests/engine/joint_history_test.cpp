@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "engine/contact_engine.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem {
 namespace {
@@ -33,24 +34,17 @@ struct Trace {
 // x = -45 um to +10 um, so its contact crosses the joint at x = 0 after the
 // Mindlin spring has reached the sliding cap (at x = -26 um).
 Trace slide_over_joint(bool carry) {
-  Scene s;
-  Material m;  // paper Table 1 defaults
-  s.materials.push_back(m);
-  s.contact.fiber_fiber = true;
-  s.contact.mu_ff = 0.3;
-  s.contact.history_across_joints = carry;
-  FiberSpec b, a;
-  b.nodes = 3;
-  b.length = 0.0124;  // l_b = 5 mm
-  b.start = Eigen::Vector3d(-(0.005 + b.radius), 0.0, 0.0);
-  b.direction = Eigen::Vector3d::UnitX();
-  a.nodes = 2;
-  a.length = 0.0124;
-  a.start = Eigen::Vector3d(-45e-6, -0.0062, 2.0 * b.radius - 20e-6);
-  a.direction = Eigen::Vector3d::UnitY();
-  s.fibers = {b, a};
-  s.fixed = {{0, 0, true, true}, {0, 1, true, true}, {0, 2, true, true}};
-  s.dt = 1e-7;
+  const double r = FiberSpec{}.radius;
+  test::SceneBuilder sb;
+  sb.fiber_contacts()
+      .fixed_rod(Eigen::Vector3d(-(0.005 + r), 0.0, 0.0), Eigen::Vector3d::UnitX(), 3,
+                 0.0124)  // l_b = 5 mm
+      .straight_fiber(Eigen::Vector3d(-45e-6, -0.0062, 2.0 * r - 20e-6), Eigen::Vector3d::UnitY(),
+                      2, 0.0124)
+      .dt(1e-7);
+  sb.scene().contact.mu_ff = 0.3;
+  sb.scene().contact.history_across_joints = carry;
+  const Scene s = sb.build();
   Simulation sim(s);
   auto& engine = *sim.contacts();
   auto& nd = sim.nodes();

@@ -15,6 +15,8 @@
 namespace fiberdem {
 namespace {
 
+using test::SceneBuilder;
+
 // The piston program's end: a segment may end up to round-off (1e-12 m)
 // before its target; the run's end time within 2e-5 s (two steps of
 // dt = 1e-5 s) of 0.9 s, beyond the next stop check.
@@ -82,24 +84,21 @@ upper = 0.04
 
 TEST(WallMotionProgram, UntilForceEndsTheSegmentAtTheFirstStepPastTheLimit) {
   // One element lying on the bottom, squeezed by a piston (gravity off).
-  Scene s;
-  s.materials.push_back(Material{});
-  s.materials[0].contact_damping = 0.2;
-  FiberSpec f;
-  f.length = 0.01;
-  f.nodes = 2;
-  f.start = Eigen::Vector3d(-0.005, 0.0, f.radius);
-  s.fibers = {f};
-  Wall bottom;
-  bottom.name = "bottom";
-  Wall piston;
-  piston.name = "piston";
-  piston.point = Eigen::Vector3d(0.0, 0.0, 2.0 * f.radius + 1e-4);
-  piston.normal = -Eigen::Vector3d::UnitZ();
+  Material m = test::paper_material();
+  m.contact_damping = 0.2;
+  const double fiber_r = FiberSpec{}.radius;
+  Wall piston = test::plane_wall("piston", Eigen::Vector3d(0.0, 0.0, 2.0 * fiber_r + 1e-4),
+                                 -Eigen::Vector3d::UnitZ());
   constexpr double limit = 0.5;  // N
   piston.motion = {MotionSegment{-0.01, 0.0, {}, limit}, MotionSegment{0.0, 0.005, {}, {}}};
-  s.walls = {bottom, piston};
-  s.dt = 2e-6;
+  Scene s =
+      SceneBuilder()
+          .material(m)
+          .straight_fiber(Eigen::Vector3d(-0.005, 0.0, fiber_r), Eigen::Vector3d::UnitX(), 2, 0.01)
+          .plane("bottom", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ())
+          .wall(piston)
+          .dt(2e-6)
+          .build();
   s.duration = 0.1;
   Simulation sim(s);
   auto& ce = engine(sim);
@@ -156,30 +155,23 @@ TEST(WallForces, RadialLoadGivesSigmaRrAndTheWallsBalanceLoadPlusWeight) {
   // container wall by a radial dead load 2F (F per node). At rest: the
   // cylinder carries 2F radially, bottom + cylinder drag the weight, and
   // sigma_rr = 2F / (2 pi R h) with h = the fiber top (no piston).
-  Scene s;
-  s.source = "radial_load";
-  s.materials.push_back(Material{});
-  s.materials[0].contact_damping = 0.3;
-  s.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
-  s.global_damping = 50.0;
   constexpr double big_r = 0.04, force = 0.05;
-  FiberSpec f;
-  f.length = 0.02;
-  f.nodes = 2;
-  f.start = Eigen::Vector3d(big_r - f.radius, 0.0, 0.0);
-  f.direction = Eigen::Vector3d::UnitZ();
-  s.fibers = {f};
-  s.loads = {NodeLoad{0, 0, Eigen::Vector3d(force, 0, 0), Eigen::Vector3d::Zero(), 0.02},
-             NodeLoad{0, 1, Eigen::Vector3d(force, 0, 0), Eigen::Vector3d::Zero(), 0.02}};
-  Wall bottom;
-  bottom.name = "bottom";
-  Wall cyl;
-  cyl.name = "container";
-  cyl.kind = Wall::Kind::cylinder;
-  cyl.radius = big_r;
-  s.walls = {bottom, cyl};
-  Simulation probe(s);
-  s.dt = 0.5 * probe.critical_time_step();
+  Material mat = test::paper_material();
+  mat.contact_damping = 0.3;
+  const FiberSpec f = test::straight_fiber(Eigen::Vector3d(big_r - FiberSpec{}.radius, 0.0, 0.0),
+                                           Eigen::Vector3d::UnitZ(), 2, 0.02);
+  SceneBuilder b;
+  b.source("radial_load")
+      .material(mat)
+      .gravity(Eigen::Vector3d(0.0, 0.0, -9.81))
+      .fiber(f)
+      .load(NodeLoad{0, 0, Eigen::Vector3d(force, 0, 0), Eigen::Vector3d::Zero(), 0.02})
+      .load(NodeLoad{0, 1, Eigen::Vector3d(force, 0, 0), Eigen::Vector3d::Zero(), 0.02})
+      .plane("bottom", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ())
+      .cylinder("container", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), big_r)
+      .dt_fraction(0.5);
+  b.scene().global_damping = 50.0;
+  Scene s = b.build();
   s.duration = 0.3;
   Simulation sim(s);
   const RunSummary r = sim.run();
