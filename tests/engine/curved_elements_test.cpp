@@ -20,6 +20,21 @@
 namespace fiberdem {
 namespace {
 
+using test::SceneBuilder;
+
+// Node power of the arc's couple against F . v(point): products of O(1)
+// forces and O(10) rad/s spins, 1e-12 relative plus a 1e-3 W floor scale.
+constexpr double kPowerRoundOff = 1e-12;
+constexpr double kPowerFloor = 1e-3;
+// The settled cantilever's arc bows l^2 / (8 R) off the chord (R = E I / M):
+// 1 % (the static state after 1.5 s, the arc's own small-angle form), and
+// points away from the centre of curvature to within cos = 0.99.
+constexpr double kSagittaTolerance = 0.01;
+constexpr double kMinBowAlignment = 0.99;
+// Two fibers meeting and parting, undamped: the energy may rise by at most
+// 0.2 % of E0 at its peak and must return to within 0.2 %.
+constexpr double kEnergyExcursion = 2e-3;
+
 using Eigen::Vector3d;
 
 // Power of the couple (+C on n0, -C on n1) equals F . (offset velocity): the
@@ -38,7 +53,7 @@ TEST(CurvedElements, CoupleIsTheDualOfTheOffsetVelocity) {
     const Vector3d c = arc.couple(s, f);
     const double power_nodes = c.dot(w0) - c.dot(w1);
     const double power_point = f.dot(arc.offset_velocity(s, w0, w1));
-    EXPECT_NEAR(power_nodes, power_point, 1e-12 * (std::abs(power_point) + 1e-3));
+    EXPECT_NEAR(power_nodes, power_point, kPowerRoundOff * (std::abs(power_point) + kPowerFloor));
   }
 }
 
@@ -47,17 +62,8 @@ TEST(CurvedElements, CoupleIsTheDualOfTheOffsetVelocity) {
 // its chord as the circle does: l^2 / (8 R) at mid-element, on the side away
 // from the centre of curvature.
 TEST(CurvedElements, ArcOfAPureMomentIsTheCircle) {
-  Scene s;
-  Material m;
-  s.materials = {m};
-  FiberSpec f;
-  f.radius = 1.2e-3;
-  f.length = 0.06;
-  f.nodes = 7;
-  f.start = Vector3d::Zero();
-  f.direction = Vector3d::UnitX();
-  s.fibers = {f};
-  s.fixed.push_back(FixedNode{0, 0, true, true});
+  const Material m = test::paper_material();
+  const FiberSpec f = test::straight_fiber(Vector3d::Zero(), Vector3d::UnitX(), 7, 0.06, 1.2e-3);
   const double ei = m.bond_youngs * std::numbers::pi * std::pow(f.radius, 4) / 4;
   const double radius = 0.5;  // R = EI / M: bend angle L / R = 0.12 rad
   NodeLoad ld;
@@ -65,10 +71,11 @@ TEST(CurvedElements, ArcOfAPureMomentIsTheCircle) {
   ld.node = -1;
   ld.moment = Vector3d(0, 0, ei / radius);  // bends towards +y
   ld.ramp_time = 0.05;
-  s.loads = {ld};
-  s.contact.curved_elements = true;
-  s.global_damping = 400.0;
-  s.dt = 0.3 * Simulation(s).critical_time_step();
+  SceneBuilder sb;
+  sb.material(m).fiber(f).fix(FixedNode{0, 0, true, true}).load(ld).dt_fraction(0.3);
+  sb.scene().contact.curved_elements = true;
+  sb.scene().global_damping = 400.0;
+  const Scene s = sb.build();
   Simulation sim(s);
   const auto steps = static_cast<int>(1.5 / s.dt);
   for (int k = 0; k < steps; ++k) sim.step();
@@ -84,9 +91,9 @@ TEST(CurvedElements, ArcOfAPureMomentIsTheCircle) {
     // away from the centre of curvature (towards -y for a moment along +z).
     const double sagitta = arc.length * arc.length / (8 * radius);
     const Vector3d off = arc.offset(0.5);
-    EXPECT_NEAR(off.norm(), sagitta, 0.01 * sagitta) << "element " << e;
+    EXPECT_NEAR(off.norm(), sagitta, kSagittaTolerance * sagitta) << "element " << e;
     EXPECT_LT(off.dot(centre - 0.5 * (nd.x[e] + nd.x[e + 1])), 0.0) << "element " << e;
-    EXPECT_GT(off.normalized().dot(-Vector3d::UnitY()), 0.99) << "element " << e;
+    EXPECT_GT(off.normalized().dot(-Vector3d::UnitY()), kMinBowAlignment) << "element " << e;
   }
 }
 
@@ -165,25 +172,18 @@ TEST(CurvedElements, PairSkippingIsExactForBendsBeyondTheSearchAllowance) {
 // error during contact.
 TEST(CurvedElements, UndampedCrossingKeepsItsEnergy) {
   for (const bool curved : {false, true}) {
-    Scene s;
-    Material m;
-    s.materials = {m};
-    s.contact.fiber_fiber = true;
-    s.contact.mu_ff = 0.0;
-    s.contact.curved_elements = curved;
-    FiberSpec a;
-    a.radius = 1.2e-3;
-    a.length = 0.06;
-    a.nodes = 6;
-    a.start = Vector3d(-0.03, 0, 0);
-    a.direction = Vector3d::UnitX();
-    FiberSpec b = a;
-    const double c60 = 0.5, s60 = std::sqrt(3.0) / 2;
-    b.direction = Vector3d(c60, s60, 0);
-    b.start = Vector3d(-0.03 * c60, -0.03 * s60, 2 * a.radius + 0.2e-3);
+    const double c60 = 0.5, s60 = std::sqrt(3.0) / 2, r = 1.2e-3;
+    FiberSpec b = test::straight_fiber(Vector3d(-0.03 * c60, -0.03 * s60, 2 * r + 0.2e-3),
+                                       Vector3d(c60, s60, 0), 6, 0.06, r);
     b.velocity = Vector3d(0, 0, -0.3);
-    s.fibers = {a, b};
-    s.dt = 0.2 * Simulation(s).critical_time_step();
+    SceneBuilder sb;
+    sb.fiber_contacts()
+        .straight_fiber(Vector3d(-0.03, 0, 0), Vector3d::UnitX(), 6, 0.06, r)
+        .fiber(b)
+        .dt_fraction(0.2);
+    sb.scene().contact.mu_ff = 0.0;
+    sb.scene().contact.curved_elements = curved;
+    const Scene s = sb.build();
     Simulation sim(s);
     const auto energy = [&] {
       const auto e = sim.energies();
@@ -202,8 +202,8 @@ TEST(CurvedElements, UndampedCrossingKeepsItsEnergy) {
     ASSERT_TRUE(touched) << "the fibers never met";
     EXPECT_EQ(sim.contacts()->stats().fiber_fiber, 0) << "still in contact at the end";
     RecordProperty(curved ? "curved_gain" : "straight_gain", std::to_string((peak - e0) / e0));
-    EXPECT_LT((peak - e0) / e0, 2e-3) << (curved ? "curved" : "straight");
-    EXPECT_NEAR(energy(), e0, 2e-3 * e0) << (curved ? "curved" : "straight");
+    EXPECT_LT((peak - e0) / e0, kEnergyExcursion) << (curved ? "curved" : "straight");
+    EXPECT_NEAR(energy(), e0, kEnergyExcursion * e0) << (curved ? "curved" : "straight");
   }
 }
 

@@ -15,9 +15,24 @@
 #include "engine/health_guard.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/runner.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem {
 namespace {
+
+using test::SceneBuilder;
+
+// A bounce off a wall moving at v_wall leaves at up to 2 v_wall (elastic);
+// the impact happened if the fiber leaves faster than 1.2 v_wall, and 2 v_wall
+// may be exceeded by 1e-3 (the contact's finite duration and round-off).
+constexpr double kMinBounceSpeed = 1.2;
+constexpr double kBounceSlack = 1e-3;
+// Free fall under Verlet is exact (constant force): v = -g t to 1e-9 relative
+// (round-off of ~1e5 velocity increments).
+constexpr double kFreeFallRel = 1e-9;
+// The loaded fiber did gain energy: more than 1e-6 J (1e-3 N for ~0.9 s on
+// the 0.34 g fiber gives ~1e-3 J).
+constexpr double kMinGainedEnergy = 1e-6;
 
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
@@ -30,22 +45,18 @@ constexpr double wall_speed = 0.5;  // m/s (the issue's impact)
 // No gravity, no damping. dt = dt_factor x the critical estimate of the
 // scene (the wall contact sets it), default stop.check_interval (1000).
 Scene plane_strikes_resting_fiber(double dt_factor) {
-  Scene s;
-  s.source = "plane_strikes_fiber.toml";
-  s.materials.push_back(Material{});
   FiberSpec f;
   f.start = Vector3d(-0.03, 0.0, f.radius + 5e-3);
-  s.fibers = {f};
-  Wall w;
-  w.name = "striker";
-  w.point = Vector3d::Zero();
-  w.normal = Vector3d::UnitZ();
+  Wall w = test::plane_wall("striker", Vector3d::Zero(), Vector3d::UnitZ());
   w.travel_axis = Vector3d::UnitZ();
   w.motion = {MotionSegment{wall_speed, 0.0, std::nullopt, std::nullopt}};
   w.motion[0].duration = 1.0;
-  s.walls = {w};
-  const Simulation probe(s);
-  s.dt = dt_factor * probe.critical_time_step();
+  Scene s = SceneBuilder()
+                .source("plane_strikes_fiber.toml")
+                .fiber(f)
+                .wall(w)
+                .dt_fraction(dt_factor)
+                .build();
   s.allow_unstable_dt = dt_factor > 1.0;
   s.duration = 25e-3;  // the impact is over well before (fiber thrown at ~2 v_wall)
   s.output.vtk = false;
@@ -85,8 +96,8 @@ TEST(BlowUpGuard, PlaneStrikingARestingFiberRunsThrough) {
   EXPECT_TRUE(old_rule_fires) << "the scene no longer reproduces the false positive";
   // The impact happened: the fiber leaves faster than the wall (an elastic
   // bounce off a moving wall gives up to 2 v_wall).
-  EXPECT_GT(fiber_speed_z(sim), 1.2 * wall_speed);
-  EXPECT_LT(fiber_speed_z(sim), 2.0 * wall_speed * (1.0 + 1e-3));
+  EXPECT_GT(fiber_speed_z(sim), kMinBounceSpeed * wall_speed);
+  EXPECT_LT(fiber_speed_z(sim), 2.0 * wall_speed * (1.0 + kBounceSlack));
 }
 
 TEST(BlowUpGuard, UnstableStepOnTheImpactIsCaughtAndKeepsAGoodCheckpoint) {
@@ -139,17 +150,13 @@ TEST(BlowUpGuard, UnstableStepOnTheImpactIsCaughtAndKeepsAGoodCheckpoint) {
 // A free fiber with random node velocities (1 cm/s), no gravity, walls or
 // loads: its energy budget is its initial energy.
 Scene free_fiber(double dt_factor, int check_interval) {
-  Scene s;
-  s.materials.push_back(Material{});
   FiberSpec f;
   f.node_velocities.resize(static_cast<std::size_t>(f.nodes));
   for (std::size_t i = 0; i < f.node_velocities.size(); ++i) {
     const double a = 0.7 * static_cast<double>(i);
     f.node_velocities[i] = 0.01 * Vector3d(std::sin(a), std::cos(1.3 * a), std::sin(2.1 * a + 0.4));
   }
-  s.fibers = {f};
-  const Simulation probe(s);
-  s.dt = dt_factor * probe.critical_time_step();
+  Scene s = SceneBuilder().fiber(f).dt_fraction(dt_factor).build();
   s.allow_unstable_dt = dt_factor > 1.0;
   s.stop.check_interval = check_interval;
   s.duration = 3000 * s.dt;
@@ -177,13 +184,10 @@ TEST(BlowUpGuard, SpeedGuardFiresOnANodeFasterThanTenTimesTheSceneScale) {
   // Fiber A moves at 100 m/s (the scene's fastest speed, and an energy
   // budget of ~1.6 J); B rests 1 m away. One node of B set to 1.5 km/s holds
   // ~30 J, below 100 x the budget, but moves 15 x the speed scale.
-  Scene s;
-  s.materials.push_back(Material{});
   FiberSpec a, b;
   a.velocity = Vector3d(100.0, 0.0, 0.0);
   b.start = Vector3d(0.0, 1.0, 0.0);
-  s.fibers = {a, b};
-  s.dt = 1e-6;
+  const Scene s = SceneBuilder().fiber(a).fiber(b).dt(1e-6).build();
   Simulation sim(s);
   const std::uint32_t node = sim.node_index(1, 5);
   sim.nodes().v[node] = Vector3d(0.0, 0.0, 900.0);  // below 10 x 100 m/s
@@ -199,10 +203,7 @@ TEST(BlowUpGuard, SpeedGuardFiresOnANodeFasterThanTenTimesTheSceneScale) {
 TEST(BlowUpGuard, RestingFiberWithRoundOffMotionIsHealthy) {
   // Nothing drives the scene: the floor (1e-6 strain waves) keeps round-off
   // motion of ~1e-29 J from counting as a blow-up.
-  Scene s;
-  s.materials.push_back(Material{});
-  s.fibers = {FiberSpec{}};
-  s.dt = 3e-5;
+  Scene s = SceneBuilder().fiber(FiberSpec{}).dt(3e-5).build();
   s.duration = 100 * s.dt;
   s.stop.check_interval = 1;
   Simulation sim(s);
@@ -215,35 +216,27 @@ TEST(BlowUpGuard, RestingFiberWithRoundOffMotionIsHealthy) {
 // falls, or is pushed, for a long time would hold far more than 100 x its
 // initial energy (zero here) and be stopped.
 TEST(BlowUpGuard, FreeFallForTwoSecondsRunsThrough) {
-  Scene s;
-  s.materials.push_back(Material{});
-  s.fibers = {FiberSpec{}};
-  s.gravity = Vector3d(0.0, 0.0, -9.81);
-  const Simulation probe(s);
-  s.dt = 0.5 * probe.critical_time_step();
+  Scene s =
+      SceneBuilder().fiber(FiberSpec{}).gravity(Vector3d(0.0, 0.0, -9.81)).dt_fraction(0.5).build();
   s.duration = 2.0;  // falls 19.6 m, 19.6 m/s: far outside the start extent
   Simulation sim(s);
   const RunSummary r = sim.run();
   EXPECT_EQ(r.status, RunStatus::success) << r.message;
-  EXPECT_NEAR(fiber_speed_z(sim), -9.81 * sim.time(), 1e-9 * 9.81 * sim.time());  // exact for Verlet
+  EXPECT_NEAR(fiber_speed_z(sim), -9.81 * sim.time(),
+              kFreeFallRel * 9.81 * sim.time());  // exact for Verlet
 }
 
 TEST(BlowUpGuard, FiberPushedByADeadLoadRunsThrough) {
-  Scene s;
-  s.materials.push_back(Material{});
-  s.fibers = {FiberSpec{}};
   NodeLoad ld;
   ld.node = 5;
   ld.force = Vector3d(0.0, 1e-3, 0.0);  // ~0.3 x the fiber's weight, transverse
   ld.ramp_time = 0.1;
-  s.loads = {ld};
-  const Simulation probe(s);
-  s.dt = 0.5 * probe.critical_time_step();
+  Scene s = SceneBuilder().fiber(FiberSpec{}).load(ld).dt_fraction(0.5).build();
   s.duration = 1.0;
   Simulation sim(s);
   const RunSummary r = sim.run();
   EXPECT_EQ(r.status, RunStatus::success) << r.message;
-  EXPECT_GT(sim.energies().kinetic(), 1e-6);  // it did gain energy from the load
+  EXPECT_GT(sim.energies().kinetic(), kMinGainedEnergy);  // it did gain energy from the load
 }
 
 }  // namespace
