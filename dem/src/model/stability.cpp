@@ -225,9 +225,9 @@ std::vector<StabilityWarning> stability_warnings(const Scene& scene, double dt_c
                        100.0 * 4.0 * q * q)
               : std::string("beyond the 4 (l_b/lambda)^2 law (measured to 0.5): the three-rod test "
                             "at l_b/lambda ~ 1 carries ~1.8x the continuum force, and a dense "
-                            "bed's F_p at N_n = 11 is ~1.9-2.3x its converged limit (N_n "
-                            "11/21/41, one 150-fiber bed); contact.element_shape = \"curved\" "
-                            "removes most of it");
+                            "bed's F_p at N_n = 11 is 2.1x its N_n = 41 value on one packing, "
+                            "which is not yet its limit (150 fibers, docs/resolution.md); "
+                            "contact.element_shape = \"curved\" carries 2.5-3x less at N_n = 11");
       out.push_back(
           {"resolution_locking", q, kWarnElementOverContactSpan,
            format("fibers of %d nodes (l_b = %.3g m) in a bed reaching phi ~ %.3g carry ~%.0f "
