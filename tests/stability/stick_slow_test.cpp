@@ -19,18 +19,24 @@ constexpr double creep_limit = 1e-6;           // issue 16
 constexpr double verlet_fraction = 1.0 / 3.0;  // stick_test.cpp
 constexpr double roundoff_energy = 1e-18;      // stick_test.cpp
 
+// The acceptance of one stick run (issue 16): success, creep, no contact
+// opened, no energy gain beyond the Verlet bound; figures as properties.
+void expect_holds(const StickRun& r) {
+  EXPECT_EQ(r.status, RunStatus::success);
+  EXPECT_LT(r.creep, creep_limit);
+  EXPECT_EQ(r.min_contacts, 4) << "a contact opened";
+  EXPECT_LE(r.energy_rise, verlet_fraction * r.max_kinetic + roundoff_energy);
+  ::testing::Test::RecordProperty("creep_m", fmt(r.creep));
+  ::testing::Test::RecordProperty("energy_rise_J", fmt(r.energy_rise));
+  ::testing::Test::RecordProperty("max_kinetic_J", fmt(r.max_kinetic));
+}
+
 class StickMatrix : public ::testing::TestWithParam<std::tuple<double, double, double>> {};
 
 TEST_P(StickMatrix, HoldsForThreeSecondsWithoutEnergyGain) {
   const auto [beta_c, mu, fraction] = GetParam();
   const StickRun r = stick_run(mu, fraction, beta_c, 3.0);
-  EXPECT_EQ(r.status, RunStatus::success);
-  EXPECT_LT(r.creep, creep_limit);
-  EXPECT_EQ(r.min_contacts, 4) << "a contact opened";
-  EXPECT_LE(r.energy_rise, verlet_fraction * r.max_kinetic + roundoff_energy);
-  RecordProperty("creep_m", fmt(r.creep));
-  RecordProperty("energy_rise_J", fmt(r.energy_rise));
-  RecordProperty("max_kinetic_J", fmt(r.max_kinetic));
+  expect_holds(r);
   std::printf(
       "beta_c %g mu %g tilt %g atan(mu): creep %.3g m, energy rise %.3g J (max KE %.3g J)\n",
       beta_c, mu, fraction, r.creep, r.energy_rise, r.max_kinetic);
@@ -85,13 +91,7 @@ constexpr double settle_time = 0.0;    // the hold starts at the end of the 0.1 
 TEST_P(StickMatrixDampedRamp, HoldsUndampedForThreeSecondsAfterADampedRamp) {
   const auto [beta_c, mu, fraction] = GetParam();
   const StickRun r = stick_run(mu, fraction, beta_c, 3.0, 0.5, 0.1, settle_beta_c, settle_time);
-  EXPECT_EQ(r.status, RunStatus::success);
-  EXPECT_LT(r.creep, creep_limit);
-  EXPECT_EQ(r.min_contacts, 4) << "a contact opened";
-  EXPECT_LE(r.energy_rise, verlet_fraction * r.max_kinetic + roundoff_energy);
-  RecordProperty("creep_m", fmt(r.creep));
-  RecordProperty("energy_rise_J", fmt(r.energy_rise));
-  RecordProperty("max_kinetic_J", fmt(r.max_kinetic));
+  expect_holds(r);
   std::printf(
       "damped ramp, then beta_c %g mu %g tilt %g atan(mu): creep %.3g m, energy rise %.3g J (max "
       "KE %.3g "
