@@ -10,11 +10,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <random>
 
 #include "engine/contact_engine.hpp"
 #include "engine/elements.hpp"
+#include "fiberdem/contact_records.hpp"
 #include "engine_scenes.hpp"
 
 namespace fiberdem {
@@ -34,6 +36,11 @@ constexpr double kMinBowAlignment = 0.99;
 // Two fibers meeting and parting, undamped: the energy may rise by at most
 // 0.2 % of E0 at its peak and must return to within 0.2 %.
 constexpr double kEnergyExcursion = 2e-3;
+// A contact record's point against the middle of the arcs' overlap, m
+// (measured 2026-12-22: median 0.026 um, 90th percentile 1.2 um, from the
+// arcs' second-order terms; the law's own point: 16 um and 95 um).
+constexpr double kRecordMedianAsymmetry = 0.5e-6;
+constexpr double kRecordP90Asymmetry = 5e-6;
 
 using Eigen::Vector3d;
 
@@ -205,6 +212,59 @@ TEST(CurvedElements, UndampedCrossingKeepsItsEnergy) {
     EXPECT_LT((peak - e0) / e0, kEnergyExcursion) << (curved ? "curved" : "straight");
     EXPECT_NEAR(energy(), e0, kEnergyExcursion * e0) << (curved ? "curved" : "straight");
   }
+}
+
+
+// The contact records (fiberdem/contact_records.hpp: contact_forces.csv, the
+// contacts VTK series, Python) of curved elements: each fiber pair's point is
+// in the middle of the two arcs' overlap along the normal, as for straight
+// elements (contact_geometry.hpp): as far inside a's surface as inside b's.
+// The distance to each arc is its closest approach over the whole element,
+// found by sampling the arcs of the step (ElementArc, the circle of
+// ArcOfAPureMomentIsTheCircle). The records used to recompute the chords'
+// geometry: the point then sat on the chords, and a pair whose chords did
+// not touch was NaN (228 of 840 records in a quick curved pour); the point
+// the law uses is off the middle by half the difference of the two arcs'
+// largest offsets (measured: median asymmetry 16 um, 90th percentile 95 um).
+TEST(CurvedElements, ContactRecordsLieInTheMiddleOfTheArcsOverlap) {
+  Scene scene = test::pour_scene(60);
+  scene.contact.curved_elements = true;
+  Simulation sim(scene);
+  for (int k = 0; k < 2500; ++k) sim.step();
+  const ElementTable& el = sim.contacts()->elements();
+  const auto& arcs = sim.contacts()->element_arcs();
+  const auto& nd = sim.nodes();
+  const auto arc_distance = [&](std::size_t e, const Vector3d& p) {
+    const ContactElement& ec = el.elems[e];
+    const Vector3d d = nd.x[ec.n1] - nd.x[ec.n0];
+    double best = std::numeric_limits<double>::infinity();
+    constexpr int kSamples = 20000;  // 0.3 um apart on a 6 mm element
+    for (int q = 0; q <= kSamples; ++q) {
+      const double s = static_cast<double>(q) / kSamples;
+      best = std::min(best, (p - (nd.x[ec.n0] + s * d + arcs[e].offset(s))).norm());
+    }
+    return best;
+  };
+  std::vector<double> asymmetry;  // |(depth inside a) - (depth inside b)|, m
+  int uneven = 0;  // pairs whose arcs' largest offsets differ by > 10 um
+  for (const ContactRecord& c : contact_records(sim)) {
+    if (c.b < 0) continue;
+    ASSERT_TRUE(c.point.allFinite() && c.normal.allFinite()) << "pair " << c.a << "-" << c.b;
+    const auto a = static_cast<std::size_t>(c.a), b = static_cast<std::size_t>(c.b);
+    const double depth_a = el.elems[a].radius - arc_distance(a, c.point);
+    const double depth_b = el.elems[b].radius - arc_distance(b, c.point);
+    asymmetry.push_back(std::abs(depth_a - depth_b));
+    if (std::abs(arcs[a].max_offset() - arcs[b].max_offset()) > 10e-6) ++uneven;
+  }
+  ASSERT_GT(asymmetry.size(), 50u) << "too few contacts: the test shows nothing";
+  EXPECT_GT(uneven, 20) << "the arcs hardly bow: the test shows nothing";
+  std::sort(asymmetry.begin(), asymmetry.end());
+  const double median = asymmetry[asymmetry.size() / 2];
+  const double p90 = asymmetry[asymmetry.size() * 9 / 10];
+  RecordProperty("median_asymmetry_m", std::to_string(median));
+  RecordProperty("p90_asymmetry_m", std::to_string(p90));
+  EXPECT_LT(median, kRecordMedianAsymmetry);
+  EXPECT_LT(p90, kRecordP90Asymmetry);
 }
 
 }  // namespace

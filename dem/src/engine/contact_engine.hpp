@@ -90,6 +90,7 @@ class ContactEngine {
   std::int64_t joint_carry_overs() const { return pair_contacts_.joint_carry_overs(); }
   std::int64_t skipped_pairs() const { return pair_contacts_.skipped_pairs(); }
   std::int64_t evaluated_pairs() const { return pair_contacts_.evaluated_pairs(); }
+  const std::vector<ElementArc>& element_arcs() const { return pair_contacts_.arcs(); }
   std::int64_t skipped_wall_tests() const { return wall_contacts_.skipped_wall_tests(); }
   double total_fiber_volume() const { return el_.fiber_volume; }
   double wetted_height(const Simulation& sim) const {

@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "engine/contact_engine.hpp"
-#include "contact/joints.hpp"
 #include "fiberdem/simulation.hpp"
 
 namespace fiberdem {
@@ -46,8 +45,6 @@ std::vector<ContactRecord> contact_records(const Simulation& sim) {
     throw std::logic_error(
         "contact records: the contact stages hold a restored checkpoint's pairs but no loads "
         "yet; take a step first");
-  const contact::GeometryOptions gopt;  // the pair stage's (FiberPairContacts::gopt_)
-  ChainSegments ca, cb;
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const PairSlot& p = slots[k];
     if (!p.active) continue;
@@ -61,21 +58,12 @@ std::vector<ContactRecord> contact_records(const Simulation& sim) {
     r.ft = p.ft;
     r.overlap = p.delta;
     r.sticking = p.sticking;
-    // The geometry the law was evaluated with: the same pure functions at
-    // the same node positions (forces are computed after the drift; the
-    // second kick changes only velocities).
-    chain_element(ca, el, nd, p.i);
-    chain_element(cb, el, nd, p.j);
-    const auto g = p.line_energy >= 0.0 ? std::nullopt : contact::chain_contact(ca.c, cb.c, gopt);
-    if (p.line_energy >= 0.0) {  // a nearly parallel pair's one-energy contact (fiber_line.hpp)
-      r.point = p.line_point;
-      r.normal = p.line_normal;
-    } else if (g && g->type == p.type) {
-      r.point = g->point;
-      r.normal = g->normal;
-    } else {  // cannot happen unless the stage's geometry changes: say so, do not guess
-      r.point = r.normal = Vector3d::Constant(kNaN);
-    }
+    // The point and normal the law was evaluated with (PairSlot): on the
+    // arcs for curved elements, the line contact's own for a nearly
+    // parallel pair, else the chords' closest-point geometry after the
+    // joint rule.
+    r.point = p.point;
+    r.normal = p.normal;
     const Vector3d& f = loads[2 * k].f;  // force on a (contact::LeverLoad of side i)
     r.normal_force = p.fn * r.normal;
     r.tangential_force = f - r.normal_force;

@@ -294,10 +294,14 @@ contact::ContactResult FiberPairContacts::pair_law(const StepInput& in, const El
   }
   slot.active = true;
   slot.line_energy = line ? line->energy : -1.0;
-  if (line) {
-    slot.line_point = g->point;
-    slot.line_normal = g->normal;
-  }
+  // (Curved: element_contact placed g->point in the middle of the overlap
+  // of the two cylinders widened by the arcs' reaches; the offsets move it
+  // onto the arcs but leave it (reach_a - reach_b) / 2 off the middle of
+  // the arcs' own overlap along the normal. The record takes that back; the
+  // law's loads keep g->point.)
+  slot.point = g->point;
+  if (curved_ && !line) slot.point += (0.5 * (pg.reach_a - pg.reach_b)) * g->normal;
+  slot.normal = g->normal;
   slot.sticking = res.sticking;
   slot.type = g->type;
   slot.delta = g->delta;

@@ -68,6 +68,8 @@ class FiberPairContacts {
   std::int64_t joint_carry_overs() const { return carried_; }
   std::int64_t skipped_pairs() const { return skipped_; }
   std::int64_t evaluated_pairs() const { return evaluated_; }
+  // Curved elements: this step's arcs, by element (empty otherwise).
+  const std::vector<ElementArc>& arcs() const { return arcs_; }
 
  private:
   // The history of a contact that opened this step.

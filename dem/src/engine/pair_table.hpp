@@ -24,9 +24,11 @@ struct PairSlot {
   // Curved elements: the energy 0.5 C f^2 of the elements' local compliance
   // C in series with the law (FiberPairContacts); 0 otherwise.
   double series_energy = 0.0;
-  // ... and its contact point and normal (the geometry is not one
-  // chain_contact; for contact_records).
-  Eigen::Vector3d line_point = Eigen::Vector3d::Zero(), line_normal = Eigen::Vector3d::Zero();
+  // The contact point and normal the law was evaluated with, for
+  // contact_records (the outputs; no stage reads them back): for curved
+  // elements the point on the arcs, for a line contact its own geometry,
+  // neither of which one chain_contact of the chords gives.
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
   contact::ContactType type = contact::ContactType::hemisphere_hemisphere;
   bool active = false, sticking = false;
   bool fresh = false;  // became active this step without history (valid for listed fresh pairs)
