@@ -29,10 +29,14 @@ constexpr double kCmRoundOff = 1e-14;
 // Angles in [0, pi/2] from an acos / atan2 of exact-mirror inputs: an ulp.
 constexpr double kAngleRoundOff = 1e-15;
 // Tilted 0.005 rad (30 um gap variation along the overlap): the contact point
-// stays within 1e-3 of the middle and the mean overlap within 1e-7 m (0.1 %)
-// of the middle's 100 um; margins of the test, not derived.
+// stays within 1e-3 of the middle (a margin of the test, not derived).
 constexpr double kTiltedMiddle = 1e-3;
-constexpr double kTiltedMeanOverlap = 1e-7;
+// The mean overlap against its closed form 2r - (2r - 100 um) cos(tilt): the
+// round-off of a difference of mm-scale coordinates (ulps of 8.7e-19 m);
+// measured 4.3e-19 m (2026-12-22). 1e-17 m; the gap taken along a's normal
+// instead of to b's axis (100 um, 2.9e-8 m less; the former bound 1e-7 m
+// against 100 um let it pass) fails it.
+constexpr double kTiltedMeanOverlap = 1e-17;
 // Partial line contact: the far end's nearest point of b is b's clamped end,
 // a little farther than the line: L_c off by 2e-4 relative (2e-6 m), its
 // middle by half that (1e-6 m).
@@ -114,7 +118,11 @@ TEST(ElementContact, SlightlyTiltedIsAWholeOrPartialLineContact) {
   ASSERT_TRUE(g);
   EXPECT_EQ(g->type, ContactType::cylinder_parallel);
   EXPECT_NEAR(g->s, 0.5, kTiltedMiddle);
-  EXPECT_NEAR(g->delta, 1e-4, kTiltedMeanOverlap);  // overlap at the middle = mean overlap
+  // The overlap at the middle (= the mean overlap, the profile is linear):
+  // 2r less the distance from a's middle to b's axis, (2r - 100 um) cos(tilt)
+  // (as p(x) below), 28.75 nm more than the 100 um of the gap along y.
+  const double delta_middle = 2 * r - (2 * r - 1e-4) * std::cos(tilt);
+  EXPECT_NEAR(g->delta, delta_middle, kTiltedMeanOverlap);
   // Shallower: the far end of the overlap leaves contact -> partial line
   // contact over the penetrating part. Penetration along a (coplanar axes,
   // exactly linear): p(x) = 2r - ((x - len/2) sin t + (2r - 10 um) cos t),

@@ -20,8 +20,11 @@ constexpr double r = 1.2e-3;
 constexpr double lb = 6e-3;
 // Kinked joint: the overlap reaches the law through the test's
 // z = (2 r - delta) / cos(k / 2) and the engine's projection onto each
-// element; 1e-9 relative on Eq. 19 (cf. 1e-12 for the straight joint).
-constexpr double kKinkedJointEq19 = 1e-9;
+// element, delta = 2 r - z cos(k / 2): a 20:1 cancellation, so an ulp of 2 r
+// is 2.2e-15 of delta and 3.3e-15 of F ~ delta^1.5; measured 1.2e-15 (5, 15
+// deg) and 4.0e-15 (30 deg) on 2026-12-22. 2e-14 relative on Eq. 19 (5x);
+// a 1e-15 m error in the rod's height (1e-11 of F) fails it.
+constexpr double kKinkedJointEq19 = 2e-14;
 
 std::vector<Segment> fiber(const std::vector<Vector3d>& nodes) {
   std::vector<Segment> e;

@@ -26,10 +26,12 @@ constexpr double rel = 1e-12;
 constexpr double kPythonDigits = 1e-9;
 // A unit direction from a normalisation: O(1), a few ulps.
 constexpr double kUnitRoundOff = 1e-14;
-// The sticking spring against the test's K_t (from the rounded G*) times the
-// summed steps: 1e-9 of the cap (the rounding of G* alone is ~1e-16 relative,
-// the sum of up to 81 increments a few 1e-15).
-constexpr double kStickingSum = 1e-9;
+// The sticking spring against the test's K_t (from G* printed to 16 digits,
+// ~1e-16 relative) times the summed steps: the kernel adds up to 81
+// increments K_t v dt, each rounded once, so at worst 81 ulps (9e-15) of the
+// cap; measured 1.1e-15 (2026-12-22). 1e-14 of the cap; a 1e-13 relative
+// change of K_t fails it.
+constexpr double kStickingSum = 1e-14;
 // Stored spring K_t v dt ~ 8e-6 N: 1e-15 N is ~1e-10 of it.
 constexpr double kStoredSpringAbs = 1e-15;
 // The capped total may exceed mu F_n only by the round-off of the rescaling.
