@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <regex>
 
 #include "engine/contact_engine.hpp"
@@ -30,9 +32,12 @@ constexpr double kBounceSlack = 1e-3;
 // Free fall under Verlet is exact (constant force): v = -g t to 1e-9 relative
 // (round-off of ~1e5 velocity increments).
 constexpr double kFreeFallRel = 1e-9;
-// The loaded fiber did gain energy: more than 1e-6 J (1e-3 N for ~0.9 s on
-// the 0.34 g fiber gives ~1e-3 J).
-constexpr double kMinGainedEnergy = 1e-6;
+// The loaded fiber gains the kinetic energy of the load's impulse, p^2 / 2M
+// (1.456e-3 J), plus what the push sets vibrating; measured +3.7e-8 relative
+// (bond energy 3.5e-8 J, and the step sum of the ramp against its integral,
+// 1e-9) on 2026-12-22. 3e-7 relative (8x); a load 1 % off (+2 %) or its ramp
+// skipped (+11 %) fails it. (Was: more than 1e-6 J, 1,450x below.)
+constexpr double kPushEnergyRel = 3e-7;
 
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
@@ -236,7 +241,17 @@ TEST(BlowUpGuard, FiberPushedByADeadLoadRunsThrough) {
   Simulation sim(s);
   const RunSummary r = sim.run();
   EXPECT_EQ(r.status, RunStatus::success) << r.message;
-  EXPECT_GT(sim.energies().kinetic(), kMinGainedEnergy);  // it did gain energy from the load
+  // It did gain energy from the load: the impulse F (t - ramp / 2) on the
+  // fiber's mass rho (pi r^2 (L - 2r) + 4/3 pi r^3) (docs/model.md, "Node
+  // mass"); the kinetic energy is that of the centre of mass, p^2 / 2M, and a
+  // little more (the vibration the push sets up).
+  const FiberSpec f{};
+  const double pi = std::numbers::pi;
+  const double mass = Material{}.density * (pi * f.radius * f.radius * (f.length - 2.0 * f.radius) +
+                                            4.0 / 3.0 * pi * std::pow(f.radius, 3));
+  const double impulse = ld.force.norm() * (sim.time() - 0.5 * ld.ramp_time);
+  const double push_energy = impulse * impulse / (2.0 * mass);
+  EXPECT_NEAR(sim.energies().kinetic() / push_energy, 1.0, kPushEnergyRel);
 }
 
 }  // namespace

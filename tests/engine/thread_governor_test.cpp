@@ -16,10 +16,16 @@ namespace {
 // The measured speedup of synthetic step times 1 and 1/1.8: round-off.
 constexpr double kSpeedupRoundOff = 1e-12;
 // The governor's probe budget is 2 % of the run time (ThreadGovernor::Options
-// budget = 0.02); on the loaded host (27x) the probes cost about the budget,
-// checked to within 5 % of the ideal time.
+// budget = 0.02).
 constexpr double kProbeBudget = 1.02;
-constexpr double kLoadedProbeBudget = 1.05;
+// On the loaded host (27x) each probe of 2 threads costs (P + 1)(r - 1) step
+// times (P = 10 timed steps and the untimed one) every P r / b steps of the
+// interval: b (1 + 1/P)(1 - 1/r) = 2.12 % a cycle, below the design level
+// b (1 + 1/P) = 2.2 %. The step times are synthetic, so the figure is exact
+// arithmetic, no timing noise: 2.145 % over these 200,000 steps (the last
+// cycle cut short after its probe). Checked to within the design level, 2.2 %
+// of the ideal time; a budget 10 % high (0.022: 2.43 %) fails it. (Was 5 %.)
+constexpr double kLoadedProbeBudget = 1.022;
 
 // Drive a governor for `steps` steps whose time is t1 on 1 thread and tn on N.
 struct Tally {
