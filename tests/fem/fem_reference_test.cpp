@@ -154,9 +154,16 @@ constexpr double kCoarseFiniteBodyTolerance = 0.03;
 constexpr double kBulkComplianceMin = -1.0;
 constexpr double kBulkComplianceMax = -0.5;
 // Hertz patch a = sqrt(r delta): node-based extents on this mesh (node spacing
-// ~ a / 2) are good to 30 %, the node-based area to 50 %.
+// ~ a / 2) are good to 30 %.
 constexpr double kCoarsePatchRadiusTolerance = 0.3;
-constexpr double kCoarsePatchAreaTolerance = 0.5;
+// The node-based area (the tributary areas of the nodes with positive force)
+// moves in steps of a ring of nodes: Q2 node spacing h ~ 1.9e-4 m (the
+// smallest cell is 6.7e-4 m across, nodes at half an edge) against a = 0.50 /
+// 0.71 mm, so (1 +- h / 2a)^2 spans about 0.65-1.43 at delta/r = 0.0025 and
+// 0.75-1.29 at 0.005. Measured +11.2 % and -6.4 % (2026-12-22). 40 % (that
+// quantization, 3.6x the larger); a stray factor 1.3 on the area (+45 %,
+// +22 %; the former 50 % let it pass) fails it.
+constexpr double kCoarsePatchAreaTolerance = 0.4;
 // The gap is a constraint of the contact solve (not a penalty): no node
 // penetrates by more than this fraction of the overlap.
 constexpr double kCrossedPenetrationFraction = 1e-6;
