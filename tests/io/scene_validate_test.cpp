@@ -10,6 +10,7 @@
 
 #include "fiberdem/model/scene.hpp"
 #include "fiberdem/simulation.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem {
 namespace {
@@ -19,15 +20,14 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // One free 11-node fiber along x, one material: valid.
 Scene one_fiber() {
-  Scene s;
-  s.materials.push_back(Material{"m"});
-  s.fibers.push_back(FiberSpec{});
-  s.dt = 1e-5;
+  Scene s =
+      test::SceneBuilder().material(test::paper_material("m")).fiber(FiberSpec{}).dt(1e-5).build();
   s.duration = 1e-3;
   return s;
 }
 
-void expect_issue(const Scene& s, const std::string& key, const std::string& value, const std::string& rule) {
+void expect_issue(const Scene& s, const std::string& key, const std::string& value,
+                  const std::string& rule) {
   const auto issue = s.validate();
   ASSERT_TRUE(issue.has_value()) << "no issue for " << key;
   EXPECT_EQ(issue->key, key);
@@ -136,12 +136,13 @@ Scene two_fibers(double dz) {
 TEST(SceneInitialState, OverlappingFibersAreRefused) {
   // Two parallel fibers of radius r: centre distance dz, overlap 2 r - dz.
   const double r = FiberSpec{}.radius;
-  EXPECT_FALSE(two_fibers(2.0 * r).check_initial_state().has_value());  // touching
+  EXPECT_FALSE(two_fibers(2.0 * r).check_initial_state().has_value());             // touching
   EXPECT_FALSE(two_fibers(2.0 * r - 0.04 * r).check_initial_state().has_value());  // within 5 % r
   const auto coincident = two_fibers(0.0).check_initial_state();
   ASSERT_TRUE(coincident.has_value());
   EXPECT_EQ(coincident->key, "fibers[1]");
-  EXPECT_NE(coincident->rule.find("overlaps fibers[0] at t = 0 by 0.0024 m"), std::string::npos) << coincident->text();
+  EXPECT_NE(coincident->rule.find("overlaps fibers[0] at t = 0 by 0.0024 m"), std::string::npos)
+      << coincident->text();
   EXPECT_TRUE(two_fibers(2.0 * r - 0.06 * r).check_initial_state().has_value());
   // Without fiber-fiber contact the fibers do not interact: no rule.
   Scene s = two_fibers(0.0);
@@ -160,8 +161,9 @@ TEST(SceneInitialState, FibersInsideTheWalls) {
   auto issue = s.check_initial_state();
   ASSERT_TRUE(issue.has_value());
   EXPECT_EQ(issue->key, "fibers[0]");
-  EXPECT_NE(issue->rule.find("node 0 at t = 0 is 0.01 m behind (below) the plane of walls[0] ('floor')"),
-            std::string::npos)
+  EXPECT_NE(
+      issue->rule.find("node 0 at t = 0 is 0.01 m behind (below) the plane of walls[0] ('floor')"),
+      std::string::npos)
       << issue->text();
   // A wall placed by start_gap at the start of the run is not checked.
   s.walls[0].start_gap = 1e-3;

@@ -27,17 +27,24 @@ const StabilityWarning* find(const std::vector<StabilityWarning>& w, const std::
 // The paper's compression cell in miniature: the paper fiber and material,
 // floor and piston of 3.2 GPa, mu_ff = 1.4, mu_fw = 0.6, the paper's dt and
 // piston speed (5 mm/s).
-Scene paper_cell() {
-  Scene s = base_scene();
-  s.fibers = {fiber({-kL / 2, 0, kR}, {1, 0, 0})};
-  s.contact.fiber_fiber = true;
-  s.walls = {plane("bottom", 0.0, 1.0), plane("piston", 0.05, -1.0)};
+// A piston at height z moving down at 5 mm/s until it reaches `until`.
+Wall piston(double z, double until) {
+  Wall w = plane("piston", z, -1.0);
   MotionSegment m;
   m.velocity = -5e-3;
-  m.until_position = 0.01;
-  s.walls[1].motion = {m};
-  s.dt = 6e-6;
-  return s;
+  m.until_position = until;
+  w.motion = {m};
+  return w;
+}
+
+Scene paper_cell() {
+  return stability_scene()
+      .fiber(fiber({-kL / 2, 0, kR}, {1, 0, 0}))
+      .fiber_contacts()
+      .wall(plane("bottom", 0.0, 1.0))
+      .wall(piston(0.05, 0.01))
+      .dt(6e-6)
+      .build();
 }
 
 TEST(HertzImpactOverlap, MatchesTheIntegratedWallLaw) {
@@ -170,20 +177,14 @@ TEST(Resolution, EstimateIsTheRandomContactModel) {
 // warns with l_b / lambda = l_b phi / D and names the N_n that fixes it, and
 // is quiet at that N_n.
 TEST(CheckWarnings, LockedBedWarnsAndNamesTheNodesThatFixIt) {
-  Scene s = base_scene();
   const double R = 0.02, H = 0.01;  // phi 0.43, above the random packing 0.22
-  s.contact.fiber_fiber = true;
-  s.fibers.clear();
-  for (int k = 0; k < 20; ++k) s.fibers.push_back(fiber({-kL / 2, 0, kR + 2.1 * kR * k}, {1, 0, 0}));
-  Wall can;
-  can.name = "container";
-  can.kind = Wall::Kind::cylinder;
-  can.radius = R;
-  s.walls = {plane("bottom", 0.0, 1.0), plane("piston", 0.1, -1.0), can};
-  MotionSegment m;
-  m.velocity = -5e-3;
-  m.until_position = H;
-  s.walls[1].motion = {m};
+  test::SceneBuilder b = stability_scene();
+  b.fiber_contacts();
+  for (int k = 0; k < 20; ++k) b.fiber(fiber({-kL / 2, 0, kR + 2.1 * kR * k}, {1, 0, 0}));
+  Scene s = b.wall(plane("bottom", 0.0, 1.0))
+                .wall(piston(0.1, H))
+                .cylinder("container", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), R)
+                .build();
   const FiberSpec& f = s.fibers.front();
   const double v = std::numbers::pi * f.radius * f.radius * (f.length - 2 * f.radius) +
                    4.0 / 3.0 * std::numbers::pi * std::pow(f.radius, 3);

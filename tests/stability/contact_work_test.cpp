@@ -206,16 +206,16 @@ TEST(MindlinWork, LoopThroughAShallowerOverlapGivesNoEnergy) {
 // KE0: frictionless 0.017 (0.03 N) and 0.16 (0.1 N); Coulomb mu = 0.6:
 // 0 (it dissipates); Mindlin mu = 0.6: 6.2 (0.03 N) and 316 (0.1 N).
 double strut_gain(contact::TangentialModel model, double mu, double load) {
-  Scene s = base_scene();
   const double t = 0.5;
   const Vector3d d(std::cos(t), 0, std::sin(t));
-  s.fibers = {fiber(Vector3d(0, 0, kR) - kR * d, d, 0.02, kR, 3)};
-  s.fixed = {{0, 2, true, true}};
-  s.walls = {plane("floor", 0.0, 1.0)};
-  s.loads = {{0, 0, {0, 0, -load}, {0, 0, 0}, 0.0}};
-  s.contact.tangential = model;
-  s.contact.mu_fw = mu;
-  s.dt = 0.3 * Simulation(s).critical_time_step();
+  test::SceneBuilder b = stability_scene();
+  b.fiber(fiber(Vector3d(0, 0, kR) - kR * d, d, 0.02, kR, 3))
+      .fix({0, 2, true, true})
+      .wall(plane("floor", 0.0, 1.0))
+      .load({0, 0, {0, 0, -load}, {0, 0, 0}, 0.0});
+  b.scene().contact.tangential = model;
+  b.scene().contact.mu_fw = mu;
+  Scene s = b.dt_fraction(0.3).build();
   s.duration = 0.2;
   Simulation sim(s);
   std::mt19937_64 rng(3);

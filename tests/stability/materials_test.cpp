@@ -49,12 +49,14 @@ struct ImpactResult {
 };
 
 ImpactResult crossed_impact(double eb_over_ec) {
-  Scene s = base_scene();
-  s.materials[0].bond_youngs = eb_over_ec * s.materials[0].youngs;
+  Material m = fiber_material();
+  m.bond_youngs = eb_over_ec * m.youngs;
   const double lb = (kL - 2 * kR) / 10;
-  s.fibers = {fiber({-kL / 2 - lb / 2, 0, 0}, {1, 0, 0}),
-              fiber({0, -kL / 2 - lb / 2, 2 * kR + 0.1e-3}, {0, 1, 0})};
-  s.contact.fiber_fiber = true;
+  Scene s = stability_scene(m)
+                .fiber(fiber({-kL / 2 - lb / 2, 0, 0}, {1, 0, 0}))
+                .fiber(fiber({0, -kL / 2 - lb / 2, 2 * kR + 0.1e-3}, {0, 1, 0}))
+                .fiber_contacts()
+                .build();
   ImpactResult r;
   r.dt_c = Simulation(s).critical_time_step();
   s.dt = 0.5 * r.dt_c;
@@ -124,14 +126,15 @@ struct DropResult {
 };
 
 DropResult drop(double tilt_deg, double dt, double speed = 0.3) {
-  Scene s = base_scene();
   const double t = tilt_deg * 3.14159265358979323846 / 180.0;
   const Eigen::Vector3d d(std::cos(t), 0.0, std::sin(t));
   // Lowest hemisphere 0.2 mm above the floor.
-  s.fibers = {fiber(Eigen::Vector3d(-kL / 2 * std::cos(t), 0.0, kR + 0.2e-3) - kR * d, d)};
-  s.walls = {plane("floor", 0.0, 1.0)};
-  s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  s.dt = dt;
+  Scene s = stability_scene()
+                .fiber(fiber(Eigen::Vector3d(-kL / 2 * std::cos(t), 0.0, kR + 0.2e-3) - kR * d, d))
+                .wall(plane("floor", 0.0, 1.0))
+                .gravity(Eigen::Vector3d(0, 0, -9.81))
+                .dt(dt)
+                .build();
   s.duration = 0.01;
   Simulation sim(s);
   for (auto& v : sim.nodes().v) v = Eigen::Vector3d(0, 0, -speed);
@@ -158,9 +161,10 @@ DropResult drop(double tilt_deg, double dt, double speed = 0.3) {
 }
 
 double floor_dt_c() {
-  Scene s = base_scene();
-  s.fibers = {fiber({-kL / 2, 0, kR}, {1, 0, 0})};
-  s.walls = {plane("floor", 0.0, 1.0)};
+  const Scene s = stability_scene()
+                      .fiber(fiber({-kL / 2, 0, kR}, {1, 0, 0}))
+                      .wall(plane("floor", 0.0, 1.0))
+                      .build();
   return Simulation(s).critical_time_step();
 }
 
@@ -241,14 +245,14 @@ struct SlideResult {
 };
 
 SlideResult slide(double mu, contact::TangentialModel model, double duration, double beta_c = 0.0) {
-  Scene s = base_scene();
-  s.materials[0].contact_damping = beta_c;
-  s.fibers = {fiber({-kL / 2, 0, kR}, {1, 0, 0})};
-  s.walls = {plane("floor", 0.0, 1.0)};
-  s.walls[0].friction = mu;
-  s.contact.tangential = model;
-  s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  s.dt = 0.5 * Simulation(s).critical_time_step();
+  Material mat = fiber_material();
+  mat.contact_damping = beta_c;
+  Wall floor = plane("floor", 0.0, 1.0);
+  floor.friction = mu;
+  test::SceneBuilder b = stability_scene(mat);
+  b.fiber(fiber({-kL / 2, 0, kR}, {1, 0, 0})).wall(floor).gravity(Eigen::Vector3d(0, 0, -9.81));
+  b.scene().contact.tangential = model;
+  Scene s = b.dt_fraction(0.5).build();
   s.duration = duration;
   Simulation sim(s);
   const double v0 = 0.1;
@@ -338,17 +342,19 @@ TEST(FrictionExtremes, MuTenMindlinStopsNoSoonerThanCoulombAllows) {
 // 2r apart, contact normals 30 deg from the vertical), under gravity,
 // launched along its axis at v0 = 0.1 m/s.
 Scene groove_scene(double mu_ff) {
-  Scene s = base_scene();
   const double h = std::sqrt(3.0) * kR;  // B's axis above the rails' plane
-  s.fibers = {fiber({-kL / 2, -kR, 0}, {1, 0, 0}), fiber({-kL / 2, kR, 0}, {1, 0, 0}),
-              fiber({-kL / 2, 0, h}, {1, 0, 0})};
-  for (int f = 0; f < 2; ++f)
-    for (int n = 0; n < 11; ++n) s.fixed.push_back({f, n, true, true});
-  s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  s.contact.fiber_fiber = true;
-  s.contact.mu_ff = mu_ff;
-  s.materials[0].contact_damping = 0.1;
-  s.dt = 0.5 * Simulation(s).critical_time_step();
+  Material m = fiber_material();
+  m.contact_damping = 0.1;
+  test::SceneBuilder b = stability_scene(m);
+  b.fiber(fiber({-kL / 2, -kR, 0}, {1, 0, 0}))
+      .fiber(fiber({-kL / 2, kR, 0}, {1, 0, 0}))
+      .fiber(fiber({-kL / 2, 0, h}, {1, 0, 0}))
+      .clamp_fiber(0)
+      .clamp_fiber(1)
+      .gravity(Eigen::Vector3d(0, 0, -9.81))
+      .fiber_contacts();
+  b.scene().contact.mu_ff = mu_ff;
+  Scene s = b.dt_fraction(0.5).build();
   s.duration = 0.1;
   return s;
 }

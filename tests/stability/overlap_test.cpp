@@ -91,14 +91,14 @@ struct Separation {
 };
 
 Separation crossed_deep(double delta0_over_r) {
-  Scene s = base_scene();
-  s.contact.fiber_fiber = true;
-  s.contact.mu_ff = 0.0;
-  s.contact.max_overlap_ratio = 2.0;
   const double gap = (2.0 - delta0_over_r) * kR;
-  s.fibers = {fiber({-kL / 2 - kLb / 2, 0, 0}, {1, 0, 0}),
-              fiber({0, -kL / 2 - kLb / 2, gap}, {0, 1, 0})};
-  s.dt = 0.25 * Simulation(s).critical_time_step();
+  test::SceneBuilder b = stability_scene();
+  b.fiber_contacts()
+      .fiber(fiber({-kL / 2 - kLb / 2, 0, 0}, {1, 0, 0}))
+      .fiber(fiber({0, -kL / 2 - kLb / 2, gap}, {0, 1, 0}));
+  b.scene().contact.mu_ff = 0.0;
+  b.scene().contact.max_overlap_ratio = 2.0;
+  Scene s = b.dt_fraction(0.25).build();
   s.duration = 3e-3;
   Separation r;
   const contact::NormalLawParams p;
@@ -146,20 +146,24 @@ INSTANTIATE_TEST_SUITE_P(Overlaps, DeepOverlapSeparation, ::testing::Values(0.3,
 // Pinch: the paper fiber lies on the floor; the piston (a plane facing
 // down, paper wall modulus) starts 0.5 mm above it and moves down.
 Scene pinch(double speed, std::optional<double> until_force) {
-  Scene s = base_scene();
-  s.fibers = {fiber({-kL / 2, 0, kR}, {1, 0, 0})};
-  s.walls = {plane("floor", 0.0, 1.0), plane("piston", 2 * kR + 0.5e-3, -1.0)};
-  s.walls[1].travel_axis = Eigen::Vector3d::UnitZ();
+  Wall piston = plane("piston", 2 * kR + 0.5e-3, -1.0);
+  piston.travel_axis = Eigen::Vector3d::UnitZ();
   MotionSegment m;
   m.velocity = -speed;
   m.duration = 0.0;
   m.until_force = until_force;
   m.until_position = until_force ? std::nullopt : std::optional<double>(-1.0);  // never reached
-  s.walls[1].motion = {m};
-  s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  s.materials[0].contact_damping = 0.1;
-  s.materials[0].bond_damping = 0.05;
-  s.dt = 6e-6;                                     // the paper's
+  piston.motion = {m};
+  Material mat = fiber_material();
+  mat.contact_damping = 0.1;
+  mat.bond_damping = 0.05;
+  Scene s = stability_scene(mat)
+                .fiber(fiber({-kL / 2, 0, kR}, {1, 0, 0}))
+                .wall(plane("floor", 0.0, 1.0))
+                .wall(piston)
+                .gravity(Eigen::Vector3d(0, 0, -9.81))
+                .dt(6e-6)  // the paper's
+                .build();
   s.duration = 0.5e-3 / speed + 2.0 * kR / speed;  // reach the fiber, then one diameter
   return s;
 }

@@ -103,28 +103,31 @@ void report(const char* name, const SlideStats& st) {
   std::printf("\n");
 }
 
-// A: the paper fiber along x at z = 0, every node fixed (a rigid rail).
-Scene rail_scene() {
-  Scene s = base_scene();
-  s.fibers = {fiber({-kL / 2, 0, 0}, {1, 0, 0})};
-  for (int n = 0; n < 11; ++n) s.fixed.push_back({0, n, true, true});
-  s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  s.contact.fiber_fiber = true;
-  s.contact.mu_ff = 0.0;
-  return s;
+// A: the paper fiber along x at z = 0, every node fixed (a rigid rail);
+// gravity, frictionless fiber-fiber contacts, contact damping beta_c.
+test::SceneBuilder rail_scene(double beta_c = 0.0) {
+  Material m = fiber_material();
+  m.contact_damping = beta_c;
+  test::SceneBuilder b = stability_scene(m);
+  b.fiber(fiber({-kL / 2, 0, 0}, {1, 0, 0}))
+      .clamp_fiber(0)
+      .gravity(Eigen::Vector3d(0, 0, -9.81))
+      .fiber_contacts();
+  b.scene().contact.mu_ff = 0.0;
+  return b;
 }
 
 // B on the rail A, tilted 0.005 rad in the vertical plane, sliding at
 // 0.05 m/s for 0.3 s at dt = dt_factor x the critical estimate.
 SlideStats nearly_parallel_slide(double dt_factor) {
-  Scene s = rail_scene();
-  s.materials[0].contact_damping = 0.3;
   const double lb = (kL - 2 * kR) / 10;
   const double tilt = 0.005;
   const Eigen::Vector3d d(std::cos(tilt), 0.0, std::sin(tilt));
-  s.fibers.push_back(
-      fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d));
-  s.dt = dt_factor * Simulation(s).critical_time_step();
+  Scene s =
+      rail_scene(0.3)
+          .fiber(fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 0.01 * kR) - kR * d, d))
+          .dt_fraction(dt_factor)
+          .build();
   s.duration = 0.3;
   return run_slide(s, Eigen::Vector3d(0.05, 0, 0));
 }
@@ -189,12 +192,11 @@ TEST(NearlyParallelSliding, DISABLED_NormalForceOfAFiberLyingOnAnotherHasNoJumpA
 // contact-steps, hemisphere_cylinder 132 at B's ends); with the line energy
 // off (the default) the same start gives 4 jumps, the largest 2.13 W.
 SlideStats settled_parallel_slide(double dt_factor) {
-  Scene s = rail_scene();
-  s.materials[0].contact_damping = 0.3;
-  s.contact.parallel_line_energy = true;
   const double lb = (kL - 2 * kR) / 10;
-  s.fibers.push_back(fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 1e-9), {1, 0, 0}));
-  s.dt = dt_factor * Simulation(s).critical_time_step();
+  test::SceneBuilder b = rail_scene(0.3);
+  b.fiber(fiber(Eigen::Vector3d(-kL / 2 + 2.5 * lb, 0.0, 2 * kR - 1e-9), {1, 0, 0}));
+  b.scene().contact.parallel_line_energy = true;
+  Scene s = b.dt_fraction(dt_factor).build();
   s.duration = 0.4;
   return run_slide(s, Eigen::Vector3d(0.05, 0, 0), 0.1);
 }
@@ -229,9 +231,10 @@ TEST(TypeTransitionsAtSpeed, FiberSweptAcrossTheEndOfAnother) {
   // B across A at right angles near A's end, pushed sideways along x at
   // 1 m/s: B's cylinder over A's cylinder (skewed), then over A's end
   // hemisphere (hemisphere_cylinder), then off.
-  Scene s = rail_scene();
-  s.fibers.push_back(fiber({kL / 2 - 6e-3, -kL / 2, 2 * kR}, {0, 1, 0}));
-  s.dt = 0.5 * Simulation(s).critical_time_step();
+  Scene s = rail_scene()
+                .fiber(fiber({kL / 2 - 6e-3, -kL / 2, 2 * kR}, {0, 1, 0}))
+                .dt_fraction(0.5)
+                .build();
   s.duration = 0.02;
   const SlideStats st = run_slide(s, Eigen::Vector3d(1.0, 0, 0));
   report("across the end", st);
@@ -243,10 +246,11 @@ TEST(TypeTransitionsAtSpeed, FiberSlidingAlongAnotherOverItsJointsAndOffItsEnd) 
   // sliding along x at 1 m/s: parallel line contacts that move over A's
   // joints, then B's center of mass passes A's end (after 18.5 mm), B tips
   // over A's end hemisphere and falls.
-  Scene s = rail_scene();
   const double lb = (kL - 2 * kR) / 10;
-  s.fibers.push_back(fiber({-kL / 2 + 2 * lb, 0.0, 2 * kR}, {1, 0, 0}));
-  s.dt = 0.5 * Simulation(s).critical_time_step();
+  Scene s = rail_scene()
+                .fiber(fiber({-kL / 2 + 2 * lb, 0.0, 2 * kR}, {1, 0, 0}))
+                .dt_fraction(0.5)
+                .build();
   s.duration = 0.05;
   const SlideStats st = run_slide(s, Eigen::Vector3d(1.0, 0, 0));
   report("along and off the end", st);

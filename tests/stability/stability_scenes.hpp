@@ -1,7 +1,8 @@
 #pragma once
 // Builders and probes shared by the stability tests (issue 8, part 2): small
-// scenes built in code (paper material, no output), the total mechanical
-// energy, the fiber-fiber normal force of the contact engine, and a counter of
+// scenes built in code on the tests' scene builder (tests/support/
+// scene_builder.hpp: paper material, no output), the total mechanical energy,
+// the fiber-fiber normal force of the contact engine, and a counter of
 // step-to-step force jumps.
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "engine/contact_engine.hpp"
 #include "fiberdem/model/scene.hpp"
 #include "fiberdem/simulation.hpp"
+#include "scene_builder.hpp"
 
 namespace fiberdem::stab {
 
@@ -21,41 +23,34 @@ constexpr double kR = 1.2e-3;
 constexpr double kL = 0.06;
 constexpr double kEw = 3.2e9;  // paper's wall modulus (504 x the fiber's)
 
-inline Scene base_scene() {
-  Scene s;
-  s.source = "stability_test";
-  s.materials.push_back(Material{});
-  s.materials[0].name = "fiber";
-  s.output.vtk = false;
-  s.stop.check_interval = 100;  // blow-up checks every 100 steps
-  return s;
+// The paper's material (Table 1) named "fiber".
+inline Material fiber_material() { return test::paper_material("fiber"); }
+
+// The stability tests' scene so far: source "stability_test", the paper's
+// material "fiber", no VTK, blow-up checks every 100 steps; no fibers or walls.
+inline test::SceneBuilder stability_scene(const Material& m = fiber_material()) {
+  test::SceneBuilder b;
+  b.source("stability_test").material(m).no_vtk();
+  b.scene().stop.check_interval = 100;  // blow-up checks every 100 steps
+  return b;
 }
 
+// A straight fiber (the paper's by default) from its tip `start` along `dir`
+// (normalised here).
 inline FiberSpec fiber(const Eigen::Vector3d& start, const Eigen::Vector3d& dir, double length = kL,
                        double radius = kR, int nodes = 11) {
-  FiberSpec f;
-  f.start = start;
-  f.direction = dir.normalized();
-  f.length = length;
-  f.radius = radius;
-  f.nodes = nodes;
-  return f;
+  return test::straight_fiber(start, dir.normalized(), nodes, length, radius);
 }
 
+// A horizontal plane at height z facing up (nz = 1) or down (nz = -1).
 inline Wall plane(const std::string& name, double z, double nz, double youngs = kEw) {
-  Wall w;
-  w.name = name;
-  w.kind = Wall::Kind::plane;
-  w.point = Eigen::Vector3d(0.0, 0.0, z);
-  w.normal = Eigen::Vector3d(0.0, 0.0, nz);
+  Wall w = test::plane_wall(name, Eigen::Vector3d(0.0, 0.0, z), Eigen::Vector3d(0.0, 0.0, nz));
   w.youngs = youngs;
   return w;
 }
 
 inline ContactEngine& engine(Simulation& s) { return *s.contacts(); }
-inline const ContactEngine& engine(const Simulation& s) {
-  return *s.contacts();
-}
+inline const ContactEngine& engine(const Simulation& s) { return *s.contacts(); }
 
 // Potential energy of gravity and of the dead loads (ramp_time = 0 only):
 // -sum m g . x - sum F . x (zero without them).

@@ -3,10 +3,10 @@
 // E = KE + bond + contact elastic (normal + Mindlin springs) - f(t) F . x,
 // minus the work the ramp does (integral of -f'(t) F . x dt), step by step;
 // prints the first steps at which E rises above its running minimum by more
-// than 1e-9 J (1e-3 of the fiber's m g r, 1.2e-6 J) after the ramp, with the change of each term and the wall
-// springs (slot, |F_t|, K_ref, anchor, energy); every 0.05 s the energy change
-// booked to steps with and without a wall contact. Environment: PROBE_RAMP
-// (s), PROBE_DT (x dt_c), PROBE_RISE (J). Findings: docs/stability.md.
+// than 1e-9 J (1e-3 of the fiber's m g r, 1.2e-6 J) after the ramp, with the change of each term
+// and the wall springs (slot, |F_t|, K_ref, anchor, energy); every 0.05 s the energy change booked
+// to steps with and without a wall contact. Environment: PROBE_RAMP (s), PROBE_DT (x dt_c),
+// PROBE_RISE (J). Findings: docs/stability.md.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -23,31 +23,12 @@ TEST(StickEnergyProbe, DISABLED_FirstEnergyRise) {
   const double mu = 1.4, frac = 0.9;
   const double ramp = std::getenv("PROBE_RAMP") ? std::atof(std::getenv("PROBE_RAMP")) : 0.1;
   const double dt_ratio = std::getenv("PROBE_DT") ? std::atof(std::getenv("PROBE_DT")) : 0.5;
-  Scene s = base_scene();
-  s.materials[0].contact_damping = 0.0;
-  s.materials[0].bond_damping = 0.0;
-  s.contact.tangential = contact::TangentialModel::mindlin;
-  s.contact.mu_fw = mu;
-  s.fibers = {fiber(Eigen::Vector3d(-0.01, 0.0, kR), Eigen::Vector3d::UnitX(), 0.02, kR, 5)};
-  s.walls = {plane("incline", 0.0, 1.0)};
-  s.stop.check_interval = 0;
-  const double tilt = frac * std::atan(mu);
-  const Eigen::Vector3d g(9.81 * std::sin(tilt), 0.0, -9.81 * std::cos(tilt));
-  {
-    Simulation probe(s);
-    s.dt = dt_ratio * probe.critical_time_step();
-    for (int k = 0; k < 5; ++k) {
-      NodeLoad l;
-      l.node = k;
-      l.force = probe.nodes().mass[static_cast<std::size_t>(k)] * g;
-      l.ramp_time = ramp;
-      s.loads.push_back(l);
-    }
-  }
+  const Scene s = slope_scene(mu, frac, 0.0, dt_ratio, ramp);
   Simulation sim(s);
   const auto load_dot_x = [&] {
     double e = 0.0;
-    for (const auto& l : sim.scene().loads) e += l.force.dot(sim.nodes().x[sim.node_index(l.fiber, l.node)]);
+    for (const auto& l : sim.scene().loads)
+      e += l.force.dot(sim.nodes().x[sim.node_index(l.fiber, l.node)]);
     return e;
   };
   struct Terms {
@@ -58,7 +39,8 @@ TEST(StickEnergyProbe, DISABLED_FirstEnergyRise) {
     double spring = 0.0;
     for (const auto& h : engine(sim).wall_histories()) spring += spring_energy(h);
     const double f = std::min(1.0, sim.time() / ramp);
-    return Terms{e.kinetic(), e.bond_elastic, e.contact_elastic - spring, spring, -f * load_dot_x()};
+    return Terms{e.kinetic(), e.bond_elastic, e.contact_elastic - spring, spring,
+                 -f * load_dot_x()};
   };
   double ramp_work = 0.0, e_min = 1e300, e_prev = 0.0, de_contact = 0.0, de_free = 0.0;
   Terms prev = terms();
@@ -75,12 +57,16 @@ TEST(StickEnergyProbe, DISABLED_FirstEnergyRise) {
     // The step's energy change, booked to steps with / without a wall contact.
     if (k > 0) (engine(sim).stats().fiber_wall > 0 ? de_contact : de_free) += e - e_prev;
     e_prev = e;
-    const double threshold = std::getenv("PROBE_RISE") ? std::atof(std::getenv("PROBE_RISE")) : 1e-9;
-    if (printed < 12 && sim.time() > ramp && e - e_min > threshold) {  // closed after the ramp; 1e-3 of m g r
-      std::printf("step %lld t %.6f contacts %d E-Emin %.3e: dKE %.3e dbond %.3e dnormal %.3e dspring %.3e dload %.3e\n",
-                  static_cast<long long>(sim.step_count()), sim.time(), engine(sim).stats().fiber_wall, e - e_min, t.ke - prev.ke,
-                  t.bond - prev.bond, t.contact - prev.contact, t.spring - prev.spring,
-                  t.load - prev.load);
+    const double threshold =
+        std::getenv("PROBE_RISE") ? std::atof(std::getenv("PROBE_RISE")) : 1e-9;
+    if (printed < 12 && sim.time() > ramp &&
+        e - e_min > threshold) {  // closed after the ramp; 1e-3 of m g r
+      std::printf(
+          "step %lld t %.6f contacts %d E-Emin %.3e: dKE %.3e dbond %.3e dnormal %.3e dspring %.3e "
+          "dload %.3e\n",
+          static_cast<long long>(sim.step_count()), sim.time(), engine(sim).stats().fiber_wall,
+          e - e_min, t.ke - prev.ke, t.bond - prev.bond, t.contact - prev.contact,
+          t.spring - prev.spring, t.load - prev.load);
       const auto& hs = engine(sim).wall_histories();
       for (std::size_t q = 0; q < hs.size(); ++q)
         if (hs[q].stiffness > 0.0)
@@ -104,9 +90,10 @@ TEST(StickEnergyProbe, DISABLED_FirstEnergyRise) {
     }
     if (k % static_cast<std::int64_t>(std::llround(0.05 / s.dt)) == 0) {
       const Eigen::Vector3d c = center_of_mass(sim);
-      std::printf("t %.3f E %.6e KE %.3e bond %.3e normal %.3e spring %.3e com x %.4e z %.4e"
-                  " dE in contact %.3e free %.3e\n",
-                  sim.time(), e, t.ke, t.bond, t.contact, t.spring, c.x(), c.z(), de_contact, de_free);
+      std::printf(
+          "t %.3f E %.6e KE %.3e bond %.3e normal %.3e spring %.3e com x %.4e z %.4e"
+          " dE in contact %.3e free %.3e\n",
+          sim.time(), e, t.ke, t.bond, t.contact, t.spring, c.x(), c.z(), de_contact, de_free);
       de_contact = de_free = 0.0;
     }
   }
@@ -139,39 +126,24 @@ TEST(StickStartProbe, DISABLED_ContactForcesDuringTheRamp) {
   const double beta_c = env_or("PROBE_BETA_C", 0.0), ramp = env_or("PROBE_RAMP", 0.1);
   const double dt_ratio = env_or("PROBE_DT", 0.5), t_end = env_or("PROBE_TEND", 0.2);
   const double every = env_or("PROBE_EVERY", 0.002);
-  Scene s = base_scene();
-  s.materials[0].contact_damping = beta_c;
-  s.materials[0].bond_damping = 0.0;
-  s.contact.tangential = contact::TangentialModel::mindlin;
-  s.contact.mu_fw = mu;
   const int nodes = static_cast<int>(env_or("PROBE_NODES", 5));
-  s.fibers = {fiber(Eigen::Vector3d(-0.01, 0.0, kR), Eigen::Vector3d::UnitX(), 0.02, kR, nodes)};
-  s.walls = {plane("incline", 0.0, 1.0)};
-  s.stop.check_interval = 0;
+  Scene s = incline_scene(mu, beta_c, nodes).dt_fraction(dt_ratio).build();
   const double tilt = frac * std::atan(mu);
-  const Eigen::Vector3d g(9.81 * std::sin(tilt), 0.0, -9.81 * std::cos(tilt));
-  double weight = 0.0;
-  {
-    Simulation probe(s);
-    s.dt = dt_ratio * probe.critical_time_step();
-    // PROBE_RAMP_T > 0: the tangential (x) part ramped over PROBE_RAMP_T instead.
-    const double ramp_t = env_or("PROBE_RAMP_T", 0.0);
-    for (int k = 0; k < nodes; ++k) {
-      NodeLoad l;
-      l.node = k;
-      l.force = probe.nodes().mass[static_cast<std::size_t>(k)] * g;
-      l.ramp_time = ramp;
-      if (ramp_t > 0.0) {
-        NodeLoad lt = l;
-        lt.force = Eigen::Vector3d(l.force.x(), 0.0, 0.0);
-        lt.ramp_time = ramp_t;
-        l.force.x() = 0.0;
-        s.loads.push_back(lt);
-      }
-      s.loads.push_back(l);
-      weight += probe.nodes().mass[static_cast<std::size_t>(k)] * 9.81;
+  // PROBE_RAMP_T > 0: the tangential (x) part ramped over PROBE_RAMP_T instead.
+  const double ramp_t = env_or("PROBE_RAMP_T", 0.0);
+  for (NodeLoad l : test::weight_loads(s, tilted_gravity(tilt), ramp)) {
+    if (ramp_t > 0.0) {
+      NodeLoad lt = l;
+      lt.force = Eigen::Vector3d(l.force.x(), 0.0, 0.0);
+      lt.ramp_time = ramp_t;
+      l.force.x() = 0.0;
+      s.loads.push_back(lt);
     }
+    s.loads.push_back(l);
   }
+  double weight = 0.0;
+  const Simulation masses(s);
+  for (const double m : masses.nodes().mass) weight += m * 9.81;
   s.contact.tangential_unload_scaling = env_or("PROBE_SCALING", 1.0) > 0.5;
   auto sim_ptr = std::make_unique<Simulation>(s);
   // PROBE_SWITCH > 0: at that time continue with contact damping PROBE_BETA_C2

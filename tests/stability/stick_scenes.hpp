@@ -36,33 +36,33 @@ inline Eigen::Vector3d center_of_mass(const Simulation& sim) {
   return c / m;
 }
 
-// The scene: the fiber touching the incline (z = 0), Mindlin friction mu,
-// contact damping beta_c, undamped bonds, dt = dt_ratio x dt_c, and each
-// node's weight tilted by tilt_fraction x atan(mu) as a dead load ramped from
-// 0 over `ramp`.
+// verify's incline fiber (5 nodes, L = 20 mm) touching the incline z = 0:
+// Mindlin friction mu, contact damping beta_c, undamped bonds, no blow-up
+// checks; no load, gravity or dt yet.
+inline test::SceneBuilder incline_scene(double mu, double beta_c, int nodes = 5) {
+  Material m = fiber_material();
+  m.contact_damping = beta_c;
+  m.bond_damping = 0.0;
+  test::SceneBuilder b = stability_scene(m);
+  b.fiber(fiber(Eigen::Vector3d(-0.01, 0.0, kR), Eigen::Vector3d::UnitX(), 0.02, kR, nodes))
+      .wall(plane("incline", 0.0, 1.0));
+  b.scene().contact.tangential = contact::TangentialModel::mindlin;
+  b.scene().contact.mu_fw = mu;
+  b.scene().stop.check_interval = 0;
+  return b;
+}
+
+// Gravity (9.81 m/s^2) tilted by `tilt` (rad) about y: downhill along +x.
+inline Eigen::Vector3d tilted_gravity(double tilt) {
+  return {9.81 * std::sin(tilt), 0.0, -9.81 * std::cos(tilt)};
+}
+
+// The scene: the incline scene, dt = dt_ratio x dt_c, and each node's weight
+// tilted by tilt_fraction x atan(mu) as a dead load ramped from 0 over `ramp`.
 inline Scene slope_scene(double mu, double tilt_fraction, double beta_c, double dt_ratio,
                          double ramp) {
-  Scene s = base_scene();
-  s.materials[0].contact_damping = beta_c;
-  s.materials[0].bond_damping = 0.0;
-  s.contact.tangential = contact::TangentialModel::mindlin;
-  s.contact.mu_fw = mu;
-  s.fibers = {fiber(Eigen::Vector3d(-0.01, 0.0, kR), Eigen::Vector3d::UnitX(), 0.02, kR, 5)};
-  s.walls = {plane("incline", 0.0, 1.0)};
-  s.stop.check_interval = 0;
-  const double tilt = tilt_fraction * std::atan(mu);
-  const Eigen::Vector3d g(9.81 * std::sin(tilt), 0.0, -9.81 * std::cos(tilt));
-  {
-    Simulation probe(s);
-    s.dt = dt_ratio * probe.critical_time_step();
-    for (int k = 0; k < 5; ++k) {
-      NodeLoad l;
-      l.node = k;
-      l.force = probe.nodes().mass[static_cast<std::size_t>(k)] * g;
-      l.ramp_time = ramp;
-      s.loads.push_back(l);
-    }
-  }
+  Scene s = incline_scene(mu, beta_c).dt_fraction(dt_ratio).build();
+  s.loads = test::weight_loads(s, tilted_gravity(tilt_fraction * std::atan(mu)), ramp);
   return s;
 }
 
@@ -142,19 +142,8 @@ inline double first_slip_time(double mu, double tilt_fraction, double beta_c, do
 // centre of mass: the difference over the interval, divided by its length).
 inline double slide_acceleration(double mu, double tilt, double beta_c, double dt_ratio,
                                  double t0 = 0.2, double t1 = 0.4) {
-  Scene s = base_scene();
-  s.materials[0].contact_damping = beta_c;
-  s.materials[0].bond_damping = 0.0;
-  s.contact.tangential = contact::TangentialModel::mindlin;
-  s.contact.mu_fw = mu;
-  s.fibers = {fiber(Eigen::Vector3d(-0.01, 0.0, kR), Eigen::Vector3d::UnitX(), 0.02, kR, 5)};
-  s.walls = {plane("incline", 0.0, 1.0)};
-  s.stop.check_interval = 0;
-  s.gravity = Eigen::Vector3d(9.81 * std::sin(tilt), 0.0, -9.81 * std::cos(tilt));
-  {
-    Simulation probe(s);
-    s.dt = dt_ratio * probe.critical_time_step();
-  }
+  const Scene s =
+      incline_scene(mu, beta_c).gravity(tilted_gravity(tilt)).dt_fraction(dt_ratio).build();
   Simulation sim(s);
   const auto velocity = [&] {
     Eigen::Vector3d p = Eigen::Vector3d::Zero();

@@ -61,26 +61,26 @@ Outcome run_at(Scene s, double factor, int steps = kSteps) {
 // (3.51e-5 s against 7.04e-5 s for the bonds). Measured limit of this scene:
 // stable at 0.984, blown up at 0.994 x the estimate.
 Scene pressed_fiber() {
-  Scene s = base_scene();
-  s.fibers = {fiber({-kL / 2, 0, kR}, {1, 0, 0})};
-  s.walls = {plane("floor", 0.0, 1.0)};
-  s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  s.contact.tangential = contact::TangentialModel::coulomb;
-  for (int n = 0; n < 11; ++n) s.loads.push_back({0, n, {0, 0, -0.1}, {0, 0, 0}, 0.0});
-  return s;
+  test::SceneBuilder b = stability_scene();
+  b.fiber(fiber({-kL / 2, 0, kR}, {1, 0, 0}))
+      .wall(plane("floor", 0.0, 1.0))
+      .gravity(Eigen::Vector3d(0, 0, -9.81));
+  for (int n = 0; n < 11; ++n) b.load({0, n, {0, 0, -0.1}, {0, 0, 0}, 0.0});
+  b.scene().contact.tangential = contact::TangentialModel::coulomb;
+  return b.build();
 }
 
 // The paper fiber on the floor and a second one across it on top (fiber-fiber
 // and wall contacts, Mindlin friction), under gravity only.
 Scene crossed_on_floor() {
-  Scene s = base_scene();
   const double lb = (kL - 2 * kR) / 10;
-  s.fibers = {fiber({-kL / 2, 0, kR}, {1, 0, 0}),
-              fiber({lb / 2, -kL / 2 + lb / 2, 3 * kR - 0.05 * kR}, {0, 1, 0})};
-  s.walls = {plane("floor", 0.0, 1.0)};
-  s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  s.contact.fiber_fiber = true;
-  return s;
+  return stability_scene()
+      .fiber(fiber({-kL / 2, 0, kR}, {1, 0, 0}))
+      .fiber(fiber({lb / 2, -kL / 2 + lb / 2, 3 * kR - 0.05 * kR}, {0, 1, 0}))
+      .wall(plane("floor", 0.0, 1.0))
+      .gravity(Eigen::Vector3d(0, 0, -9.81))
+      .fiber_contacts()
+      .build();
 }
 
 void expect_stopped_with_message(const Outcome& o) {
@@ -133,28 +133,23 @@ TEST(TimeStepWithContacts, CrossedPairUnderGravityIsStableUpTo1_1AndStoppedAt2) 
   expect_stopped_with_message(run_at(crossed_on_floor(), 2.0));
 }
 
+// One fiber, free; with `contacts` fiber-fiber contacts on, a floor and gravity.
+Scene lone_fiber(const FiberSpec& f, bool contacts) {
+  test::SceneBuilder b = stability_scene();
+  b.fiber(f);
+  if (contacts)
+    b.fiber_contacts().wall(plane("floor", 0.0, 1.0)).gravity(Eigen::Vector3d(0, 0, -9.81));
+  return b.build();
+}
+
 // Short elements: l_b = r (L = 2r + 10 r, 11 nodes), free, no contacts.
 Scene short_elements(bool contacts) {
-  Scene s = base_scene();
-  s.fibers = {fiber({0, 0, kR}, {1, 0, 0}, 12.0 * kR)};
-  if (contacts) {
-    s.contact.fiber_fiber = true;
-    s.walls = {plane("floor", 0.0, 1.0)};
-    s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  }
-  return s;
+  return lone_fiber(fiber({0, 0, kR}, {1, 0, 0}, 12.0 * kR), contacts);
 }
 
 // Aspect ratio 100 (L = 200 r = 240 mm), 51 nodes (l_b = 4.75 mm).
 Scene long_fiber(bool contacts) {
-  Scene s = base_scene();
-  s.fibers = {fiber({0, 0, kR}, {1, 0, 0}, 200.0 * kR, kR, 51)};
-  if (contacts) {
-    s.contact.fiber_fiber = true;
-    s.walls = {plane("floor", 0.0, 1.0)};
-    s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  }
-  return s;
+  return lone_fiber(fiber({0, 0, kR}, {1, 0, 0}, 200.0 * kR, kR, 51), contacts);
 }
 
 TEST(TimeStepExtremeElements, ShortElementsFollowTheEstimate) {

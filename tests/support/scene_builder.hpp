@@ -16,8 +16,8 @@
 //                 .dt_fraction(0.5)  // 0.5 x the critical step of the scene as built
 //                 .build();
 //
-// tests/stability/stick_scenes.hpp (with stability_scenes.hpp) still builds
-// its scenes with its own helpers.
+// tests/stability builds its scenes on it too (stability_scenes.hpp:
+// stability_scene() is a SceneBuilder with that folder's defaults).
 #include <string>
 #include <utility>
 #include <vector>
@@ -81,6 +81,25 @@ inline Wall cylinder_wall(std::string name, const Eigen::Vector3d& point,
 inline std::vector<FixedNode> clamped_nodes(int fiber, int nodes) {
   std::vector<FixedNode> out;
   for (int k = 0; k < nodes; ++k) out.push_back(FixedNode{fiber, k, true, true});
+  return out;
+}
+
+// Each node's weight m g as a dead load ramped from 0 over `ramp_time` (every
+// node of every fiber, in order; the masses of Simulation(scene), which do not
+// depend on dt): gravity tilted or applied as loads.
+inline std::vector<NodeLoad> weight_loads(const Scene& scene, const Eigen::Vector3d& g,
+                                          double ramp_time) {
+  const Simulation probe(scene);
+  std::vector<NodeLoad> out;
+  for (std::size_t f = 0; f < scene.fibers.size(); ++f)
+    for (int k = 0; k < scene.fibers[f].nodes; ++k) {
+      NodeLoad l;
+      l.fiber = static_cast<int>(f);
+      l.node = k;
+      l.force = probe.nodes().mass[probe.node_index(l.fiber, k)] * g;
+      l.ramp_time = ramp_time;
+      out.push_back(l);
+    }
   return out;
 }
 
