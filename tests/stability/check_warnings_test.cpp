@@ -11,9 +11,25 @@
 #include "fiberdem/contact/normal_laws.hpp"
 #include "fiberdem/model/stability.hpp"
 #include "stability_scenes.hpp"
+#include "tolerances.hpp"
 
 namespace fiberdem::stab {
 namespace {
+
+// The impact overlap against the bisection (80 halvings) of the midpoint-rule
+// work integral (4000 panels): 1e-6 relative, the reference's own accuracy
+// with margin.
+constexpr double kImpactOverlapRel = 1e-6;
+// The warnings' values against the same closed forms: ratios of O(1) (the
+// shared test::kRelRoundOff), and the modulus ratios 1e-3 and 1e4, one
+// division each, to 1e-15 and 1e-9 absolute (~1e-12 relative).
+constexpr double kLowModulusRatioRoundOff = 1e-15;
+constexpr double kHighModulusRatioRoundOff = 1e-9;
+// The locking value l_b phi / D: phi from a sum of 20 fiber volumes, 1e-9.
+constexpr double kLockingRoundOff = 1e-9;
+// The search for N_n compares lengths in m: 1e-15 m of slack, so an l_b of
+// exactly lambda / 3 counts as enough.
+constexpr double kSearchSlack = 1e-15;
 
 std::vector<StabilityWarning> warnings_of(const Scene& s) {
   return stability_warnings(s, Simulation(s).critical_time_step());
@@ -67,7 +83,7 @@ TEST(HertzImpactOverlap, MatchesTheIntegratedWallLaw) {
     };
     double lo = 0.0, hi = 2.0 * kR;
     for (int k = 0; k < 80; ++k) (work(0.5 * (lo + hi)) < target ? lo : hi) = 0.5 * (lo + hi);
-    EXPECT_NEAR(hertz_impact_overlap(c, m, v), 0.5 * (lo + hi), 1e-6 * lo) << v;
+    EXPECT_NEAR(hertz_impact_overlap(c, m, v), 0.5 * (lo + hi), kImpactOverlapRel * lo) << v;
   }
 }
 
@@ -82,7 +98,7 @@ TEST(CheckWarnings, TimeStepRatioAboveHalfWithItsValue) {
   s.dt = 0.6 * dtc;
   const auto* w = find(warnings_of(s), "dt_ratio");
   ASSERT_NE(w, nullptr);
-  EXPECT_NEAR(w->value, 0.6, 1e-12);
+  EXPECT_NEAR(w->value, 0.6, test::kRelRoundOff);
   EXPECT_NE(w->text.find("0.600 x the critical estimate"), std::string::npos) << w->text;
   s.dt = 0.45 * dtc;
   EXPECT_EQ(find(warnings_of(s), "dt_ratio"), nullptr);
@@ -101,7 +117,7 @@ TEST(CheckWarnings, FastPistonAdvancesTooFarPerStep) {
   const double m_elem = mat.density * fiber_volume(kL, kR) / 10.0;
   const double c = 4.0 / 3.0 * std::sqrt(kR) *
                    contact::wall_effective_modulus(mat.youngs, mat.poisson, kEw, 0.3);
-  EXPECT_NEAR(x->value, 1.0 * 2e-5 / hertz_impact_overlap(c, m_elem, 1.0), 1e-12);
+  EXPECT_NEAR(x->value, 1.0 * 2e-5 / hertz_impact_overlap(c, m_elem, 1.0), test::kRelRoundOff);
   EXPECT_GT(x->value, kWarnWallStepOverOverlap);
   EXPECT_NE(x->text.find("walls[1] ('piston')"), std::string::npos) << x->text;
   EXPECT_EQ(find(w, "impact_overlap"), nullptr);
@@ -123,7 +139,7 @@ TEST(CheckWarnings, ModulusRatiosOutsideTheVerifiedRange) {
   s.dt = 1e-6;
   auto w = warnings_of(s);
   ASSERT_NE(find(w, "bond_contact_modulus"), nullptr);
-  EXPECT_NEAR(find(w, "bond_contact_modulus")->value, 1e-3, 1e-15);
+  EXPECT_NEAR(find(w, "bond_contact_modulus")->value, 1e-3, kLowModulusRatioRoundOff);
   s.materials[0].bond_youngs = 1e4 * s.materials[0].youngs;
   s.dt = 1e-7;
   ASSERT_NE(find(warnings_of(s), "bond_contact_modulus"), nullptr);
@@ -134,7 +150,7 @@ TEST(CheckWarnings, ModulusRatiosOutsideTheVerifiedRange) {
   t.walls[0].youngs = 1e4 * t.materials[0].youngs;
   w = warnings_of(t);
   ASSERT_NE(find(w, "wall_fiber_modulus"), nullptr);
-  EXPECT_NEAR(find(w, "wall_fiber_modulus")->value, 1e4, 1e-9);
+  EXPECT_NEAR(find(w, "wall_fiber_modulus")->value, 1e4, kHighModulusRatioRoundOff);
   EXPECT_NE(find(w, "wall_fiber_modulus")->text.find("walls[0] ('bottom')"), std::string::npos);
 }
 
@@ -144,7 +160,7 @@ TEST(CheckWarnings, FrictionThatTipsASlidingElement) {
   s.walls[0].friction = 10.0;
   const auto* x = find(warnings_of(s), "friction_tipping");
   ASSERT_NE(x, nullptr);
-  EXPECT_NEAR(x->value, 10.0 * kR / (0.5 * (kL - 2 * kR) / 10), 1e-12);
+  EXPECT_NEAR(x->value, 10.0 * kR / (0.5 * (kL - 2 * kR) / 10), test::kRelRoundOff);
   s.walls[0].friction = 2.3;
   EXPECT_EQ(find(warnings_of(s), "friction_tipping"), nullptr);
 }
@@ -159,18 +175,18 @@ TEST(Resolution, EstimateIsTheRandomContactModel) {
       EXPECT_DOUBLE_EQ(e.contacts_per_fiber, 2 * phi * L / d);
       EXPECT_DOUBLE_EQ(e.lambda, d / phi);
       const double lb = (L - 2 * r) / (nodes - 1);
-      EXPECT_NEAR(e.lb_over_lambda, lb * phi / d, 1e-12);
+      EXPECT_NEAR(e.lb_over_lambda, lb * phi / d, test::kRelRoundOff);
       // The smallest N_n with l_b <= lambda / 3, by search.
       int need = 2;
-      while ((L - 2 * r) / (need - 1) > d / phi / 3 + 1e-15) ++need;
+      while ((L - 2 * r) / (need - 1) > d / phi / 3 + kSearchSlack) ++need;
       EXPECT_EQ(e.nodes_needed, need) << phi << " " << nodes;
     }
   }
   // The paper's bed at phi 0.40: 20 contacts per fiber (measured 20.4),
   // lambda 6 mm, N_n = 11 has l_b / lambda = 0.96.
   const ResolutionEstimate p = resolution_estimate(L, r, 11, 0.40);
-  EXPECT_NEAR(p.contacts_per_fiber, 20.0, 1e-12);
-  EXPECT_NEAR(p.lb_over_lambda, 0.96, 1e-12);
+  EXPECT_NEAR(p.contacts_per_fiber, 20.0, test::kRelRoundOff);
+  EXPECT_NEAR(p.lb_over_lambda, 0.96, test::kRelRoundOff);
 }
 
 // A cell compressed to height H: phi = N V / (pi R^2 H) by hand; the check
@@ -190,11 +206,11 @@ TEST(CheckWarnings, LockedBedWarnsAndNamesTheNodesThatFixIt) {
                    4.0 / 3.0 * std::numbers::pi * std::pow(f.radius, 3);
   const double phi = 20 * v / (std::numbers::pi * R * R * H);
   const double lb = (f.length - 2 * f.radius) / (f.nodes - 1);
-  EXPECT_NEAR(densest_solid_fraction(s), phi, 1e-12 * phi);
+  EXPECT_NEAR(densest_solid_fraction(s), phi, test::kRelRoundOff * phi);
   const auto w = warnings_of(s);
   const StabilityWarning* lock = find(w, "resolution_locking");
   ASSERT_NE(lock, nullptr) << "phi " << phi << " l_b " << lb;
-  EXPECT_NEAR(lock->value, lb * phi / (2 * f.radius), 1e-9);
+  EXPECT_NEAR(lock->value, lb * phi / (2 * f.radius), kLockingRoundOff);
   const int need = resolution_estimate(f.length, f.radius, f.nodes, phi).nodes_needed;
   EXPECT_NE(lock->text.find("nodes >= " + std::to_string(need)), std::string::npos) << lock->text;
   for (auto& fib : s.fibers) fib.nodes = need;

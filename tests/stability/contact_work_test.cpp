@@ -168,9 +168,10 @@ LoopResult mindlin_loop(double d1, double d2, double u) {
 // The force is taken at the end of each of the 20,000 steps per leg (the
 // engine's order), a first-order rule: 1e-4 of the scale per loop; 1e-3 is
 // the tolerance.
+constexpr double kMindlinLoopTolerance = 1e-3;
 TEST(MindlinWork, LoopAtConstantOverlapDoesNoNetWork) {
   const LoopResult r = mindlin_loop(0.02 * kR, 0.02 * kR, 5e-6);
-  EXPECT_LT(std::abs(r.work_on_body + r.stored_end), 1e-3 * r.scale)
+  EXPECT_LT(std::abs(r.work_on_body + r.stored_end), kMindlinLoopTolerance * r.scale)
       << "work " << r.work_on_body << " J, stored " << r.stored_end << " J";
 }
 
@@ -192,7 +193,7 @@ TEST(MindlinWork, LoopAtConstantOverlapDoesNoNetWork) {
 TEST(MindlinWork, LoopThroughAShallowerOverlapGivesNoEnergy) {
   const LoopResult r = mindlin_loop(0.02 * kR, 0.01 * kR, 5e-6);
   RecordProperty("gain_over_scale", fmt((r.work_on_body + r.stored_end) / r.scale));
-  EXPECT_LE(r.work_on_body + r.stored_end, 1e-3 * r.scale)
+  EXPECT_LE(r.work_on_body + r.stored_end, kMindlinLoopTolerance * r.scale)
       << "energy created: " << (r.work_on_body + r.stored_end) / r.scale << " x the stored";
 }
 
@@ -205,6 +206,7 @@ TEST(MindlinWork, LoopThroughAShallowerOverlapGivesNoEnergy) {
 // initial kinetic energy (the bounded Verlet error). Measured max gain /
 // KE0: frictionless 0.017 (0.03 N) and 0.16 (0.1 N); Coulomb mu = 0.6:
 // 0 (it dissipates); Mindlin mu = 0.6: 6.2 (0.03 N) and 316 (0.1 N).
+constexpr double kStrutGain = 0.5;  // x the initial kinetic energy
 double strut_gain(contact::TangentialModel model, double mu, double load) {
   const double t = 0.5;
   const Vector3d d(std::cos(t), 0, std::sin(t));
@@ -236,14 +238,14 @@ double strut_gain(contact::TangentialModel model, double mu, double load) {
 
 TEST(MindlinWork, PressedStrutWithoutOrWithCoulombFrictionGainsNoEnergy) {
   for (double load : {0.03, 0.1}) {
-    EXPECT_LT(strut_gain(contact::TangentialModel::mindlin, 0.0, load), 0.5) << load;
-    EXPECT_LT(strut_gain(contact::TangentialModel::coulomb, 0.6, load), 0.5) << load;
+    EXPECT_LT(strut_gain(contact::TangentialModel::mindlin, 0.0, load), kStrutGain) << load;
+    EXPECT_LT(strut_gain(contact::TangentialModel::coulomb, 0.6, load), kStrutGain) << load;
   }
 }
 
 TEST(MindlinWork, PressedStrutWithMindlinFrictionGainsNoEnergy) {
   for (double load : {0.03, 0.1})
-    EXPECT_LT(strut_gain(contact::TangentialModel::mindlin, 0.6, load), 0.5) << load;
+    EXPECT_LT(strut_gain(contact::TangentialModel::mindlin, 0.6, load), kStrutGain) << load;
 }
 
 }  // namespace

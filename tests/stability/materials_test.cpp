@@ -14,6 +14,45 @@
 namespace fiberdem::stab {
 namespace {
 
+// The result structs' "never measured" value of the gains (no contact
+// opened, no flight after the bounce): the expectations first check it moved.
+constexpr double kNotMeasured = -1.0;
+// The 0.5 r overlap guard (ContactOptions::max_overlap_ratio): the largest
+// overlap stays below it.
+constexpr double kOverlapGuard = 0.5;
+// Energies: no gain above 0.1 % where the energy is exact (out of contact,
+// friction only dissipates), 10 % during contact (bounded velocity-Verlet
+// error plus the 2/5 or 1/2 F delta estimate of the stored energy).
+constexpr double kExactEnergyGain = 1e-3;
+constexpr double kContactEnergyGain = 0.1;
+// Crossed impact: momentum conserved to 1e-9 of the initial (round-off of
+// equal and opposite contact forces over ~1e4 steps); restitution at most 1,
+// plus 1e-3 for the end-of-contact sampling.
+constexpr double kMomentumRoundOff = 1e-9;
+constexpr double kRestitutionSlack = 1e-3;
+// Flat drop: the measured envelope of the flight energy is +2.6 % up to
+// 0.25 x the estimate and +8.0 % up to 0.5 x (below): 3 % and 10 %.
+constexpr double kFlatDropGainFine = 0.03;
+constexpr double kFlatDropGainCoarse = 0.10;
+// Frictionless slide: the horizontal momentum is exact, so the mean velocity
+// (0.1 m/s) and the travel (2 mm) to round-off, 1e-12 m/s and 1e-12 m.
+constexpr double kSlideVelocityRoundOff = 1e-12;
+constexpr double kSlideTravelRoundOff = 1e-12;
+// A slide under friction cannot stop sooner than the closed form (a rigid
+// block's v0^2 / (2 mu g)); 0.95 x it for the discrete stop (the hops and the
+// last step).
+constexpr double kStopDistanceFraction = 0.95;
+// Stopped: the Coulomb fiber's mean speed over the last 10 ms below 5 % of
+// v0 (it rocks and walks on by 1-2 %, measured 1.9 %); the Mindlin fiber at
+// rest, below 1e-3 v0 (measured 4.7e-4 v0), and at most 0.5 mm past the
+// Coulomb distance (measured 88 um against 51); the groove's fiber below
+// 2 % of v0 after 0.1 s with at most 1 % of its kinetic energy gained.
+constexpr double kCoulombStoppedSpeed = 0.05;
+constexpr double kMindlinStoppedSpeed = 1e-3;
+constexpr double kMindlinExtraTravel = 0.5e-3;
+constexpr double kGrooveStoppedSpeed = 0.02;
+constexpr double kGrooveEnergyGain = 0.01;
+
 Eigen::Vector3d momentum(const Simulation& sim, int fiber = -1) {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   const auto& nd = sim.nodes();
@@ -89,12 +128,12 @@ class BondContactRatio : public ::testing::TestWithParam<double> {};
 TEST_P(BondContactRatio, CrossedImpactConservesMomentumAndGainsNoEnergy) {
   const ImpactResult r = crossed_impact(GetParam());
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
-  EXPECT_LT(r.momentum_error, 1e-9);
-  EXPECT_LT(r.energy_gain, 0.1);
-  EXPECT_GT(r.free_energy_gain, -1.0) << "the contact never opened";
-  EXPECT_LT(r.free_energy_gain, 1e-3);
-  EXPECT_LE(std::abs(r.restitution), 1.0 + 1e-3);
-  EXPECT_LT(r.max_overlap, 0.5);
+  EXPECT_LT(r.momentum_error, kMomentumRoundOff);
+  EXPECT_LT(r.energy_gain, kContactEnergyGain);
+  EXPECT_GT(r.free_energy_gain, kNotMeasured) << "the contact never opened";
+  EXPECT_LT(r.free_energy_gain, kExactEnergyGain);
+  EXPECT_LE(std::abs(r.restitution), 1.0 + kRestitutionSlack);
+  EXPECT_LT(r.max_overlap, kOverlapGuard);
   RecordProperty("dt_c", fmt(r.dt_c));
   RecordProperty("energy_gain", fmt(r.energy_gain));
   RecordProperty("free_energy_gain", fmt(r.free_energy_gain));
@@ -179,18 +218,18 @@ class StiffWallDrop : public ::testing::TestWithParam<double> {};
 TEST_P(StiffWallDrop, PaperTimeStepBouncesWithoutEnergyGain) {
   const DropResult r = drop(GetParam(), 6e-6);
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
-  EXPECT_GT(r.flight_gain, -1.0) << "no flight after the bounce";
-  EXPECT_LT(r.flight_gain, 1e-3);
-  EXPECT_LT(r.max_wall_overlap, 0.5);
+  EXPECT_GT(r.flight_gain, kNotMeasured) << "no flight after the bounce";
+  EXPECT_LT(r.flight_gain, kExactEnergyGain);
+  EXPECT_LT(r.max_wall_overlap, kOverlapGuard);
   RecordProperty("flight_energy_gain", fmt(r.flight_gain));
 }
 
 TEST_P(StiffWallDrop, NinetyPercentOfTheEstimateBouncesWithoutEnergyGain) {
   const DropResult r = drop(GetParam(), 0.9 * floor_dt_c());
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
-  EXPECT_GT(r.flight_gain, -1.0) << "no flight after the bounce";
-  EXPECT_LT(r.flight_gain, 1e-3);
-  EXPECT_LT(r.max_wall_overlap, 0.5);
+  EXPECT_GT(r.flight_gain, kNotMeasured) << "no flight after the bounce";
+  EXPECT_LT(r.flight_gain, kExactEnergyGain);
+  EXPECT_LT(r.max_wall_overlap, kOverlapGuard);
   RecordProperty("flight_energy_gain", fmt(r.flight_gain));
 }
 
@@ -212,9 +251,10 @@ TEST(StiffWallFlatDrop, EnergyErrorOfAFlatBounceIsBoundedUpToHalfTheEstimate) {
     for (double f : {0.1, 0.2, 0.3, 0.4, 0.5}) {
       const DropResult r = drop(0.0, f * dtc, v);
       EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
-      EXPECT_GT(r.flight_gain, -1.0) << "no flight after the bounce";
-      EXPECT_LT(r.flight_gain, f <= 0.2 ? 0.03 : 0.10) << "v " << v << " m/s, " << f << " x dt_c";
-      EXPECT_LT(r.max_wall_overlap, 0.5);
+      EXPECT_GT(r.flight_gain, kNotMeasured) << "no flight after the bounce";
+      EXPECT_LT(r.flight_gain, f <= 0.2 ? kFlatDropGainFine : kFlatDropGainCoarse)
+          << "v " << v << " m/s, " << f << " x dt_c";
+      EXPECT_LT(r.max_wall_overlap, kOverlapGuard);
     }
   }
 }
@@ -229,7 +269,7 @@ TEST(StiffWallFlatDrop, PaperTimeStepBouncesWithoutEnergyGain) {
   RecordProperty("flight_energy_gain", fmt(r.flight_gain));
   std::printf("flat drop at 6 us: flight energy gain %.3g\n", r.flight_gain);
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
-  EXPECT_LT(r.flight_gain, 1e-3);
+  EXPECT_LT(r.flight_gain, kExactEnergyGain);
 }
 
 // ---------------------------------------------------------------------------
@@ -282,8 +322,8 @@ TEST(FrictionExtremes, FrictionlessSlideKeepsItsVelocity) {
   // momentum is conserved exactly (round-off).
   const SlideResult r = slide(0.0, contact::TangentialModel::mindlin, 0.02);
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
-  EXPECT_LT(r.mean_vx_error, 1e-12);
-  EXPECT_NEAR(r.travel, 0.1 * r.summary.simulated_time, 1e-12);
+  EXPECT_LT(r.mean_vx_error, kSlideVelocityRoundOff);
+  EXPECT_NEAR(r.travel, 0.1 * r.summary.simulated_time, kSlideTravelRoundOff);
 }
 
 TEST(FrictionExtremes, MuTenCoulombStopsNoSoonerThanTheClosedFormAllows) {
@@ -307,11 +347,11 @@ TEST(FrictionExtremes, MuTenCoulombStopsNoSoonerThanTheClosedFormAllows) {
   const SlideResult early = slide(mu, contact::TangentialModel::coulomb, 0.02);
   const SlideResult r = slide(mu, contact::TangentialModel::coulomb, 0.03);
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
-  EXPECT_GE(r.travel, 0.95 * v0 * v0 / (2 * mu * g));
+  EXPECT_GE(r.travel, kStopDistanceFraction * v0 * v0 / (2 * mu * g));
   EXPECT_LT(
       std::abs(r.travel - early.travel) / (r.summary.simulated_time - early.summary.simulated_time),
-      0.05 * v0);
-  EXPECT_LT(r.energy_gain, 1e-3);
+      kCoulombStoppedSpeed * v0);
+  EXPECT_LT(r.energy_gain, kExactEnergyGain);
   RecordProperty("travel_um", fmt(r.travel * 1e6));
   RecordProperty("final_speed", fmt(r.final_speed));
   std::printf("Coulomb mu 10: travel %.4g um (closed form %.4g), final speed %.3g m/s\n",
@@ -329,10 +369,10 @@ TEST(FrictionExtremes, MuTenMindlinStopsNoSoonerThanCoulombAllows) {
   const SlideResult r = slide(mu, contact::TangentialModel::mindlin, 0.05, 0.1);
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
   const double coulomb = v0 * v0 / (2 * mu * g);
-  EXPECT_GE(r.travel, 0.95 * coulomb);
-  EXPECT_LE(r.travel, coulomb + 0.5e-3);
-  EXPECT_LT(r.final_speed, 1e-3 * v0);
-  EXPECT_LT(r.energy_gain, 1e-3);
+  EXPECT_GE(r.travel, kStopDistanceFraction * coulomb);
+  EXPECT_LE(r.travel, coulomb + kMindlinExtraTravel);
+  EXPECT_LT(r.final_speed, kMindlinStoppedSpeed * v0);
+  EXPECT_LT(r.energy_gain, kExactEnergyGain);
   RecordProperty("travel_um", fmt(r.travel * 1e6));
   std::printf("Mindlin mu 10: travel %.4g um (Coulomb %.4g), final speed %.3g m/s\n",
               r.travel * 1e6, coulomb * 1e6, r.final_speed);
@@ -394,9 +434,9 @@ TEST(FrictionExtremes, MuTenBetweenFibersStopsTheSlideOfAFiberInAGroove) {
   const double travel = com_x(sim) - x0;
   const double bound = v0 * v0 * std::cos(3.14159265358979323846 / 6) / (2 * mu * g);
   const double speed = std::abs(momentum(sim, 2).x()) / mass_of(sim, 2);
-  EXPECT_GE(travel, 0.95 * bound);
-  EXPECT_LT(speed, 0.02 * v0);
-  EXPECT_LT(gain, 0.01);
+  EXPECT_GE(travel, kStopDistanceFraction * bound);
+  EXPECT_LT(speed, kGrooveStoppedSpeed * v0);
+  EXPECT_LT(gain, kGrooveEnergyGain);
   RecordProperty("travel_um", fmt(travel * 1e6));
   std::printf(
       "mu_ff 10 in a groove: travel %.4g um (bound %.4g), final |v_x| %.3g m/s, energy gain %.3g x "

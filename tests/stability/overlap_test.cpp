@@ -12,6 +12,7 @@
 
 #include "contact/contact.hpp"
 #include "stability_scenes.hpp"
+#include "tolerances.hpp"
 
 namespace fiberdem::stab {
 namespace {
@@ -19,6 +20,16 @@ namespace {
 using contact::ContactType;
 
 constexpr double kLb = (kL - 2.0 * kR) / 10.0;
+// Deep-overlap geometry: delta = 2 r - distance of mm-scale coordinates, to
+// 1e-12 m; the normal of a above b is +z, and 0.999 (2.6 deg) tells it from
+// any other direction.
+constexpr double kDeepDeltaRoundOff = 1e-12;
+constexpr double kUpwardNormalMin = 0.999;
+// After the separation kinetic + bond energy is at most what the law stored,
+// plus 2 % for the integrator.
+constexpr double kSeparationEnergySlack = 1.02;
+// The piston's until_force (N) of the pinch.
+constexpr double kPinchUntilForce = 2.0;
 
 // ---------------------------------------------------------------------------
 // Every law from 0.01 r to 1.95 r: finite, F > 0, K > 0, F increasing.
@@ -65,13 +76,14 @@ TEST(DeepOverlapGeometry, CrossedElementsKeepARepulsiveNormalDownToCoincidentAxe
     const auto g = contact::element_contact(a, kR, b, kR, contact::GeometryOptions{});
     ASSERT_TRUE(g.has_value()) << x;
     EXPECT_TRUE(g->normal.allFinite()) << x;
-    EXPECT_NEAR(g->normal.norm(), 1.0, 1e-12) << x;
-    EXPECT_NEAR(g->delta, x * kR, 1e-12) << x;
+    EXPECT_NEAR(g->normal.norm(), 1.0, test::kRelRoundOff) << x;
+    EXPECT_NEAR(g->delta, x * kR, kDeepDeltaRoundOff) << x;
     if (gap > 0.0) {
-      EXPECT_GT(g->normal.z(), 0.999) << "normal of a (above) must point up at " << x << " r";
+      EXPECT_GT(g->normal.z(), kUpwardNormalMin)
+          << "normal of a (above) must point up at " << x << " r";
     } else {
       // Coincident axes: the normal is the cross product of the axes (docs/contact.md).
-      EXPECT_NEAR(std::abs(g->normal.z()), 1.0, 1e-12);
+      EXPECT_NEAR(std::abs(g->normal.z()), 1.0, test::kRelRoundOff);
     }
   }
 }
@@ -134,7 +146,7 @@ TEST_P(DeepOverlapSeparation, FibersArePushedApartWithNoMoreEnergyThanTheLawStor
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
   EXPECT_TRUE(r.opened) << "the contact never opened";
   EXPECT_GT(r.energy_after, 0.0);
-  EXPECT_LE(r.energy_after, 1.02 * r.stored) << "stored " << r.stored << " J";
+  EXPECT_LE(r.energy_after, kSeparationEnergySlack * r.stored) << "stored " << r.stored << " J";
   RecordProperty("energy_after_over_stored", fmt(r.energy_after / r.stored));
   std::printf("crossed, delta0 = %.2f r: stored %.4g J, kinetic + bond after %.4g J (ratio %.4f)\n",
               GetParam(), r.stored, r.energy_after, r.energy_after / r.stored);
@@ -190,7 +202,7 @@ TEST_P(PinchSpeed, RunStopsWithADiagnosticNamingThePistonAndNoNaN) {
 TEST_P(PinchSpeed, UntilForceStopsThePistonWithFiniteState) {
   // until_force = 2 N: the piston stops at the first step past 2 N; the run
   // ends with motion_done, the state finite, the overlap under the guard.
-  Simulation sim(pinch(GetParam(), 2.0));
+  Simulation sim(pinch(GetParam(), kPinchUntilForce));
   double max_force = 0.0;
   const RunSummary s = sim.run([&](const Simulation& x) {
     max_force = std::max(max_force, engine(x).walls()[1].normal_force);
@@ -198,7 +210,7 @@ TEST_P(PinchSpeed, UntilForceStopsThePistonWithFiniteState) {
   });
   EXPECT_EQ(s.status, RunStatus::success) << s.message;
   EXPECT_EQ(s.termination, Termination::motion_done) << s.message;
-  EXPECT_GE(max_force, 2.0);
+  EXPECT_GE(max_force, kPinchUntilForce);
   EXPECT_TRUE(state_finite(sim));
   RecordProperty("max_piston_force_N", fmt(max_force));
 }

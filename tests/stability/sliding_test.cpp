@@ -25,6 +25,15 @@
 namespace fiberdem::stab {
 namespace {
 
+// A fiber resting on another: no step-to-step change of the normal force
+// above 1 x its weight (a law discontinuity, not an impact).
+constexpr double kMaxJumpOverWeight = 1.0;
+// Type transitions at speed: the energy out of contact (exact) at most 1 %
+// of the scale above the start, in contact 10 % (the 1/2 or 2/5 F delta
+// estimate of the stored energy and the bounded Verlet error).
+constexpr double kFreeEnergyGain = 0.01;
+constexpr double kContactEnergyGain = 0.1;
+
 struct SlideStats {
   RunSummary summary;
   int jumps = 0, unexplained_jumps = 0, type_changes = 0;
@@ -179,7 +188,7 @@ TEST(NearlyParallelSliding, NormalForceJumpsOnlyAtTypeChanges) {
 TEST(NearlyParallelSliding, DISABLED_NormalForceOfAFiberLyingOnAnotherHasNoJumpAboveItsWeight) {
   const SlideStats st = nearly_parallel_slide(0.5);
   report("nearly parallel 0.5", st);
-  EXPECT_LT(st.max_jump_over_weight, 1.0);
+  EXPECT_LT(st.max_jump_over_weight, kMaxJumpOverWeight);
 }
 
 // The same expectation from a settled start (issue 16 item 2 as intended: B
@@ -205,7 +214,7 @@ TEST(NearlyParallelSliding, SettledFiberLyingOnAnotherHasNoJumpAboveItsWeight) {
   const SlideStats st = settled_parallel_slide(0.5);
   report("settled parallel 0.5", st);
   EXPECT_EQ(st.summary.status, RunStatus::success) << st.summary.message;
-  EXPECT_LT(st.max_jump_over_weight, 1.0);
+  EXPECT_LT(st.max_jump_over_weight, kMaxJumpOverWeight);
   RecordProperty("max_jump_over_weight", fmt(st.max_jump_over_weight));
 }
 
@@ -219,8 +228,8 @@ void expect_transition_ok(const SlideStats& st) {
   EXPECT_EQ(st.summary.status, RunStatus::success) << st.summary.message;
   EXPECT_EQ(st.unexplained_jumps, 0);
   EXPECT_GT(st.types_seen.size(), 1u) << "no type transition happened";
-  EXPECT_LT(st.free_energy_gain, 0.01);
-  EXPECT_LT(st.energy_gain, 0.1);
+  EXPECT_LT(st.free_energy_gain, kFreeEnergyGain);
+  EXPECT_LT(st.energy_gain, kContactEnergyGain);
 }
 
 // (A fiber across another sliding along its own axis until its end passes

@@ -30,6 +30,12 @@ constexpr double hold_time = 3.0;
 // evaluation; 1e-18 J leaves 500 x.
 constexpr double verlet_fraction = 1.0 / 3.0;
 constexpr double roundoff_energy = 1e-18;
+// The first slip time scales as T^(1/5) and is converged in dt: within 5 %
+// (measured +0.8 %, -0.9 %; dt / 2 +2.6 %; docs/verification.md).
+constexpr double kSlipTimeScaling = 0.05;
+// The rigid block's acceleration to 1 %: the residual normal oscillation and
+// O(dt) (measured 0.6060 vs 0.6060 m/s^2).
+constexpr double kBlockAcceleration = 0.01;
 
 void expect_holds(double mu, double fraction, double beta_c) {
   const StickRun r = stick_run(mu, fraction, beta_c, hold_time);
@@ -100,9 +106,9 @@ TEST(MindlinStickStart, UndampedRampFirstSlipsAtATimeThatScalesAsTheRampToTheOne
   ASSERT_GT(t3, 0.0);
   ASSERT_GT(t10, 0.0);
   ASSERT_GT(t1_fine, 0.0);
-  EXPECT_NEAR(t3 / t1, std::pow(3.0, 0.2), 0.05 * std::pow(3.0, 0.2));
-  EXPECT_NEAR(t10 / t1, std::pow(10.0, 0.2), 0.05 * std::pow(10.0, 0.2));
-  EXPECT_NEAR(t1_fine / t1, 1.0, 0.05);  // converged in dt
+  EXPECT_NEAR(t3 / t1, std::pow(3.0, 0.2), kSlipTimeScaling * std::pow(3.0, 0.2));
+  EXPECT_NEAR(t10 / t1, std::pow(10.0, 0.2), kSlipTimeScaling * std::pow(10.0, 0.2));
+  EXPECT_NEAR(t1_fine / t1, 1.0, kSlipTimeScaling);  // converged in dt
   std::printf("first slip: %.5f / %.5f / %.5f s for ramps 0.1 / 0.3 / 1 s; %.5f s at dt / 2\n", t1,
               t3, t10, t1_fine);
 }
@@ -116,7 +122,7 @@ TEST(MindlinSlide, DampedFiberSlidesWithTheRigidBlockAcceleration) {
   const double tilt = 34.0 * std::numbers::pi / 180.0, mu = 0.6;
   const double a_ref = 9.81 * (std::sin(tilt) - mu * std::cos(tilt));
   const double a = slide_acceleration(mu, tilt, 0.3, 0.5);
-  EXPECT_NEAR(a, a_ref, 0.01 * a_ref);
+  EXPECT_NEAR(a, a_ref, kBlockAcceleration * a_ref);
   std::printf("slide at 34 deg, mu 0.6, beta_c 0.3: a = %.5g m/s^2 (g (sin - mu cos) = %.5g)\n", a,
               a_ref);
 }

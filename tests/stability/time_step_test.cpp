@@ -19,6 +19,11 @@ namespace fiberdem::stab {
 namespace {
 
 constexpr int kSteps = 20000;
+// The 0.5 r overlap guard (ContactOptions::max_overlap_ratio).
+constexpr double kOverlapGuard = 0.5;
+// The bounded velocity-Verlet energy error of a frictionless run: at most
+// 0.5 x the initial kinetic energy above the start.
+constexpr double kVerletEnergyGain = 0.5;
 
 struct Outcome {
   RunSummary summary;
@@ -128,7 +133,7 @@ TEST(TimeStepWithContacts, CrossedPairUnderGravityIsStableUpTo1_1AndStoppedAt2) 
   for (double f : {0.5, 0.9, 1.1}) {
     const Outcome o = run_at(crossed_on_floor(), f);
     EXPECT_EQ(o.summary.status, RunStatus::success) << "factor " << f << ": " << o.summary.message;
-    EXPECT_LT(o.max_overlap, 0.5) << "factor " << f;
+    EXPECT_LT(o.max_overlap, kOverlapGuard) << "factor " << f;
   }
   expect_stopped_with_message(run_at(crossed_on_floor(), 2.0));
 }
@@ -199,8 +204,8 @@ TEST(TimeStepWithContacts, PressedFiberOnFrictionlessFloorKeepsItsEnergy) {
   RecordProperty("energy_gain", fmt(o.energy_gain));
   std::printf("pressed frictionless fiber: energy gain %.3g x the initial KE\n", o.energy_gain);
   EXPECT_EQ(o.summary.status, RunStatus::success) << o.summary.message;
-  EXPECT_LT(o.energy_gain, 0.5) << "energy gained: " << o.energy_gain
-                                << " x the initial kinetic energy";
+  EXPECT_LT(o.energy_gain, kVerletEnergyGain)
+      << "energy gained: " << o.energy_gain << " x the initial kinetic energy";
 }
 
 }  // namespace
