@@ -10,6 +10,10 @@ WORK=$3
 CASE=$4
 . "$(dirname "$0")/cli_lib.sh"
 
+# The cantilever's tip within 1 % of the elastica (the issue's acceptance,
+# as tests/model/elastica_test.cpp).
+TIP_ELASTICA_TOL=0.01
+
 # A valid small scene (one free 3-node fiber at rest, 10 steps).
 good_scene() {
   cat >"$1" <<'TOML'
@@ -146,8 +150,8 @@ case "$CASE" in
     head -n 1 out/timeseries.csv | grep -q "^time_s," || fail "timeseries.csv header"
     # Tip deflection: -y of node 10 over Lb = 57.6 mm within 1 % of the
     # elastica's y0/L = 0.30172 at alpha = 1 (tests/model/elastica_test.cpp).
-    awk -F, '$2 == 10 { r = -$4 / 0.0576; e = r / 0.30172 - 1; if (e < 0) e = -e;
-                        if (e > 0.01) { print "tip " r; exit 1 } }' out/nodes.csv ||
+    awk -F, -v tol="$TIP_ELASTICA_TOL" '$2 == 10 { r = -$4 / 0.0576; e = r / 0.30172 - 1;
+                        if (e < 0) e = -e; if (e > tol) { print "tip " r; exit 1 } }' out/nodes.csv ||
       fail "tip deflection off the elastica by more than 1 %"
     ;;
   *)

@@ -17,6 +17,13 @@ WORK=$3
 CASE=$4
 . "$(dirname "$0")/cli_lib.sh"
 
+# The compression's first node against the pour's last (m): the ASCII .vtp
+# prints 9 digits of coordinates up to a few cm (~1e-10 m), so 1e-8 m.
+FIRST_NODE_TOL=1e-8
+# The time series' last time against summary.json's simulated_time_s (s):
+# printed digits of a time of 0.01 s, 1e-9 s.
+END_TIME_TOL=1e-9
+
 POUR_SET="--set packing.count=10 --set simulation.duration=0.02 --set stop.min_time=0 --set output.vtk_interval=0.01"
 COMP_SET="--set packing.count=10 --set simulation.duration=0.01 --set output.vtk_interval=0.005 --set output.vtk_contacts=true"
 
@@ -32,8 +39,8 @@ pour_then_compress() {  # scene-prefix
   # is the pour's (nodes.csv, 17 digits; the ASCII .vtp has 9).
   a=$(sed -n 2p out/quick/pack/nodes.csv | cut -d, -f3-5 | tr , ' ')
   b=$(grep -A1 'Name="Points"' out/quick/compress/fibers_000000.vtp | tail -1)
-  awk -v a="$a" -v b="$b" 'BEGIN { split(a, x, " "); split(b, y, " ");
-      for (i = 1; i <= 3; ++i) { d = x[i] - y[i]; if (d < 0) d = -d; if (d > 1e-8) exit 1 } }' ||
+  awk -v a="$a" -v b="$b" -v tol="$FIRST_NODE_TOL" 'BEGIN { split(a, x, " "); split(b, y, " ");
+      for (i = 1; i <= 3; ++i) { d = x[i] - y[i]; if (d < 0) d = -d; if (d > tol) exit 1 } }' ||
     fail "compress did not start from the pour: first node $b, the pour ended at $a"
   [ -f out/quick/compress/walls.pvd ] || fail "no walls.pvd (walls and piston geometry)"
   [ -f out/quick/compress/contacts_000002.vtp ] || fail "no contacts_000002.vtp (output.vtk_contacts)"
@@ -41,7 +48,7 @@ pour_then_compress() {  # scene-prefix
   # piston program is complete at the last, interval, step).
   t=$(tail -1 out/quick/compress/timeseries.csv | cut -d, -f1)
   e=$(sed -n 's/.*"simulated_time_s": \([0-9.e+-]*\).*/\1/p' out/quick/compress/summary.json)
-  awk -v a="$t" -v b="$e" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d < 1e-9) }' ||
+  awk -v a="$t" -v b="$e" -v tol="$END_TIME_TOL" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d < tol) }' ||
     fail "timeseries.csv ends at t = $t, not at the run's end t = $e"
 }
 

@@ -8,6 +8,13 @@ EXE=$1
 WORK=$2
 CASE=$3
 . "$(dirname "$0")/cli_lib.sh"
+# The sweep table's metrics against the same metric recomputed here from the
+# case's time series (printed %.10g): 1e-6 relative, the printed digits with
+# a wide margin; a wrong interpolation or row is off by far more.
+METRIC_REL_TOL=1e-6
+# The first loading ends where the piston has risen more than 1 um (m) above
+# its lowest position: a margin over the printed digits of the positions.
+RISE_SLACK=1e-6
 expect_file() { [ -f "$1" ] || fail "$1 is missing"; }
 
 # The two scenes: a short pour, and a compression that starts from it.
@@ -192,10 +199,10 @@ EOF
     C=stable_mu_ff-1.0_rep1
     TS=out/cases/$C/timeseries.csv
     ref=$(awk -F, -v P="$(col $TS piston_position_m)" -v F="$(col $TS piston_force_N)" \
-          -v S="$(col $TS solid_fraction)" '
+          -v S="$(col $TS solid_fraction)" -v slack="$RISE_SLACK" '
       NR == 1 { next }
       NR == 2 { pmin = $P; pp = $S; pf = $F; next }
-      { if ($P > pmin + 1e-6) exit; if ($P < pmin) pmin = $P
+      { if ($P > pmin + slack) exit; if ($P < pmin) pmin = $P
         if (!done && pp < 0.1 && $S >= 0.1) { v = pf + (0.1 - pp) / ($S - pp) * ($F - pf); done = 1 }
         pp = $S; pf = $F }
       END { printf "%.10g\n", v }' $TS)
@@ -203,9 +210,9 @@ EOF
     row=$(grep "^$C," $T)
     got=$(echo "$row" | cut -d, -f"$(col $T piston_force_N_at_phi_0.1)")
     gotmax=$(echo "$row" | cut -d, -f"$(col $T max_piston_force_N)")
-    awk -v a="$got" -v b="$ref" 'BEGIN { exit !(b != 0 && (a - b) / b < 1e-6 && (b - a) / b < 1e-6) }' ||
+    awk -v a="$got" -v b="$ref" -v tol="$METRIC_REL_TOL" 'BEGIN { exit !(b != 0 && (a - b) / b < tol && (b - a) / b < tol) }' ||
       fail "F_p at phi 0.1: table $got, recomputed $ref"
-    awk -v a="$gotmax" -v b="$maxref" 'BEGIN { exit !(b > 0 && (a - b) / b < 1e-6 && (b - a) / b < 1e-6) }' ||
+    awk -v a="$gotmax" -v b="$maxref" -v tol="$METRIC_REL_TOL" 'BEGIN { exit !(b > 0 && (a - b) / b < tol && (b - a) / b < tol) }' ||
       fail "max F_p: table $gotmax, recomputed $maxref"
     # Second invocation: finished cases are skipped (nothing runs, nothing
     # is rewritten), the failed ones reported again.
@@ -230,14 +237,14 @@ EOF
     run sweep band.toml --out out --table-only
     expect_rc 0
     ref=$(awk -F, -v P="$(col $TS piston_position_m)" -v F="$(col $TS piston_force_N)" \
-          -v S="$(col $TS solid_fraction)" '
+          -v S="$(col $TS solid_fraction)" -v slack="$RISE_SLACK" '
       NR == 1 { next }
       NR == 2 { pmin = $P }
-      { if ($P > pmin + 1e-6) exit; if ($P < pmin) pmin = $P
+      { if ($P > pmin + slack) exit; if ($P < pmin) pmin = $P
         if ($S >= 0.09 && $S <= 0.11) { s += $F; n++ } }
       END { printf "%.10g\n", s / n }' $TS)
     got=$(grep "^$C," $T | cut -d, -f"$(col $T piston_force_N_at_phi_0.1)")
-    awk -v a="$got" -v b="$ref" 'BEGIN { exit !(b != 0 && (a - b) / b < 1e-6 && (b - a) / b < 1e-6) }' ||
+    awk -v a="$got" -v b="$ref" -v tol="$METRIC_REL_TOL" 'BEGIN { exit !(b != 0 && (a - b) / b < tol && (b - a) / b < tol) }' ||
       fail "band mean of F_p at phi 0.1: table $got, recomputed $ref"
     cmp -s first.csv $T && fail "band did not change the table"
     # A changed case definition is not mixed with an old result.

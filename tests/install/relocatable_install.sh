@@ -51,7 +51,10 @@ summary = sim.run()
 assert summary["status"] == "success" and sim.step_count == 1000, summary
 c = sim.contacts()
 floor = sim.wall("floor")["normal_force"]
-assert len(c) > 0 and floor > 0.0 and abs(floor - c["fn"].sum()) <= 1e-9 * floor, (floor, c)
+# The wall's force sum against the sum of its contacts' F_n (a handful of
+# terms summed in another order): round-off, 1e-9 relative.
+FORCE_SUM_REL_TOL = 1e-9
+assert len(c) > 0 and floor > 0.0 and abs(floor - c["fn"].sum()) <= FORCE_SUM_REL_TOL * floor, (floor, c)
 print("tiny scene from", fiberdem.__file__, ":", summary["brief"])
 PY
   PYTHONPATH="$root/python" "$py" "$work/tiny.py" "$root" >"$work/python.log" 2>&1 \

@@ -13,6 +13,9 @@
 namespace fs = std::filesystem;
 
 namespace {
+// 13 shipped scenes on 2026-12-22: a lost folder would shrink the set.
+constexpr std::size_t kShippedScenes = 13;
+
 std::vector<fs::path> shipped_scenes() {
   std::vector<fs::path> v;
   for (const auto& e :
@@ -25,7 +28,7 @@ std::vector<fs::path> shipped_scenes() {
 
 TEST(ShippedScenes, DefaultOutputFoldersAreDistinct) {
   const auto scenes = shipped_scenes();
-  ASSERT_GE(scenes.size(), 13u);  // 13 on 2026-12-22; a lost folder would shrink it
+  ASSERT_GE(scenes.size(), kShippedScenes);
   std::map<fs::path, fs::path> owner;
   for (const auto& s : scenes) {
     const fs::path dir = fiberdem::default_output_dir_of(s).lexically_normal();
