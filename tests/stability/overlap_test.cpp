@@ -12,6 +12,7 @@
 
 #include "contact/contact.hpp"
 #include "stability_scenes.hpp"
+#include "tolerances.hpp"
 
 namespace fiberdem::stab {
 namespace {
@@ -19,6 +20,16 @@ namespace {
 using contact::ContactType;
 
 constexpr double kLb = (kL - 2.0 * kR) / 10.0;
+// Deep-overlap geometry: delta = 2 r - distance of mm-scale coordinates, to
+// 1e-12 m; the normal of a above b is +z, and 0.999 (2.6 deg) tells it from
+// any other direction.
+constexpr double kDeepDeltaRoundOff = 1e-12;
+constexpr double kUpwardNormalMin = 0.999;
+// After the separation kinetic + bond energy is at most what the law stored,
+// plus 2 % for the integrator.
+constexpr double kSeparationEnergySlack = 1.02;
+// The piston's until_force (N) of the pinch.
+constexpr double kPinchUntilForce = 2.0;
 
 // ---------------------------------------------------------------------------
 // Every law from 0.01 r to 1.95 r: finite, F > 0, K > 0, F increasing.
@@ -65,13 +76,14 @@ TEST(DeepOverlapGeometry, CrossedElementsKeepARepulsiveNormalDownToCoincidentAxe
     const auto g = contact::element_contact(a, kR, b, kR, contact::GeometryOptions{});
     ASSERT_TRUE(g.has_value()) << x;
     EXPECT_TRUE(g->normal.allFinite()) << x;
-    EXPECT_NEAR(g->normal.norm(), 1.0, 1e-12) << x;
-    EXPECT_NEAR(g->delta, x * kR, 1e-12) << x;
+    EXPECT_NEAR(g->normal.norm(), 1.0, test::kRelRoundOff) << x;
+    EXPECT_NEAR(g->delta, x * kR, kDeepDeltaRoundOff) << x;
     if (gap > 0.0) {
-      EXPECT_GT(g->normal.z(), 0.999) << "normal of a (above) must point up at " << x << " r";
+      EXPECT_GT(g->normal.z(), kUpwardNormalMin)
+          << "normal of a (above) must point up at " << x << " r";
     } else {
       // Coincident axes: the normal is the cross product of the axes (docs/contact.md).
-      EXPECT_NEAR(std::abs(g->normal.z()), 1.0, 1e-12);
+      EXPECT_NEAR(std::abs(g->normal.z()), 1.0, test::kRelRoundOff);
     }
   }
 }
@@ -91,14 +103,14 @@ struct Separation {
 };
 
 Separation crossed_deep(double delta0_over_r) {
-  Scene s = base_scene();
-  s.contact.fiber_fiber = true;
-  s.contact.mu_ff = 0.0;
-  s.contact.max_overlap_ratio = 2.0;
   const double gap = (2.0 - delta0_over_r) * kR;
-  s.fibers = {fiber({-kL / 2 - kLb / 2, 0, 0}, {1, 0, 0}),
-              fiber({0, -kL / 2 - kLb / 2, gap}, {0, 1, 0})};
-  s.dt = 0.25 * Simulation(s).critical_time_step();
+  test::SceneBuilder b = stability_scene();
+  b.fiber_contacts()
+      .fiber(fiber({-kL / 2 - kLb / 2, 0, 0}, {1, 0, 0}))
+      .fiber(fiber({0, -kL / 2 - kLb / 2, gap}, {0, 1, 0}));
+  b.scene().contact.mu_ff = 0.0;
+  b.scene().contact.max_overlap_ratio = 2.0;
+  Scene s = b.dt_fraction(0.25).build();
   s.duration = 3e-3;
   Separation r;
   const contact::NormalLawParams p;
@@ -134,7 +146,7 @@ TEST_P(DeepOverlapSeparation, FibersArePushedApartWithNoMoreEnergyThanTheLawStor
   EXPECT_EQ(r.summary.status, RunStatus::success) << r.summary.message;
   EXPECT_TRUE(r.opened) << "the contact never opened";
   EXPECT_GT(r.energy_after, 0.0);
-  EXPECT_LE(r.energy_after, 1.02 * r.stored) << "stored " << r.stored << " J";
+  EXPECT_LE(r.energy_after, kSeparationEnergySlack * r.stored) << "stored " << r.stored << " J";
   RecordProperty("energy_after_over_stored", fmt(r.energy_after / r.stored));
   std::printf("crossed, delta0 = %.2f r: stored %.4g J, kinetic + bond after %.4g J (ratio %.4f)\n",
               GetParam(), r.stored, r.energy_after, r.energy_after / r.stored);
@@ -146,20 +158,24 @@ INSTANTIATE_TEST_SUITE_P(Overlaps, DeepOverlapSeparation, ::testing::Values(0.3,
 // Pinch: the paper fiber lies on the floor; the piston (a plane facing
 // down, paper wall modulus) starts 0.5 mm above it and moves down.
 Scene pinch(double speed, std::optional<double> until_force) {
-  Scene s = base_scene();
-  s.fibers = {fiber({-kL / 2, 0, kR}, {1, 0, 0})};
-  s.walls = {plane("floor", 0.0, 1.0), plane("piston", 2 * kR + 0.5e-3, -1.0)};
-  s.walls[1].travel_axis = Eigen::Vector3d::UnitZ();
+  Wall piston = plane("piston", 2 * kR + 0.5e-3, -1.0);
+  piston.travel_axis = Eigen::Vector3d::UnitZ();
   MotionSegment m;
   m.velocity = -speed;
   m.duration = 0.0;
   m.until_force = until_force;
   m.until_position = until_force ? std::nullopt : std::optional<double>(-1.0);  // never reached
-  s.walls[1].motion = {m};
-  s.gravity = Eigen::Vector3d(0, 0, -9.81);
-  s.materials[0].contact_damping = 0.1;
-  s.materials[0].bond_damping = 0.05;
-  s.dt = 6e-6;                                     // the paper's
+  piston.motion = {m};
+  Material mat = fiber_material();
+  mat.contact_damping = 0.1;
+  mat.bond_damping = 0.05;
+  Scene s = stability_scene(mat)
+                .fiber(fiber({-kL / 2, 0, kR}, {1, 0, 0}))
+                .wall(plane("floor", 0.0, 1.0))
+                .wall(piston)
+                .gravity(Eigen::Vector3d(0, 0, -9.81))
+                .dt(6e-6)  // the paper's
+                .build();
   s.duration = 0.5e-3 / speed + 2.0 * kR / speed;  // reach the fiber, then one diameter
   return s;
 }
@@ -186,7 +202,7 @@ TEST_P(PinchSpeed, RunStopsWithADiagnosticNamingThePistonAndNoNaN) {
 TEST_P(PinchSpeed, UntilForceStopsThePistonWithFiniteState) {
   // until_force = 2 N: the piston stops at the first step past 2 N; the run
   // ends with motion_done, the state finite, the overlap under the guard.
-  Simulation sim(pinch(GetParam(), 2.0));
+  Simulation sim(pinch(GetParam(), kPinchUntilForce));
   double max_force = 0.0;
   const RunSummary s = sim.run([&](const Simulation& x) {
     max_force = std::max(max_force, engine(x).walls()[1].normal_force);
@@ -194,7 +210,7 @@ TEST_P(PinchSpeed, UntilForceStopsThePistonWithFiniteState) {
   });
   EXPECT_EQ(s.status, RunStatus::success) << s.message;
   EXPECT_EQ(s.termination, Termination::motion_done) << s.message;
-  EXPECT_GE(max_force, 2.0);
+  EXPECT_GE(max_force, kPinchUntilForce);
   EXPECT_TRUE(state_finite(sim));
   RecordProperty("max_piston_force_N", fmt(max_force));
 }
