@@ -26,6 +26,18 @@ std::string command_line(const std::vector<std::string>& args) {
 
 double rad(double deg_value) { return deg_value * pi / 180.0; }
 
+// "calibrate <what>: <message>" on stderr; returns the exit code.
+int report_error(const char* what, const std::string& message, int code) {
+  std::cerr << "calibrate " << what << ": " << message << '\n';
+  return code;
+}
+
+// The end of a synth command: "wrote <out> (<n> SYNTHETIC points)".
+int report_synthetic(const std::string& out, std::size_t n) {
+  std::cout << "wrote " << out << " (" << n << " SYNTHETIC points)\n";
+  return exit_ok;
+}
+
 struct KappaArgs {
   std::vector<std::string> data;
   std::vector<std::string> data_sphere;
@@ -91,13 +103,17 @@ bool add_curve(const KappaArgs& a, const std::string& file, CurveLaw law, double
   return true;
 }
 
+// A fit that did not succeed: refused (bad input, exit 2) or failed (exit 1).
+int report_fit_failure(const char* what, bool bad_input, const std::string& message) {
+  return report_error(what, (bad_input ? "refused: " : "fit failed: ") + message,
+                      bad_input ? exit_bad_input : exit_fit_failed);
+}
+
 // The end of a fit command: the files written (or the I/O error).
-int report_written(const char* what, bool ok, const std::string& error, const std::string& out,
-                   bool no_plot) {
-  if (!ok) {
-    std::cerr << "calibrate " << what << ": " << error << '\n';
-    return exit_fit_failed;
-  }
+int write_outputs(const char* what, const FitFiles& files, const std::string& out, bool no_plot) {
+  std::string error;
+  if (!write_fit_files(out, files, !no_plot, std::cerr, error))
+    return report_error(what, error, exit_fit_failed);
   std::cout << "wrote " << out << "/result.json, fit.csv, model.csv" << (no_plot ? "" : ", fit.png")
             << '\n';
   return exit_ok;
@@ -119,10 +135,7 @@ int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
   o.loss = *loss;
   if (a.loss_scale_opt->count()) o.loss_scale = a.loss_scale;
   o.fit_modulus = a.fit_modulus;
-  if (auto m = o.validate(); !m.empty()) {
-    std::cerr << "calibrate kappa: " << m << '\n';
-    return exit_bad_input;
-  }
+  if (auto m = o.validate(); !m.empty()) return report_error("kappa", m, exit_bad_input);
   const std::size_t min_points = o.fit_modulus ? 3 : 2;  // more points than parameters
   std::optional<double> lc;
   if (a.contact_length_opt->count()) lc = a.contact_length;
@@ -155,16 +168,10 @@ int run_kappa(const KappaArgs& a, const std::vector<std::string>& args) {
     if (!add_curve(a, f, CurveLaw::hemisphere_hemisphere, 0.0, std::nullopt, min_points, curves))
       return exit_bad_input;
   const auto r = fit_kappa(curves, o);
-  if (!r.success) {
-    std::cerr << "calibrate kappa: " << (r.bad_input ? "refused: " : "fit failed: ") << r.message
-              << '\n';
-    return r.bad_input ? exit_bad_input : exit_fit_failed;
-  }
+  if (!r.success) return report_fit_failure("kappa", r.bad_input, r.message);
   print_kappa_result(std::cout, curves, o, r);
-  std::string error;
-  const bool ok =
-      write_kappa_outputs(a.out, curves, o, r, command_line(args), !a.no_plot, std::cerr, error);
-  return report_written("kappa", ok, error, a.out, a.no_plot);
+  return write_outputs("kappa", kappa_fit_files(curves, o, r, command_line(args)), a.out,
+                       a.no_plot);
 }
 
 int run_damping(const DampingArgs& a, const std::vector<std::string>& args) {
@@ -176,26 +183,14 @@ int run_damping(const DampingArgs& a, const std::vector<std::string>& args) {
     std::cerr << "calibrate damping: --diff " << a.diff << ": must be central or ridders\n";
     return exit_bad_input;
   }
-  if (auto m = o.validate(); !m.empty()) {
-    std::cerr << "calibrate damping: " << m << '\n';
-    return exit_bad_input;
-  }
+  if (auto m = o.validate(); !m.empty()) return report_error("damping", m, exit_bad_input);
   const auto d = load_restitution_data(a.data, 2);
-  if (!d.ok()) {
-    std::cerr << "calibrate damping: " << d.error << '\n';
-    return exit_bad_input;
-  }
+  if (!d.ok()) return report_error("damping", d.error, exit_bad_input);
   const auto r = fit_beta_c(d.data, o);
-  if (!r.success) {
-    std::cerr << "calibrate damping: " << (r.bad_input ? "refused: " : "fit failed: ") << r.message
-              << '\n';
-    return r.bad_input ? exit_bad_input : exit_fit_failed;
-  }
+  if (!r.success) return report_fit_failure("damping", r.bad_input, r.message);
   print_damping_result(std::cout, d.data, o, r);
-  std::string error;
-  const bool ok =
-      write_damping_outputs(a.out, d.data, o, r, command_line(args), !a.no_plot, std::cerr, error);
-  return report_written("damping", ok, error, a.out, a.no_plot);
+  return write_outputs("damping", damping_fit_files(d.data, o, r, command_line(args)), a.out,
+                       a.no_plot);
 }
 
 struct BondArgs {
@@ -217,26 +212,16 @@ void add_decay_model(CLI::App* app, CantileverDecayModel& m) {
 }
 
 int run_bond_damping(const BondArgs& a, const std::vector<std::string>& args) {
-  if (auto m = a.options.validate(); !m.empty()) {
-    std::cerr << "calibrate bond-damping: " << m << '\n';
-    return exit_bad_input;
-  }
+  if (auto m = a.options.validate(); !m.empty())
+    return report_error("bond-damping", m, exit_bad_input);
   const auto d = load_decay_data(a.data, 3);
-  if (!d.ok()) {
-    std::cerr << "calibrate bond-damping: " << d.error << '\n';
-    return exit_bad_input;
-  }
+  if (!d.ok()) return report_error("bond-damping", d.error, exit_bad_input);
   const auto r = fit_beta_b(d.data, a.options);
-  if (!r.success) {
-    std::cerr << "calibrate bond-damping: " << (r.bad_input ? "refused: " : "fit failed: ")
-              << r.message << '\n';
-    return r.bad_input ? exit_bad_input : exit_fit_failed;
-  }
+  if (!r.success) return report_fit_failure("bond-damping", r.bad_input, r.message);
   print_bond_damping_result(std::cout, d.data, a.options, r);
-  std::string error;
-  const bool ok = write_bond_damping_outputs(a.out, d.data, a.options, r, command_line(args),
-                                             !a.no_plot, std::cerr, error);
-  return report_written("bond-damping", ok, error, a.out, a.no_plot);
+  return write_outputs("bond-damping",
+                       bond_damping_fit_files(d.data, a.options, r, command_line(args)), a.out,
+                       a.no_plot);
 }
 
 std::vector<std::string> synthetic_header(const std::string& what, const std::string& truth,
@@ -378,10 +363,7 @@ int run_synth_kappa(KappaSynthArgs& a, const std::vector<std::string>& args) {
   if (a.lc_opt->count()) a.o.contact_length = a.lc;
   a.o.write_std = !a.no_std;
   if (a.sphere) a.o.law = CurveLaw::hemisphere_hemisphere;
-  if (auto m = a.o.validate(); !m.empty()) {
-    std::cerr << "calibrate synth kappa: " << m << '\n';
-    return exit_bad_input;
-  }
+  if (auto m = a.o.validate(); !m.empty()) return report_error("synth kappa", m, exit_bad_input);
   const auto c = synth_force_curve(a.o);
   const std::string law = a.sphere          ? "hemisphere-hemisphere, Eq. 16"
                           : a.angle == 90.0 ? "crossed cylinders, Eq. 19"
@@ -395,25 +377,16 @@ int run_synth_kappa(KappaSynthArgs& a, const std::vector<std::string>& args) {
       " N outliers=" + fmt(a.o.outlier_fraction) + " seed=" + std::to_string(a.o.seed);
   if (a.o.contact_length) truth += " L_c=" + fmt(*a.o.contact_length) + " m";
   std::string error;
-  if (!write_force_curve_csv(a.out, c, synthetic_header(law, truth, args), error)) {
-    std::cerr << "calibrate synth kappa: " << error << '\n';
-    return exit_fit_failed;
-  }
-  std::cout << "wrote " << a.out << " (" << c.size() << " SYNTHETIC points)\n";
-  return exit_ok;
+  if (!write_force_curve_csv(a.out, c, synthetic_header(law, truth, args), error))
+    return report_error("synth kappa", error, exit_fit_failed);
+  return report_synthetic(a.out, c.size());
 }
 
 int run_synth_damping(DampingSynthArgs& a, const std::vector<std::string>& args) {
   a.o.write_std = !a.no_std;
-  if (auto m = a.o.validate(); !m.empty()) {
-    std::cerr << "calibrate synth damping: " << m << '\n';
-    return exit_bad_input;
-  }
+  if (auto m = a.o.validate(); !m.empty()) return report_error("synth damping", m, exit_bad_input);
   const auto s = synth_restitution(a.o);
-  if (!s.error.empty()) {
-    std::cerr << "calibrate synth damping: " << s.error << '\n';
-    return exit_fit_failed;
-  }
+  if (!s.error.empty()) return report_error("synth damping", s.error, exit_fit_failed);
   const auto& m = a.o.model;
   const std::string truth = "beta_c=" + fmt(a.o.beta_c) + " r=" + fmt(m.radius) +
                             " m L=" + fmt(m.length) + " m rho=" + fmt(m.density) +
@@ -423,24 +396,15 @@ int run_synth_damping(DampingSynthArgs& a, const std::vector<std::string>& args)
   std::string error;
   if (!write_restitution_csv(a.out, s.data,
                              synthetic_header("end-to-end impacts, Eqs. 16 + 27", truth, args),
-                             error)) {
-    std::cerr << "calibrate synth damping: " << error << '\n';
-    return exit_fit_failed;
-  }
-  std::cout << "wrote " << a.out << " (" << s.data.size() << " SYNTHETIC points)\n";
-  return exit_ok;
+                             error))
+    return report_error("synth damping", error, exit_fit_failed);
+  return report_synthetic(a.out, s.data.size());
 }
 
 int run_synth_bond(const RingDownSynthArgs& a, const std::vector<std::string>& args) {
-  if (auto m = a.o.validate(); !m.empty()) {
-    std::cerr << "calibrate synth bond-damping: " << m << '\n';
-    return exit_bad_input;
-  }
+  if (auto m = a.o.validate(); !m.empty()) return report_error("synth bond-damping", m, exit_bad_input);
   const auto s = synth_ring_down(a.o);
-  if (!s.error.empty()) {
-    std::cerr << "calibrate synth bond-damping: " << s.error << '\n';
-    return exit_fit_failed;
-  }
+  if (!s.error.empty()) return report_error("synth bond-damping", s.error, exit_fit_failed);
   const auto& m = a.o.model;
   const std::string truth = "beta_b=" + fmt(a.o.beta_b) + " v0=" + fmt(a.o.tip_speed) +
                             " m/s r=" + fmt(m.radius) + " m L=" + fmt(m.length) +
@@ -451,12 +415,9 @@ int run_synth_bond(const RingDownSynthArgs& a, const std::vector<std::string>& a
   std::string error;
   if (!write_decay_csv(a.out, s.data,
                        synthetic_header("cantilever ring-down, fiberdem simulator", truth, args),
-                       error)) {
-    std::cerr << "calibrate synth bond-damping: " << error << '\n';
-    return exit_fit_failed;
-  }
-  std::cout << "wrote " << a.out << " (" << s.data.size() << " SYNTHETIC points)\n";
-  return exit_ok;
+                       error))
+    return report_error("synth bond-damping", error, exit_fit_failed);
+  return report_synthetic(a.out, s.data.size());
 }
 
 }  // namespace

@@ -60,14 +60,6 @@ void run_plot(const std::string& kind, const std::string& dir, const std::string
   }
 }
 
-// What one fit writes: result.json, fit.csv (data, fit, residual per point),
-// model.csv (the model curve) and the title of fit.png.
-struct FitFiles {
-  nlohmann::json result;
-  std::ostringstream fit, model;
-  std::string plot_kind, plot_title;
-};
-
 // The Ceres summary, the data file and the command line of result.json.
 void add_run_info(nlohmann::json& j, const std::string& brief, int iterations, double solve_time_s,
                   const std::string* data, const std::string& command) {
@@ -96,37 +88,6 @@ std::string plot_title(const std::string& name, double v, double std_error, int 
                        const std::string& what) {
   return name + " = " + fmt(v, 4) + " +- " + fmt(std_error, 2) + " (" + std::to_string(n) + " " +
          what + ")";
-}
-
-// Writes the files of f into dir (created if needed), then fit.png if plot.
-bool write_fit_files(const std::string& dir, const FitFiles& f, bool plot, std::ostream& warn,
-                     std::string& error) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    error = dir + ": cannot create directory: " + ec.message();
-    return false;
-  }
-  const std::pair<const char*, std::string> files[] = {{"result.json", f.result.dump(2) + '\n'},
-                                                       {"fit.csv", f.fit.str()},
-                                                       {"model.csv", f.model.str()}};
-  std::ofstream out[3];
-  for (std::size_t i = 0; i < 3; ++i) {
-    const std::string path = dir + "/" + files[i].first;
-    out[i].open(path);
-    if (!out[i]) {
-      error = path + ": cannot open for writing";
-      return false;
-    }
-    out[i] << files[i].second;
-  }
-  if (!out[0] || !out[1] || !out[2]) {
-    error = dir + ": write failed";
-    return false;
-  }
-  for (auto& o : out) o.close();
-  if (plot) run_plot(f.plot_kind, dir, f.plot_title, warn);
-  return true;
 }
 
 // "  95% interval = [lo, hi] (Student t, <dof> dof" (the caller ends the line).
@@ -235,23 +196,20 @@ std::string kappa_result_json(const std::vector<ForceCurve>& curves, const Kappa
   return kappa_json(curves, o, r, command).dump(2);
 }
 
-bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& curves,
-                         const KappaFitOptions& o, const KappaFitResult& r,
-                         const std::string& command, bool plot, std::ostream& warn,
-                         std::string& error) {
-  FitFiles f;
-  f.result = kappa_json(curves, o, r, command);
-  f.fit << "curve,overlap_m,force_N,force_std_N,fit_N,residual_N\n";
+FitFiles kappa_fit_files(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
+                         const KappaFitResult& r, const std::string& command) {
+  std::ostringstream fit, model;
+  fit << "curve,overlap_m,force_N,force_std_N,fit_N,residual_N\n";
   std::size_t k = 0;
   for (std::size_t ci = 0; ci < curves.size(); ++ci) {
     const auto& c = curves[ci];
     for (std::size_t i = 0; i < c.size(); ++i, ++k) {
-      f.fit << ci << ',' << fmt(c.overlap_m[i], 10) << ',' << fmt(c.force_n[i], 10) << ','
+      fit << ci << ',' << fmt(c.overlap_m[i], 10) << ',' << fmt(c.force_n[i], 10) << ','
             << fmt(c.weighted() ? c.force_std_n[i] : 0.0, 6) << ',' << fmt(r.fitted_n[k], 10) << ','
             << fmt(r.residual_n[k], 6) << '\n';
     }
   }
-  f.model << "curve,label,overlap_m,fit_N\n";
+  model << "curve,label,overlap_m,fit_N\n";
   constexpr int dense_points = 200;
   const double q = r.youngs / o.material.youngs;
   for (std::size_t ci = 0; ci < curves.size(); ++ci) {
@@ -260,13 +218,12 @@ bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& 
     for (double d : c.overlap_m) dmax = std::max(dmax, d);
     for (int i = 0; i <= dense_points; ++i) {
       const double d = dmax * i / dense_points;
-      f.model << ci << ",\"" << curve_label(c) << "\"," << fmt(d, 10) << ','
+      model << ci << ",\"" << curve_label(c) << "\"," << fmt(d, 10) << ','
               << fmt(model_force(c, o.material, r.kappa, q, d), 10) << '\n';
     }
   }
-  f.plot_kind = "kappa";
-  f.plot_title = plot_title("kappa", r.kappa, r.kappa_std, r.n_points, "points");
-  return write_fit_files(dir, f, plot, warn, error);
+  return {kappa_json(curves, o, r, command).dump(2) + '\n', fit.str(), model.str(), "kappa",
+          plot_title("kappa", r.kappa, r.kappa_std, r.n_points, "points")};
 }
 
 namespace {
@@ -299,39 +256,32 @@ std::string damping_result_json(const RestitutionData& d, const DampingFitOption
   return damping_json(d, o, r, command).dump(2);
 }
 
-bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
-                           const DampingFitOptions& o, const DampingFitResult& r,
-                           const std::string& command, bool plot, std::ostream& warn,
-                           std::string& error) {
-  FitFiles f;
-  f.result = damping_json(d, o, r, command);
-  f.fit << "curve,impact_speed_m_s,restitution,restitution_std,fit,residual\n";
+FitFiles damping_fit_files(const RestitutionData& d, const DampingFitOptions& o,
+                           const DampingFitResult& r, const std::string& command) {
+  std::ostringstream fit, model;
+  fit << "curve,impact_speed_m_s,restitution,restitution_std,fit,residual\n";
   double vmax = 0.0;
   for (std::size_t i = 0; i < d.size(); ++i) {
     vmax = std::max(vmax, d.impact_speed_m_s[i]);
-    f.fit << "0," << fmt(d.impact_speed_m_s[i], 10) << ',' << fmt(d.restitution[i], 10) << ','
+    fit << "0," << fmt(d.impact_speed_m_s[i], 10) << ',' << fmt(d.restitution[i], 10) << ','
           << fmt(d.weighted() ? d.restitution_std[i] : 0.0, 6) << ',' << fmt(r.fitted[i], 10) << ','
           << fmt(r.residual[i], 6) << '\n';
   }
-  f.model << "curve,label,impact_speed_m_s,fit\n";
+  model << "curve,label,impact_speed_m_s,fit\n";
   constexpr int dense_points = 60;
   for (int i = 1; i <= dense_points; ++i) {
     const double v = vmax * i / dense_points;
     const auto sim = simulate_impact(o.model, r.beta_c, v);
     if (sim.ok)
-      f.model << "0,\"Eqs. 16 + 27\"," << fmt(v, 10) << ',' << fmt(sim.restitution, 10) << '\n';
+      model << "0,\"Eqs. 16 + 27\"," << fmt(v, 10) << ',' << fmt(sim.restitution, 10) << '\n';
   }
-  f.plot_kind = "damping";
-  f.plot_title = plot_title("beta_c", r.beta_c, r.beta_std, r.n_points, "impacts");
-  return write_fit_files(dir, f, plot, warn, error);
+  return {damping_json(d, o, r, command).dump(2) + '\n', fit.str(), model.str(), "damping",
+          plot_title("beta_c", r.beta_c, r.beta_std, r.n_points, "impacts")};
 }
 
-bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
-                                const BondDampingFitOptions& o, const BondDampingFitResult& r,
-                                const std::string& command, bool plot, std::ostream& warn,
-                                std::string& error) {
-  FitFiles f;
-  nlohmann::json& j = f.result;
+FitFiles bond_damping_fit_files(const DecayData& d, const BondDampingFitOptions& o,
+                                const BondDampingFitResult& r, const std::string& command) {
+  nlohmann::json j;
   add_estimate(j, "beta_b", r.beta_b, r.beta_std, r.beta_ci95, r.n_points, 2, r.t_quantile);
   j["tip_speed_m_s"] = r.tip_speed;
   j["tip_speed_std_m_s"] = r.tip_speed_std;
@@ -343,19 +293,48 @@ bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
                 {"nodes", m.nodes},     {"youngs_Pa", m.youngs}, {"poisson", m.poisson},
                 {"dt_s", r.dt}};
   add_run_info(j, r.ceres_brief, r.iterations, r.solve_time_s, &d.source, command);
-  f.fit << "curve,time_s,tip_displacement_m,std,fit,residual\n";
+  std::ostringstream fit, model;
+  fit << "curve,time_s,tip_displacement_m,std,fit,residual\n";
   for (std::size_t i = 0; i < d.size(); ++i) {
-    f.fit << "0," << fmt(d.time_s[i], 10) << ',' << fmt(d.tip_displacement_m[i], 10) << ",0,"
+    fit << "0," << fmt(d.time_s[i], 10) << ',' << fmt(d.tip_displacement_m[i], 10) << ",0,"
           << fmt(r.fitted_m[i], 10) << ',' << fmt(r.residual_m[i], 6) << '\n';
   }
-  f.model << "curve,label,time_s,fit\n";
+  model << "curve,label,time_s,fit\n";
   for (std::size_t i = 0; i < d.size(); ++i) {
-    f.model << "0,\"Eqs. 3-10 ring-down\"," << fmt(d.time_s[i], 10) << ',' << fmt(r.fitted_m[i], 10)
+    model << "0,\"Eqs. 3-10 ring-down\"," << fmt(d.time_s[i], 10) << ',' << fmt(r.fitted_m[i], 10)
             << '\n';
   }
-  f.plot_kind = "bond-damping";
-  f.plot_title = plot_title("beta_b", r.beta_b, r.beta_std, r.n_points, "points");
-  return write_fit_files(dir, f, plot, warn, error);
+  return {j.dump(2) + '\n', fit.str(), model.str(), "bond-damping",
+          plot_title("beta_b", r.beta_b, r.beta_std, r.n_points, "points")};
+}
+
+bool write_fit_files(const std::string& dir, const FitFiles& f, bool plot, std::ostream& warn,
+                     std::string& error) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    error = dir + ": cannot create directory: " + ec.message();
+    return false;
+  }
+  const std::pair<const char*, const std::string&> files[] = {
+      {"result.json", f.result_json}, {"fit.csv", f.fit_csv}, {"model.csv", f.model_csv}};
+  std::ofstream out[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string path = dir + "/" + files[i].first;
+    out[i].open(path);
+    if (!out[i]) {
+      error = path + ": cannot open for writing";
+      return false;
+    }
+    out[i] << files[i].second;
+  }
+  if (!out[0] || !out[1] || !out[2]) {
+    error = dir + ": write failed";
+    return false;
+  }
+  for (auto& o : out) o.close();
+  if (plot) run_plot(f.plot_kind, dir, f.plot_title, warn);
+  return true;
 }
 
 }  // namespace fiberdem::calibration

@@ -17,29 +17,35 @@ void print_kappa_result(std::ostream& out, const std::vector<ForceCurve>& curves
 void print_damping_result(std::ostream& out, const RestitutionData& d, const DampingFitOptions& o,
                           const DampingFitResult& r);
 
-// Write the files into dir (created if needed). A missing python/matplotlib
-// only warns on `warn` and skips the plot. Returns false on I/O failure.
-// The result.json object of a fit (the text write_*_outputs writes), for
+void print_bond_damping_result(std::ostream& out, const DecayData& d,
+                               const BondDampingFitOptions& o, const BondDampingFitResult& r);
+
+// The result.json object of a fit (the text write_fit_files writes), for
 // the Python module and anyone who wants it without files.
 std::string kappa_result_json(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
                               const KappaFitResult& r, const std::string& command);
 std::string damping_result_json(const RestitutionData& d, const DampingFitOptions& o,
                                 const DampingFitResult& r, const std::string& command);
 
-bool write_kappa_outputs(const std::string& dir, const std::vector<ForceCurve>& curves,
-                         const KappaFitOptions& o, const KappaFitResult& r,
-                         const std::string& command, bool plot, std::ostream& warn,
-                         std::string& error);
-bool write_damping_outputs(const std::string& dir, const RestitutionData& d,
-                           const DampingFitOptions& o, const DampingFitResult& r,
-                           const std::string& command, bool plot, std::ostream& warn,
-                           std::string& error);
+// What one fit writes into its folder: result.json, fit.csv (data, fit,
+// residual per point), model.csv (the dense model curve), and the kind
+// (plot_fit.py --kind) and title of fit.png.
+struct FitFiles {
+  std::string result_json, fit_csv, model_csv;
+  std::string plot_kind, plot_title;
+};
 
-void print_bond_damping_result(std::ostream& out, const DecayData& d,
-                               const BondDampingFitOptions& o, const BondDampingFitResult& r);
-bool write_bond_damping_outputs(const std::string& dir, const DecayData& d,
-                                const BondDampingFitOptions& o, const BondDampingFitResult& r,
-                                const std::string& command, bool plot, std::ostream& warn,
-                                std::string& error);
+FitFiles kappa_fit_files(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
+                         const KappaFitResult& r, const std::string& command);
+FitFiles damping_fit_files(const RestitutionData& d, const DampingFitOptions& o,
+                           const DampingFitResult& r, const std::string& command);
+FitFiles bond_damping_fit_files(const DecayData& d, const BondDampingFitOptions& o,
+                                const BondDampingFitResult& r, const std::string& command);
+
+// Writes the files into dir (created if needed), then fit.png when plot. A
+// missing python/matplotlib only warns on `warn` and skips the plot. Returns
+// false (with the message in error) on I/O failure.
+bool write_fit_files(const std::string& dir, const FitFiles& f, bool plot, std::ostream& warn,
+                     std::string& error);
 
 }  // namespace fiberdem::calibration
