@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "ceres_setup.hpp"
 #include "fiberdem/calibration/statistics.hpp"
 #include "fiberdem/calibration/table.hpp"
 #include "fiberdem/simulation.hpp"
@@ -205,25 +206,10 @@ BondDampingFitResult fit_beta_b(const DecayData& data, const BondDampingFitOptio
   problem.AddResidualBlock(cost, nullptr, x.data());
   problem.SetParameterLowerBound(x.data(), 0, std::log(1e-6));
   problem.SetParameterUpperBound(x.data(), 0, std::log(10.0));
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = 1e-10;
-  so.parameter_tolerance = 1e-10;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  res.iterations = static_cast<int>(summary.iterations.size());
-  res.ceres_brief = summary.BriefReport();
-  if (!summary.IsSolutionUsable()) {
-    res.message = "Ceres did not converge: " + summary.message;
+  if (!solve_fit(dense_solver_options(o.max_iterations, 1e-10, 1e-10), problem, summary, res))
     return res;
-  }
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
+  ceres::Covariance covariance(dense_covariance_options());
   const std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
   if (!covariance.Compute(blocks, &problem)) {
     res.message = "covariance failed: beta_b and v0 are not identifiable from these data";

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "ceres_setup.hpp"
 #include "fiberdem/calibration/statistics.hpp"
 #include "fiberdem/calibration/table.hpp"
 
@@ -146,26 +147,11 @@ DampingFitResult fit_beta_c(const RestitutionData& data, const DampingFitOptions
   problem.SetParameterLowerBound(&log_beta, 0, std::log(min_beta));
   problem.SetParameterUpperBound(&log_beta, 0, std::log(o.beta_max));
 
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-10;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  res.iterations = static_cast<int>(summary.iterations.size());
-  res.ceres_brief = summary.BriefReport();
-  if (!summary.IsSolutionUsable()) {
-    res.message = "Ceres did not converge: " + summary.message;
+  if (!solve_fit(dense_solver_options(o.max_iterations, 1e-12, 1e-10), problem, summary, res))
     return res;
-  }
 
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
+  ceres::Covariance covariance(dense_covariance_options());
   const std::vector<std::pair<const double*, const double*>> blocks = {{&log_beta, &log_beta}};
   if (!covariance.Compute(blocks, &problem)) {
     res.message = "covariance failed: restitution does not depend on beta_c here";

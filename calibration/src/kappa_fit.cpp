@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include "ceres_setup.hpp"
 #include "fiberdem/calibration/statistics.hpp"
 
 namespace fiberdem::calibration {
@@ -68,14 +69,8 @@ bool solve_pass(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
   problem.SetParameterLowerBound(q, 0, 1e-12);
   if (!o.fit_modulus) problem.SetParameterBlockConstant(q);
 
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = 1e-15;
+  ceres::Solver::Options so = dense_solver_options(o.max_iterations, 1e-15, 1e-14);
   so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
   const auto t0 = std::chrono::steady_clock::now();
   ceres::Solve(so, &problem, &pass.summary);
   pass.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -85,11 +80,9 @@ bool solve_pass(const std::vector<ForceCurve>& curves, const KappaFitOptions& o,
   }
   if (cov == nullptr) return true;
 
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;  // rank-revealing: reports non-identifiable parameters
+  ceres::Covariance::Options co = dense_covariance_options();
   co.null_space_rank = 0;
   co.min_reciprocal_condition_number = 1e-12;
-  co.num_threads = 1;
   ceres::Covariance covariance(co);
   std::vector<std::pair<const double*, const double*>> blocks = {{kappa, kappa}};
   if (o.fit_modulus) blocks.insert(blocks.end(), {{kappa, q}, {q, q}});
