@@ -52,6 +52,7 @@
 #include <sstream>
 
 #include "fiberdem/elastica.hpp"
+#include "fe_helpers.hpp"
 #include "material_laws.hpp"
 #include "prm_helpers.hpp"
 
@@ -300,11 +301,7 @@ void CantileverProblem<dim>::setup_system() {
   constraints_.clear();
   VectorTools::interpolate_boundary_values(mapping_, dof_handler_, clamp_id,
                                            Functions::ZeroFunction<dim>(dim), constraints_);
-  constraints_.close();
-  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
-  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
-  sparsity_.copy_from(dsp);
-  tangent_.reinit(sparsity_);
+  close_and_size_system(dof_handler_, constraints_, sparsity_, tangent_);
   solution_.reinit(dof_handler_.n_dofs());
   newton_update_.reinit(dof_handler_.n_dofs());
   rhs_.reinit(dof_handler_.n_dofs());
@@ -505,18 +502,10 @@ void CantileverProblem<dim>::output_results(unsigned step, double alpha) {
   if (out_dir_.empty() || !params_.write_vtu) return;
   DataOut<dim> data_out;
   data_out.attach_dof_handler(dof_handler_);
-  const std::vector<std::string> names(dim, "displacement");
-  const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
-      dim, DataComponentInterpretation::component_is_part_of_vector);
-  data_out.add_data_vector(solution_, names, DataOut<dim>::type_dof_data, interp);
+  add_vector_field(data_out, solution_, "displacement");
   data_out.build_patches(mapping_, params_.fe_degree, DataOut<dim>::curved_inner_cells);
-  const std::string stem = cantilever_stem(params_, refinement_);
-  const std::string name = stem + "_" + Utilities::int_to_string(step, 3) + ".vtu";
-  std::ofstream out(out_dir_ + "/" + name);
-  data_out.write_vtu(out);
-  pvd_records_.emplace_back(alpha, name);
-  std::ofstream pvd(out_dir_ + "/" + stem + ".pvd");
-  DataOutBase::write_pvd_record(pvd, pvd_records_);
+  write_vtu_step(data_out, out_dir_, cantilever_stem(params_, refinement_), step, alpha,
+                 pvd_records_);
 }
 
 template <int dim>

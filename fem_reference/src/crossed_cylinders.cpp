@@ -61,6 +61,7 @@
 #include <sstream>
 
 #include "crossed_cylinders_geometry.hpp"
+#include "fe_helpers.hpp"
 #include "linear_elasticity.hpp"
 #include "prm_helpers.hpp"
 #include "signorini.hpp"
@@ -332,11 +333,7 @@ void CrossedCylindersProblem::setup_system() {
                                              Functions::ZeroFunction<dim>(dim), constraints_,
                                              fe_.component_mask(FEValuesExtractors::Scalar(0)));
   }
-  constraints_.close();
-  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
-  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
-  sparsity_.copy_from(dsp);
-  stiffness_.reinit(sparsity_);
+  close_and_size_system(dof_handler_, constraints_, sparsity_, stiffness_);
   solution_.reinit(dof_handler_.n_dofs());
   forces_.reinit(dof_handler_.n_dofs());
 }
@@ -611,21 +608,12 @@ void CrossedCylindersProblem::output_results(unsigned step, double delta) {
     if (zdofs[i]) solution_(i) -= 0.5 * delta;
   DataOut<dim> data_out;
   data_out.attach_dof_handler(dof_handler_);
-  const std::vector<std::string> names(dim, "displacement");
-  const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
-      dim, DataComponentInterpretation::component_is_part_of_vector);
-  data_out.add_data_vector(solution_, names, DataOut<dim>::type_dof_data, interp);
-  const std::vector<std::string> fnames(dim, "contact_force");
-  data_out.add_data_vector(forces_, fnames, DataOut<dim>::type_dof_data, interp);
+  add_vector_field(data_out, solution_, "displacement");
+  add_vector_field(data_out, forces_, "contact_force");
   data_out.build_patches(mapping_, params_.fe_degree);
   const std::string stem = "crossed_cylinders_" + format_double(params_.crossing_angle_deg) +
                            "deg_refine" + std::to_string(refinement_);
-  const std::string name = stem + "_" + Utilities::int_to_string(step, 3) + ".vtu";
-  std::ofstream out(out_dir_ + "/" + name);
-  data_out.write_vtu(out);
-  pvd_records_.emplace_back(delta, name);
-  std::ofstream pvd(out_dir_ + "/" + stem + ".pvd");
-  DataOutBase::write_pvd_record(pvd, pvd_records_);
+  write_vtu_step(data_out, out_dir_, stem, step, delta, pvd_records_);
 }
 
 CrossedCylindersResult CrossedCylindersProblem::run() {

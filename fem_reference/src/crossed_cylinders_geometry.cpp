@@ -7,6 +7,8 @@
 
 #include <vector>
 
+#include "fe_helpers.hpp"
+
 namespace fiberdem::fem::crossed {
 
 using namespace dealii;
@@ -72,18 +74,13 @@ void make_grid(const CrossedCylindersParameters& params, const Geometry& geo, un
   tria.copy_triangulation(coarse);
   tria.set_manifold(curved_manifold_id,
                     CylindricalManifold<dim>(Tensor<1, dim>({1., 0., 0.}), Point<dim>(0, 0, r)));
-  const unsigned levels = params.contact_refinements + refinement;
-  const double r_out = params.contact_zone_radius * r;
-  const double r_in = 0.05 * r;
-  for (unsigned k = 0; k < levels; ++k) {
-    const double radius =
-        levels == 1 ? r_out : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
-    for (const auto& cell : tria.active_cell_iterators())
-      if (cell->is_locally_owned() &&
-          geo.zone_distance(cell->center(), true) - 0.5 * cell->diameter() * geo.stretch < radius)
-        cell->set_refine_flag();
-    tria.execute_coarsening_and_refinement();
-  }
+  refine_graded(tria, params.contact_refinements + refinement, params.contact_zone_radius * r,
+                0.05 * r, [&](const auto& cell, double radius) {
+                  return cell->is_locally_owned() &&
+                         geo.zone_distance(cell->center(), true) -
+                                 0.5 * cell->diameter() * geo.stretch <
+                             radius;
+                });
 }
 
 }  // namespace fiberdem::fem::crossed

@@ -40,6 +40,7 @@
 #include <map>
 
 #include "fiberdem_fem/multi_contact_beam.hpp"
+#include "fe_helpers.hpp"
 #include "linear_elasticity.hpp"
 #include "signorini.hpp"
 
@@ -109,18 +110,12 @@ void MultiContactBeamProblem::make_grid() {
                                             Point<dim>(half, r), true);
   triangulation_.refine_global(refinement_);
   const Point<dim> indenter(0, r), support(0.5 * params_.span, -r);
-  const unsigned levels = params_.contact_refinements;
-  const double r_out = params_.contact_zone * r, r_in = params_.inner_radius * r;
-  for (unsigned k = 0; k < levels; ++k) {
-    const double radius =
-        levels == 1 ? r_out : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
-    for (const auto& cell : triangulation_.active_cell_iterators()) {
-      const double d =
-          std::min(cell->center().distance(indenter), cell->center().distance(support));
-      if (d - 0.5 * cell->diameter() < radius) cell->set_refine_flag();
-    }
-    triangulation_.execute_coarsening_and_refinement();
-  }
+  refine_graded(triangulation_, params_.contact_refinements, params_.contact_zone * r,
+                params_.inner_radius * r, [&](const auto& cell, double radius) {
+                  const double d =
+                      std::min(cell->center().distance(indenter), cell->center().distance(support));
+                  return d - 0.5 * cell->diameter() < radius;
+                });
   min_cell_size_ = GridTools::minimal_cell_diameter(triangulation_);
 }
 
@@ -148,11 +143,7 @@ void MultiContactBeamProblem::setup_system() {
     if (pinned) break;
   }
   if (!pinned) throw std::runtime_error("no node at the axis point (0, 0) to pin");
-  constraints_.close();
-  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
-  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
-  sparsity_.copy_from(dsp);
-  stiffness_.reinit(sparsity_);
+  close_and_size_system(dof_handler_, constraints_, sparsity_, stiffness_);
   solution_.reinit(dof_handler_.n_dofs());
   forces_.reinit(dof_handler_.n_dofs());
 }
@@ -322,19 +313,11 @@ void MultiContactBeamProblem::output_results(unsigned step, double travel) {
   }
   DataOut<dim> data_out;
   data_out.attach_dof_handler(dof_handler_);
-  const std::vector<std::string> names(dim, "displacement"), fnames(dim, "contact_force");
-  const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
-      dim, DataComponentInterpretation::component_is_part_of_vector);
-  data_out.add_data_vector(u, names, DataOut<dim>::type_dof_data, interp);
-  data_out.add_data_vector(forces_, fnames, DataOut<dim>::type_dof_data, interp);
+  add_vector_field(data_out, u, "displacement");
+  add_vector_field(data_out, forces_, "contact_force");
   data_out.build_patches(params_.fe_degree);
-  const std::string stem = multi_contact_beam_stem(params_, refinement_);
-  const std::string name = stem + "_" + Utilities::int_to_string(step, 3) + ".vtu";
-  std::ofstream out(out_dir_ + "/" + name);
-  data_out.write_vtu(out);
-  pvd_records_.emplace_back(travel, name);
-  std::ofstream pvd(out_dir_ + "/" + stem + ".pvd");
-  DataOutBase::write_pvd_record(pvd, pvd_records_);
+  write_vtu_step(data_out, out_dir_, multi_contact_beam_stem(params_, refinement_), step, travel,
+                 pvd_records_);
 }
 
 MultiContactBeamResult MultiContactBeamProblem::run() {

@@ -50,6 +50,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "fe_helpers.hpp"
 #include "linear_elasticity.hpp"
 #include "prm_helpers.hpp"
 #include "signorini.hpp"
@@ -243,15 +244,11 @@ void ParallelCylindersProblem::make_grid() {
     }
   triangulation_.set_manifold(curved_manifold_id, SphericalManifold<dim>(centre));
   triangulation_.refine_global(params_.global_refinements);
-  const unsigned levels = params_.contact_refinements + refinement_;
-  const double r_out = params_.contact_zone * r, r_in = params_.inner_radius * r;
-  for (unsigned k = 0; k < levels; ++k) {
-    const double radius =
-        levels == 1 ? r_out : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
-    for (const auto& cell : triangulation_.active_cell_iterators())
-      if (cell->center().norm() - 0.5 * cell->diameter() < radius) cell->set_refine_flag();
-    triangulation_.execute_coarsening_and_refinement();
-  }
+  refine_graded(triangulation_, params_.contact_refinements + refinement_,
+                params_.contact_zone * r, params_.inner_radius * r,
+                [](const auto& cell, double radius) {
+                  return cell->center().norm() - 0.5 * cell->diameter() < radius;
+                });
   min_cell_size_ = GridTools::minimal_cell_diameter(triangulation_);
 }
 
@@ -265,11 +262,7 @@ void ParallelCylindersProblem::setup_system() {
   VectorTools::interpolate_boundary_values(mapping_, dof_handler_, sym_x_id,
                                            Functions::ZeroFunction<dim>(dim), constraints_,
                                            fe_.component_mask(FEValuesExtractors::Scalar(0)));
-  constraints_.close();
-  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
-  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
-  sparsity_.copy_from(dsp);
-  stiffness_.reinit(sparsity_);
+  close_and_size_system(dof_handler_, constraints_, sparsity_, stiffness_);
 }
 
 // Small-strain elasticity (linear_elasticity.hpp: plane strain in 2D).
