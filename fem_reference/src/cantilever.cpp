@@ -51,8 +51,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "fiberdem/elastica.hpp"
 #include "fe_helpers.hpp"
+#include "fiberdem/elastica.hpp"
 #include "material_laws.hpp"
 #include "prm_helpers.hpp"
 
@@ -133,8 +133,7 @@ std::string CantileverParameters::validate() const {
 }
 
 ParameterList CantileverParameters::as_list() const {
-  std::string loads;
-  for (double a : output_loads) loads += (loads.empty() ? "" : " ") + format_double(a);
+  const std::string loads = format_doubles(output_loads);
   ParameterList list{
       {"section", plane_stress() ? "plane stress rectangle (2D)" : "circle (3D cylinder)"},
       {"radius", format_double(radius) + " m"}};
@@ -534,9 +533,10 @@ CantileverResult CantileverProblem<dim>::run() {
       unsigned cutbacks = 0;
       while (!solve_load_step(alpha + inc, its_since_output)) {
         if (++cutbacks > params_.max_cutbacks) {
-          res.message = "Newton failed at alpha = " + format_double(alpha + inc) + " after " +
-                        std::to_string(params_.max_cutbacks) + " cutbacks";
-          res.wall_time_s = timer.wall_time();
+          res.finish(false,
+                     "Newton failed at alpha = " + format_double(alpha + inc) + " after " +
+                         std::to_string(params_.max_cutbacks) + " cutbacks",
+                     timer.wall_time());
           return res;
         }
         inc *= 0.5;
@@ -551,9 +551,7 @@ CantileverResult CantileverProblem<dim>::run() {
     its_since_output = 0;
     output_results(step++, target);
   }
-  res.success = true;
-  res.message = "converged at all output loads";
-  res.wall_time_s = timer.wall_time();
+  res.finish(true, "converged at all output loads", timer.wall_time());
   return res;
 }
 
@@ -561,11 +559,7 @@ CantileverResult CantileverProblem<dim>::run() {
 
 CantileverResult run_cantilever(const CantileverParameters& params, unsigned refinement,
                                 const std::string& out_dir) {
-  if (const auto msg = params.validate(); !msg.empty()) {
-    CantileverResult r;
-    r.message = msg;
-    return r;
-  }
+  if (const auto msg = params.validate(); !msg.empty()) return refused_run<CantileverResult>(msg);
   if (params.plane_stress()) {
     CantileverProblem<2> problem(params, refinement, out_dir);
     return problem.run();
@@ -611,14 +605,13 @@ CsvTable cantilever_table(const CantileverParameters& params, const CantileverRe
 std::string cantilever_summary_json(const CantileverParameters& params,
                                     const CantileverResult& result) {
   std::ostringstream s;
-  s << "{\n  \"program\": \"cantilever\",\n  \"success\": " << (result.success ? "true" : "false")
-    << ",\n  \"message\": \"" << result.message << "\",\n  \"refinement\": " << result.refinement
-    << ",\n  \"cells\": " << result.n_cells << ",\n  \"dofs\": " << result.n_dofs
-    << ",\n  \"load_steps\": " << result.load_steps
+  open_summary_json(s, "cantilever", result);
+  summary_json_mesh(s, result);
+  s << ",\n  \"load_steps\": " << result.load_steps
     << ",\n  \"newton_iterations\": " << result.newton_iterations
     << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s) << ",\n  \"section\": \""
-    << params.section << "\",\n  \"material\": \"" << params.material << "\",\n  \"deal_ii\": \""
-    << dealii_version() << "\",\n  \"points\": [";
+    << params.section << "\",\n  \"material\": \"" << params.material << "\"";
+  open_summary_json_points(s);
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const auto e = fiberdem::elastica_tip_load(p.alpha);
@@ -629,7 +622,7 @@ std::string cantilever_summary_json(const CantileverParameters& params,
       << ", \"relative_error_y0\": " << format_double(p.y0_over_L / e.y0_over_L - 1.0)
       << ", \"newton_iterations\": " << p.newton_iterations << "}";
   }
-  s << "\n  ]\n}\n";
+  close_summary_json(s);
   return s.str();
 }
 

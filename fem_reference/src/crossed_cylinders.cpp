@@ -188,11 +188,7 @@ std::string CrossedCylindersParameters::validate() const {
 }
 
 ParameterList CrossedCylindersParameters::as_list() const {
-  std::string ov;
-  for (double a : overlaps) {
-    if (!ov.empty()) ov.push_back(' ');
-    ov.append(format_double(a));
-  }
+  const std::string ov = format_doubles(overlaps);
   ParameterList l{{"radius", format_double(radius) + " m"},
                   {"length", format_double(length) + " m"},
                   {"crossing_angle", format_double(crossing_angle_deg) + " deg"},
@@ -636,10 +632,7 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
   res.n_dofs = dof_handler_.n_dofs();
   res.n_candidates = static_cast<unsigned>(candidates_.size());
   res.min_cell_size = min_cell_size_;
-  res.mesh = std::string(quarter_ ? "quarter" : "half") + " cylinder below the axis, " +
-             std::to_string(params_.contact_refinements + refinement_) +
-             " graded contact levels, " + std::to_string(candidates_.size()) +
-             " candidate contact nodes, Q" + std::to_string(params_.fe_degree);
+  res.mesh = crossed::mesh_description(params_, quarter_, refinement_, candidates_.size());
   unsigned step = 0;
   for (const double ov : params_.overlaps) {
     CrossedCylindersPoint pt{};
@@ -648,14 +641,12 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
     res.points.push_back(pt);
     output_results(step++, ov * params_.radius);
     if (!ok) {
-      res.message = "active set did not settle at delta/r = " + format_double(ov);
-      res.wall_time_s = timer.wall_time();
+      res.finish(false, "active set did not settle at delta/r = " + format_double(ov),
+                 timer.wall_time());
       return res;
     }
   }
-  res.success = true;
-  res.message = "active set converged at all overlaps";
-  res.wall_time_s = timer.wall_time();
+  res.finish(true, "active set converged at all overlaps", timer.wall_time());
   res.contact_time_s = res.wall_time_s - res.setup_time_s - res.compliance_time_s;
   return res;
 }
@@ -664,11 +655,8 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
 
 CrossedCylindersResult run_crossed_cylinders(const CrossedCylindersParameters& params,
                                              unsigned refinement, const std::string& out_dir) {
-  if (const auto msg = params.validate(); !msg.empty()) {
-    CrossedCylindersResult r;
-    r.message = msg;
-    return r;
-  }
+  if (const auto msg = params.validate(); !msg.empty())
+    return refused_run<CrossedCylindersResult>(msg);
   CrossedCylindersProblem problem(params, refinement, out_dir);
   return problem.run();
 }
@@ -715,22 +703,15 @@ CsvTable crossed_cylinders_table(const CrossedCylindersParameters& params,
 std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& params,
                                            const CrossedCylindersResult& result) {
   std::ostringstream s;
-  s << "{\n  \"program\": \"crossed-cylinders\",\n  \"success\": "
-    << (result.success ? "true" : "false") << ",\n  \"message\": \"" << result.message
-    << "\",\n  \"crossing_angle_deg\": " << format_double(params.crossing_angle_deg)
-    << ",\n  \"refinement\": " << result.refinement << ",\n  \"cells\": " << result.n_cells
-    << ",\n  \"dofs\": " << result.n_dofs
-    << ",\n  \"min_cell_size_m\": " << format_double(result.min_cell_size)
-    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s)
-    << ",\n  \"setup_time_s\": " << format_double(result.setup_time_s)
-    << ",\n  \"compliance_time_s\": " << format_double(result.compliance_time_s)
-    << ",\n  \"contact_time_s\": " << format_double(result.contact_time_s)
-    << ",\n  \"contact_candidates\": " << result.n_candidates;
+  open_summary_json(s, "crossed-cylinders", result);
+  s << ",\n  \"crossing_angle_deg\": " << format_double(params.crossing_angle_deg);
+  summary_json_mesh(s, result);
+  summary_json_phases(s, result);
   if (params.distributed)
     s << ",\n  \"contact_solver\": \"distributed\",\n  \"mpi_ranks\": " << result.n_ranks
       << ",\n  \"cg_iterations\": " << result.linear_iterations
       << ",\n  \"amg_setup_time_s\": " << format_double(result.amg_setup_time_s);
-  s << ",\n  \"deal_ii\": \"" << dealii_version() << "\",\n  \"points\": [";
+  open_summary_json_points(s);
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const double h = hertz_crossed_cylinders(params.radius, params.youngs_modulus,
@@ -744,7 +725,7 @@ std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& par
       << ", \"bulk_compliance_m_per_N\": " << format_double(p.bulk_compliance)
       << ", \"active_set_iterations\": " << p.iterations << "}";
   }
-  s << "\n  ]\n}\n";
+  close_summary_json(s);
   return s.str();
 }
 

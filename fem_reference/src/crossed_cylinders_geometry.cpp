@@ -76,11 +76,17 @@ void make_grid(const CrossedCylindersParameters& params, const Geometry& geo, un
                     CylindricalManifold<dim>(Tensor<1, dim>({1., 0., 0.}), Point<dim>(0, 0, r)));
   refine_graded(tria, params.contact_refinements + refinement, params.contact_zone_radius * r,
                 0.05 * r, [&](const auto& cell, double radius) {
+                  const double reach = 0.5 * cell->diameter() * geo.stretch;
                   return cell->is_locally_owned() &&
-                         geo.zone_distance(cell->center(), true) -
-                                 0.5 * cell->diameter() * geo.stretch <
-                             radius;
+                         geo.zone_distance(cell->center(), true) - reach < radius;
                 });
+}
+
+std::string mesh_description(const CrossedCylindersParameters& p, bool quarter, unsigned refinement,
+                             std::size_t n_candidates) {
+  return std::string(quarter ? "quarter" : "half") + " cylinder below the axis, " +
+         std::to_string(p.contact_refinements + refinement) + " graded contact levels, " +
+         std::to_string(n_candidates) + " candidate contact nodes, Q" + std::to_string(p.fe_degree);
 }
 
 }  // namespace fiberdem::fem::crossed

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "fiberdem_fem/crossed_cylinders.hpp"
 
@@ -77,6 +78,11 @@ struct Geometry {
 // point. Only locally owned cells are flagged (all cells of a serial mesh).
 void make_grid(const CrossedCylindersParameters& p, const Geometry& geo, unsigned refinement,
                dealii::Triangulation<dim>& tria);
+
+// The result's mesh line: quarter or half model, graded levels, candidate
+// contact nodes, element degree.
+std::string mesh_description(const CrossedCylindersParameters& p, bool quarter, unsigned refinement,
+                             std::size_t n_candidates);
 
 // The finite-body check of a crossed-cylinder point (crossed_cylinders.md):
 // F solves delta = delta_H(F) + c F, with the bulk compliance c = 2 (w(0) -

@@ -741,10 +741,7 @@ CrossedCylindersResult DistributedCrossedCylinders::run() {
   res.n_candidates = static_cast<unsigned>(candidates_.size());
   res.min_cell_size = min_cell_size_;
   res.n_ranks = Utilities::MPI::n_mpi_processes(comm_);
-  res.mesh = std::string(geo_.quarter ? "quarter" : "half") + " cylinder below the axis, " +
-             std::to_string(params_.contact_refinements + refinement_) +
-             " graded contact levels, " + std::to_string(candidates_.size()) +
-             " candidate contact nodes, Q" + std::to_string(params_.fe_degree);
+  res.mesh = crossed::mesh_description(params_, geo_.quarter, refinement_, candidates_.size());
   for (const double ov : params_.overlaps) {
     CrossedCylindersPoint pt{};
     unsigned cg_steps = 0;
@@ -753,15 +750,15 @@ CrossedCylindersResult DistributedCrossedCylinders::run() {
     res.points.push_back(pt);
     res.linear_iterations += cg_steps;
     if (!ok) {
-      res.message = "active set did not settle at delta/r = " + format_double(ov);
-      res.wall_time_s = timer.wall_time();
+      res.finish(false, "active set did not settle at delta/r = " + format_double(ov),
+                 timer.wall_time());
       return res;
     }
   }
-  res.success = true;
-  res.message = "active set converged at all overlaps (distributed, " +
-                std::to_string(res.n_ranks) + " ranks)";
-  res.wall_time_s = timer.wall_time();
+  res.finish(true,
+             "active set converged at all overlaps (distributed, " + std::to_string(res.n_ranks) +
+                 " ranks)",
+             timer.wall_time());
   res.contact_time_s = res.wall_time_s - res.setup_time_s;
   res.amg_setup_time_s = Utilities::MPI::max(cg_setup_s_, comm_);
   return res;
@@ -771,11 +768,8 @@ CrossedCylindersResult DistributedCrossedCylinders::run() {
 
 CrossedCylindersResult run_crossed_cylinders_distributed(const CrossedCylindersParameters& params,
                                                          unsigned refinement) {
-  if (const auto msg = params.validate(); !msg.empty()) {
-    CrossedCylindersResult r;
-    r.message = msg;
-    return r;
-  }
+  if (const auto msg = params.validate(); !msg.empty())
+    return refused_run<CrossedCylindersResult>(msg);
   DistributedCrossedCylinders problem(params, refinement, MPI_COMM_WORLD);
   return problem.run();
 }

@@ -39,8 +39,8 @@
 #include <fstream>
 #include <map>
 
-#include "fiberdem_fem/multi_contact_beam.hpp"
 #include "fe_helpers.hpp"
+#include "fiberdem_fem/multi_contact_beam.hpp"
 #include "linear_elasticity.hpp"
 #include "signorini.hpp"
 
@@ -344,15 +344,14 @@ MultiContactBeamResult MultiContactBeamProblem::run() {
     res.points.push_back(pt);
     output_results(k, w);
     if (!ok) {
-      res.message = "no equilibrium, a contact missing or a patch at the zone edge at w/lambda = " +
-                    format_double(params_.travels[k]);
-      res.wall_time_s = timer.wall_time();
+      res.finish(false,
+                 "no equilibrium, a contact missing or a patch at the zone edge at w/lambda = " +
+                     format_double(params_.travels[k]),
+                 timer.wall_time());
       return res;
     }
   }
-  res.success = true;
-  res.message = "equilibrium found at all travels";
-  res.wall_time_s = timer.wall_time();
+  res.finish(true, "equilibrium found at all travels", timer.wall_time());
   return res;
 }
 
@@ -360,11 +359,8 @@ MultiContactBeamResult MultiContactBeamProblem::run() {
 
 MultiContactBeamResult run_multi_contact_beam(const MultiContactBeamParameters& params,
                                               unsigned refinement, const std::string& out_dir) {
-  if (const auto msg = params.validate(); !msg.empty()) {
-    MultiContactBeamResult r;
-    r.message = msg;
-    return r;
-  }
+  if (const auto msg = params.validate(); !msg.empty())
+    return refused_run<MultiContactBeamResult>(msg);
   try {
     MultiContactBeamProblem problem(params, refinement, out_dir);
     return problem.run();

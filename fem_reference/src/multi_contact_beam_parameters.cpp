@@ -98,11 +98,7 @@ std::string MultiContactBeamParameters::validate() const {
 }
 
 ParameterList MultiContactBeamParameters::as_list() const {
-  std::string tr;
-  for (double t : travels) {
-    if (!tr.empty()) tr.push_back(' ');
-    tr.append(format_double(t));
-  }
+  const std::string tr = format_doubles(travels);
   return {{"radius", format_double(radius) + " m"},
           {"rod_radius", format_double(rod_radius) + " m"},
           {"span", format_double(span) + " m"},
@@ -185,14 +181,13 @@ std::string multi_contact_beam_summary_json(const MultiContactBeamParameters& p,
                                             const MultiContactBeamResult& result) {
   const double a_rect = (5.0 / 6.0) * p.width() * 2 * p.radius;
   std::ostringstream s;
-  s << "{\n  \"program\": \"multi-contact-beam\",\n  \"success\": "
-    << (result.success ? "true" : "false") << ",\n  \"message\": \"" << result.message
-    << "\",\n  \"span_m\": " << format_double(p.span)
-    << ",\n  \"refinement\": " << result.refinement << ",\n  \"cells\": " << result.n_cells
-    << ",\n  \"dofs\": " << result.n_dofs << ",\n  \"contact_candidates\": " << result.n_candidates
+  open_summary_json(s, "multi-contact-beam", result);
+  s << ",\n  \"span_m\": " << format_double(p.span);
+  summary_json_mesh(s, result);
+  s << ",\n  \"contact_candidates\": " << result.n_candidates
     << ",\n  \"min_cell_size_m\": " << format_double(result.min_cell_size)
-    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s) << ",\n  \"deal_ii\": \""
-    << dealii_version() << "\",\n  \"points\": [";
+    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s);
+  open_summary_json_points(s);
   for (std::size_t k = 0; k < result.points.size(); ++k) {
     const auto& pt = result.points[k];
     const double ft = three_point_bending_force(p.span, p.youngs_modulus, p.poisson_ratio,
@@ -203,7 +198,7 @@ std::string multi_contact_beam_summary_json(const MultiContactBeamParameters& p,
       << ", \"force_over_timoshenko_rect\": " << format_double(pt.force / ft)
       << ", \"lcp_solves\": " << pt.iterations << "}";
   }
-  s << "\n  ]\n}\n";
+  close_summary_json(s);
   return s.str();
 }
 

@@ -143,11 +143,7 @@ std::string ParallelCylindersParameters::validate() const {
 }
 
 ParameterList ParallelCylindersParameters::as_list() const {
-  std::string ov;
-  for (double a : overlaps) {
-    if (!ov.empty()) ov.push_back(' ');
-    ov.append(format_double(a));
-  }
+  const std::string ov = format_doubles(overlaps);
   return {{"radius", format_double(radius) + " m"},
           {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
           {"poisson_ratio", format_double(poisson_ratio)},
@@ -244,9 +240,8 @@ void ParallelCylindersProblem::make_grid() {
     }
   triangulation_.set_manifold(curved_manifold_id, SphericalManifold<dim>(centre));
   triangulation_.refine_global(params_.global_refinements);
-  refine_graded(triangulation_, params_.contact_refinements + refinement_,
-                params_.contact_zone * r, params_.inner_radius * r,
-                [](const auto& cell, double radius) {
+  refine_graded(triangulation_, params_.contact_refinements + refinement_, params_.contact_zone * r,
+                params_.inner_radius * r, [](const auto& cell, double radius) {
                   return cell->center().norm() - 0.5 * cell->diameter() < radius;
                 });
   min_cell_size_ = GridTools::minimal_cell_diameter(triangulation_);
@@ -371,15 +366,14 @@ ParallelCylindersResult ParallelCylindersProblem::run() {
     const bool ok = solve(ov * params_.radius, pt);
     res.points.push_back(pt);
     if (!ok) {
-      res.message = "active set did not settle or contact reached the zone edge at delta/r = " +
-                    format_double(ov);
-      res.wall_time_s = timer.wall_time();
+      res.finish(false,
+                 "active set did not settle or contact reached the zone edge at delta/r = " +
+                     format_double(ov),
+                 timer.wall_time());
       return res;
     }
   }
-  res.success = true;
-  res.message = "active set converged at all overlaps";
-  res.wall_time_s = timer.wall_time();
+  res.finish(true, "active set converged at all overlaps", timer.wall_time());
   res.contact_time_s = res.wall_time_s - res.setup_time_s - res.compliance_time_s;
   return res;
 }
@@ -388,11 +382,8 @@ ParallelCylindersResult ParallelCylindersProblem::run() {
 
 ParallelCylindersResult run_parallel_cylinders(const ParallelCylindersParameters& params,
                                                unsigned refinement) {
-  if (const auto msg = params.validate(); !msg.empty()) {
-    ParallelCylindersResult r;
-    r.message = msg;
-    return r;
-  }
+  if (const auto msg = params.validate(); !msg.empty())
+    return refused_run<ParallelCylindersResult>(msg);
   ParallelCylindersProblem problem(params, refinement);
   return problem.run();
 }
@@ -449,17 +440,10 @@ std::string parallel_cylinders_summary_json(const ParallelCylindersParameters& p
   const double r = params.radius, e = params.youngs_modulus, nu = params.poisson_ratio,
                lc = params.eq18_contact_length;
   std::ostringstream s;
-  s << "{\n  \"program\": \"parallel-cylinders\",\n  \"success\": "
-    << (result.success ? "true" : "false") << ",\n  \"message\": \"" << result.message
-    << "\",\n  \"refinement\": " << result.refinement << ",\n  \"cells\": " << result.n_cells
-    << ",\n  \"dofs\": " << result.n_dofs
-    << ",\n  \"min_cell_size_m\": " << format_double(result.min_cell_size)
-    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s)
-    << ",\n  \"setup_time_s\": " << format_double(result.setup_time_s)
-    << ",\n  \"compliance_time_s\": " << format_double(result.compliance_time_s)
-    << ",\n  \"contact_time_s\": " << format_double(result.contact_time_s)
-    << ",\n  \"contact_candidates\": " << result.n_candidates << ",\n  \"deal_ii\": \""
-    << dealii_version() << "\",\n  \"points\": [";
+  open_summary_json(s, "parallel-cylinders", result);
+  summary_json_mesh(s, result);
+  summary_json_phases(s, result);
+  open_summary_json_points(s);
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const double bh = hertz_2d_half_width(r, e, nu, p.force_per_length);
@@ -472,7 +456,7 @@ std::string parallel_cylinders_summary_json(const ParallelCylindersParameters& p
       << ", \"max_penetration_m\": " << format_double(p.max_penetration)
       << ", \"active_set_iterations\": " << p.iterations << "}";
   }
-  s << "\n  ]\n}\n";
+  close_summary_json(s);
   return s.str();
 }
 

@@ -55,17 +55,10 @@ struct CantileverPoint {
   unsigned newton_iterations;  // accumulated since the previous output load
 };
 
-struct CantileverResult {
-  bool success = false;
-  std::string message;
-  unsigned refinement = 0;
-  unsigned n_cells = 0;
-  std::uint64_t n_dofs = 0;
-  std::string mesh;  // human-readable description
+struct CantileverResult : RunInfo {
   std::vector<CantileverPoint> points;
   unsigned load_steps = 0;
   unsigned newton_iterations = 0;
-  double wall_time_s = 0.0;
 };
 
 // Throws ParameterError naming the entry for unknown entries, unparsable or

@@ -57,20 +57,8 @@ struct CrossedCylindersPoint {
   double hertz_finite_body;  // N
 };
 
-struct CrossedCylindersResult {
-  bool success = false;
-  std::string message;
-  unsigned refinement = 0;
-  unsigned n_cells = 0;
-  std::uint64_t n_dofs = 0;
-  double min_cell_size = 0.0;  // m, near the contact point
-  std::string mesh;
+struct CrossedCylindersResult : PhasedRunInfo {
   std::vector<CrossedCylindersPoint> points;
-  double wall_time_s = 0.0;
-  // Wall time of the phases: mesh + assembly + factorization, compliance G
-  // (one back-substitution per candidate), contact solves + finite-body checks.
-  double setup_time_s = 0.0, compliance_time_s = 0.0, contact_time_s = 0.0;
-  unsigned n_candidates = 0;
   // Distributed solver only: MPI ranks, CG iterations over all overlaps, AMG
   // set-up time (slowest rank).
   unsigned n_ranks = 1;

@@ -58,17 +58,8 @@ struct MultiContactBeamPoint {
   unsigned iterations;         // LCP solves of the rigid-offset root find
 };
 
-struct MultiContactBeamResult {
-  bool success = false;
-  std::string message;
-  unsigned refinement = 0;
-  unsigned n_cells = 0;
-  std::uint64_t n_dofs = 0;
-  unsigned n_candidates = 0;
-  double min_cell_size = 0.0;  // m
-  std::string mesh;
+struct MultiContactBeamResult : ContactRunInfo {
   std::vector<MultiContactBeamPoint> points;
-  double wall_time_s = 0.0;
 };
 
 MultiContactBeamParameters read_multi_contact_beam_parameters(const std::string& prm_file);

@@ -25,8 +25,8 @@ struct ParallelCylindersParameters {
   // towards the contact point; --refine N adds N graded levels.
   unsigned global_refinements = 2;
   unsigned contact_refinements = 8;
-  double contact_zone = 0.6;    // / radius: candidate surface x <= zone r, graded zone
-  double inner_radius = 0.01;   // / radius: innermost graded ring
+  double contact_zone = 0.6;   // / radius: candidate surface x <= zone r, graded zone
+  double inner_radius = 0.01;  // / radius: innermost graded ring
   unsigned fe_degree = 2;
   std::vector<double> overlaps{0.001, 0.002, 0.005, 0.01, 0.02, 0.05};  // delta / r
   unsigned max_active_set_iterations = 40;
@@ -36,26 +36,17 @@ struct ParallelCylindersParameters {
 };
 
 struct ParallelCylindersPoint {
-  double overlap;            // m, delta (approach of the two axes)
-  double force_per_length;   // N/m, F'
-  double half_width;         // m, 2 sqrt(sum f x^2 / sum f) (exact for Hertz's pressure)
-  double last_active_x;      // m, outermost node with positive force
-  double first_free_x;       // m, next candidate node outwards (gap open)
-  double max_penetration;    // m
+  double overlap;           // m, delta (approach of the two axes)
+  double force_per_length;  // N/m, F'
+  double half_width;        // m, 2 sqrt(sum f x^2 / sum f) (exact for Hertz's pressure)
+  double last_active_x;     // m, outermost node with positive force
+  double first_free_x;      // m, next candidate node outwards (gap open)
+  double max_penetration;   // m
   unsigned iterations;
 };
 
-struct ParallelCylindersResult {
-  bool success = false;
-  std::string message;
-  unsigned refinement = 0;
-  unsigned n_cells = 0;
-  std::uint64_t n_dofs = 0;
-  double min_cell_size = 0.0;  // m
-  unsigned n_candidates = 0;
-  std::string mesh;
+struct ParallelCylindersResult : PhasedRunInfo {
   std::vector<ParallelCylindersPoint> points;
-  double wall_time_s = 0.0, setup_time_s = 0.0, compliance_time_s = 0.0, contact_time_s = 0.0;
 };
 
 ParallelCylindersParameters read_parallel_cylinders_parameters(const std::string& prm_file);
@@ -72,7 +63,7 @@ std::string parallel_cylinders_summary_json(const ParallelCylindersParameters& p
 double hertz_2d_half_width(double r, double e, double nu, double force_per_length);
 // Eq. 18 divided by L_c: F' = kappa pi E/(1-nu^2) delta / (2 (1.8864 + ln(L_c / (2 b)))),
 // b = sqrt(2 r delta).
-double eq18_force_per_length(double r, double e, double nu, double contact_length,
-                             double kappa, double delta);
+double eq18_force_per_length(double r, double e, double nu, double contact_length, double kappa,
+                             double delta);
 
 }  // namespace fiberdem::fem
