@@ -122,6 +122,21 @@ struct ContactLine {
   std::vector<std::pair<Dof, double>> entries;
 };
 
+// The identity rows of the contact lines: v_d = 0 (zero_line_rows) or
+// v_d = src_d (copy_line_rows) on the owned line DoFs.
+void zero_line_rows(const std::vector<ContactLine>& lines, const ContactDofs& cd,
+                    TrilinosWrappers::MPI::Vector& v) {
+  for (const auto& l : lines)
+    if (cd.owned.is_element(l.dof)) v[l.dof] = 0.0;
+  v.compress(VectorOperation::insert);
+}
+void copy_line_rows(const std::vector<ContactLine>& lines, const ContactDofs& cd,
+                    const TrilinosWrappers::MPI::Vector& src, TrilinosWrappers::MPI::Vector& v) {
+  for (const auto& l : lines)
+    if (cd.owned.is_element(l.dof)) v[l.dof] = src[l.dof];
+  v.compress(VectorOperation::insert);
+}
+
 // The displacement system with the contact lines eliminated, without
 // re-assembly: u = P z + h, A z = P^T K P z on the free DoFs, z_d on the
 // constrained ones (identity rows). P z overwrites z_d with sum_k a_k z_k;
@@ -157,17 +172,13 @@ class ConstrainedOperator {
         if (cd_.owned.is_element(k)) add[k] += a * yd;
     }
     for (const auto& [k, v] : add) out[k] = out[k] + v;
-    for (const auto& l : lines_)
-      if (cd_.owned.is_element(l.dof)) out[l.dof] = 0.0;
-    out.compress(VectorOperation::insert);
+    zero_line_rows(lines_, cd_, out);
   }
   void vmult(TrilinosWrappers::MPI::Vector& dst, const TrilinosWrappers::MPI::Vector& src) const {
     expand(src, x_, false);
     k_.vmult(y_, x_);
     condense(y_, dst);
-    for (const auto& l : lines_)
-      if (cd_.owned.is_element(l.dof)) dst[l.dof] = src[l.dof];
-    dst.compress(VectorOperation::insert);
+    copy_line_rows(lines_, cd_, src, dst);
   }
 
  private:
@@ -185,13 +196,9 @@ class ConstrainedPreconditioner {
       : amg_(amg), lines_(lines), cd_(cd), t_(cd.owned, cd.comm) {}
   void vmult(TrilinosWrappers::MPI::Vector& dst, const TrilinosWrappers::MPI::Vector& src) const {
     t_ = src;
-    for (const auto& l : lines_)
-      if (cd_.owned.is_element(l.dof)) t_[l.dof] = 0.0;
-    t_.compress(VectorOperation::insert);
+    zero_line_rows(lines_, cd_, t_);
     amg_.vmult(dst, t_);
-    for (const auto& l : lines_)
-      if (cd_.owned.is_element(l.dof)) dst[l.dof] = src[l.dof];
-    dst.compress(VectorOperation::insert);
+    copy_line_rows(lines_, cd_, src, dst);
   }
 
  private:
