@@ -100,35 +100,33 @@ const auto entries = [](auto& v, CantileverParameters& p) {
 }  // namespace
 
 std::string CantileverParameters::validate() const {
-  auto bad = [](const std::string& key, double v, const std::string& rule) {
-    return key + " = " + format_double(v) + ": " + rule;
-  };
   if (section != "circle" && !plane_stress())
     return "Geometry/Section = " + section + ": must be circle or plane stress rectangle";
   if (plane_stress() && material != "Saint Venant-Kirchhoff")
     return "Geometry/Section = plane stress rectangle: needs Material/Model = Saint "
            "Venant-Kirchhoff (plane-stress " +
            material + " is not implemented)";
-  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
-  if (!(length > 2 * radius)) return bad("Geometry/Length", length, "must be > 2 Radius");
-  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+  if (!(radius > 0)) return broken_rule("Geometry/Radius", radius, "must be > 0");
+  if (!(length > 2 * radius)) return broken_rule("Geometry/Length", length, "must be > 2 Radius");
+  if (!(youngs_modulus > 0))
+    return broken_rule("Material/Young's modulus", youngs_modulus, "must be > 0");
   if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
-    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
-  if (axial_cells < 1) return bad("Mesh/Axial cells", axial_cells, "must be >= 1");
+    return broken_rule("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+  if (axial_cells < 1) return broken_rule("Mesh/Axial cells", axial_cells, "must be >= 1");
   if (cross_section_refinements > 4)
-    return bad("Mesh/Cross-section refinements", cross_section_refinements, "must be <= 4");
+    return broken_rule("Mesh/Cross-section refinements", cross_section_refinements, "must be <= 4");
   if (fe_degree < 1 || fe_degree > 4)
-    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
+    return broken_rule("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
   if (output_loads.empty()) return "Load/Output loads: must not be empty";
   for (std::size_t i = 0; i < output_loads.size(); ++i)
     if (!(output_loads[i] > (i ? output_loads[i - 1] : 0.0)))
-      return bad("Load/Output loads", output_loads[i], "must be > 0 and increasing");
+      return broken_rule("Load/Output loads", output_loads[i], "must be > 0 and increasing");
   if (!(max_load_increment > 0))
-    return bad("Load/Maximum load increment", max_load_increment, "must be > 0");
+    return broken_rule("Load/Maximum load increment", max_load_increment, "must be > 0");
   if (max_newton_iterations < 1)
-    return bad("Solver/Maximum Newton iterations", max_newton_iterations, "must be >= 1");
+    return broken_rule("Solver/Maximum Newton iterations", max_newton_iterations, "must be >= 1");
   if (!(residual_tolerance > 0 && residual_tolerance < 1e-2))
-    return bad("Solver/Residual tolerance", residual_tolerance, "must be in (0, 1e-2)");
+    return broken_rule("Solver/Residual tolerance", residual_tolerance, "must be in (0, 1e-2)");
   return {};
 }
 

@@ -151,39 +151,39 @@ const auto entries = [](auto& v, CrossedCylindersParameters& p) {
 }  // namespace
 
 std::string CrossedCylindersParameters::validate() const {
-  auto bad = [](const std::string& key, double v, const std::string& rule) {
-    return key + " = " + format_double(v) + ": " + rule;
-  };
-  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
-  if (!(length >= 4 * radius)) return bad("Geometry/Length", length, "must be >= 4 Radius");
+  if (!(radius > 0)) return broken_rule("Geometry/Radius", radius, "must be > 0");
+  if (!(length >= 4 * radius)) return broken_rule("Geometry/Length", length, "must be >= 4 Radius");
   if (!(crossing_angle_deg >= 10 && crossing_angle_deg <= 90))
-    return bad("Geometry/Crossing angle", crossing_angle_deg,
-               "must be in [10, 90] deg (near-parallel contacts need a longer zone)");
-  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+    return broken_rule("Geometry/Crossing angle", crossing_angle_deg,
+                       "must be in [10, 90] deg (near-parallel contacts need a longer zone)");
+  if (!(youngs_modulus > 0))
+    return broken_rule("Material/Young's modulus", youngs_modulus, "must be > 0");
   if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
-    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
-  if (axial_cells < 2) return bad("Mesh/Axial cells", axial_cells, "must be >= 2");
+    return broken_rule("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+  if (axial_cells < 2) return broken_rule("Mesh/Axial cells", axial_cells, "must be >= 2");
   if (contact_refinements > 10)
-    return bad("Mesh/Contact refinements", contact_refinements, "must be <= 10");
+    return broken_rule("Mesh/Contact refinements", contact_refinements, "must be <= 10");
   if (!(contact_zone_radius > 0.1 && contact_zone_radius <= 1.0))
-    return bad("Mesh/Contact zone radius", contact_zone_radius, "must be in (0.1, 1]");
+    return broken_rule("Mesh/Contact zone radius", contact_zone_radius, "must be in (0.1, 1]");
   if (fe_degree < 1 || fe_degree > 3)
-    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 3]");
+    return broken_rule("Mesh/Polynomial degree", fe_degree, "must be in [1, 3]");
   if (overlaps.empty()) return "Load/Overlaps: must not be empty";
   for (std::size_t i = 0; i < overlaps.size(); ++i)
     if (!(overlaps[i] > (i ? overlaps[i - 1] : 0.0)) || overlaps[i] > 0.3)
-      return bad("Load/Overlaps", overlaps[i], "must be increasing, in (0, 0.3]");
+      return broken_rule("Load/Overlaps", overlaps[i], "must be increasing, in (0, 0.3]");
   // The candidate zone (an ellipse stretched like the Hertz patch, see
   // zone_stretch) must hold the largest patch: sqrt(a b) = sqrt(r delta / sin theta).
   const double theta = crossing_angle_deg * std::numbers::pi / 180.0;
   if (std::sqrt(overlaps.back() / std::sin(theta)) * 1.25 > contact_zone_radius)
-    return bad("Mesh/Contact zone radius", contact_zone_radius,
-               "must be >= 1.25 sqrt(max overlap / (r sin theta)) to hold the contact patch");
+    return broken_rule(
+        "Mesh/Contact zone radius", contact_zone_radius,
+        "must be >= 1.25 sqrt(max overlap / (r sin theta)) to hold the contact patch");
   if (contact_zone_radius * radius * zone_stretch(theta) > 0.45 * length)
-    return bad("Geometry/Length", length,
-               "too short for the contact zone along the bisector at this crossing angle");
+    return broken_rule("Geometry/Length", length,
+                       "too short for the contact zone along the bisector at this crossing angle");
   if (max_active_set_iterations < 1)
-    return bad("Contact/Maximum active-set iterations", max_active_set_iterations, "must be >= 1");
+    return broken_rule("Contact/Maximum active-set iterations", max_active_set_iterations,
+                       "must be >= 1");
   return {};
 }
 

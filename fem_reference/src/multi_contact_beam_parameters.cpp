@@ -58,42 +58,43 @@ const auto entries = [](auto& v, MultiContactBeamParameters& p) {
           "Displacement and contact forces for ParaView, one file per travel");
 };
 
-std::string bad(const std::string& key, double v, const std::string& rule) {
-  return key + " = " + format_double(v) + ": " + rule;
-}
 }  // namespace
 
 std::string MultiContactBeamParameters::validate() const {
-  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
-  if (!(rod_radius > 0)) return bad("Geometry/Rod radius", rod_radius, "must be > 0");
-  if (!(span > 0)) return bad("Geometry/Span", span, "must be > 0");
+  if (!(radius > 0)) return broken_rule("Geometry/Radius", radius, "must be > 0");
+  if (!(rod_radius > 0)) return broken_rule("Geometry/Rod radius", rod_radius, "must be > 0");
+  if (!(span > 0)) return broken_rule("Geometry/Span", span, "must be > 0");
   // Two contact zones must not overlap: lambda / 2 > 2 zone r.
   if (!(span > 4 * contact_zone * radius))
-    return bad("Geometry/Span", span, "must be > 4 Contact zone r (separate contact zones)");
+    return broken_rule("Geometry/Span", span,
+                       "must be > 4 Contact zone r (separate contact zones)");
   if (!(length_over_span >= 1.5 && length_over_span <= 20))
-    return bad("Geometry/Length / span", length_over_span, "must be in [1.5, 20]");
-  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+    return broken_rule("Geometry/Length / span", length_over_span, "must be in [1.5, 20]");
+  if (!(youngs_modulus > 0))
+    return broken_rule("Material/Young's modulus", youngs_modulus, "must be > 0");
   if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
-    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+    return broken_rule("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
   if (cells_through_depth < 2 || cells_through_depth > 16 || cells_through_depth % 2 != 0)
-    return bad("Mesh/Cells through the depth", cells_through_depth, "must be even, in [2, 16]");
+    return broken_rule("Mesh/Cells through the depth", cells_through_depth,
+                       "must be even, in [2, 16]");
   if (contact_refinements > 10)
-    return bad("Mesh/Contact refinements", contact_refinements, "must be <= 10");
+    return broken_rule("Mesh/Contact refinements", contact_refinements, "must be <= 10");
   if (!(contact_zone > 0 && contact_zone <= 1))
-    return bad("Mesh/Contact zone", contact_zone, "must be in (0, 1]");
+    return broken_rule("Mesh/Contact zone", contact_zone, "must be in (0, 1]");
   if (!(inner_radius > 0 && inner_radius < contact_zone))
-    return bad("Mesh/Inner radius", inner_radius, "must be in (0, Contact zone)");
+    return broken_rule("Mesh/Inner radius", inner_radius, "must be in (0, Contact zone)");
   if (fe_degree < 1 || fe_degree > 4)
-    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
+    return broken_rule("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
   if (travels.empty()) return "Load/Travels: must not be empty";
   for (std::size_t i = 0; i < travels.size(); ++i) {
     if (!(travels[i] > 0 && travels[i] <= 0.05))
-      return bad("Load/Travels", travels[i], "must be in (0, 0.05] (small strain)");
+      return broken_rule("Load/Travels", travels[i], "must be in (0, 0.05] (small strain)");
     if (i > 0 && !(travels[i] > travels[i - 1]))
-      return bad("Load/Travels", travels[i], "must be increasing");
+      return broken_rule("Load/Travels", travels[i], "must be increasing");
   }
   if (max_active_set_iterations < 1)
-    return bad("Contact/Maximum active-set iterations", max_active_set_iterations, "must be >= 1");
+    return broken_rule("Contact/Maximum active-set iterations", max_active_set_iterations,
+                       "must be >= 1");
   return "";
 }
 

@@ -105,40 +105,39 @@ const auto entries = [](auto& v, ParallelCylindersParameters& p) {
 }  // namespace
 
 std::string ParallelCylindersParameters::validate() const {
-  auto bad = [](const std::string& key, double v, const std::string& rule) {
-    return key + " = " + format_double(v) + ": " + rule;
-  };
-  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
+  if (!(radius > 0)) return broken_rule("Geometry/Radius", radius, "must be > 0");
   if (!(eq18_contact_length > 0))
-    return bad("Geometry/Eq. 18 contact length", eq18_contact_length, "must be > 0");
-  if (!(eq18_kappa > 0)) return bad("Geometry/Eq. 18 kappa", eq18_kappa, "must be > 0");
-  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+    return broken_rule("Geometry/Eq. 18 contact length", eq18_contact_length, "must be > 0");
+  if (!(eq18_kappa > 0)) return broken_rule("Geometry/Eq. 18 kappa", eq18_kappa, "must be > 0");
+  if (!(youngs_modulus > 0))
+    return broken_rule("Material/Young's modulus", youngs_modulus, "must be > 0");
   if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
-    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+    return broken_rule("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
   if (global_refinements > 6)
-    return bad("Mesh/Global refinements", global_refinements, "must be <= 6");
+    return broken_rule("Mesh/Global refinements", global_refinements, "must be <= 6");
   if (contact_refinements < 1 || contact_refinements > 16)
-    return bad("Mesh/Contact refinements", contact_refinements, "must be in [1, 16]");
+    return broken_rule("Mesh/Contact refinements", contact_refinements, "must be in [1, 16]");
   if (!(contact_zone > 0 && contact_zone <= 0.9))
-    return bad("Mesh/Contact zone", contact_zone, "must be in (0, 0.9]");
+    return broken_rule("Mesh/Contact zone", contact_zone, "must be in (0, 0.9]");
   if (!(inner_radius > 0 && inner_radius < contact_zone))
-    return bad("Mesh/Inner radius", inner_radius, "must be in (0, Contact zone)");
+    return broken_rule("Mesh/Inner radius", inner_radius, "must be in (0, Contact zone)");
   if (fe_degree < 1 || fe_degree > 4)
-    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
+    return broken_rule("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
   if (overlaps.empty()) return "Load/Overlaps: must not be empty";
   for (std::size_t i = 0; i < overlaps.size(); ++i) {
     if (!(overlaps[i] > 0 && overlaps[i] <= 0.1))
-      return bad("Load/Overlaps", overlaps[i], "must be in (0, 0.1]");
+      return broken_rule("Load/Overlaps", overlaps[i], "must be in (0, 0.1]");
     if (i > 0 && !(overlaps[i] > overlaps[i - 1]))
-      return bad("Load/Overlaps", overlaps[i], "must be increasing");
+      return broken_rule("Load/Overlaps", overlaps[i], "must be increasing");
   }
   // The Hertz half-width is about sqrt(2 r delta) / 2 (parallel_cylinders.md):
   // the candidate zone must hold it with margin.
   if (!(contact_zone >= 1.25 * std::sqrt(0.5 * overlaps.back())))
-    return bad("Mesh/Contact zone", contact_zone,
-               "must be >= 1.25 sqrt(max overlap / 2) (contact must fit in the zone)");
+    return broken_rule("Mesh/Contact zone", contact_zone,
+                       "must be >= 1.25 sqrt(max overlap / 2) (contact must fit in the zone)");
   if (max_active_set_iterations < 1)
-    return bad("Contact/Maximum active-set iterations", max_active_set_iterations, "must be >= 1");
+    return broken_rule("Contact/Maximum active-set iterations", max_active_set_iterations,
+                       "must be >= 1");
   return "";
 }
 

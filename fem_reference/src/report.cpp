@@ -26,6 +26,10 @@ std::string format_double(double v) {
   return std::string(buf, res.ptr);
 }
 
+std::string broken_rule(const std::string& key, double value, const std::string& rule) {
+  return key + " = " + format_double(value) + ": " + rule;
+}
+
 std::string format_doubles(const std::vector<double>& values) {
   std::string text;
   for (const double v : values) {

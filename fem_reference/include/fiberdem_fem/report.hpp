@@ -15,6 +15,10 @@ struct ParameterError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// "<key> = <value>: <rule>", what a parameter struct's validate() returns
+// for an entry that breaks a rule.
+std::string broken_rule(const std::string& key, double value, const std::string& rule);
+
 // "name = value unit" lines written as the CSV's '#' preamble.
 using ParameterList = std::vector<std::pair<std::string, std::string>>;
 
