@@ -221,6 +221,21 @@ class DistributedCrossedCylinders {
   void find_contact_candidates();
   void find_gap_rows();
   void centre_response();
+  // Calls visit(cell, face) for each locally owned curved face whose centre
+  // lies in the contact zone (candidates and load points live there).
+  template <class Visit>
+  void for_each_zone_face(Visit visit) const {
+    const double zone = params_.contact_zone_radius * params_.radius;
+    for (const auto& cell : dof_handler_.active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
+      for (const auto f : cell->face_indices()) {
+        if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != crossed::curved_id)
+          continue;
+        if (geo_.zone_distance(cell->face(f)->center(), false) > zone) continue;
+        visit(cell, f);
+      }
+    }
+  }
   unsigned solve_contact(const std::vector<ContactLine>& lines, TrilinosWrappers::MPI::Vector& u,
                          double tolerance);
   bool solve(double delta, CrossedCylindersPoint& point, unsigned& linear_iterations);
@@ -347,25 +362,19 @@ void DistributedCrossedCylinders::find_contact_candidates() {
   DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support);
   std::vector<Dof> dofs(fe_.n_dofs_per_cell());
   std::vector<double> mine;  // dof, x, y, z, area
-  for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned()) continue;
-    for (const auto f : cell->face_indices()) {
-      if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != crossed::curved_id)
-        continue;
-      if (geo_.zone_distance(cell->face(f)->center(), false) > zone) continue;
-      cell->get_dof_indices(dofs);
-      fv.reinit(cell, f);
-      for (unsigned i = 0; i < dofs.size(); ++i) {
-        if (fe_.system_to_component_index(i).first != 2) continue;
-        if (!fe_.has_support_on_face(i, f) || base_.is_constrained(dofs[i])) continue;
-        const Point<dim>& x = support.at(dofs[i]);
-        if (geo_.zone_distance(x, false) > zone) continue;
-        double a = 0.0;
-        for (unsigned q = 0; q < qf.size(); ++q) a += fv.shape_value(i, q) * fv.JxW(q);
-        mine.insert(mine.end(), {static_cast<double>(dofs[i]), x[0], x[1], x[2], a});
-      }
+  for_each_zone_face([&](const auto& cell, unsigned f) {
+    cell->get_dof_indices(dofs);
+    fv.reinit(cell, f);
+    for (unsigned i = 0; i < dofs.size(); ++i) {
+      if (fe_.system_to_component_index(i).first != 2) continue;
+      if (!fe_.has_support_on_face(i, f) || base_.is_constrained(dofs[i])) continue;
+      const Point<dim>& x = support.at(dofs[i]);
+      if (geo_.zone_distance(x, false) > zone) continue;
+      double a = 0.0;
+      for (unsigned q = 0; q < qf.size(); ++q) a += fv.shape_value(i, q) * fv.JxW(q);
+      mine.insert(mine.end(), {static_cast<double>(dofs[i]), x[0], x[1], x[2], a});
     }
-  }
+  });
   std::map<Dof, Candidate> merged;  // ordered by DoF: the same list on every rank
   for (const auto& part : Utilities::MPI::all_gather(comm_, mine))
     for (std::size_t k = 0; k + 4 < part.size(); k += 5) {
@@ -542,31 +551,24 @@ void DistributedCrossedCylinders::centre_response() {
   base_.distribute(x);
   TrilinosWrappers::MPI::Vector xg(owned_, relevant_, comm_);
   xg = x;
-  const double zone = params_.contact_zone_radius * params_.radius;
   const QGauss<dim - 1> qload(2 * params_.fe_degree + 4);
   FEFaceValues<dim> fl(
       mapping_, fe_, qload,
       update_values | update_JxW_values | update_normal_vectors | update_quadrature_points);
   std::vector<Dof> dofs(fe_.n_dofs_per_cell());
   load_points_.clear();
-  for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned()) continue;
-    for (const auto f : cell->face_indices()) {
-      if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != crossed::curved_id)
-        continue;
-      if (geo_.zone_distance(cell->face(f)->center(), false) > zone) continue;
-      cell->get_dof_indices(dofs);
-      fl.reinit(cell, f);
-      for (unsigned q = 0; q < qload.size(); ++q) {
-        double w = 0;
-        for (unsigned i = 0; i < dofs.size(); ++i)
-          if (fe_.system_to_component_index(i).first == 2 && fe_.has_support_on_face(i, f))
-            w += fl.shape_value(i, q) * xg[dofs[i]];
-        load_points_.push_back(
-            {fl.quadrature_point(q), fl.JxW(q) * std::abs(fl.normal_vector(q)[2]), w});
-      }
+  for_each_zone_face([&](const auto& cell, unsigned f) {
+    cell->get_dof_indices(dofs);
+    fl.reinit(cell, f);
+    for (unsigned q = 0; q < qload.size(); ++q) {
+      double w = 0;
+      for (unsigned i = 0; i < dofs.size(); ++i)
+        if (fe_.system_to_component_index(i).first == 2 && fe_.has_support_on_face(i, f))
+          w += fl.shape_value(i, q) * xg[dofs[i]];
+      load_points_.push_back(
+          {fl.quadrature_point(q), fl.JxW(q) * std::abs(fl.normal_vector(q)[2]), w});
     }
-  }
+  });
 }
 
 // Primal-dual active set on the displacement system (see the file comment).
