@@ -51,6 +51,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "fe_helpers.hpp"
 #include "fiberdem/elastica.hpp"
 #include "material_laws.hpp"
 #include "prm_helpers.hpp"
@@ -99,41 +100,38 @@ const auto entries = [](auto& v, CantileverParameters& p) {
 }  // namespace
 
 std::string CantileverParameters::validate() const {
-  auto bad = [](const std::string& key, double v, const std::string& rule) {
-    return key + " = " + format_double(v) + ": " + rule;
-  };
   if (section != "circle" && !plane_stress())
     return "Geometry/Section = " + section + ": must be circle or plane stress rectangle";
   if (plane_stress() && material != "Saint Venant-Kirchhoff")
     return "Geometry/Section = plane stress rectangle: needs Material/Model = Saint "
            "Venant-Kirchhoff (plane-stress " +
            material + " is not implemented)";
-  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
-  if (!(length > 2 * radius)) return bad("Geometry/Length", length, "must be > 2 Radius");
-  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+  if (!(radius > 0)) return broken_rule("Geometry/Radius", radius, "must be > 0");
+  if (!(length > 2 * radius)) return broken_rule("Geometry/Length", length, "must be > 2 Radius");
+  if (!(youngs_modulus > 0))
+    return broken_rule("Material/Young's modulus", youngs_modulus, "must be > 0");
   if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
-    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
-  if (axial_cells < 1) return bad("Mesh/Axial cells", axial_cells, "must be >= 1");
+    return broken_rule("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+  if (axial_cells < 1) return broken_rule("Mesh/Axial cells", axial_cells, "must be >= 1");
   if (cross_section_refinements > 4)
-    return bad("Mesh/Cross-section refinements", cross_section_refinements, "must be <= 4");
+    return broken_rule("Mesh/Cross-section refinements", cross_section_refinements, "must be <= 4");
   if (fe_degree < 1 || fe_degree > 4)
-    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
+    return broken_rule("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
   if (output_loads.empty()) return "Load/Output loads: must not be empty";
   for (std::size_t i = 0; i < output_loads.size(); ++i)
     if (!(output_loads[i] > (i ? output_loads[i - 1] : 0.0)))
-      return bad("Load/Output loads", output_loads[i], "must be > 0 and increasing");
+      return broken_rule("Load/Output loads", output_loads[i], "must be > 0 and increasing");
   if (!(max_load_increment > 0))
-    return bad("Load/Maximum load increment", max_load_increment, "must be > 0");
+    return broken_rule("Load/Maximum load increment", max_load_increment, "must be > 0");
   if (max_newton_iterations < 1)
-    return bad("Solver/Maximum Newton iterations", max_newton_iterations, "must be >= 1");
+    return broken_rule("Solver/Maximum Newton iterations", max_newton_iterations, "must be >= 1");
   if (!(residual_tolerance > 0 && residual_tolerance < 1e-2))
-    return bad("Solver/Residual tolerance", residual_tolerance, "must be in (0, 1e-2)");
+    return broken_rule("Solver/Residual tolerance", residual_tolerance, "must be in (0, 1e-2)");
   return {};
 }
 
 ParameterList CantileverParameters::as_list() const {
-  std::string loads;
-  for (double a : output_loads) loads += (loads.empty() ? "" : " ") + format_double(a);
+  const std::string loads = format_doubles(output_loads);
   ParameterList list{
       {"section", plane_stress() ? "plane stress rectangle (2D)" : "circle (3D cylinder)"},
       {"radius", format_double(radius) + " m"}};
@@ -300,11 +298,7 @@ void CantileverProblem<dim>::setup_system() {
   constraints_.clear();
   VectorTools::interpolate_boundary_values(mapping_, dof_handler_, clamp_id,
                                            Functions::ZeroFunction<dim>(dim), constraints_);
-  constraints_.close();
-  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
-  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
-  sparsity_.copy_from(dsp);
-  tangent_.reinit(sparsity_);
+  close_and_size_system(dof_handler_, constraints_, sparsity_, tangent_);
   solution_.reinit(dof_handler_.n_dofs());
   newton_update_.reinit(dof_handler_.n_dofs());
   rhs_.reinit(dof_handler_.n_dofs());
@@ -505,18 +499,10 @@ void CantileverProblem<dim>::output_results(unsigned step, double alpha) {
   if (out_dir_.empty() || !params_.write_vtu) return;
   DataOut<dim> data_out;
   data_out.attach_dof_handler(dof_handler_);
-  const std::vector<std::string> names(dim, "displacement");
-  const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
-      dim, DataComponentInterpretation::component_is_part_of_vector);
-  data_out.add_data_vector(solution_, names, DataOut<dim>::type_dof_data, interp);
+  add_vector_field(data_out, solution_, "displacement");
   data_out.build_patches(mapping_, params_.fe_degree, DataOut<dim>::curved_inner_cells);
-  const std::string stem = cantilever_stem(params_, refinement_);
-  const std::string name = stem + "_" + Utilities::int_to_string(step, 3) + ".vtu";
-  std::ofstream out(out_dir_ + "/" + name);
-  data_out.write_vtu(out);
-  pvd_records_.emplace_back(alpha, name);
-  std::ofstream pvd(out_dir_ + "/" + stem + ".pvd");
-  DataOutBase::write_pvd_record(pvd, pvd_records_);
+  write_vtu_step(data_out, out_dir_, cantilever_stem(params_, refinement_), step, alpha,
+                 pvd_records_);
 }
 
 template <int dim>
@@ -545,9 +531,10 @@ CantileverResult CantileverProblem<dim>::run() {
       unsigned cutbacks = 0;
       while (!solve_load_step(alpha + inc, its_since_output)) {
         if (++cutbacks > params_.max_cutbacks) {
-          res.message = "Newton failed at alpha = " + format_double(alpha + inc) + " after " +
-                        std::to_string(params_.max_cutbacks) + " cutbacks";
-          res.wall_time_s = timer.wall_time();
+          res.finish(false,
+                     "Newton failed at alpha = " + format_double(alpha + inc) + " after " +
+                         std::to_string(params_.max_cutbacks) + " cutbacks",
+                     timer.wall_time());
           return res;
         }
         inc *= 0.5;
@@ -562,9 +549,7 @@ CantileverResult CantileverProblem<dim>::run() {
     its_since_output = 0;
     output_results(step++, target);
   }
-  res.success = true;
-  res.message = "converged at all output loads";
-  res.wall_time_s = timer.wall_time();
+  res.finish(true, "converged at all output loads", timer.wall_time());
   return res;
 }
 
@@ -572,11 +557,7 @@ CantileverResult CantileverProblem<dim>::run() {
 
 CantileverResult run_cantilever(const CantileverParameters& params, unsigned refinement,
                                 const std::string& out_dir) {
-  if (const auto msg = params.validate(); !msg.empty()) {
-    CantileverResult r;
-    r.message = msg;
-    return r;
-  }
+  if (const auto msg = params.validate(); !msg.empty()) return refused_run<CantileverResult>(msg);
   if (params.plane_stress()) {
     CantileverProblem<2> problem(params, refinement, out_dir);
     return problem.run();
@@ -622,14 +603,13 @@ CsvTable cantilever_table(const CantileverParameters& params, const CantileverRe
 std::string cantilever_summary_json(const CantileverParameters& params,
                                     const CantileverResult& result) {
   std::ostringstream s;
-  s << "{\n  \"program\": \"cantilever\",\n  \"success\": " << (result.success ? "true" : "false")
-    << ",\n  \"message\": \"" << result.message << "\",\n  \"refinement\": " << result.refinement
-    << ",\n  \"cells\": " << result.n_cells << ",\n  \"dofs\": " << result.n_dofs
-    << ",\n  \"load_steps\": " << result.load_steps
+  open_summary_json(s, "cantilever", result);
+  summary_json_mesh(s, result);
+  s << ",\n  \"load_steps\": " << result.load_steps
     << ",\n  \"newton_iterations\": " << result.newton_iterations
     << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s) << ",\n  \"section\": \""
-    << params.section << "\",\n  \"material\": \"" << params.material << "\",\n  \"deal_ii\": \""
-    << dealii_version() << "\",\n  \"points\": [";
+    << params.section << "\",\n  \"material\": \"" << params.material << "\"";
+  open_summary_json_points(s);
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const auto e = fiberdem::elastica_tip_load(p.alpha);
@@ -640,7 +620,7 @@ std::string cantilever_summary_json(const CantileverParameters& params,
       << ", \"relative_error_y0\": " << format_double(p.y0_over_L / e.y0_over_L - 1.0)
       << ", \"newton_iterations\": " << p.newton_iterations << "}";
   }
-  s << "\n  ]\n}\n";
+  close_summary_json(s);
   return s.str();
 }
 

@@ -61,6 +61,7 @@
 #include <sstream>
 
 #include "crossed_cylinders_geometry.hpp"
+#include "fe_helpers.hpp"
 #include "linear_elasticity.hpp"
 #include "prm_helpers.hpp"
 #include "signorini.hpp"
@@ -150,48 +151,44 @@ const auto entries = [](auto& v, CrossedCylindersParameters& p) {
 }  // namespace
 
 std::string CrossedCylindersParameters::validate() const {
-  auto bad = [](const std::string& key, double v, const std::string& rule) {
-    return key + " = " + format_double(v) + ": " + rule;
-  };
-  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
-  if (!(length >= 4 * radius)) return bad("Geometry/Length", length, "must be >= 4 Radius");
+  if (!(radius > 0)) return broken_rule("Geometry/Radius", radius, "must be > 0");
+  if (!(length >= 4 * radius)) return broken_rule("Geometry/Length", length, "must be >= 4 Radius");
   if (!(crossing_angle_deg >= 10 && crossing_angle_deg <= 90))
-    return bad("Geometry/Crossing angle", crossing_angle_deg,
-               "must be in [10, 90] deg (near-parallel contacts need a longer zone)");
-  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+    return broken_rule("Geometry/Crossing angle", crossing_angle_deg,
+                       "must be in [10, 90] deg (near-parallel contacts need a longer zone)");
+  if (!(youngs_modulus > 0))
+    return broken_rule("Material/Young's modulus", youngs_modulus, "must be > 0");
   if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
-    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
-  if (axial_cells < 2) return bad("Mesh/Axial cells", axial_cells, "must be >= 2");
+    return broken_rule("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+  if (axial_cells < 2) return broken_rule("Mesh/Axial cells", axial_cells, "must be >= 2");
   if (contact_refinements > 10)
-    return bad("Mesh/Contact refinements", contact_refinements, "must be <= 10");
+    return broken_rule("Mesh/Contact refinements", contact_refinements, "must be <= 10");
   if (!(contact_zone_radius > 0.1 && contact_zone_radius <= 1.0))
-    return bad("Mesh/Contact zone radius", contact_zone_radius, "must be in (0.1, 1]");
+    return broken_rule("Mesh/Contact zone radius", contact_zone_radius, "must be in (0.1, 1]");
   if (fe_degree < 1 || fe_degree > 3)
-    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 3]");
+    return broken_rule("Mesh/Polynomial degree", fe_degree, "must be in [1, 3]");
   if (overlaps.empty()) return "Load/Overlaps: must not be empty";
   for (std::size_t i = 0; i < overlaps.size(); ++i)
     if (!(overlaps[i] > (i ? overlaps[i - 1] : 0.0)) || overlaps[i] > 0.3)
-      return bad("Load/Overlaps", overlaps[i], "must be increasing, in (0, 0.3]");
+      return broken_rule("Load/Overlaps", overlaps[i], "must be increasing, in (0, 0.3]");
   // The candidate zone (an ellipse stretched like the Hertz patch, see
   // zone_stretch) must hold the largest patch: sqrt(a b) = sqrt(r delta / sin theta).
   const double theta = crossing_angle_deg * std::numbers::pi / 180.0;
   if (std::sqrt(overlaps.back() / std::sin(theta)) * 1.25 > contact_zone_radius)
-    return bad("Mesh/Contact zone radius", contact_zone_radius,
-               "must be >= 1.25 sqrt(max overlap / (r sin theta)) to hold the contact patch");
+    return broken_rule(
+        "Mesh/Contact zone radius", contact_zone_radius,
+        "must be >= 1.25 sqrt(max overlap / (r sin theta)) to hold the contact patch");
   if (contact_zone_radius * radius * zone_stretch(theta) > 0.45 * length)
-    return bad("Geometry/Length", length,
-               "too short for the contact zone along the bisector at this crossing angle");
+    return broken_rule("Geometry/Length", length,
+                       "too short for the contact zone along the bisector at this crossing angle");
   if (max_active_set_iterations < 1)
-    return bad("Contact/Maximum active-set iterations", max_active_set_iterations, "must be >= 1");
+    return broken_rule("Contact/Maximum active-set iterations", max_active_set_iterations,
+                       "must be >= 1");
   return {};
 }
 
 ParameterList CrossedCylindersParameters::as_list() const {
-  std::string ov;
-  for (double a : overlaps) {
-    if (!ov.empty()) ov.push_back(' ');
-    ov.append(format_double(a));
-  }
+  const std::string ov = format_doubles(overlaps);
   ParameterList l{{"radius", format_double(radius) + " m"},
                   {"length", format_double(length) + " m"},
                   {"crossing_angle", format_double(crossing_angle_deg) + " deg"},
@@ -332,11 +329,7 @@ void CrossedCylindersProblem::setup_system() {
                                              Functions::ZeroFunction<dim>(dim), constraints_,
                                              fe_.component_mask(FEValuesExtractors::Scalar(0)));
   }
-  constraints_.close();
-  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
-  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
-  sparsity_.copy_from(dsp);
-  stiffness_.reinit(sparsity_);
+  close_and_size_system(dof_handler_, constraints_, sparsity_, stiffness_);
   solution_.reinit(dof_handler_.n_dofs());
   forces_.reinit(dof_handler_.n_dofs());
 }
@@ -611,21 +604,12 @@ void CrossedCylindersProblem::output_results(unsigned step, double delta) {
     if (zdofs[i]) solution_(i) -= 0.5 * delta;
   DataOut<dim> data_out;
   data_out.attach_dof_handler(dof_handler_);
-  const std::vector<std::string> names(dim, "displacement");
-  const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
-      dim, DataComponentInterpretation::component_is_part_of_vector);
-  data_out.add_data_vector(solution_, names, DataOut<dim>::type_dof_data, interp);
-  const std::vector<std::string> fnames(dim, "contact_force");
-  data_out.add_data_vector(forces_, fnames, DataOut<dim>::type_dof_data, interp);
+  add_vector_field(data_out, solution_, "displacement");
+  add_vector_field(data_out, forces_, "contact_force");
   data_out.build_patches(mapping_, params_.fe_degree);
   const std::string stem = "crossed_cylinders_" + format_double(params_.crossing_angle_deg) +
                            "deg_refine" + std::to_string(refinement_);
-  const std::string name = stem + "_" + Utilities::int_to_string(step, 3) + ".vtu";
-  std::ofstream out(out_dir_ + "/" + name);
-  data_out.write_vtu(out);
-  pvd_records_.emplace_back(delta, name);
-  std::ofstream pvd(out_dir_ + "/" + stem + ".pvd");
-  DataOutBase::write_pvd_record(pvd, pvd_records_);
+  write_vtu_step(data_out, out_dir_, stem, step, delta, pvd_records_);
 }
 
 CrossedCylindersResult CrossedCylindersProblem::run() {
@@ -648,10 +632,7 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
   res.n_dofs = dof_handler_.n_dofs();
   res.n_candidates = static_cast<unsigned>(candidates_.size());
   res.min_cell_size = min_cell_size_;
-  res.mesh = std::string(quarter_ ? "quarter" : "half") + " cylinder below the axis, " +
-             std::to_string(params_.contact_refinements + refinement_) +
-             " graded contact levels, " + std::to_string(candidates_.size()) +
-             " candidate contact nodes, Q" + std::to_string(params_.fe_degree);
+  res.mesh = crossed::mesh_description(params_, quarter_, refinement_, candidates_.size());
   unsigned step = 0;
   for (const double ov : params_.overlaps) {
     CrossedCylindersPoint pt{};
@@ -660,14 +641,12 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
     res.points.push_back(pt);
     output_results(step++, ov * params_.radius);
     if (!ok) {
-      res.message = "active set did not settle at delta/r = " + format_double(ov);
-      res.wall_time_s = timer.wall_time();
+      res.finish(false, "active set did not settle at delta/r = " + format_double(ov),
+                 timer.wall_time());
       return res;
     }
   }
-  res.success = true;
-  res.message = "active set converged at all overlaps";
-  res.wall_time_s = timer.wall_time();
+  res.finish(true, "active set converged at all overlaps", timer.wall_time());
   res.contact_time_s = res.wall_time_s - res.setup_time_s - res.compliance_time_s;
   return res;
 }
@@ -676,11 +655,8 @@ CrossedCylindersResult CrossedCylindersProblem::run() {
 
 CrossedCylindersResult run_crossed_cylinders(const CrossedCylindersParameters& params,
                                              unsigned refinement, const std::string& out_dir) {
-  if (const auto msg = params.validate(); !msg.empty()) {
-    CrossedCylindersResult r;
-    r.message = msg;
-    return r;
-  }
+  if (const auto msg = params.validate(); !msg.empty())
+    return refused_run<CrossedCylindersResult>(msg);
   CrossedCylindersProblem problem(params, refinement, out_dir);
   return problem.run();
 }
@@ -727,22 +703,15 @@ CsvTable crossed_cylinders_table(const CrossedCylindersParameters& params,
 std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& params,
                                            const CrossedCylindersResult& result) {
   std::ostringstream s;
-  s << "{\n  \"program\": \"crossed-cylinders\",\n  \"success\": "
-    << (result.success ? "true" : "false") << ",\n  \"message\": \"" << result.message
-    << "\",\n  \"crossing_angle_deg\": " << format_double(params.crossing_angle_deg)
-    << ",\n  \"refinement\": " << result.refinement << ",\n  \"cells\": " << result.n_cells
-    << ",\n  \"dofs\": " << result.n_dofs
-    << ",\n  \"min_cell_size_m\": " << format_double(result.min_cell_size)
-    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s)
-    << ",\n  \"setup_time_s\": " << format_double(result.setup_time_s)
-    << ",\n  \"compliance_time_s\": " << format_double(result.compliance_time_s)
-    << ",\n  \"contact_time_s\": " << format_double(result.contact_time_s)
-    << ",\n  \"contact_candidates\": " << result.n_candidates;
+  open_summary_json(s, "crossed-cylinders", result);
+  s << ",\n  \"crossing_angle_deg\": " << format_double(params.crossing_angle_deg);
+  summary_json_mesh(s, result);
+  summary_json_phases(s, result);
   if (params.distributed)
     s << ",\n  \"contact_solver\": \"distributed\",\n  \"mpi_ranks\": " << result.n_ranks
       << ",\n  \"cg_iterations\": " << result.linear_iterations
       << ",\n  \"amg_setup_time_s\": " << format_double(result.amg_setup_time_s);
-  s << ",\n  \"deal_ii\": \"" << dealii_version() << "\",\n  \"points\": [";
+  open_summary_json_points(s);
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const double h = hertz_crossed_cylinders(params.radius, params.youngs_modulus,
@@ -756,7 +725,7 @@ std::string crossed_cylinders_summary_json(const CrossedCylindersParameters& par
       << ", \"bulk_compliance_m_per_N\": " << format_double(p.bulk_compliance)
       << ", \"active_set_iterations\": " << p.iterations << "}";
   }
-  s << "\n  ]\n}\n";
+  close_summary_json(s);
   return s.str();
 }
 

@@ -122,6 +122,21 @@ struct ContactLine {
   std::vector<std::pair<Dof, double>> entries;
 };
 
+// The identity rows of the contact lines: v_d = 0 (zero_line_rows) or
+// v_d = src_d (copy_line_rows) on the owned line DoFs.
+void zero_line_rows(const std::vector<ContactLine>& lines, const ContactDofs& cd,
+                    TrilinosWrappers::MPI::Vector& v) {
+  for (const auto& l : lines)
+    if (cd.owned.is_element(l.dof)) v[l.dof] = 0.0;
+  v.compress(VectorOperation::insert);
+}
+void copy_line_rows(const std::vector<ContactLine>& lines, const ContactDofs& cd,
+                    const TrilinosWrappers::MPI::Vector& src, TrilinosWrappers::MPI::Vector& v) {
+  for (const auto& l : lines)
+    if (cd.owned.is_element(l.dof)) v[l.dof] = src[l.dof];
+  v.compress(VectorOperation::insert);
+}
+
 // The displacement system with the contact lines eliminated, without
 // re-assembly: u = P z + h, A z = P^T K P z on the free DoFs, z_d on the
 // constrained ones (identity rows). P z overwrites z_d with sum_k a_k z_k;
@@ -157,17 +172,13 @@ class ConstrainedOperator {
         if (cd_.owned.is_element(k)) add[k] += a * yd;
     }
     for (const auto& [k, v] : add) out[k] = out[k] + v;
-    for (const auto& l : lines_)
-      if (cd_.owned.is_element(l.dof)) out[l.dof] = 0.0;
-    out.compress(VectorOperation::insert);
+    zero_line_rows(lines_, cd_, out);
   }
   void vmult(TrilinosWrappers::MPI::Vector& dst, const TrilinosWrappers::MPI::Vector& src) const {
     expand(src, x_, false);
     k_.vmult(y_, x_);
     condense(y_, dst);
-    for (const auto& l : lines_)
-      if (cd_.owned.is_element(l.dof)) dst[l.dof] = src[l.dof];
-    dst.compress(VectorOperation::insert);
+    copy_line_rows(lines_, cd_, src, dst);
   }
 
  private:
@@ -185,13 +196,9 @@ class ConstrainedPreconditioner {
       : amg_(amg), lines_(lines), cd_(cd), t_(cd.owned, cd.comm) {}
   void vmult(TrilinosWrappers::MPI::Vector& dst, const TrilinosWrappers::MPI::Vector& src) const {
     t_ = src;
-    for (const auto& l : lines_)
-      if (cd_.owned.is_element(l.dof)) t_[l.dof] = 0.0;
-    t_.compress(VectorOperation::insert);
+    zero_line_rows(lines_, cd_, t_);
     amg_.vmult(dst, t_);
-    for (const auto& l : lines_)
-      if (cd_.owned.is_element(l.dof)) dst[l.dof] = src[l.dof];
-    dst.compress(VectorOperation::insert);
+    copy_line_rows(lines_, cd_, src, dst);
   }
 
  private:
@@ -214,6 +221,21 @@ class DistributedCrossedCylinders {
   void find_contact_candidates();
   void find_gap_rows();
   void centre_response();
+  // Calls visit(cell, face) for each locally owned curved face whose centre
+  // lies in the contact zone (candidates and load points live there).
+  template <class Visit>
+  void for_each_zone_face(Visit visit) const {
+    const double zone = params_.contact_zone_radius * params_.radius;
+    for (const auto& cell : dof_handler_.active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
+      for (const auto f : cell->face_indices()) {
+        if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != crossed::curved_id)
+          continue;
+        if (geo_.zone_distance(cell->face(f)->center(), false) > zone) continue;
+        visit(cell, f);
+      }
+    }
+  }
   unsigned solve_contact(const std::vector<ContactLine>& lines, TrilinosWrappers::MPI::Vector& u,
                          double tolerance);
   bool solve(double delta, CrossedCylindersPoint& point, unsigned& linear_iterations);
@@ -340,25 +362,19 @@ void DistributedCrossedCylinders::find_contact_candidates() {
   DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support);
   std::vector<Dof> dofs(fe_.n_dofs_per_cell());
   std::vector<double> mine;  // dof, x, y, z, area
-  for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned()) continue;
-    for (const auto f : cell->face_indices()) {
-      if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != crossed::curved_id)
-        continue;
-      if (geo_.zone_distance(cell->face(f)->center(), false) > zone) continue;
-      cell->get_dof_indices(dofs);
-      fv.reinit(cell, f);
-      for (unsigned i = 0; i < dofs.size(); ++i) {
-        if (fe_.system_to_component_index(i).first != 2) continue;
-        if (!fe_.has_support_on_face(i, f) || base_.is_constrained(dofs[i])) continue;
-        const Point<dim>& x = support.at(dofs[i]);
-        if (geo_.zone_distance(x, false) > zone) continue;
-        double a = 0.0;
-        for (unsigned q = 0; q < qf.size(); ++q) a += fv.shape_value(i, q) * fv.JxW(q);
-        mine.insert(mine.end(), {static_cast<double>(dofs[i]), x[0], x[1], x[2], a});
-      }
+  for_each_zone_face([&](const auto& cell, unsigned f) {
+    cell->get_dof_indices(dofs);
+    fv.reinit(cell, f);
+    for (unsigned i = 0; i < dofs.size(); ++i) {
+      if (fe_.system_to_component_index(i).first != 2) continue;
+      if (!fe_.has_support_on_face(i, f) || base_.is_constrained(dofs[i])) continue;
+      const Point<dim>& x = support.at(dofs[i]);
+      if (geo_.zone_distance(x, false) > zone) continue;
+      double a = 0.0;
+      for (unsigned q = 0; q < qf.size(); ++q) a += fv.shape_value(i, q) * fv.JxW(q);
+      mine.insert(mine.end(), {static_cast<double>(dofs[i]), x[0], x[1], x[2], a});
     }
-  }
+  });
   std::map<Dof, Candidate> merged;  // ordered by DoF: the same list on every rank
   for (const auto& part : Utilities::MPI::all_gather(comm_, mine))
     for (std::size_t k = 0; k + 4 < part.size(); k += 5) {
@@ -535,31 +551,24 @@ void DistributedCrossedCylinders::centre_response() {
   base_.distribute(x);
   TrilinosWrappers::MPI::Vector xg(owned_, relevant_, comm_);
   xg = x;
-  const double zone = params_.contact_zone_radius * params_.radius;
   const QGauss<dim - 1> qload(2 * params_.fe_degree + 4);
   FEFaceValues<dim> fl(
       mapping_, fe_, qload,
       update_values | update_JxW_values | update_normal_vectors | update_quadrature_points);
   std::vector<Dof> dofs(fe_.n_dofs_per_cell());
   load_points_.clear();
-  for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned()) continue;
-    for (const auto f : cell->face_indices()) {
-      if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != crossed::curved_id)
-        continue;
-      if (geo_.zone_distance(cell->face(f)->center(), false) > zone) continue;
-      cell->get_dof_indices(dofs);
-      fl.reinit(cell, f);
-      for (unsigned q = 0; q < qload.size(); ++q) {
-        double w = 0;
-        for (unsigned i = 0; i < dofs.size(); ++i)
-          if (fe_.system_to_component_index(i).first == 2 && fe_.has_support_on_face(i, f))
-            w += fl.shape_value(i, q) * xg[dofs[i]];
-        load_points_.push_back(
-            {fl.quadrature_point(q), fl.JxW(q) * std::abs(fl.normal_vector(q)[2]), w});
-      }
+  for_each_zone_face([&](const auto& cell, unsigned f) {
+    cell->get_dof_indices(dofs);
+    fl.reinit(cell, f);
+    for (unsigned q = 0; q < qload.size(); ++q) {
+      double w = 0;
+      for (unsigned i = 0; i < dofs.size(); ++i)
+        if (fe_.system_to_component_index(i).first == 2 && fe_.has_support_on_face(i, f))
+          w += fl.shape_value(i, q) * xg[dofs[i]];
+      load_points_.push_back(
+          {fl.quadrature_point(q), fl.JxW(q) * std::abs(fl.normal_vector(q)[2]), w});
     }
-  }
+  });
 }
 
 // Primal-dual active set on the displacement system (see the file comment).
@@ -741,10 +750,7 @@ CrossedCylindersResult DistributedCrossedCylinders::run() {
   res.n_candidates = static_cast<unsigned>(candidates_.size());
   res.min_cell_size = min_cell_size_;
   res.n_ranks = Utilities::MPI::n_mpi_processes(comm_);
-  res.mesh = std::string(geo_.quarter ? "quarter" : "half") + " cylinder below the axis, " +
-             std::to_string(params_.contact_refinements + refinement_) +
-             " graded contact levels, " + std::to_string(candidates_.size()) +
-             " candidate contact nodes, Q" + std::to_string(params_.fe_degree);
+  res.mesh = crossed::mesh_description(params_, geo_.quarter, refinement_, candidates_.size());
   for (const double ov : params_.overlaps) {
     CrossedCylindersPoint pt{};
     unsigned cg_steps = 0;
@@ -753,15 +759,15 @@ CrossedCylindersResult DistributedCrossedCylinders::run() {
     res.points.push_back(pt);
     res.linear_iterations += cg_steps;
     if (!ok) {
-      res.message = "active set did not settle at delta/r = " + format_double(ov);
-      res.wall_time_s = timer.wall_time();
+      res.finish(false, "active set did not settle at delta/r = " + format_double(ov),
+                 timer.wall_time());
       return res;
     }
   }
-  res.success = true;
-  res.message = "active set converged at all overlaps (distributed, " +
-                std::to_string(res.n_ranks) + " ranks)";
-  res.wall_time_s = timer.wall_time();
+  res.finish(true,
+             "active set converged at all overlaps (distributed, " + std::to_string(res.n_ranks) +
+                 " ranks)",
+             timer.wall_time());
   res.contact_time_s = res.wall_time_s - res.setup_time_s;
   res.amg_setup_time_s = Utilities::MPI::max(cg_setup_s_, comm_);
   return res;
@@ -771,11 +777,8 @@ CrossedCylindersResult DistributedCrossedCylinders::run() {
 
 CrossedCylindersResult run_crossed_cylinders_distributed(const CrossedCylindersParameters& params,
                                                          unsigned refinement) {
-  if (const auto msg = params.validate(); !msg.empty()) {
-    CrossedCylindersResult r;
-    r.message = msg;
-    return r;
-  }
+  if (const auto msg = params.validate(); !msg.empty())
+    return refused_run<CrossedCylindersResult>(msg);
   DistributedCrossedCylinders problem(params, refinement, MPI_COMM_WORLD);
   return problem.run();
 }

@@ -50,6 +50,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "fe_helpers.hpp"
 #include "linear_elasticity.hpp"
 #include "prm_helpers.hpp"
 #include "signorini.hpp"
@@ -104,49 +105,44 @@ const auto entries = [](auto& v, ParallelCylindersParameters& p) {
 }  // namespace
 
 std::string ParallelCylindersParameters::validate() const {
-  auto bad = [](const std::string& key, double v, const std::string& rule) {
-    return key + " = " + format_double(v) + ": " + rule;
-  };
-  if (!(radius > 0)) return bad("Geometry/Radius", radius, "must be > 0");
+  if (!(radius > 0)) return broken_rule("Geometry/Radius", radius, "must be > 0");
   if (!(eq18_contact_length > 0))
-    return bad("Geometry/Eq. 18 contact length", eq18_contact_length, "must be > 0");
-  if (!(eq18_kappa > 0)) return bad("Geometry/Eq. 18 kappa", eq18_kappa, "must be > 0");
-  if (!(youngs_modulus > 0)) return bad("Material/Young's modulus", youngs_modulus, "must be > 0");
+    return broken_rule("Geometry/Eq. 18 contact length", eq18_contact_length, "must be > 0");
+  if (!(eq18_kappa > 0)) return broken_rule("Geometry/Eq. 18 kappa", eq18_kappa, "must be > 0");
+  if (!(youngs_modulus > 0))
+    return broken_rule("Material/Young's modulus", youngs_modulus, "must be > 0");
   if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
-    return bad("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
+    return broken_rule("Material/Poisson's ratio", poisson_ratio, "must be in (-1, 0.5)");
   if (global_refinements > 6)
-    return bad("Mesh/Global refinements", global_refinements, "must be <= 6");
+    return broken_rule("Mesh/Global refinements", global_refinements, "must be <= 6");
   if (contact_refinements < 1 || contact_refinements > 16)
-    return bad("Mesh/Contact refinements", contact_refinements, "must be in [1, 16]");
+    return broken_rule("Mesh/Contact refinements", contact_refinements, "must be in [1, 16]");
   if (!(contact_zone > 0 && contact_zone <= 0.9))
-    return bad("Mesh/Contact zone", contact_zone, "must be in (0, 0.9]");
+    return broken_rule("Mesh/Contact zone", contact_zone, "must be in (0, 0.9]");
   if (!(inner_radius > 0 && inner_radius < contact_zone))
-    return bad("Mesh/Inner radius", inner_radius, "must be in (0, Contact zone)");
+    return broken_rule("Mesh/Inner radius", inner_radius, "must be in (0, Contact zone)");
   if (fe_degree < 1 || fe_degree > 4)
-    return bad("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
+    return broken_rule("Mesh/Polynomial degree", fe_degree, "must be in [1, 4]");
   if (overlaps.empty()) return "Load/Overlaps: must not be empty";
   for (std::size_t i = 0; i < overlaps.size(); ++i) {
     if (!(overlaps[i] > 0 && overlaps[i] <= 0.1))
-      return bad("Load/Overlaps", overlaps[i], "must be in (0, 0.1]");
+      return broken_rule("Load/Overlaps", overlaps[i], "must be in (0, 0.1]");
     if (i > 0 && !(overlaps[i] > overlaps[i - 1]))
-      return bad("Load/Overlaps", overlaps[i], "must be increasing");
+      return broken_rule("Load/Overlaps", overlaps[i], "must be increasing");
   }
   // The Hertz half-width is about sqrt(2 r delta) / 2 (parallel_cylinders.md):
   // the candidate zone must hold it with margin.
   if (!(contact_zone >= 1.25 * std::sqrt(0.5 * overlaps.back())))
-    return bad("Mesh/Contact zone", contact_zone,
-               "must be >= 1.25 sqrt(max overlap / 2) (contact must fit in the zone)");
+    return broken_rule("Mesh/Contact zone", contact_zone,
+                       "must be >= 1.25 sqrt(max overlap / 2) (contact must fit in the zone)");
   if (max_active_set_iterations < 1)
-    return bad("Contact/Maximum active-set iterations", max_active_set_iterations, "must be >= 1");
+    return broken_rule("Contact/Maximum active-set iterations", max_active_set_iterations,
+                       "must be >= 1");
   return "";
 }
 
 ParameterList ParallelCylindersParameters::as_list() const {
-  std::string ov;
-  for (double a : overlaps) {
-    if (!ov.empty()) ov.push_back(' ');
-    ov.append(format_double(a));
-  }
+  const std::string ov = format_doubles(overlaps);
   return {{"radius", format_double(radius) + " m"},
           {"youngs_modulus", format_double(youngs_modulus) + " Pa"},
           {"poisson_ratio", format_double(poisson_ratio)},
@@ -243,15 +239,10 @@ void ParallelCylindersProblem::make_grid() {
     }
   triangulation_.set_manifold(curved_manifold_id, SphericalManifold<dim>(centre));
   triangulation_.refine_global(params_.global_refinements);
-  const unsigned levels = params_.contact_refinements + refinement_;
-  const double r_out = params_.contact_zone * r, r_in = params_.inner_radius * r;
-  for (unsigned k = 0; k < levels; ++k) {
-    const double radius =
-        levels == 1 ? r_out : r_out * std::pow(r_in / r_out, static_cast<double>(k) / (levels - 1));
-    for (const auto& cell : triangulation_.active_cell_iterators())
-      if (cell->center().norm() - 0.5 * cell->diameter() < radius) cell->set_refine_flag();
-    triangulation_.execute_coarsening_and_refinement();
-  }
+  refine_graded(triangulation_, params_.contact_refinements + refinement_, params_.contact_zone * r,
+                params_.inner_radius * r, [](const auto& cell, double radius) {
+                  return cell->center().norm() - 0.5 * cell->diameter() < radius;
+                });
   min_cell_size_ = GridTools::minimal_cell_diameter(triangulation_);
 }
 
@@ -265,11 +256,7 @@ void ParallelCylindersProblem::setup_system() {
   VectorTools::interpolate_boundary_values(mapping_, dof_handler_, sym_x_id,
                                            Functions::ZeroFunction<dim>(dim), constraints_,
                                            fe_.component_mask(FEValuesExtractors::Scalar(0)));
-  constraints_.close();
-  DynamicSparsityPattern dsp(dof_handler_.n_dofs());
-  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, false);
-  sparsity_.copy_from(dsp);
-  stiffness_.reinit(sparsity_);
+  close_and_size_system(dof_handler_, constraints_, sparsity_, stiffness_);
 }
 
 // Small-strain elasticity (linear_elasticity.hpp: plane strain in 2D).
@@ -378,15 +365,14 @@ ParallelCylindersResult ParallelCylindersProblem::run() {
     const bool ok = solve(ov * params_.radius, pt);
     res.points.push_back(pt);
     if (!ok) {
-      res.message = "active set did not settle or contact reached the zone edge at delta/r = " +
-                    format_double(ov);
-      res.wall_time_s = timer.wall_time();
+      res.finish(false,
+                 "active set did not settle or contact reached the zone edge at delta/r = " +
+                     format_double(ov),
+                 timer.wall_time());
       return res;
     }
   }
-  res.success = true;
-  res.message = "active set converged at all overlaps";
-  res.wall_time_s = timer.wall_time();
+  res.finish(true, "active set converged at all overlaps", timer.wall_time());
   res.contact_time_s = res.wall_time_s - res.setup_time_s - res.compliance_time_s;
   return res;
 }
@@ -395,11 +381,8 @@ ParallelCylindersResult ParallelCylindersProblem::run() {
 
 ParallelCylindersResult run_parallel_cylinders(const ParallelCylindersParameters& params,
                                                unsigned refinement) {
-  if (const auto msg = params.validate(); !msg.empty()) {
-    ParallelCylindersResult r;
-    r.message = msg;
-    return r;
-  }
+  if (const auto msg = params.validate(); !msg.empty())
+    return refused_run<ParallelCylindersResult>(msg);
   ParallelCylindersProblem problem(params, refinement);
   return problem.run();
 }
@@ -456,17 +439,10 @@ std::string parallel_cylinders_summary_json(const ParallelCylindersParameters& p
   const double r = params.radius, e = params.youngs_modulus, nu = params.poisson_ratio,
                lc = params.eq18_contact_length;
   std::ostringstream s;
-  s << "{\n  \"program\": \"parallel-cylinders\",\n  \"success\": "
-    << (result.success ? "true" : "false") << ",\n  \"message\": \"" << result.message
-    << "\",\n  \"refinement\": " << result.refinement << ",\n  \"cells\": " << result.n_cells
-    << ",\n  \"dofs\": " << result.n_dofs
-    << ",\n  \"min_cell_size_m\": " << format_double(result.min_cell_size)
-    << ",\n  \"wall_time_s\": " << format_double(result.wall_time_s)
-    << ",\n  \"setup_time_s\": " << format_double(result.setup_time_s)
-    << ",\n  \"compliance_time_s\": " << format_double(result.compliance_time_s)
-    << ",\n  \"contact_time_s\": " << format_double(result.contact_time_s)
-    << ",\n  \"contact_candidates\": " << result.n_candidates << ",\n  \"deal_ii\": \""
-    << dealii_version() << "\",\n  \"points\": [";
+  open_summary_json(s, "parallel-cylinders", result);
+  summary_json_mesh(s, result);
+  summary_json_phases(s, result);
+  open_summary_json_points(s);
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
     const double bh = hertz_2d_half_width(r, e, nu, p.force_per_length);
@@ -479,7 +455,7 @@ std::string parallel_cylinders_summary_json(const ParallelCylindersParameters& p
       << ", \"max_penetration_m\": " << format_double(p.max_penetration)
       << ", \"active_set_iterations\": " << p.iterations << "}";
   }
-  s << "\n  ]\n}\n";
+  close_summary_json(s);
   return s.str();
 }
 
