@@ -8,6 +8,11 @@
 //          made once by pouring and pressing (data/scenes/bench/) and cached
 //          in the cache folder (default out/bench); a stale cache (other
 //          checkpoint version or scene) is rebuilt.
+//   growth_150, growth_550, growth_2000, growth_8000 (group: growth)
+//          cost against N (issue 22 item 6): the bed's cached dense bed
+//          stacked to N fibers in the same cylinder (stack_bed.hpp), the
+//          piston placed on top, 300 untimed settle steps, 600 timed steps.
+//          Not in the default run (the 8,000-fiber case takes minutes).
 #include <malloc.h>
 #include <omp.h>
 
@@ -24,6 +29,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "stack_bed.hpp"
 #include "fiberdem/io/checkpoint.hpp"
 #include "fiberdem/io/output.hpp"
 #include "fiberdem/io/scene_io.hpp"
@@ -44,6 +50,15 @@ struct Measurement {
   std::size_t bytes = 0;  // heap bytes the simulation holds
   std::size_t elements = 0;
   double contacts_per_element = 0.0;
+  // growth_* cases only.
+  std::size_t fibers = 0;
+  std::size_t peak_rss = 0;          // peak RSS of the stepping minus RSS before the simulation
+  double fw_per_element = 0.0;       // all fiber-wall contacts per element
+  double ends_per_element = 0.0;     // elements touching the floor or the piston, per element
+  double rebuilds = 0.0;             // candidate-list rebuilds in the timed steps
+  double ke_peak_settle = 0.0;       // kinetic energy (J): largest during the settle,
+  double ke_settled = 0.0;           // at its end,
+  double ke_end = 0.0;               // at the end of the timed steps
 };
 
 // Heap bytes in use (glibc): the difference around the simulation's life is
@@ -51,6 +66,25 @@ struct Measurement {
 std::size_t heap_bytes() {
   const struct mallinfo2 mi = mallinfo2();
   return mi.uordblks + mi.hblkhd;
+}
+
+// Resident set of the process (kB lines of /proc/self/status), in bytes.
+std::size_t status_bytes(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(in, line))
+    if (line.rfind(k, 0) == 0) return static_cast<std::size_t>(std::stoull(line.substr(k.size()))) * 1024;
+  return 0;
+}
+// Returns freed heap to the system and restarts the peak-RSS count
+// (VmHWM) from the current RSS (Linux: clear_refs 5); false when refused.
+bool reset_peak_rss() {
+  malloc_trim(0);
+  std::ofstream o("/proc/self/clear_refs");
+  o << "5";
+  o.flush();
+  return static_cast<bool>(o);
 }
 
 // CPU seconds of the whole process (all threads).
@@ -172,10 +206,14 @@ fs::path prepare_stage(const fs::path& cache, const std::string& name,
 // The timed stage from the cached dense bed; `shape` is contact.element_shape
 // ("straight": the paper's rigid elements; "curved": issue 17's formulation,
 // timed on the same prepared bed).
-Measurement run_bed(const fs::path& cache, int threads, int steps, const std::string& shape) {
+// The bed's two preparation stages (pour, densify): the dense bed's checkpoint.
+fs::path prepare_dense_bed(const fs::path& cache) {
   const fs::path pour = prepare_stage(cache, "bed_pour", {});
-  const fs::path dense =
-      prepare_stage(cache, "bed_densify", {"packing.from=\"" + pour.string() + "\""});
+  return prepare_stage(cache, "bed_densify", {"packing.from=\"" + pour.string() + "\""});
+}
+
+Measurement run_bed(const fs::path& cache, int threads, int steps, const std::string& shape) {
+  const fs::path dense = prepare_dense_bed(cache);
   const Scene scene = load_scene(scene_dir() / "bed_bench.toml",
                                  {"packing.from=\"" + dense.string() + "\"",
                                   "contact.element_shape=\"" + shape + "\""});
@@ -204,6 +242,161 @@ Measurement run_bed(const fs::path& cache, int threads, int steps, const std::st
   return m;
 }
 
+// Cost growth (issue 22 item 6). The dense bed of the bed case is stacked
+// to `count` fibers (stack_bed.hpp: copies 10 um apart, copy k turned by k
+// golden angles about the axis so that no two interfaces repeat) and
+// pressed again as the bed was (bed_densify.toml: piston from 1 mm above the
+// top at 0.2 m/s, with its numerical drag, to count/550 x 73.3 mm, i.e. the
+// bed's solid fraction 0.400; held 0.05 s instead of 0.15 s), so that the
+// interfaces, released from the floor and piston they were pressed against,
+// close and come to rest. Cached in cache/growth_<count>/ (remade when the
+// dense bed, the densify scene or these constants change).
+constexpr double kGrowthClearance = 1e-5;  // m between copies
+const double kGrowthAngle = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));  // golden angle
+constexpr double kGrowthHold = 0.05;  // s held at the target height
+constexpr int kGrowthSettle = 300, kGrowthSteps = 600;
+
+std::string num17(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+double growth_height(std::size_t count) { return 0.0733 * static_cast<double>(count) / 550.0; }
+
+// The timed scene: bed_bench.toml with `count` fibers from the pressed
+// stack, the piston where the press left it (as the bed case's 73.3 mm).
+std::vector<std::string> growth_overrides(std::size_t count, const fs::path& from) {
+  const std::string h = num17(growth_height(count));
+  return {"packing.count=" + std::to_string(count), "packing.from=\"" + from.string() + "\"",
+          "walls.2.point=[0, 0, " + h + "]"};
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+fs::path prepare_growth(const fs::path& cache, std::size_t count) {
+  const fs::path dense = prepare_dense_bed(cache);
+  const fs::path dir = cache / ("growth_" + std::to_string(count));
+  const fs::path stacked = dir / "stacked.bin", press = dir / "press", ckpt = press / "checkpoint.bin";
+  const fs::path densify = scene_dir() / "bed_densify.toml";
+  const std::vector<std::string> press_set = {
+      "packing.count=" + std::to_string(count), "packing.from=\"" + stacked.string() + "\"",
+      "walls.2.motion.0.until_position=" + num17(growth_height(count)),
+      "walls.2.motion.1.duration=" + num17(kGrowthHold)};
+  std::string key = slurp(densify) + "\n";
+  for (const auto& o : press_set) key += o + "\n";
+  key += "clearance " + num17(kGrowthClearance) + ", angle " + num17(kGrowthAngle) + ", dense bed " +
+         std::to_string(std::hash<std::string>{}(slurp(dense))) + "\n";
+  if (fs::exists(ckpt) && fs::exists(dir / "made_from.txt") && slurp(dir / "made_from.txt") == key) {
+    try {
+      Simulation probe(load_scene(scene_dir() / "bed_bench.toml", growth_overrides(count, ckpt)));
+      load_checkpoint(probe, ckpt, RestoreMode::packing);
+      return ckpt;
+    } catch (const CheckpointError& e) {
+      std::fprintf(stderr, "bench: cached %s is stale (%s); making it again\n", ckpt.c_str(), e.what());
+    }
+  }
+  const fs::path bench = scene_dir() / "bed_bench.toml";
+  Simulation bed(load_scene(bench, {"packing.from=\"" + dense.string() + "\""}));
+  load_checkpoint(bed, dense, RestoreMode::packing);
+  const Scene& bs = bed.scene();
+  const StackedBed st = stack_bed(bed.nodes().x, bed.bond_states(), static_cast<std::size_t>(bs.packing.nodes),
+                                  bs.packing.radius, count, kGrowthClearance, kGrowthAngle);
+  // A simulation of `count` fibers of the press scene holds the stacked
+  // state; its checkpoint is the press stage's packing.
+  fs::create_directories(dir);
+  {
+    std::vector<std::string> holder = press_set;
+    holder[1] = "packing.from=\"" + dense.string() + "\"";  // load_scene wants an existing file
+    Simulation out(load_scene(densify, holder));
+    if (out.nodes().size() != st.x.size() || out.bond_states().size() != st.bonds.size())
+      throw std::runtime_error("bench: the stacked bed does not match the scene of " + std::to_string(count) +
+                               " fibers");
+    out.nodes().x = st.x;
+    out.bond_states() = st.bonds;
+    save_checkpoint(out, stacked);
+  }
+  std::fprintf(stderr,
+               "bench: preparing growth_%zu (once; cached in %s): %zu copies of the %zu-fiber bed, %.2f mm "
+               "apart, pressed to %.2f mm\n",
+               count, dir.c_str(), st.copies, bed.fibers().size(), 1e3 * st.shift, 1e3 * growth_height(count));
+  const Scene press_scene = load_scene(densify, press_set);
+  RunOptions opt;
+  opt.out_dir = press;
+  opt.force = true;
+  opt.threads = 1;  // the machine may be shared: no spinning worker threads
+  opt.progress = false;
+  const RunSummary s = run_scene(press_scene, opt);
+  if (s.status != RunStatus::success)
+    throw std::runtime_error("bench: pressing growth_" + std::to_string(count) + " failed: " + s.message);
+  write_file_atomic(dir / "made_from.txt", key);
+  return ckpt;
+}
+
+double column(const Simulation& sim, const std::string& name) {
+  const std::vector<std::string> cols = timeseries_columns(sim);
+  const std::vector<double> vals = timeseries_values(sim);
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (cols[i] == name) return vals[i];
+  throw std::runtime_error("bench: no time-series column " + name);
+}
+
+Measurement run_growth(const fs::path& ckpt, std::size_t count, int threads) {
+  const Scene scene = load_scene(scene_dir() / "bed_bench.toml", growth_overrides(count, ckpt));
+  Measurement m;
+  // Memory, the same way for every N: the heap the simulation holds after
+  // the timed steps minus the heap before it was made (mallinfo2, as the bed
+  // case), and the peak RSS of the stepping (settle + timed steps) minus the
+  // RSS before the simulation was made (freed heap returned first).
+  const bool rss = reset_peak_rss();
+  const std::size_t rss0 = status_bytes("VmRSS");
+  const std::size_t heap0 = heap_bytes();
+  Simulation sim(scene);
+  sim.set_threads(threads);
+  start_fresh(sim);
+  reset_peak_rss();  // the checkpoint's read buffers are not the engine's
+  for (int i = 0; i < kGrowthSettle; ++i) {
+    sim.step();
+    if (i % 10 == 9) m.ke_peak_settle = std::max(m.ke_peak_settle, sim.energies().kinetic());
+  }
+  m.ke_settled = sim.energies().kinetic();
+  const double rebuilds0 = column(sim, "neighbor_rebuilds");
+  sim.phase_times() = {};
+  const double c0 = process_cpu();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < kGrowthSteps; ++i) sim.step();
+  m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = process_cpu() - c0;
+  m.bytes = heap_bytes() - std::min(heap0, heap_bytes());
+  const std::size_t hwm = status_bytes("VmHWM");
+  m.peak_rss = rss ? hwm - std::min(rss0, hwm) : 0;
+  m.fibers = sim.fibers().size();
+  m.elements = sim.bond_count();
+  const double ne = static_cast<double>(m.elements);
+  const double items = static_cast<double>(kGrowthSteps) * ne;
+  m.ns_per_item = m.wall * 1e9 / items;
+  m.cpu_ns_per_item = cpu * 1e9 / items;
+  m.phases = sim.phase_times();
+  m.contacts_per_element = column(sim, "ff_contacts") / ne;
+  m.fw_per_element = column(sim, "fw_contacts") / ne;
+  m.rebuilds = column(sim, "neighbor_rebuilds") - rebuilds0;
+  m.ke_end = sim.energies().kinetic();
+  // Elements within reach of the floor (z = 0) or the piston: the share of
+  // the bed that the two end walls touch, which falls as 1/N.
+  const double piston = column(sim, "piston_position_m"), r = scene.packing.radius;
+  std::size_t ends = 0;
+  for (const FiberRange& f : sim.fibers())
+    for (std::uint32_t k = 0; k + 1 < f.nodes; ++k) {
+      const double z0 = sim.nodes().x[f.first_node + k].z(), z1 = sim.nodes().x[f.first_node + k + 1].z();
+      if (std::min(z0, z1) < r || std::max(z0, z1) > piston - r) ++ends;
+    }
+  m.ends_per_element = static_cast<double>(ends) / ne;
+  return m;
+}
+
 nlohmann::json phases_json(const PhaseTimes& p) {
   const double t = p.total() > 0.0 ? p.total() : 1.0;
   return {{"neighbor", p.neighbor / t},       {"fiber_contacts", p.fiber_contacts / t},
@@ -218,26 +411,47 @@ int cmd_bench_list() {
               "bonds_search   the same fibers with the fiber-fiber contact search on\n"
               "bonds_walls    the same fibers with walls\n"
               "bed            a dense poured bed under compression (ns per element-step; prepared once in --cache)\n"
-              "bed_curved     the same bed and steps with contact.element_shape = \"curved\" (issue 17)\n");
+              "bed_curved     the same bed and steps with contact.element_shape = \"curved\" (issue 17)\n"
+              "growth_150     the bed's dense bed stacked to 150 fibers: cost against N (not in the default run)\n"
+              "growth_550     ... 550 fibers (one copy; piston on the top fiber, 300 + 600 steps)\n"
+              "growth_2000    ... 2,000 fibers\n"
+              "growth_8000    ... 8,000 fibers\n"
+              "growth         the four growth cases\n");
   return 0;
 }
 
-int cmd_bench(const std::vector<std::string>& names, const std::string& json, int reps,
+int cmd_bench(const std::vector<std::string>& names_in, const std::string& json, int reps,
               const std::string& cache_dir) {
-  const std::vector<std::string> all = {"bonds", "bonds_search", "bonds_walls", "bed", "bed_curved"};
-  for (const auto& n : names)
+  const std::vector<std::string> defaults = {"bonds", "bonds_search", "bonds_walls", "bed", "bed_curved"};
+  const std::vector<std::string> growth = {"growth_150", "growth_550", "growth_2000", "growth_8000"};
+  std::vector<std::string> all = defaults;
+  all.insert(all.end(), growth.begin(), growth.end());
+  std::vector<std::string> names;
+  for (const auto& n : names_in) {
+    if (n == "growth") {
+      names.insert(names.end(), growth.begin(), growth.end());
+      continue;
+    }
     if (std::find(all.begin(), all.end(), n) == all.end()) {
-      std::fprintf(stderr, "error: unknown benchmark case '%s' (cases: bonds, bonds_search, bonds_walls, bed, bed_curved)\n",
+      std::fprintf(stderr,
+                   "error: unknown benchmark case '%s' (cases: bonds, bonds_search, bonds_walls, bed, bed_curved, "
+                   "growth_150, growth_550, growth_2000, growth_8000, growth)\n",
                    n.c_str());
       return 2;
     }
+    names.push_back(n);
+  }
+  if (names.empty()) names = defaults;  // the growth cases only when asked for
   // Absolute: packing.from is resolved against the scene file's folder.
   const fs::path cache = fs::absolute(cache_dir.empty() ? fs::path("out/bench") : fs::path(cache_dir));
   nlohmann::json j;
   j["cases"] = nlohmann::json::array();
   j["machine"] = {{"cores", omp_get_num_procs()}};
   for (const auto& name : all) {
-    if (!names.empty() && std::find(names.begin(), names.end(), name) == names.end()) continue;
+    if (std::find(names.begin(), names.end(), name) == names.end()) continue;
+    const bool grow = name.rfind("growth_", 0) == 0;
+    const std::size_t count = grow ? std::stoul(name.substr(7)) : 0;
+    const fs::path grow_ckpt = grow ? prepare_growth(cache, count) : fs::path();
     std::vector<double> medians;
     for (int threads : {1, 2}) {
       std::vector<Measurement> v;
@@ -246,12 +460,13 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
                     : name == "bonds_search" ? run_bonds(threads, bonds_search_scene)
                     : name == "bonds_walls"  ? run_bonds(threads, bonds_walls_scene)
                     : name == "bed"          ? run_bed(cache, threads, 1500, "straight")
+                    : grow                   ? run_growth(grow_ckpt, count, threads)
                                              : run_bed(cache, threads, 1500, "curved"));
       std::sort(v.begin(), v.end(),
                 [](const Measurement& a, const Measurement& b) { return a.ns_per_item < b.ns_per_item; });
       const Measurement& med = v[v.size() / 2];
       medians.push_back(med.ns_per_item);
-      const bool bed = name == "bed" || name == "bed_curved";
+      const bool bed = name == "bed" || name == "bed_curved" || grow;
       const char* unit = bed ? "element-step" : "node-step";
       std::printf("%-6s threads=%d  %.1f ns per %s (median of %d; min %.1f, max %.1f; CPU %.1f)",
                   name.c_str(), threads, med.ns_per_item, unit, reps, v.front().ns_per_item,
@@ -267,6 +482,14 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
                     med.contacts_per_element,
                     static_cast<double>(med.bytes) / static_cast<double>(med.elements));
       std::printf("\n");
+      const double ne = static_cast<double>(med.elements);
+      if (grow)
+        std::printf("        %zu fibers, %zu elements; peak RSS %.0f B per element; %.3f wall contacts per "
+                    "element (%.3f of the elements at the floor or piston); %.0f rebuilds in %d steps; "
+                    "kinetic energy %.3g J (settle peak), %.3g J (settled), %.3g J (end)\n",
+                    med.fibers, med.elements, static_cast<double>(med.peak_rss) / ne, med.fw_per_element,
+                    med.ends_per_element, med.rebuilds, kGrowthSteps, med.ke_peak_settle, med.ke_settled,
+                    med.ke_end);
       nlohmann::json c = {{"name", name},
                           {"threads", threads},
                           {"repetitions", reps},
@@ -275,7 +498,24 @@ int cmd_bench(const std::vector<std::string>& names, const std::string& json, in
                           {"cpu_ns_per_item", med.cpu_ns_per_item},
                           {"phase_share", phases_json(p)}};
       c[bed ? "ns_per_element_step" : "ns_per_node_step"] = med.ns_per_item;
-      if (bed) {
+      if (grow) {
+        c["description"] = "the bed's dense bed stacked to " + std::to_string(count) +
+                           " fibers x 11 nodes in the 80 mm cell, piston on top at 5 mm/s, dt 6 us, " +
+                           std::to_string(kGrowthSettle) + " settle + " + std::to_string(kGrowthSteps) +
+                           " timed steps";
+        c["fibers"] = med.fibers;
+        c["elements"] = med.elements;
+        c["ff_contacts_per_element"] = med.contacts_per_element;
+        c["bytes_per_element"] = static_cast<double>(med.bytes) / ne;
+        c["peak_rss_bytes_per_element"] = static_cast<double>(med.peak_rss) / ne;
+        c["fw_contacts_per_element"] = med.fw_per_element;
+        c["floor_piston_elements_per_element"] = med.ends_per_element;
+        c["neighbor_rebuilds"] = med.rebuilds;
+        c["steps"] = kGrowthSteps;
+        c["kinetic_energy_J"] = {{"settle_peak", med.ke_peak_settle},
+                                 {"settled", med.ke_settled},
+                                 {"end", med.ke_end}};
+      } else if (bed) {
         c["description"] = std::string("550 fibers x 11 nodes, solid fraction 0.4, piston 5 mm/s, dt 6 us, 1500 steps") +
                            (name == "bed_curved" ? ", curved elements" : "");
         c["ff_contacts_per_element"] = med.contacts_per_element;

@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
   verify->add_flag("--list", list, "print the case names and descriptions; run nothing");
 
   auto* bench = app.add_subcommand("bench", "performance benchmarks (median of repetitions)");
-  bench->add_option("cases", cases, "benchmark cases (default: all)");
+  bench->add_option("cases", cases, "benchmark cases (default: all but the growth cases; --list)");
   bench->add_option("--json", json, "write results as JSON");
   bench->add_option("--reps", reps, "repetitions per case")->check(CLI::PositiveNumber);
   bench->add_flag("--list", list, "print the benchmark cases; run nothing");

@@ -21,6 +21,13 @@ target_link_libraries(test_engine PRIVATE fiberdem_internal)  # white-box: dem/s
 target_link_libraries(test_engine PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 gtest_discover_tests(test_engine DISCOVERY_TIMEOUT 30)
 
+# The stacked beds of `fiberdem bench growth_*` (dem/app/stack_bed.cpp, an
+# app source compiled in: the stacking is not part of the library).
+add_executable(test_stack_bed stack_bed_test.cpp ${PROJECT_SOURCE_DIR}/dem/app/stack_bed.cpp)
+target_include_directories(test_stack_bed PRIVATE ${PROJECT_SOURCE_DIR}/dem/app)
+target_link_libraries(test_stack_bed PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
+gtest_discover_tests(test_stack_bed DISCOVERY_TIMEOUT 30)
+
 add_executable(test_engine_resume resume_test.cpp)
 target_link_libraries(test_engine_resume PRIVATE fiberdem_core GTest::gtest_main fiberdem_warnings)
 target_compile_definitions(test_engine_resume PRIVATE
