@@ -59,6 +59,9 @@ struct Measurement {
   double ke_peak_settle = 0.0;       // kinetic energy (J): largest during the settle,
   double ke_settled = 0.0;           // at its end,
   double ke_end = 0.0;               // at the end of the timed steps
+  // Node displacements over the timed steps (m): largest, 99.9th and 50th
+  // percentile, and the height of the node that moved most over the bed height.
+  double move_max = 0.0, move_999 = 0.0, move_50 = 0.0, move_max_height = 0.0;
 };
 
 // Heap bytes in use (glibc): the difference around the simulation's life is
@@ -246,14 +249,18 @@ Measurement run_bed(const fs::path& cache, int threads, int steps, const std::st
 // to `count` fibers (stack_bed.hpp: copies 10 um apart, copy k turned by k
 // golden angles about the axis so that no two interfaces repeat) and
 // pressed again as the bed was (bed_densify.toml: piston from 1 mm above the
-// top at 0.2 m/s, with its numerical drag, to count/550 x 73.3 mm, i.e. the
-// bed's solid fraction 0.400; held 0.05 s instead of 0.15 s), so that the
-// interfaces, released from the floor and piston they were pressed against,
-// close and come to rest. Cached in cache/growth_<count>/ (remade when the
+// top, with its numerical drag, to count/550 x 73.3 mm, i.e. the bed's solid
+// fraction 0.400), so that the interfaces, released from the floor and
+// piston they were pressed against, close and come to rest, and the loose
+// top of the last, partial copy (up to 40 mm above the target) is closed.
+// Faster and shorter than the bed's press (1 m/s instead of 0.2, held
+// 0.02 s instead of 0.15): the 8,000-fiber press takes ~3,000 steps of
+// 80,000 elements, about 20 min on this machine. Cached in cache/growth_<count>/ (remade when the
 // dense bed, the densify scene or these constants change).
 constexpr double kGrowthClearance = 1e-5;  // m between copies
 const double kGrowthAngle = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));  // golden angle
-constexpr double kGrowthHold = 0.05;  // s held at the target height
+constexpr double kGrowthPressSpeed = 1.0;  // m/s (the bed's press: 0.2)
+constexpr double kGrowthHold = 0.02;        // s held at the target height (the bed's: 0.15)
 constexpr int kGrowthSettle = 300, kGrowthSteps = 600;
 
 std::string num17(double v) {
@@ -284,6 +291,7 @@ fs::path prepare_growth(const fs::path& cache, std::size_t count) {
   const fs::path densify = scene_dir() / "bed_densify.toml";
   const std::vector<std::string> press_set = {
       "packing.count=" + std::to_string(count), "packing.from=\"" + stacked.string() + "\"",
+      "walls.2.motion.0.velocity=" + num17(-kGrowthPressSpeed),
       "walls.2.motion.0.until_position=" + num17(growth_height(count)),
       "walls.2.motion.1.duration=" + num17(kGrowthHold)};
   std::string key = slurp(densify) + "\n";
@@ -328,7 +336,7 @@ fs::path prepare_growth(const fs::path& cache, std::size_t count) {
   opt.out_dir = press;
   opt.force = true;
   opt.threads = 1;  // the machine may be shared: no spinning worker threads
-  opt.progress = false;
+  opt.progress = true;  // minutes for 8,000 fibers
   const RunSummary s = run_scene(press_scene, opt);
   if (s.status != RunStatus::success)
     throw std::runtime_error("bench: pressing growth_" + std::to_string(count) + " failed: " + s.message);
@@ -364,12 +372,26 @@ Measurement run_growth(const fs::path& ckpt, std::size_t count, int threads) {
   }
   m.ke_settled = sim.energies().kinetic();
   const double rebuilds0 = column(sim, "neighbor_rebuilds");
+  const std::vector<Vec3> x0 = sim.nodes().x;
   sim.phase_times() = {};
   const double c0 = process_cpu();
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < kGrowthSteps; ++i) sim.step();
   m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = process_cpu() - c0;
+  {
+    std::vector<double> d(x0.size());
+    std::size_t arg = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      d[k] = (sim.nodes().x[k] - x0[k]).norm();
+      if (d[k] > d[arg]) arg = k;
+    }
+    m.move_max = d[arg];
+    m.move_max_height = x0[arg].z() / growth_height(count);
+    std::sort(d.begin(), d.end());
+    m.move_999 = d[static_cast<std::size_t>(0.999 * static_cast<double>(d.size() - 1))];
+    m.move_50 = d[d.size() / 2];
+  }
   m.bytes = heap_bytes() - std::min(heap0, heap_bytes());
   const std::size_t hwm = status_bytes("VmHWM");
   m.peak_rss = rss ? hwm - std::min(rss0, hwm) : 0;
@@ -490,6 +512,10 @@ int cmd_bench(const std::vector<std::string>& names_in, const std::string& json,
                     med.fibers, med.elements, static_cast<double>(med.peak_rss) / ne, med.fw_per_element,
                     med.ends_per_element, med.rebuilds, kGrowthSteps, med.ke_peak_settle, med.ke_settled,
                     med.ke_end);
+      if (grow)
+        std::printf("        node travel in the timed steps: max %.3g mm (at %.2f of the bed height), "
+                    "99.9th percentile %.3g mm, median %.3g mm\n",
+                    1e3 * med.move_max, med.move_max_height, 1e3 * med.move_999, 1e3 * med.move_50);
       nlohmann::json c = {{"name", name},
                           {"threads", threads},
                           {"repetitions", reps},
@@ -512,6 +538,10 @@ int cmd_bench(const std::vector<std::string>& names_in, const std::string& json,
         c["floor_piston_elements_per_element"] = med.ends_per_element;
         c["neighbor_rebuilds"] = med.rebuilds;
         c["steps"] = kGrowthSteps;
+        c["node_travel_m"] = {{"max", med.move_max},
+                              {"max_at_height_fraction", med.move_max_height},
+                              {"p99_9", med.move_999},
+                              {"median", med.move_50}};
         c["kinetic_energy_J"] = {{"settle_peak", med.ke_peak_settle},
                                  {"settled", med.ke_settled},
                                  {"end", med.ke_end}};
