@@ -294,8 +294,10 @@ fs::path prepare_growth(const fs::path& cache, std::size_t count) {
       "walls.2.motion.0.velocity=" + num17(-kGrowthPressSpeed),
       "walls.2.motion.0.until_position=" + num17(growth_height(count)),
       "walls.2.motion.1.duration=" + num17(kGrowthHold)};
+  // The key names no absolute path: a prepared cache folder can be copied.
   std::string key = slurp(densify) + "\n";
-  for (const auto& o : press_set) key += o + "\n";
+  for (std::size_t k = 0; k < press_set.size(); ++k)
+    key += (k == 1 ? std::string("packing.from=CACHE/growth_N/stacked.bin") : press_set[k]) + "\n";
   key += "clearance " + num17(kGrowthClearance) + ", angle " + num17(kGrowthAngle) + ", dense bed " +
          std::to_string(std::hash<std::string>{}(slurp(dense))) + "\n";
   if (fs::exists(ckpt) && fs::exists(dir / "made_from.txt") && slurp(dir / "made_from.txt") == key) {
@@ -435,7 +437,7 @@ int cmd_bench_list() {
               "bed            a dense poured bed under compression (ns per element-step; prepared once in --cache)\n"
               "bed_curved     the same bed and steps with contact.element_shape = \"curved\" (issue 17)\n"
               "growth_150     the bed's dense bed stacked to 150 fibers: cost against N (not in the default run)\n"
-              "growth_550     ... 550 fibers (one copy; piston on the top fiber, 300 + 600 steps)\n"
+              "growth_550     ... 550 fibers (one copy, pressed again; 300 settle + 600 timed steps)\n"
               "growth_2000    ... 2,000 fibers\n"
               "growth_8000    ... 8,000 fibers\n"
               "growth         the four growth cases\n");
