@@ -72,8 +72,27 @@ void PairTable::rebuild(std::span<const Eigen::Vector3d> x, const ElementTable& 
     // binary search in the old one (the same slots for any thread count).
     const auto cand = list_.pairs();
     const auto nc = static_cast<std::int64_t>(cand.size());
-    std::vector<PairSlot> next(cand.size());  // transient: the lists are not kept twice
-    std::vector<PairBound> next_bounds(cand.size());
+    // The new list is written into the previous rebuild's old list (kept,
+    // not freed): a fresh buffer of a large list (> 32 MB, glibc's largest
+    // mmap threshold: ~210,000 candidates, ~7,000 paper fibers) came from
+    // mmap at every rebuild, and its page faults cost 6 % of the 8,000-fiber
+    // bed's step (docs/performance.md, "Cost against N"). Every slot is
+    // assigned below, so the kept values never leak into the new list.
+    // A buffer that must grow is allocated anew with 1/8 headroom (resize
+    // alone would double it, and both buffers are kept).
+    std::vector<PairSlot>& next = next_pairs_;
+    std::vector<PairBound>& next_bounds = next_bounds_;
+    const std::size_t want = cand.size() + cand.size() / 8;
+    if (next.capacity() < cand.size()) {
+      next = std::vector<PairSlot>();
+      next.reserve(want);
+    }
+    if (next_bounds.capacity() < cand.size()) {
+      next_bounds = std::vector<PairBound>();
+      next_bounds.reserve(want);
+    }
+    next.resize(cand.size());
+    next_bounds.resize(cand.size());
     const bool have_bounds = bounds_.size() == pairs_.size();
 #pragma omp parallel num_threads(threads) if (nc > 2048 && threads > 1)
     {

@@ -93,6 +93,9 @@ class PairTable {
   void rebuild(std::span<const Eigen::Vector3d> x, const ElementTable& el, int threads);
   std::vector<PairSlot> pairs_;
   std::vector<PairBound> bounds_;
+  // The lists before the last rebuild: the next rebuild's output buffers.
+  std::vector<PairSlot> next_pairs_;
+  std::vector<PairBound> next_bounds_;
   std::uint64_t layout_ = 0;
 };
 
