@@ -10,8 +10,9 @@
 //          checkpoint version or scene) is rebuilt.
 //   growth_150, growth_550, growth_2000, growth_8000 (group: growth)
 //          cost against N (issue 22 item 6): the bed's cached dense bed
-//          stacked to N fibers in the same cylinder (stack_bed.hpp), the
-//          piston placed on top, 300 untimed settle steps, 600 timed steps.
+//          stacked to N fibers in the same cylinder (stack_bed.hpp) and
+//          pressed again to solid fraction 0.40 (cached), then 300 untimed
+//          settle and 600 timed steps under the piston at 5 mm/s.
 //          Not in the default run (the 8,000-fiber case takes minutes).
 #include <malloc.h>
 #include <omp.h>
@@ -255,8 +256,9 @@ Measurement run_bed(const fs::path& cache, int threads, int steps, const std::st
 // top of the last, partial copy (up to 40 mm above the target) is closed.
 // Faster and shorter than the bed's press (1 m/s instead of 0.2, held
 // 0.02 s instead of 0.15): the 8,000-fiber press takes ~3,000 steps of
-// 80,000 elements, about 20 min on this machine. Cached in cache/growth_<count>/ (remade when the
-// dense bed, the densify scene or these constants change).
+// 80,000 elements, about 10 min on this machine. Cached in
+// cache/growth_<count>/ (remade when the dense bed, the densify scene or
+// these constants change).
 constexpr double kGrowthClearance = 1e-5;  // m between copies
 const double kGrowthAngle = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));  // golden angle
 constexpr double kGrowthPressSpeed = 1.0;  // m/s (the bed's press: 0.2)
