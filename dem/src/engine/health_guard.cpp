@@ -34,6 +34,12 @@ double extent_along(const Simulation& sim, const Eigen::Vector3d& dir) {
   return std::max(hi > lo ? hi - lo : 0.0, len);
 }
 
+// "; likely cause: time step ... too large (critical estimate ...)".
+void append_time_step_cause(std::ostringstream& os, const Simulation& sim) {
+  os << "; likely cause: time step " << sim.dt() << " s too large";
+  os << " (critical estimate " << sim.critical_time_step() << " s)";
+}
+
 }  // namespace
 
 void HealthGuard::start(const Simulation& sim) {
@@ -109,12 +115,15 @@ std::string HealthGuard::check(const Simulation& sim) const {
   const double budget = energy_budget(sim);
   std::ostringstream os;
   if (!(energy <= energy_factor * budget)) {
-    os << "mechanical energy " << energy << " J is " << energy / budget
-       << " x the scene's energy budget " << budget << " J (initial energy " << e0_
-       << " J + work of gravity, dead loads and walls + 2 M V_wall^2 + floor; limit "
-       << energy_factor << " x) at step " << sim.step_count() << " (t = " << sim.time()
-       << " s); likely cause: time step " << sim.dt() << " s too large (critical estimate "
-       << sim.critical_time_step() << " s)";
+    // (The message is written in short statements: one chain of ~30
+    // insertions took g++ 12 over 40 min to compile under UBSan's
+    // null/alignment/vptr checks, the asan-ubsan preset.)
+    os << "mechanical energy " << energy << " J is " << energy / budget;
+    os << " x the scene's energy budget " << budget << " J (initial energy " << e0_;
+    os << " J + work of gravity, dead loads and walls + 2 M V_wall^2 + floor; limit ";
+    os << energy_factor << " x) at step " << sim.step_count();
+    os << " (t = " << sim.time() << " s)";
+    append_time_step_cause(os, sim);
     return os.str();
   }
   // Speed scale: the scene's drives, the elastic wave speed, and the speed of
@@ -126,12 +135,13 @@ std::string HealthGuard::check(const Simulation& sim) const {
   for (std::size_t i = 0; i < nd.size(); ++i) {
     const double v = nd.v[i].norm();
     if (!(v <= limit)) {
-      os << "node speed " << v << " m/s exceeds " << speed_factor << " x the scene's speed scale "
-         << scale << " m/s (walls " << wall_speed_ << ", initial " << initial_speed_ << ", gravity "
-         << gravity_speed_ << ", elastic wave " << wave_speed_ << ") at step " << sim.step_count()
-         << " (t = " << sim.time() << " s), fiber " << nd.fiber[i] << " node "
-         << (i - sim.fibers()[nd.fiber[i]].first_node) << "; likely cause: time step " << sim.dt()
-         << " s too large (critical estimate " << sim.critical_time_step() << " s)";
+      os << "node speed " << v << " m/s exceeds " << speed_factor;
+      os << " x the scene's speed scale " << scale << " m/s (walls " << wall_speed_;
+      os << ", initial " << initial_speed_ << ", gravity " << gravity_speed_;
+      os << ", elastic wave " << wave_speed_ << ") at step " << sim.step_count();
+      os << " (t = " << sim.time() << " s), fiber " << nd.fiber[i];
+      os << " node " << (i - sim.fibers()[nd.fiber[i]].first_node);
+      append_time_step_cause(os, sim);
       return os.str();
     }
   }
