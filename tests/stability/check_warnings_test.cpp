@@ -35,6 +35,8 @@ std::vector<StabilityWarning> warnings_of(const Scene& s) {
   return stability_warnings(s, Simulation(s).critical_time_step());
 }
 
+// A pointer into w: keep w alive while it is used (ASan found three tests
+// reading a warning of a destroyed temporary).
 const StabilityWarning* find(const std::vector<StabilityWarning>& w, const std::string& key) {
   const auto it = std::find_if(w.begin(), w.end(), [&](const auto& x) { return x.key == key; });
   return it == w.end() ? nullptr : &*it;
@@ -96,7 +98,8 @@ TEST(CheckWarnings, TimeStepRatioAboveHalfWithItsValue) {
   Scene s = paper_cell();
   const double dtc = Simulation(s).critical_time_step();
   s.dt = 0.6 * dtc;
-  const auto* w = find(warnings_of(s), "dt_ratio");
+  const auto all = warnings_of(s);  // (kept: find points into it)
+  const auto* w = find(all, "dt_ratio");
   ASSERT_NE(w, nullptr);
   EXPECT_NEAR(w->value, 0.6, test::kRelRoundOff);
   EXPECT_NE(w->text.find("0.600 x the critical estimate"), std::string::npos) << w->text;
@@ -128,7 +131,8 @@ TEST(CheckWarnings, VeryFastPistonImpactNearTheOverlapGuard) {
   Scene s = paper_cell();
   s.walls[1].motion[0].velocity = -20.0;
   s.dt = 1e-7;
-  const auto* x = find(warnings_of(s), "impact_overlap");
+  const auto all = warnings_of(s);  // (kept: find points into it)
+  const auto* x = find(all, "impact_overlap");
   ASSERT_NE(x, nullptr);
   EXPECT_GT(x->value, kWarnImpactOverGuard);
 }
@@ -158,7 +162,8 @@ TEST(CheckWarnings, FrictionThatTipsASlidingElement) {
   // mu r > l_b / 2: paper fiber l_b / 2 = 2.88 mm, r = 1.2 mm: mu > 2.4.
   Scene s = paper_cell();
   s.walls[0].friction = 10.0;
-  const auto* x = find(warnings_of(s), "friction_tipping");
+  const auto all = warnings_of(s);  // (kept: find points into it)
+  const auto* x = find(all, "friction_tipping");
   ASSERT_NE(x, nullptr);
   EXPECT_NEAR(x->value, 10.0 * kR / (0.5 * (kL - 2 * kR) / 10), test::kRelRoundOff);
   s.walls[0].friction = 2.3;
